@@ -1,0 +1,66 @@
+/*
+ * mra C plugin ABI: schedulers.
+ *
+ * A scheduler chooses which inadmissible queue MRA* expands next (ChooseQueue in Alg. 1 of the
+ * paper) and learns from feedback after each expansion. The anchor queue is never offered: the
+ * search core decides between the chosen queue and the anchor by the w2 test.
+ */
+#ifndef MRA_ABI_SCHEDULER_H
+#define MRA_ABI_SCHEDULER_H
+
+#include "common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define MRA_SCHEDULER_FACTORY_ID "mra.scheduler_factory/1"
+
+/* Statistics of one inadmissible queue, passed as an array with stride stats[0].struct_size. */
+typedef struct mra_queue_stats {
+  uint32_t struct_size;
+  uint32_t resolution; /* the domain resolution whose actions the queue uses */
+  uint64_t size;       /* states in OPEN; 0 means the queue cannot be chosen */
+  uint64_t expansions; /* states expanded from this queue so far in this search */
+  double min_key;      /* smallest key in OPEN, +inf when empty */
+  double min_h;        /* h of the state with the smallest key, +inf when empty */
+} mra_queue_stats;
+
+typedef struct mra_scheduler mra_scheduler;
+
+/* [instance-thread] for all functions. */
+struct mra_scheduler {
+  uint32_t struct_size;
+  void* plugin_data;
+
+  /* Starts a new search over `queue_count` inadmissible queues (indices 0..queue_count-1,
+   * which are MRA* queues 1..n). Called before the first choose of every search. */
+  mra_status (*reset)(const mra_scheduler* self, uint32_t queue_count);
+
+  /* Writes into *chosen the index of a queue with size > 0. `stats` has queue_count entries.
+   * The host guarantees that at least one queue is non-empty. */
+  mra_status (*choose)(const mra_scheduler* self, const mra_queue_stats* stats,
+                       uint32_t queue_count, uint32_t* chosen);
+
+  /* Reports that a state was just expanded from queue `queue`; `stats` is the state of all
+   * queues after the expansion. May be NULL in the vtable when the scheduler does not learn. */
+  mra_status (*feedback)(const mra_scheduler* self, uint32_t queue, const mra_queue_stats* stats,
+                         uint32_t queue_count);
+
+  void (*destroy)(const mra_scheduler* self);
+};
+
+typedef struct mra_scheduler_factory {
+  uint32_t struct_size;
+  /* Creates a scheduler seeded with `seed` (a scheduler that draws random numbers must draw
+   * them only from this seed, so a run is reproducible). On failure *out is NULL and `error`
+   * names the key and the problem. [any-thread] */
+  mra_status (*create)(const mra_config* config, uint64_t seed, mra_scheduler** out,
+                       mra_message_buffer error);
+} mra_scheduler_factory;
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MRA_ABI_SCHEDULER_H */

@@ -1,0 +1,92 @@
+// Turns a plain C++ scheduler class into the mra_scheduler C vtable. Header-only.
+//
+// A scheduler class S provides:
+//   S(const mra::sdk::Config& config, uint64_t seed);   // throws mra::sdk::Error
+//   void reset(uint32_t queue_count);
+//   uint32_t choose(const mra_queue_stats* stats, uint32_t queue_count);  // a queue with size > 0
+// and optionally
+//   void feedback(uint32_t queue, const mra_queue_stats* stats, uint32_t queue_count);
+#pragma once
+
+#include <mra/abi/scheduler.h>
+#include <mra/sdk/domain.hpp>
+
+#include <vector>
+
+namespace mra::sdk {
+
+template <class S, class = void>
+struct has_feedback : std::false_type {};
+template <class S>
+struct has_feedback<S, std::void_t<decltype(std::declval<S&>().feedback(
+                           0u, std::declval<const mra_queue_stats*>(), 0u))>> : std::true_type {};
+
+template <class S>
+class SchedulerBinding {
+ public:
+  static mra_status create(const mra_config* config, uint64_t seed, mra_scheduler** out,
+                           mra_message_buffer error) {
+    if (out) *out = nullptr;
+    if (!config || !out) {
+      write_message(error, "create: config and out must not be NULL");
+      return MRA_ERROR_INVALID_ARGUMENT;
+    }
+    return guarded(error, [&] {
+      auto instance = std::make_unique<Instance>(Config(*config), seed);
+      *out = &instance.release()->vtable;
+    });
+  }
+  static const mra_scheduler_factory* factory() {
+    static const mra_scheduler_factory f = {sizeof(mra_scheduler_factory), &create};
+    return &f;
+  }
+
+ private:
+  struct Instance {
+    Instance(const Config& config, uint64_t seed) : scheduler(config, seed) {
+      vtable = {sizeof(mra_scheduler), this, &reset, &choose,
+                has_feedback<S>::value ? &feedback : nullptr, &destroy};
+    }
+    mra_scheduler vtable{};
+    S scheduler;
+    std::vector<mra_queue_stats> converted;  // only used when the host's struct size differs
+  };
+  static Instance& self_of(const mra_scheduler* self) {
+    return *static_cast<Instance*>(self->plugin_data);
+  }
+  // Hosts built against another minor may pass a larger or smaller mra_queue_stats: read only
+  // the fields both know, zero the rest.
+  static const mra_queue_stats* normalized(Instance& in, const mra_queue_stats* stats,
+                                           uint32_t n) {
+    if (n == 0 || stats[0].struct_size == sizeof(mra_queue_stats)) return stats;
+    size_t stride = stats[0].struct_size;
+    size_t common = stride < sizeof(mra_queue_stats) ? stride : sizeof(mra_queue_stats);
+    in.converted.assign(n, mra_queue_stats{});
+    for (uint32_t i = 0; i < n; ++i)
+      std::memcpy(&in.converted[i], reinterpret_cast<const char*>(stats) + i * stride, common);
+    return in.converted.data();
+  }
+  static mra_message_buffer no_buffer() { return mra_message_buffer{nullptr, 0}; }
+
+  static mra_status reset(const mra_scheduler* self, uint32_t n) {
+    return guarded(no_buffer(), [&] { self_of(self).scheduler.reset(n); });
+  }
+  static mra_status choose(const mra_scheduler* self, const mra_queue_stats* stats, uint32_t n,
+                           uint32_t* chosen) {
+    Instance& in = self_of(self);
+    if (!stats || !chosen || n == 0) return MRA_ERROR_INVALID_ARGUMENT;
+    return guarded(no_buffer(),
+                   [&] { *chosen = in.scheduler.choose(normalized(in, stats, n), n); });
+  }
+  static mra_status feedback(const mra_scheduler* self, uint32_t queue,
+                             const mra_queue_stats* stats, uint32_t n) {
+    Instance& in = self_of(self);
+    return guarded(no_buffer(), [&] {
+      if constexpr (has_feedback<S>::value)
+        in.scheduler.feedback(queue, normalized(in, stats, n), n);
+    });
+  }
+  static void destroy(const mra_scheduler* self) { delete &self_of(self); }
+};
+
+}  // namespace mra::sdk

@@ -1,0 +1,38 @@
+// The domain concept of the search engine: what MultiResolutionSearch<Domain> calls.
+//
+// A model provides
+//   uint32_t state_words() const;      // int32 words per state
+//   uint32_t max_successors() const;   // bound on one expand call's successors
+//   void expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const;
+//       // appends successors with cost, h, space mask and flags; may throw on failure
+//   void evaluate(const int32_t* state, double* h, uint32_t* space_mask, uint32_t* flags) const;
+//
+// Two kinds of model exist: a domain class compiled in (the same class a plugin binds with the
+// SDK, see mra/sdk/domain.hpp), and mra::loader::AbiDomain, which forwards to a loaded plugin's
+// C vtable. Keeping one concept for both is what lets the benchmark measure the ABI's cost.
+#pragma once
+
+#include <mra/abi/domain.h>
+
+#include <cstdint>
+#include <type_traits>
+#include <utility>
+
+namespace mra::search {
+
+template <class D, class = void>
+struct is_domain : std::false_type {};
+
+template <class D>
+struct is_domain<
+    D, std::void_t<decltype(std::declval<const D&>().state_words()),
+                   decltype(std::declval<const D&>().max_successors()),
+                   decltype(std::declval<const D&>().expand(
+                       std::declval<const int32_t*>(), uint32_t{},
+                       std::declval<mra_successor_batch&>())),
+                   decltype(std::declval<const D&>().evaluate(
+                       std::declval<const int32_t*>(), std::declval<double*>(),
+                       std::declval<uint32_t*>(), std::declval<uint32_t*>()))>>
+    : std::true_type {};
+
+}  // namespace mra::search

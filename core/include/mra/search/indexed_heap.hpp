@@ -1,0 +1,111 @@
+// A binary min-heap of state indices with decrease-key, as each MRA* OPEN list needs.
+//
+// Positions are kept in an array indexed by state index, so membership and decrease-key are
+// O(1) lookups plus a sift. Ties on key go to the smaller tie value (the engine passes h), which
+// prefers deeper states and avoids re-expanding whole f-plateaus on grids.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace mra::search {
+
+class IndexedHeap {
+ public:
+  static constexpr uint32_t kAbsent = 0xffffffffu;
+
+  bool empty() const { return nodes_.empty(); }
+  size_t size() const { return nodes_.size(); }
+  double min_key() const {
+    return nodes_.empty() ? std::numeric_limits<double>::infinity() : nodes_[0].key;
+  }
+  uint32_t top() const { return nodes_[0].id; }
+  bool contains(uint32_t id) const { return id < position_.size() && position_[id] != kAbsent; }
+
+  void clear() {
+    for (const Node& n : nodes_) position_[n.id] = kAbsent;
+    nodes_.clear();
+  }
+
+  // Inserts `id`, or lowers its key if present. Keys never rise in A*-family searches (g only
+  // improves), so a larger key for a present id is ignored.
+  void push_or_decrease(uint32_t id, double key, double tie) {
+    if (id >= position_.size()) position_.resize(grown_size(id), kAbsent);
+    uint32_t at = position_[id];
+    if (at == kAbsent) {
+      at = uint32_t(nodes_.size());
+      nodes_.push_back(Node{key, tie, id});
+      position_[id] = at;
+    } else {
+      if (!less(Node{key, tie, id}, nodes_[at])) return;
+      nodes_[at].key = key;
+      nodes_[at].tie = tie;
+    }
+    sift_up(at);
+  }
+
+  uint32_t pop() {
+    uint32_t id = nodes_[0].id;
+    position_[id] = kAbsent;
+    Node last = nodes_.back();
+    nodes_.pop_back();
+    if (!nodes_.empty()) {
+      nodes_[0] = last;
+      position_[last.id] = 0;
+      sift_down(0);
+    }
+    return id;
+  }
+
+  size_t memory_bytes() const {
+    return nodes_.capacity() * sizeof(Node) + position_.capacity() * sizeof(uint32_t);
+  }
+
+ private:
+  struct Node {
+    double key;
+    double tie;
+    uint32_t id;
+  };
+  static bool less(const Node& a, const Node& b) {
+    return a.key < b.key || (a.key == b.key && a.tie < b.tie);
+  }
+  size_t grown_size(uint32_t id) const {
+    size_t n = position_.size() < 1024 ? 1024 : position_.size();
+    while (n <= id) n *= 2;
+    return n;
+  }
+  void place(uint32_t at, const Node& n) {
+    nodes_[at] = n;
+    position_[n.id] = at;
+  }
+  void sift_up(uint32_t at) {
+    Node moving = nodes_[at];
+    while (at > 0) {
+      uint32_t parent = (at - 1) / 2;
+      if (!less(moving, nodes_[parent])) break;
+      place(at, nodes_[parent]);
+      at = parent;
+    }
+    place(at, moving);
+  }
+  void sift_down(uint32_t at) {
+    Node moving = nodes_[at];
+    uint32_t n = uint32_t(nodes_.size());
+    while (true) {
+      uint32_t child = 2 * at + 1;
+      if (child >= n) break;
+      if (child + 1 < n && less(nodes_[child + 1], nodes_[child])) ++child;
+      if (!less(nodes_[child], moving)) break;
+      place(at, nodes_[child]);
+      at = child;
+    }
+    place(at, moving);
+  }
+
+  std::vector<Node> nodes_;
+  std::vector<uint32_t> position_;
+};
+
+}  // namespace mra::search

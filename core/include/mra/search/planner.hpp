@@ -1,0 +1,104 @@
+// What one search run is: its queues, weights and schedule. One engine runs MRA* and every
+// search-based baseline of the paper; they differ only in this description.
+#pragma once
+
+#include <mra/abi/scheduler.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mra::search {
+
+enum class Algorithm {
+  kMra,         // MRA* (Alg. 1 and 2 of the paper): anchor A* plus one WA* per resolution
+  kWeightedA,   // one WA* on one resolution (WA-High, WA-Low; A* when weight is 1)
+  kWeightedAMr  // WA-MR: one WA* whose actions are the union of every resolution a state lies in
+};
+
+// One OPEN list. A state enters it iff it lies in one of `space_mask`'s spaces; expanding a
+// state from it applies the actions of every resolution in `action_mask` whose space holds the
+// state. For an MRA* queue both masks are the one resolution bit.
+struct QueueSpec {
+  double weight = 1.0;
+  uint32_t space_mask = 1;
+  uint32_t action_mask = 1;
+  uint32_t resolution = 0;  // representative resolution, reported to schedulers
+};
+
+struct PlannerSpec {
+  Algorithm algorithm = Algorithm::kWeightedA;
+  // queues[0] is the anchor when `anchored`; queues[1..] are the scheduled inadmissible ones.
+  std::vector<QueueSpec> queues;
+  bool anchored = false;
+  double w2 = 1.0;  // suboptimality bound of the anchor test; 1 for single-queue baselines
+
+  // `resolutions` are domain resolution indices; index 0 is the finest of the domain. MRA*'s
+  // anchor uses the finest resolution among them.
+  static PlannerSpec mra(const std::vector<uint32_t>& resolutions, double w1, double w2) {
+    check(resolutions, w1, "w1");
+    check(resolutions, w2, "w2");
+    PlannerSpec spec;
+    spec.algorithm = Algorithm::kMra;
+    spec.anchored = true;
+    spec.w2 = w2;
+    uint32_t finest = resolutions[0];
+    for (uint32_t r : resolutions) finest = r < finest ? r : finest;
+    spec.queues.push_back(QueueSpec{1.0, bit(finest), bit(finest), finest});
+    for (uint32_t r : resolutions) spec.queues.push_back(QueueSpec{w1, bit(r), bit(r), r});
+    return spec;
+  }
+  static PlannerSpec weighted_a(uint32_t resolution, double weight) {
+    check({resolution}, weight, "weight");
+    PlannerSpec spec;
+    spec.algorithm = Algorithm::kWeightedA;
+    spec.queues.push_back(QueueSpec{weight, bit(resolution), bit(resolution), resolution});
+    return spec;
+  }
+  static PlannerSpec weighted_a_mr(const std::vector<uint32_t>& resolutions, double weight) {
+    check(resolutions, weight, "weight");
+    PlannerSpec spec;
+    spec.algorithm = Algorithm::kWeightedAMr;
+    uint32_t mask = 0, finest = resolutions[0];
+    for (uint32_t r : resolutions) {
+      mask |= bit(r);
+      finest = r < finest ? r : finest;
+    }
+    spec.queues.push_back(QueueSpec{weight, mask, mask, finest});
+    return spec;
+  }
+
+  // Every resolution some queue may expand with: what a path check must try.
+  uint32_t action_resolutions() const {
+    uint32_t mask = 0;
+    for (const QueueSpec& q : queues) mask |= q.action_mask;
+    return mask;
+  }
+
+ private:
+  static uint32_t bit(uint32_t r) { return 1u << r; }
+  static void check(const std::vector<uint32_t>& resolutions, double weight, const char* name) {
+    if (resolutions.empty()) throw std::invalid_argument("a planner needs at least one resolution");
+    for (uint32_t r : resolutions)
+      if (r >= 32) throw std::invalid_argument("resolution index out of range");
+    if (!(weight >= 1.0))
+      throw std::invalid_argument(std::string(name) + " must be >= 1, got " +
+                                  std::to_string(weight));
+  }
+};
+
+// Chooses among the inadmissible queues (ChooseQueue of Alg. 1). The loader wraps scheduler
+// plugins in this interface; tests may implement it directly.
+class Scheduler {
+ public:
+  virtual ~Scheduler() = default;
+  virtual void reset(uint32_t queue_count) = 0;
+  // Returns the index of a queue with stats[i].size > 0.
+  virtual uint32_t choose(const mra_queue_stats* stats, uint32_t queue_count) = 0;
+  virtual bool wants_feedback() const { return false; }
+  virtual void feedback(uint32_t /*queue*/, const mra_queue_stats* /*stats*/,
+                        uint32_t /*queue_count*/) {}
+};
+
+}  // namespace mra::search

@@ -1,0 +1,296 @@
+// The search engine: MRA* exactly as Alg. 1 and 2 of Du, Islam & Likhachev (AAAI 2020), and the
+// single-queue baselines, over any model of the domain concept (domain_concept.hpp).
+//
+// All queues share one g and one back-pointer per state. Each queue has its own CLOSED (a bit
+// per queue on the state): closing a state globally would lose completeness in the union space.
+// When g(s') improves, s' is inserted into or updated in every queue whose space it lies in,
+// unless that queue has closed it.
+//
+// The engine object is reusable: solve() clears its tables but keeps their memory, so a
+// campaign of trials allocates only while a search reaches further than any before it.
+#pragma once
+
+#include <mra/search/domain_concept.hpp>
+#include <mra/search/indexed_heap.hpp>
+#include <mra/search/planner.hpp>
+#include <mra/search/state_table.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace mra::search {
+
+enum class SearchStatus { kSolved, kNoPath, kTimeout, kError };
+
+inline const char* to_string(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::kSolved: return "solved";
+    case SearchStatus::kNoPath: return "no_path";
+    case SearchStatus::kTimeout: return "timeout";
+    case SearchStatus::kError: return "error";
+  }
+  return "error";
+}
+
+struct SearchLimits {
+  double time_limit_seconds = std::numeric_limits<double>::infinity();
+  uint64_t max_expansions = std::numeric_limits<uint64_t>::max();
+};
+
+struct SearchResult {
+  SearchStatus status = SearchStatus::kError;
+  double cost = std::numeric_limits<double>::infinity();
+  std::vector<int32_t> path;             // path_length * state_words words, start first
+  uint32_t path_length = 0;              // states on the path
+  std::vector<uint64_t> expansions;      // per queue, queue 0 first
+  uint64_t total_expansions = 0;
+  uint64_t generated = 0;                // distinct states generated
+  double seconds = 0.0;
+  size_t memory_bytes = 0;               // engine tables at the end of the search
+  std::string error;
+};
+
+template <class Domain>
+class MultiResolutionSearch {
+  static_assert(is_domain<Domain>::value, "Domain does not model the domain concept");
+
+ public:
+  static constexpr uint32_t kNoParent = 0xffffffffu;
+
+  explicit MultiResolutionSearch(const Domain& domain)
+      : domain_(domain), words_(domain.state_words()), table_(domain.state_words()) {
+    uint32_t capacity = domain.max_successors();
+    batch_states_.resize(size_t(capacity) * words_);
+    batch_costs_.resize(capacity);
+    batch_h_.resize(capacity);
+    batch_masks_.resize(capacity);
+    batch_flags_.resize(capacity);
+    batch_ = mra_successor_batch{sizeof(mra_successor_batch), capacity,         0,
+                                 batch_states_.data(),        batch_costs_.data(), batch_h_.data(),
+                                 batch_masks_.data(),         batch_flags_.data()};
+  }
+
+  // Keeps a log of (state, queue) per expansion for pictures; off by default because a large
+  // search would otherwise hold millions of entries it never needs.
+  void set_record_expansions(bool on) { record_expansions_ = on; }
+  const std::vector<uint32_t>& expansion_log_states() const { return log_states_; }
+  const std::vector<uint32_t>& expansion_log_queues() const { return log_queues_; }
+  const int32_t* state_words(uint32_t index) const { return table_.words(index); }
+
+  SearchResult solve(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
+                     const SearchLimits& limits = {}) {
+    SearchResult result;
+    auto t0 = std::chrono::steady_clock::now();
+    try {
+      run(spec, start, scheduler, limits, t0, result);
+    } catch (const std::exception& e) {
+      result.status = SearchStatus::kError;
+      result.error = e.what();
+    }
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.generated = table_.size();
+    result.memory_bytes = memory_bytes();
+    return result;
+  }
+
+  size_t memory_bytes() const {
+    size_t bytes = table_.memory_bytes() + g_.capacity() * sizeof(double) +
+                   h_.capacity() * sizeof(double) +
+                   (parent_.capacity() + space_.capacity() + closed_.capacity()) * sizeof(uint32_t);
+    for (const IndexedHeap& q : open_) bytes += q.memory_bytes();
+    return bytes;
+  }
+
+ private:
+  void reset(const PlannerSpec& spec) {
+    table_.clear();
+    g_.clear();
+    h_.clear();
+    parent_.clear();
+    space_.clear();
+    closed_.clear();
+    if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
+    for (IndexedHeap& q : open_) q.clear();
+    log_states_.clear();
+    log_queues_.clear();
+    goal_ = StateTable::kNone;
+    goal_g_ = std::numeric_limits<double>::infinity();
+  }
+
+  uint32_t add_state(const int32_t* words, double h, uint32_t space, bool& inserted) {
+    uint32_t id = table_.find_or_insert(words, inserted);
+    if (inserted) {
+      g_.push_back(std::numeric_limits<double>::infinity());
+      h_.push_back(h);
+      parent_.push_back(kNoParent);
+      space_.push_back(space);
+      closed_.push_back(0);
+    }
+    return id;
+  }
+
+  // Alg. 2, lines 10-12: offer s' to every queue whose space holds it and that has not closed it.
+  void offer(const PlannerSpec& spec, uint32_t id) {
+    for (uint32_t q = 0; q < spec.queues.size(); ++q) {
+      const QueueSpec& queue = spec.queues[q];
+      if ((space_[id] & queue.space_mask) == 0 || (closed_[id] >> q) & 1u) continue;
+      open_[q].push_or_decrease(id, g_[id] + queue.weight * h_[id], h_[id]);
+    }
+  }
+
+  void expand(const PlannerSpec& spec, uint32_t q, uint32_t id) {
+    closed_[id] |= 1u << q;
+    if (record_expansions_) {
+      log_states_.push_back(id);
+      log_queues_.push_back(q);
+    }
+    const uint32_t actions = spec.queues[q].action_mask & space_[id];
+    for (uint32_t r = 0; r < 32; ++r) {
+      if (!((actions >> r) & 1u)) continue;
+      batch_.count = 0;
+      domain_.expand(table_.words(id), r, batch_);
+      const double g_parent = g_[id];  // g of a closed state cannot change during its expansion
+      for (uint32_t i = 0; i < batch_.count; ++i) {
+        bool inserted;
+        uint32_t succ = add_state(batch_states_.data() + size_t(i) * words_, batch_h_[i],
+                                  batch_masks_[i], inserted);
+        double g_new = g_parent + batch_costs_[i];
+        if (!(g_new < g_[succ])) continue;
+        g_[succ] = g_new;
+        parent_[succ] = id;
+        if ((batch_flags_[i] & MRA_STATE_FLAG_GOAL) && g_new < goal_g_) {
+          goal_g_ = g_new;
+          goal_ = succ;
+        }
+        offer(spec, succ);
+      }
+    }
+  }
+
+  void fill_stats(const PlannerSpec& spec, const std::vector<uint64_t>& expansions) {
+    for (uint32_t q = 1; q < spec.queues.size(); ++q) {
+      mra_queue_stats& s = stats_[q - 1];
+      const IndexedHeap& open = open_[q];
+      s.struct_size = sizeof(mra_queue_stats);
+      s.resolution = spec.queues[q].resolution;
+      s.size = open.size();
+      s.expansions = expansions[q];
+      s.min_key = open.min_key();
+      s.min_h = open.empty() ? std::numeric_limits<double>::infinity() : h_[open.top()];
+    }
+  }
+
+  void run(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
+           const SearchLimits& limits, std::chrono::steady_clock::time_point t0,
+           SearchResult& result) {
+    const uint32_t queue_count = uint32_t(spec.queues.size());
+    const uint32_t inadmissible = spec.anchored ? queue_count - 1 : 0;
+    if (inadmissible > 0 && scheduler == nullptr)
+      throw std::invalid_argument("MRA* needs a scheduler");
+    reset(spec);
+    result.expansions.assign(queue_count, 0);
+    stats_.assign(inadmissible, mra_queue_stats{});
+    if (inadmissible > 0) scheduler->reset(inadmissible);
+
+    double h;
+    uint32_t space, flags;
+    domain_.evaluate(start, &h, &space, &flags);
+    bool inserted;
+    uint32_t start_id = add_state(start, h, space, inserted);
+    g_[start_id] = 0.0;
+    if (flags & MRA_STATE_FLAG_GOAL) {
+      goal_ = start_id;
+      goal_g_ = 0.0;
+    }
+    offer(spec, start_id);
+
+    for (uint64_t iteration = 0;; ++iteration) {
+      if ((iteration & 255) == 0 && iteration > 0) {
+        double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (elapsed > limits.time_limit_seconds) {
+          result.status = SearchStatus::kTimeout;
+          return;
+        }
+      }
+      if (result.total_expansions >= limits.max_expansions) {
+        result.status = SearchStatus::kTimeout;
+        return;
+      }
+      bool any_open = false;
+      for (uint32_t q = 0; q < queue_count; ++q) any_open = any_open || !open_[q].empty();
+      if (!any_open) {
+        // The search fails only when every queue is empty (Alg. 1, line 8). A goal reached but
+        // never proven within the bound still counts: every queue is exhausted, so g(goal) is
+        // the best this union space offers.
+        if (goal_ != StateTable::kNone) break;
+        result.status = SearchStatus::kNoPath;
+        return;
+      }
+
+      uint32_t chosen = 0;  // 0: the anchor (or the single queue of a baseline)
+      if (inadmissible > 0) {
+        bool any_inadmissible = false;
+        for (uint32_t q = 1; q < queue_count; ++q)
+          any_inadmissible = any_inadmissible || !open_[q].empty();
+        if (any_inadmissible) {
+          fill_stats(spec, result.expansions);
+          uint32_t pick = scheduler->choose(stats_.data(), inadmissible);
+          if (pick >= inadmissible || open_[pick + 1].empty())
+            throw std::runtime_error("scheduler chose queue " + std::to_string(pick) +
+                                     ", which is out of range or empty");
+          uint32_t i = pick + 1;
+          if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
+        }
+      }
+      if (chosen != 0) {
+        if (goal_g_ <= open_[chosen].min_key()) break;
+      } else {
+        // Reached with a non-empty anchor: an empty anchor makes w2 * MinKey infinite, so any
+        // non-empty inadmissible queue passes the test above.
+        if (goal_g_ <= spec.w2 * open_[0].min_key()) break;
+      }
+      uint32_t id = open_[chosen].pop();
+      expand(spec, chosen, id);
+      ++result.expansions[chosen];
+      ++result.total_expansions;
+      if (chosen != 0 && scheduler->wants_feedback()) {
+        fill_stats(spec, result.expansions);
+        scheduler->feedback(chosen - 1, stats_.data(), inadmissible);
+      }
+    }
+
+    result.status = SearchStatus::kSolved;
+    result.cost = goal_g_;
+    std::vector<uint32_t> reversed;
+    for (uint32_t s = goal_; s != kNoParent; s = parent_[s]) reversed.push_back(s);
+    result.path_length = uint32_t(reversed.size());
+    result.path.reserve(reversed.size() * words_);
+    for (auto it = reversed.rbegin(); it != reversed.rend(); ++it)
+      result.path.insert(result.path.end(), table_.words(*it), table_.words(*it) + words_);
+  }
+
+  const Domain& domain_;
+  uint32_t words_;
+  StateTable table_;
+  std::vector<double> g_, h_;
+  std::vector<uint32_t> parent_, space_, closed_;
+  std::vector<IndexedHeap> open_;
+  std::vector<mra_queue_stats> stats_;
+  uint32_t goal_ = StateTable::kNone;
+  double goal_g_ = std::numeric_limits<double>::infinity();
+
+  std::vector<int32_t> batch_states_;
+  std::vector<double> batch_costs_, batch_h_;
+  std::vector<uint32_t> batch_masks_, batch_flags_;
+  mra_successor_batch batch_{};
+
+  bool record_expansions_ = false;
+  std::vector<uint32_t> log_states_, log_queues_;
+};
+
+}  // namespace mra::search

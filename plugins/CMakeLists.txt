@@ -1,0 +1,2 @@
+add_subdirectory(domains/grid2d)
+add_subdirectory(schedulers/round_robin)

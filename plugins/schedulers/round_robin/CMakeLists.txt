@@ -1,0 +1,1 @@
+mra_add_plugin(round_robin round_robin.cpp)
