@@ -1,0 +1,239 @@
+#include "results.hpp"
+
+#include "experiment.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+namespace mra::host {
+namespace {
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+
+double mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / double(v.size());
+}
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+std::string TrialRecord::to_json() const {
+  std::ostringstream s;
+  s << "{\"planner\":" << quote(planner) << ",\"algorithm\":" << quote(algorithm)
+    << ",\"problem\":" << problem << ",\"start\":" << quote(start) << ",\"goal\":" << quote(goal)
+    << ",\"status\":" << quote(status) << ",\"time_s\":" << number(seconds)
+    << ",\"cost\":" << (cost < 0 ? "null" : number(cost))
+    << ",\"reference_cost\":" << (reference_cost < 0 ? "null" : number(reference_cost))
+    << ",\"expansions\":[";
+  for (size_t i = 0; i < expansions.size(); ++i) s << (i ? "," : "") << expansions[i];
+  s << "],\"total_expansions\":" << total_expansions << ",\"generated\":" << generated
+    << ",\"path_states\":" << path_states << ",\"memory_bytes\":" << memory_bytes;
+  if (!error.empty()) s << ",\"error\":" << quote(error);
+  s << "}";
+  return s.str();
+}
+
+std::vector<TrialRecord> TrialLog::read(const std::string& path,
+                                        std::vector<std::string>* warnings) {
+  std::vector<TrialRecord> records;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return records;
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  bool torn_end = false;
+  {
+    std::ifstream tail(path, std::ios::binary | std::ios::ate);
+    std::streamoff size = tail.tellg();
+    if (size > 0) {
+      tail.seekg(size - 1);
+      torn_end = tail.get() != '\n';
+    }
+  }
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    try {
+      // JSON is YAML, and yaml-cpp is already a dependency: no second parser needed.
+      YAML::Node n = YAML::Load(lines[i]);
+      if (!n.IsMap() || !n["planner"] || !n["problem"] || !n["status"])
+        throw YAML::Exception(YAML::Mark::null_mark(), "not a trial record");
+      TrialRecord r;
+      r.planner = n["planner"].as<std::string>();
+      r.algorithm = n["algorithm"] ? n["algorithm"].as<std::string>() : "";
+      r.problem = n["problem"].as<uint32_t>();
+      r.status = n["status"].as<std::string>();
+      r.start = n["start"] ? n["start"].as<std::string>() : "";
+      r.goal = n["goal"] ? n["goal"].as<std::string>() : "";
+      auto opt_number = [&](const char* key, double fallback) {
+        return n[key] && !n[key].IsNull() ? n[key].as<double>() : fallback;
+      };
+      r.seconds = opt_number("time_s", 0.0);
+      r.cost = opt_number("cost", -1.0);
+      r.reference_cost = opt_number("reference_cost", -1.0);
+      if (n["expansions"])
+        for (const auto& e : n["expansions"]) r.expansions.push_back(e.as<uint64_t>());
+      r.total_expansions = n["total_expansions"] ? n["total_expansions"].as<uint64_t>() : 0;
+      r.generated = n["generated"] ? n["generated"].as<uint64_t>() : 0;
+      r.path_states = n["path_states"] ? n["path_states"].as<uint32_t>() : 0;
+      r.memory_bytes = n["memory_bytes"] ? n["memory_bytes"].as<uint64_t>() : 0;
+      r.error = n["error"] ? n["error"].as<std::string>() : "";
+      records.push_back(std::move(r));
+    } catch (const YAML::Exception& e) {
+      if (i + 1 == lines.size() && torn_end) {
+        if (warnings)
+          warnings->push_back(path + ":" + std::to_string(i + 1) +
+                              ": skipping an incomplete last record (interrupted run)");
+        continue;
+      }
+      throw InputError(path + ":" + std::to_string(i + 1) + ": not a valid trial record");
+    }
+  }
+  return records;
+}
+
+TrialLog::TrialLog(const std::string& path) : path_(path) {
+  // A torn last line must not swallow the next record: start on a fresh line.
+  bool needs_newline = false;
+  {
+    std::ifstream tail(path, std::ios::binary | std::ios::ate);
+    std::streamoff size = tail ? std::streamoff(tail.tellg()) : 0;
+    if (size > 0) {
+      tail.seekg(size - 1);
+      needs_newline = tail.get() != '\n';
+    }
+  }
+  out_.open(path, std::ios::app | std::ios::binary);
+  if (!out_) throw InputError(path + ": cannot open trials file for appending");
+  if (needs_newline) out_ << '\n';
+}
+
+void TrialLog::append(const TrialRecord& record) {
+  out_ << record.to_json() << '\n';
+  out_.flush();
+  if (!out_) throw InputError(path_ + ": write failed");
+}
+
+std::vector<PlannerSummary> summarize(const std::vector<TrialRecord>& records,
+                                      const std::vector<std::string>& planner_order,
+                                      const std::string& reference) {
+  std::map<std::string, std::map<uint32_t, const TrialRecord*>> by_planner;
+  for (const TrialRecord& r : records) by_planner[r.planner][r.problem] = &r;
+  const auto& ref = by_planner[reference];
+  std::vector<PlannerSummary> rows;
+  for (const std::string& label : planner_order) {
+    PlannerSummary row;
+    row.planner = label;
+    std::vector<double> times, costs, expansions;
+    std::vector<double> common_t, common_e, common_c, ref_t, ref_e, ref_c;
+    for (const auto& [problem, r] : by_planner[label]) {
+      ++row.trials;
+      if (r->status != "solved") continue;
+      ++row.solved;
+      times.push_back(r->seconds);
+      costs.push_back(r->cost);
+      expansions.push_back(double(r->total_expansions));
+      auto other = ref.find(problem);
+      if (other != ref.end() && other->second->status == "solved") {
+        common_t.push_back(r->seconds);
+        common_e.push_back(double(r->total_expansions));
+        common_c.push_back(r->cost);
+        ref_t.push_back(other->second->seconds);
+        ref_e.push_back(double(other->second->total_expansions));
+        ref_c.push_back(other->second->cost);
+      }
+    }
+    row.mean_seconds = mean(times);
+    row.median_seconds = median(times);
+    row.mean_cost = mean(costs);
+    row.mean_expansions = mean(expansions);
+    row.common = common_t.size();
+    auto ratio = [](const std::vector<double>& a, const std::vector<double>& b) {
+      double mb = mean(b);
+      return mb > 0 ? mean(a) / mb : 0.0;
+    };
+    row.time_ratio = ratio(common_t, ref_t);
+    row.expansions_ratio = ratio(common_e, ref_e);
+    row.cost_ratio = ratio(common_c, ref_c);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string format_summary(const std::vector<PlannerSummary>& rows, const std::string& reference) {
+  std::ostringstream s;
+  s << std::fixed;
+  s << std::left << std::setw(14) << "planner" << std::right << std::setw(9) << "success"
+    << std::setw(11) << "mean t[s]" << std::setw(11) << "median t" << std::setw(12) << "mean cost"
+    << std::setw(13) << "mean exp" << std::setw(8) << "common" << std::setw(10) << "t/ref"
+    << std::setw(10) << "exp/ref" << std::setw(10) << "cost/ref" << "\n";
+  for (const PlannerSummary& r : rows) {
+    double rate = r.trials ? 100.0 * double(r.solved) / double(r.trials) : 0.0;
+    std::ostringstream success;
+    success << std::fixed << std::setprecision(1) << rate << "%";
+    s << std::left << std::setw(14) << r.planner << std::right << std::setw(9) << success.str()
+      << std::setprecision(4) << std::setw(11) << r.mean_seconds << std::setw(11)
+      << r.median_seconds << std::setprecision(2) << std::setw(12) << r.mean_cost
+      << std::setprecision(0) << std::setw(13) << r.mean_expansions << std::setw(8) << r.common
+      << std::setprecision(3) << std::setw(10) << r.time_ratio << std::setw(10)
+      << r.expansions_ratio << std::setw(10) << r.cost_ratio << "\n";
+  }
+  s << "ratios: each planner's mean over the problems it and '" << reference
+    << "' both solved, divided by '" << reference << "''s mean\n";
+  return s.str();
+}
+
+void write_summary_csv(const std::string& path, const std::vector<PlannerSummary>& rows,
+                       const std::string& reference) {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) throw InputError(path + ": cannot write summary");
+  out << std::setprecision(10);
+  out << "planner,trials,solved,success_rate,mean_time_s,median_time_s,mean_cost,mean_expansions,"
+         "reference,common_solved,time_ratio,expansions_ratio,cost_ratio\n";
+  for (const PlannerSummary& r : rows)
+    out << r.planner << "," << r.trials << "," << r.solved << ","
+        << (r.trials ? double(r.solved) / double(r.trials) : 0.0) << "," << r.mean_seconds << ","
+        << r.median_seconds << "," << r.mean_cost << "," << r.mean_expansions << "," << reference
+        << "," << r.common << "," << r.time_ratio << "," << r.expansions_ratio << ","
+        << r.cost_ratio << "\n";
+}
+
+}  // namespace mra::host

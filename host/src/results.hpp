@@ -1,0 +1,65 @@
+// Trial records (one JSON line each, appended and flushed as a trial ends) and the summary
+// computed from them.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mra::host {
+
+struct TrialRecord {
+  std::string planner;
+  std::string algorithm;
+  uint32_t problem = 0;
+  std::string start, goal;  // text forms from the domain
+  std::string status;       // solved, no_path, timeout, error
+  double seconds = 0.0;
+  double cost = -1.0;            // -1 when not solved
+  double reference_cost = -1.0;  // known optimum, -1 when unknown
+  std::vector<uint64_t> expansions;  // per queue, anchor first for MRA*
+  uint64_t total_expansions = 0;
+  uint64_t generated = 0;
+  uint32_t path_states = 0;
+  uint64_t memory_bytes = 0;
+  std::string error;
+
+  std::string to_json() const;
+};
+
+// The trials file of an output directory. Opening never truncates: records are only appended.
+class TrialLog {
+ public:
+  // Reads the records already in `path` (for --resume and the summary). A torn last line, left
+  // by a crash mid-write, is skipped with a note in `warnings`; any other bad line is an error.
+  static std::vector<TrialRecord> read(const std::string& path, std::vector<std::string>* warnings);
+
+  explicit TrialLog(const std::string& path);
+  void append(const TrialRecord& record);
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
+
+struct PlannerSummary {
+  std::string planner;
+  size_t trials = 0, solved = 0;
+  double mean_seconds = 0, median_seconds = 0, mean_cost = 0, mean_expansions = 0;
+  // Against the reference planner, on the problems both solved: mean of this planner divided
+  // by the mean of the reference (the paper's "improvement" is the inverse view of the same).
+  size_t common = 0;
+  double time_ratio = 0, expansions_ratio = 0, cost_ratio = 0;
+};
+
+std::vector<PlannerSummary> summarize(const std::vector<TrialRecord>& records,
+                                      const std::vector<std::string>& planner_order,
+                                      const std::string& reference);
+std::string format_summary(const std::vector<PlannerSummary>& rows, const std::string& reference);
+void write_summary_csv(const std::string& path, const std::vector<PlannerSummary>& rows,
+                       const std::string& reference);
+
+}  // namespace mra::host

@@ -1,0 +1,332 @@
+#include "runner.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace mra::host {
+namespace {
+
+// A planner resolved against the domain: its engine description and its scheduler plugin.
+struct ResolvedPlanner {
+  const PlannerConfig* config = nullptr;
+  search::PlannerSpec spec;
+  loader::Plugin scheduler_plugin;
+  bool has_scheduler = false;
+};
+
+std::vector<uint32_t> resolution_indices(const PlannerConfig& p,
+                                         const std::vector<std::string>& names) {
+  std::vector<uint32_t> indices;
+  if (p.resolutions.empty()) {
+    if (p.algorithm == "wa" || p.algorithm == "astar") return {0};
+    for (uint32_t i = 0; i < names.size(); ++i) indices.push_back(i);
+    return indices;
+  }
+  std::set<uint32_t> seen;
+  for (const std::string& name : p.resolutions) {
+    uint32_t i = 0;
+    while (i < names.size() && names[i] != name) ++i;
+    if (i == names.size()) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw InputError(p.location.where() + ": planners '" + p.label + "': resolution '" + name +
+                       "' is not one of the domain's resolutions (" + known + ")");
+    }
+    if (!seen.insert(i).second)
+      throw InputError(p.location.where() + ": planner '" + p.label + "': resolution '" + name +
+                       "' is listed twice");
+    indices.push_back(i);
+  }
+  return indices;
+}
+
+// Seeds differ per (planner, problem) but depend only on the experiment seed, so any single
+// trial can be rerun alone and reproduce.
+uint64_t trial_seed(uint64_t seed, size_t planner, uint32_t problem) {
+  uint64_t x = seed ^ (uint64_t(planner) << 32) ^ problem;
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+std::string safe_file_name(const std::string& label) {
+  std::string out;
+  for (char c : label) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return out;
+}
+
+}  // namespace
+
+std::string check_path(const loader::AbiDomain& domain, const std::vector<int32_t>& path,
+                       uint32_t path_length, const int32_t* start, double cost,
+                       uint32_t resolutions) {
+  const uint32_t words = domain.state_words();
+  if (path_length == 0 || path.size() != size_t(path_length) * words)
+    return "the path is empty or malformed";
+  auto state = [&](uint32_t i) { return path.data() + size_t(i) * words; };
+  auto same = [&](const int32_t* a, const int32_t* b) {
+    return std::equal(a, a + words, b);
+  };
+  if (!same(state(0), start)) return "the path does not begin at the start";
+  double h;
+  uint32_t space, flags;
+  domain.evaluate(state(path_length - 1), &h, &space, &flags);
+  if (!(flags & MRA_STATE_FLAG_GOAL)) return "the path does not end at a goal state";
+
+  uint32_t capacity = domain.max_successors();
+  std::vector<int32_t> states(size_t(capacity) * words);
+  std::vector<double> costs(capacity), hs(capacity);
+  std::vector<uint32_t> masks(capacity), fl(capacity);
+  mra_successor_batch batch{sizeof(batch), capacity, 0, states.data(), costs.data(),
+                            hs.data(),     masks.data(), fl.data()};
+  double total = 0.0;
+  for (uint32_t i = 0; i + 1 < path_length; ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (uint32_t r = 0; r < 32; ++r) {
+      if (!((resolutions >> r) & 1u)) continue;
+      batch.count = 0;
+      domain.expand(state(i), r, batch);
+      for (uint32_t k = 0; k < batch.count; ++k)
+        if (same(states.data() + size_t(k) * words, state(i + 1)) && costs[k] < best)
+          best = costs[k];
+    }
+    if (!std::isfinite(best))
+      return "step " + std::to_string(i) + " " + domain.state_to_text(state(i)) + " -> " +
+             domain.state_to_text(state(i + 1)) + " is not a successor under the planner's actions";
+    total += best;
+  }
+  if (std::fabs(total - cost) > 1e-9 * std::max(1.0, std::fabs(cost))) {
+    std::ostringstream s;
+    s << std::setprecision(12) << "the steps sum to " << total << " but the search reported "
+      << cost;
+    return s.str();
+  }
+  return "";
+}
+
+int run_experiment(const Experiment& e, const RunOptions& options, std::ostream& log) {
+  const std::string output = options.output_dir.empty()
+                                 ? e.output_dir
+                                 : fs::absolute(options.output_dir).lexically_normal().string();
+  const std::string trials_path = (fs::path(output) / "trials.jsonl").string();
+
+  // Refuse before loading anything: an existing campaign is never appended to by accident.
+  std::vector<std::string> warnings;
+  std::vector<TrialRecord> previous = TrialLog::read(trials_path, &warnings);
+  std::error_code ec;
+  if (!options.resume && fs::exists(trials_path, ec) && fs::file_size(trials_path, ec) > 0)
+    throw InputError(trials_path + ": results already exist (" + std::to_string(previous.size()) +
+                     " trials); pass --resume to continue them or --output to write elsewhere");
+  for (const std::string& w : warnings) log << "warning: " << w << "\n";
+
+  // Plugins and their configs, each failure pointing at its line in the experiment file.
+  const std::vector<std::string> dirs = loader::plugin_search_dirs();
+  auto at = [](const SourceLocation& where, const std::string& what, const std::exception& ex) {
+    return InputError(where.where() + ": " + what + ": " + ex.what());
+  };
+  loader::Plugin domain_plugin;
+  try {
+    domain_plugin = loader::find_plugin(e.domain.plugin, e.base_dir, dirs, MRA_PLUGIN_KIND_DOMAIN);
+  } catch (const loader::PluginError& ex) {
+    throw at(e.domain.location, "domain.plugin", ex);
+  }
+  std::unique_ptr<loader::AbiDomain> domain;
+  try {
+    domain = std::make_unique<loader::AbiDomain>(domain_plugin, e.domain.config);
+  } catch (const loader::PluginError& ex) {
+    throw at(e.domain.config_location, "domain '" + domain_plugin.id() + "'", ex);
+  }
+  const std::vector<std::string> names = domain->resolution_names();
+
+  std::vector<ResolvedPlanner> planners;
+  for (const PlannerConfig& p : e.planners) {
+    ResolvedPlanner rp;
+    rp.config = &p;
+    std::vector<uint32_t> indices = resolution_indices(p, names);
+    try {
+      if (p.algorithm == "mra") rp.spec = search::PlannerSpec::mra(indices, p.w1, p.w2);
+      else if (p.algorithm == "wa_mr") rp.spec = search::PlannerSpec::weighted_a_mr(indices, p.weight);
+      else rp.spec = search::PlannerSpec::weighted_a(indices[0], p.weight);
+    } catch (const std::invalid_argument& ex) {
+      throw at(p.location, "planner '" + p.label + "'", ex);
+    }
+    if (p.algorithm == "mra") {
+      try {
+        rp.scheduler_plugin =
+            loader::find_plugin(p.scheduler.plugin, e.base_dir, dirs, MRA_PLUGIN_KIND_SCHEDULER);
+        // Create one now so a bad scheduler_config fails before any trial runs.
+        loader::AbiScheduler probe(rp.scheduler_plugin, p.scheduler.config, e.seed);
+      } catch (const loader::PluginError& ex) {
+        throw at(p.scheduler.location, "planner '" + p.label + "' scheduler", ex);
+      }
+      rp.has_scheduler = true;
+    }
+    planners.push_back(std::move(rp));
+  }
+
+  // Problems: every one is validated up front, so a blocked start is reported before any
+  // trial runs rather than as the 40th trial's error.
+  uint32_t problem_count = 0;
+  try {
+    problem_count = domain->load_problems(e.problems);
+  } catch (const loader::PluginError& ex) {
+    throw at(e.problems_location, "problems", ex);
+  }
+  if (problem_count == 0) throw InputError(e.problems_location.where() + ": problems: none given");
+  std::vector<loader::AbiDomain::Problem> problems;
+  for (uint32_t i = 0; i < problem_count; ++i) {
+    problems.push_back(domain->problem(i));
+    try {
+      domain->set_problem(problems[i].start.data(), problems[i].goal.data());
+    } catch (const loader::PluginError& ex) {
+      throw at(e.problems_location, "problem " + std::to_string(i), ex);
+    }
+  }
+  for (uint32_t index : e.pictures.problems)
+    if (index >= problem_count)
+      throw InputError(e.file + ": pictures.problems: problem " + std::to_string(index) +
+                       " does not exist (there are " + std::to_string(problem_count) + ")");
+  bool wants_pictures = !e.pictures.planners.empty() && !e.pictures.problems.empty();
+  if (wants_pictures && !domain->render_extension())
+    throw InputError(e.file + ": pictures: domain '" + domain_plugin.id() +
+                     "' cannot render pictures");
+
+  fs::create_directories(output, ec);
+  if (ec) throw InputError(output + ": cannot create output directory: " + ec.message());
+  if (wants_pictures) fs::create_directories(fs::path(output) / "pictures", ec);
+  TrialLog trials(trials_path);
+
+  std::set<std::pair<std::string, uint32_t>> done;
+  for (const TrialRecord& r : previous) done.insert({r.planner, r.problem});
+  std::vector<TrialRecord> records = previous;
+
+  if (!options.quiet)
+    log << "experiment '" << e.name << "': " << problem_count << " problems x " << planners.size()
+        << " planners, domain " << domain_plugin.id() << ", output " << output << "\n";
+
+  search::MultiResolutionSearch<loader::AbiDomain> engine(*domain);
+  int exit_code = 0;
+  size_t skipped = 0;
+  for (uint32_t pi = 0; pi < problem_count; ++pi) {
+    const auto& problem = problems[pi];
+    domain->set_problem(problem.start.data(), problem.goal.data());
+    for (size_t k = 0; k < planners.size(); ++k) {
+      const ResolvedPlanner& rp = planners[k];
+      const PlannerConfig& p = *rp.config;
+      if (done.count({p.label, pi})) {
+        ++skipped;
+        continue;
+      }
+      TrialRecord rec;
+      rec.planner = p.label;
+      rec.algorithm = p.algorithm;
+      rec.problem = pi;
+      rec.start = domain->state_to_text(problem.start.data());
+      rec.goal = domain->state_to_text(problem.goal.data());
+      rec.reference_cost = problem.reference_cost;
+
+      bool picture = wants_pictures &&
+                     std::count(e.pictures.planners.begin(), e.pictures.planners.end(), p.label) &&
+                     std::count(e.pictures.problems.begin(), e.pictures.problems.end(), pi);
+      engine.set_record_expansions(picture);
+      search::SearchLimits limits;
+      limits.time_limit_seconds = e.time_limit;
+      if (p.max_expansions) limits.max_expansions = p.max_expansions;
+
+      search::SearchResult result;
+      try {
+        std::unique_ptr<loader::AbiScheduler> scheduler;
+        if (rp.has_scheduler)
+          scheduler = std::make_unique<loader::AbiScheduler>(
+              rp.scheduler_plugin, p.scheduler.config, trial_seed(e.seed, k, pi));
+        result = engine.solve(rp.spec, problem.start.data(), scheduler.get(), limits);
+      } catch (const std::exception& ex) {
+        result.status = search::SearchStatus::kError;
+        result.error = ex.what();
+      }
+      rec.status = search::to_string(result.status);
+      rec.seconds = result.seconds;
+      rec.expansions = result.expansions;
+      rec.total_expansions = result.total_expansions;
+      rec.generated = result.generated;
+      rec.memory_bytes = result.memory_bytes;
+      rec.error = result.error;
+      if (result.status == search::SearchStatus::kSolved) {
+        rec.cost = result.cost;
+        rec.path_states = result.path_length;
+        std::string problem_text;
+        try {
+          problem_text = check_path(*domain, result.path, result.path_length,
+                                    problem.start.data(), result.cost,
+                                    rp.spec.action_resolutions());
+        } catch (const std::exception& ex) {
+          problem_text = ex.what();
+        }
+        if (!problem_text.empty()) {
+          rec.status = "error";
+          rec.error = "path check failed: " + problem_text;
+        }
+      }
+      if (rec.status == "error") exit_code = 1;
+      trials.append(rec);
+      records.push_back(rec);
+
+      if (picture) {
+        std::vector<int32_t> expanded;
+        const auto& ids = engine.expansion_log_states();
+        expanded.reserve(ids.size() * domain->state_words());
+        for (uint32_t id : ids)
+          expanded.insert(expanded.end(), engine.state_words(id),
+                          engine.state_words(id) + domain->state_words());
+        std::string file = (fs::path(output) / "pictures" /
+                            (safe_file_name(p.label) + "-problem" + std::to_string(pi) + ".png"))
+                               .string();
+        mra_render_request request{sizeof(mra_render_request),
+                                   file.c_str(),
+                                   expanded.data(),
+                                   engine.expansion_log_queues().data(),
+                                   uint32_t(ids.size()),
+                                   uint32_t(rp.spec.queues.size()),
+                                   result.path.data(),
+                                   result.path_length};
+        try {
+          domain->render_png(request);
+        } catch (const std::exception& ex) {
+          log << "warning: picture " << file << ": " << ex.what() << "\n";
+        }
+      }
+      if (!options.quiet) {
+        log << "  problem " << std::setw(3) << pi << "  " << std::left << std::setw(12) << p.label
+            << std::right << " " << std::setw(8) << rec.status << std::fixed
+            << std::setprecision(4) << std::setw(10) << rec.seconds << " s";
+        if (rec.cost >= 0) log << std::setprecision(2) << "  cost " << rec.cost;
+        log << "  expansions " << rec.total_expansions;
+        if (!rec.error.empty()) log << "  (" << rec.error << ")";
+        log << "\n";
+      }
+    }
+  }
+  if (skipped && !options.quiet) log << "resumed: skipped " << skipped << " recorded trials\n";
+
+  std::vector<std::string> order;
+  for (const PlannerConfig& p : e.planners) order.push_back(p.label);
+  std::vector<PlannerSummary> rows = summarize(records, order, e.reference);
+  log << "\n" << format_summary(rows, e.reference);
+  write_summary_csv((fs::path(output) / "summary.csv").string(), rows, e.reference);
+  log << "wrote " << trials_path << " and " << (fs::path(output) / "summary.csv").string()
+      << "\n";
+  return exit_code;
+}
+
+}  // namespace mra::host
