@@ -71,48 +71,12 @@ std::string safe_file_name(const std::string& label) {
 std::string check_path(const loader::AbiDomain& domain, const std::vector<int32_t>& path,
                        uint32_t path_length, const int32_t* start, double cost,
                        uint32_t resolutions) {
-  const uint32_t words = domain.state_words();
-  if (path_length == 0 || path.size() != size_t(path_length) * words)
-    return "the path is empty or malformed";
-  auto state = [&](uint32_t i) { return path.data() + size_t(i) * words; };
-  auto same = [&](const int32_t* a, const int32_t* b) {
-    return std::equal(a, a + words, b);
-  };
-  if (!same(state(0), start)) return "the path does not begin at the start";
-  double h;
-  uint32_t space, flags;
-  domain.evaluate(state(path_length - 1), &h, &space, &flags);
-  if (!(flags & MRA_STATE_FLAG_GOAL)) return "the path does not end at a goal state";
-
-  uint32_t capacity = domain.max_successors();
-  std::vector<int32_t> states(size_t(capacity) * words);
-  std::vector<double> costs(capacity), hs(capacity);
-  std::vector<uint32_t> masks(capacity), fl(capacity);
-  mra_successor_batch batch{sizeof(batch), capacity, 0, states.data(), costs.data(),
-                            hs.data(),     masks.data(), fl.data()};
-  double total = 0.0;
-  for (uint32_t i = 0; i + 1 < path_length; ++i) {
-    double best = std::numeric_limits<double>::infinity();
-    for (uint32_t r = 0; r < 32; ++r) {
-      if (!((resolutions >> r) & 1u)) continue;
-      batch.count = 0;
-      domain.expand(state(i), r, batch);
-      for (uint32_t k = 0; k < batch.count; ++k)
-        if (same(states.data() + size_t(k) * words, state(i + 1)) && costs[k] < best)
-          best = costs[k];
-    }
-    if (!std::isfinite(best))
-      return "step " + std::to_string(i) + " " + domain.state_to_text(state(i)) + " -> " +
-             domain.state_to_text(state(i + 1)) + " is not a successor under the planner's actions";
-    total += best;
-  }
-  if (std::fabs(total - cost) > 1e-9 * std::max(1.0, std::fabs(cost))) {
-    std::ostringstream s;
-    s << std::setprecision(12) << "the steps sum to " << total << " but the search reported "
-      << cost;
-    return s.str();
-  }
-  return "";
+  search::PathCheck check = search::check_path(domain, path, path_length, start, cost, resolutions);
+  if (check.ok) return "";
+  if (check.bad_step == 0xffffffffu) return check.reason;
+  const int32_t* from = path.data() + size_t(check.bad_step) * domain.state_words();
+  return check.reason + " (" + domain.state_to_text(from) + " -> " +
+         domain.state_to_text(from + domain.state_words()) + ")";
 }
 
 int run_experiment(const Experiment& e, const RunOptions& options, std::ostream& log) {

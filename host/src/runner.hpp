@@ -6,6 +6,7 @@
 #include "results.hpp"
 
 #include <mra/loader/plugin_loader.hpp>
+#include <mra/search/path_check.hpp>
 #include <mra/search/search.hpp>
 
 #include <ostream>
