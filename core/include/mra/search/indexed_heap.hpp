@@ -5,6 +5,7 @@
 // prefers deeper states and avoids re-expanding whole f-plateaus on grids.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <vector>

@@ -43,7 +43,8 @@ struct SearchLimits {
 
 struct SearchResult {
   SearchStatus status = SearchStatus::kError;
-  double cost = std::numeric_limits<double>::infinity();
+  double cost = std::numeric_limits<double>::infinity();    // of the returned path
+  double goal_g = std::numeric_limits<double>::infinity();  // g(goal) at termination, >= cost
   std::vector<int32_t> path;             // path_length * state_words words, start first
   uint32_t path_length = 0;              // states on the path
   std::vector<uint64_t> expansions;      // per queue, queue 0 first
@@ -99,7 +100,7 @@ class MultiResolutionSearch {
 
   size_t memory_bytes() const {
     size_t bytes = table_.memory_bytes() + g_.capacity() * sizeof(double) +
-                   h_.capacity() * sizeof(double) +
+                   (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
                    (parent_.capacity() + space_.capacity() + closed_.capacity()) * sizeof(uint32_t);
     for (const IndexedHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
@@ -111,6 +112,7 @@ class MultiResolutionSearch {
     g_.clear();
     h_.clear();
     parent_.clear();
+    parent_edge_cost_.clear();
     space_.clear();
     closed_.clear();
     if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
@@ -127,6 +129,7 @@ class MultiResolutionSearch {
       g_.push_back(std::numeric_limits<double>::infinity());
       h_.push_back(h);
       parent_.push_back(kNoParent);
+      parent_edge_cost_.push_back(0.0);
       space_.push_back(space);
       closed_.push_back(0);
     }
@@ -162,6 +165,7 @@ class MultiResolutionSearch {
         if (!(g_new < g_[succ])) continue;
         g_[succ] = g_new;
         parent_[succ] = id;
+        parent_edge_cost_[succ] = batch_costs_[i];
         if ((batch_flags_[i] & MRA_STATE_FLAG_GOAL) && g_new < goal_g_) {
           goal_g_ = g_new;
           goal_ = succ;
@@ -265,9 +269,13 @@ class MultiResolutionSearch {
     }
 
     result.status = SearchStatus::kSolved;
-    result.cost = goal_g_;
+    result.goal_g = goal_g_;
+    result.cost = 0.0;
     std::vector<uint32_t> reversed;
-    for (uint32_t s = goal_; s != kNoParent; s = parent_[s]) reversed.push_back(s);
+    for (uint32_t s = goal_; s != kNoParent; s = parent_[s]) {
+      reversed.push_back(s);
+      result.cost += parent_edge_cost_[s];
+    }
     result.path_length = uint32_t(reversed.size());
     result.path.reserve(reversed.size() * words_);
     for (auto it = reversed.rbegin(); it != reversed.rend(); ++it)
@@ -278,6 +286,10 @@ class MultiResolutionSearch {
   uint32_t words_;
   StateTable table_;
   std::vector<double> g_, h_;
+  // The cost of each state's back-pointer edge. g of a closed state can still drop (a weighted
+  // queue may reach it again more cheaply), leaving g(goal) an upper bound on the cost of the
+  // back-pointer path; summing these edges gives the path's true cost.
+  std::vector<double> parent_edge_cost_;
   std::vector<uint32_t> parent_, space_, closed_;
   std::vector<IndexedHeap> open_;
   std::vector<mra_queue_stats> stats_;

@@ -5,7 +5,9 @@
 // touches, and nothing is allocated per lookup: the arrays grow geometrically.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
