@@ -1,0 +1,937 @@
+// Unit tests of the grid2d domain: the Grid2D class compiled in, and once through the plugin's C
+// ABI. Maps are written into a fresh temporary directory per test case, so cases can run in
+// parallel processes (catch_discover_tests + ctest -j).
+#include "grid2d.hpp"
+
+#include <dlfcn.h>
+#include <mra/abi/plugin.h>
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <limits>
+#include <queue>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using mra::grid2d::Grid2D;
+using mra::sdk::Config;
+using mra::sdk::Problem;
+
+namespace {
+
+constexpr double kSqrt2 = 1.41421356237309504880;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "mra_grid2d_XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream out(file(name), std::ios::binary);
+    out << text;
+    return file(name);
+  }
+  // A well-formed map from rows of equal length.
+  std::string write_map(const std::string& name, const std::vector<std::string>& rows,
+                        const std::string& eol = "\n") const {
+    std::string text = "type octile" + eol + "height " + std::to_string(rows.size()) + eol +
+                       "width " + std::to_string(rows.empty() ? 0 : rows[0].size()) + eol + "map" +
+                       eol;
+    for (const std::string& row : rows) text += row + eol;
+    return write(name, text);
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::vector<std::string> open_rows(int width, int height) {
+  return std::vector<std::string>(static_cast<size_t>(height), std::string(width, '.'));
+}
+
+Config config_of(std::vector<std::pair<std::string, std::string>> entries) {
+  return Config(std::move(entries), "");
+}
+
+Grid2D make_grid(const std::string& map,
+                 std::vector<std::pair<std::string, std::string>> more = {}) {
+  more.emplace_back("map", map);
+  return Grid2D(config_of(std::move(more)));
+}
+
+// A host-style batch with room for `capacity` successors.
+struct Batch {
+  explicit Batch(uint32_t capacity = 8)
+      : states(2 * capacity),
+        costs(capacity),
+        heuristics(capacity),
+        masks(capacity),
+        flags(capacity) {
+    raw = {sizeof(mra_successor_batch), capacity,     0,           states.data(), costs.data(),
+           heuristics.data(),           masks.data(), flags.data()};
+  }
+  mra_successor_batch& reset() {
+    raw.count = 0;
+    return raw;
+  }
+  std::set<std::pair<int32_t, int32_t>> targets() const {
+    std::set<std::pair<int32_t, int32_t>> out;
+    for (uint32_t i = 0; i < raw.count; ++i) out.emplace(states[2 * i], states[2 * i + 1]);
+    return out;
+  }
+  double cost_to(int32_t x, int32_t y) const {
+    for (uint32_t i = 0; i < raw.count; ++i)
+      if (states[2 * i] == x && states[2 * i + 1] == y) return costs[i];
+    return -1;
+  }
+  std::vector<int32_t> states;
+  std::vector<double> costs, heuristics;
+  std::vector<uint32_t> masks, flags;
+  mra_successor_batch raw{};
+};
+
+void expand(const Grid2D& grid, int32_t x, int32_t y, uint32_t resolution, Batch& batch) {
+  const int32_t state[2] = {x, y};
+  grid.expand(state, resolution, batch.reset());
+}
+
+// Plain A* over expand(); the optimal cost within one resolution's space.
+double astar_cost(Grid2D& grid, int32_t sx, int32_t sy, int32_t gx, int32_t gy,
+                  uint32_t resolution = 0) {
+  const int32_t start[2] = {sx, sy}, goal[2] = {gx, gy};
+  grid.set_problem(start, goal);
+  const size_t w = static_cast<size_t>(grid.width());
+  std::vector<double> g(w * static_cast<size_t>(grid.height()),
+                        std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, std::pair<int32_t, int32_t>>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  g[static_cast<size_t>(sy) * w + static_cast<size_t>(sx)] = 0;
+  open.push({grid.heuristic(sx, sy), {sx, sy}});
+  Batch batch;
+  while (!open.empty()) {
+    const auto [f, s] = open.top();
+    open.pop();
+    const double gs = g[static_cast<size_t>(s.second) * w + static_cast<size_t>(s.first)];
+    if (f > gs + grid.heuristic(s.first, s.second) + 1e-9) continue;  // stale entry
+    if (s.first == gx && s.second == gy) return gs;
+    expand(grid, s.first, s.second, resolution, batch);
+    for (uint32_t i = 0; i < batch.raw.count; ++i) {
+      const int32_t nx = batch.states[2 * i], ny = batch.states[2 * i + 1];
+      double& gn = g[static_cast<size_t>(ny) * w + static_cast<size_t>(nx)];
+      if (gs + batch.costs[i] < gn - 1e-12) {
+        gn = gs + batch.costs[i];
+        open.push({gn + batch.heuristics[i], {nx, ny}});
+      }
+    }
+  }
+  return -1;
+}
+
+std::string shared_data_dir() {
+#ifdef MRA_SHARED_DATA_DIR
+  return MRA_SHARED_DATA_DIR;
+#else
+  return "";
+#endif
+}
+
+std::string sc1_file(const std::string& name) {
+  const fs::path path = fs::path(shared_data_dir()) / "movingai" / "sc1" / name;
+  return fs::exists(path) ? path.string() : std::string();
+}
+
+bool png_header(const std::string& path, uint32_t& width, uint32_t& height) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < 33 || !std::equal(kSignature, kSignature + 8, bytes.begin())) return false;
+  auto be32 = [&](size_t at) {
+    return uint32_t{bytes[at]} << 24 | uint32_t{bytes[at + 1]} << 16 |
+           uint32_t{bytes[at + 2]} << 8 | uint32_t{bytes[at + 3]};
+  };
+  width = be32(16);  // IHDR follows the signature, its length and its type
+  height = be32(20);
+  return true;
+}
+
+}  // namespace
+
+// ---- Map parsing -------------------------------------------------------------------------------
+
+TEST_CASE("a well-formed map loads with every passable and blocked character", "[map]") {
+  TempDir dir;
+  const std::string map = dir.write_map("chars.map", {".GS@", "OTW."});
+  Grid2D grid = make_grid(map);
+  CHECK(grid.width() == 4);
+  CHECK(grid.height() == 2);
+  CHECK_FALSE(grid.upscaled());
+  const bool expected[2][4] = {{true, true, true, false}, {false, false, false, true}};
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x) CHECK(grid.is_free(x, y) == expected[y][x]);
+  CHECK_FALSE(grid.is_free(-1, 0));
+  CHECK_FALSE(grid.is_free(4, 0));
+  CHECK_FALSE(grid.is_free(0, 2));
+}
+
+TEST_CASE("CRLF line ends and a trailing blank line are tolerated", "[map]") {
+  TempDir dir;
+  const std::string map = dir.write_map("crlf.map", {"..@", "@.."}, "\r\n");
+  {
+    std::ofstream append(map, std::ios::app | std::ios::binary);
+    append << "\r\n";
+  }
+  Grid2D grid = make_grid(map);
+  CHECK(grid.width() == 3);
+  CHECK(grid.is_free(1, 0));
+  CHECK_FALSE(grid.is_free(2, 0));
+  CHECK_FALSE(grid.is_free(0, 1));
+}
+
+TEST_CASE("malformed maps are rejected naming the file and line", "[map]") {
+  TempDir dir;
+  auto load = [&](const std::string& name, const std::string& text) {
+    return make_grid(dir.write(name, text));
+  };
+  const std::string body = "map\n...\n...\n";
+
+  SECTION("missing file") {
+    const std::string missing = dir.file("nope.map");
+    REQUIRE_THROWS_WITH(make_grid(missing),
+                        Contains("cannot open map file") && Contains("nope.map"));
+  }
+  SECTION("a directory") {
+    REQUIRE_THROWS_WITH(make_grid(dir.file("")), Contains("cannot open map file"));
+  }
+  SECTION("bad type line") {
+    REQUIRE_THROWS_WITH(load("t.map", "type tile\nheight 2\nwidth 3\n" + body),
+                        Contains("t.map") && Contains("line 1") &&
+                            Contains("expected 'type octile', got 'type tile'"));
+  }
+  SECTION("misspelt height") {
+    REQUIRE_THROWS_WITH(
+        load("h.map", "type octile\nheigth 2\nwidth 3\n" + body),
+        Contains("h.map") && Contains("line 2: expected 'height <H>', got 'heigth 2'"));
+  }
+  SECTION("non-numeric height") {
+    REQUIRE_THROWS_WITH(load("n.map", "type octile\nheight two\nwidth 3\n" + body),
+                        Contains("n.map") && Contains("line 2") &&
+                            Contains("height must be a positive integer, got 'two'"));
+  }
+  SECTION("zero width") {
+    REQUIRE_THROWS_WITH(load("z.map", "type octile\nheight 2\nwidth 0\n" + body),
+                        Contains("z.map") && Contains("line 3") &&
+                            Contains("width must be a positive integer, got '0'"));
+  }
+  SECTION("negative width") {
+    REQUIRE_THROWS_WITH(load("neg.map", "type octile\nheight 2\nwidth -3\n" + body),
+                        Contains("line 3") && Contains("positive integer"));
+  }
+  SECTION("missing map line") {
+    REQUIRE_THROWS_WITH(load("m.map", "type octile\nheight 2\nwidth 3\nmop\n...\n...\n"),
+                        Contains("m.map") && Contains("line 4: expected 'map', got 'mop'"));
+  }
+  SECTION("header cut short") {
+    REQUIRE_THROWS_WITH(load("s.map", "type octile\nheight 2\n"),
+                        Contains("s.map") && Contains("line 3") && Contains("end of file"));
+  }
+  SECTION("row of the wrong length") {
+    REQUIRE_THROWS_WITH(
+        load("r.map", "type octile\nheight 3\nwidth 3\nmap\n...\n..\n...\n"),
+        Contains("r.map") && Contains("line 6: row 2 has 2 characters, expected 3"));
+  }
+  SECTION("blank line inside the rows") {
+    REQUIRE_THROWS_WITH(load("b.map", "type octile\nheight 3\nwidth 3\nmap\n...\n\n...\n"),
+                        Contains("line 6: row 2 has 0 characters, expected 3"));
+  }
+  SECTION("unknown character") {
+    REQUIRE_THROWS_WITH(
+        load("c.map", "type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n"),
+        Contains("c.map") && Contains("line 6, column 2") && Contains("unknown character 'x'"));
+  }
+  SECTION("too few rows") {
+    REQUIRE_THROWS_WITH(
+        load("f.map", "type octile\nheight 4\nwidth 3\nmap\n...\n...\n"),
+        Contains("f.map") && Contains("line 7") && Contains("expected 4 rows, found 2"));
+  }
+  SECTION("too many rows") {
+    REQUIRE_THROWS_WITH(
+        load("x.map", "type octile\nheight 1\nwidth 3\nmap\n...\n...\n...\n"),
+        Contains("x.map") && Contains("line 6") && Contains("expected 1 rows, found 3"));
+  }
+}
+
+// ---- Domain configuration ----------------------------------------------------------------------
+
+TEST_CASE("domain config keys are validated", "[config]") {
+  TempDir dir;
+  const std::string map = dir.write_map("open.map", open_rows(9, 9));
+
+  SECTION("unknown key") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolution", "1,3"}}),
+                        Contains("unknown key 'resolution'"));
+  }
+  SECTION("missing map") {
+    REQUIRE_THROWS_WITH(Grid2D(config_of({{"resolutions", "1"}})),
+                        Contains("missing required key 'map'"));
+  }
+  SECTION("relative map path resolves against base_dir") {
+    Grid2D grid(Config({{"map", "open.map"}}, dir.file("")));
+    CHECK(grid.width() == 9);
+  }
+  SECTION("even resolution") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolutions", "1,4"}}),
+                        Contains("resolutions") && Contains("4 is not a positive odd integer"));
+  }
+  SECTION("zero resolution") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolutions", "1,0"}}),
+                        Contains("0 is not a positive odd integer"));
+  }
+  SECTION("not nesting") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolutions", "1,3,7"}}),
+                        Contains("resolutions") && Contains("3 does not divide 7"));
+  }
+  SECTION("not starting at 1") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolutions", "3,9"}}),
+                        Contains("the first resolution must be 1, got 3"));
+  }
+  SECTION("not ascending") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolutions", "1,9,3"}}), Contains("strictly ascending"));
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolutions", "1,1"}}), Contains("strictly ascending"));
+  }
+  SECTION("empty or non-numeric list") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolutions", ""}}), Contains("resolutions"));
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolutions", "1,x"}}),
+                        Contains("resolutions") && Contains("expected an integer"));
+  }
+  SECTION("more than 32 resolutions") {
+    std::string list = "1";
+    for (int i = 0; i < 32; ++i) list += ",1";
+    REQUIRE_THROWS_WITH(make_grid(map, {{"resolutions", list}}), Contains("at most 32"));
+  }
+  SECTION("scale and size together") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"scale", "2"}, {"size", "20,20"}}),
+                        Contains("'scale'") && Contains("'size'"));
+  }
+  SECTION("bad scale") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"scale", "0"}}), Contains("key 'scale'"));
+    REQUIRE_THROWS_WITH(make_grid(map, {{"scale", "2x"}}), Contains("key 'scale'"));
+  }
+  SECTION("bad size") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"size", "8,20"}}),
+                        Contains("key 'size'") && Contains("smaller"));
+    REQUIRE_THROWS_WITH(make_grid(map, {{"size", "20"}}), Contains("expected 'W,H'"));
+    REQUIRE_THROWS_WITH(make_grid(map, {{"size", "20,a"}}), Contains("key 'size'"));
+  }
+  SECTION("bad png_max_size") {
+    REQUIRE_THROWS_WITH(make_grid(map, {{"png_max_size", "0"}}), Contains("key 'png_max_size'"));
+  }
+  SECTION("defaults and names") {
+    Grid2D grid = make_grid(map);
+    CHECK(grid.resolution_names() == std::vector<std::string>{"1"});
+    Grid2D multi = make_grid(map, {{"resolutions", "1, 3, 9"}});
+    CHECK(multi.resolution_names() == std::vector<std::string>{"1", "3", "9"});
+    CHECK(multi.resolutions() == std::vector<int32_t>{1, 3, 9});
+    CHECK(multi.state_words() == 2);
+    CHECK(multi.max_successors() == 8);
+  }
+}
+
+// ---- Spaces ------------------------------------------------------------------------------------
+
+TEST_CASE("space masks follow free, aligned, wholly free cells", "[space]") {
+  TempDir dir;
+  // 11 wide: the fourth 3-cell (x 9..11) sticks out of the grid, so (10, 1) is no 3-state.
+  std::vector<std::string> rows = open_rows(11, 9);
+  rows[0][5] = '@';  // inside the 3-cell centred on (4, 1)
+  Grid2D grid = make_grid(dir.write_map("m.map", rows), {{"resolutions", "1,3"}});
+
+  CHECK(grid.space_mask(1, 1) == 0b11u);  // centre of a free 3x3
+  CHECK(grid.in_space(1, 1, 1));
+  CHECK(grid.space_mask(4, 1) == 0b01u);  // one blocked cell in its 3x3
+  CHECK(grid.space_mask(7, 4) == 0b11u);
+  CHECK(grid.space_mask(0, 0) == 0b01u);  // free but not a centre
+  CHECK(grid.space_mask(2, 1) == 0b01u);
+  CHECK(grid.space_mask(5, 0) == 0u);      // blocked
+  CHECK(grid.space_mask(10, 1) == 0b01u);  // its 3-cell leaves the grid
+  CHECK(grid.space_mask(-1, 1) == 0u);
+  CHECK(grid.space_mask(1, 9) == 0u);
+
+  double h;
+  uint32_t mask, flags;
+  const int32_t state[2] = {7, 7};
+  grid.evaluate(state, &h, &mask, &flags);
+  CHECK(mask == 0b11u);
+  CHECK(flags == 0u);
+}
+
+TEST_CASE("each space lies inside every finer one", "[space]") {
+  TempDir dir;
+  std::vector<std::string> rows = open_rows(40, 31);
+  uint64_t lcg = 12345;
+  for (auto& row : rows)
+    for (char& c : row) {
+      lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+      if ((lcg >> 33) % 53 == 0) c = '@';
+    }
+  Grid2D grid = make_grid(dir.write_map("r.map", rows), {{"resolutions", "1,3,9"}});
+  int coarse_states = 0;
+  for (int y = 0; y < 31; ++y)
+    for (int x = 0; x < 40; ++x) {
+      uint32_t expected = 0;
+      for (uint32_t j = 0; j < 3; ++j) expected |= grid.in_space(x, y, j) ? 1u << j : 0u;
+      INFO("(" << x << ", " << y << ")");
+      REQUIRE(grid.space_mask(x, y) == expected);
+      REQUIRE((expected & (expected + 1)) == 0);  // a run of low bits
+      coarse_states += grid.in_space(x, y, 2) ? 1 : 0;
+      if (grid.in_space(x, y, 1)) {
+        // Wholly free means exactly that, checked against the cells themselves.
+        bool all_free = true;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) all_free = all_free && grid.is_free(x + dx, y + dy);
+        REQUIRE(all_free);
+      }
+    }
+  CHECK(coarse_states > 0);
+}
+
+// ---- Expansion ---------------------------------------------------------------------------------
+
+TEST_CASE("expand on an open map gives 8 neighbours with octile costs", "[expand]") {
+  TempDir dir;
+  Grid2D grid = make_grid(dir.write_map("open.map", open_rows(5, 5)));
+  const int32_t start[2] = {2, 2}, goal[2] = {3, 3};
+  grid.set_problem(start, goal);
+  Batch batch;
+  expand(grid, 2, 2, 0, batch);
+  REQUIRE(batch.raw.count == 8);
+  int straight = 0, diagonal = 0, goals = 0;
+  for (uint32_t i = 0; i < 8; ++i) {
+    const int32_t x = batch.states[2 * i], y = batch.states[2 * i + 1];
+    const bool is_diagonal = x != 2 && y != 2;
+    CHECK(batch.costs[i] == Approx(is_diagonal ? kSqrt2 : 1.0));
+    (is_diagonal ? diagonal : straight)++;
+    CHECK(batch.heuristics[i] == Approx(Grid2D::octile_distance(x, y, 3, 3)));
+    CHECK(batch.masks[i] == 1u);
+    const bool is_goal = x == 3 && y == 3;
+    CHECK(batch.flags[i] == (is_goal ? MRA_STATE_FLAG_GOAL : 0u));
+    goals += is_goal;
+  }
+  CHECK(straight == 4);
+  CHECK(diagonal == 4);
+  CHECK(goals == 1);
+
+  expand(grid, 0, 0, 0, batch);  // a corner
+  CHECK(batch.targets() == std::set<std::pair<int32_t, int32_t>>{{1, 0}, {0, 1}, {1, 1}});
+  expand(grid, 4, 4, 0, batch);
+  CHECK(batch.raw.count == 3);
+}
+
+TEST_CASE("expand on a cluttered map never cuts corners", "[expand]") {
+  TempDir dir;
+  // .@..
+  // ...@
+  // .@..
+  Grid2D grid = make_grid(dir.write_map("c.map", {".@..", "...@", ".@.."}));
+  Batch batch;
+  expand(grid, 0, 0, 0, batch);  // (1, 1) is free but (1, 0) is blocked
+  CHECK(batch.targets() == std::set<std::pair<int32_t, int32_t>>{{0, 1}});
+  expand(grid, 2, 1, 0, batch);
+  CHECK(batch.targets() == std::set<std::pair<int32_t, int32_t>>{{1, 1}, {2, 0}, {2, 2}});
+  expand(grid, 1, 1, 0, batch);
+  CHECK(batch.targets() == std::set<std::pair<int32_t, int32_t>>{{0, 1}, {2, 1}});
+  CHECK(batch.cost_to(2, 1) == Approx(1.0));
+  expand(grid, 1, 0, 0, batch);  // a blocked state has no successors
+  CHECK(batch.raw.count == 0);
+}
+
+TEST_CASE("coarse moves jump k cells and need their side cells", "[expand]") {
+  TempDir dir;
+  std::vector<std::string> rows = open_rows(9, 9);
+  rows[0][4] = '@';  // spoils the 3-cell centred on (4, 1)
+  Grid2D grid = make_grid(dir.write_map("k.map", rows), {{"resolutions", "1,3"}});
+  Batch batch;
+
+  expand(grid, 1, 1, 1, batch);  // SE (4, 4) is free at k = 3, but its side (4, 1) is not
+  CHECK(batch.targets() == std::set<std::pair<int32_t, int32_t>>{{1, 4}});
+  CHECK(batch.cost_to(1, 4) == Approx(3.0));
+  CHECK(batch.masks[0] == 0b11u);
+
+  expand(grid, 4, 4, 1, batch);
+  CHECK(batch.targets() ==
+        std::set<std::pair<int32_t, int32_t>>{{1, 4}, {7, 4}, {4, 7}, {1, 7}, {7, 7}});
+  CHECK(batch.cost_to(7, 7) == Approx(3 * kSqrt2));
+  CHECK(batch.cost_to(4, 7) == Approx(3.0));
+
+  expand(grid, 0, 0, 1, batch);  // not a 3-state: no successors at k = 3, and no error
+  CHECK(batch.raw.count == 0);
+  expand(grid, 4, 1, 1, batch);
+  CHECK(batch.raw.count == 0);
+  expand(grid, 4, 1, 0, batch);  // but it moves at k = 1
+  CHECK(batch.raw.count == 5);
+  expand(grid, 1, 1, 7, batch);  // no such resolution
+  CHECK(batch.raw.count == 0);
+}
+
+TEST_CASE("expand reports a full batch instead of overrunning it", "[expand]") {
+  TempDir dir;
+  Grid2D grid = make_grid(dir.write_map("open.map", open_rows(5, 5)));
+  Batch small(3);
+  const int32_t state[2] = {2, 2};
+  CHECK_THROWS_AS(grid.expand(state, 0, small.reset()), mra::sdk::BatchFull);
+  CHECK(small.raw.count == 3);
+}
+
+TEST_CASE("the heuristic is consistent at every resolution", "[expand]") {
+  TempDir dir;
+  std::vector<std::string> rows = open_rows(27, 27);
+  for (int y = 3; y < 20; ++y) rows[static_cast<size_t>(y)][13] = '@';
+  Grid2D grid = make_grid(dir.write_map("h.map", rows), {{"resolutions", "1,3,9"}});
+  const int32_t start[2] = {0, 0}, goal[2] = {25, 20};
+  grid.set_problem(start, goal);
+  Batch batch;
+  int edges = 0;
+  for (uint32_t j = 0; j < 3; ++j)
+    for (int y = 0; y < 27; ++y)
+      for (int x = 0; x < 27; ++x) {
+        expand(grid, x, y, j, batch);
+        for (uint32_t i = 0; i < batch.raw.count; ++i) {
+          REQUIRE(grid.heuristic(x, y) <= batch.costs[i] + batch.heuristics[i] + 1e-9);
+          ++edges;
+        }
+      }
+  CHECK(edges > 0);
+}
+
+// ---- Upscaling ---------------------------------------------------------------------------------
+
+TEST_CASE("scale = 3 blows each original cell up into a 3x3 block", "[upscale]") {
+  TempDir dir;
+  const std::vector<std::string> rows = {"..@.", ".@..", "...@"};
+  const std::string map = dir.write_map("s.map", rows);
+  Grid2D original = make_grid(map);
+  Grid2D scaled = make_grid(map, {{"scale", "3"}, {"resolutions", "1,3"}});
+  REQUIRE(scaled.width() == 12);
+  REQUIRE(scaled.height() == 9);
+  CHECK(scaled.map_width() == 4);
+  CHECK(scaled.upscaled());
+  for (int y = 0; y < 9; ++y)
+    for (int x = 0; x < 12; ++x) REQUIRE(scaled.is_free(x, y) == original.is_free(x / 3, y / 3));
+  // At k = 3 the coarse grid is the original map again.
+  for (int oy = 0; oy < 3; ++oy)
+    for (int ox = 0; ox < 4; ++ox)
+      CHECK(scaled.in_space(3 * ox + 1, 3 * oy + 1, 1) == original.is_free(ox, oy));
+  // And so are its optimal costs, times 3.
+  const double original_cost = astar_cost(original, 0, 0, 3, 1);
+  CHECK(original_cost == Approx(6.0));
+  CHECK(astar_cost(scaled, 1, 1, 10, 4, 1) == Approx(3 * original_cost));
+}
+
+TEST_CASE("size upscales by nearest neighbour to an arbitrary size", "[upscale]") {
+  TempDir dir;
+  const std::string map = dir.write_map("z.map", {".@..", "..@.", "@..."});
+  Grid2D original = make_grid(map);
+  Grid2D sized = make_grid(map, {{"size", "10,7"}});
+  REQUIRE(sized.width() == 10);
+  REQUIRE(sized.height() == 7);
+  for (int y = 0; y < 7; ++y)
+    for (int x = 0; x < 10; ++x)
+      REQUIRE(sized.is_free(x, y) == original.is_free(x * 4 / 10, y * 3 / 7));
+  Grid2D same = make_grid(map, {{"size", "4,3"}});
+  CHECK_FALSE(same.upscaled());
+}
+
+// ---- Problems ----------------------------------------------------------------------------------
+
+TEST_CASE("set_problem rejects starts and goals off the grid or blocked", "[problem]") {
+  TempDir dir;
+  Grid2D grid = make_grid(dir.write_map("p.map", {"..@", "...", "..."}));
+  const int32_t ok[2] = {0, 0}, outside[2] = {3, 1}, negative[2] = {0, -1}, blocked[2] = {2, 0};
+  REQUIRE_THROWS_WITH(grid.set_problem(outside, ok),
+                      Contains("start (3, 1) is outside the 3x3 grid"));
+  REQUIRE_THROWS_WITH(grid.set_problem(ok, negative),
+                      Contains("goal (0, -1) is outside the 3x3 grid"));
+  REQUIRE_THROWS_WITH(grid.set_problem(ok, blocked), Contains("goal (2, 0) is blocked"));
+  REQUIRE_THROWS_WITH(grid.set_problem(blocked, ok), Contains("start (2, 0) is blocked"));
+  const int32_t goal[2] = {2, 2};
+  grid.set_problem(ok, goal);
+  double h;
+  uint32_t mask, flags;
+  grid.evaluate(goal, &h, &mask, &flags);
+  CHECK(h == 0.0);
+  CHECK(flags == MRA_STATE_FLAG_GOAL);
+  grid.evaluate(ok, &h, &mask, &flags);
+  CHECK(h == Approx(2 * kSqrt2));
+  CHECK(flags == 0u);
+  CHECK(grid.state_to_text(goal) == "(2, 2)");
+}
+
+namespace {
+std::vector<Problem> random_problems(Grid2D& grid,
+                                     std::vector<std::pair<std::string, std::string>> keys) {
+  keys.emplace_back("kind", "random");
+  return grid.load_problems(config_of(std::move(keys)));
+}
+}  // namespace
+
+TEST_CASE("random problems are deterministic for a seed", "[random]") {
+  TempDir dir;
+  std::vector<std::string> rows = open_rows(30, 20);
+  for (int y = 0; y < 15; ++y) rows[static_cast<size_t>(y)][10] = '@';
+  const std::string map = dir.write_map("r.map", rows);
+  Grid2D a = make_grid(map), b = make_grid(map);
+  const auto first = random_problems(a, {{"count", "25"}, {"seed", "7"}});
+  const auto again = random_problems(b, {{"count", "25"}, {"seed", "7"}});
+  const auto other = random_problems(a, {{"count", "25"}, {"seed", "8"}});
+  REQUIRE(first.size() == 25);
+  bool all_same = true, any_different = false;
+  for (size_t i = 0; i < 25; ++i) {
+    all_same = all_same && first[i].start == again[i].start && first[i].goal == again[i].goal;
+    any_different =
+        any_different || first[i].start != other[i].start || first[i].goal != other[i].goal;
+    CHECK(a.is_free(first[i].start[0], first[i].start[1]));
+    CHECK(a.is_free(first[i].goal[0], first[i].goal[1]));
+    CHECK(first[i].start != first[i].goal);
+    CHECK(first[i].reference_cost < 0);
+  }
+  CHECK(all_same);
+  CHECK(any_different);
+  // The default seed is 1.
+  const auto defaulted = random_problems(a, {{"count", "3"}});
+  const auto seeded = random_problems(a, {{"count", "3"}, {"seed", "1"}});
+  for (size_t i = 0; i < 3; ++i) CHECK(defaulted[i].start == seeded[i].start);
+}
+
+TEST_CASE("random problems honour min_distance", "[random]") {
+  TempDir dir;
+  Grid2D grid = make_grid(dir.write_map("o.map", open_rows(40, 40)));
+  for (const Problem& p : random_problems(grid, {{"count", "50"}, {"min_distance", "30"}}))
+    CHECK(Grid2D::octile_distance(p.start[0], p.start[1], p.goal[0], p.goal[1]) >= 30.0);
+  REQUIRE_THROWS_WITH(random_problems(grid, {{"count", "1"}, {"min_distance", "100"}}),
+                      Contains("gave up") && Contains("at least 100 apart"));
+}
+
+TEST_CASE("coarsest-lattice problems lie in the coarsest space", "[random]") {
+  TempDir dir;
+  std::vector<std::string> rows = open_rows(27, 27);
+  rows[5][5] = rows[14][20] = rows[22][3] = '@';
+  Grid2D grid = make_grid(dir.write_map("l.map", rows), {{"resolutions", "1,3,9"}});
+  const auto problems =
+      random_problems(grid, {{"count", "40"}, {"lattice", "coarsest"}, {"seed", "3"}});
+  REQUIRE(problems.size() == 40);
+  for (const Problem& p : problems) {
+    CHECK(grid.in_space(p.start[0], p.start[1], 2));
+    CHECK(grid.in_space(p.goal[0], p.goal[1], 2));
+  }
+  // Nothing 9x9 and free fits in this map: a clear error, not an endless loop.
+  std::vector<std::string> tight = open_rows(27, 27);
+  for (int i = 4; i < 27; i += 5)
+    for (auto& row : tight) row[static_cast<size_t>(i)] = '@';
+  Grid2D tight_grid = make_grid(dir.write_map("t.map", tight), {{"resolutions", "1,3,9"}});
+  REQUIRE_THROWS_WITH(random_problems(tight_grid, {{"count", "1"}, {"lattice", "coarsest"}}),
+                      Contains("coarsest space (resolution 9)") && Contains("0 free states"));
+}
+
+TEST_CASE("connected random problems never pair disconnected rooms", "[random]") {
+  TempDir dir;
+  // Left and right rooms split by the wall x = 6. The gap cell (6, 6) opens to the right room
+  // only; it touches the left room's (5, 5) diagonally, which without corner cutting is no link.
+  std::vector<std::string> rows = open_rows(12, 12);
+  for (int y = 0; y < 12; ++y) rows[static_cast<size_t>(y)][6] = '@';
+  rows[6][6] = '.';
+  rows[6][5] = '@';
+  rows[5][6] = '@';
+  rows[5][7] = '@';
+  Grid2D grid = make_grid(dir.write_map("rooms.map", rows));
+  auto side = [](const std::vector<int32_t>& s) { return s[0] < 6 ? 0 : 1; };
+  CHECK(astar_cost(grid, 0, 0, 11, 11) < 0);  // really disconnected
+  const auto connected = random_problems(grid, {{"count", "200"}, {"seed", "11"}});
+  int left = 0;
+  for (const Problem& p : connected) {
+    REQUIRE(side(p.start) == side(p.goal));
+    left += side(p.start) == 0;
+  }
+  CHECK(left > 0);
+  CHECK(left < 200);
+  const auto loose =
+      random_problems(grid, {{"count", "200"}, {"seed", "11"}, {"connected", "false"}});
+  int crossing = 0;
+  for (const Problem& p : loose) crossing += side(p.start) != side(p.goal);
+  CHECK(crossing > 0);
+}
+
+TEST_CASE("random problem config is validated", "[random]") {
+  TempDir dir;
+  Grid2D grid = make_grid(dir.write_map("o.map", open_rows(5, 5)));
+  REQUIRE_THROWS_WITH(random_problems(grid, {{"count", "1"}, {"sead", "2"}}),
+                      Contains("unknown key 'sead'"));
+  REQUIRE_THROWS_WITH(random_problems(grid, {}), Contains("missing required key 'count'"));
+  REQUIRE_THROWS_WITH(random_problems(grid, {{"count", "0"}}), Contains("key 'count'"));
+  REQUIRE_THROWS_WITH(random_problems(grid, {{"count", "1"}, {"lattice", "middle"}}),
+                      Contains("key 'lattice'"));
+  REQUIRE_THROWS_WITH(random_problems(grid, {{"count", "1"}, {"min_distance", "-1"}}),
+                      Contains("key 'min_distance'"));
+  REQUIRE_THROWS_WITH(grid.load_problems(config_of({{"kind", "grid"}})), Contains("key 'kind'"));
+  REQUIRE_THROWS_WITH(grid.load_problems(config_of({})), Contains("missing required key 'kind'"));
+  const std::string one = dir.write_map("one.map", {"@@", "@."});
+  Grid2D single = make_grid(one);
+  REQUIRE_THROWS_WITH(random_problems(single, {{"count", "1"}}), Contains("1 free states"));
+  // Upscaled, that one cell is a 2x2 block of connected finest states.
+  Grid2D scaled = make_grid(one, {{"scale", "2"}});
+  for (const Problem& p : random_problems(scaled, {{"count", "10"}})) {
+    CHECK(p.start[0] >= 2);
+    CHECK(p.goal[1] >= 2);
+    CHECK(p.start != p.goal);
+  }
+}
+
+// ---- Scenarios ---------------------------------------------------------------------------------
+
+namespace {
+std::vector<Problem> scenario(Grid2D& grid, const std::string& file,
+                              std::vector<std::pair<std::string, std::string>> keys = {}) {
+  keys.emplace_back("kind", "scenario");
+  keys.emplace_back("file", file);
+  return grid.load_problems(config_of(std::move(keys)));
+}
+}  // namespace
+
+TEST_CASE("scenario files load with first and count", "[scenario]") {
+  TempDir dir;
+  const std::string map = dir.write_map("s.map", open_rows(6, 4));
+  const std::string scen = dir.write("s.map.scen",
+                                     "version 1\r\n"
+                                     "0\ts.map\t6\t4\t0\t0\t5\t3\t5.82842712\r\n"
+                                     "0\ts.map\t6\t4\t1\t0\t1\t3\t3\r\n"
+                                     "1\ts.map\t6\t4\t2\t1\t4\t1\t2\r\n");
+  Grid2D grid = make_grid(map);
+  const auto all = scenario(grid, scen);
+  REQUIRE(all.size() == 3);
+  CHECK(all[0].start == std::vector<int32_t>{0, 0});
+  CHECK(all[0].goal == std::vector<int32_t>{5, 3});
+  CHECK(all[0].reference_cost == Approx(5.82842712));
+  const auto tail = scenario(grid, scen, {{"first", "1"}});
+  REQUIRE(tail.size() == 2);
+  CHECK(tail[0].start == std::vector<int32_t>{1, 0});
+  const auto one = scenario(grid, scen, {{"first", "2"}, {"count", "1"}});
+  REQUIRE(one.size() == 1);
+  CHECK(one[0].goal == std::vector<int32_t>{4, 1});
+  REQUIRE_THROWS_WITH(scenario(grid, scen, {{"first", "3"}}),
+                      Contains("key 'first'") && Contains("s.map.scen") && Contains("3 problems"));
+  REQUIRE_THROWS_WITH(scenario(grid, scen, {{"first", "1"}, {"count", "3"}}),
+                      Contains("key 'count'"));
+  REQUIRE_THROWS_WITH(scenario(grid, scen, {{"count", "0"}}), Contains("key 'count'"));
+  REQUIRE_THROWS_WITH(scenario(grid, scen, {{"lines", "2"}}), Contains("unknown key 'lines'"));
+
+  // Upscaled, coordinates move to the centre of their block and the optimum is unknown.
+  Grid2D scaled = make_grid(map, {{"scale", "3"}});
+  const auto up = scenario(scaled, scen);
+  CHECK(up[0].start == std::vector<int32_t>{1, 1});
+  CHECK(up[0].goal == std::vector<int32_t>{16, 10});
+  CHECK(up[0].reference_cost < 0);
+  Grid2D sized = make_grid(map, {{"size", "12,9"}});
+  const auto sized_up = scenario(sized, scen);
+  REQUIRE(sized_up.size() == all.size());
+  for (size_t i = 0; i < all.size(); ++i) {
+    CHECK(sized_up[i].reference_cost < 0);
+    CHECK(sized_up[i].start[0] * 6 / 12 == all[i].start[0]);
+    CHECK(sized_up[i].start[1] * 4 / 9 == all[i].start[1]);
+    CHECK(sized.is_free(sized_up[i].goal[0], sized_up[i].goal[1]));
+  }
+}
+
+TEST_CASE("malformed scenario files are rejected naming the file and line", "[scenario]") {
+  TempDir dir;
+  std::vector<std::string> rows = open_rows(6, 4);
+  rows[2][3] = '@';
+  Grid2D grid = make_grid(dir.write_map("s.map", rows));
+  auto load = [&](const std::string& text) { return scenario(grid, dir.write("bad.scen", text)); };
+  const std::string good = "0\ts.map\t6\t4\t0\t0\t5\t3\t5.8\n";
+
+  REQUIRE_THROWS_WITH(scenario(grid, dir.file("none.scen")),
+                      Contains("cannot open scenario file") && Contains("none.scen"));
+  REQUIRE_THROWS_WITH(load("version 2\n" + good),
+                      Contains("bad.scen") && Contains("line 1") && Contains("version 1"));
+  REQUIRE_THROWS_WITH(load("version 1\n" + good + "0\ts.map\t6\t4\t0\t0\t5\n"),
+                      Contains("bad.scen") && Contains("line 3") &&
+                          Contains("expected 9 tab-separated fields, got 7"));
+  REQUIRE_THROWS_WITH(load("version 1\n0\ts.map\t6\t4\tx\t0\t5\t3\t5.8\n"),
+                      Contains("line 2") && Contains("'start_x' is not an integer"));
+  REQUIRE_THROWS_WITH(load("version 1\n0\ts.map\t6\t4\t0\t0\t5\t3\tfar\n"),
+                      Contains("line 2") && Contains("optimal_length"));
+  REQUIRE_THROWS_WITH(load("version 1\n" + good + "0\ts.map\t8\t4\t0\t0\t5\t3\t5.8\n"),
+                      Contains("line 3") && Contains("8x4 map") && Contains("6x4"));
+  REQUIRE_THROWS_WITH(load("version 1\n0\ts.map\t6\t4\t0\t0\t6\t3\t5.8\n"),
+                      Contains("line 2") && Contains("goal (6, 3) is outside"));
+  REQUIRE_THROWS_WITH(load("version 1\n0\ts.map\t6\t4\t3\t2\t5\t3\t5.8\n"),
+                      Contains("line 2") && Contains("start (3, 2) is blocked"));
+  REQUIRE_THROWS_WITH(load("version 1\n\n"), Contains("bad.scen") && Contains("no problems"));
+}
+
+TEST_CASE("a sc1 scenario loads and A* at resolution 1 reproduces its optima", "[scenario]") {
+  const std::string map = sc1_file("AcrosstheCape.map");
+  const std::string scen = sc1_file("AcrosstheCape.map.scen");
+  if (map.empty() || scen.empty()) {
+    WARN("skipped: no Moving AI sc1 data under " << shared_data_dir());
+    return;
+  }
+  Grid2D grid = make_grid(map, {{"resolutions", "1,3,9"}});
+  REQUIRE(grid.width() == 768);
+  const auto all = scenario(grid, scen);
+  CHECK(all.size() == 2940);
+  const auto some = scenario(grid, scen, {{"first", "10"}, {"count", "5"}});
+  REQUIRE(some.size() == 5);
+  // Line 12 of the file is row 10: "2 ... 396 671 400 664 8.65685".
+  CHECK(some[0].start == std::vector<int32_t>{396, 671});
+  CHECK(some[0].goal == std::vector<int32_t>{400, 664});
+  CHECK(some[0].reference_cost == Approx(8.65685));
+  for (size_t i = 0; i < 5; ++i) CHECK(some[i].start == all[10 + i].start);
+  REQUIRE_THROWS_WITH(scenario(grid, scen, {{"first", "2940"}}), Contains("key 'first'"));
+
+  for (size_t row : {0, 1, 2, 10, 11, 500, 1000, 2000, 2939}) {
+    const Problem& p = all[row];
+    const double cost = astar_cost(grid, p.start[0], p.start[1], p.goal[0], p.goal[1]);
+    INFO("row " << row);
+    CHECK(cost == Approx(p.reference_cost).epsilon(1e-5));
+  }
+
+  Grid2D scaled = make_grid(map, {{"scale", "2"}});
+  const auto up = scenario(scaled, scen, {{"count", "2"}});
+  CHECK(up[0].start == std::vector<int32_t>{2 * all[0].start[0], 2 * all[0].start[1]});
+  CHECK(up[0].reference_cost < 0);
+}
+
+// ---- Pictures ----------------------------------------------------------------------------------
+
+TEST_CASE("render_png writes a valid PNG of the search", "[render]") {
+  TempDir dir;
+  std::vector<std::string> rows = open_rows(40, 20);
+  for (int y = 0; y < 15; ++y) rows[static_cast<size_t>(y)][20] = '@';
+  const std::string map = dir.write_map("r.map", rows);
+  Grid2D grid = make_grid(map, {{"resolutions", "1,3"}});
+  const int32_t start[2] = {1, 1}, goal[2] = {38, 1};
+  grid.set_problem(start, goal);
+  const std::vector<int32_t> expanded = {1, 1, 2, 2, 4, 4, 7, 7, 10, 10};
+  const std::vector<uint32_t> queues = {0, 1, 2, 1, 0};
+  const std::vector<int32_t> path = {1, 1, 19, 16, 21, 16, 38, 1};
+  mra_render_request request{};
+  request.struct_size = sizeof request;
+  const std::string out = dir.file("search.png");
+  request.path = out.c_str();
+  request.expanded_states = expanded.data();
+  request.expanded_queue = queues.data();
+  request.expanded_count = 5;
+  request.queue_count = 3;
+  request.path_states = path.data();
+  request.path_count = 4;
+  grid.render_png(request);
+  uint32_t w = 0, h = 0;
+  REQUIRE(fs::file_size(out) > 0);
+  REQUIRE(png_header(out, w, h));
+  CHECK(w == 40);
+  CHECK(h == 20);
+
+  Grid2D small = make_grid(map, {{"png_max_size", "10"}, {"scale", "3"}});
+  small.set_problem(start, goal);
+  const std::string down = dir.file("down.png");
+  request.path = down.c_str();
+  request.path_count = 0;
+  request.expanded_count = 0;
+  small.render_png(request);
+  REQUIRE(png_header(down, w, h));
+  CHECK(w == 10);
+  CHECK(h == 5);
+
+  const std::string unwritable = dir.file("no/such/dir/x.png");
+  request.path = unwritable.c_str();
+  REQUIRE_THROWS_WITH(grid.render_png(request),
+                      Contains("cannot write PNG file") && Contains("no/such/dir/x.png"));
+}
+
+// ---- The plugin through the C ABI --------------------------------------------------------------
+
+#ifdef MRA_GRID2D_PLUGIN_PATH
+TEST_CASE("the grid2d plugin works through the C ABI", "[plugin]") {
+  void* handle = dlopen(MRA_GRID2D_PLUGIN_PATH, RTLD_NOW | RTLD_LOCAL);
+  REQUIRE(handle != nullptr);
+  const auto* entry = static_cast<const mra_plugin_entry*>(dlsym(handle, MRA_PLUGIN_ENTRY_SYMBOL));
+  REQUIRE(entry != nullptr);
+  CHECK(entry->kind == MRA_PLUGIN_KIND_DOMAIN);
+  CHECK(std::string(entry->id) == "grid2d");
+  const auto* factory =
+      static_cast<const mra_domain_factory*>(entry->get_factory(MRA_DOMAIN_FACTORY_ID));
+  REQUIRE(factory != nullptr);
+
+  TempDir dir;
+  dir.write_map("p.map", open_rows(9, 9));
+  const std::string base = dir.file("");
+  char error_text[256] = "";
+  mra_message_buffer error{error_text, sizeof error_text};
+  {
+    const mra_config_entry entries[] = {{"map", "p.map"}, {"resolution", "1,3"}};
+    const mra_config config = {sizeof(mra_config), 2, entries, base.c_str()};
+    mra_domain* domain = nullptr;
+    CHECK(factory->create(&config, &domain, error) == MRA_ERROR_INVALID_ARGUMENT);
+    CHECK(domain == nullptr);
+    CHECK_THAT(std::string(error_text), Contains("unknown key 'resolution'"));
+  }
+  const mra_config_entry entries[] = {{"map", "p.map"}, {"resolutions", "1,3"}};
+  const mra_config config = {sizeof(mra_config), 2, entries, base.c_str()};
+  mra_domain* domain = nullptr;
+  REQUIRE(factory->create(&config, &domain, error) == MRA_OK);
+  mra_domain_info info{};
+  info.struct_size = sizeof info;
+  REQUIRE(domain->get_info(domain, &info) == MRA_OK);
+  CHECK(info.state_words == 2);
+  CHECK(info.resolution_count == 2);
+  CHECK(std::string(info.resolution_names[1]) == "3");
+  const int32_t start[2] = {1, 1}, goal[2] = {7, 7}, blocked[2] = {9, 0};
+  CHECK(domain->set_problem(domain, start, blocked, error) == MRA_ERROR_INVALID_ARGUMENT);
+  CHECK_THAT(std::string(error_text), Contains("goal (9, 0) is outside the 9x9 grid"));
+  REQUIRE(domain->set_problem(domain, start, goal, error) == MRA_OK);
+  Batch batch;
+  REQUIRE(domain->expand(domain, start, 1, &batch.reset()) == MRA_OK);
+  CHECK(batch.raw.count == 3);
+  Batch tiny(2);
+  CHECK(domain->expand(domain, start, 1, &tiny.reset()) == MRA_ERROR_BUFFER_TOO_SMALL);
+  const mra_config_entry problem_entries[] = {{"kind", "random"}, {"count", "4"}};
+  const mra_config problem_config = {sizeof(mra_config), 2, problem_entries, base.c_str()};
+  uint32_t count = 0;
+  REQUIRE(domain->load_problems(domain, &problem_config, &count, error) == MRA_OK);
+  CHECK(count == 4);
+  int32_t problem_start[2], problem_goal[2];
+  mra_problem problem = {sizeof(mra_problem), problem_start, problem_goal, 0.0};
+  REQUIRE(domain->problem_get(domain, 3, &problem) == MRA_OK);
+  CHECK(problem.reference_cost < 0);
+  CHECK(domain->set_problem(domain, problem_start, problem_goal, error) == MRA_OK);
+  CHECK(domain->problem_get(domain, 4, &problem) == MRA_ERROR_INVALID_ARGUMENT);
+  char text[32];
+  REQUIRE(domain->state_to_text(domain, start, mra_message_buffer{text, sizeof text}) == MRA_OK);
+  CHECK(std::string(text) == "(1, 1)");
+  CHECK(domain->get_extension(domain, MRA_EXTENSION_RENDER_PNG) != nullptr);
+  CHECK(domain->get_extension(domain, "mra.nothing/1") == nullptr);
+  domain->destroy(domain);
+  dlclose(handle);
+}
+#endif
