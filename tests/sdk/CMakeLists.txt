@@ -1,0 +1,10 @@
+# The SDK as a third party sees it: install this build, build the two templates out of tree
+# against the installed package only, and run an experiment with each through the installed host.
+add_test(NAME sdk_templates_out_of_tree
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/templates_out_of_tree.cmake)
+set_tests_properties(sdk_templates_out_of_tree PROPERTIES LABELS sdk TIMEOUT 300)

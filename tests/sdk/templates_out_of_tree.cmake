@@ -1,0 +1,83 @@
+# cmake -P script; see CMakeLists.txt. Fails (FATAL_ERROR) on the first step that does not work.
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "command failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE ${WORK_DIR})
+set(prefix ${WORK_DIR}/prefix)
+run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+foreach(file bin/mra include/mra/abi/plugin.h include/mra/sdk/plugin.hpp
+             lib/cmake/mra/mraConfig.cmake lib/mra/plugins/grid2d.so)
+  if(NOT EXISTS ${prefix}/${file})
+    message(FATAL_ERROR "the install lacks ${file}")
+  endif()
+endforeach()
+
+# Each template is its own project: only the installed package is on the search path, and the
+# C template is compiled as C alone (its project enables no C++).
+foreach(template domain_c scheduler_cpp)
+  run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/plugins/template/${template} -B ${WORK_DIR}/${template}
+      -G "${GENERATOR}" -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+  run(${CMAKE_COMMAND} --build ${WORK_DIR}/${template})
+endforeach()
+set(room ${WORK_DIR}/domain_c/template_room.so)
+set(greedy ${WORK_DIR}/scheduler_cpp/template_greedy.so)
+
+# The installed host lists them when MRA_PLUGIN_PATH names their folders.
+set(ENV{MRA_PLUGIN_PATH} "${WORK_DIR}/domain_c:${WORK_DIR}/scheduler_cpp")
+run(${prefix}/bin/mra plugins)
+foreach(id template.room template.greedy_h grid2d round_robin)
+  if(NOT last_output MATCHES "${id}")
+    message(FATAL_ERROR "mra plugins does not list ${id}:\n${last_output}")
+  endif()
+endforeach()
+
+function(expect_trials output count)
+  file(STRINGS ${output}/trials.jsonl lines)
+  list(LENGTH lines n)
+  if(NOT n EQUAL ${count})
+    message(FATAL_ERROR "${output}: ${n} trials, expected ${count}")
+  endif()
+  foreach(line IN LISTS lines)
+    if(NOT line MATCHES "\"status\":\"solved\"")
+      message(FATAL_ERROR "${output}: a trial was not solved: ${line}")
+    endif()
+  endforeach()
+endfunction()
+
+# The C domain (by path) with MRA* and the bundled scheduler, and with the C++ template
+# scheduler (by id), through the installed host.
+file(WRITE ${WORK_DIR}/room.yaml "
+domain:
+  plugin: ${room}
+  config: {width: 40, height: 25}
+problems: {kind: random, count: 4, seed: 3}
+time_limit: 10
+planners:
+  - {label: MRA*, algorithm: mra, w1: 2, w2: 2, resolutions: ['1', '3']}
+  - {label: MRA*-greedy, algorithm: mra, w1: 2, w2: 2, scheduler: template.greedy_h}
+  - {label: A*, algorithm: astar}
+")
+run(${prefix}/bin/mra run ${WORK_DIR}/room.yaml --output ${WORK_DIR}/room-out --quiet)
+expect_trials(${WORK_DIR}/room-out 12)
+
+# The C++ template scheduler (by path) driving the bundled grid2d domain.
+file(WRITE ${WORK_DIR}/map.map "type octile\nheight 20\nwidth 30\nmap\n")
+foreach(row RANGE 19)
+  file(APPEND ${WORK_DIR}/map.map "..............................\n")
+endforeach()
+file(WRITE ${WORK_DIR}/grid.yaml "
+domain:
+  plugin: grid2d
+  config: {map: map.map, resolutions: [1, 3]}
+problems: {kind: random, count: 3, seed: 5}
+planners:
+  - {label: MRA*-greedy, algorithm: mra, scheduler: ${greedy}}
+")
+run(${prefix}/bin/mra run ${WORK_DIR}/grid.yaml --output ${WORK_DIR}/grid-out --quiet)
+expect_trials(${WORK_DIR}/grid-out 3)
+message(STATUS "templates built out of tree and ran through the installed host")
