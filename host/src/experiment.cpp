@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
+#include <regex>
 #include <set>
 
 namespace fs = std::filesystem;
@@ -35,8 +36,11 @@ class Reader {
   }
   void allow_keys(std::initializer_list<const char*> keys) const {
     require_map();
+    std::set<std::string> seen;
     for (const auto& item : node_) {
       std::string key = item.first.as<std::string>();
+      // yaml-cpp keeps one of two equal keys silently; an ambiguous experiment must not run.
+      if (!seen.insert(key).second) fail(item.first, "key '" + key_path(key) + "' is given twice");
       if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) ==
           keys.end()) {
         std::string known;
@@ -102,7 +106,9 @@ class Reader {
 
 // Flattens a plugin's config mapping into key/value strings (see mra_config in the ABI).
 void flatten(const Reader& r, const YAML::Node& node, const std::string& prefix,
-             std::vector<std::pair<std::string, std::string>>& out) {
+             std::vector<std::pair<std::string, std::string>>& out,
+             std::map<std::string, int>& lines) {
+  if (!prefix.empty() && !lines.count(prefix)) lines[prefix] = node.Mark().line + 1;
   if (node.IsScalar()) {
     out.emplace_back(prefix, node.Scalar());
   } else if (node.IsSequence()) {
@@ -113,23 +119,30 @@ void flatten(const Reader& r, const YAML::Node& node, const std::string& prefix,
     }
     out.emplace_back(prefix, joined);
   } else if (node.IsMap()) {
-    for (const auto& item : node)
-      flatten(r, item.second, prefix.empty() ? item.first.as<std::string>()
-                                             : prefix + "." + item.first.as<std::string>(),
-              out);
+    std::set<std::string> seen;
+    for (const auto& item : node) {
+      std::string key = prefix.empty() ? item.first.as<std::string>()
+                                       : prefix + "." + item.first.as<std::string>();
+      if (!seen.insert(key).second) r.fail(item.first, "key '" + key + "' is given twice");
+      lines[key] = item.first.Mark().line + 1;
+      flatten(r, item.second, key, out, lines);
+    }
   } else if (node.IsNull()) {
     out.emplace_back(prefix, "");
   }
 }
 
-loader::ConfigEntries config_of(const Reader& r, const YAML::Node& node, const std::string& key,
-                                const std::string& base_dir) {
+ConfigSource config_of(const Reader& r, const YAML::Node& node, const std::string& key,
+                       const std::string& base_dir, const SourceLocation& fallback) {
+  ConfigSource source;
+  source.location = node ? r.location(node) : fallback;
   std::vector<std::pair<std::string, std::string>> entries;
   if (node && !node.IsNull()) {
     if (!node.IsMap()) r.fail(node, key + ": expected a mapping");
-    flatten(r, node, "", entries);
+    flatten(r, node, "", entries, source.key_lines);
   }
-  return loader::ConfigEntries(std::move(entries), base_dir);
+  source.entries = loader::ConfigEntries(std::move(entries), base_dir);
+  return source;
 }
 
 PlannerConfig read_planner(const std::string& file, const YAML::Node& node, size_t index,
@@ -168,14 +181,22 @@ PlannerConfig read_planner(const std::string& file, const YAML::Node& node, size
   p.max_expansions = r.count("max_expansions", 0);
   p.scheduler.plugin = r.string("scheduler", "round_robin");
   p.scheduler.location = r.has("scheduler") ? r.location(r.get("scheduler")) : r.location();
-  p.scheduler.config_location =
-      r.has("scheduler_config") ? r.location(r.get("scheduler_config")) : p.scheduler.location;
-  p.scheduler.config =
-      config_of(r, r.get("scheduler_config"), r.key_path("scheduler_config"), base_dir);
+  p.scheduler.config = config_of(r, r.get("scheduler_config"), r.key_path("scheduler_config"),
+                                 base_dir, p.scheduler.location);
   return p;
 }
 
 }  // namespace
+
+SourceLocation ConfigSource::locate(const std::string& message) const {
+  static const std::regex named_key("key '([^']+)'");
+  std::smatch match;
+  if (std::regex_search(message, match, named_key)) {
+    auto it = key_lines.find(match[1].str());
+    if (it != key_lines.end()) return SourceLocation{location.file, it->second};
+  }
+  return location;
+}
 
 Experiment load_experiment(const std::string& path) {
   Experiment e;
@@ -207,14 +228,12 @@ Experiment load_experiment(const std::string& path) {
   domain.allow_keys({"plugin", "config"});
   e.domain.plugin = domain.string("plugin", "", true);
   e.domain.location = domain.location(domain.get("plugin"));
-  e.domain.config_location =
-      domain.has("config") ? domain.location(domain.get("config")) : domain.location();
-  e.domain.config = config_of(domain, domain.get("config"), "domain.config", e.base_dir);
+  e.domain.config =
+      config_of(domain, domain.get("config"), "domain.config", e.base_dir, domain.location());
 
   YAML::Node problems = r.require("problems");
   if (!problems.IsMap()) r.fail(problems, "problems: expected a mapping");
-  e.problems_location = r.location(problems);
-  e.problems = config_of(r, problems, "problems", e.base_dir);
+  e.problems = config_of(r, problems, "problems", e.base_dir, r.location(problems));
 
   YAML::Node planners = r.require("planners");
   if (!planners.IsSequence() || planners.size() == 0)
@@ -242,6 +261,8 @@ Experiment load_experiment(const std::string& path) {
   if (r.has("pictures")) {
     Reader pictures(path, r.get("pictures"), "pictures");
     pictures.allow_keys({"planners", "problems"});
+    e.pictures.location =
+        pictures.location(pictures.has("problems") ? pictures.get("problems") : r.get("pictures"));
     e.pictures.planners = pictures.string_list("planners");
     for (const std::string& label : e.pictures.planners)
       if (!labels.count(label))

@@ -5,6 +5,7 @@
 #include <mra/loader/plugin_loader.hpp>
 
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,11 +24,20 @@ struct SourceLocation {
   std::string where() const { return file + ":" + std::to_string(line); }
 };
 
+// A flattened config mapping and where each of its keys was written, so that a plugin's
+// "key 'x': ..." error can be reported at the line of x.
+struct ConfigSource {
+  loader::ConfigEntries entries;
+  SourceLocation location;  // of the mapping (or of its parent when absent)
+  std::map<std::string, int> key_lines;
+  // The line of the key a message names ("key 'map'", "unknown key 'foo'"), else the mapping's.
+  SourceLocation locate(const std::string& message) const;
+};
+
 struct PluginRef {
   std::string plugin;  // id or path
-  loader::ConfigEntries config;
-  SourceLocation location;         // of the `plugin` key
-  SourceLocation config_location;  // of the `config` mapping (or of the parent when absent)
+  SourceLocation location;  // of the `plugin` key
+  ConfigSource config;
 };
 
 struct PlannerConfig {
@@ -43,6 +53,7 @@ struct PlannerConfig {
 struct PictureConfig {
   std::vector<std::string> planners;  // labels; empty: none
   std::vector<uint32_t> problems;     // problem indices
+  SourceLocation location;
 };
 
 struct Experiment {
@@ -53,8 +64,7 @@ struct Experiment {
   double time_limit = 120.0;
   std::string output_dir;  // absolute
   PluginRef domain;
-  loader::ConfigEntries problems;
-  SourceLocation problems_location;
+  ConfigSource problems;
   std::vector<PlannerConfig> planners;
   std::string reference;  // planner label the summary compares against
   PictureConfig pictures;

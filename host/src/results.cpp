@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <iterator>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -131,19 +133,21 @@ std::vector<TrialRecord> TrialLog::read(const std::string& path,
 }
 
 TrialLog::TrialLog(const std::string& path) : path_(path) {
-  // A torn last line must not swallow the next record: start on a fresh line.
-  bool needs_newline = false;
+  // A crash mid-write leaves a torn last line. It holds no complete result (read() skipped it and
+  // the trial runs again), so it is cut off: left in place it would make the file unreadable.
+  std::string content;
   {
-    std::ifstream tail(path, std::ios::binary | std::ios::ate);
-    std::streamoff size = tail ? std::streamoff(tail.tellg()) : 0;
-    if (size > 0) {
-      tail.seekg(size - 1);
-      needs_newline = tail.get() != '\n';
-    }
+    std::ifstream in(path, std::ios::binary);
+    content.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  if (!content.empty() && content.back() != '\n') {
+    size_t keep = content.rfind('\n');
+    std::error_code ec;
+    std::filesystem::resize_file(path, keep == std::string::npos ? 0 : keep + 1, ec);
+    if (ec) throw InputError(path + ": cannot remove the torn last record: " + ec.message());
   }
   out_.open(path, std::ios::app | std::ios::binary);
   if (!out_) throw InputError(path + ": cannot open trials file for appending");
-  if (needs_newline) out_ << '\n';
 }
 
 void TrialLog::append(const TrialRecord& record) {

@@ -39,7 +39,7 @@ std::vector<uint32_t> resolution_indices(const PlannerConfig& p,
     if (i == names.size()) {
       std::string known;
       for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-      throw InputError(p.location.where() + ": planners '" + p.label + "': resolution '" + name +
+      throw InputError(p.location.where() + ": planner '" + p.label + "': resolution '" + name +
                        "' is not one of the domain's resolutions (" + known + ")");
     }
     if (!seen.insert(i).second)
@@ -107,9 +107,9 @@ int run_experiment(const Experiment& e, const RunOptions& options, std::ostream&
   }
   std::unique_ptr<loader::AbiDomain> domain;
   try {
-    domain = std::make_unique<loader::AbiDomain>(domain_plugin, e.domain.config);
+    domain = std::make_unique<loader::AbiDomain>(domain_plugin, e.domain.config.entries);
   } catch (const loader::PluginError& ex) {
-    throw at(e.domain.config_location, "domain '" + domain_plugin.id() + "'", ex);
+    throw at(e.domain.config.locate(ex.what()), "domain '" + domain_plugin.id() + "'", ex);
   }
   const std::vector<std::string> names = domain->resolution_names();
 
@@ -130,9 +130,9 @@ int run_experiment(const Experiment& e, const RunOptions& options, std::ostream&
         rp.scheduler_plugin =
             loader::find_plugin(p.scheduler.plugin, e.base_dir, dirs, MRA_PLUGIN_KIND_SCHEDULER);
         // Create one now so a bad scheduler_config fails before any trial runs.
-        loader::AbiScheduler probe(rp.scheduler_plugin, p.scheduler.config, e.seed);
+        loader::AbiScheduler probe(rp.scheduler_plugin, p.scheduler.config.entries, e.seed);
       } catch (const loader::PluginError& ex) {
-        throw at(p.scheduler.location, "planner '" + p.label + "' scheduler", ex);
+        throw at(p.scheduler.config.locate(ex.what()), "planner '" + p.label + "' scheduler", ex);
       }
       rp.has_scheduler = true;
     }
@@ -143,27 +143,27 @@ int run_experiment(const Experiment& e, const RunOptions& options, std::ostream&
   // trial runs rather than as the 40th trial's error.
   uint32_t problem_count = 0;
   try {
-    problem_count = domain->load_problems(e.problems);
+    problem_count = domain->load_problems(e.problems.entries);
   } catch (const loader::PluginError& ex) {
-    throw at(e.problems_location, "problems", ex);
+    throw at(e.problems.locate(ex.what()), "problems", ex);
   }
-  if (problem_count == 0) throw InputError(e.problems_location.where() + ": problems: none given");
+  if (problem_count == 0) throw InputError(e.problems.location.where() + ": problems: none given");
   std::vector<loader::AbiDomain::Problem> problems;
   for (uint32_t i = 0; i < problem_count; ++i) {
     problems.push_back(domain->problem(i));
     try {
       domain->set_problem(problems[i].start.data(), problems[i].goal.data());
     } catch (const loader::PluginError& ex) {
-      throw at(e.problems_location, "problem " + std::to_string(i), ex);
+      throw at(e.problems.location, "problem " + std::to_string(i), ex);
     }
   }
   for (uint32_t index : e.pictures.problems)
     if (index >= problem_count)
-      throw InputError(e.file + ": pictures.problems: problem " + std::to_string(index) +
+      throw InputError(e.pictures.location.where() + ": pictures.problems: problem " + std::to_string(index) +
                        " does not exist (there are " + std::to_string(problem_count) + ")");
   bool wants_pictures = !e.pictures.planners.empty() && !e.pictures.problems.empty();
   if (wants_pictures && !domain->render_extension())
-    throw InputError(e.file + ": pictures: domain '" + domain_plugin.id() +
+    throw InputError(e.pictures.location.where() + ": pictures: domain '" + domain_plugin.id() +
                      "' cannot render pictures");
 
   fs::create_directories(output, ec);
@@ -213,7 +213,7 @@ int run_experiment(const Experiment& e, const RunOptions& options, std::ostream&
         std::unique_ptr<loader::AbiScheduler> scheduler;
         if (rp.has_scheduler)
           scheduler = std::make_unique<loader::AbiScheduler>(
-              rp.scheduler_plugin, p.scheduler.config, trial_seed(e.seed, k, pi));
+              rp.scheduler_plugin, p.scheduler.config.entries, trial_seed(e.seed, k, pi));
         result = engine.solve(rp.spec, problem.start.data(), scheduler.get(), limits);
       } catch (const std::exception& ex) {
         result.status = search::SearchStatus::kError;

@@ -1,0 +1,32 @@
+# End-to-end tests of the `mra` binary: every case writes its own maps and experiment files into
+# a fresh temporary directory, runs the real executable and checks its exit code, stdout, stderr
+# and output files.
+
+# Fixture shared objects, kept out of the bundled plugin directory so `mra plugins` never sees
+# them unless a test points MRA_PLUGIN_PATH at a copy.
+set(mra_host_fixtures no_entry abi_major_mismatch fail_create)
+foreach(fixture ${mra_host_fixtures})
+  add_library(mra_host_fixture_${fixture} MODULE fixtures/${fixture}.c)
+  set_target_properties(mra_host_fixture_${fixture} PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME fixture_${fixture}
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
+  target_link_libraries(mra_host_fixture_${fixture} PRIVATE mra::plugin_api)
+endforeach()
+
+add_executable(test_host_cli test_host_cli.cpp)
+target_link_libraries(test_host_cli PRIVATE yaml-cpp Catch2::Catch2WithMain)
+target_compile_definitions(test_host_cli PRIVATE
+  MRA_BIN="$<TARGET_FILE:mra>"
+  MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>"
+  MRA_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:round_robin>"
+  MRA_FIXTURE_NO_ENTRY="$<TARGET_FILE:mra_host_fixture_no_entry>"
+  MRA_FIXTURE_ABI_MAJOR="$<TARGET_FILE:mra_host_fixture_abi_major_mismatch>"
+  MRA_FIXTURE_FAIL_CREATE="$<TARGET_FILE:mra_host_fixture_fail_create>"
+  MRA_EXPECTED_VERSION="${PROJECT_VERSION}"
+  MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
+add_dependencies(test_host_cli mra grid2d round_robin)
+foreach(fixture ${mra_host_fixtures})
+  add_dependencies(test_host_cli mra_host_fixture_${fixture})
+endforeach()
+catch_discover_tests(test_host_cli PROPERTIES LABELS "host")

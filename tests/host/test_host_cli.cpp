@@ -1,0 +1,1410 @@
+// End-to-end tests of the `mra` host binary. Every case builds its own small world (a 64x64
+// map, a scenario file when needed, an experiment YAML) in a fresh temporary directory, runs the
+// real executable through /bin/sh with stdout and stderr redirected to files, and checks the exit
+// code, both streams and the files written. Cases share nothing, so ctest may run them in
+// parallel.
+//
+// The contract checked for bad input: exactly one line on stderr, starting with "mra: ", naming
+// the file (as "FILE:LINE:" where the input has lines) and the offending key, problem or path; a
+// non-zero exit; no crash; and no trial recorded.
+#include <yaml-cpp/yaml.h>
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <optional>
+#include <queue>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---- Small utilities ---------------------------------------------------------------------------
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+// The lines of `text`; a final newline does not start an extra, empty line.
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::istringstream in(text);
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+bool starts_with(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+// 1-based number of the first line of `text` that contains `needle`.
+int line_of(const std::string& text, const std::string& needle) {
+  const std::vector<std::string> lines = split_lines(text);
+  for (size_t i = 0; i < lines.size(); ++i)
+    if (contains(lines[i], needle)) return static_cast<int>(i) + 1;
+  throw std::logic_error("test bug: '" + needle + "' is not in the text");
+}
+
+std::string at_line(const fs::path& file, int line) {
+  return file.string() + ":" + std::to_string(line) + ":";
+}
+
+// Whether `message` contains "FILE:<digits>:".
+bool names_file_and_line(const std::string& message, const std::string& file) {
+  for (size_t pos = message.find(file + ":"); pos != std::string::npos;
+       pos = message.find(file + ":", pos + 1)) {
+    size_t i = pos + file.size() + 1, digits = 0;
+    while (i < message.size() && std::isdigit(static_cast<unsigned char>(message[i])))
+      ++i, ++digits;
+    if (digits > 0 && i < message.size() && message[i] == ':') return true;
+  }
+  return false;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// ---- Running the binary ------------------------------------------------------------------------
+
+struct RunResult {
+  std::string command;
+  int code = -1;         // exit status, when the process exited
+  bool crashed = false;  // killed by a signal
+  int signal = 0;
+  std::string out, err;
+
+  std::string describe() const {
+    std::ostringstream s;
+    s << "command: " << command << "\nexit: " << code << (crashed ? " (killed by signal " : "")
+      << (crashed ? std::to_string(signal) + ")" : "") << "\n--- stdout ---\n"
+      << out << "--- stderr ---\n"
+      << err << "--------------";
+    return s.str();
+  }
+};
+
+struct RunEnv {
+  std::optional<fs::path> cwd;             // default: the sandbox root
+  std::optional<std::string> plugin_path;  // MRA_PLUGIN_PATH; unset when absent
+};
+
+// A fresh temporary directory per test case, removed afterwards (kept when MRA_TEST_KEEP is set,
+// for debugging).
+class Sandbox {
+ public:
+  Sandbox() {
+    static std::atomic<unsigned> counter{0};
+    for (unsigned attempt = 0;; ++attempt) {
+      fs::path candidate =
+          fs::temp_directory_path() / ("mra_host_cli_" + std::to_string(::getpid()) + "_" +
+                                       std::to_string(counter++) + "_" + std::to_string(attempt));
+      std::error_code ec;
+      if (fs::create_directory(candidate, ec)) {
+        root_ = fs::canonical(candidate);
+        break;
+      }
+      if (attempt > 100) throw std::runtime_error("cannot create a temporary directory");
+    }
+    fs::create_directories(root_ / ".captures");
+  }
+  ~Sandbox() {
+    if (std::getenv("MRA_TEST_KEEP")) return;
+    std::error_code ignored;
+    fs::remove_all(root_, ignored);
+  }
+  Sandbox(const Sandbox&) = delete;
+  Sandbox& operator=(const Sandbox&) = delete;
+
+  const fs::path& root() const { return root_; }
+  fs::path path(const std::string& relative) const { return root_ / relative; }
+  fs::path write(const std::string& relative, const std::string& text) const {
+    write_text(path(relative), text);
+    return path(relative);
+  }
+
+  RunResult mra(const std::vector<std::string>& args, const RunEnv& env = {}) {
+    const unsigned n = runs_++;
+    const fs::path out = root_ / ".captures" / ("run" + std::to_string(n) + ".out");
+    const fs::path err = root_ / ".captures" / ("run" + std::to_string(n) + ".err");
+    std::string command = "cd " + shell_quote((env.cwd ? *env.cwd : root_).string()) +
+                          " && exec env -u MRA_PLUGIN_PATH";
+    if (env.plugin_path) command += " MRA_PLUGIN_PATH=" + shell_quote(*env.plugin_path);
+    command += " " + shell_quote(MRA_BIN);
+    for (const std::string& a : args) command += " " + shell_quote(a);
+    command += " </dev/null >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string());
+    RunResult r;
+    r.command = command;
+    const int status = std::system(command.c_str());
+    if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
+    if (status != -1 && WIFSIGNALED(status)) {
+      r.crashed = true;
+      r.signal = WTERMSIG(status);
+    }
+    r.out = read_text(out);
+    r.err = read_text(err);
+    return r;
+  }
+
+ private:
+  fs::path root_;
+  unsigned runs_ = 0;
+};
+
+// ---- The world: a map, scenarios, experiments
+// ----------------------------------------------------
+
+constexpr int kSide = 64;
+
+// A 64x64 map with a wall (x = 32, y < 48) that forces detours, a short horizontal wall and a
+// block. Everything free is 8-connected without corner cutting.
+bool blocked_cell(int x, int y) {
+  return (x == 32 && y < 48) || (y == 16 && x >= 40 && x < 60) ||
+         (x >= 8 && x < 16 && y >= 40 && y < 44);
+}
+
+std::vector<std::string> map_rows() {
+  std::vector<std::string> rows;
+  for (int y = 0; y < kSide; ++y) {
+    std::string row;
+    for (int x = 0; x < kSide; ++x) row += blocked_cell(x, y) ? '@' : '.';
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string map_text(const std::vector<std::string>& rows, const std::string& type = "type octile",
+                     int height = -1, int width = -1) {
+  std::string text =
+      type + "\nheight " + std::to_string(height >= 0 ? height : static_cast<int>(rows.size())) +
+      "\nwidth " + std::to_string(width >= 0 ? width : static_cast<int>(rows[0].size())) +
+      "\nmap\n";
+  for (const std::string& row : rows) text += row + "\n";
+  return text;
+}
+
+// Optimal 8-connected cost (1 straight, sqrt 2 diagonal, no corner cutting) on the map above.
+double optimal_cost(int sx, int sy, int gx, int gy) {
+  const double kSqrt2 = std::sqrt(2.0);
+  auto free_at = [](int x, int y) {
+    return x >= 0 && y >= 0 && x < kSide && y < kSide && !blocked_cell(x, y);
+  };
+  std::vector<double> dist(kSide * kSide, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  dist[sy * kSide + sx] = 0;
+  open.push({0.0, sy * kSide + sx});
+  while (!open.empty()) {
+    auto [d, cell] = open.top();
+    open.pop();
+    if (d > dist[cell]) continue;
+    const int x = cell % kSide, y = cell / kSide;
+    if (x == gx && y == gy) return d;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || !free_at(x + dx, y + dy)) continue;
+        if (dx != 0 && dy != 0 && !(free_at(x + dx, y) && free_at(x, y + dy))) continue;
+        const double nd = d + (dx != 0 && dy != 0 ? kSqrt2 : 1.0);
+        const int next = (y + dy) * kSide + x + dx;
+        if (nd < dist[next]) {
+          dist[next] = nd;
+          open.push({nd, next});
+        }
+      }
+  }
+  return -1;
+}
+
+struct ScenRow {
+  int sx, sy, gx, gy;
+  double optimal;  // < 0: compute it
+};
+
+std::string scen_text(const std::vector<ScenRow>& rows, const std::string& map_name = "grid.map") {
+  std::ostringstream s;
+  s << "version 1\n";
+  s.precision(17);
+  for (const ScenRow& r : rows) {
+    double opt = r.optimal >= 0 ? r.optimal : optimal_cost(r.sx, r.sy, r.gx, r.gy);
+    s << 0 << '\t' << map_name << '\t' << kSide << '\t' << kSide << '\t' << r.sx << '\t' << r.sy
+      << '\t' << r.gx << '\t' << r.gy << '\t' << opt << "\n";
+  }
+  return s.str();
+}
+
+// An experiment file as sections that cases replace or edit.
+struct ExperimentYaml {
+  std::string head = "name: host_test\nseed: 1\ntime_limit: 5\n";
+  std::string domain =
+      "domain:\n"
+      "  plugin: grid2d\n"
+      "  config:\n"
+      "    map: grid.map\n"
+      "    resolutions: [1, 3, 9]\n";
+  std::string problems =
+      "problems:\n"
+      "  kind: random\n"
+      "  count: 3\n"
+      "  seed: 7\n";
+  std::string planners =
+      "planners:\n"
+      "  - {label: MRA, algorithm: mra, w1: 2, w2: 2, resolutions: [1, 3, 9]}\n"
+      "  - {label: WA, algorithm: wa, weight: 2}\n"
+      "  - {label: AStar, algorithm: astar}\n";
+  std::string tail;
+
+  std::string text() const { return head + domain + problems + planners + tail; }
+};
+
+const std::vector<std::string> kPlanners = {"MRA", "WA", "AStar"};
+constexpr size_t kProblems = 3;
+
+// A sandbox with grid.map and exp.yaml written, ready to run.
+struct World {
+  Sandbox sb;
+  ExperimentYaml yaml;
+  fs::path exp;  // the experiment file (absolute)
+  std::string text;
+
+  World() { sb.write("grid.map", map_text(map_rows())); }
+
+  // Writes the experiment (as `name`, default exp.yaml) and returns its path.
+  fs::path write(const std::string& name = "exp.yaml") {
+    text = yaml.text();
+    exp = sb.write(name, text);
+    return exp;
+  }
+  fs::path write_text(const std::string& yaml_text, const std::string& name = "exp.yaml") {
+    text = yaml_text;
+    exp = sb.write(name, text);
+    return exp;
+  }
+  RunResult run(std::vector<std::string> extra = {}, const RunEnv& env = {}) {
+    std::vector<std::string> args = {"run", exp.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return sb.mra(args, env);
+  }
+  int line(const std::string& needle) const { return line_of(text, needle); }
+  fs::path default_output() const { return sb.path("results/host_test"); }
+};
+
+// The bad-input contract. `needles` must all appear in the one error line.
+void require_input_error(const RunResult& r, const std::vector<std::string>& needles) {
+  INFO(r.describe());
+  CHECK_FALSE(r.crashed);
+  CHECK(r.code != 0);
+  CHECK(r.code != -1);
+  const std::vector<std::string> lines = split_lines(r.err);
+  REQUIRE(lines.size() == 1);
+  CHECK(r.err.back() == '\n');
+  const std::string& message = lines[0];
+  CHECK(starts_with(message, "mra: "));
+  for (const std::string& needle : needles) {
+    INFO("expected in the message: " << needle);
+    CHECK(contains(message, needle));
+  }
+  // Nothing ran: no per-trial progress lines and no summary on stdout.
+  CHECK_FALSE(contains(r.out, "problem "));
+  CHECK_FALSE(contains(r.out, "success"));
+}
+
+// require_input_error, and that the message points into `file` at some line, and that no trial
+// was recorded in the experiment's default output directory.
+void require_experiment_error(const World& w, const RunResult& r,
+                              const std::vector<std::string>& needles) {
+  require_input_error(r, needles);
+  INFO(r.describe());
+  CHECK(names_file_and_line(r.err, w.exp.string()));
+  CHECK_FALSE(fs::exists(w.default_output() / "trials.jsonl"));
+}
+
+// ---- Reading results
+// -----------------------------------------------------------------------------
+
+struct Trial {
+  std::string raw;
+  YAML::Node node;
+  std::string key() const {
+    return node["planner"].as<std::string>() + "#" + node["problem"].as<std::string>();
+  }
+};
+
+// Every line of trials.jsonl must be one JSON object with the trial fields.
+std::vector<Trial> read_trials(const fs::path& file) {
+  REQUIRE(fs::exists(file));
+  const std::string text = read_text(file);
+  REQUIRE_FALSE(text.empty());
+  CHECK(text.back() == '\n');
+  std::vector<Trial> trials;
+  const std::vector<std::string> lines = split_lines(text);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    INFO(file.string() << " line " << i + 1 << ": " << line);
+    REQUIRE_FALSE(line.empty());
+    REQUIRE(line.front() == '{');
+    REQUIRE(line.back() == '}');
+    YAML::Node node;
+    REQUIRE_NOTHROW(node = YAML::Load(line));
+    REQUIRE(node.IsMap());
+    for (const char* field : {"planner", "problem", "status", "time_s", "cost", "expansions",
+                              "generated", "path_states"}) {
+      INFO("field " << field);
+      REQUIRE(node[field]);
+    }
+    REQUIRE(node["expansions"].IsSequence());
+    trials.push_back({line, node});
+  }
+  return trials;
+}
+
+std::map<std::string, Trial> by_key(const std::vector<Trial>& trials) {
+  std::map<std::string, Trial> out;
+  for (const Trial& t : trials) {
+    INFO("duplicate trial " << t.key());
+    CHECK(out.emplace(t.key(), t).second);
+  }
+  return out;
+}
+
+void require_good_run(const RunResult& r) {
+  INFO(r.describe());
+  REQUIRE_FALSE(r.crashed);
+  REQUIRE(r.code == 0);
+}
+
+// Every (planner, problem) of the default experiment is recorded once and solved.
+void require_complete_trials(const fs::path& file) {
+  const std::vector<Trial> trials = read_trials(file);
+  REQUIRE(trials.size() == kPlanners.size() * kProblems);
+  const auto keyed = by_key(trials);
+  for (const std::string& planner : kPlanners)
+    for (size_t p = 0; p < kProblems; ++p) {
+      INFO(planner << " problem " << p);
+      CHECK(keyed.count(planner + "#" + std::to_string(p)) == 1);
+    }
+}
+
+}  // namespace
+
+// =================================================================================================
+// Experiment files
+// =================================================================================================
+
+TEST_CASE("experiment: unknown top-level key is named with its line", "[host][experiment]") {
+  World w;
+  w.yaml.planners.replace(0, std::string("planners:").size(), "planers:");
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("planers:")), "'planers'"});
+}
+
+TEST_CASE("experiment: unknown planner key is named with its line", "[host][experiment]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - label: WA\n"
+      "    algorithm: wa\n"
+      "    wieght: 2\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("wieght")), "wieght"});
+}
+
+TEST_CASE("experiment: missing planners", "[host][experiment]") {
+  World w;
+  w.yaml.planners.clear();
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"missing", "'planners'"});
+}
+
+TEST_CASE("experiment: missing domain.plugin", "[host][experiment]") {
+  World w;
+  w.yaml.domain =
+      "domain:\n"
+      "  config:\n"
+      "    map: grid.map\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"missing", "domain.plugin"});
+}
+
+TEST_CASE("experiment: time_limit that is not a number", "[host][experiment]") {
+  World w;
+  w.yaml.head = "name: host_test\nseed: 1\ntime_limit: abc\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("time_limit")), "time_limit", "abc"});
+}
+
+TEST_CASE("experiment: non-positive time_limit", "[host][experiment]") {
+  World w;
+  w.yaml.head = "name: host_test\nseed: 1\ntime_limit: 0\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("time_limit")), "time_limit"});
+}
+
+TEST_CASE("experiment: negative seed", "[host][experiment]") {
+  World w;
+  w.yaml.head = "name: host_test\nseed: -1\ntime_limit: 5\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("seed: -1")), "seed", "-1"});
+}
+
+TEST_CASE("experiment: planners that is not a list", "[host][experiment]") {
+  World w;
+  w.yaml.planners = "planners: 5\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("planners: 5")), "planners"});
+}
+
+TEST_CASE("experiment: w1 below 1", "[host][experiment]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - label: MRA\n"
+      "    algorithm: mra\n"
+      "    w1: 0.5\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("w1: 0.5")), "w1", "0.5"});
+}
+
+TEST_CASE("experiment: weight 0", "[host][experiment]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - label: WA\n"
+      "    algorithm: wa\n"
+      "    weight: 0\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("weight: 0")), "weight"});
+}
+
+TEST_CASE("experiment: duplicate planner labels", "[host][experiment]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: Same, algorithm: wa, weight: 2}\n"
+      "  - {label: Same, algorithm: astar}\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r,
+                           {at_line(w.exp, w.line("algorithm: astar")), "duplicate", "'Same'"});
+}
+
+TEST_CASE("experiment: unknown algorithm", "[host][experiment]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: X, algorithm: dijkstra}\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("dijkstra")), "'dijkstra'", "algorithm"});
+}
+
+TEST_CASE("experiment: planner resolution the domain does not have", "[host][experiment]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: AStar, algorithm: astar}\n"
+      "  - {label: Coarse, algorithm: wa_mr, weight: 2, resolutions: [1, 5]}\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("Coarse")), "'5'", "Coarse"});
+}
+
+TEST_CASE("experiment: invalid YAML syntax", "[host][experiment]") {
+  World w;
+  const std::string text =
+      "name: host_test\n"
+      "seed: 1\n"
+      "time_limit: 5\n"
+      "domain:\n"
+      "  plugin: grid2d\n"
+      "  config: {map: grid.map, resolutions: [1, 3]\n"
+      "problems: {kind: random, count: 3}\n"
+      "planners:\n"
+      "  - {label: AStar, algorithm: astar}\n";
+  w.write_text(text);
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"invalid YAML"});
+  // The unclosed flow mapping opens on line 6; the parser notices at the latest on line 7.
+  INFO(r.describe());
+  CHECK((contains(r.err, at_line(w.exp, 6)) || contains(r.err, at_line(w.exp, 7))));
+}
+
+TEST_CASE("experiment: a key given twice is refused", "[host][experiment]") {
+  // yaml-cpp accepts duplicate keys and keeps one value silently; an experiment that says both
+  // `seed: 1` and `seed: 2` is ambiguous and must be refused, naming the key.
+  World w;
+  w.yaml.head = "name: host_test\nseed: 1\ntime_limit: 5\nseed: 2\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("seed: 2")), "seed"});
+}
+
+TEST_CASE("experiment: reference that names no planner", "[host][experiment]") {
+  World w;
+  w.yaml.tail = "reference: Nobody\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("Nobody")), "'Nobody'"});
+}
+
+TEST_CASE("experiment: pictures of a problem that does not exist", "[host][experiment]") {
+  World w;
+  w.yaml.tail = "pictures:\n  planners: [MRA]\n  problems: [7]\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("problems: [7]")), "pictures", "7"});
+}
+
+TEST_CASE("experiment: missing experiment file", "[host][experiment]") {
+  Sandbox sb;
+  const fs::path missing = sb.path("nope.yaml");
+  RunResult r = sb.mra({"run", missing.string()});
+  require_input_error(r, {missing.string()});
+}
+
+// =================================================================================================
+// Domain configuration and maps
+// =================================================================================================
+
+TEST_CASE("domain: unknown key in domain.config is named", "[host][domain]") {
+  World w;
+  w.yaml.domain =
+      "domain:\n"
+      "  plugin: grid2d\n"
+      "  config:\n"
+      "    map: grid.map\n"
+      "    resolution: [1, 3]\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"'resolution'", "grid2d"});
+}
+
+TEST_CASE("domain: missing map file names the path", "[host][domain]") {
+  World w;
+  w.yaml.domain =
+      "domain:\n"
+      "  plugin: grid2d\n"
+      "  config:\n"
+      "    map: maps/absent.map\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {w.sb.path("maps/absent.map").string()});
+}
+
+namespace {
+// Writes `map` as bad.map, points the experiment at it and checks that the one error line names
+// the experiment (with a line), the map file and `needles`.
+void check_bad_map(const std::string& map, const std::vector<std::string>& needles) {
+  World w;
+  const fs::path bad = w.sb.write("bad.map", map);
+  w.yaml.domain =
+      "domain:\n"
+      "  plugin: grid2d\n"
+      "  config:\n"
+      "    map: bad.map\n";
+  w.write();
+  RunResult r = w.run();
+  std::vector<std::string> all = {"'" + bad.string() + "'"};
+  all.insert(all.end(), needles.begin(), needles.end());
+  require_experiment_error(w, r, all);
+}
+}  // namespace
+
+TEST_CASE("domain: map with a bad header", "[host][domain]") {
+  check_bad_map(map_text(map_rows(), "type octal"), {"line 1:", "type octile"});
+}
+
+TEST_CASE("domain: map with a bad width line", "[host][domain]") {
+  std::string text = map_text(map_rows());
+  text.replace(text.find("width 64"), 8, "width sixty");
+  check_bad_map(text, {"line 3:", "width"});
+}
+
+TEST_CASE("domain: map with a short row", "[host][domain]") {
+  std::vector<std::string> rows = map_rows();
+  rows[4].pop_back();  // row 5, file line 9
+  check_bad_map(map_text(rows), {"line 9:", "row 5", "63"});
+}
+
+TEST_CASE("domain: map with too few rows", "[host][domain]") {
+  std::vector<std::string> rows = map_rows();
+  rows.pop_back();
+  check_bad_map(map_text(rows, "type octile", 64, 64), {"line ", "64 rows", "63"});
+}
+
+TEST_CASE("domain: map with too many rows", "[host][domain]") {
+  std::vector<std::string> rows = map_rows();
+  rows.push_back(rows.back());  // a 65th row on file line 69
+  check_bad_map(map_text(rows, "type octile", 64, 64), {"line 69:", "64 rows", "65"});
+}
+
+TEST_CASE("domain: map with an unknown character", "[host][domain]") {
+  std::vector<std::string> rows = map_rows();
+  rows[2][6] = 'x';  // row 3 is file line 7; column 7
+  check_bad_map(map_text(rows), {"line 7", "column 7", "'x'"});
+}
+
+TEST_CASE("domain: bad resolutions value", "[host][domain]") {
+  World w;
+  w.yaml.domain =
+      "domain:\n"
+      "  plugin: grid2d\n"
+      "  config:\n"
+      "    map: grid.map\n"
+      "    resolutions: [1, 4]\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"resolutions", "4"});
+}
+
+// =================================================================================================
+// Problems
+// =================================================================================================
+
+namespace {
+void use_scenario(World& w, const std::string& scen_name = "grid.map.scen") {
+  w.yaml.problems =
+      "problems:\n"
+      "  kind: scenario\n"
+      "  file: " +
+      scen_name + "\n";
+}
+}  // namespace
+
+TEST_CASE("problems: scenario start on a blocked cell", "[host][problems]") {
+  World w;
+  const fs::path scen = w.sb.write(
+      "grid.map.scen", scen_text({{1, 1, 60, 60, -1}, {32, 5, 60, 60, 10.0}}));  // (32, 5): wall
+  use_scenario(w);
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r,
+                           {"'" + scen.string() + "'", "line 3", "start", "(32, 5)", "blocked"});
+}
+
+TEST_CASE("problems: scenario goal out of bounds", "[host][problems]") {
+  World w;
+  const fs::path scen = w.sb.write("grid.map.scen", scen_text({{1, 1, 70, 3, 10.0}}));
+  use_scenario(w);
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"'" + scen.string() + "'", "line 2", "goal", "(70, 3)"});
+}
+
+TEST_CASE("problems: missing scenario file names the path", "[host][problems]") {
+  World w;
+  use_scenario(w, "absent.scen");
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {w.sb.path("absent.scen").string()});
+}
+
+TEST_CASE("problems: unknown problems key", "[host][problems]") {
+  World w;
+  w.yaml.problems =
+      "problems:\n"
+      "  kind: random\n"
+      "  count: 3\n"
+      "  sead: 7\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"'sead'", "problems"});
+}
+
+TEST_CASE("problems: count 0", "[host][problems]") {
+  World w;
+  w.yaml.problems =
+      "problems:\n"
+      "  kind: random\n"
+      "  count: 0\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"count", "0"});
+}
+
+TEST_CASE("problems: unknown kind", "[host][problems]") {
+  World w;
+  w.yaml.problems =
+      "problems:\n"
+      "  kind: randum\n"
+      "  count: 3\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"kind", "'randum'"});
+}
+
+// =================================================================================================
+// Plugins
+// =================================================================================================
+
+namespace {
+void use_domain_plugin(World& w, const std::string& plugin) {
+  w.yaml.domain =
+      "domain:\n"
+      "  plugin: " +
+      plugin +
+      "\n"
+      "  config:\n"
+      "    map: grid.map\n";
+}
+}  // namespace
+
+TEST_CASE("plugins: unknown domain plugin id", "[host][plugins]") {
+  World w;
+  use_domain_plugin(w, "no_such_plugin");
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("no_such_plugin")), "'no_such_plugin'"});
+}
+
+TEST_CASE("plugins: domain plugin path that does not exist", "[host][plugins]") {
+  World w;
+  use_domain_plugin(w, "./missing.so");
+  w.write();
+  RunResult r = w.run();
+  // Relative plugin paths resolve against the experiment's directory.
+  require_experiment_error(
+      w, r, {at_line(w.exp, w.line("missing.so")), w.sb.path("missing.so").string()});
+}
+
+TEST_CASE("plugins: shared object without the entry symbol", "[host][plugins]") {
+  World w;
+  use_domain_plugin(w, MRA_FIXTURE_NO_ENTRY);
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r,
+                           {at_line(w.exp, w.line("fixture_no_entry")),
+                            fs::path(MRA_FIXTURE_NO_ENTRY).filename().string(), "mra_entry"});
+}
+
+TEST_CASE("plugins: ABI major version mismatch", "[host][plugins]") {
+  World w;
+  use_domain_plugin(w, MRA_FIXTURE_ABI_MAJOR);
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(
+      w, r,
+      {at_line(w.exp, w.line("fixture_abi_major")),
+       fs::path(MRA_FIXTURE_ABI_MAJOR).filename().string(), "ABI", "2.0", "1.0"});
+}
+
+TEST_CASE("plugins: domain create failure shows the plugin's message", "[host][plugins]") {
+  World w;
+  use_domain_plugin(w, MRA_FIXTURE_FAIL_CREATE);
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"fail_create fixture refuses config key 'map'"});
+}
+
+TEST_CASE("plugins: scheduler id that is a domain plugin", "[host][plugins]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: MRA, algorithm: mra, scheduler: grid2d}\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(
+      w, r, {at_line(w.exp, w.line("scheduler: grid2d")), "MRA", "grid2d", "domain", "scheduler"});
+}
+
+TEST_CASE("plugins: unknown scheduler id", "[host][plugins]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: MRA, algorithm: mra, scheduler: no_such_scheduler}\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(
+      w, r, {at_line(w.exp, w.line("no_such_scheduler")), "'no_such_scheduler'", "scheduler"});
+}
+
+TEST_CASE("plugins: bad scheduler_config key for round_robin", "[host][plugins]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - label: MRA\n"
+      "    algorithm: mra\n"
+      "    scheduler: round_robin\n"
+      "    scheduler_config: {bogus_key: 1}\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {"'bogus_key'", "MRA"});
+}
+
+TEST_CASE("plugins: scheduler keys on a planner that is not mra", "[host][plugins]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: WA, algorithm: wa, scheduler: round_robin}\n";
+  w.write();
+  RunResult r = w.run();
+  require_experiment_error(w, r, {at_line(w.exp, w.line("scheduler: round_robin")), "scheduler"});
+}
+
+TEST_CASE("plugins: mra plugins lists the bundled plugins", "[host][plugins]") {
+  Sandbox sb;
+  RunResult r = sb.mra({"plugins"});
+  INFO(r.describe());
+  REQUIRE_FALSE(r.crashed);
+  REQUIRE(r.code == 0);
+  std::map<std::string, std::vector<std::string>> rows;
+  for (const std::string& line : split_lines(r.out)) {
+    std::istringstream in(line);
+    std::vector<std::string> fields{std::istream_iterator<std::string>(in),
+                                    std::istream_iterator<std::string>()};
+    if (!fields.empty()) rows[fields[0]] = fields;
+  }
+  REQUIRE(rows.count("grid2d"));
+  REQUIRE(rows.count("round_robin"));
+  const std::vector<std::string>& grid = rows["grid2d"];
+  const std::vector<std::string>& rr = rows["round_robin"];
+  REQUIRE(grid.size() == 5);
+  REQUIRE(rr.size() == 5);
+  CHECK(grid[1] == "domain");
+  CHECK(rr[1] == "scheduler");
+  CHECK(grid[2] == "0.1.0");
+  CHECK(rr[2] == "0.1.0");
+  CHECK(grid[3] == "1.0");
+  CHECK(rr[3] == "1.0");
+  CHECK(fs::equivalent(grid[4], MRA_GRID2D_PLUGIN));
+  CHECK(fs::equivalent(rr[4], MRA_ROUND_ROBIN_PLUGIN));
+}
+
+TEST_CASE("plugins: MRA_PLUGIN_PATH adds a directory", "[host][plugins]") {
+  World w;
+  const fs::path dir = w.sb.path("extra plugins");  // a space, to check quoting nowhere breaks
+  fs::create_directories(dir);
+  fs::copy_file(MRA_FIXTURE_FAIL_CREATE, dir / "fail_create.so");
+  fs::copy_file(MRA_FIXTURE_NO_ENTRY, dir / "no_entry.so");
+  fs::copy_file(MRA_FIXTURE_ABI_MAJOR, dir / "abi_major.so");
+  RunEnv env;
+  env.plugin_path = dir.string();
+
+  SECTION("mra plugins lists the good plugin and reports the bad ones") {
+    RunResult r = w.sb.mra({"plugins", "--verbose"}, env);
+    INFO(r.describe());
+    REQUIRE_FALSE(r.crashed);
+    REQUIRE(r.code == 0);
+    bool listed = false;
+    for (const std::string& line : split_lines(r.out))
+      if (starts_with(line, "test.fail_create ")) {
+        listed = true;
+        CHECK(contains(line, "domain"));
+        CHECK(contains(line, "9.8.7"));
+        CHECK(contains(line, " 1.0 "));
+        CHECK(contains(line, (dir / "fail_create.so").string()));
+      }
+    CHECK(listed);
+    CHECK(contains(r.out, "grid2d"));  // the bundled directory is still searched
+    CHECK(contains(r.out, "searched: " + dir.string()));
+    const std::vector<std::string> err = split_lines(r.err);
+    CHECK(err.size() == 2);
+    for (const std::string& line : err) CHECK(starts_with(line, "mra: "));
+    CHECK(contains(r.err, (dir / "no_entry.so").string()));
+    CHECK(contains(r.err, "mra_entry"));
+    CHECK(contains(r.err, (dir / "abi_major.so").string()));
+    CHECK(contains(r.err, "ABI"));
+  }
+
+  SECTION("an experiment finds a plugin there by id") {
+    use_domain_plugin(w, "test.fail_create");
+    w.write();
+    RunResult r = w.run({}, env);
+    require_experiment_error(w, r, {"fail_create fixture refuses config key 'map'"});
+    // Without the variable, the id is unknown.
+    RunResult without = w.run();
+    require_experiment_error(w, without, {"'test.fail_create'"});
+  }
+}
+
+// =================================================================================================
+// Command line
+// =================================================================================================
+
+TEST_CASE("cli: --version", "[host][cli]") {
+  Sandbox sb;
+  RunResult r = sb.mra({"--version"});
+  INFO(r.describe());
+  REQUIRE_FALSE(r.crashed);
+  CHECK(r.code == 0);
+  CHECK(r.out == std::string("mra ") + MRA_EXPECTED_VERSION + " (plugin ABI 1.0)\n");
+  CHECK(r.err.empty());
+}
+
+TEST_CASE("cli: unknown command gives usage", "[host][cli]") {
+  Sandbox sb;
+  RunResult r = sb.mra({"bogus"});
+  INFO(r.describe());
+  REQUIRE_FALSE(r.crashed);
+  CHECK(r.code != 0);
+  CHECK(starts_with(r.err, "mra: "));
+  CHECK(contains(r.err, "'bogus'"));
+  CHECK(contains(r.err + r.out, "usage: mra"));
+}
+
+TEST_CASE("cli: no arguments gives usage and fails", "[host][cli]") {
+  Sandbox sb;
+  RunResult r = sb.mra({});
+  INFO(r.describe());
+  REQUIRE_FALSE(r.crashed);
+  CHECK(r.code != 0);
+  CHECK(contains(r.err + r.out, "usage: mra"));
+}
+
+TEST_CASE("cli: --help succeeds", "[host][cli]") {
+  Sandbox sb;
+  RunResult r = sb.mra({"--help"});
+  INFO(r.describe());
+  REQUIRE_FALSE(r.crashed);
+  CHECK(r.code == 0);
+  CHECK(contains(r.out, "usage: mra"));
+}
+
+TEST_CASE("cli: run without an experiment", "[host][cli]") {
+  Sandbox sb;
+  RunResult r = sb.mra({"run"});
+  require_input_error(r, {"EXPERIMENT.yaml"});
+}
+
+TEST_CASE("cli: run with an unknown option", "[host][cli]") {
+  World w;
+  w.write();
+  RunResult r = w.run({"--frobnicate"});
+  require_input_error(r, {"--frobnicate"});
+  CHECK_FALSE(fs::exists(w.default_output()));
+}
+
+// =================================================================================================
+// Good runs
+// =================================================================================================
+
+TEST_CASE("run: trials, summary.csv and the summary table", "[host][run]") {
+  World w;
+  w.write();
+  RunResult r = w.run();
+  require_good_run(r);
+  INFO(r.describe());
+  CHECK(r.err.empty());
+
+  const fs::path out = w.default_output();
+  const std::vector<Trial> trials = read_trials(out / "trials.jsonl");
+  REQUIRE(trials.size() == kPlanners.size() * kProblems);
+  const auto keyed = by_key(trials);
+  for (size_t p = 0; p < kProblems; ++p) {
+    std::map<std::string, YAML::Node> row;
+    for (const std::string& planner : kPlanners) {
+      const std::string key = planner + "#" + std::to_string(p);
+      INFO(key);
+      REQUIRE(keyed.count(key));
+      const YAML::Node& n = keyed.at(key).node;
+      CHECK(n["status"].as<std::string>() == "solved");
+      CHECK(n["time_s"].as<double>() >= 0);
+      CHECK(n["cost"].as<double>() > 0);
+      CHECK(n["expansions"].size() >= 1);
+      CHECK(n["generated"].as<uint64_t>() > 0);
+      CHECK(n["path_states"].as<uint64_t>() >= 2);
+      row[planner] = n;
+    }
+    // Same problem for every planner, and the costs respect the suboptimality bounds.
+    const double astar = row["AStar"]["cost"].as<double>();
+    CHECK(row["MRA"]["start"].as<std::string>() == row["AStar"]["start"].as<std::string>());
+    CHECK(row["WA"]["goal"].as<std::string>() == row["AStar"]["goal"].as<std::string>());
+    CHECK(row["WA"]["cost"].as<double>() >= astar - 1e-9);
+    CHECK(row["WA"]["cost"].as<double>() <= 2 * astar + 1e-9);
+    CHECK(row["MRA"]["cost"].as<double>() >= astar - 1e-9);
+    CHECK(row["MRA"]["cost"].as<double>() <= 4 * astar + 1e-9);
+  }
+
+  const std::vector<std::string> csv = split_lines(read_text(out / "summary.csv"));
+  REQUIRE(csv.size() == 1 + kPlanners.size());
+  CHECK(starts_with(csv[0], "planner,"));
+  for (size_t i = 0; i < kPlanners.size(); ++i) {
+    INFO(csv[i + 1]);
+    CHECK(starts_with(csv[i + 1], kPlanners[i] + ",3,3,"));
+  }
+
+  // The table: a header and one row per planner, each with a 100% success rate.
+  const std::vector<std::string> lines = split_lines(r.out);
+  auto header = std::find_if(lines.begin(), lines.end(), [](const std::string& l) {
+    return starts_with(l, "planner") && contains(l, "success");
+  });
+  REQUIRE(header != lines.end());
+  for (size_t i = 0; i < kPlanners.size(); ++i) {
+    REQUIRE(header + 1 + i < lines.end());
+    const std::string& line = *(header + 1 + i);
+    INFO(line);
+    CHECK(starts_with(line, kPlanners[i] + " "));
+    CHECK(contains(line, "100.0%"));
+  }
+}
+
+TEST_CASE("run: --quiet prints only the summary", "[host][run]") {
+  World w;
+  w.write();
+  RunResult r = w.run({"--quiet"});
+  require_good_run(r);
+  INFO(r.describe());
+  CHECK_FALSE(contains(r.out, "problem   0"));
+  CHECK(contains(r.out, "success"));
+  require_complete_trials(w.default_output() / "trials.jsonl");
+}
+
+TEST_CASE("run: the same seed gives the same trials and another seed other problems",
+          "[host][run]") {
+  World w;
+  w.write();
+  RunResult a = w.run({"--output", w.sb.path("a").string()});
+  RunResult b = w.run({"--output", w.sb.path("b").string()});
+  require_good_run(a);
+  require_good_run(b);
+  const auto ta = by_key(read_trials(w.sb.path("a/trials.jsonl")));
+  const auto tb = by_key(read_trials(w.sb.path("b/trials.jsonl")));
+  REQUIRE(ta.size() == kPlanners.size() * kProblems);
+  REQUIRE(tb.size() == ta.size());
+  for (const auto& [key, trial] : ta) {
+    INFO(key);
+    REQUIRE(tb.count(key));
+    const YAML::Node& x = trial.node;
+    const YAML::Node& y = tb.at(key).node;
+    CHECK(x["start"].as<std::string>() == y["start"].as<std::string>());
+    CHECK(x["goal"].as<std::string>() == y["goal"].as<std::string>());
+    CHECK(x["status"].as<std::string>() == y["status"].as<std::string>());
+    CHECK(x["cost"].as<std::string>() == y["cost"].as<std::string>());
+    CHECK(x["total_expansions"].as<std::string>() == y["total_expansions"].as<std::string>());
+    CHECK(x["generated"].as<std::string>() == y["generated"].as<std::string>());
+    CHECK(x["path_states"].as<std::string>() == y["path_states"].as<std::string>());
+    std::vector<uint64_t> ex, ey;
+    for (const auto& e : x["expansions"]) ex.push_back(e.as<uint64_t>());
+    for (const auto& e : y["expansions"]) ey.push_back(e.as<uint64_t>());
+    CHECK(ex == ey);
+  }
+
+  // Another problems seed draws other problems.
+  w.yaml.problems =
+      "problems:\n"
+      "  kind: random\n"
+      "  count: 3\n"
+      "  seed: 8\n";
+  w.write();
+  RunResult c = w.run({"--output", w.sb.path("c").string()});
+  require_good_run(c);
+  const auto tc = by_key(read_trials(w.sb.path("c/trials.jsonl")));
+  std::set<std::string> problems_a, problems_c;
+  for (const auto& [key, trial] : ta)
+    problems_a.insert(trial.node["start"].as<std::string>() + trial.node["goal"].as<std::string>());
+  for (const auto& [key, trial] : tc)
+    problems_c.insert(trial.node["start"].as<std::string>() + trial.node["goal"].as<std::string>());
+  CHECK(problems_a.size() == kProblems);
+  CHECK(problems_c.size() == kProblems);
+  CHECK(problems_a != problems_c);
+}
+
+TEST_CASE("run: --output overrides the experiment's output", "[host][run]") {
+  World w;
+  w.yaml.head = "name: host_test\nseed: 1\ntime_limit: 5\noutput: from_yaml\n";
+  w.write();
+
+  SECTION("the experiment's output is relative to its file") {
+    RunResult r = w.run();
+    require_good_run(r);
+    require_complete_trials(w.sb.path("from_yaml/trials.jsonl"));
+  }
+  SECTION("an absolute --output") {
+    RunResult r = w.run({"--output", w.sb.path("override").string()});
+    require_good_run(r);
+    require_complete_trials(w.sb.path("override/trials.jsonl"));
+    CHECK(fs::exists(w.sb.path("override/summary.csv")));
+    CHECK_FALSE(fs::exists(w.sb.path("from_yaml")));
+  }
+  SECTION("a relative --output is relative to the working directory") {
+    fs::create_directories(w.sb.path("cwd"));
+    RunEnv env;
+    env.cwd = w.sb.path("cwd");
+    RunResult r = w.run({"--output", "rel_out"}, env);
+    require_good_run(r);
+    require_complete_trials(w.sb.path("cwd/rel_out/trials.jsonl"));
+    CHECK_FALSE(fs::exists(w.sb.path("from_yaml")));
+  }
+}
+
+TEST_CASE("run: relative paths in the experiment resolve against its directory", "[host][run]") {
+  Sandbox sb;
+  sb.write("project/maps/grid.map", map_text(map_rows()));
+  sb.write("project/scens/grid.map.scen",
+           scen_text({{1, 1, 60, 60, -1}, {5, 60, 60, 5, -1}, {40, 10, 20, 10, -1}}));
+  ExperimentYaml y;
+  y.head = "name: host_test\nseed: 1\ntime_limit: 5\noutput: results/rel\n";
+  y.domain =
+      "domain:\n"
+      "  plugin: grid2d\n"
+      "  config:\n"
+      "    map: maps/grid.map\n"
+      "    resolutions: [1, 3, 9]\n";
+  y.problems =
+      "problems:\n"
+      "  kind: scenario\n"
+      "  file: scens/grid.map.scen\n";
+  sb.write("project/exp.yaml", y.text());
+  fs::create_directories(sb.path("elsewhere"));
+  RunEnv env;
+  env.cwd = sb.path("elsewhere");
+  RunResult r = sb.mra({"run", "../project/exp.yaml"}, env);
+  require_good_run(r);
+  require_complete_trials(sb.path("project/results/rel/trials.jsonl"));
+  CHECK(fs::exists(sb.path("project/results/rel/summary.csv")));
+  CHECK_FALSE(fs::exists(sb.path("elsewhere/results")));
+}
+
+TEST_CASE("run: scenario problems carry their optimum and astar reaches it", "[host][run]") {
+  World w;
+  const std::vector<ScenRow> rows = {{1, 1, 60, 60, -1}, {5, 60, 60, 5, -1}, {40, 10, 20, 10, -1}};
+  w.sb.write("grid.map.scen", scen_text(rows));
+  use_scenario(w);
+  w.write();
+  RunResult r = w.run();
+  require_good_run(r);
+  const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
+  REQUIRE(trials.size() == kPlanners.size() * rows.size());
+  for (size_t p = 0; p < rows.size(); ++p) {
+    const double optimum = optimal_cost(rows[p].sx, rows[p].sy, rows[p].gx, rows[p].gy);
+    INFO("problem " << p << " optimum " << optimum);
+    REQUIRE(optimum > 0);
+    const YAML::Node& astar = trials.at("AStar#" + std::to_string(p)).node;
+    CHECK(astar["start"].as<std::string>() ==
+          "(" + std::to_string(rows[p].sx) + ", " + std::to_string(rows[p].sy) + ")");
+    CHECK(astar["reference_cost"].as<double>() == Approx(optimum).epsilon(1e-12));
+    CHECK(astar["cost"].as<double>() == Approx(optimum).epsilon(1e-9));
+    for (const std::string planner : {"MRA", "WA"}) {
+      const double cost = trials.at(planner + "#" + std::to_string(p)).node["cost"].as<double>();
+      CHECK(cost >= optimum - 1e-9);
+      CHECK(cost <= 4 * optimum + 1e-9);
+    }
+  }
+}
+
+TEST_CASE("run: pictures are PNG files", "[host][run]") {
+  World w;
+  w.yaml.tail = "pictures:\n  planners: [MRA, WA]\n  problems: [0, 2]\n";
+  w.write();
+  RunResult r = w.run();
+  require_good_run(r);
+  INFO(r.describe());
+  CHECK_FALSE(contains(r.out, "warning"));
+  const fs::path dir = w.default_output() / "pictures";
+  const std::string signature = "\x89PNG\r\n\x1a\n";
+  std::set<std::string> names;
+  for (const auto& item : fs::directory_iterator(dir)) names.insert(item.path().filename());
+  CHECK(names == std::set<std::string>{"MRA-problem0.png", "MRA-problem2.png", "WA-problem0.png",
+                                       "WA-problem2.png"});
+  for (const std::string& name : names) {
+    INFO(name);
+    const std::string bytes = read_text(dir / name);
+    CHECK(bytes.size() > 64);
+    CHECK(bytes.compare(0, signature.size(), signature) == 0);
+  }
+}
+
+TEST_CASE("run: astar matches the published optimum on a shared Moving AI scenario",
+          "[host][run][shared]") {
+  const fs::path map = fs::path(MRA_SHARED_DATA_DIR) / "movingai/sc1/Aftershock.map";
+  const fs::path scen = fs::path(MRA_SHARED_DATA_DIR) / "movingai/sc1/Aftershock.map.scen";
+  if (!fs::exists(map) || !fs::exists(scen)) {
+    WARN("skipped: " << map << " is absent");
+    return;
+  }
+  World w;
+  w.yaml.domain = "domain:\n  plugin: grid2d\n  config:\n    map: " + map.string() +
+                  "\n    resolutions: [1, 3, 9]\n";
+  w.yaml.problems =
+      "problems:\n  kind: scenario\n  file: " + scen.string() + "\n  first: 40\n  count: 3\n";
+  w.write();
+  RunResult r = w.run();
+  require_good_run(r);
+  const auto trials = read_trials(w.default_output() / "trials.jsonl");
+  REQUIRE(trials.size() == kPlanners.size() * 3);
+  for (const Trial& t : trials) {
+    INFO(t.raw);
+    CHECK(t.node["status"].as<std::string>() == "solved");
+    const double reference = t.node["reference_cost"].as<double>();
+    const double cost = t.node["cost"].as<double>();
+    if (t.node["planner"].as<std::string>() == "AStar")
+      CHECK(std::abs(cost - reference) <= 1e-5 * reference);
+    else
+      CHECK(cost >= reference * (1 - 1e-5));
+  }
+}
+
+// =================================================================================================
+// Results are never lost
+// =================================================================================================
+
+TEST_CASE("results: an existing campaign is never overwritten or corrupted", "[host][results]") {
+  World w;
+  w.write();
+  const fs::path out = w.sb.path("campaign");
+  const fs::path trials = out / "trials.jsonl";
+  RunResult first = w.run({"--output", out.string()});
+  require_good_run(first);
+  require_complete_trials(trials);
+  const std::string original = read_text(trials);
+  const std::string original_summary = read_text(out / "summary.csv");
+
+  SECTION("a rerun without --resume is refused") {
+    RunResult r = w.run({"--output", out.string()});
+    require_input_error(r, {trials.string(), "--resume"});
+    CHECK(read_text(trials) == original);
+    CHECK(read_text(out / "summary.csv") == original_summary);
+  }
+
+  SECTION("a bad experiment with the same output leaves it alone") {
+    World bad;
+    bad.yaml.head = "name: host_test\nseed: 1\ntime_limit: abc\n";
+    bad.write();
+    RunResult r = bad.run({"--output", out.string()});
+    require_input_error(r, {"time_limit"});
+    CHECK(read_text(trials) == original);
+    RunResult resumed = bad.run({"--output", out.string(), "--resume"});
+    require_input_error(resumed, {"time_limit"});
+    CHECK(read_text(trials) == original);
+  }
+
+  SECTION("a resumed experiment that fails in its domain leaves it alone") {
+    World bad;
+    bad.yaml.domain = "domain:\n  plugin: grid2d\n  config:\n    map: absent.map\n";
+    bad.write();
+    RunResult r = bad.run({"--output", out.string(), "--resume"});
+    require_input_error(r, {"absent.map"});
+    CHECK(read_text(trials) == original);
+    CHECK(read_text(out / "summary.csv") == original_summary);
+  }
+
+  SECTION("--resume skips every recorded trial") {
+    RunResult r = w.run({"--output", out.string(), "--resume"});
+    require_good_run(r);
+    INFO(r.describe());
+    CHECK(contains(r.out, "skipped " + std::to_string(kPlanners.size() * kProblems)));
+    CHECK_FALSE(contains(r.out, "warning"));
+    CHECK(read_text(trials) == original);
+    // The summary still covers all trials.
+    const std::vector<std::string> csv = split_lines(read_text(out / "summary.csv"));
+    REQUIRE(csv.size() == 1 + kPlanners.size());
+    for (size_t i = 0; i < kPlanners.size(); ++i)
+      CHECK(starts_with(csv[i + 1], kPlanners[i] + ",3,3,"));
+  }
+
+  SECTION("a torn last record is re-run on --resume and nothing else changes") {
+    std::vector<std::string> lines = split_lines(original);
+    const std::string last = lines.back();
+    const YAML::Node last_node = YAML::Load(last);
+    const std::string torn_key =
+        last_node["planner"].as<std::string>() + "#" + last_node["problem"].as<std::string>();
+    lines.pop_back();
+    std::string torn;
+    for (const std::string& line : lines) torn += line + "\n";
+    torn += last.substr(0, last.size() / 2);  // a crash mid-write: no closing brace, no newline
+    write_text(trials, torn);
+
+    RunResult r = w.run({"--output", out.string(), "--resume"});
+    require_good_run(r);
+    {
+      INFO(r.describe());
+      CHECK(contains(r.out, "warning"));
+      CHECK(contains(r.out, trials.string()));
+      CHECK(contains(r.out, "skipped " + std::to_string(kPlanners.size() * kProblems - 1)));
+    }
+
+    // The records before the torn one are untouched, byte for byte.
+    const std::vector<std::string> after_lines = split_lines(read_text(trials));
+    REQUIRE(after_lines.size() >= lines.size());
+    for (size_t i = 0; i < lines.size(); ++i) {
+      INFO("line " << i + 1);
+      CHECK(after_lines[i] == lines[i]);
+    }
+    // Every line is a whole record (the torn fragment is gone) and the torn trial is recorded
+    // exactly once, re-run.
+    size_t records = 0, torn_records = 0;
+    for (size_t i = 0; i < after_lines.size(); ++i) {
+      const std::string& line = after_lines[i];
+      INFO(trials.string() << " line " << i + 1 << ": " << line);
+      YAML::Node node;
+      bool parsed = !line.empty() && line.front() == '{' && line.back() == '}';
+      if (parsed) {
+        try {
+          node = YAML::Load(line);
+          parsed = node.IsMap() && node["planner"] && node["problem"] && node["status"];
+        } catch (const YAML::Exception&) {
+          parsed = false;
+        }
+      }
+      CHECK(parsed);
+      if (!parsed) continue;
+      ++records;
+      if (node["planner"].as<std::string>() + "#" + node["problem"].as<std::string>() == torn_key)
+        ++torn_records;
+    }
+    CHECK(after_lines.size() == kPlanners.size() * kProblems);
+    CHECK(records == kPlanners.size() * kProblems);
+    CHECK(torn_records == 1);
+
+    // And the campaign can be resumed again.
+    RunResult again = w.run({"--output", out.string(), "--resume"});
+    INFO(again.describe());
+    CHECK_FALSE(again.crashed);
+    CHECK(again.code == 0);
+    CHECK(again.err.empty());
+    CHECK(contains(again.out, "skipped " + std::to_string(kPlanners.size() * kProblems)));
+  }
+
+  SECTION("a corrupt record in the middle is refused, not dropped") {
+    std::vector<std::string> lines = split_lines(original);
+    lines[1] = "this is not a trial";
+    std::string corrupt;
+    for (const std::string& line : lines) corrupt += line + "\n";
+    write_text(trials, corrupt);
+    RunResult r = w.run({"--output", out.string(), "--resume"});
+    require_input_error(r, {trials.string() + ":2:"});
+    CHECK(read_text(trials) == corrupt);
+  }
+}
