@@ -9,12 +9,24 @@ regenerate them with
     python3 ../../scripts/make_quickstart_map.py --kind narrow_passage --out narrow_passage.map
 
 Kinds:
-  quickstart      A StarCraft-like map in the spirit of the MRA* paper's test maps (Fig. 1 and
-                  Fig. 3): large open regions with scattered obstacles, joined only by narrow
-                  passages 1-5 cells wide (too narrow for 7x7 and 21x21 coarse cells), plus
-                  partition walls with narrow gaps, U-shaped traps and dead-end corridors that are
-                  local minima for a greedy search. The border is blocked and the free space is one
-                  4-connected component.
+  quickstart      A map in the spirit of the MRA* paper's test maps (Fig. 1 and Fig. 3): big open
+                  spaces where coarse searches get through quickly, concave obstacles that are
+                  local minima for a greedy search at resolution 1, and narrow passages that only
+                  resolution 1 can use. A jittered 3x3 grid of large rooms (about 250-300 cells
+                  across) separated by walls 28-52 thick. Every pair of neighbouring rooms is
+                  joined by a straight passage 48-95 cells wide (mostly 63 or more, so at least
+                  two whole aligned 21x21 cells fit through). One corner room holds a vault,
+                  about 220x220 cells, walled off on the two sides facing the map centre and
+                  entered only through four narrow doors (1-5 cells wide, with a jog), so the 7-
+                  and 21-cell spaces cannot reach it: a planner on those alone fails on the
+                  problems with one end inside. Most other rooms hold a U-shaped trap, roughly
+                  90-220 cells across and 90-180 deep with walls 7-14 thick (some with lips
+                  narrowing the mouth), opening toward the map centre, with at least 50 free cells
+                  around it. Obstacles are clustered: bites out of the room edges, clusters of
+                  boulders and buildings, the odd ridge; they keep clear of the passages, the
+                  doors and the ring around each trap. The border is blocked, the free space is
+                  one 4-connected component (small pockets are filled), and the generator logs
+                  the components of the 7- and 21-cell spaces.
   narrow_passage  Two empty rooms joined only by one zig-zag corridor 3 cells wide. No straight run
                   of more than 7 collinear free cells crosses the corridor, so a planner whose
                   coarse moves span 7 or 21 cells cannot get through (whether it checks whole cells
@@ -167,58 +179,86 @@ class Region:
     def __init__(self, col, row, x0, y0, x1, y1):
         self.col, self.row = col, row
         self.x0, self.y0, self.x1, self.y1 = x0, y0, x1, y1
+        self.base = None  # the room's solid base rectangle, always free before obstacles
 
     @property
     def box(self):
         return (self.x0, self.y0, self.x1, self.y1)
 
 
+def coarse_components(grid, k):
+    """Sizes of the connected components of the resolution-k space under the grid2d rule: a
+    state is the centre of a wholly free k x k cell aligned at the origin; moves go to the 8
+    neighbouring cells, a diagonal needing both side cells too."""
+    w, h = grid.w, grid.h
+    cw, ch = w // k, h // k
+    free = bytearray(cw * ch)
+    for cy in range(ch):
+        rows = [grid.cells[(cy * k + t) * w:(cy * k + t) * w + cw * k] for t in range(k)]
+        for cx in range(cw):
+            free[cy * cw + cx] = all(BLOCKED not in r[cx * k:(cx + 1) * k] for r in rows)
+    seen = bytearray(cw * ch)
+    sizes = []
+    for start in range(cw * ch):
+        if not free[start] or seen[start]:
+            continue
+        seen[start] = 1
+        stack, n = [start], 0
+        while stack:
+            i = stack.pop()
+            n += 1
+            x, y = i % cw, i // cw
+            for dx in (-1, 0, 1):
+                for dy in (-1, 0, 1):
+                    nx, ny = x + dx, y + dy
+                    if (dx or dy) and 0 <= nx < cw and 0 <= ny < ch:
+                        j = ny * cw + nx
+                        if free[j] and not seen[j] and (
+                                not (dx and dy) or (free[y * cw + nx] and free[ny * cw + x])):
+                            seen[j] = 1
+                            stack.append(j)
+        sizes.append(n)
+    return sorted(sizes, reverse=True)
+
+
 def make_quickstart(width, height, seed, log):
     rng = random.Random(seed)
     grid = Grid(width, height, BLOCKED)
-    reserved = Grid(width, height, 0)  # 1 where obstacles must not go (corridor mouths)
+    reserved = Grid(width, height, 0)  # 1 where obstacles must not go (passages, traps)
 
     # Layout: a jittered grid of regions about 340 cells apart (3x3 on a 1024 map). Walls between
-    # regions are 24-56 cells thick.
+    # regions are 28-52 cells thick.
     cols = max(2, round(width / 340))
     rows = max(2, round(height / 340))
-    xs = [0] + [round(i * width / cols + rng.uniform(-0.15, 0.15) * width / cols)
+    xs = [0] + [round(i * width / cols + rng.uniform(-0.1, 0.1) * width / cols)
                 for i in range(1, cols)] + [width]
-    ys = [0] + [round(j * height / rows + rng.uniform(-0.15, 0.15) * height / rows)
+    ys = [0] + [round(j * height / rows + rng.uniform(-0.1, 0.1) * height / rows)
                 for j in range(1, rows)] + [height]
     regions = {}
     for j in range(rows):
         for i in range(cols):
-            m = [rng.randint(12, 28) for _ in range(4)]  # left, top, right, bottom
+            m = [rng.randint(14, 26) for _ in range(4)]  # left, top, right, bottom
             regions[(i, j)] = Region(i, j, xs[i] + m[0], ys[j] + m[1], xs[i + 1] - m[2],
                                      ys[j + 1] - m[3])
 
-    # Rooms: a large base shape plus overlapping lobes, each lobe centred on an existing room
-    # cell so that the room stays connected.
+    # Rooms: big open spaces. A solid base rectangle covering most of the box, plus a few lobes
+    # (each centred inside the base) that reach into the rest of the box and roughen the outline.
     for reg in regions.values():
-        bw, bh = reg.x1 - reg.x0, reg.y1 - reg.y0
-        cx, cy = reg.x0 + bw / 2, reg.y0 + bh / 2
-        if rng.random() < 0.5:
-            grid.fill_ellipse(cx, cy, bw * rng.uniform(0.35, 0.5), bh * rng.uniform(0.35, 0.5),
-                              FREE, reg.box)
-        else:
-            rw, rh = bw * rng.uniform(0.55, 0.85), bh * rng.uniform(0.55, 0.85)
-            grid.fill_rect(int(cx - rw / 2), int(cy - rh / 2), int(cx + rw / 2), int(cy + rh / 2),
-                           FREE, reg.box)
-        for _ in range(rng.randint(3, 6)):
-            while True:
-                px, py = rng.randrange(reg.x0, reg.x1), rng.randrange(reg.y0, reg.y1)
-                if grid.get(px, py) == FREE:
-                    break
-            sw, sh = bw * rng.uniform(0.15, 0.4), bh * rng.uniform(0.15, 0.4)
+        s = [rng.randint(0, 20) for _ in range(4)]
+        reg.base = (reg.x0 + s[0], reg.y0 + s[1], reg.x1 - s[2], reg.y1 - s[3])
+        grid.fill_rect(*reg.base, FREE)
+        bx0, by0, bx1, by1 = reg.base
+        for _ in range(rng.randint(2, 4)):
+            px, py = rng.randrange(bx0, bx1), rng.randrange(by0, by1)
+            sw, sh = (bx1 - bx0) * rng.uniform(0.1, 0.3), (by1 - by0) * rng.uniform(0.1, 0.3)
             if rng.random() < 0.5:
                 grid.fill_ellipse(px, py, sw, sh, FREE, reg.box)
             else:
                 grid.fill_rect(int(px - sw), int(py - sh), int(px + sw), int(py + sh), FREE,
                                reg.box)
 
-    # Room extents, before obstacles: per row the first/last free x, per column the first/last
-    # free y, inside the region's box.
+    # Room extents: per row the first/last free x, per column the first/last free y, inside the
+    # region's box.
     for reg in regions.values():
         reg.row_span = {}
         for y in range(reg.y0, reg.y1):
@@ -233,8 +273,11 @@ def make_quickstart(width, height, seed, log):
             if first >= 0:
                 reg.col_span[x] = (reg.y0 + first, reg.y0 + col.rfind(FREE))
 
-    # Passages between neighbouring regions: a random spanning tree plus a few extra edges for
-    # alternative routes. Every passage is 1-5 cells wide, most are 1-3.
+    # Passages: every pair of neighbouring regions is joined by a straight wide passage, so the
+    # coarse spaces connect all the rooms. (Narrow passages between rooms were tried: where one
+    # is a shortcut, the coarse path is so much longer than the fine one that MRA*'s anchor, not
+    # its coarse queues, bounds the search, and MRA* loses to WA-High there. The narrow
+    # passages are the vault's doors instead; see below.)
     edges = []
     for j in range(rows):
         for i in range(cols):
@@ -243,26 +286,9 @@ def make_quickstart(width, height, seed, log):
             if j + 1 < rows:
                 edges.append(((i, j), (i, j + 1)))
     rng.shuffle(edges)
-    parent = {k: k for k in regions}
+    narrow_widths = [1, 2, 2, 3, 3, 3, 4, 5]
 
-    def find(k):
-        while parent[k] != k:
-            parent[k] = parent[parent[k]]
-            k = parent[k]
-        return k
-
-    tree, extra = [], []
-    for a, b in edges:
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            parent[ra] = rb
-            tree.append((a, b))
-        else:
-            extra.append((a, b))
-    passages = tree + extra[:max(1, len(extra) // 2)]
-    widths = [1, 2, 2, 3, 3, 3, 4, 5]
-
-    def carve(u0, v0, u1, v1, horizontal):
+    def carve(u0, v0, u1, v1, horizontal, margin):
         """Frees [u0, u1] x [v0, v1] (inclusive) in passage coordinates: u runs across the wall
         being crossed, v along it. Reserves a margin around it for obstacles."""
         if u0 > u1:
@@ -272,192 +298,229 @@ def make_quickstart(width, height, seed, log):
         else:
             x0, y0, x1, y1 = v0, u0, v1, u1
         grid.fill_rect(x0, y0, x1 + 1, y1 + 1, FREE)
-        reserved.fill_rect(x0 - 8, y0 - 8, x1 + 9, y1 + 9, 1)
+        reserved.fill_rect(x0 - margin, y0 - margin, x1 + margin + 1, y1 + margin + 1, 1)
 
     passage_log = []
-    for a, b in passages:
+    for a, b in edges:
         ra, rb = regions[a], regions[b]
         horizontal = a[1] == b[1]  # regions side by side: the passage runs in x
-        w = rng.choice(widths)
         if horizontal:
             span_a, span_b = ra.row_span, rb.row_span
-            near_a, far_b = ra.x1, rb.x0  # the wall between them lies in [near_a, far_b)
         else:
             span_a, span_b = ra.col_span, rb.col_span
-            near_a, far_b = ra.y1, rb.y0
 
-        def bands(span):
-            return [v for v in sorted(span) if all(v + t in span for t in range(w))]
+        def bands(span, w):
+            # Keep passages away from the region corners so they cannot meet another passage.
+            lo, hi = min(span) + 16, max(span) - 16 - w
+            return [v for v in sorted(span)
+                    if lo <= v <= hi and all(v + t in span for t in range(w))]
 
-        # Keep passages away from the region corners so they cannot meet another passage.
-        ok_a = [v for v in bands(span_a) if v - min(span_a) > 10 and max(span_a) - v > 10 + w]
-        ok_b = [v for v in bands(span_b) if v - min(span_b) > 10 and max(span_b) - v > 10 + w]
-        common = sorted(set(ok_a) & set(ok_b))
-        if common and rng.random() < 0.4:
-            v1 = v2 = rng.choice(common)
-        else:
-            v1, v2 = rng.choice(ok_a), rng.choice(ok_b)
-        u_mid = rng.randint(near_a + 2, far_b - w - 2)
-        for t in range(w):  # from room a to the jog, then the jog, then to room b
-            carve(span_a[v1 + t][1] + 1, v1 + t, u_mid + w - 1, v1 + t, horizontal)
-            carve(u_mid, v2 + t, span_b[v2 + t][0] - 1, v2 + t, horizontal)
-        carve(u_mid, min(v1, v2), u_mid + w - 1, max(v1, v2) + w - 1, horizontal)
-        passage_log.append((a, b, w, "straight" if v1 == v2 else "jog"))
+        # 63-95 cells wide: at least two whole aligned 21x21 cells fit across. Where the rooms
+        # are too short for that it gets 5 cells narrower at a time (on a 1024x1024 map never
+        # below 48, which still fits one).
+        w = rng.randint(63, 95)
+        while True:
+            common = sorted(set(bands(span_a, w)) & set(bands(span_b, w)))
+            if common or w == 1:
+                break
+            w = max(1, w - 5)
+        if not common:
+            raise SystemExit("make_quickstart_map: rooms %s and %s do not face each other; "
+                             "try another --seed or a larger map" % (a, b))
+        v = rng.choice(common)
+        for t in range(w):
+            carve(span_a[v + t][1] + 1, v + t, span_b[v + t][0] - 1, v + t, horizontal, 24)
+        passage_log.append((a, b, w))
+
 
     def clear_of_reserved(x0, y0, x1, y1):
         x0, x1 = max(x0, 0), min(x1, width)
         y0, y1 = max(y0, 0), min(y1, height)
         return all(1 not in reserved.cells[y * width + x0:y * width + x1] for y in range(y0, y1))
 
-    features = {"partition": 0, "u_trap": 0, "dead_end": 0, "obstacle": 0}
+    features = {"u_trap": 0, "lipped": 0, "ridge": 0, "cluster": 0, "cliff": 0}
+    trap_log = []
 
+    # The vault: an enclosure of about 220x220 cells in the outer corner of one corner region,
+    # closed off by two walls 10-16 cells thick on the sides facing the map centre. Each wall
+    # has two doors, 1-5 cell wide gaps with a jog, about a quarter and three quarters along it,
+    # so only the finest resolution can get in or out, and a search that meets the wall is
+    # never far from a door. (With one door per wall, MRA*'s coarse queues often lead its
+    # fine queue to the spot on the wall nearest the goal, which can be a concave corner far
+    # from the door; WA-High, which meets the wall elsewhere, then wins those problems.)
+    vault_key = rng.choice([(0, 0), (cols - 1, 0), (0, rows - 1), (cols - 1, rows - 1)])
+    reg = regions[vault_key]
+    bx0, by0, bx1, by1 = reg.base
+    vw_max, vh_max = min(250, bx1 - bx0 - 45), min(250, by1 - by0 - 45)  # smaller on small maps
+    vw = rng.randint(min(220, vw_max), vw_max)
+    vh = rng.randint(min(220, vh_max), vh_max)
+    t = rng.randint(10, 16)
+    left, top = vault_key[0] == 0, vault_key[1] == 0
+    wx0 = bx0 + vw if left else bx1 - vw - t  # the vertical wall is [wx0, wx0 + t)
+    hy0 = by0 + vh if top else by1 - vh - t  # the horizontal wall is [hy0, hy0 + t)
+    grid.fill_rect(wx0, reg.y0 if top else hy0, wx0 + t, hy0 + t if top else reg.y1, BLOCKED)
+    grid.fill_rect(reg.x0 if left else wx0, hy0, wx0 + t if left else reg.x1, hy0 + t, BLOCKED)
+    doors = []
+    for door_vertical in (True, False):  # through the vertical wall (crossing it in x), then
+        # the horizontal one. [lo, hi) is the stretch of the wall between room and vault.
+        if door_vertical:
+            lo, hi, u0 = (by0, hy0, wx0) if top else (hy0 + t, by1, wx0)
+        else:
+            lo, hi, u0 = (bx0, wx0, hy0) if left else (wx0 + t, bx1, hy0)
+        for f in (0.25, 0.75):
+            door_w = rng.choice(narrow_widths)
+            v1 = lo + int((hi - lo) * f) + rng.randint(-10, 10)
+            v1 = min(max(v1, lo + 12), hi - 12 - door_w)  # only binds on small maps
+            v2 = v1 + rng.choice((-1, 1)) * rng.randint(door_w + 2, 10)
+            u_mid = rng.randint(u0 + 2, u0 + t - door_w - 2)
+            for k in range(door_w):  # into the wall, the jog, out of the wall
+                carve(u0, v1 + k, u_mid + door_w - 1, v1 + k, door_vertical, 20)
+                carve(u_mid, v2 + k, u0 + t - 1, v2 + k, door_vertical, 20)
+            carve(u_mid, min(v1, v2), u_mid + door_w - 1, max(v1, v2) + door_w - 1,
+                  door_vertical, 20)
+            doors.append("width %d through the %s wall at %d"
+                         % (door_w, "vertical" if door_vertical else "horizontal", v1))
+    log("vault in %s: about %dx%d, walls %d thick, doors %s"
+        % (vault_key, vw, vh, t, "; ".join(doors)))
+
+    # U-shaped traps (cul-de-sacs) in the other regions: three thick walls around a deep pocket,
+    # opening toward the map centre, so that a greedy search coming from the centre toward a
+    # goal behind the trap runs into it. The back wall stays 50-90 cells from the room's outer
+    # edge, and the arms at least 50 cells from its sides, so coarse searches can go around
+    # (obstacles keep 50 cells away). Some traps have lips that narrow the mouth (still wider
+    # than two 21x21 cells).
+    mid_x, mid_y = width / 2, height / 2
     for key in sorted(regions):
         reg = regions[key]
-        bw, bh = reg.x1 - reg.x0, reg.y1 - reg.y0
+        if key == vault_key or rng.random() < 0.15:
+            continue
+        bx0, by0, bx1, by1 = reg.base
+        dx, dy = mid_x - (bx0 + bx1) / 2, mid_y - (by0 + by1) / 2
+        if abs(dx) < 40 and abs(dy) < 40:
+            opening = rng.choice("NESW")
+        elif abs(dx) > 1.2 * abs(dy):
+            opening = "E" if dx > 0 else "W"
+        elif abs(dy) > 1.2 * abs(dx):
+            opening = "S" if dy > 0 else "N"
+        else:
+            opening = rng.choice(("E" if dx > 0 else "W", "S" if dy > 0 else "N"))
+        # Trap coordinates: a runs across the opening, d along it (d = 0 at the back wall).
+        if opening in "NS":
+            a0, a1, d0, d1 = bx0, bx1, by0, by1
+        else:
+            a0, a1, d0, d1 = by0, by1, bx0, bx1
+        length, room_depth = a1 - a0, d1 - d0
+        if length < 210 or room_depth < 200:  # no room for a trap (only on small maps)
+            continue
+        across = rng.randint(min(110, length - 100), max(110, min(220, length - 100)))
+        gap = rng.randint(50, 90)
+        depth = rng.randint(90, max(90, min(180, room_depth - gap - 60)))
+        t = rng.randint(7, 14)
+        jitter = max(0, (length - across - 100) // 2)
+        s0 = a0 + (length - across) // 2 + rng.randint(-jitter, jitter)
+        lip = rng.randint(20, max(20, across // 4 - t)) if rng.random() < 0.5 else 0
+        rects = []  # (a0, d0, a1, d1) with d measured from the back
+        rects.append((s0, 0, s0 + across, t))  # back wall
+        rects.append((s0, 0, s0 + t, depth))  # arms
+        rects.append((s0 + across - t, 0, s0 + across, depth))
+        if lip:
+            rects.append((s0, depth - t, s0 + t + lip, depth))
+            rects.append((s0 + across - t - lip, depth - t, s0 + across, depth))
+        for ra0, rd0, ra1, rd1 in rects:
+            if opening == "S":  # back toward the top
+                x0, x1, y0, y1 = ra0, ra1, by0 + gap + rd0, by0 + gap + rd1
+            elif opening == "N":
+                x0, x1, y0, y1 = ra0, ra1, by1 - gap - rd1, by1 - gap - rd0
+            elif opening == "E":  # back toward the left
+                x0, x1, y0, y1 = bx0 + gap + rd0, bx0 + gap + rd1, ra0, ra1
+            else:
+                x0, x1, y0, y1 = bx1 - gap - rd1, bx1 - gap - rd0, ra0, ra1
+            grid.fill_rect(x0, y0, x1, y1, BLOCKED)
+        if opening == "S":
+            tb = (s0, by0 + gap, s0 + across, by0 + gap + depth)
+        elif opening == "N":
+            tb = (s0, by1 - gap - depth, s0 + across, by1 - gap)
+        elif opening == "E":
+            tb = (bx0 + gap, s0, bx0 + gap + depth, s0 + across)
+        else:
+            tb = (bx1 - gap - depth, s0, bx1 - gap, s0 + across)
+        reserved.fill_rect(tb[0] - 50, tb[1] - 50, tb[2] + 50, tb[3] + 50, 1)
+        features["u_trap"] += 1
+        features["lipped"] += bool(lip)
+        trap_log.append((key, opening, tb[2] - tb[0], tb[3] - tb[1], lip))
 
-        # Partition walls spanning the room, with one or two narrow gaps (chokepoints).
-        if rng.random() < 0.45:
-            for _ in range(20):
+    # Clustered obstacles: ridges (long thin walls) and clusters of boulders and buildings. No
+    # isolated single cells, so the coarse spaces stay in large pieces.
+    for key in sorted(regions):
+        reg = regions[key]
+        bx0, by0, bx1, by1 = reg.base
+        if rng.random() < 0.6:
+            for _attempt in range(20):
                 vertical = rng.random() < 0.5
-                thick = rng.randint(3, 8)
-                if vertical:
-                    pos = reg.x0 + int(bw * rng.uniform(0.3, 0.7))
-                    wall = (pos, reg.y0, pos + thick, reg.y1)
-                else:
-                    pos = reg.y0 + int(bh * rng.uniform(0.3, 0.7))
-                    wall = (reg.x0, pos, reg.x1, pos + thick)
-                if not clear_of_reserved(*wall):
+                run, thick = rng.randint(50, 120), rng.randint(5, 10)
+                px, py = rng.randrange(bx0, bx1), rng.randrange(by0, by1)
+                rect = (px, py, px + thick, py + run) if vertical else (px, py, px + run,
+                                                                        py + thick)
+                if rect[2] > bx1 - 45 or rect[3] > by1 - 45 or rect[0] < bx0 + 45 \
+                        or rect[1] < by0 + 45:
                     continue
-                # Gap positions where the room is open on both sides of the wall.
-                if vertical:
-                    along = [y for y in range(reg.y0 + 4, reg.y1 - 9)
-                             if all(grid.get(pos - 1, y + t) == FREE
-                                    and grid.get(pos + thick, y + t) == FREE for t in range(5))]
-                else:
-                    along = [x for x in range(reg.x0 + 4, reg.x1 - 9)
-                             if all(grid.get(x + t, pos - 1) == FREE
-                                    and grid.get(x + t, pos + thick) == FREE for t in range(5))]
-                if len(along) < 20:
+                if not clear_of_reserved(rect[0] - 6, rect[1] - 6, rect[2] + 6, rect[3] + 6):
                     continue
-                grid.fill_rect(*wall, BLOCKED)
-                gaps = sorted(rng.sample(along, rng.choice((1, 1, 2))))
-                if len(gaps) == 2 and gaps[1] - gaps[0] < 30:
-                    gaps = gaps[:1]
-                for g in gaps:
-                    gw = rng.choice(widths)
-                    if vertical:
-                        grid.fill_rect(pos, g, pos + thick, g + gw, FREE)
-                        reserved.fill_rect(pos - 8, g - 8, pos + thick + 8, g + gw + 8, 1)
-                    else:
-                        grid.fill_rect(g, pos, g + gw, pos + thick, FREE)
-                        reserved.fill_rect(g - 8, pos - 8, g + gw + 8, pos + thick + 8, 1)
-                features["partition"] += 1
+                grid.fill_rect(*rect, BLOCKED)
+                reserved.fill_rect(rect[0] - 45, rect[1] - 45, rect[2] + 45, rect[3] + 45, 1)
+                features["ridge"] += 1
                 break
-
-        # U-shaped traps: three walls around a pocket, open on one side.
-        for _ in range(rng.randint(1, 3)):
-            for _attempt in range(30):
-                uw, ud = rng.randint(30, min(110, bw - 10)), rng.randint(30, min(110, bh - 10))
-                t = rng.randint(3, 6)
-                opening = rng.choice("NESW")
-                if opening in "EW":
-                    uw, ud = ud, uw
-                x0 = rng.randint(reg.x0 + 2, max(reg.x0 + 2, reg.x1 - uw - 2))
-                y0 = rng.randint(reg.y0 + 2, max(reg.y0 + 2, reg.y1 - ud - 2))
-                x1, y1 = x0 + uw, y0 + ud
-                if x1 > reg.x1 or y1 > reg.y1:
-                    continue
-                if grid.free_fraction(x0 - 4, y0 - 4, x1 + 4, y1 + 4) < 0.9:
-                    continue
-                if not clear_of_reserved(x0 - 4, y0 - 4, x1 + 4, y1 + 4):
-                    continue
-                walls = {
-                    "N": (x0, y0, x0 + t, y1), "S": (x1 - t, y0, x1, y1),  # left / right
-                    "W": (x0, y0, x1, y0 + t), "E": (x0, y1 - t, x1, y1),  # top / bottom
-                }
-                # The side named by `opening` stays open; the other three become walls.
-                sides = {"N": ("N", "S", "E"), "S": ("N", "S", "W"), "W": ("W", "E", "S"),
-                         "E": ("W", "E", "N")}[opening]
-                for s in sides:
-                    grid.fill_rect(*walls[s], BLOCKED)
-                reserved.fill_rect(x0 - 2, y0 - 2, x1 + 2, y1 + 2, 1)
-                features["u_trap"] += 1
-                break
-
-        # Dead-end corridors from the room into the surrounding wall (cul-de-sacs).
-        for _ in range(rng.randint(0, 2)):
-            for _attempt in range(30):
-                w = rng.choice((2, 3, 4, 5, 6))
+        # Cliffs: bites out of the room's edge, so that the outline is not a plain rectangle.
+        for _ in range(rng.randint(3, 6)):
+            for _attempt in range(20):
                 side = rng.choice("LRTB")
+                r = rng.uniform(10, 30)
                 if side in "LR":
-                    ys_ok = [y for y in reg.row_span if all(y + t in reg.row_span
-                                                            for t in range(w))]
-                    y = rng.choice(ys_ok)
-                    if side == "L":
-                        end = max(2, xs[key[0]] - (2 if key[0] > 0 else -3))
-                        start = min(reg.row_span[y + t][0] for t in range(w))
-                        rect = (end, y, start, y + w)
-                    else:
-                        end = min(width - 2, xs[key[0] + 1] + (2 if key[0] + 1 < cols else -3))
-                        start = max(reg.row_span[y + t][1] for t in range(w)) + 1
-                        rect = (start, y, end, y + w)
+                    px, py = (bx0 if side == "L" else bx1), rng.uniform(by0, by1)
                 else:
-                    xs_ok = [x for x in reg.col_span if all(x + t in reg.col_span
-                                                            for t in range(w))]
-                    x = rng.choice(xs_ok)
-                    if side == "T":
-                        end = max(2, ys[key[1]] - (2 if key[1] > 0 else -3))
-                        start = min(reg.col_span[x + t][0] for t in range(w))
-                        rect = (x, end, x + w, start)
-                    else:
-                        end = min(height - 2, ys[key[1] + 1] + (2 if key[1] + 1 < rows else -3))
-                        start = max(reg.col_span[x + t][1] for t in range(w)) + 1
-                        rect = (x, start, x + w, end)
-                rx0, ry0, rx1, ry1 = rect
-                if rx1 - rx0 < 1 or ry1 - ry0 < 1 or max(rx1 - rx0, ry1 - ry0) < 12:
-                    continue
-                if not clear_of_reserved(rx0 - 6, ry0 - 6, rx1 + 6, ry1 + 6):
-                    continue
-                grid.fill_rect(*rect, FREE)
-                reserved.fill_rect(rx0 - 6, ry0 - 6, rx1 + 6, ry1 + 6, 1)
-                features["dead_end"] += 1
-                break
-
-        # Scattered obstacles: boulders, buildings and clusters of rocks.
-        area = len(reg.row_span) * bw
-        for _ in range(area // 3000):
-            for _attempt in range(10):
-                px, py = rng.randrange(reg.x0, reg.x1), rng.randrange(reg.y0, reg.y1)
-                kind = rng.random()
-                if kind < 0.5:
-                    rx, ry = rng.uniform(2, 10), rng.uniform(2, 10)
-                elif kind < 0.8:
-                    rx, ry = rng.uniform(3, 14), rng.uniform(3, 14)
-                else:
-                    rx, ry = rng.uniform(1, 3), rng.uniform(1, 3)
-                bbox = (int(px - rx) - 3, int(py - ry) - 3, int(px + rx) + 4, int(py + ry) + 4)
+                    px, py = rng.uniform(bx0, bx1), (by0 if side == "T" else by1)
+                rx, ry = r * rng.uniform(0.6, 1.4), r * rng.uniform(0.6, 1.4)
+                bbox = (int(px - rx) - 4, int(py - ry) - 4, int(px + rx) + 5, int(py + ry) + 5)
                 if not clear_of_reserved(*bbox):
                     continue
-                if kind < 0.5:
-                    grid.fill_ellipse(px, py, rx, ry, BLOCKED)
-                elif kind < 0.8:
-                    grid.fill_rect(int(px - rx), int(py - ry), int(px + rx), int(py + ry), BLOCKED)
-                else:  # a cluster of pebbles around (px, py)
-                    for _ in range(rng.randint(4, 9)):
-                        qx, qy = px + rng.uniform(-12, 12), py + rng.uniform(-12, 12)
-                        if clear_of_reserved(int(qx) - 6, int(qy) - 6, int(qx) + 7, int(qy) + 7):
-                            grid.fill_ellipse(qx, qy, rng.uniform(1, 3), rng.uniform(1, 3),
-                                              BLOCKED)
-                features["obstacle"] += 1
+                grid.fill_ellipse(px, py, rx, ry, BLOCKED)
+                features["cliff"] += 1
+                break
+        area = (bx1 - bx0) * (by1 - by0)
+        for _ in range(area // 12000):
+            for _attempt in range(20):
+                px, py = rng.randrange(bx0, bx1), rng.randrange(by0, by1)
+                spread = rng.uniform(8, 26)
+                if not clear_of_reserved(int(px - spread) - 20, int(py - spread) - 20,
+                                         int(px + spread) + 20, int(py + spread) + 20):
+                    continue
+                for _ in range(rng.randint(2, 6)):
+                    qx, qy = px + rng.uniform(-spread, spread), py + rng.uniform(-spread, spread)
+                    rx, ry = rng.uniform(4, 14), rng.uniform(4, 14)
+                    if rng.random() < 0.6:
+                        grid.fill_ellipse(qx, qy, rx, ry, BLOCKED)
+                    else:
+                        grid.fill_rect(int(qx - rx), int(qy - ry), int(qx + rx), int(qy + ry),
+                                       BLOCKED)
+                reserved.fill_rect(int(px - spread) - 20, int(py - spread) - 20,
+                                   int(px + spread) + 20, int(py + spread) + 20, 1)
+                features["cluster"] += 1
                 break
 
     grid.block_border()
-    ensure_connected(grid, rng, log=log)
+    ensure_connected(grid, rng, min_pocket=2000, log=log)
     grid.block_border()
 
-    for a, b, w, shape in passage_log:
-        log("passage %s-%s: width %d, %s" % (a, b, w, shape))
+    for a, b, w in passage_log:
+        log("passage %s-%s: width %d" % (a, b, w))
+    for key, opening, tw, th, lip in trap_log:
+        log("trap in %s: %dx%d, opening %s%s" % (key, tw, th, opening,
+                                                 ", lips %d" % lip if lip else ""))
     log("features: %s" % ", ".join("%s=%d" % kv for kv in sorted(features.items())))
+    for k in (7, 21):
+        sizes = coarse_components(grid, k)
+        log("resolution %d: %d free cells in %d components, largest %s"
+            % (k, sum(sizes), len(sizes), sizes[:4]))
     return grid
 
 
