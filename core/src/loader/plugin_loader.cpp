@@ -4,6 +4,7 @@
 #include <boost/dll/shared_library.hpp>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -67,7 +68,10 @@ Plugin Plugin::load(const std::string& path_in) {
     throw PluginError(path + ": incompatible ABI major version (" + versions.str() + ")");
   if (entry.abi_minor > MRA_ABI_VERSION_MINOR)
     throw PluginError(path + ": plugin needs a newer host (" + versions.str() + ")");
-  if (entry.struct_size < sizeof(mra_plugin_entry) || !entry.id || !entry.get_factory)
+  // Compare against the 1.0 layout, not sizeof: a later 1.x entry may grow, and this host must
+  // keep loading plugins built against 1.0.
+  constexpr size_t kEntrySize_1_0 = offsetof(mra_plugin_entry, get_factory) + sizeof(void*);
+  if (entry.struct_size < kEntrySize_1_0 || !entry.id || !entry.get_factory)
     throw PluginError(path + ": malformed entry (struct_size, id or get_factory missing)");
   if (entry.kind != MRA_PLUGIN_KIND_DOMAIN && entry.kind != MRA_PLUGIN_KIND_SCHEDULER)
     throw PluginError(path + ": unknown plugin kind " + std::to_string(entry.kind));
@@ -118,12 +122,19 @@ AbiDomain::AbiDomain(const Plugin& plugin, const ConfigEntries& config) : plugin
     throw PluginError(text_of(message).empty() ? std::string("create failed: ") + status_name(status)
                                                : text_of(message));
   }
-  info_.struct_size = sizeof(info_);
-  status = domain_->get_info(domain_, &info_);
-  if (status != MRA_OK) fail("get_info", status);
-  if (info_.state_words == 0 || info_.resolution_count == 0 ||
-      info_.resolution_count > MRA_MAX_RESOLUTIONS || info_.max_successors == 0)
-    throw PluginError(plugin_.path() + ": get_info returned an invalid domain description");
+  // A throwing constructor runs no destructor: release the instance before reporting.
+  try {
+    info_.struct_size = sizeof(info_);
+    status = domain_->get_info(domain_, &info_);
+    if (status != MRA_OK) fail("get_info", status);
+    if (info_.state_words == 0 || info_.resolution_count == 0 ||
+        info_.resolution_count > MRA_MAX_RESOLUTIONS || info_.max_successors == 0)
+      throw PluginError(plugin_.path() + ": get_info returned an invalid domain description");
+  } catch (...) {
+    domain_->destroy(domain_);
+    domain_ = nullptr;
+    throw;
+  }
 }
 
 AbiDomain::~AbiDomain() {

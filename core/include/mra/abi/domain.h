@@ -91,7 +91,9 @@ struct mra_domain {
 
   /* Appends to `out` every valid successor of `state` under the action set of `resolution`,
    * with its cost, heuristic, space mask and flags. `state` must be a state the domain produced
-   * (a problem start or a successor). Deterministic: the same call gives the same batch. */
+   * (a problem start or a successor). When `state` does not lie in the space of `resolution`,
+   * the domain writes no successors and returns MRA_OK: the host never asks for that, but
+   * checkers may. Deterministic: the same call gives the same batch. */
   mra_status (*expand)(const mra_domain* self, const int32_t* state, uint32_t resolution,
                        mra_successor_batch* out);
 

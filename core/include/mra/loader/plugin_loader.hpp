@@ -16,7 +16,9 @@
 
 namespace mra::loader {
 
-// Every loader failure: what() is one line that names the file and what is wrong.
+// Every loader failure: what() is one line. Failures to load name the plugin file; failures of
+// a loaded instance carry the plugin's own message, which the host prefixes with where the
+// plugin was configured.
 class PluginError : public std::runtime_error {
  public:
   explicit PluginError(const std::string& message) : std::runtime_error(message) {}

@@ -54,8 +54,13 @@ PathCheck check_path(const Domain& domain, const std::vector<int32_t>& path, uin
                             costs.data(),  hs.data(), masks.data(), fl.data()};
   for (uint32_t i = 0; i + 1 < path_length; ++i) {
     double best = std::numeric_limits<double>::infinity();
+    // As in the search: a state is expanded only at resolutions whose space holds it.
+    double h_i;
+    uint32_t space_i, flags_i;
+    domain.evaluate(state(i), &h_i, &space_i, &flags_i);
+    const uint32_t usable = resolutions & space_i;
     for (uint32_t r = 0; r < 32; ++r) {
-      if (!((resolutions >> r) & 1u)) continue;
+      if (!((usable >> r) & 1u)) continue;
       batch.count = 0;
       domain.expand(state(i), r, batch);
       for (uint32_t k = 0; k < batch.count; ++k)

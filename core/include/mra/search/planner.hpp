@@ -38,6 +38,8 @@ struct PlannerSpec {
   // anchor uses the finest resolution among them.
   static PlannerSpec mra(const std::vector<uint32_t>& resolutions, double w1, double w2) {
     check(resolutions, w1, "w1");
+    // One CLOSED bit per queue in a 32-bit word: the anchor plus at most 31 inadmissible queues.
+    if (resolutions.size() > 31) throw std::invalid_argument("MRA* takes at most 31 resolutions");
     check(resolutions, w2, "w2");
     PlannerSpec spec;
     spec.algorithm = Algorithm::kMra;
