@@ -11,8 +11,10 @@
 // finite min_h therefore counts; an empty queue's +inf never does), else 0. Then
 //   alpha_i += reward;  beta_i += 1 - reward;  best_h_i = min(best_h_i, min_h);
 //   if (alpha_i + beta_i > C) { alpha_i *= C / (C + 1);  beta_i *= C / (C + 1); }
-// (the factor C / (C + 1) is computed once). The engine calls feedback only when the chosen
-// queue was actually expanded; when the anchor wins the w2 test the choice goes unrewarded.
+// (the factor C / (C + 1) is computed once). The engine gives feedback after every choice: when
+// the chosen queue fails the w2 test the anchor expands in its place, and the choice is rewarded
+// only if that expansion improved the chosen queue's min_h. Without this, a queue that keeps
+// failing the test would keep its belief and keep being chosen.
 //
 // Config. One optional key:
 //   C  number > 0, default 10. The memory of the belief. Until a queue's alpha + beta (2 plus

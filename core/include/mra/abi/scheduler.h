@@ -42,8 +42,10 @@ struct mra_scheduler {
   mra_status (*choose)(const mra_scheduler* self, const mra_queue_stats* stats,
                        uint32_t queue_count, uint32_t* chosen);
 
-  /* Reports that a state was just expanded from queue `queue`; `stats` is the state of all
-   * queues after the expansion. May be NULL in the vtable when the scheduler does not learn. */
+  /* Reports the outcome of the last choose, which returned `queue`: a state was expanded from
+   * that queue or, when the queue failed the w2 test, from the anchor in its place. `stats` is
+   * the state of all queues after that expansion. Called after every choose, so a scheduler can
+   * learn that a choice made no progress. May be NULL when the scheduler does not learn. */
   mra_status (*feedback)(const mra_scheduler* self, uint32_t queue, const mra_queue_stats* stats,
                          uint32_t queue_count);
 

@@ -61,6 +61,7 @@ class MultiResolutionSearch {
 
  public:
   static constexpr uint32_t kNoParent = 0xffffffffu;
+  static constexpr uint32_t kNoPick = 0xffffffffu;
 
   explicit MultiResolutionSearch(const Domain& domain)
       : domain_(domain), words_(domain.state_words()), table_(domain.state_words()) {
@@ -237,6 +238,7 @@ class MultiResolutionSearch {
       }
 
       uint32_t chosen = 0;  // 0: the anchor (or the single queue of a baseline)
+      uint32_t picked = kNoPick;  // the scheduler's choice, whether or not it passed the w2 test
       if (inadmissible > 0) {
         bool any_inadmissible = false;
         for (uint32_t q = 1; q < queue_count; ++q)
@@ -248,6 +250,7 @@ class MultiResolutionSearch {
             throw std::runtime_error("scheduler chose queue " + std::to_string(pick) +
                                      ", which is out of range or empty");
           uint32_t i = pick + 1;
+          picked = pick;
           if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
         }
       }
@@ -262,9 +265,12 @@ class MultiResolutionSearch {
       expand(spec, chosen, id);
       ++result.expansions[chosen];
       ++result.total_expansions;
-      if (chosen != 0 && scheduler->wants_feedback()) {
+      // Feedback follows every choice, also when the anchor expanded in the chosen queue's place:
+      // a learning scheduler that heard only of its successful picks would keep picking a queue
+      // that fails the w2 test, starving the others (seen with DTS on grid2d).
+      if (picked != kNoPick && scheduler->wants_feedback()) {
         fill_stats(spec, result.expansions);
-        scheduler->feedback(chosen - 1, stats_.data(), inadmissible);
+        scheduler->feedback(picked, stats_.data(), inadmissible);
       }
     }
 
