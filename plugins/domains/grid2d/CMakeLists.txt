@@ -2,7 +2,7 @@
 # directly (expand is inline in grid2d.hpp), and the grid2d plugin that binds it to the C ABI.
 add_library(mra_grid2d_domain STATIC grid2d.cpp grid2d.hpp)
 target_include_directories(mra_grid2d_domain PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mra_grid2d_domain PUBLIC mra::plugin_api PRIVATE PNG::PNG)
+target_link_libraries(mra_grid2d_domain PUBLIC mra::plugin_api mra_grid_common)
 
 mra_add_plugin(grid2d plugin.cpp)
 target_link_libraries(grid2d PRIVATE mra_grid2d_domain)

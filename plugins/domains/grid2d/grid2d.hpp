@@ -7,6 +7,8 @@
 #include <mra/sdk/config.hpp>
 #include <mra/sdk/domain.hpp>
 
+#include "grid_common/bitset.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -14,20 +16,7 @@
 
 namespace mra::grid2d {
 
-// A fixed-size bit array. One bit per cell is what keeps large (upscaled) maps affordable.
-class Bitset {
- public:
-  Bitset() = default;
-  explicit Bitset(size_t bit_count) : words_((bit_count + 63) / 64, 0) {}
-
-  bool test(size_t i) const { return (words_[i >> 6] >> (i & 63)) & 1u; }
-  void set(size_t i) { words_[i >> 6] |= uint64_t{1} << (i & 63); }
-  size_t count() const;
-  size_t memory_bytes() const { return words_.capacity() * sizeof(uint64_t); }
-
- private:
-  std::vector<uint64_t> words_;
-};
+using grid_common::Bitset;
 
 class Grid2D {
  public:
@@ -94,7 +83,6 @@ class Grid2D {
   inline uint32_t space_mask_from(int32_t x, int32_t y, uint32_t known_level) const;
 
   void read_map(const std::string& path);
-  void parse_resolutions(const mra::sdk::Config& config);
   void parse_upscaling(const mra::sdk::Config& config);
   void build_levels();
   void ensure_components();

@@ -7,6 +7,8 @@
 #include <mra/sdk/config.hpp>
 #include <mra/sdk/domain.hpp>
 
+#include "grid_common/bitset.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -16,27 +18,7 @@
 
 namespace mra::grid3d {
 
-// A fixed-size bit array. One bit per voxel is what keeps the maps and their coarse levels small.
-class Bitset {
- public:
-  Bitset() = default;
-  // Every bit starts as `value`; the unused bits of the last word stay 0 so count() is exact.
-  Bitset(size_t bit_count, bool value);
-
-  bool test(size_t i) const { return (words_[i >> 6] >> (i & 63)) & 1u; }
-  void set(size_t i) { words_[i >> 6] |= uint64_t{1} << (i & 63); }
-  void reset(size_t i) { words_[i >> 6] &= ~(uint64_t{1} << (i & 63)); }
-  size_t size() const { return bit_count_; }
-  size_t count() const;
-  size_t memory_bytes() const { return words_.capacity() * sizeof(uint64_t); }
-  // Calls fn(i) for every clear bit i < size(), in ascending order, a word at a time.
-  template <class Fn>
-  void for_each_clear(Fn&& fn) const;
-
- private:
-  std::vector<uint64_t> words_;
-  size_t bit_count_ = 0;
-};
+using grid_common::Bitset;
 
 enum class Heuristic { kEuclidean, kOctile };
 
@@ -165,7 +147,6 @@ class Grid3D {
   inline uint32_t open_moves(int32_t x, int32_t y, int32_t z, uint32_t resolution) const;
 
   void read_map(const std::string& path);
-  void parse_resolutions(const mra::sdk::Config& config);
   void parse_scale(const mra::sdk::Config& config);
   void build_levels();
   void ensure_components();
@@ -353,19 +334,6 @@ inline void Grid3D::expand(const int32_t* state, uint32_t resolution,
     out.space_masks[i] = space_mask_from(nx, ny, nz, resolution);
     out.flags[i] = (nx == goal_[0] && ny == goal_[1] && nz == goal_[2]) ? MRA_STATE_FLAG_GOAL : 0u;
     out.count = i + 1;
-  }
-}
-
-template <class Fn>
-void Bitset::for_each_clear(Fn&& fn) const {
-  for (size_t w = 0; w < words_.size(); ++w) {
-    uint64_t clear = ~words_[w];
-    if (w + 1 == words_.size() && (bit_count_ & 63) != 0)
-      clear &= (uint64_t{1} << (bit_count_ & 63)) - 1;
-    while (clear != 0) {
-      fn(w * 64 + static_cast<size_t>(__builtin_ctzll(clear)));
-      clear &= clear - 1;
-    }
   }
 }
 

@@ -1,0 +1,130 @@
+#include "grid_common/picture.hpp"
+
+#include "grid_common/text.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+
+namespace mra::grid_common {
+
+using mra::sdk::Error;
+
+namespace {
+
+// Light, mutually distinct tints, so that expansions stay behind the saturated blue path and the
+// green and red endpoints. Queue 0 (the anchor) gets the most neutral one. One palette for every
+// grid domain, so their pictures read alike.
+constexpr Rgb kQueueColors[8] = {{250, 200, 90},  {120, 200, 250}, {170, 230, 130},
+                                 {235, 150, 235}, {250, 140, 120}, {160, 160, 250},
+                                 {120, 225, 210}, {205, 175, 125}};
+constexpr Rgb kPath = {20, 60, 230};
+constexpr Rgb kStart = {0, 170, 0};
+constexpr Rgb kGoal = {220, 0, 0};
+
+// The picture's size: the grid's, shrunk to a longest side of max_side.
+int64_t fit(int64_t side, int64_t longest, int64_t max_side) {
+  return longest > max_side ? std::max<int64_t>(1, side * max_side / longest) : side;
+}
+
+const mra_render_request& checked(const mra_render_request& request) {
+  if (request.struct_size < sizeof(mra_render_request))
+    throw Error("render_png: request struct_size " + std::to_string(request.struct_size) +
+                " is smaller than " + std::to_string(sizeof(mra_render_request)));
+  if (!request.path || !*request.path) throw Error("render_png: no output path");
+  const std::string path = request.path;
+  if (request.expanded_count > 0 && (!request.expanded_states || !request.expanded_queue))
+    throw Error("render_png " + in_quotes(path) + ": expanded states or queues are NULL");
+  if (request.path_count > 0 && !request.path_states)
+    throw Error("render_png " + in_quotes(path) + ": path states are NULL");
+  return request;
+}
+
+}  // namespace
+
+int64_t parse_png_max_size(const mra::sdk::Config& config, int64_t fallback) {
+  const int64_t size = config.get_int("png_max_size", fallback);
+  if (size < 1 || size > kMaxPngSide)
+    throw Error("key 'png_max_size': expected an integer in [1, " + std::to_string(kMaxPngSide) +
+                "], got " + std::to_string(size));
+  return size;
+}
+
+void Canvas::square(int64_t cx, int64_t cy, int64_t half, Rgb c) {
+  for (int64_t y = cy - half; y <= cy + half; ++y)
+    for (int64_t x = cx - half; x <= cx + half; ++x) set(x, y, c);
+}
+
+void Canvas::disc(int64_t cx, int64_t cy, int64_t radius, Rgb c) {
+  for (int64_t y = -radius; y <= radius; ++y)
+    for (int64_t x = -radius; x <= radius; ++x)
+      if (x * x + y * y <= radius * radius) set(cx + x, cy + y, c);
+}
+
+void Canvas::line(int64_t x0, int64_t y0, int64_t x1, int64_t y1, int64_t radius, Rgb c) {
+  const int64_t dx = std::llabs(x1 - x0), dy = -std::llabs(y1 - y0);
+  const int64_t sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
+  int64_t err = dx + dy;
+  for (;;) {
+    disc(x0, y0, radius, c);
+    if (x0 == x1 && y0 == y1) break;
+    const int64_t e2 = 2 * err;
+    if (e2 >= dy) {
+      err += dy;
+      x0 += sx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      y0 += sy;
+    }
+  }
+}
+
+Picture::Picture(const mra_render_request& request, int64_t grid_w, int64_t grid_h,
+                 int64_t max_side)
+    : request_(checked(request)),
+      path_(request.path),
+      grid_w_(grid_w),
+      grid_h_(grid_h),
+      image_w_(fit(grid_w, std::max(grid_w, grid_h), max_side)),
+      image_h_(fit(grid_h, std::max(grid_w, grid_h), max_side)),
+      canvas_(image_w_, image_h_) {}
+
+void Picture::draw_search(uint32_t state_words, const int32_t* start, const int32_t* goal) {
+  const mra_render_request& request = request_;
+  const int64_t image_longest = std::max(image_w_, image_h_);
+  for (uint32_t i = 0; i < request.expanded_count; ++i) {
+    const int32_t* s = request.expanded_states + size_t{state_words} * i;
+    canvas_.set(pixel_x(s[0]), pixel_y(s[1]), kQueueColors[request.expanded_queue[i] % 8]);
+  }
+  const int64_t path_radius = std::max<int64_t>(1, image_longest / 300);
+  for (uint32_t i = 0; i + 1 < request.path_count; ++i) {
+    const int32_t* a = request.path_states + size_t{state_words} * i;
+    const int32_t* b = a + state_words;
+    canvas_.line(pixel_x(a[0]), pixel_y(a[1]), pixel_x(b[0]), pixel_y(b[1]), path_radius, kPath);
+  }
+  if (request.path_count == 1)
+    canvas_.disc(pixel_x(request.path_states[0]), pixel_y(request.path_states[1]), path_radius,
+                 kPath);
+  if (start && goal) {
+    const int64_t half = std::max<int64_t>(2, image_longest / 120);
+    canvas_.square(pixel_x(start[0]), pixel_y(start[1]), half, kStart);
+    canvas_.square(pixel_x(goal[0]), pixel_y(goal[1]), half, kGoal);
+  }
+}
+
+void Picture::write() const {
+  // The simplified API keeps libpng's setjmp/longjmp error handling inside libpng, so no
+  // longjmp ever crosses these C++ frames.
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(image_w_);
+  image.height = static_cast<png_uint_32>(image_h_);
+  image.format = PNG_FORMAT_RGB;
+  const int ok = png_image_write_to_file(&image, path_.c_str(), 0, canvas_.data(), 0, nullptr);
+  const std::string message = image.message;
+  png_image_free(&image);
+  if (!ok) throw Error("cannot write PNG file " + in_quotes(path_) + ": " + message);
+}
+
+}  // namespace mra::grid_common
