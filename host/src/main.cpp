@@ -1,6 +1,7 @@
 // mra: the host. Loads plugins through the C ABI and runs YAML-described experiments.
 #include "experiment.hpp"
 #include "runner.hpp"
+#include "validate.hpp"
 
 #include <mra/abi/plugin.h>
 #include <mra/loader/plugin_loader.hpp>
@@ -19,6 +20,8 @@ const char* kUsage =
     "commands:\n"
     "  run EXPERIMENT.yaml [--output DIR] [--resume] [--quiet]   run an experiment\n"
     "  plugins [--verbose]                                      list the plugins found\n"
+    "  validate PLUGIN.so [--experiment EXPERIMENT.yaml] [--samples N] [--timeout SECONDS]\n"
+    "                                                           check a plugin against the ABI\n"
     "  --help | --version\n";
 
 int list_plugins(bool verbose) {
@@ -76,6 +79,7 @@ int main(int argc, char** argv) {
     std::string command = args[0];
     args.erase(args.begin());
     if (command == "run") return run(args);
+    if (command == "validate") return mra::host::validate_command(args, std::cout);
     if (command == "plugins") {
       po::options_description options("plugins options");
       options.add_options()("verbose,v", "show descriptions and searched directories");

@@ -12,8 +12,8 @@ namespace mra::host {
 
 struct ValidateOptions {
   std::string plugin_path;
-  std::string experiment_path;  // empty: none (empty configs, no problems)
-  uint32_t samples = 200;       // expansions sampled by the random walks of the domain checks
+  std::string experiment_path;    // empty: none (empty configs, no problems)
+  uint32_t samples = 200;         // expansions sampled by the random walks of the domain checks
   double timeout_seconds = 10.0;  // per check
 };
 

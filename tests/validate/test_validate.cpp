@@ -1,0 +1,412 @@
+// `mra validate` end to end: the real binary on deliberately broken fixture plugins (each must
+// fail exactly the check its bug breaks and pass the others) and on the bundled plugins (which
+// must pass everything). Output is read through popen; stderr goes to a file per run.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kFixtures = MRA_VALIDATE_FIXTURE_DIR;
+const std::string kData = MRA_VALIDATE_DATA_DIR;
+const std::string kLineYaml = kData + "/line.yaml";
+
+std::string fixture(const std::string& name) { return kFixtures + "/" + name + ".so"; }
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+struct Line {
+  std::string status, detail;
+};
+
+struct Result {
+  std::string command;
+  int code = -1;
+  std::vector<std::string> lines;  // stdout
+  std::string err;
+  std::vector<std::string> order;  // check names, in output order
+  std::map<std::string, Line> checks;
+  std::string summary;  // the last line when it is the summary
+
+  std::string describe() const {
+    std::string out = "command: " + command + "\nexit: " + std::to_string(code) + "\n--- stdout\n";
+    for (const std::string& l : lines) out += l + "\n";
+    return out + "--- stderr\n" + err;
+  }
+  const Line& at(const std::string& name) const {
+    auto it = checks.find(name);
+    if (it != checks.end()) return it->second;
+    FAIL("no line for check '" << name << "'\n" << describe());
+    static const Line kNone;
+    return kNone;
+  }
+};
+
+Result validate(const std::vector<std::string>& args) {
+  static std::atomic<unsigned> counter{0};
+  const fs::path err = fs::temp_directory_path() / ("mra_validate_" + std::to_string(::getpid()) +
+                                                    "_" + std::to_string(counter++) + ".err");
+  Result r;
+  r.command = shell_quote(MRA_BIN) + " validate";
+  for (const std::string& a : args) r.command += " " + shell_quote(a);
+  FILE* pipe = ::popen((r.command + " </dev/null 2>" + shell_quote(err.string())).c_str(), "r");
+  REQUIRE(pipe);
+  std::string out;
+  char buffer[4096];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  r.code =
+      WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  r.err = read_text(err);
+  std::error_code ignored;
+  fs::remove(err, ignored);
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    r.lines.push_back(line);
+    // "PASS  name: detail"
+    const std::string tag = line.substr(0, 4);
+    const size_t colon = line.find(": ", 6);
+    if ((tag == "PASS" || tag == "WARN" || tag == "FAIL") && line.compare(4, 2, "  ") == 0 &&
+        colon != std::string::npos && colon > 6) {
+      const std::string name = line.substr(6, colon - 6);
+      r.order.push_back(name);
+      r.checks[name] = Line{tag, line.substr(colon + 2)};
+    }
+  }
+  int passed = 0, warned = 0, failed = 0;
+  if (!r.lines.empty() && std::sscanf(r.lines.back().c_str(), "%d passed, %d warned, %d failed",
+                                      &passed, &warned, &failed) == 3)
+    r.summary = r.lines.back();
+  return r;
+}
+
+const std::vector<std::string> kDomainChecks = {
+    "entry",       "exports",        "unknown-ids", "create",         "problems",   "buffer-bounds",
+    "determinism", "positive-costs", "space-mask",  "goal-heuristic", "consistency"};
+const std::vector<std::string> kSchedulerChecks = {
+    "entry",   "exports", "unknown-ids", "create", "scheduler-choice", "scheduler-determinism",
+    "feedback"};
+
+std::string summary_of(int passed, int warned, int failed) {
+  return std::to_string(passed) + " passed, " + std::to_string(warned) + " warned, " +
+         std::to_string(failed) + " failed";
+}
+
+// Every line is a check line but the summary, which counts them; nothing else on stdout.
+void require_well_formed(const Result& r, const std::vector<std::string>& names) {
+  INFO(r.describe());
+  REQUIRE(r.order == names);
+  REQUIRE(r.lines.size() == names.size() + 1);
+  int counts[3] = {0, 0, 0};
+  for (const auto& [name, line] : r.checks)
+    ++counts[line.status == "PASS" ? 0 : line.status == "WARN" ? 1 : 2];
+  REQUIRE(r.summary == summary_of(counts[0], counts[1], counts[2]));
+  REQUIRE(r.code == (counts[2] > 0 ? 1 : 0));
+}
+
+void require_all_pass(const Result& r, const std::vector<std::string>& names) {
+  require_well_formed(r, names);
+  INFO(r.describe());
+  for (const std::string& name : names) CHECK(r.at(name).status == "PASS");
+  CHECK(r.code == 0);
+}
+
+// `broken` fails `check` (with `detail` in its text) and passes every other check.
+void require_only_failure(const std::string& broken, const std::string& check,
+                          const std::string& detail, std::vector<std::string> extra_args = {}) {
+  std::vector<std::string> args = {fixture(broken), "--experiment", kLineYaml};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  Result r = validate(args);
+  require_well_formed(r, kDomainChecks);
+  INFO(r.describe());
+  for (const std::string& name : kDomainChecks) {
+    if (name == check) {
+      CHECK(r.at(name).status == "FAIL");
+      CHECK_THAT(r.at(name).detail, Catch::Contains(detail));
+    } else {
+      CHECK(r.at(name).status == "PASS");
+    }
+  }
+  CHECK(r.code == 1);
+  CHECK(r.summary == summary_of(static_cast<int>(kDomainChecks.size()) - 1, 0, 1));
+}
+
+}  // namespace
+
+// ---- The bundled plugins pass everything -------------------------------------------------------
+
+TEST_CASE("validate: grid2d with the quickstart experiment passes every check") {
+  Result r =
+      validate({MRA_GRID2D_PLUGIN, "--experiment", MRA_SOURCE_DIR "/configs/quickstart.yaml"});
+  require_all_pass(r, kDomainChecks);
+  CHECK_THAT(r.at("entry").detail, Catch::Contains("id 'grid2d', domain plugin"));
+  CHECK_THAT(r.at("problems").detail, Catch::Contains("30 problem(s) loaded"));
+  CHECK_THAT(r.at("create").detail, Catch::Contains("3 resolution(s) (1, 7, 21)"));
+  // The walks reach every resolution, not only the finest.
+  const std::string detail = r.at("space-mask").detail;
+  const size_t at = detail.find("(per resolution: ");
+  REQUIRE(at != std::string::npos);
+  int fine = 0, mid = 0, coarse = 0;
+  REQUIRE(std::sscanf(detail.c_str() + at, "(per resolution: 1: %d, 7: %d, 21: %d)", &fine, &mid,
+                      &coarse) == 3);
+  CHECK(fine > 0);
+  CHECK(mid > 0);
+  CHECK(coarse > 0);
+  CHECK(fine + mid + coarse == 200);
+}
+
+TEST_CASE("validate: round_robin passes every scheduler check") {
+  Result r = validate({MRA_ROUND_ROBIN_PLUGIN});
+  require_all_pass(r, kSchedulerChecks);
+  CHECK_THAT(r.at("feedback").detail, Catch::Contains("not offered"));
+}
+
+#ifdef MRA_DTS_PLUGIN
+TEST_CASE("validate: dts passes every scheduler check") {
+  require_all_pass(validate({MRA_DTS_PLUGIN}), kSchedulerChecks);
+}
+#endif
+
+TEST_CASE("validate: the plain-C template domain passes every check") {
+  Result r = validate({fixture("template_room"), "--experiment", kData + "/room.yaml"});
+  require_all_pass(r, kDomainChecks);
+  CHECK_THAT(r.at("entry").detail, Catch::Contains("template.room"));
+}
+
+TEST_CASE("validate: the correct line fixture passes every check") {
+  Result r = validate({fixture("good_line"), "--experiment", kLineYaml, "--samples", "37"});
+  require_all_pass(r, kDomainChecks);
+  CHECK_THAT(r.at("buffer-bounds").detail, Catch::Contains("37 sampled expansions"));
+  CHECK_THAT(r.at("problems").detail, Catch::Contains("4 problem(s) loaded"));
+}
+
+TEST_CASE("validate: the correct scheduler fixture passes every check") {
+  Result r = validate({fixture("good_scheduler")});
+  require_all_pass(r, kSchedulerChecks);
+  CHECK_THAT(r.at("feedback").detail, Catch::Contains("returned ok"));
+}
+
+// ---- Each broken domain fails exactly its check ------------------------------------------------
+
+TEST_CASE("validate: a plugin built for another ABI major fails entry and the rest is skipped") {
+  Result r = validate({fixture("wrong_version"), "--experiment", kLineYaml});
+  require_well_formed(r, {"entry", "exports", "remaining checks"});
+  INFO(r.describe());
+  CHECK(r.at("entry").status == "FAIL");
+  CHECK_THAT(r.at("entry").detail,
+             Catch::Contains("incompatible ABI major version (plugin ABI 2.0, host ABI 1.0)"));
+  CHECK(r.at("exports").status == "PASS");
+  CHECK(r.at("remaining checks").status == "WARN");
+  CHECK_THAT(r.at("remaining checks").detail, Catch::Contains("skipped"));
+  CHECK(r.summary == "1 passed, 1 warned, 1 failed");
+}
+
+TEST_CASE("validate: a second exported symbol fails exports") {
+  require_only_failure("extra_export", "exports",
+                       "exports 2 symbol(s) besides mra_entry: line_debug_calls, line_debug_reset");
+}
+
+TEST_CASE("validate: an expand that ignores capacity fails buffer-bounds") {
+  require_only_failure("overrun", "buffer-bounds", "with capacity 1 wrote past capacity (count 2");
+}
+
+TEST_CASE("validate: successors reordered between calls fail determinism") {
+  require_only_failure("nondeterministic", "determinism",
+                       "gave different batches on two calls: successor 0: state x=");
+}
+
+TEST_CASE("validate: a zero edge cost fails positive-costs") {
+  require_only_failure("zero_cost", "positive-costs", "costs 0 (costs must be finite and > 0)");
+}
+
+TEST_CASE("validate: a successor outside its resolution's space fails space-mask") {
+  require_only_failure("bad_mask", "space-mask", "at resolution 1 (\"2\") produced x=");
+}
+
+TEST_CASE("validate: h(goal) = 1 fails goal-heuristic") {
+  require_only_failure("nonzero_goal_h", "goal-heuristic", "gives h = 1, expected 0");
+}
+
+TEST_CASE("validate: an inflated heuristic fails consistency and names the edge") {
+  require_only_failure("inconsistent_h", "consistency", "> c + h(x=");
+  // "h(x=5) = 3000 > c + h(x=4) = 1 + 31 = 32 on an edge at resolution 0 ("1")": the numbers are
+  // those of a real violating edge out of an inflated cell (every 5th).
+  Result r = validate({fixture("inconsistent_h"), "--experiment", kLineYaml});
+  int from = -1, to = -1;
+  double hs = 0, c = 0, ht = 0, sum = 0;
+  REQUIRE(std::sscanf(r.at("consistency").detail.c_str(),
+                      "h(x=%d) = %lf > c + h(x=%d) = %lf + %lf = %lf", &from, &hs, &to, &c, &ht,
+                      &sum) == 6);
+  CHECK(from % 5 == 0);
+  CHECK(c == std::abs(from - to));
+  CHECK(sum == c + ht);
+  CHECK(hs > sum);
+}
+
+TEST_CASE("validate: a crashing expand fails the checks that expand, and the validator goes on") {
+  Result r = validate({fixture("crash_expand"), "--experiment", kLineYaml});
+  require_well_formed(r, kDomainChecks);
+  INFO(r.describe());
+  const std::set<std::string> expanding = {"buffer-bounds", "determinism", "positive-costs",
+                                           "space-mask", "consistency"};
+  for (const std::string& name : kDomainChecks) {
+    if (expanding.count(name)) {
+      CHECK(r.at(name).status == "FAIL");
+      // "crashed with SIGSEGV in expand of state {4} at resolution 1 ("2") with capacity 2"; a
+      // sanitizer build reports the fault itself and exits non-zero instead of dying.
+      CHECK_THAT(r.at(name).detail, Catch::StartsWith("crashed "));
+      CHECK_THAT(r.at(name).detail, Catch::Contains("in expand of state {") &&
+                                        Catch::Contains("at resolution 1 (\"2\")"));
+    } else {
+      CHECK(r.at(name).status == "PASS");
+    }
+  }
+  CHECK(r.code == 1);
+  CHECK(r.summary == "6 passed, 0 warned, 5 failed");
+}
+
+TEST_CASE("validate: an expand that hangs times out, killed after --timeout") {
+  require_only_failure("hang_small_buffer", "buffer-bounds",
+                       "timed out after 1 s in expand of state {", {"--timeout", "1"});
+}
+
+// ---- Each broken scheduler fails exactly its check ---------------------------------------------
+
+TEST_CASE("validate: broken schedulers fail exactly their check") {
+  struct Case {
+    const char* fixture;
+    const char* check;
+    const char* detail;
+  };
+  const Case cases[] = {
+      {"first_queue", "scheduler-choice", "with only queue 1 non-empty, choose returned 0"},
+      {"global_rng", "scheduler-determinism", "two instances seeded 1 chose differently at step"},
+      {"feedback_status", "feedback", "returned \"internal error\", expected ok"},
+  };
+  for (const Case& c : cases) {
+    Result r = validate({fixture(c.fixture)});
+    require_well_formed(r, kSchedulerChecks);
+    INFO(r.describe());
+    for (const std::string& name : kSchedulerChecks) {
+      if (name == c.check) {
+        CHECK(r.at(name).status == "FAIL");
+        CHECK_THAT(r.at(name).detail, Catch::Contains(c.detail));
+      } else {
+        CHECK(r.at(name).status == "PASS");
+      }
+    }
+  }
+}
+
+// ---- Configs and problems ----------------------------------------------------------------------
+
+TEST_CASE("validate: without --experiment the sampling checks are skipped with a warning") {
+  SECTION("a domain that takes an empty config") {
+    Result r = validate({fixture("good_line")});
+    require_well_formed(r, kDomainChecks);
+    INFO(r.describe());
+    CHECK(r.at("create").status == "PASS");
+    CHECK_THAT(r.at("create").detail, Catch::Contains("created with an empty config"));
+    CHECK(r.at("problems").status == "WARN");
+    CHECK(r.at("consistency").status == "WARN");
+    CHECK(r.at("consistency").detail == "skipped (no problems)");
+    CHECK(r.code == 0);
+  }
+  SECTION("a domain that needs a config") {
+    Result r = validate({MRA_GRID2D_PLUGIN});
+    require_well_formed(r, kDomainChecks);
+    INFO(r.describe());
+    CHECK(r.at("unknown-ids").status == "PASS");
+    CHECK(r.at("create").status == "WARN");
+    CHECK_THAT(r.at("create").detail, Catch::StartsWith("create with an empty config failed: ") &&
+                                          Catch::EndsWith("; pass --experiment"));
+    for (const char* name : {"problems", "buffer-bounds", "consistency"})
+      CHECK(r.at(name).detail == "skipped (no domain instance)");
+    CHECK(r.summary == "3 passed, 8 warned, 0 failed");
+    CHECK(r.code == 0);
+  }
+}
+
+TEST_CASE("validate: the scheduler config comes from the experiment's mra planner") {
+  const fs::path dir =
+      fs::temp_directory_path() / ("mra_validate_sched_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "experiment.yaml";
+  std::ofstream(yaml) << "domain: {plugin: grid2d}\n"
+                         "problems: {kind: random}\n"
+                         "planners:\n"
+                         "  - {label: WA, algorithm: wa}\n"
+                         "  - {label: MRA*, algorithm: mra, scheduler: round_robin,\n"
+                         "     scheduler_config: {bogus_key: 1}}\n";
+  Result r = validate({MRA_ROUND_ROBIN_PLUGIN, "--experiment", yaml.string()});
+  fs::remove_all(dir);
+  require_well_formed(r, kSchedulerChecks);
+  INFO(r.describe());
+  CHECK(r.at("create").status == "FAIL");
+  CHECK_THAT(r.at("create").detail,
+             Catch::Contains("scheduler_config of planner 'MRA*'") && Catch::Contains("bogus_key"));
+  CHECK(r.at("feedback").detail == "skipped (no scheduler instance)");
+  CHECK(r.code == 1);
+}
+
+TEST_CASE("validate: a file that is not a plugin fails entry and exports") {
+  Result r = validate({kLineYaml});
+  require_well_formed(r, {"entry", "exports", "remaining checks"});
+  INFO(r.describe());
+  CHECK(r.at("entry").status == "FAIL");
+  CHECK_THAT(r.at("entry").detail, Catch::Contains("cannot load shared object"));
+  CHECK(r.at("exports").detail == "not an ELF file");
+}
+
+// ---- Bad usage ---------------------------------------------------------------------------------
+
+TEST_CASE("validate: bad usage is one line on stderr and exit code 2") {
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const Case cases[] = {
+      {{"/no/such/plugin.so"}, "mra: /no/such/plugin.so: no such plugin file"},
+      {{}, "mra: validate: missing PLUGIN.so ("},
+      {{fixture("good_line"), "--samples", "0"}, "mra: validate: --samples: expected an integer"},
+      {{fixture("good_line"), "--timeout", "soon"}, "mra: validate: --timeout: expected a number"},
+      {{fixture("good_line"), "--experiment"}, "mra: validate: --experiment: missing value"},
+      {{fixture("good_line"), "--bogus"}, "mra: validate: unknown option '--bogus'"},
+      {{fixture("good_line"), "--experiment", "/no/such.yaml"},
+       "mra: /no/such.yaml: cannot open experiment file"},
+  };
+  for (const Case& c : cases) {
+    Result r = validate(c.args);
+    INFO(r.describe());
+    CHECK(r.code == 2);
+    CHECK(r.lines.empty());
+    CHECK_THAT(r.err, Catch::StartsWith(c.message));
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+}
