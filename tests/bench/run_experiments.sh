@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Runs the experiment-file benchmarks through the `mra` host and prints each summary table:
+# the paper's 3D experiment (configs/paper_3d.yaml) and round-robin vs DTS on the 2D and 3D
+# sets. Results go to results/bench/ (each run starts afresh). Needs ../shared/data.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+bash "$root/scripts/build.sh" >/dev/null
+mra="$root/build/bin/mra"
+for experiment in configs/paper_3d.yaml tests/bench/schedulers_2d.yaml tests/bench/schedulers_3d.yaml; do
+  name="$(basename "$experiment" .yaml)"
+  out="$root/results/bench/$name"
+  rm -rf "$out"
+  echo "== $experiment =="
+  "$mra" run "$root/$experiment" --output "$out" --quiet
+  echo
+done
