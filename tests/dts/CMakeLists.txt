@@ -2,7 +2,7 @@
 # plugin through the C ABI, in MRA* searches over grid2d and in a run of the `mra` host.
 add_executable(test_dts test_dts_belief.cpp test_dts_plugin.cpp test_dts_host.cpp)
 target_link_libraries(test_dts PRIVATE mra_dts_scheduler mra::search mra::loader
-                      mra_grid2d_domain yaml-cpp Catch2::Catch2WithMain)
+                      mra_grid2d_domain mra_test_support yaml-cpp Catch2::Catch2WithMain)
 target_compile_definitions(test_dts PRIVATE
   MRA_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs"
   MRA_DTS_PLUGIN="$<TARGET_FILE:dts>"

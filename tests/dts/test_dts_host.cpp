@@ -2,9 +2,9 @@
 // run by the real `mra` binary, which finds the plugin beside itself (../lib/mra/plugins).
 #include <yaml-cpp/yaml.h>
 #include <catch2/catch.hpp>
+#include <support/temp_dir.hpp>
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -25,25 +25,9 @@ std::string read_text(const fs::path& path) {
 }
 
 // A fresh directory per test case (ctest runs cases as separate, possibly parallel, processes).
-class Sandbox {
+class Sandbox : public mra::test::TempDir {
  public:
-  explicit Sandbox(const std::string& name)
-      : root_(fs::temp_directory_path() /
-              ("mra_test_dts_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  ~Sandbox() {
-    std::error_code ignored;
-    fs::remove_all(root_, ignored);
-  }
-  Sandbox(const Sandbox&) = delete;
-  Sandbox& operator=(const Sandbox&) = delete;
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(root_ / name, std::ios::binary) << text;
-    return root_ / name;
-  }
+  explicit Sandbox(const std::string& name) : TempDir("mra_test_dts_" + name + "_") {}
 
   struct Run {
     int code = -1;
@@ -51,8 +35,8 @@ class Sandbox {
   };
   // `mra ARGS` in the sandbox, with MRA_PLUGIN_PATH unset so only the bundled plugins count.
   Run mra(const std::string& args) const {
-    const std::string out = (root_ / "stdout").string(), err = (root_ / "stderr").string();
-    const std::string command = "cd '" + root_.string() + "' && exec env -u MRA_PLUGIN_PATH '" +
+    const std::string out = file("stdout"), err = file("stderr");
+    const std::string command = "cd '" + path().string() + "' && exec env -u MRA_PLUGIN_PATH '" +
                                 MRA_BIN + "' " + args + " </dev/null >'" + out + "' 2>'" + err +
                                 "'";
     Run r;
@@ -62,10 +46,7 @@ class Sandbox {
     r.err = read_text(err);
     return r;
   }
-  const fs::path& root() const { return root_; }
-
- private:
-  fs::path root_;
+  const fs::path& root() const { return path(); }
 };
 
 std::string experiment(const std::string& scheduler_config) {

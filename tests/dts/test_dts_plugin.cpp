@@ -2,8 +2,8 @@
 // grid2d (compiled in) scheduled by it, as the host runs them.
 #include <grid2d.hpp>
 #include <mra/loader/plugin_loader.hpp>
-#include <mra/search/path_check.hpp>
-#include <mra/search/search.hpp>
+#include <support/domain_config.hpp>
+#include <support/search.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -17,11 +17,11 @@ using mra::loader::AbiScheduler;
 using mra::loader::ConfigEntries;
 using mra::loader::Plugin;
 using mra::loader::PluginError;
-using mra::search::MultiResolutionSearch;
 using mra::search::PlannerSpec;
 using mra::search::SearchResult;
 using mra::search::SearchStatus;
-using Entries = std::vector<std::pair<std::string, std::string>>;
+using mra::test::Weights;
+using Entries = mra::test::Keys;
 
 namespace {
 
@@ -51,24 +51,16 @@ Grid2D quickstart_grid() {
 }
 
 std::vector<mra::sdk::Problem> coarse_problems(Grid2D& grid, int count, int seed) {
-  return grid.load_problems(mra::sdk::Config(Entries{{"kind", "random"},
-                                                     {"count", std::to_string(count)},
-                                                     {"seed", std::to_string(seed)},
-                                                     {"lattice", "coarsest"}},
-                                             ""));
+  return mra::test::random_problems(grid, count, seed, "coarsest");
 }
 
+// Every search here must succeed, with a valid path.
 SearchResult solve(Grid2D& grid, const mra::sdk::Problem& p, const PlannerSpec& spec,
                    mra::search::Scheduler* scheduler = nullptr) {
-  grid.set_problem(p.start.data(), p.goal.data());
-  MultiResolutionSearch<Grid2D> engine(grid);
-  SearchResult r = engine.solve(spec, p.start.data(), scheduler);
+  SearchResult r = mra::test::run_search(grid, p, spec, scheduler);
   INFO(r.error);
   REQUIRE(r.status == SearchStatus::kSolved);
-  auto check = mra::search::check_path(grid, r.path, r.path_length, p.start.data(), r.cost,
-                                       spec.action_resolutions());
-  INFO(check.reason);
-  REQUIRE(check.ok);
+  mra::test::require_valid_path(grid, p, spec, r);
   return r;
 }
 
@@ -108,9 +100,6 @@ TEST_CASE("MRA* with DTS: a seed repeats exactly, other seeds differ, w2 bounds 
   Grid2D grid = quickstart_grid();
   auto problems = coarse_problems(grid, 6, 21);
   REQUIRE(problems.size() == 6);
-  struct Weights {
-    double w1, w2;
-  };
   int differing = 0;
   for (size_t i = 0; i < problems.size(); ++i) {
     const auto& p = problems[i];

@@ -3,21 +3,22 @@
 // parallel processes (catch_discover_tests + ctest -j).
 #include "grid2d.hpp"
 
-#include <dlfcn.h>
 #include <mra/abi/plugin.h>
 #include <catch2/catch.hpp>
+#include <support/batch.hpp>
+#include <support/domain_config.hpp>
+#include <support/domain_plugin.hpp>
+#include <support/maps.hpp>
+#include <support/shared_data.hpp>
+#include <support/temp_dir.hpp>
 
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <algorithm>
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iterator>
-#include <limits>
-#include <queue>
 #include <set>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,74 +28,36 @@ using Catch::Matchers::Contains;
 using mra::grid2d::Grid2D;
 using mra::sdk::Config;
 using mra::sdk::Problem;
+using mra::test::config_of;
+using mra::test::random_problems;
+using mra::test::scenario;
+using mra::test::shared_data_dir;
 
 namespace {
 
 constexpr double kSqrt2 = 1.41421356237309504880;
 
-class TempDir {
+class TempDir : public mra::test::TempDir {
  public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "mra_grid2d_XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream out(file(name), std::ios::binary);
-    out << text;
-    return file(name);
-  }
+  TempDir() : mra::test::TempDir("mra_grid2d_") {}
   // A well-formed map from rows of equal length.
   std::string write_map(const std::string& name, const std::vector<std::string>& rows,
                         const std::string& eol = "\n") const {
-    std::string text = "type octile" + eol + "height " + std::to_string(rows.size()) + eol +
-                       "width " + std::to_string(rows.empty() ? 0 : rows[0].size()) + eol + "map" +
-                       eol;
-    for (const std::string& row : rows) text += row + eol;
-    return write(name, text);
+    return write(name, mra::test::octile_map(rows, eol));
   }
-
- private:
-  fs::path path_;
 };
 
 std::vector<std::string> open_rows(int width, int height) {
   return std::vector<std::string>(static_cast<size_t>(height), std::string(width, '.'));
 }
 
-Config config_of(std::vector<std::pair<std::string, std::string>> entries) {
-  return Config(std::move(entries), "");
-}
-
-Grid2D make_grid(const std::string& map,
-                 std::vector<std::pair<std::string, std::string>> more = {}) {
-  more.emplace_back("map", map);
-  return Grid2D(config_of(std::move(more)));
+Grid2D make_grid(const std::string& map, mra::test::Keys more = {}) {
+  return mra::test::make_domain<Grid2D>(map, std::move(more));
 }
 
 // A host-style batch with room for `capacity` successors.
-struct Batch {
-  explicit Batch(uint32_t capacity = 8)
-      : states(2 * capacity),
-        costs(capacity),
-        heuristics(capacity),
-        masks(capacity),
-        flags(capacity) {
-    raw = {sizeof(mra_successor_batch), capacity,     0,           states.data(), costs.data(),
-           heuristics.data(),           masks.data(), flags.data()};
-  }
-  mra_successor_batch& reset() {
-    raw.count = 0;
-    return raw;
-  }
+struct Batch : mra::test::SuccessorBatch<2> {
+  explicit Batch(uint32_t capacity = 8) : SuccessorBatch(capacity) {}
   std::set<std::pair<int32_t, int32_t>> targets() const {
     std::set<std::pair<int32_t, int32_t>> out;
     for (uint32_t i = 0; i < raw.count; ++i) out.emplace(states[2 * i], states[2 * i + 1]);
@@ -105,10 +68,6 @@ struct Batch {
       if (states[2 * i] == x && states[2 * i + 1] == y) return costs[i];
     return -1;
   }
-  std::vector<int32_t> states;
-  std::vector<double> costs, heuristics;
-  std::vector<uint32_t> masks, flags;
-  mra_successor_batch raw{};
 };
 
 void expand(const Grid2D& grid, int32_t x, int32_t y, uint32_t resolution, Batch& batch) {
@@ -119,46 +78,16 @@ void expand(const Grid2D& grid, int32_t x, int32_t y, uint32_t resolution, Batch
 // Plain A* over expand(); the optimal cost within one resolution's space.
 double astar_cost(Grid2D& grid, int32_t sx, int32_t sy, int32_t gx, int32_t gy,
                   uint32_t resolution = 0) {
-  const int32_t start[2] = {sx, sy}, goal[2] = {gx, gy};
-  grid.set_problem(start, goal);
+  using State = std::array<int32_t, 2>;
   const size_t w = static_cast<size_t>(grid.width());
-  std::vector<double> g(w * static_cast<size_t>(grid.height()),
-                        std::numeric_limits<double>::infinity());
-  using Entry = std::pair<double, std::pair<int32_t, int32_t>>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  g[static_cast<size_t>(sy) * w + static_cast<size_t>(sx)] = 0;
-  open.push({grid.heuristic(sx, sy), {sx, sy}});
-  Batch batch;
-  while (!open.empty()) {
-    const auto [f, s] = open.top();
-    open.pop();
-    const double gs = g[static_cast<size_t>(s.second) * w + static_cast<size_t>(s.first)];
-    if (f > gs + grid.heuristic(s.first, s.second) + 1e-9) continue;  // stale entry
-    if (s.first == gx && s.second == gy) return gs;
-    expand(grid, s.first, s.second, resolution, batch);
-    for (uint32_t i = 0; i < batch.raw.count; ++i) {
-      const int32_t nx = batch.states[2 * i], ny = batch.states[2 * i + 1];
-      double& gn = g[static_cast<size_t>(ny) * w + static_cast<size_t>(nx)];
-      if (gs + batch.costs[i] < gn - 1e-12) {
-        gn = gs + batch.costs[i];
-        open.push({gn + batch.heuristics[i], {nx, ny}});
-      }
-    }
-  }
-  return -1;
-}
-
-std::string shared_data_dir() {
-#ifdef MRA_SHARED_DATA_DIR
-  return MRA_SHARED_DATA_DIR;
-#else
-  return "";
-#endif
+  return mra::test::astar_cost<2>(
+      grid, {sx, sy}, {gx, gy}, resolution, w * static_cast<size_t>(grid.height()),
+      [w](const State& s) { return static_cast<size_t>(s[1]) * w + static_cast<size_t>(s[0]); },
+      [&grid](const State& s) { return grid.heuristic(s[0], s[1]); });
 }
 
 std::string sc1_file(const std::string& name) {
-  const fs::path path = fs::path(shared_data_dir()) / "movingai" / "sc1" / name;
-  return fs::exists(path) ? path.string() : std::string();
+  return mra::test::existing_shared_data_file("movingai/sc1", name);
 }
 
 bool png_header(const std::string& path, uint32_t& width, uint32_t& height) {
@@ -587,14 +516,6 @@ TEST_CASE("set_problem rejects starts and goals off the grid or blocked", "[prob
   CHECK(grid.state_to_text(goal) == "(2, 2)");
 }
 
-namespace {
-std::vector<Problem> random_problems(Grid2D& grid,
-                                     std::vector<std::pair<std::string, std::string>> keys) {
-  keys.emplace_back("kind", "random");
-  return grid.load_problems(config_of(std::move(keys)));
-}
-}  // namespace
-
 TEST_CASE("random problems are deterministic for a seed", "[random]") {
   TempDir dir;
   std::vector<std::string> rows = open_rows(30, 20);
@@ -707,15 +628,6 @@ TEST_CASE("random problem config is validated", "[random]") {
 }
 
 // ---- Scenarios ---------------------------------------------------------------------------------
-
-namespace {
-std::vector<Problem> scenario(Grid2D& grid, const std::string& file,
-                              std::vector<std::pair<std::string, std::string>> keys = {}) {
-  keys.emplace_back("kind", "scenario");
-  keys.emplace_back("file", file);
-  return grid.load_problems(config_of(std::move(keys)));
-}
-}  // namespace
 
 TEST_CASE("scenario files load with first and count", "[scenario]") {
   TempDir dir;
@@ -835,16 +747,8 @@ TEST_CASE("render_png writes a valid PNG of the search", "[render]") {
   const std::vector<int32_t> expanded = {1, 1, 2, 2, 4, 4, 7, 7, 10, 10};
   const std::vector<uint32_t> queues = {0, 1, 2, 1, 0};
   const std::vector<int32_t> path = {1, 1, 19, 16, 21, 16, 38, 1};
-  mra_render_request request{};
-  request.struct_size = sizeof request;
   const std::string out = dir.file("search.png");
-  request.path = out.c_str();
-  request.expanded_states = expanded.data();
-  request.expanded_queue = queues.data();
-  request.expanded_count = 5;
-  request.queue_count = 3;
-  request.path_states = path.data();
-  request.path_count = 4;
+  mra_render_request request = mra::test::render_request(out, expanded, queues, 3, path, 2);
   grid.render_png(request);
   uint32_t w = 0, h = 0;
   REQUIRE(fs::file_size(out) > 0);
@@ -873,36 +777,18 @@ TEST_CASE("render_png writes a valid PNG of the search", "[render]") {
 
 #ifdef MRA_GRID2D_PLUGIN_PATH
 TEST_CASE("the grid2d plugin works through the C ABI", "[plugin]") {
-  void* handle = dlopen(MRA_GRID2D_PLUGIN_PATH, RTLD_NOW | RTLD_LOCAL);
-  REQUIRE(handle != nullptr);
-  const auto* entry = static_cast<const mra_plugin_entry*>(dlsym(handle, MRA_PLUGIN_ENTRY_SYMBOL));
-  REQUIRE(entry != nullptr);
-  CHECK(entry->kind == MRA_PLUGIN_KIND_DOMAIN);
-  CHECK(std::string(entry->id) == "grid2d");
-  const auto* factory =
-      static_cast<const mra_domain_factory*>(entry->get_factory(MRA_DOMAIN_FACTORY_ID));
-  REQUIRE(factory != nullptr);
+  const mra::test::PluginLibrary library(MRA_GRID2D_PLUGIN_PATH);
+  const mra_plugin_entry& entry = mra::test::require_domain_entry(library, "grid2d");
+  const mra_domain_factory& factory = mra::test::require_domain_factory(entry);
 
   TempDir dir;
   dir.write_map("p.map", open_rows(9, 9));
   const std::string base = dir.file("");
   char error_text[256] = "";
   mra_message_buffer error{error_text, sizeof error_text};
-  {
-    const mra_config_entry entries[] = {{"map", "p.map"}, {"resolution", "1,3"}};
-    const mra_config config = {sizeof(mra_config), 2, entries, base.c_str()};
-    mra_domain* domain = nullptr;
-    CHECK(factory->create(&config, &domain, error) == MRA_ERROR_INVALID_ARGUMENT);
-    CHECK(domain == nullptr);
-    CHECK_THAT(std::string(error_text), Contains("unknown key 'resolution'"));
-  }
-  const mra_config_entry entries[] = {{"map", "p.map"}, {"resolutions", "1,3"}};
-  const mra_config config = {sizeof(mra_config), 2, entries, base.c_str()};
-  mra_domain* domain = nullptr;
-  REQUIRE(factory->create(&config, &domain, error) == MRA_OK);
-  mra_domain_info info{};
-  info.struct_size = sizeof info;
-  REQUIRE(domain->get_info(domain, &info) == MRA_OK);
+  mra::test::check_create_refuses_misspelt_key(factory, "p.map", base, error_text, error);
+  mra_domain* domain = mra::test::require_create(factory, "p.map", "1,3", base, error);
+  const mra_domain_info info = mra::test::require_info(domain);
   CHECK(info.state_words == 2);
   CHECK(info.resolution_count == 2);
   CHECK(std::string(info.resolution_names[1]) == "3");
@@ -915,23 +801,8 @@ TEST_CASE("the grid2d plugin works through the C ABI", "[plugin]") {
   CHECK(batch.raw.count == 3);
   Batch tiny(2);
   CHECK(domain->expand(domain, start, 1, &tiny.reset()) == MRA_ERROR_BUFFER_TOO_SMALL);
-  const mra_config_entry problem_entries[] = {{"kind", "random"}, {"count", "4"}};
-  const mra_config problem_config = {sizeof(mra_config), 2, problem_entries, base.c_str()};
-  uint32_t count = 0;
-  REQUIRE(domain->load_problems(domain, &problem_config, &count, error) == MRA_OK);
-  CHECK(count == 4);
-  int32_t problem_start[2], problem_goal[2];
-  mra_problem problem = {sizeof(mra_problem), problem_start, problem_goal, 0.0};
-  REQUIRE(domain->problem_get(domain, 3, &problem) == MRA_OK);
-  CHECK(problem.reference_cost < 0);
-  CHECK(domain->set_problem(domain, problem_start, problem_goal, error) == MRA_OK);
-  CHECK(domain->problem_get(domain, 4, &problem) == MRA_ERROR_INVALID_ARGUMENT);
-  char text[32];
-  REQUIRE(domain->state_to_text(domain, start, mra_message_buffer{text, sizeof text}) == MRA_OK);
-  CHECK(std::string(text) == "(1, 1)");
-  CHECK(domain->get_extension(domain, MRA_EXTENSION_RENDER_PNG) != nullptr);
-  CHECK(domain->get_extension(domain, "mra.nothing/1") == nullptr);
+  mra::test::check_random_problems(domain, base, 2, error);
+  mra::test::check_text_and_extensions(domain, start, "(1, 1)");
   domain->destroy(domain);
-  dlclose(handle);
 }
 #endif

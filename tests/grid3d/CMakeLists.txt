@@ -6,8 +6,8 @@ endif()
 
 # PNG: the render test decodes the picture it asked for.
 add_executable(test_grid3d_domain test_grid3d_domain.cpp)
-target_link_libraries(test_grid3d_domain PRIVATE mra_grid3d_domain PNG::PNG Catch2::Catch2WithMain
-                      ${CMAKE_DL_LIBS})
+target_link_libraries(test_grid3d_domain PRIVATE mra_grid3d_domain mra_test_support PNG::PNG
+                      Catch2::Catch2WithMain ${CMAKE_DL_LIBS})
 target_compile_definitions(test_grid3d_domain PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_GRID3D_PLUGIN_PATH="$<TARGET_FILE:grid3d>")
@@ -16,7 +16,7 @@ catch_discover_tests(test_grid3d_domain PROPERTIES LABELS "grid3d")
 
 add_executable(test_grid3d_search test_grid3d_search.cpp)
 target_link_libraries(test_grid3d_search PRIVATE mra::search mra::loader mra_grid3d_domain
-                      Catch2::Catch2WithMain)
+                      mra_test_support Catch2::Catch2WithMain)
 target_compile_definitions(test_grid3d_search PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:round_robin>")

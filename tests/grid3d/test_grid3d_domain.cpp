@@ -3,24 +3,22 @@
 // parallel processes (catch_discover_tests + ctest -j).
 #include "grid3d.hpp"
 
-#include <dlfcn.h>
 #include <mra/abi/plugin.h>
 #include <png.h>
 #include <catch2/catch.hpp>
+#include <support/batch.hpp>
+#include <support/domain_config.hpp>
+#include <support/domain_plugin.hpp>
+#include <support/maps.hpp>
+#include <support/shared_data.hpp>
+#include <support/temp_dir.hpp>
 
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <functional>
-#include <iterator>
-#include <limits>
-#include <map>
-#include <queue>
 #include <set>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,71 +29,36 @@ using Catch::Matchers::Equals;
 using mra::grid3d::Grid3D;
 using mra::sdk::Config;
 using mra::sdk::Problem;
+using mra::test::config_of;
+using mra::test::Keys;
+using mra::test::random_problems;
+using mra::test::scenario;
+using mra::test::shared_data_dir;
 
 namespace {
 
 constexpr double kSqrt2 = 1.41421356237309504880;
 constexpr double kSqrt3 = 1.73205080756887729353;
 
-using Point = std::array<int32_t, 3>;
-using Keys = std::vector<std::pair<std::string, std::string>>;
+using Point = mra::test::Voxel;
 
-class TempDir {
+class TempDir : public mra::test::TempDir {
  public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "mra_grid3d_XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream out(file(name), std::ios::binary);
-    out << text;
-    return file(name);
-  }
+  TempDir() : mra::test::TempDir("mra_grid3d_") {}
   // A well-formed .3dmap of the given size and blocked voxels.
   std::string write_map(const std::string& name, int sx, int sy, int sz,
                         const std::vector<Point>& blocked = {}) const {
-    std::ostringstream text;
-    text << "voxel " << sx << " " << sy << " " << sz << "\n";
-    for (const Point& p : blocked) text << p[0] << " " << p[1] << " " << p[2] << "\n";
-    return write(name, text.str());
+    return write(name, mra::test::voxel_map(sx, sy, sz, blocked));
   }
-
- private:
-  fs::path path_;
 };
 
-Config config_of(Keys entries) { return Config(std::move(entries), ""); }
-
 Grid3D make_grid(const std::string& map, Keys more = {}) {
-  more.emplace_back("map", map);
-  return Grid3D(config_of(std::move(more)));
+  return mra::test::make_domain<Grid3D>(map, std::move(more));
 }
 
 // A host-style batch with room for `capacity` successors.
-struct Batch {
-  explicit Batch(uint32_t capacity = 26)
-      : states(3 * capacity),
-        costs(capacity),
-        heuristics(capacity),
-        masks(capacity),
-        flags(capacity) {
-    raw = {sizeof(mra_successor_batch), capacity,     0,           states.data(), costs.data(),
-           heuristics.data(),           masks.data(), flags.data()};
-  }
-  mra_successor_batch& reset() {
-    raw.count = 0;
-    return raw;
-  }
-  Point state(uint32_t i) const { return {states[3 * i], states[3 * i + 1], states[3 * i + 2]}; }
+struct Batch : mra::test::SuccessorBatch<3> {
+  explicit Batch(uint32_t capacity = 26) : SuccessorBatch(capacity) {}
   std::set<Point> targets() const {
     std::set<Point> out;
     for (uint32_t i = 0; i < raw.count; ++i) out.insert(state(i));
@@ -106,10 +69,6 @@ struct Batch {
       if (state(i) == p) return costs[i];
     return -1;
   }
-  std::vector<int32_t> states;
-  std::vector<double> costs, heuristics;
-  std::vector<uint32_t> masks, flags;
-  mra_successor_batch raw{};
 };
 
 void expand(const Grid3D& grid, const Point& p, uint32_t resolution, Batch& batch) {
@@ -129,49 +88,18 @@ std::set<Point> neighbours(const Point& p, int k, const std::function<bool(int, 
 
 // Plain Dijkstra/A* over expand(); the optimal cost within one resolution's space.
 double astar_cost(Grid3D& grid, const Point& start, const Point& goal, uint32_t resolution = 0) {
-  grid.set_problem(start.data(), goal.data());
   const size_t sx = static_cast<size_t>(grid.size_x()), sy = static_cast<size_t>(grid.size_y());
   auto index = [&](const Point& p) {
     return (static_cast<size_t>(p[2]) * sy + static_cast<size_t>(p[1])) * sx +
            static_cast<size_t>(p[0]);
   };
-  std::vector<double> g(sx * sy * static_cast<size_t>(grid.size_z()),
-                        std::numeric_limits<double>::infinity());
-  using Entry = std::pair<double, Point>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  g[index(start)] = 0;
-  open.push({grid.heuristic(start[0], start[1], start[2]), start});
-  Batch batch;
-  while (!open.empty()) {
-    const auto [f, s] = open.top();
-    open.pop();
-    const double gs = g[index(s)];
-    if (f > gs + grid.heuristic(s[0], s[1], s[2]) + 1e-9) continue;  // stale entry
-    if (s == goal) return gs;
-    expand(grid, s, resolution, batch);
-    for (uint32_t i = 0; i < batch.raw.count; ++i) {
-      const Point n = batch.state(i);
-      double& gn = g[index(n)];
-      if (gs + batch.costs[i] < gn - 1e-12) {
-        gn = gs + batch.costs[i];
-        open.push({gn + batch.heuristics[i], n});
-      }
-    }
-  }
-  return -1;
-}
-
-std::string shared_data_dir() {
-#ifdef MRA_SHARED_DATA_DIR
-  return MRA_SHARED_DATA_DIR;
-#else
-  return "";
-#endif
+  return mra::test::astar_cost<3>(
+      grid, start, goal, resolution, sx * sy * static_cast<size_t>(grid.size_z()), index,
+      [&grid](const Point& p) { return grid.heuristic(p[0], p[1], p[2]); });
 }
 
 std::string movingai_3d(const std::string& name) {
-  const fs::path path = fs::path(shared_data_dir()) / "movingai" / "3d" / name;
-  return fs::exists(path) ? path.string() : std::string();
+  return mra::test::existing_shared_data_file("movingai/3d", name);
 }
 
 // Decodes a PNG as RGB with libpng's simplified API.
@@ -682,13 +610,6 @@ TEST_CASE("set_problem rejects starts and goals off the grid or blocked", "[prob
   CHECK(grid.state_to_text(goal.data()) == "(2, 2, 1)");
 }
 
-namespace {
-std::vector<Problem> random_problems(Grid3D& grid, Keys keys) {
-  keys.emplace_back("kind", "random");
-  return grid.load_problems(config_of(std::move(keys)));
-}
-}  // namespace
-
 TEST_CASE("random problems are deterministic for a seed", "[random]") {
   TempDir dir;
   std::vector<Point> wall;
@@ -815,14 +736,6 @@ TEST_CASE("random problem config is validated", "[random]") {
 
 // ---- Scenarios ---------------------------------------------------------------------------------
 
-namespace {
-std::vector<Problem> scenario(Grid3D& grid, const std::string& file, Keys keys = {}) {
-  keys.emplace_back("kind", "scenario");
-  keys.emplace_back("file", file);
-  return grid.load_problems(config_of(std::move(keys)));
-}
-}  // namespace
-
 TEST_CASE("scenario files load with first and count", "[scenario]") {
   TempDir dir;
   const std::string map = dir.write_map("s.3dmap", 6, 5, 4);
@@ -942,16 +855,8 @@ TEST_CASE("render_png writes a top-down picture shaded by height", "[render]") {
   const std::vector<int32_t> expanded = {10, 10, 1, 11, 11, 2, 12, 12, 3, 13, 13, 4, 14, 14, 5};
   const std::vector<uint32_t> queues = {0, 1, 2, 1, 0};
   const std::vector<int32_t> path = {1, 18, 1, 20, 15, 4, 38, 18, 8};
-  mra_render_request request{};
-  request.struct_size = sizeof request;
   const std::string out = dir.file("search.png");
-  request.path = out.c_str();
-  request.expanded_states = expanded.data();
-  request.expanded_queue = queues.data();
-  request.expanded_count = 5;
-  request.queue_count = 3;
-  request.path_states = path.data();
-  request.path_count = 3;
+  mra_render_request request = mra::test::render_request(out, expanded, queues, 3, path, 3);
   grid.render_png(request);
   uint32_t w = 0, h = 0;
   std::vector<uint8_t> rgb;
@@ -994,37 +899,19 @@ TEST_CASE("render_png writes a top-down picture shaded by height", "[render]") {
 
 #ifdef MRA_GRID3D_PLUGIN_PATH
 TEST_CASE("the grid3d plugin works through the C ABI", "[plugin]") {
-  void* handle = dlopen(MRA_GRID3D_PLUGIN_PATH, RTLD_NOW | RTLD_LOCAL);
-  REQUIRE(handle != nullptr);
-  const auto* entry = static_cast<const mra_plugin_entry*>(dlsym(handle, MRA_PLUGIN_ENTRY_SYMBOL));
-  REQUIRE(entry != nullptr);
-  CHECK(entry->kind == MRA_PLUGIN_KIND_DOMAIN);
-  CHECK(std::string(entry->id) == "grid3d");
-  CHECK(std::string(entry->version) == "0.1.0");
-  const auto* factory =
-      static_cast<const mra_domain_factory*>(entry->get_factory(MRA_DOMAIN_FACTORY_ID));
-  REQUIRE(factory != nullptr);
+  const mra::test::PluginLibrary library(MRA_GRID3D_PLUGIN_PATH);
+  const mra_plugin_entry& entry = mra::test::require_domain_entry(library, "grid3d");
+  CHECK(std::string(entry.version) == "0.1.0");
+  const mra_domain_factory& factory = mra::test::require_domain_factory(entry);
 
   TempDir dir;
   dir.write_map("p.3dmap", 9, 9, 9, {{4, 4, 4}});
   const std::string base = dir.file("");
   char error_text[256] = "";
   mra_message_buffer error{error_text, sizeof error_text};
-  {
-    const mra_config_entry entries[] = {{"map", "p.3dmap"}, {"resolution", "1,3"}};
-    const mra_config config = {sizeof(mra_config), 2, entries, base.c_str()};
-    mra_domain* domain = nullptr;
-    CHECK(factory->create(&config, &domain, error) == MRA_ERROR_INVALID_ARGUMENT);
-    CHECK(domain == nullptr);
-    CHECK_THAT(std::string(error_text), Contains("unknown key 'resolution'"));
-  }
-  const mra_config_entry entries[] = {{"map", "p.3dmap"}, {"resolutions", "1,3"}};
-  const mra_config config = {sizeof(mra_config), 2, entries, base.c_str()};
-  mra_domain* domain = nullptr;
-  REQUIRE(factory->create(&config, &domain, error) == MRA_OK);
-  mra_domain_info info{};
-  info.struct_size = sizeof info;
-  REQUIRE(domain->get_info(domain, &info) == MRA_OK);
+  mra::test::check_create_refuses_misspelt_key(factory, "p.3dmap", base, error_text, error);
+  mra_domain* domain = mra::test::require_create(factory, "p.3dmap", "1,3", base, error);
+  const mra_domain_info info = mra::test::require_info(domain);
   CHECK(info.state_words == 3);
   CHECK(info.resolution_count == 2);
   CHECK(info.max_successors == 26);
@@ -1045,23 +932,8 @@ TEST_CASE("the grid3d plugin works through the C ABI", "[plugin]") {
   CHECK(masks[0] == 0b11u);
   CHECK(flags[1] == MRA_STATE_FLAG_GOAL);
   CHECK(h[1] == 0.0);
-  const mra_config_entry problem_entries[] = {{"kind", "random"}, {"count", "4"}};
-  const mra_config problem_config = {sizeof(mra_config), 2, problem_entries, base.c_str()};
-  uint32_t count = 0;
-  REQUIRE(domain->load_problems(domain, &problem_config, &count, error) == MRA_OK);
-  CHECK(count == 4);
-  int32_t problem_start[3], problem_goal[3];
-  mra_problem problem = {sizeof(mra_problem), problem_start, problem_goal, 0.0};
-  REQUIRE(domain->problem_get(domain, 3, &problem) == MRA_OK);
-  CHECK(problem.reference_cost < 0);
-  CHECK(domain->set_problem(domain, problem_start, problem_goal, error) == MRA_OK);
-  CHECK(domain->problem_get(domain, 4, &problem) == MRA_ERROR_INVALID_ARGUMENT);
-  char text[32];
-  REQUIRE(domain->state_to_text(domain, start, mra_message_buffer{text, sizeof text}) == MRA_OK);
-  CHECK(std::string(text) == "(1, 1, 1)");
-  CHECK(domain->get_extension(domain, MRA_EXTENSION_RENDER_PNG) != nullptr);
-  CHECK(domain->get_extension(domain, "mra.nothing/1") == nullptr);
+  mra::test::check_random_problems(domain, base, 3, error);
+  mra::test::check_text_and_extensions(domain, start, "(1, 1, 1)");
   domain->destroy(domain);
-  dlclose(handle);
 }
 #endif

@@ -1,63 +1,36 @@
 // The engine on real 3D searches: grid3d compiled in, the round-robin plugin loaded for real.
 #include <grid3d.hpp>
-#include <mra/loader/plugin_loader.hpp>
-#include <mra/search/path_check.hpp>
-#include <mra/search/search.hpp>
+#include <support/domain_config.hpp>
+#include <support/maps.hpp>
+#include <support/search.hpp>
+#include <support/shared_data.hpp>
+#include <support/temp_dir.hpp>
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <memory>
-#include <random>
-#include <set>
 #include <string>
 #include <vector>
 
 namespace fs = std::filesystem;
 using mra::grid3d::Grid3D;
-using mra::search::MultiResolutionSearch;
 using mra::search::PlannerSpec;
 using mra::search::SearchResult;
 using mra::search::SearchStatus;
-using Entries = std::vector<std::pair<std::string, std::string>>;
+using mra::test::random_problems;
+using mra::test::round_robin;
+using mra::test::solve_checked;
+using mra::test::Voxel;
+using mra::test::voxel_map;
+using mra::test::Weights;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "mra_grid3d_search_XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
+struct TempDir : mra::test::TempDir {
+  TempDir() : mra::test::TempDir("mra_grid3d_search_") {}
 };
-
-struct Voxel {
-  int x, y, z;
-};
-
-std::string write_3dmap(const std::string& path, int sx, int sy, int sz,
-                        const std::vector<Voxel>& blocked) {
-  std::ofstream out(path);
-  out << "voxel " << sx << " " << sy << " " << sz << "\n";
-  for (const Voxel& v : blocked) out << v.x << " " << v.y << " " << v.z << "\n";
-  return path;
-}
 
 // A 63x45x36 box split by the wall x = 31, whose only opening is a 3x3 window at y, z in
 // [18, 21): aligned with the 3-cells, so resolution 3 passes it, but far too narrow for a 9-cell.
@@ -78,66 +51,19 @@ std::string write_window_map(const TempDir& dir) {
     lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
     blocked.push_back({int((lcg >> 20) % 63), int((lcg >> 30) % 45), int((lcg >> 40) % 36)});
   }
-  return write_3dmap(dir.file("window.3dmap"), 63, 45, 36, blocked);
+  return dir.write("window.3dmap", voxel_map(63, 45, 36, blocked));
 }
 
 Grid3D make_grid(const std::string& map, const std::string& resolutions,
                  const std::string& heuristic = "euclidean", int scale = 1) {
-  return Grid3D(mra::sdk::Config(Entries{{"map", map},
-                                         {"resolutions", resolutions},
-                                         {"heuristic", heuristic},
-                                         {"scale", std::to_string(scale)}},
-                                 ""));
-}
-
-std::vector<mra::sdk::Problem> random_problems(Grid3D& grid, int count, int seed,
-                                               const std::string& lattice) {
-  return grid.load_problems(mra::sdk::Config(Entries{{"kind", "random"},
-                                                     {"count", std::to_string(count)},
-                                                     {"seed", std::to_string(seed)},
-                                                     {"lattice", lattice}},
-                                             ""));
-}
-
-// The bundled scheduler, through the real ABI.
-std::unique_ptr<mra::loader::AbiScheduler> round_robin() {
-  static mra::loader::Plugin plugin = mra::loader::Plugin::load(MRA_ROUND_ROBIN_PLUGIN);
-  return std::make_unique<mra::loader::AbiScheduler>(plugin, mra::loader::ConfigEntries(), 1);
-}
-
-// An adversarial scheduler: the w2 bound must hold whatever the schedule.
-class RandomScheduler : public mra::search::Scheduler {
- public:
-  explicit RandomScheduler(uint64_t seed) : rng_(seed) {}
-  void reset(uint32_t) override {}
-  uint32_t choose(const mra_queue_stats* stats, uint32_t n) override {
-    while (true) {
-      uint32_t q = uint32_t(rng_() % n);
-      if (stats[q].size > 0) return q;
-    }
-  }
-
- private:
-  std::mt19937_64 rng_;
-};
-
-SearchResult solve(Grid3D& grid, const mra::sdk::Problem& p, const PlannerSpec& spec,
-                   mra::search::Scheduler* scheduler = nullptr) {
-  grid.set_problem(p.start.data(), p.goal.data());
-  MultiResolutionSearch<Grid3D> engine(grid);
-  SearchResult r = engine.solve(spec, p.start.data(), scheduler);
-  if (r.status == SearchStatus::kSolved) {
-    auto check = mra::search::check_path(grid, r.path, r.path_length, p.start.data(), r.cost,
-                                         spec.action_resolutions());
-    INFO(check.reason);
-    REQUIRE(check.ok);
-    REQUIRE(r.cost <= r.goal_g + 1e-9);
-  }
-  return r;
+  return Grid3D(mra::test::config_of({{"map", map},
+                                      {"resolutions", resolutions},
+                                      {"heuristic", heuristic},
+                                      {"scale", std::to_string(scale)}}));
 }
 
 std::string movingai_3d(const std::string& name) {
-  return std::string(MRA_SHARED_DATA_DIR) + "/movingai/3d/" + name;
+  return mra::test::shared_data_file("movingai/3d", name);
 }
 
 }  // namespace
@@ -159,8 +85,7 @@ TEST_CASE("A* reproduces the Moving AI 3D optimal costs on Simple, Complex and D
   for (const Sample& sample : samples) {
     const std::string map = movingai_3d(sample.map);
     Grid3D grid = make_grid(map, "1", "octile");
-    auto all = grid.load_problems(
-        mra::sdk::Config(Entries{{"kind", "scenario"}, {"file", map + ".3dscen"}}, ""));
+    auto all = mra::test::scenario(grid, map + ".3dscen");
     REQUIRE(all.size() == 10000);
     // The files are not sorted by length: a fixed stride gives a spread of lengths.
     std::vector<size_t> rows;
@@ -169,7 +94,7 @@ TEST_CASE("A* reproduces the Moving AI 3D optimal costs on Simple, Complex and D
     double shortest = 1e300, longest = 0;
     for (size_t i : rows) {
       const auto& p = all[i];
-      SearchResult r = solve(grid, p, PlannerSpec::weighted_a(0, 1.0));
+      SearchResult r = solve_checked(grid, p, PlannerSpec::weighted_a(0, 1.0));
       INFO(sample.map << " problem " << i);
       REQUIRE(r.status == SearchStatus::kSolved);
       REQUIRE(p.reference_cost >= 0);
@@ -192,13 +117,12 @@ TEST_CASE("the Euclidean heuristic gives the same optima as the octile one") {
   }
   Grid3D octile = make_grid(map, "1", "octile");
   Grid3D euclidean = make_grid(map, "1", "euclidean");
-  auto all = octile.load_problems(
-      mra::sdk::Config(Entries{{"kind", "scenario"}, {"file", map + ".3dscen"}}, ""));
+  auto all = mra::test::scenario(octile, map + ".3dscen");
   int compared = 0;
   for (size_t i = 0; i < all.size() && compared < 6; i += 37) {
     if (all[i].reference_cost > 60) continue;
-    SearchResult a = solve(octile, all[i], PlannerSpec::weighted_a(0, 1.0));
-    SearchResult b = solve(euclidean, all[i], PlannerSpec::weighted_a(0, 1.0));
+    SearchResult a = solve_checked(octile, all[i], PlannerSpec::weighted_a(0, 1.0));
+    SearchResult b = solve_checked(euclidean, all[i], PlannerSpec::weighted_a(0, 1.0));
     REQUIRE(a.status == SearchStatus::kSolved);
     REQUIRE(b.status == SearchStatus::kSolved);
     CHECK(b.cost == Approx(all[i].reference_cost).epsilon(1e-5));
@@ -211,9 +135,6 @@ TEST_CASE("the Euclidean heuristic gives the same optima as the octile one") {
 }
 
 TEST_CASE("MRA* cost stays within w2 of the optimum on 3D maps") {
-  struct Weights {
-    double w1, w2;
-  };
   const std::vector<Weights> weights = {{2, 1.5}, {3, 3}, {10, 2}};
   TempDir dir;
   struct Case {
@@ -232,31 +153,10 @@ TEST_CASE("MRA* cost stays within w2 of the optimum on 3D maps") {
     auto problems = random_problems(grid, 3, 11 + compared, compared % 2 ? "finest" : "coarsest");
     std::vector<uint32_t> all;
     for (uint32_t r = 0; r < grid.resolution_names().size(); ++r) all.push_back(r);
-    for (size_t i = 0; i < problems.size(); ++i) {
-      SearchResult optimal = solve(grid, problems[i], PlannerSpec::weighted_a(0, 1.0));
-      REQUIRE(optimal.status == SearchStatus::kSolved);
-      for (const Weights& w : weights) {
-        INFO(c.map << " resolutions " << c.resolutions << " scale " << c.scale << " problem " << i
-                   << " w1=" << w.w1 << " w2=" << w.w2);
-        auto rr = round_robin();
-        SearchResult mra = solve(grid, problems[i], PlannerSpec::mra(all, w.w1, w.w2), rr.get());
-        REQUIRE(mra.status == SearchStatus::kSolved);
-        REQUIRE(mra.cost <= w.w2 * optimal.cost * (1 + 1e-12));
-        REQUIRE(mra.cost >= optimal.cost * (1 - 1e-12));
-        RandomScheduler random(i * 31 + 7);
-        SearchResult adversarial =
-            solve(grid, problems[i], PlannerSpec::mra(all, w.w1, w.w2), &random);
-        REQUIRE(adversarial.status == SearchStatus::kSolved);
-        REQUIRE(adversarial.cost <= w.w2 * optimal.cost * (1 + 1e-12));
-        ++compared;
-      }
-      SearchResult high = solve(grid, problems[i], PlannerSpec::weighted_a(0, 3.0));
-      REQUIRE(high.status == SearchStatus::kSolved);
-      REQUIRE(high.cost <= 3.0 * optimal.cost * (1 + 1e-12));
-      SearchResult mr = solve(grid, problems[i], PlannerSpec::weighted_a_mr(all, 3.0));
-      REQUIRE(mr.status == SearchStatus::kSolved);
-      REQUIRE(mr.cost <= 3.0 * optimal.cost * (1 + 1e-12));
-    }
+    for (size_t i = 0; i < problems.size(); ++i)
+      compared += mra::test::check_mra_bounds(
+          grid, problems[i], i, all, weights,
+          c.map + " resolutions " + c.resolutions + " scale " + std::to_string(c.scale));
   }
   REQUIRE(compared >= 9);
 }
@@ -265,9 +165,9 @@ TEST_CASE("MRA* with w1 = w2 = 1 is optimal in 3D") {
   TempDir dir;
   Grid3D grid = make_grid(write_window_map(dir), "1,3,9", "octile");
   for (const auto& p : random_problems(grid, 4, 3, "finest")) {
-    SearchResult optimal = solve(grid, p, PlannerSpec::weighted_a(0, 1.0));
+    SearchResult optimal = solve_checked(grid, p, PlannerSpec::weighted_a(0, 1.0));
     auto rr = round_robin();
-    SearchResult mra = solve(grid, p, PlannerSpec::mra({0, 1, 2}, 1.0, 1.0), rr.get());
+    SearchResult mra = solve_checked(grid, p, PlannerSpec::mra({0, 1, 2}, 1.0, 1.0), rr.get());
     REQUIRE(mra.status == SearchStatus::kSolved);
     REQUIRE(mra.cost == Approx(optimal.cost).epsilon(1e-12));
   }
@@ -281,9 +181,9 @@ TEST_CASE("MRA* crosses a window too narrow for coarse cells, where WA-Low fails
   for (const auto& p : problems) {
     const bool crosses = (p.start[0] < kWallX) != (p.goal[0] < kWallX);
     auto rr = round_robin();
-    SearchResult mra = solve(grid, p, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), rr.get());
+    SearchResult mra = solve_checked(grid, p, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), rr.get());
     REQUIRE(mra.status == SearchStatus::kSolved);
-    SearchResult low = solve(grid, p, PlannerSpec::weighted_a(2, 3.0));
+    SearchResult low = solve_checked(grid, p, PlannerSpec::weighted_a(2, 3.0));
     if (crosses) {
       ++crossing;
       REQUIRE(low.status == SearchStatus::kNoPath);
@@ -312,8 +212,8 @@ TEST_CASE("integer upscaling multiplies the coarse optimum by the scale") {
       up.start[a] = 3 * p.start[a] + 1;
       up.goal[a] = 3 * p.goal[a] + 1;
     }
-    SearchResult base = solve(original, p, PlannerSpec::weighted_a(0, 1.0));
-    SearchResult coarse = solve(scaled, up, PlannerSpec::weighted_a(1, 1.0));
+    SearchResult base = solve_checked(original, p, PlannerSpec::weighted_a(0, 1.0));
+    SearchResult coarse = solve_checked(scaled, up, PlannerSpec::weighted_a(1, 1.0));
     REQUIRE(base.status == SearchStatus::kSolved);
     REQUIRE(coarse.status == SearchStatus::kSolved);
     CHECK(coarse.cost == Approx(3 * base.cost).epsilon(1e-12));
@@ -327,8 +227,8 @@ TEST_CASE("a 3D search with a fixed seed repeats exactly, and walls end in no_pa
   for (const auto& p : random_problems(grid, 4, 21, "coarsest")) {
     auto a_sched = round_robin();
     auto b_sched = round_robin();
-    SearchResult a = solve(grid, p, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), a_sched.get());
-    SearchResult b = solve(grid, p, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), b_sched.get());
+    SearchResult a = solve_checked(grid, p, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), a_sched.get());
+    SearchResult b = solve_checked(grid, p, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), b_sched.get());
     REQUIRE(a.status == b.status);
     REQUIRE(a.cost == b.cost);
     REQUIRE(a.expansions == b.expansions);
@@ -338,10 +238,10 @@ TEST_CASE("a 3D search with a fixed seed repeats exactly, and walls end in no_pa
   std::vector<Voxel> wall;
   for (int z = 0; z < 6; ++z)
     for (int y = 0; y < 6; ++y) wall.push_back({5, y, z});
-  Grid3D rooms = make_grid(write_3dmap(dir.file("rooms.3dmap"), 11, 6, 6, wall), "1,3");
+  Grid3D rooms = make_grid(dir.write("rooms.3dmap", voxel_map(11, 6, 6, wall)), "1,3");
   mra::sdk::Problem apart{{1, 1, 1}, {9, 4, 4}, -1};
   auto rr = round_robin();
-  SearchResult none = solve(rooms, apart, PlannerSpec::mra({0, 1}, 3.0, 3.0), rr.get());
+  SearchResult none = solve_checked(rooms, apart, PlannerSpec::mra({0, 1}, 3.0, 3.0), rr.get());
   REQUIRE(none.status == SearchStatus::kNoPath);
   REQUIRE(none.generated == 5 * 6 * 6);  // every voxel of the start's room, and nothing else
 }

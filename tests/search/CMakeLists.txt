@@ -2,7 +2,7 @@
 # round-robin scheduler loaded as a real plugin.
 add_executable(test_search test_data_structures.cpp test_engine.cpp)
 target_link_libraries(test_search PRIVATE mra::search mra::loader mra_grid2d_domain
-                      Catch2::Catch2WithMain)
+                      mra_test_support Catch2::Catch2WithMain)
 target_compile_definitions(test_search PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs"
