@@ -44,6 +44,14 @@ std::string number(double v) {
   return s.str();
 }
 
+// RFC 4180: a field with a comma, quote or line break is quoted, its quotes doubled.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 double mean(const std::vector<double>& v) {
   double sum = 0;
   for (double x : v) sum += x;
@@ -233,9 +241,9 @@ void write_summary_csv(const std::string& path, const std::vector<PlannerSummary
   out << "planner,trials,solved,success_rate,mean_time_s,median_time_s,mean_cost,mean_expansions,"
          "reference,common_solved,time_ratio,expansions_ratio,cost_ratio\n";
   for (const PlannerSummary& r : rows)
-    out << r.planner << "," << r.trials << "," << r.solved << ","
+    out << csv_field(r.planner) << "," << r.trials << "," << r.solved << ","
         << (r.trials ? double(r.solved) / double(r.trials) : 0.0) << "," << r.mean_seconds << ","
-        << r.median_seconds << "," << r.mean_cost << "," << r.mean_expansions << "," << reference
+        << r.median_seconds << "," << r.mean_cost << "," << r.mean_expansions << "," << csv_field(reference)
         << "," << r.common << "," << r.time_ratio << "," << r.expansions_ratio << ","
         << r.cost_ratio << "\n";
 }

@@ -1080,6 +1080,24 @@ TEST_CASE("run: trials, summary.csv and the summary table", "[host][run]") {
   }
 }
 
+TEST_CASE("run: summary.csv quotes labels with commas and quotes", "[host][run]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: 'MRA, fast', algorithm: mra, w1: 2, w2: 2}\n"
+      "  - {label: 'A* \"opt\"', algorithm: astar}\n";
+  w.write();
+  RunResult r = w.run({"--quiet"});
+  require_good_run(r);
+  const std::vector<std::string> csv = split_lines(read_text(w.default_output() / "summary.csv"));
+  REQUIRE(csv.size() == 3);
+  INFO(csv[1] << "\n" << csv[2]);
+  CHECK(starts_with(csv[1], "\"MRA, fast\",3,3,"));
+  CHECK(starts_with(csv[2], "\"A* \"\"opt\"\"\",3,3,"));
+  // The reference column names the first mra planner, quoted the same way.
+  CHECK(contains(csv[2], ",\"MRA, fast\","));
+}
+
 TEST_CASE("run: --quiet prints only the summary", "[host][run]") {
   World w;
   w.write();
