@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
-#include <regex>
 #include <set>
 
 namespace fs = std::filesystem;
@@ -189,11 +188,14 @@ PlannerConfig read_planner(const std::string& file, const YAML::Node& node, size
 }  // namespace
 
 SourceLocation ConfigSource::locate(const std::string& message) const {
-  static const std::regex named_key("key '([^']+)'");
-  std::smatch match;
-  if (std::regex_search(message, match, named_key)) {
-    auto it = key_lines.find(match[1].str());
-    if (it != key_lines.end()) return SourceLocation{location.file, it->second};
+  const std::string marker = "key '";
+  size_t begin = message.find(marker);
+  if (begin != std::string::npos) {
+    begin += marker.size();
+    size_t end = message.find('\'', begin);
+    auto it = key_lines.find(message.substr(begin, end - begin));
+    if (end != std::string::npos && it != key_lines.end())
+      return SourceLocation{location.file, it->second};
   }
   return location;
 }
