@@ -71,21 +71,24 @@ struct mra_domain {
   uint32_t struct_size;
   void* plugin_data; /* owned by the plugin; the host never touches it */
 
-  /* Fills *info. The pointers in it stay valid until destroy. */
+  /* Fills caller-owned *info (struct_size set by the caller). The pointers written into it are
+   * owned by the domain and stay valid until destroy. [instance-thread] */
   mra_status (*get_info)(const mra_domain* self, mra_domain_info* info);
 
   /* Reads the problems that `config` (the experiment's `problems` mapping, flattened) describes
    * and makes them the instance's problem list, replacing any previous one. *count receives
-   * their number. On failure writes one line to `error` naming the key or file and what is wrong. */
+   * their number. `config` is the host's, valid only during the call; the list is the domain's.
+   * On failure writes one line to `error` naming the key or file. [instance-thread] */
   mra_status (*load_problems)(const mra_domain* self, const mra_config* config, uint32_t* count,
                               mra_message_buffer error);
 
-  /* Copies problem `index` (< count of the last load_problems) into caller-owned *problem. */
+  /* Copies problem `index` (< count of the last load_problems) into caller-owned *problem,
+   * whose start and goal point to caller-owned arrays of state_words. [instance-thread] */
   mra_status (*problem_get)(const mra_domain* self, uint32_t index, mra_problem* problem);
 
   /* Makes (start, goal) the current problem: heuristics and goal flags refer to it from now on.
    * Fails with a message when start or goal is invalid (blocked, out of bounds). The words are
-   * copied; the caller keeps ownership. */
+   * copied; the caller keeps ownership. [instance-thread] */
   mra_status (*set_problem)(const mra_domain* self, const int32_t* start, const int32_t* goal,
                             mra_message_buffer error);
 
@@ -93,24 +96,28 @@ struct mra_domain {
    * with its cost, heuristic, space mask and flags. `state` must be a state the domain produced
    * (a problem start or a successor). When `state` does not lie in the space of `resolution`,
    * the domain writes no successors and returns MRA_OK: the host never asks for that, but
-   * checkers may. Deterministic: the same call gives the same batch. */
+   * checkers may. Deterministic: the same call gives the same batch. `state` and `out` are the
+   * host's; the domain only writes into the arrays `out` points to. [instance-thread] */
   mra_status (*expand)(const mra_domain* self, const int32_t* state, uint32_t resolution,
                        mra_successor_batch* out);
 
   /* For `count` states laid out contiguously in `states`, writes their heuristic, space mask and
-   * flags into the three caller-owned arrays of `count` entries each. */
+   * flags into the three caller-owned arrays of `count` entries each. [instance-thread] */
   mra_status (*evaluate)(const mra_domain* self, const int32_t* states, uint32_t count,
                          double* heuristics, uint32_t* space_masks, uint32_t* flags);
 
-  /* Writes a short human-readable form of `state` ("(12, 40)") into `text`. */
+  /* Writes a short human-readable form of `state` ("(12, 40)") into the caller's `text`
+   * buffer, truncated to its capacity. [instance-thread] */
   mra_status (*state_to_text)(const mra_domain* self, const int32_t* state,
                               mra_message_buffer text);
 
   /* Returns the extension struct registered under `extension_id` ("mra.render_png/1"), owned by
-   * the plugin and valid until destroy, or NULL when the domain does not offer it. */
+   * the plugin and valid until destroy, or NULL when the domain does not offer it.
+   * [instance-thread] */
   const void* (*get_extension)(const mra_domain* self, const char* extension_id);
 
-  /* Releases the instance; `self` is invalid afterwards. */
+  /* Releases the instance and everything it owns; `self` is invalid afterwards.
+   * [instance-thread] */
   void (*destroy)(const mra_domain* self);
 };
 

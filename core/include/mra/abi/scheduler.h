@@ -34,21 +34,26 @@ struct mra_scheduler {
   void* plugin_data;
 
   /* Starts a new search over `queue_count` inadmissible queues (indices 0..queue_count-1,
-   * which are MRA* queues 1..n). Called before the first choose of every search. */
+   * which are MRA* queues 1..n). Called before the first choose of every search.
+   * [instance-thread] */
   mra_status (*reset)(const mra_scheduler* self, uint32_t queue_count);
 
   /* Writes into *chosen the index of a queue with size > 0. `stats` has queue_count entries.
-   * The host guarantees that at least one queue is non-empty. */
+   * The host guarantees that at least one queue is non-empty. `stats` is the host's, valid
+   * during the call; *chosen is caller-owned. [instance-thread] */
   mra_status (*choose)(const mra_scheduler* self, const mra_queue_stats* stats,
                        uint32_t queue_count, uint32_t* chosen);
 
   /* Reports the outcome of the last choose, which returned `queue`: a state was expanded from
    * that queue or, when the queue failed the w2 test, from the anchor in its place. `stats` is
    * the state of all queues after that expansion. Called after every choose, so a scheduler can
-   * learn that a choice made no progress. May be NULL when the scheduler does not learn. */
+   * learn that a choice made no progress. May be NULL when the scheduler does not learn.
+   * `stats` is the host's, valid during the call. [instance-thread] */
   mra_status (*feedback)(const mra_scheduler* self, uint32_t queue, const mra_queue_stats* stats,
                          uint32_t queue_count);
 
+  /* Releases the instance and everything it owns; `self` is invalid afterwards.
+   * [instance-thread] */
   void (*destroy)(const mra_scheduler* self);
 };
 
