@@ -8,7 +8,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <algorithm>
-#include <cstring>
 #include <vector>
 
 namespace mra::search {
@@ -43,7 +42,7 @@ class StateTable {
     while (true) {
       uint32_t index = slots_[slot];
       if (index == kNone) break;
-      if (std::memcmp(words(index), state, words_ * sizeof(int32_t)) == 0) {
+      if (same(words(index), state)) {
         inserted = false;
         return index;
       }
@@ -60,7 +59,7 @@ class StateTable {
     for (size_t slot = hash(state) & mask;; slot = (slot + 1) & mask) {
       uint32_t index = slots_[slot];
       if (index == kNone) return kNone;
-      if (std::memcmp(words(index), state, words_ * sizeof(int32_t)) == 0) return index;
+      if (same(words(index), state)) return index;
     }
   }
 
@@ -69,6 +68,13 @@ class StateTable {
   }
 
  private:
+  // An inline loop, not memcmp: with a run-time length memcmp is a library call, which profiling
+  // showed to be a fifth of a grid search's time for two-word states.
+  bool same(const int32_t* a, const int32_t* b) const {
+    for (uint32_t i = 0; i < words_; ++i)
+      if (a[i] != b[i]) return false;
+    return true;
+  }
   size_t hash(const int32_t* state) const {
     // Per-word multiply-xorshift mixing; grid coordinates are small and highly regular, so a
     // weak hash would cluster badly under linear probing.
