@@ -52,6 +52,12 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
+// The whole file, or "" when it does not exist.
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 double mean(const std::vector<double>& v) {
   double sum = 0;
   for (double x : v) sum += x;
@@ -85,20 +91,11 @@ std::string TrialRecord::to_json() const {
 std::vector<TrialRecord> TrialLog::read(const std::string& path,
                                         std::vector<std::string>* warnings) {
   std::vector<TrialRecord> records;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return records;
+  const std::string content = read_all(path);
   std::vector<std::string> lines;
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  bool torn_end = false;
-  {
-    std::ifstream tail(path, std::ios::binary | std::ios::ate);
-    std::streamoff size = tail.tellg();
-    if (size > 0) {
-      tail.seekg(size - 1);
-      torn_end = tail.get() != '\n';
-    }
-  }
+  std::istringstream in(content);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  const bool torn_end = !content.empty() && content.back() != '\n';
   for (size_t i = 0; i < lines.size(); ++i) {
     if (lines[i].empty()) continue;
     try {
@@ -143,11 +140,7 @@ std::vector<TrialRecord> TrialLog::read(const std::string& path,
 TrialLog::TrialLog(const std::string& path) : path_(path) {
   // A crash mid-write leaves a torn last line. It holds no complete result (read() skipped it and
   // the trial runs again), so it is cut off: left in place it would make the file unreadable.
-  std::string content;
-  {
-    std::ifstream in(path, std::ios::binary);
-    content.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  const std::string content = read_all(path);
   if (!content.empty() && content.back() != '\n') {
     size_t keep = content.rfind('\n');
     std::error_code ec;
