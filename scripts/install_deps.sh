@@ -12,6 +12,12 @@ packages=(
   libeigen3-dev
   libbullet-dev
   liburdfdom-dev
+  libassimp-dev
+  liborocos-kdl-dev
+  libkdl-parser-dev
+  libompl-dev
+  libboost-serialization-dev
+  libboost-filesystem-dev
   libyaml-cpp-dev
   catch2
   libpng-dev

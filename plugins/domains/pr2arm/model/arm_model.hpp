@@ -1,0 +1,132 @@
+// The contract between the pr2arm robot model (model/: URDF, kinematics, collision, scenes) and
+// the pr2arm domain (domain/: lattice, heuristics, problems, smoothing, the plugin). The domain
+// sees the robot only through these types, so either side can change inside without the other.
+//
+// Units: metres and radians. Every pose is in the robot's base frame (RobotSpec::base_link),
+// which is also the frame of scene files.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mra::pr2arm {
+
+// A model or scene input that cannot be used. `where` names the file (and line when known) or
+// the YAML key at fault, so the plugin can turn it into one clear error line.
+class ModelError : public std::runtime_error {
+ public:
+  ModelError(std::string where, const std::string& what)
+      : std::runtime_error(what), where_(std::move(where)) {}
+  const std::string& where() const { return where_; }
+
+ private:
+  std::string where_;
+};
+
+// What to load. Filled by the domain from its YAML keys.
+struct RobotSpec {
+  std::string urdf_path;                       // file; `package://P/...` resolves through packages
+  std::map<std::string, std::string> packages;  // package name -> folder
+  std::string base_link = "base_footprint";    // frame of poses and scenes
+  std::string chain_root = "torso_lift_link";  // first link of the planning chain
+  std::string tip_link = "r_wrist_roll_link";  // last link of the chain; links below it ride along
+  // Joint values for every non-chain joint (torso height, left arm tucked, head); missing = 0.
+  std::map<std::string, double> fixed_joints;
+};
+
+struct JointInfo {
+  std::string name;
+  double lower = 0;  // radians; for a wrapping joint, -pi
+  double upper = 0;  // radians; for a wrapping joint, +pi
+  bool wraps = false;  // continuous joint: angles are taken modulo 2 pi
+};
+
+class ArmModel {
+ public:
+  virtual ~ArmModel() = default;
+  // Throws ModelError naming the file or key.
+  static std::unique_ptr<ArmModel> load(const RobotSpec& spec);
+
+  virtual std::size_t dof() const = 0;
+  virtual const std::vector<JointInfo>& joints() const = 0;
+  // Pose of tip_link in the base frame. Allocation-free; well under 1 µs.
+  virtual Eigen::Isometry3d tip_pose(const double* q) const = 0;
+  // Origins of every chain link (chain_root first, tip last), for heuristics and pictures.
+  virtual void link_origins(const double* q, std::vector<Eigen::Vector3d>& out) const = 0;
+  // A bound L with |tip(q) - tip(q')| <= L * sum_i |q_i - q'_i| for all q, q' (the largest
+  // distance from any chain joint's axis to any point of the tip frame's origin). It makes
+  // "straight-line tip distance / L" an admissible, consistent heuristic for Manhattan joint cost.
+  virtual double max_tip_lever() const = 0;
+  // Numerical IK for the 6-DoF pose of tip_link, joint-limit-aware, seeded restarts drawn from
+  // rng. On success writes dof() values to out and returns true.
+  struct IkOptions {
+    double position_tolerance = 0.005;     // metres
+    double orientation_tolerance = 0.02;  // radians (angle of the rotation error)
+    int restarts = 8;
+    int iterations = 200;
+  };
+  virtual bool ik(const Eigen::Isometry3d& target, const double* seed, const IkOptions& options,
+                  std::mt19937_64& rng, double* out) const = 0;
+};
+
+// A world made of primitives and meshes, in the base frame.
+struct Shape {
+  enum class Kind { box, cylinder, sphere, mesh };
+  Kind kind = Kind::box;
+  std::string name;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: full extents
+  double radius = 0;                               // cylinder (axis z), sphere
+  double length = 0;                               // cylinder
+  std::string mesh_path;                           // mesh (binary or ASCII STL, any assimp format)
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+};
+
+struct Scene {
+  std::string name;
+  std::vector<Shape> shapes;
+  // Axis-aligned bounds of all shapes (for the workspace voxel grid).
+  Eigen::AlignedBox3d bounds() const;
+};
+
+// Reads a scene YAML file (see docs/pr2arm.md). Throws ModelError naming the file and line.
+Scene load_scene(const std::string& path);
+
+struct CollisionSpec {
+  enum class RobotModel { meshes, spheres };
+  RobotModel robot_model = RobotModel::meshes;
+  std::string spheres_path;  // SMPL sphere model (smpl_collision_model_pr2.yaml) for `spheres`
+  double padding = 0.0;      // metres added around robot geometry
+  // Link pairs never checked against each other; empty = compute by sampling (adjacent and
+  // always-touching pairs, as MoveIt's setup assistant does).
+  std::vector<std::pair<std::string, std::string>> disabled_pairs;
+  std::uint64_t sampling_seed = 1;
+};
+
+// Checks arm configurations against the scene, the rest of the robot and the arm itself. Not
+// thread-safe: one per domain instance.
+class CollisionChecker {
+ public:
+  virtual ~CollisionChecker() = default;
+  static std::unique_ptr<CollisionChecker> create(const ArmModel& arm, const Scene& scene,
+                                                  const CollisionSpec& spec);
+  // True when q is within joint limits and collides with nothing.
+  virtual bool state_free(const double* q) = 0;
+  // True when every configuration on the straight joint-space segment a -> b, sampled at most
+  // max_step radians apart in every joint (ends included), is free. Wrapping joints move the
+  // short way round.
+  virtual bool motion_free(const double* a, const double* b, double max_step) = 0;
+  // The link pairs that sampling excluded (or that the spec gave), for caching in config.
+  virtual std::vector<std::pair<std::string, std::string>> disabled_pairs() const = 0;
+  // Full-state checks done so far (for the per-trial count).
+  virtual std::uint64_t state_checks() const = 0;
+};
+
+}  // namespace mra::pr2arm
