@@ -1,0 +1,1 @@
+# The robot model library (mra_pr2arm_model); see arm_model.hpp.
