@@ -68,9 +68,37 @@ uint64_t parse_bytes(const Reader& r, const YAML::Node& node, const char* key) {
   return uint64_t(value * it->second);
 }
 
+void emit_sorted(YAML::Emitter& out, const YAML::Node& node) {
+  if (node.IsMap()) {
+    // Keys are sorted through a map of indices: assigning a YAML::Node (as std::sort would)
+    // rewrites the document it refers to.
+    std::vector<YAML::Node> values;
+    std::map<std::string, size_t> order;
+    for (const auto& item : node) {
+      order.emplace(item.first.Scalar(), values.size());
+      values.push_back(item.second);
+    }
+    out << YAML::BeginMap;
+    for (const auto& [key, index] : order) {
+      out << YAML::Key << key << YAML::Value;
+      emit_sorted(out, values[index]);
+    }
+    out << YAML::EndMap;
+  } else if (node.IsSequence()) {
+    out << YAML::BeginSeq;
+    for (const auto& item : node) emit_sorted(out, item);
+    out << YAML::EndSeq;
+  } else {
+    out << node;
+  }
+}
+
+// The meaning of a YAML value as one flow-style line, mapping keys sorted: --resume compares
+// these, and reordering keys (or switching block and flow style) changes no experiment.
 std::string flow(const YAML::Node& node) {
   YAML::Emitter out;
-  out << YAML::Flow << node;
+  out << YAML::Flow;
+  emit_sorted(out, node);
   return out.c_str();
 }
 

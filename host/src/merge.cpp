@@ -1,6 +1,7 @@
 // `mra merge`: the output folders of one campaign's shards made into one, as if it had run
 // unsharded. Manifests must agree; missing and duplicate trials are reported.
 #include "campaign.hpp"
+#include "report/planner_table.hpp"
 #include "runner.hpp"
 #include "text.hpp"
 
@@ -31,10 +32,12 @@ int merge_outputs(const std::vector<std::string>& inputs, const std::string& out
       throw InputError(manifest + ": not the campaign of " + first_manifest + ": " + changed);
   }
   std::vector<std::string> labels;
+  std::string reference;
   uint32_t problems = 0;
   for (const auto& [key, value] : fields) {
     if (key.rfind("planner ", 0) == 0) labels.push_back(key.substr(8));
     if (key == "problem count") problems = uint32_t(std::stoul(value));
+    if (key == "reference") reference = value;
   }
 
   std::error_code ec;
@@ -71,13 +74,16 @@ int merge_outputs(const std::vector<std::string>& inputs, const std::string& out
 
   TrialLog trials(trials_path);
   std::vector<std::string> missing;
+  std::vector<TrialRecord> merged;
   for (uint32_t p = 0; p < problems; ++p)
     for (const std::string& label : labels) {
       auto it = kept.find({label, p});
-      if (it == kept.end())
+      if (it == kept.end()) {
         missing.push_back("planner '" + printable(label) + "' problem " + std::to_string(p));
-      else
-        trials.append(it->second.first);
+        continue;
+      }
+      trials.append(it->second.first);
+      merged.push_back(it->second.first);
     }
   TrialLog paths((fs::path(output) / "paths.jsonl").string());
   for (size_t i = 0; i < inputs.size(); ++i) {
@@ -96,6 +102,11 @@ int merge_outputs(const std::vector<std::string>& inputs, const std::string& out
                 fs::copy_options::overwrite_existing, ec);
   fs::copy_file(fs::path(inputs[0]) / "plugins.json", fs::path(output) / "plugins.json",
                 fs::copy_options::overwrite_existing, ec);
+
+  // The summary of the whole campaign, as `mra run` would have written it unsharded.
+  const std::vector<report::PlannerRow> rows = report::planner_rows(merged, labels, reference);
+  report::write_summary_csv((fs::path(output) / "summary.csv").string(), rows, reference);
+  log << report::format_summary(rows, reference);
 
   log << "merged " << (kept.size()) << " trials from " << inputs.size() << " folders into "
       << output << ": " << missing.size() << " missing, " << duplicates.size() << " duplicate\n";

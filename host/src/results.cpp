@@ -43,18 +43,6 @@ std::string read_all(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-double mean(const std::vector<double>& v) {
-  double sum = 0;
-  for (double x : v) sum += x;
-  return v.empty() ? 0.0 : sum / double(v.size());
-}
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 }  // namespace
 
 std::string TrialRecord::to_json() const {
@@ -73,6 +61,8 @@ std::string TrialRecord::to_json() const {
   s << ",\"peak_rss_bytes\":" << peak_rss_bytes << ",\"jobs\":" << jobs
     << ",\"setup_s\":" << number(setup_seconds) << ",\"search_s\":" << number(search_seconds)
     << ",\"post_s\":" << number(post_seconds);
+  if (w1) s << ",\"w1\":" << number(*w1);
+  if (w2) s << ",\"w2\":" << number(*w2);
   s << "}";
   return s.str();
 }
@@ -109,6 +99,8 @@ TrialRecord TrialRecord::from_json(const std::string& line) {
     r.setup_seconds = opt_number("setup_s", 0.0);
     r.search_seconds = opt_number("search_s", 0.0);
     r.post_seconds = opt_number("post_s", 0.0);
+    if (n["w1"] && !n["w1"].IsNull()) r.w1 = n["w1"].as<double>();
+    if (n["w2"] && !n["w2"].IsNull()) r.w2 = n["w2"].as<double>();
     return r;
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(std::string("not a trial record: ") + e.what());
@@ -172,91 +164,6 @@ void TrialLog::append_line(const std::string& json) {
     if (n <= 0) throw InputError(path_ + ": cannot write a trial record: " + std::strerror(errno));
     done += size_t(n);
   }
-}
-
-std::vector<PlannerSummary> summarize(const std::vector<TrialRecord>& records,
-                                      const std::vector<std::string>& planner_order,
-                                      const std::string& reference) {
-  std::map<std::string, std::map<uint32_t, const TrialRecord*>> by_planner;
-  for (const TrialRecord& r : records) by_planner[r.planner][r.problem] = &r;
-  const auto& ref = by_planner[reference];
-  std::vector<PlannerSummary> rows;
-  for (const std::string& label : planner_order) {
-    PlannerSummary row;
-    row.planner = label;
-    std::vector<double> times, costs, expansions;
-    std::vector<double> common_t, common_e, common_c, ref_t, ref_e, ref_c;
-    for (const auto& [problem, r] : by_planner[label]) {
-      ++row.trials;
-      if (r->status != "solved") continue;
-      ++row.solved;
-      times.push_back(r->seconds);
-      costs.push_back(r->cost);
-      expansions.push_back(double(r->total_expansions));
-      auto other = ref.find(problem);
-      if (other != ref.end() && other->second->status == "solved") {
-        common_t.push_back(r->seconds);
-        common_e.push_back(double(r->total_expansions));
-        common_c.push_back(r->cost);
-        ref_t.push_back(other->second->seconds);
-        ref_e.push_back(double(other->second->total_expansions));
-        ref_c.push_back(other->second->cost);
-      }
-    }
-    row.mean_seconds = mean(times);
-    row.median_seconds = median(times);
-    row.mean_cost = mean(costs);
-    row.mean_expansions = mean(expansions);
-    row.common = common_t.size();
-    auto ratio = [](const std::vector<double>& a, const std::vector<double>& b) {
-      double mb = mean(b);
-      return mb > 0 ? mean(a) / mb : 0.0;
-    };
-    row.time_ratio = ratio(common_t, ref_t);
-    row.expansions_ratio = ratio(common_e, ref_e);
-    row.cost_ratio = ratio(common_c, ref_c);
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-std::string format_summary(const std::vector<PlannerSummary>& rows, const std::string& reference) {
-  std::ostringstream s;
-  s << std::fixed;
-  s << std::left << std::setw(14) << "planner" << std::right << std::setw(9) << "success"
-    << std::setw(11) << "mean t[s]" << std::setw(11) << "median t" << std::setw(12) << "mean cost"
-    << std::setw(13) << "mean exp" << std::setw(8) << "common" << std::setw(10) << "t/ref"
-    << std::setw(10) << "exp/ref" << std::setw(10) << "cost/ref"
-    << "\n";
-  for (const PlannerSummary& r : rows) {
-    double rate = r.trials ? 100.0 * double(r.solved) / double(r.trials) : 0.0;
-    std::ostringstream success;
-    success << std::fixed << std::setprecision(1) << rate << "%";
-    s << std::left << std::setw(14) << r.planner << std::right << std::setw(9) << success.str()
-      << std::setprecision(4) << std::setw(11) << r.mean_seconds << std::setw(11)
-      << r.median_seconds << std::setprecision(2) << std::setw(12) << r.mean_cost
-      << std::setprecision(0) << std::setw(13) << r.mean_expansions << std::setw(8) << r.common
-      << std::setprecision(3) << std::setw(10) << r.time_ratio << std::setw(10)
-      << r.expansions_ratio << std::setw(10) << r.cost_ratio << "\n";
-  }
-  s << "ratios: each planner's mean over the problems it and '" << reference
-    << "' both solved, divided by '" << reference << "''s mean\n";
-  return s.str();
-}
-
-void write_summary_csv(const std::string& path, const std::vector<PlannerSummary>& rows,
-                       const std::string& reference) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw InputError(path + ": cannot write summary");
-  out << std::setprecision(10);
-  out << "planner,trials,solved,success_rate,mean_time_s,median_time_s,mean_cost,mean_expansions,"
-         "reference,common_solved,time_ratio,expansions_ratio,cost_ratio\n";
-  for (const PlannerSummary& r : rows)
-    out << csv_field(r.planner) << "," << r.trials << "," << r.solved << ","
-        << (r.trials ? double(r.solved) / double(r.trials) : 0.0) << "," << r.mean_seconds << ","
-        << r.median_seconds << "," << r.mean_cost << "," << r.mean_expansions << ","
-        << csv_field(reference) << "," << r.common << "," << r.time_ratio << ","
-        << r.expansions_ratio << "," << r.cost_ratio << "\n";
 }
 
 }  // namespace mra::host

@@ -1,9 +1,10 @@
-// Trial records (one JSON line each, appended and flushed as a trial ends) and the summary
-// computed from them.
+// Trial records: one JSON line each, appended and flushed as a trial ends. Their statistics are
+// in report/planner_table.hpp.
 #pragma once
 
 #include <cstdint>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -32,6 +33,9 @@ struct TrialRecord {
   uint64_t peak_rss_bytes = 0;  // the worker's peak resident set during this trial
   uint32_t jobs = 0;            // how many trials the campaign ran at once
   double setup_seconds = 0, search_seconds = 0, post_seconds = 0;  // phases of the solve
+  // MRA*'s weights, when a record carries them (records merged from other tools may; the
+  // report reads them before the experiment file's).
+  std::optional<double> w1, w2;
 
   std::string to_json() const;
   // Parses one line of to_json's form; throws std::runtime_error when it is not a record.
@@ -57,22 +61,5 @@ class TrialLog {
   std::string path_;
   int fd_ = -1;
 };
-
-struct PlannerSummary {
-  std::string planner;
-  size_t trials = 0, solved = 0;
-  double mean_seconds = 0, median_seconds = 0, mean_cost = 0, mean_expansions = 0;
-  // Against the reference planner, on the problems both solved: mean of this planner divided
-  // by the mean of the reference (the paper's "improvement" is the inverse view of the same).
-  size_t common = 0;
-  double time_ratio = 0, expansions_ratio = 0, cost_ratio = 0;
-};
-
-std::vector<PlannerSummary> summarize(const std::vector<TrialRecord>& records,
-                                      const std::vector<std::string>& planner_order,
-                                      const std::string& reference);
-std::string format_summary(const std::vector<PlannerSummary>& rows, const std::string& reference);
-void write_summary_csv(const std::string& path, const std::vector<PlannerSummary>& rows,
-                       const std::string& reference);
 
 }  // namespace mra::host

@@ -1,5 +1,7 @@
 #include "runner.hpp"
 
+#include "report/planner_table.hpp"
+
 #include "text.hpp"
 
 #include <cerrno>
@@ -220,9 +222,9 @@ int run_experiment(const Experiment& e, const RunOptions& given, std::ostream& l
 
   std::vector<std::string> order;
   for (const PlannerConfig& p : e.planners) order.push_back(p.label);
-  std::vector<PlannerSummary> rows = summarize(records, order, e.reference);
-  log << "\n" << format_summary(rows, e.reference);
-  write_summary_csv((fs::path(output) / "summary.csv").string(), rows, e.reference);
+  const std::vector<report::PlannerRow> rows = report::planner_rows(records, order, e.reference);
+  log << "\n" << report::format_summary(rows, e.reference);
+  report::write_summary_csv((fs::path(output) / "summary.csv").string(), rows, e.reference);
   log << "wrote " << trials_path << " and " << (fs::path(output) / "summary.csv").string() << "\n";
   return any_error ? 1 : 0;
 }

@@ -124,6 +124,7 @@ struct RunEnv {
   std::optional<fs::path> cwd;                            // default: the sandbox root
   std::optional<std::string> plugin_path;                 // MRA_PLUGIN_PATH; unset when absent
   std::vector<std::pair<std::string, std::string>> vars;  // more environment variables
+  std::optional<double> kill_after;  // SIGKILL the run after this many seconds (timeout(1))
 };
 
 // A fresh temporary directory per test case, removed afterwards (kept when MRA_TEST_KEEP is set,
@@ -160,17 +161,26 @@ class Sandbox {
     return path(relative);
   }
 
+  // Runs `mra ARGS...` in the sandbox (or env.cwd) with MRA_PLUGIN_PATH unset unless given.
   RunResult mra(const std::vector<std::string>& args, const RunEnv& env = {}) {
+    std::string command = "exec env -u MRA_PLUGIN_PATH";
+    if (env.plugin_path) command += " MRA_PLUGIN_PATH=" + shell_quote(*env.plugin_path);
+    for (const auto& [name, value] : env.vars) command += " " + name + "=" + shell_quote(value);
+    if (env.kill_after) command += " timeout -s KILL " + std::to_string(*env.kill_after);
+    command += " " + shell_quote(MRA_BIN);
+    for (const std::string& a : args) command += " " + shell_quote(a);
+    return shell(command, env.cwd);
+  }
+
+  // Runs a shell command line (that may start mra several times, as GNU parallel does) in the
+  // sandbox or `cwd`, capturing its output.
+  RunResult shell(const std::string& command_line, const std::optional<fs::path>& cwd = {}) {
     const unsigned n = runs_++;
     const fs::path out = root_ / ".captures" / ("run" + std::to_string(n) + ".out");
     const fs::path err = root_ / ".captures" / ("run" + std::to_string(n) + ".err");
-    std::string command = "cd " + shell_quote((env.cwd ? *env.cwd : root_).string()) +
-                          " && exec env -u MRA_PLUGIN_PATH";
-    if (env.plugin_path) command += " MRA_PLUGIN_PATH=" + shell_quote(*env.plugin_path);
-    for (const auto& [name, value] : env.vars) command += " " + name + "=" + shell_quote(value);
-    command += " " + shell_quote(MRA_BIN);
-    for (const std::string& a : args) command += " " + shell_quote(a);
-    command += " </dev/null >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string());
+    const std::string command = "cd " + shell_quote((cwd ? *cwd : root_).string()) + " && " +
+                                command_line + " </dev/null >" + shell_quote(out.string()) + " 2>" +
+                                shell_quote(err.string());
     RunResult r;
     r.command = command;
     const int status = std::system(command.c_str());
@@ -428,22 +438,6 @@ void require_complete_trials(const fs::path& file) {
 // Experiment files
 // =================================================================================================
 
-TEST_CASE("experiment: unknown top-level key is named with its line", "[host][experiment]") {
-  World w;
-  w.yaml.planners.replace(0, std::string("planners:").size(), "planers:");
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r, {at_line(w.exp, w.line("planers:")), "'planers'"});
-}
-
-TEST_CASE("experiment: missing planners", "[host][experiment]") {
-  World w;
-  w.yaml.planners.clear();
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r, {"missing", "'planners'"});
-}
-
 TEST_CASE("experiment: invalid YAML syntax", "[host][experiment]") {
   World w;
   const std::string text =
@@ -464,16 +458,6 @@ TEST_CASE("experiment: invalid YAML syntax", "[host][experiment]") {
   CHECK((contains(r.err, at_line(w.exp, 6)) || contains(r.err, at_line(w.exp, 7))));
 }
 
-TEST_CASE("experiment: a key given twice is refused", "[host][experiment]") {
-  // yaml-cpp accepts duplicate keys and keeps one value silently; an experiment that says both
-  // `seed: 1` and `seed: 2` is ambiguous and must be refused, naming the key.
-  World w;
-  w.yaml.head = "name: host_test\nseed: 1\ntime_limit: 5\nseed: 2\n";
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r, {at_line(w.exp, w.line("seed: 2")), "seed"});
-}
-
 TEST_CASE("experiment: missing experiment file", "[host][experiment]") {
   Sandbox sb;
   const fs::path missing = sb.path("nope.yaml");
@@ -484,71 +468,6 @@ TEST_CASE("experiment: missing experiment file", "[host][experiment]") {
 // =================================================================================================
 // Domain configuration and maps
 // =================================================================================================
-
-TEST_CASE("domain: missing map file names the path", "[host][domain]") {
-  World w;
-  w.yaml.domain =
-      "domain:\n"
-      "  plugin: grid2d\n"
-      "  config:\n"
-      "    map: maps/absent.map\n";
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r, {w.sb.path("maps/absent.map").string()});
-}
-
-namespace {
-// Writes `map` as bad.map, points the experiment at it and checks that the one error line names
-// the experiment (with a line), the map file and `needles`.
-void check_bad_map(const std::string& map, const std::vector<std::string>& needles) {
-  World w;
-  const fs::path bad = w.sb.write("bad.map", map);
-  w.yaml.domain =
-      "domain:\n"
-      "  plugin: grid2d\n"
-      "  config:\n"
-      "    map: bad.map\n";
-  w.write();
-  RunResult r = w.run();
-  std::vector<std::string> all = {"'" + bad.string() + "'"};
-  all.insert(all.end(), needles.begin(), needles.end());
-  require_experiment_error(w, r, all);
-}
-}  // namespace
-
-TEST_CASE("domain: map with a bad header", "[host][domain]") {
-  check_bad_map(map_text(map_rows(), "type octal"), {"line 1:", "type octile"});
-}
-
-TEST_CASE("domain: map with a bad width line", "[host][domain]") {
-  std::string text = map_text(map_rows());
-  text.replace(text.find("width 64"), 8, "width sixty");
-  check_bad_map(text, {"line 3:", "width"});
-}
-
-TEST_CASE("domain: map with a short row", "[host][domain]") {
-  std::vector<std::string> rows = map_rows();
-  rows[4].pop_back();  // row 5, file line 9
-  check_bad_map(map_text(rows), {"line 9:", "row 5", "63"});
-}
-
-TEST_CASE("domain: map with too few rows", "[host][domain]") {
-  std::vector<std::string> rows = map_rows();
-  rows.pop_back();
-  check_bad_map(map_text(rows, "type octile", 64, 64), {"line ", "64 rows", "63"});
-}
-
-TEST_CASE("domain: map with too many rows", "[host][domain]") {
-  std::vector<std::string> rows = map_rows();
-  rows.push_back(rows.back());  // a 65th row on file line 69
-  check_bad_map(map_text(rows, "type octile", 64, 64), {"line 69:", "64 rows", "65"});
-}
-
-TEST_CASE("domain: map with an unknown character", "[host][domain]") {
-  std::vector<std::string> rows = map_rows();
-  rows[2][6] = 'x';  // row 3 is file line 7; column 7
-  check_bad_map(map_text(rows), {"line 7", "column 7", "'x'"});
-}
 
 // =================================================================================================
 // Problems
@@ -563,34 +482,6 @@ void use_scenario(World& w, const std::string& scen_name = "grid.map.scen") {
       scen_name + "\n";
 }
 }  // namespace
-
-TEST_CASE("problems: scenario start on a blocked cell", "[host][problems]") {
-  World w;
-  const fs::path scen = w.sb.write(
-      "grid.map.scen", scen_text({{1, 1, 60, 60, -1}, {32, 5, 60, 60, 10.0}}));  // (32, 5): wall
-  use_scenario(w);
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r,
-                           {"'" + scen.string() + "'", "line 3", "start", "(32, 5)", "blocked"});
-}
-
-TEST_CASE("problems: scenario goal out of bounds", "[host][problems]") {
-  World w;
-  const fs::path scen = w.sb.write("grid.map.scen", scen_text({{1, 1, 70, 3, 10.0}}));
-  use_scenario(w);
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r, {"'" + scen.string() + "'", "line 2", "goal", "(70, 3)"});
-}
-
-TEST_CASE("problems: missing scenario file names the path", "[host][problems]") {
-  World w;
-  use_scenario(w, "absent.scen");
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r, {w.sb.path("absent.scen").string()});
-}
 
 // =================================================================================================
 // Plugins
@@ -607,75 +498,6 @@ void use_domain_plugin(World& w, const std::string& plugin) {
       "    map: grid.map\n";
 }
 }  // namespace
-
-TEST_CASE("plugins: unknown domain plugin id", "[host][plugins]") {
-  World w;
-  use_domain_plugin(w, "no_such_plugin");
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r, {at_line(w.exp, w.line("no_such_plugin")), "'no_such_plugin'"});
-}
-
-TEST_CASE("plugins: domain plugin path that does not exist", "[host][plugins]") {
-  World w;
-  use_domain_plugin(w, "./missing.so");
-  w.write();
-  RunResult r = w.run();
-  // Relative plugin paths resolve against the experiment's directory.
-  require_experiment_error(
-      w, r, {at_line(w.exp, w.line("missing.so")), w.sb.path("missing.so").string()});
-}
-
-TEST_CASE("plugins: shared object without the entry symbol", "[host][plugins]") {
-  World w;
-  use_domain_plugin(w, MRA_FIXTURE_NO_ENTRY);
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r,
-                           {at_line(w.exp, w.line("fixture_no_entry")),
-                            fs::path(MRA_FIXTURE_NO_ENTRY).filename().string(), "mra_entry"});
-}
-
-TEST_CASE("plugins: ABI major version mismatch", "[host][plugins]") {
-  World w;
-  use_domain_plugin(w, MRA_FIXTURE_ABI_MAJOR);
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(
-      w, r,
-      {at_line(w.exp, w.line("fixture_abi_major")),
-       fs::path(MRA_FIXTURE_ABI_MAJOR).filename().string(), "ABI", "2.0", "1.0"});
-}
-
-TEST_CASE("plugins: domain create failure shows the plugin's message", "[host][plugins]") {
-  World w;
-  use_domain_plugin(w, MRA_FIXTURE_FAIL_CREATE);
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(w, r, {"fail_create fixture refuses config key 'map'"});
-}
-
-TEST_CASE("plugins: scheduler id that is a domain plugin", "[host][plugins]") {
-  World w;
-  w.yaml.planners =
-      "planners:\n"
-      "  - {label: MRA, algorithm: mra, scheduler: grid2d}\n";
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(
-      w, r, {at_line(w.exp, w.line("scheduler: grid2d")), "MRA", "grid2d", "domain", "scheduler"});
-}
-
-TEST_CASE("plugins: unknown scheduler id", "[host][plugins]") {
-  World w;
-  w.yaml.planners =
-      "planners:\n"
-      "  - {label: MRA, algorithm: mra, scheduler: no_such_scheduler}\n";
-  w.write();
-  RunResult r = w.run();
-  require_experiment_error(
-      w, r, {at_line(w.exp, w.line("no_such_scheduler")), "'no_such_scheduler'", "scheduler"});
-}
 
 TEST_CASE("plugins: mra plugins lists the bundled plugins", "[host][plugins]") {
   Sandbox sb;
@@ -1469,19 +1291,210 @@ TEST_CASE("untrusted plugin: an aborting plugin beside the one named costs nothi
 // ---- Bad input, table-driven --------------------------------------------------------------------
 
 namespace {
-// One bad experiment: the sections it replaces in the default experiment (nullptr: kept), the
-// text whose line the error must name (nullptr: any line of the file), and what else the error
-// line must say.
+// One bad experiment: the sections it replaces in the default experiment (kKeep: kept), the
+// text whose line the error must name (kAnyLine: any line of the file), what else the error
+// line must say ("@/" stands for the sandbox's folder), and files to write beside it.
 struct BadInput {
   std::string what;
   std::optional<std::string> head, domain, problems, planners, tail;
   std::optional<std::string> at;
   std::vector<std::string> needles;
+  std::vector<std::pair<std::string, std::string>> files = {};
 };
 const std::optional<std::string> kKeep, kAnyLine;
 
 const std::vector<BadInput>& bad_inputs() {
   static const std::vector<BadInput> cases = {
+      {"unknown top-level key is named with its line",
+       kKeep,
+       kKeep,
+       kKeep,
+       "planers:\n  - {label: AStar, algorithm: astar}\n",
+       kKeep,
+       "planers:",
+       {"'planers'"}},
+      {"missing planners", kKeep, kKeep, kKeep, "", kKeep, kAnyLine, {"missing", "'planners'"}},
+      // yaml-cpp keeps one of two equal keys silently; `seed: 1` and `seed: 2` is ambiguous.
+      {"a key given twice",
+       "name: host_test\nseed: 1\ntime_limit: 5\nseed: 2\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       kKeep,
+       "seed: 2",
+       {"seed"}},
+      {"missing map file names the path",
+       kKeep,
+       "domain:\n  plugin: grid2d\n  config:\n    map: maps/absent.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"@/maps/absent.map"}},
+      {"map with a bad header",
+       kKeep,
+       "domain:\n  plugin: grid2d\n  config:\n    map: bad.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"'@/bad.map'", "line 1:", "type octile"},
+       {{"bad.map", map_text(map_rows(), "type octal")}}},
+      {"map with a bad width line",
+       kKeep,
+       "domain:\n  plugin: grid2d\n  config:\n    map: bad.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"'@/bad.map'", "line 3:", "width"},
+       {{"bad.map",
+         [] {
+           std::string text = map_text(map_rows());
+           return text.replace(text.find("width 64"), 8, "width sixty");
+         }()}}},
+      {"map with a short row",
+       kKeep,
+       "domain:\n  plugin: grid2d\n  config:\n    map: bad.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"'@/bad.map'", "line 9:", "row 5", "63"},
+       {{"bad.map",
+         [] {
+           std::vector<std::string> rows = map_rows();
+           rows[4].pop_back();  // row 5, file line 9
+           return map_text(rows);
+         }()}}},
+      {"map with too few rows",
+       kKeep,
+       "domain:\n  plugin: grid2d\n  config:\n    map: bad.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"'@/bad.map'", "line ", "64 rows", "63"},
+       {{"bad.map",
+         [] {
+           std::vector<std::string> rows = map_rows();
+           rows.pop_back();
+           return map_text(rows, "type octile", 64, 64);
+         }()}}},
+      {"map with too many rows",
+       kKeep,
+       "domain:\n  plugin: grid2d\n  config:\n    map: bad.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"'@/bad.map'", "line 69:", "64 rows", "65"},
+       {{"bad.map",
+         [] {
+           std::vector<std::string> rows = map_rows();
+           rows.push_back(rows.back());  // a 65th row on file line 69
+           return map_text(rows, "type octile", 64, 64);
+         }()}}},
+      {"map with an unknown character",
+       kKeep,
+       "domain:\n  plugin: grid2d\n  config:\n    map: bad.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"'@/bad.map'", "line 7", "column 7", "'x'"},
+       {{"bad.map",
+         [] {
+           std::vector<std::string> rows = map_rows();
+           rows[2][6] = 'x';  // row 3 is file line 7; column 7
+           return map_text(rows);
+         }()}}},
+      {"scenario start on a blocked cell",
+       kKeep,
+       kKeep,
+       "problems:\n  kind: scenario\n  file: grid.map.scen\n",
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"'@/grid.map.scen'", "line 3", "start", "(32, 5)", "blocked"},
+       {{"grid.map.scen", scen_text({{1, 1, 60, 60, -1}, {32, 5, 60, 60, 10.0}})}}},
+      {"scenario goal out of bounds",
+       kKeep,
+       kKeep,
+       "problems:\n  kind: scenario\n  file: grid.map.scen\n",
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"'@/grid.map.scen'", "line 2", "goal", "(70, 3)"},
+       {{"grid.map.scen", scen_text({{1, 1, 70, 3, 10.0}})}}},
+      {"missing scenario file names the path",
+       kKeep,
+       kKeep,
+       "problems:\n  kind: scenario\n  file: grid.map.scen\n",
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"@/grid.map.scen"}},
+      {"unknown domain plugin id",
+       kKeep,
+       "domain:\n  plugin: no_such_plugin\n  config:\n    map: grid.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       "no_such_plugin",
+       {"'no_such_plugin'"}},
+      // Relative plugin paths resolve against the experiment's directory.
+      {"domain plugin path that does not exist",
+       kKeep,
+       "domain:\n  plugin: ./missing.so\n  config:\n    map: grid.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       "missing.so",
+       {"@/missing.so"}},
+      {"shared object without the entry symbol",
+       kKeep,
+       "domain:\n  plugin: " + std::string(MRA_FIXTURE_NO_ENTRY) +
+           "\n  config:\n    map: grid.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       "fixture_no_entry",
+       {fs::path(MRA_FIXTURE_NO_ENTRY).filename().string(), "mra_entry"}},
+      {"ABI major version mismatch",
+       kKeep,
+       "domain:\n  plugin: " + std::string(MRA_FIXTURE_ABI_MAJOR) +
+           "\n  config:\n    map: grid.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       "fixture_abi_major",
+       {fs::path(MRA_FIXTURE_ABI_MAJOR).filename().string(), "ABI", "2.0", "1.0"}},
+      {"domain create failure shows the plugin's message",
+       kKeep,
+       "domain:\n  plugin: " + std::string(MRA_FIXTURE_FAIL_CREATE) +
+           "\n  config:\n    map: grid.map\n",
+       kKeep,
+       kKeep,
+       kKeep,
+       kAnyLine,
+       {"fail_create fixture refuses config key 'map'"}},
+      {"scheduler id that is a domain plugin",
+       kKeep,
+       kKeep,
+       kKeep,
+       "planners:\n  - {label: MRA, algorithm: mra, scheduler: grid2d}\n",
+       kKeep,
+       "scheduler: grid2d",
+       {"MRA", "grid2d", "domain", "scheduler"}},
+      {"unknown scheduler id",
+       kKeep,
+       kKeep,
+       kKeep,
+       "planners:\n  - {label: MRA, algorithm: mra, scheduler: no_such_scheduler}\n",
+       kKeep,
+       "no_such_scheduler",
+       {"'no_such_scheduler'", "scheduler"}},
       {"unknown planner key is named with its line",
        kKeep,
        kKeep,
@@ -1719,8 +1732,14 @@ TEST_CASE("experiment: bad input is one error line naming file, line and key",
     if (c.problems) w.yaml.problems = *c.problems;
     if (c.planners) w.yaml.planners = *c.planners;
     if (c.tail) w.yaml.tail = *c.tail;
+    for (const auto& [name, content] : c.files) w.sb.write(name, content);
     w.write();
-    std::vector<std::string> needles = c.needles;
+    std::vector<std::string> needles;
+    for (std::string needle : c.needles) {
+      if (starts_with(needle, "@/")) needle = w.sb.path(needle.substr(2)).string();
+      if (starts_with(needle, "'@/")) needle = "'" + w.sb.path(needle.substr(3)).string();
+      needles.push_back(needle);
+    }
     if (c.at) needles.push_back(at_line(w.exp, w.line(*c.at)));
     require_experiment_error(w, w.run(), needles);
   }
@@ -1922,7 +1941,14 @@ TEST_CASE("resume: a changed experiment is refused, saying what changed", "[host
   w.yaml.problems = "problems:\n  kind: random\n  count: 3\n  seed: 8\n";
   w.write();
   require_input_error(w.run({"--resume"}), {"cannot resume", "problem 0 was start"});
+  // Keys in another order, block style instead of flow: the same experiment.
   w.yaml = ExperimentYaml();
+  w.yaml.problems = "problems:\n  seed: 7\n  count: 3\n  kind: random\n";
+  w.yaml.planners =
+      "planners:\n"
+      "  - {w2: 2, algorithm: mra, label: MRA, resolutions: [1, 3, 9], w1: 2}\n"
+      "  - weight: 2\n    label: WA\n    algorithm: wa\n"
+      "  - {algorithm: astar, label: AStar}\n";
   w.write();
   RunResult same = w.run({"--resume"});
   require_good_run(same);
@@ -1932,7 +1958,7 @@ TEST_CASE("resume: a changed experiment is refused, saying what changed", "[host
   CHECK(manifest["plugins"][0]["id"].as<std::string>() == "grid2d");
   CHECK(manifest["machine"]["cores"].as<int>() > 0);
   CHECK(manifest["campaign"]["planner WA"].as<std::string>() ==
-        "{label: WA, algorithm: wa, weight: 2}");
+        "{algorithm: wa, label: WA, weight: 2}");
 }
 
 TEST_CASE("durable: SIGKILL at 10 random moments, then --resume: every trial exactly once",
@@ -1947,12 +1973,11 @@ TEST_CASE("durable: SIGKILL at 10 random moments, then --resume: every trial exa
   for (int kill = 0; kill < 10; ++kill) {
     x ^= x << 13, x ^= x >> 7, x ^= x << 17;
     const double seconds = 0.05 + double(x % 300) / 1000.0;
-    const std::string command = "cd " + shell_quote(w.sb.root().string()) + " && timeout -s KILL " +
-                                std::to_string(seconds) + " " + shell_quote(MRA_BIN) + " run " +
-                                shell_quote(w.exp.string()) +
-                                " --resume --jobs 2 --quiet >/dev/null 2>&1";
-    const int status = std::system(command.c_str());
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGKILL) ++interrupted;
+    RunEnv env;
+    env.kill_after = seconds;
+    const RunResult r = w.run({"--resume", "--jobs", "2", "--quiet"}, env);
+    // timeout(1) kills its whole process group, itself included, when it is exec'ed.
+    if (r.code == 128 + SIGKILL || (r.crashed && r.signal == SIGKILL)) ++interrupted;
     if (!fs::exists(w.default_output() / "trials.jsonl")) continue;
     // Every complete line parses and no trial is there twice; a torn last line is cut next run.
     const std::string text = read_text(w.default_output() / "trials.jsonl");
@@ -2017,11 +2042,11 @@ TEST_CASE("shards: 4 shards through GNU parallel, merged, equal the unsharded ru
   w.yaml.problems = "problems:\n  kind: random\n  count: 6\n  seed: 7\n";
   w.write();
   require_good_run(w.run({"--output", "whole", "--quiet"}));
-  const std::string command = "cd " + shell_quote(w.sb.root().string()) +
-                              " && parallel --halt now,fail=1 " + shell_quote(MRA_BIN) + " run " +
-                              shell_quote(w.exp.string()) +
-                              " --shard {}/4 --output shard{} --quiet ::: 0 1 2 3 >/dev/null 2>&1";
-  REQUIRE(std::system(command.c_str()) == 0);
+  const RunResult sharded_run = w.sb.shell("parallel --halt now,fail=1 " + shell_quote(MRA_BIN) +
+                                           " run " + shell_quote(w.exp.string()) +
+                                           " --shard {}/4 --output shard{} --quiet ::: 0 1 2 3");
+  INFO(sharded_run.describe());
+  REQUIRE(sharded_run.code == 0);
   size_t sharded = 0;
   for (int k = 0; k < 4; ++k)
     sharded += read_trials(w.sb.path("shard" + std::to_string(k)) / "trials.jsonl").size();
@@ -2038,6 +2063,24 @@ TEST_CASE("shards: 4 shards through GNU parallel, merged, equal the unsharded ru
     combined.push_back(timeless(t.node));
   CHECK(combined == whole);  // the same records, in the same order
   CHECK(split_lines(read_text(w.sb.path("merged") / "paths.jsonl")).size() == whole.size());
+  // The merged summary is the unsharded one, times aside (columns 5 and 6, and the time ratio).
+  auto timeless_summary = [&](const char* dir) {
+    std::vector<std::string> rows;
+    for (const std::string& line : split_lines(read_text(w.sb.path(dir) / "summary.csv"))) {
+      std::vector<std::string> cells;
+      std::stringstream in(line);
+      for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+      REQUIRE(cells.size() == 13);
+      cells[4] = cells[5] = cells[10] = "";
+      std::string row;
+      for (const std::string& c : cells) row += c + ",";
+      rows.push_back(row);
+    }
+    return rows;
+  };
+  const std::vector<std::string> whole_summary = timeless_summary("whole");
+  CHECK(whole_summary.size() == 1 + kPlanners.size());
+  CHECK(timeless_summary("merged") == whole_summary);
 
   RunResult partial = w.sb.mra({"merge", "shard0", "shard1", "shard1", "--output", "partial"});
   INFO(partial.describe());

@@ -1,7 +1,9 @@
 #include "report/report.hpp"
 
 #include "experiment.hpp"
+#include "report/planner_table.hpp"
 #include "report/stats.hpp"
+#include "results.hpp"
 #include "text.hpp"
 
 #include <spawn.h>
@@ -36,14 +38,6 @@ namespace {
 
 constexpr size_t kPicturesPerGroup = 6;
 
-struct Record {
-  std::string planner, algorithm, status, start, goal;
-  uint32_t problem = 0;
-  double seconds = 0, cost = -1;
-  uint64_t expansions = 0, memory_bytes = 0;
-  std::optional<double> w1, w2;  // when the record carries them
-};
-
 struct PlannerInfo {
   std::string label, algorithm;
   std::optional<double> w1, w2, weight;
@@ -52,22 +46,12 @@ struct PlannerInfo {
 // One output folder of `mra run`: one experiment.
 struct Group {
   std::string dir, name;
-  std::vector<Record> records;
+  std::vector<TrialRecord> records;
   std::vector<PlannerInfo> planners;  // in order of first appearance
   std::string reference;
   std::string domain, map;           // from the experiment file, when known
   std::optional<double> time_limit;  // idem
   std::optional<uint64_t> size;      // longest side of the finest grid, when known
-};
-
-struct Row {
-  std::string planner;
-  size_t trials = 0, solved = 0;
-  double mean_t = 0, mean_t_hw = 0, median_t = 0, median_lo = 0, median_hi = 0;
-  double mean_cost = 0, mean_exp = 0, median_exp = 0;
-  uint64_t peak_memory = 0;
-  size_t common = 0;
-  double t_ratio = 0, exp_ratio = 0, cost_ratio = 0;
 };
 
 struct Improvement {
@@ -150,49 +134,6 @@ std::optional<uint64_t> side_in(const std::string& text) {
   return std::nullopt;
 }
 
-std::vector<Record> read_records(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": no trial records (the file cannot be read)");
-  const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::string> lines;
-  std::istringstream split(content);
-  for (std::string line; std::getline(split, line);) lines.push_back(line);
-  const bool torn_end = !content.empty() && content.back() != '\n';
-  std::vector<Record> records;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    if (lines[i].empty()) continue;
-    try {
-      // JSON is YAML: the host's reader does the same.
-      const YAML::Node n = YAML::Load(lines[i]);
-      if (!n.IsMap() || !n["planner"] || !n["problem"] || !n["status"])
-        throw YAML::Exception(YAML::Mark::null_mark(), "not a record");
-      Record r;
-      r.planner = n["planner"].as<std::string>();
-      r.algorithm = n["algorithm"] ? n["algorithm"].as<std::string>() : "";
-      r.problem = n["problem"].as<uint32_t>();
-      r.status = n["status"].as<std::string>();
-      r.start = n["start"] ? n["start"].as<std::string>() : "";
-      r.goal = n["goal"] ? n["goal"].as<std::string>() : "";
-      auto num = [&](const char* key) -> std::optional<double> {
-        if (!n[key] || n[key].IsNull()) return std::nullopt;
-        return n[key].as<double>();
-      };
-      r.seconds = num("time_s").value_or(0.0);
-      r.cost = num("cost").value_or(-1.0);
-      r.expansions = n["total_expansions"] ? n["total_expansions"].as<uint64_t>() : 0;
-      r.memory_bytes = n["memory_bytes"] ? n["memory_bytes"].as<uint64_t>() : 0;
-      r.w1 = num("w1");
-      r.w2 = num("w2");
-      records.push_back(std::move(r));
-    } catch (const YAML::Exception&) {
-      // A torn last line is what an interrupted run leaves; skipped, as --resume does.
-      if (i + 1 == lines.size() && torn_end) continue;
-      throw InputError(path + ":" + std::to_string(i + 1) + ": not a valid trial record");
-    }
-  }
-  return records;
-}
-
 // The experiment file of a folder: named by the campaign manifest, or copied beside the records.
 std::optional<fs::path> experiment_file(const fs::path& dir) {
   for (const char* manifest : {"manifest.json", "manifest.yaml"}) {
@@ -265,7 +206,7 @@ Group load_group(const std::string& dir) {
   if (g.name.empty()) g.name = fs::absolute(path).lexically_normal().parent_path().filename();
   const fs::path trials = path / "trials.jsonl";
   if (!fs::is_regular_file(trials)) throw InputError(dir + ": no trial records (no trials.jsonl)");
-  g.records = read_records(trials.string());
+  g.records = TrialLog::read(trials.string(), nullptr);
   if (g.records.empty()) throw InputError(trials.string() + ": no trial records");
 
   // One experiment per folder: a (planner, problem) pair recorded twice, or one problem with two
@@ -273,7 +214,7 @@ Group load_group(const std::string& dir) {
   std::map<std::pair<std::string, uint32_t>, size_t> seen;
   std::map<uint32_t, std::pair<std::string, std::string>> endpoints;
   for (size_t i = 0; i < g.records.size(); ++i) {
-    const Record& r = g.records[i];
+    const TrialRecord& r = g.records[i];
     if (!seen.emplace(std::make_pair(r.planner, r.problem), i).second)
       throw InputError(trials.string() + ":" + std::to_string(i + 1) +
                        ": records of two different experiments: planner '" + printable(r.planner) +
@@ -293,13 +234,12 @@ Group load_group(const std::string& dir) {
     }
   }
   // w1/w2: a record field first, then the experiment's planner entries, then the label.
-  for (PlannerInfo& p : g.planners) {
-    for (const Record& r : g.records)
+  for (PlannerInfo& p : g.planners)
+    for (const TrialRecord& r : g.records)
       if (r.planner == p.label) {
         if (r.w1) p.w1 = r.w1;
         if (r.w2) p.w2 = r.w2;
       }
-  }
   if (auto file = experiment_file(path)) read_experiment(g, *file);
   for (PlannerInfo& p : g.planners) {
     if (!p.w1) p.w1 = number_in(p.label, "w1");
@@ -322,59 +262,18 @@ Group load_group(const std::string& dir) {
   return g;
 }
 
-using ByProblem = std::map<uint32_t, const Record*>;
+using ByProblem = std::map<uint32_t, const TrialRecord*>;
 
 std::map<std::string, ByProblem> index(const Group& g) {
   std::map<std::string, ByProblem> by;
-  for (const Record& r : g.records) by[r.planner][r.problem] = &r;
+  for (const TrialRecord& r : g.records) by[r.planner][r.problem] = &r;
   return by;
 }
 
-std::vector<Row> table(const Group& g) {
-  auto by = index(g);
-  const ByProblem& ref = by[g.reference];
-  std::vector<Row> rows;
-  for (const PlannerInfo& p : g.planners) {
-    Row row;
-    row.planner = p.label;
-    std::vector<double> t, c, e, ct, ce, cc, rt, re, rc;
-    for (const auto& [problem, r] : by[p.label]) {
-      ++row.trials;
-      row.peak_memory = std::max(row.peak_memory, r->memory_bytes);
-      if (r->status != "solved") continue;
-      ++row.solved;
-      t.push_back(r->seconds);
-      c.push_back(r->cost);
-      e.push_back(double(r->expansions));
-      auto o = ref.find(problem);
-      if (o == ref.end() || o->second->status != "solved") continue;
-      ct.push_back(r->seconds);
-      ce.push_back(double(r->expansions));
-      cc.push_back(r->cost);
-      rt.push_back(o->second->seconds);
-      re.push_back(double(o->second->expansions));
-      rc.push_back(o->second->cost);
-    }
-    row.mean_t = mean(t);
-    row.mean_t_hw = mean_half_width_95(t);
-    row.median_t = median(t);
-    const Interval mi = median_interval_95(t);
-    row.median_lo = mi.low;
-    row.median_hi = mi.high;
-    row.mean_cost = mean(c);
-    row.mean_exp = mean(e);
-    row.median_exp = median(e);
-    row.common = ct.size();
-    auto ratio = [](const std::vector<double>& a, const std::vector<double>& b) {
-      const double mb = mean(b);
-      return mb > 0 ? mean(a) / mb : std::numeric_limits<double>::quiet_NaN();
-    };
-    row.t_ratio = ratio(ct, rt);
-    row.exp_ratio = ratio(ce, re);
-    row.cost_ratio = ratio(cc, rc);
-    rows.push_back(row);
-  }
-  return rows;
+std::vector<PlannerRow> table(const Group& g) {
+  std::vector<std::string> order;
+  for (const PlannerInfo& p : g.planners) order.push_back(p.label);
+  return planner_rows(g.records, order, g.reference);
 }
 
 // The paper's Fig. 5: each baseline's mean over the reference's, on the problems every planner
@@ -393,13 +292,13 @@ std::vector<Improvement> improvements(const Group& g) {
     if (p.label == g.reference) continue;
     std::vector<double> bt, be, bc, rt, re, rc;
     for (uint32_t problem : all) {
-      const Record* b = by[p.label][problem];
-      const Record* r = by[g.reference][problem];
+      const TrialRecord* b = by[p.label][problem];
+      const TrialRecord* r = by[g.reference][problem];
       bt.push_back(b->seconds);
-      be.push_back(double(b->expansions));
+      be.push_back(double(b->total_expansions));
       bc.push_back(b->cost);
       rt.push_back(r->seconds);
-      re.push_back(double(r->expansions));
+      re.push_back(double(r->total_expansions));
       rc.push_back(r->cost);
     }
     auto over = [](const std::vector<double>& a, const std::vector<double>& b) {
@@ -430,7 +329,7 @@ void write_ompl_log(const Group& g, const fs::path& file) {
   char host[256] = "unknown";
   gethostname(host, sizeof host - 1);
   double total = 0, longest = 0;
-  for (const Record& r : g.records) {
+  for (const TrialRecord& r : g.records) {
     total += r.seconds;
     longest = std::max(longest, r.seconds);
   }
@@ -485,7 +384,8 @@ void write_ompl_log(const Group& g, const fs::path& file) {
       const bool solved = r->status == "solved";
       out << problem << "; " << r->seconds << "; " << (solved ? 1 : 0) << "; ";
       if (solved) out << r->cost;
-      out << "; " << r->expansions << "; " << double(r->memory_bytes) / (1024.0 * 1024.0) << "; \n";
+      out << "; " << r->total_expansions << "; " << double(r->memory_bytes) / (1024.0 * 1024.0)
+          << "; \n";
     }
     out << ".\n";
   }
@@ -622,7 +522,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
 
   size_t sweeps = 0;
   for (const Group& g : groups) {
-    const std::vector<Row> rows = table(g);
+    const std::vector<PlannerRow> rows = table(g);
     report << "## " << md(g.name) << "\n\n";
     report << "Records: `" << g.dir << "/trials.jsonl`";
     if (!g.domain.empty()) report << "; domain `" << g.domain << "`";
@@ -633,8 +533,8 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
     report << "| planner | success | mean t [s] (95% CI) | median t [s] (95% CI) | mean cost | "
               "mean exp | median exp | common | t ratio | exp ratio | cost ratio |\n"
            << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const Row& row : rows) {
-      const double rate = row.trials ? double(row.solved) / double(row.trials) : 0.0;
+    for (const PlannerRow& row : rows) {
+      const double rate = row.success_rate();
       report << "| " << md(row.planner) << " | " << fmt(100 * rate, 0) << "% (" << row.solved << "/"
              << row.trials << ") | " << secs(row.mean_t);
       if (std::isfinite(row.mean_t_hw)) report << " ± " << secs(row.mean_t_hw);
