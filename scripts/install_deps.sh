@@ -16,6 +16,7 @@ packages=(
   liborocos-kdl-dev
   libkdl-parser-dev
   libompl-dev
+  ompl-demos
   libboost-serialization-dev
   libboost-filesystem-dev
   libyaml-cpp-dev

@@ -11,6 +11,8 @@ import math
 import os
 import random
 import re
+import shutil
+import sqlite3
 import subprocess
 import sys
 import tempfile
@@ -321,6 +323,31 @@ def ompl(tmp):
             close(run_[0]["expansions"], r["total_expansions"], "ompl expansions")
             if r["status"] == "solved":
                 close(run_[0]["solution length"], r["cost"], "ompl length")
+    ompl_statistics(log, a, tmp)
+
+
+def ompl_statistics(log, records, tmp):
+    """Opens the log with OMPL's own reader (Debian ompl-demos), as Planner Arena would."""
+    script = shutil.which("ompl_benchmark_statistics")
+    if script is None:
+        print("note: ompl_benchmark_statistics is not installed (Debian: ompl-demos); "
+              "the log was checked against the grammar only")
+        return
+    db = os.path.join(tmp, "ompl.db")
+    done = subprocess.run(["/usr/bin/python3", script, "-d", db, log], capture_output=True,
+                          text=True)
+    check(done.returncode == 0, "ompl_benchmark_statistics failed: " + done.stderr[-2000:])
+    con = sqlite3.connect(db)
+    names = {pid: name for pid, name in con.execute("SELECT id, name FROM plannerConfigs")}
+    check(sorted(names.values()) == ["MRA*", "WA-High", "WA-Low"], "ompl planners %r" % names)
+    rows = con.execute("SELECT plannerid, problem, time, solved, expansions FROM runs").fetchall()
+    check(len(rows) == len(records), "ompl runs %d, records %d" % (len(rows), len(records)))
+    by = {(names[pid], int(problem)): (t, solved, exp) for pid, problem, t, solved, exp in rows}
+    for r in records:
+        t, solved, exp = by[(r["planner"], r["problem"])]
+        close(t, r["time_s"], "ompl db time")
+        check(bool(solved) == (r["status"] == "solved"), "ompl db solved")
+        close(exp, r["total_expansions"], "ompl db expansions")
 
 
 def matplotlib_available():
