@@ -9,7 +9,9 @@
 // 2. Long problems (start and goal >= D finest cells apart on an SxS upscale) and the paper's
 //    configuration (random problems on the coarsest lattice): A*, the monolithic A* (dense
 //    arrays, grid2d compiled in, no plugin, no hash), MRA* with round-robin (Alg. 1) and with
-//    passing_round_robin, WA-High, WA-Low, WA-MR; planners interleaved per problem.
+//    passing_round_robin, WA-High, WA-Low, WA-MR; planners interleaved per problem. A label
+//    ending in " hash" is the same planner on an engine that ignores the domain's dense index
+//    (mra.dense_index/1) and numbers states by its hash table: old and new in one run.
 // 3. Growth: A* and MRA* microseconds per expansion at several map sides.
 #include <grid2d.hpp>
 #include <mra/loader/plugin_loader.hpp>
@@ -219,13 +221,14 @@ struct Row {
   std::vector<int> solved;                     // problem indices
   std::map<int, double> time_of;
   size_t peak_bytes = 0;
+  double all_bytes = 0, all_generated = 0;  // engine memory and generated states, every trial
   int trials = 0;
 };
 
 void print_rows(const std::vector<std::string>& labels, std::map<std::string, Row>& rows,
                 const std::string& reference) {
-  std::printf("%-14s %8s %10s %10s %12s %9s %11s %10s\n", "planner", "success", "mean t[s]",
-              "median t", "mean exp", "us/exp", "peak MiB", "speed-up");
+  std::printf("%-18s %8s %10s %10s %12s %9s %9s %7s %10s\n", "planner", "success", "mean t[s]",
+              "median t", "mean exp", "us/exp", "peak MiB", "B/gen", "speed-up");
   std::printf("  (last column: %s mean time / planner mean time, on problems both solved)\n",
               reference.c_str());
   for (const std::string& label : labels) {
@@ -241,13 +244,16 @@ void print_rows(const std::vector<std::string>& labels, std::map<std::string, Ro
       theirs.push_back(it->second);
     }
     // The monolithic A* has no engine tables (its calloc'd arrays are backed only where touched).
-    char peak[32] = "-";
-    if (label != "monolithic A*")
+    char peak[32] = "-", per_state[32] = "-";
+    if (label != "monolithic A*") {
       std::snprintf(peak, sizeof peak, "%.1f", double(r.peak_bytes) / (1024.0 * 1024.0));
-    std::printf("%-14s %7.0f%% %10.4f %10.4f %12.0f %9.3f %11s %9.2fx\n", label.c_str(),
+      if (r.all_generated > 0)
+        std::snprintf(per_state, sizeof per_state, "%.0f", r.all_bytes / r.all_generated);
+    }
+    std::printf("%-18s %7.0f%% %10.4f %10.4f %12.0f %9.3f %9s %7s %9.2fx\n", label.c_str(),
                 r.trials ? 100.0 * double(r.seconds.size()) / double(r.trials) : 0.0,
                 mean(r.seconds), median(r.seconds), mean(r.expansions),
-                total_e > 0 ? 1e6 * total_t / total_e : 0.0, peak,
+                total_e > 0 ? 1e6 * total_t / total_e : 0.0, peak, per_state,
                 mean(mine) > 0 ? mean(theirs) / mean(mine) : 0.0);
   }
 }
@@ -271,8 +277,9 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   const auto problem_config = tree_of(problems_yaml(count_wanted, lattice, min_distance));
   const uint32_t count = domain.load_problems(*problem_config);
   auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
-  std::vector<std::string> labels = {"A*",      "monolithic A*", "MRA* (Alg. 1)", "MRA* passing",
-                                     "WA-High", "WA-Low",        "WA-MR"};
+  std::vector<std::string> labels = {
+      "A*",           "A* hash", "monolithic A*", "MRA* (Alg. 1)", "MRA* (Alg. 1) hash",
+      "MRA* passing", "WA-High", "WA-High hash",  "WA-Low",        "WA-MR"};
   if (!only.empty()) labels = only;
   const std::map<std::string, PlannerSpec> specs = {
       {"A*", PlannerSpec::weighted_a(0, 1.0)},
@@ -282,7 +289,8 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
       {"WA-MR", PlannerSpec::weighted_a_mr({0, 1, 2}, 3.0)}};
   std::map<std::string, Row> rows;
-  MultiResolutionSearch<AbiDomain> engine(domain);
+  MultiResolutionSearch<AbiDomain> engine(domain), hash_engine(domain);
+  hash_engine.set_use_dense_index(false);
   MonolithicAStar mono;
   SearchLimits limits;
   limits.time_limit_seconds = o.time_limit;
@@ -307,13 +315,18 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
         }
         continue;
       }
+      const bool hash = label.size() > 5 && label.compare(label.size() - 5, 5, " hash") == 0;
+      const std::string planner = hash ? label.substr(0, label.size() - 5) : label;
       std::unique_ptr<AbiScheduler> sched;
-      if (label == "MRA* (Alg. 1)") sched = scheduler(p.rr, i);
-      if (label == "MRA* passing") sched = scheduler(p.passing, i);
+      if (planner == "MRA* (Alg. 1)") sched = scheduler(p.rr, i);
+      if (planner == "MRA* passing") sched = scheduler(p.passing, i);
       SearchLimits trial_limits = limits;
-      if (label == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
+      if (planner == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
       SearchResult r =
-          engine.solve(specs.at(label), problem.start.data(), sched.get(), trial_limits);
+          (hash ? hash_engine : engine)
+              .solve(specs.at(planner), problem.start.data(), sched.get(), trial_limits);
+      row.all_bytes += double(r.memory_bytes);
+      row.all_generated += double(r.generated);
       row.all_seconds += r.seconds;
       row.all_expansions += double(r.total_expansions);
       row.peak_bytes = std::max(row.peak_bytes, r.memory_bytes);
@@ -326,7 +339,10 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
     std::fprintf(stderr, "\r%s %s: problem %u/%u   ", name.c_str(), size.c_str(), i + 1, count);
   }
   std::fprintf(stderr, "\n");
-  print_rows(labels, rows, labels.size() > 4 ? "WA-High" : labels[0]);
+  print_rows(labels, rows, labels.size() > 6 ? "WA-High" : labels[0]);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("process peak resident so far: %.0f MiB\n", double(usage.ru_maxrss) / 1024.0);
 }
 
 void section_independence(const Options& o, const Plugins& p, const std::string& name) {
@@ -427,7 +443,9 @@ int main(int argc, char** argv) {
           "lattice ==\n",
           name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
       section_problems(o, p, name, o.size, "coarsest", 0.0, o.paper_problems,
-                       {"MRA* (Alg. 1)", "MRA* passing", "WA-High", "WA-Low", "WA-MR"}, false);
+                       {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "WA-High",
+                        "WA-High hash", "WA-Low", "WA-MR"},
+                       false);
     }
     if (o.runs("3"))
       std::printf("\n== 3. Growth: %s, %d problems >= a fifth of the side apart ==\n",
@@ -436,7 +454,8 @@ int main(int argc, char** argv) {
       if (!o.runs("3")) break;
       std::printf("\nside %s\n", size.c_str());
       section_problems(o, p, o.maps[0], size, "finest", std::stod(size) / 5.0, o.growth_problems,
-                       {"A*", "monolithic A*", "MRA* passing"}, true);
+                       {"A*", "A* hash", "monolithic A*", "MRA* passing", "MRA* passing hash"},
+                       true);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_speed: %s\n", e.what());

@@ -1,14 +1,15 @@
 # Search-engine tests: the engine compiled directly over the grid2d domain, plus the bundled
 # round-robin scheduler loaded as a real plugin.
-add_executable(test_search test_data_structures.cpp test_engine.cpp)
+add_executable(test_search test_data_structures.cpp test_engine.cpp test_dense_index.cpp)
 target_link_libraries(test_search PRIVATE mra::search mra::loader mra_grid2d_domain
                       mra_test_support Catch2::Catch2WithMain)
 target_compile_definitions(test_search PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs"
   MRA_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:round_robin>"
-  MRA_PASSING_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:passing_round_robin>")
-add_dependencies(test_search round_robin passing_round_robin)
+  MRA_PASSING_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:passing_round_robin>"
+  MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>")
+add_dependencies(test_search round_robin passing_round_robin grid2d)
 catch_discover_tests(test_search)
 
 # Several heuristics and goals that are not states, on a domain defined in the test itself.

@@ -569,6 +569,13 @@ AbiDomain::AbiDomain(const Plugin& plugin, const ConfigTree& config, const HostS
     info_ = info;
     space_mask_limit_ =
         info_.resolution_count >= 32 ? 0xffffffffu : (1u << info_.resolution_count) - 1u;
+    if (domain_->get_extension) {
+      auto* ext = static_cast<const mra_dense_index_extension*>(
+          domain_->get_extension(domain_, MRA_EXTENSION_DENSE_INDEX));
+      if (ext && ext->struct_size >= offsetof(mra_dense_index_extension, get_box) + sizeof(void*) &&
+          ext->get_box)
+        dense_index_ = ext;
+    }
   } catch (...) {
     domain_->destroy(domain_);
     domain_ = nullptr;
@@ -696,6 +703,14 @@ void AbiDomain::evaluate(const int32_t* state, double* h, uint32_t* space_mask,
     bad_value("evaluate", state,
               "space mask " + std::to_string(*space_mask) + " has bits past resolution_count " +
                   std::to_string(info_.resolution_count));
+}
+
+bool AbiDomain::dense_box(int32_t* lower, uint32_t* extent) const {
+  if (!dense_index_) return false;
+  const mra_status status = dense_index_->get_box(domain_, lower, extent);
+  if (status == MRA_ERROR_UNSUPPORTED) return false;
+  if (status != MRA_OK) fail("get_box", status);
+  return true;
 }
 
 std::vector<std::string> AbiDomain::resolution_names() const { return resolution_names_; }

@@ -79,6 +79,14 @@ class Grid3D {
   inline void expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const;
   inline void evaluate(const int32_t* state, double* h, uint32_t* space_mask,
                        uint32_t* flags) const;
+  // The dense-index box (mra.dense_index/1): every state is a finest voxel of the grid.
+  bool dense_box(int32_t* lower, uint32_t* extent) const {
+    lower[0] = lower[1] = lower[2] = 0;
+    extent[0] = size_x_;
+    extent[1] = size_y_;
+    extent[2] = size_z_;
+    return true;
+  }
 
   // ---- Host-facing members -------------------------------------------------------------------
   // One heuristic, the configured one: "euclidean" or "octile".

@@ -8,6 +8,7 @@
 // candidate file is probed in a child process.
 #pragma once
 
+#include <mra/abi/ext/dense_index.h>
 #include <mra/abi/ext/render_png.h>
 #include <mra/abi/plugin.h>
 #include <mra/loader/config_tree.hpp>
@@ -121,6 +122,10 @@ class AbiDomain {
   void expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const;
   // `h` receives heuristic_count() values.
   void evaluate(const int32_t* state, double* h, uint32_t* space_mask, uint32_t* flags) const;
+  // The current problem's dense-index box (mra.dense_index/1), state_words() values each; false
+  // when the plugin offers none (or none for this problem). The engine checks every state it
+  // numbers against the box, so a box too small ends a trial as an error.
+  bool dense_box(int32_t* lower, uint32_t* extent) const;
 
   // ---- Host-facing calls.
   uint32_t resolution_count() const { return info_.resolution_count; }
@@ -157,8 +162,9 @@ class AbiDomain {
   mra_domain* domain_ = nullptr;
   mra_domain_info info_{};
   std::vector<std::string> resolution_names_, heuristic_names_;
-  uint32_t space_mask_limit_ = 0;  // the mask bits resolution_count allows
-  uint32_t problem_count_ = 0;     // of the last load_problems
+  uint32_t space_mask_limit_ = 0;                           // the mask bits resolution_count allows
+  uint32_t problem_count_ = 0;                              // of the last load_problems
+  const mra_dense_index_extension* dense_index_ = nullptr;  // NULL: not offered
 };
 
 // A scheduler instance from a plugin, as the engine's Scheduler interface. choose's answer is

@@ -16,12 +16,14 @@
 // and optionally
 //   const std::vector<std::string>& heuristic_names() const;  // default: one, "h"; [0] admissible
 //   void render_png(const mra_render_request& request) const;  // offers MRA_EXTENSION_RENDER_PNG
+//   bool dense_box(int32_t* lower, uint32_t* extent) const;  // offers MRA_EXTENSION_DENSE_INDEX
 //
 // Every exception is caught here and becomes a status code plus the instance's last_error (with
 // the configuration node an sdk::Error names): none crosses the ABI.
 #pragma once
 
 #include <mra/abi/domain.h>
+#include <mra/abi/ext/dense_index.h>
 #include <mra/abi/ext/render_png.h>
 #include <mra/sdk/config.hpp>
 #include <mra/sdk/host.hpp>
@@ -128,6 +130,13 @@ struct has_render_png : std::false_type {};
 template <class T>
 struct has_render_png<T, std::void_t<decltype(std::declval<const T&>().render_png(
                              std::declval<const mra_render_request&>()))>> : std::true_type {};
+
+template <class T, class = void>
+struct has_dense_box : std::false_type {};
+template <class T>
+struct has_dense_box<T, std::void_t<decltype(std::declval<const T&>().dense_box(
+                            std::declval<int32_t*>(), std::declval<uint32_t*>()))>>
+    : std::true_type {};
 
 template <class T, class = void>
 struct has_heuristic_names : std::false_type {};
@@ -280,7 +289,23 @@ class DomainBinding {
       if constexpr (has_render_png<T>::value) in.domain->render_png(*request);
     });
   }
+  static mra_status get_box(const mra_domain* self, int32_t* lower, uint32_t* extent) {
+    Instance& in = self_of(self);
+    if (!lower || !extent) return refuse(in, "get_box: NULL argument");
+    mra_status status = MRA_OK;
+    const mra_status guard = guarded(in.error, [&] {
+      if constexpr (has_dense_box<T>::value)
+        if (!in.domain->dense_box(lower, extent)) status = MRA_ERROR_UNSUPPORTED;
+    });
+    if (guard == MRA_OK && status != MRA_OK)
+      in.error = ErrorRecord{"get_box: no dense-index box for this problem", nullptr};
+    return guard != MRA_OK ? guard : status;
+  }
   static const void* get_extension(const mra_domain*, const char* id) {
+    if constexpr (has_dense_box<T>::value) {
+      static const mra_dense_index_extension ext = {sizeof(mra_dense_index_extension), &get_box};
+      if (id && std::strcmp(id, MRA_EXTENSION_DENSE_INDEX) == 0) return &ext;
+    }
     if constexpr (has_render_png<T>::value) {
       static const mra_render_png_extension ext = {sizeof(mra_render_png_extension), &render};
       if (id && std::strcmp(id, MRA_EXTENSION_RENDER_PNG) == 0) return &ext;

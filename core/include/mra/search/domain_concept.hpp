@@ -9,6 +9,9 @@
 //       // h receives heuristic_count values
 // and optionally
 //   uint32_t heuristic_count() const;  // default 1; heuristic 0 is the admissible anchor's
+//   bool dense_box(int32_t* lower, uint32_t* extent) const;
+//       // the box holding every state of the current problem (abi/ext/dense_index.h), state_words
+//       // values each; false when the domain offers none. The engine then numbers states by it.
 //
 // Two kinds of model exist: a domain class compiled in (the same class a plugin binds with the
 // SDK, see mra/sdk/domain.hpp), and mra::loader::AbiDomain, which forwards to a loaded plugin's
@@ -41,6 +44,13 @@ template <class D, class = void>
 struct has_heuristic_count : std::false_type {};
 template <class D>
 struct has_heuristic_count<D, std::void_t<decltype(std::declval<const D&>().heuristic_count())>>
+    : std::true_type {};
+
+template <class D, class = void>
+struct has_dense_box : std::false_type {};
+template <class D>
+struct has_dense_box<D, std::void_t<decltype(std::declval<const D&>().dense_box(
+                            std::declval<int32_t*>(), std::declval<uint32_t*>()))>>
     : std::true_type {};
 
 // The number of heuristics a domain offers: its heuristic_count(), or 1.

@@ -15,6 +15,7 @@
 // small search up to 15x its own time).
 #pragma once
 
+#include <mra/search/dense_table.hpp>
 #include <mra/search/domain_concept.hpp>
 #include <mra/search/indexed_heap.hpp>
 #include <mra/search/planner.hpp>
@@ -97,12 +98,26 @@ class MultiResolutionSearch {
   void set_record_expansions(bool on) { record_expansions_ = on; }
   const std::vector<uint32_t>& expansion_log_states() const { return log_states_; }
   const std::vector<uint32_t>& expansion_log_queues() const { return log_queues_; }
-  const int32_t* state_words(uint32_t index) const { return table_.words(index); }
+  const int32_t* state_words(uint32_t index) const { return words_of(index); }
+  // Whether solve() may number states by the domain's dense-index box when it offers one (on by
+  // default; off runs the hash table, for comparisons).
+  void set_use_dense_index(bool on) { use_dense_index_ = on; }
+  // Whether the last solve() used the dense-index table.
+  bool used_dense_index() const { return dense_; }
 
   SearchResult solve(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
                      const SearchLimits& limits = {}) {
     SearchResult result;
     release();
+    // Outside the clock: the first search on a box allocates its directory.
+    try {
+      dense_ = use_dense_index_ && dense_box_of_domain();
+    } catch (const std::exception& e) {
+      dense_ = false;
+      result.status = SearchStatus::kError;
+      result.error = e.what();
+      return result;
+    }
     auto t0 = std::chrono::steady_clock::now();
     try {
       run(spec, start, scheduler, limits, t0, result);
@@ -111,13 +126,14 @@ class MultiResolutionSearch {
       result.error = e.what();
     }
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    result.generated = table_.size();
+    result.generated = dense_ ? dense_table_.size() : table_.size();
     result.memory_bytes = memory_bytes();
     return result;
   }
 
   size_t memory_bytes() const {
-    size_t bytes = table_.memory_bytes() + g_.capacity() * sizeof(double) +
+    size_t bytes = table_.memory_bytes() + dense_table_.memory_bytes() +
+                   g_.capacity() * sizeof(double) +
                    (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
                    (parent_.capacity() + space_.capacity() + closed_.capacity()) * sizeof(uint32_t);
     for (const IndexedHeap& q : open_) bytes += q.memory_bytes();
@@ -130,6 +146,7 @@ class MultiResolutionSearch {
   // (`v = {}` would not do: it assigns an empty initializer list and keeps the capacity.)
   void release() {
     table_.release();
+    dense_table_.release();
     free_vector(g_);
     free_vector(h_);
     free_vector(parent_);
@@ -151,9 +168,40 @@ class MultiResolutionSearch {
     goal_g_ = std::numeric_limits<double>::infinity();
   }
 
+  // Asks the domain for its dense-index box and sets the dense table to it; false when the
+  // domain offers none or the table cannot hold it (the hash table serves then).
+  bool dense_box_of_domain() {
+    if constexpr (has_dense_box<Domain>::value) {
+      std::vector<int32_t> lower(words_);
+      std::vector<uint32_t> extent(words_);
+      if (!domain_.dense_box(lower.data(), extent.data())) return false;
+      return dense_table_.set_box(words_, lower.data(), extent.data());
+    } else {
+      return false;
+    }
+  }
+
+  const int32_t* words_of(uint32_t id) const {
+    return dense_ ? dense_table_.words(id) : table_.words(id);
+  }
+
+  [[noreturn]] void outside_box(const int32_t* words) const {
+    std::string text;
+    for (uint32_t i = 0; i < words_; ++i) text += (i ? ", " : "") + std::to_string(words[i]);
+    throw std::runtime_error("the domain produced state [" + text +
+                             "], which lies outside the box it declared for the dense index "
+                             "(mra.dense_index/1)");
+  }
+
   // `h` holds heuristics_ values.
   uint32_t add_state(const int32_t* words, const double* h, uint32_t space, bool& inserted) {
-    uint32_t id = table_.find_or_insert(words, inserted);
+    uint32_t id;
+    if (dense_) {
+      id = dense_table_.find_or_insert(words, inserted);
+      if (id == DenseTable::kOutside) outside_box(words);
+    } else {
+      id = table_.find_or_insert(words, inserted);
+    }
     if (inserted) {
       g_.push_back(std::numeric_limits<double>::infinity());
       h_.insert(h_.end(), h, h + heuristics_);
@@ -185,7 +233,7 @@ class MultiResolutionSearch {
     for (uint32_t r = 0; r < 32; ++r) {
       if (!((actions >> r) & 1u)) continue;
       batch_.count = 0;
-      domain_.expand(table_.words(id), r, batch_);
+      domain_.expand(words_of(id), r, batch_);
       const double g_parent = g_[id];  // g of a closed state cannot change during its expansion
       for (uint32_t i = 0; i < batch_.count; ++i) {
         bool inserted;
@@ -330,13 +378,16 @@ class MultiResolutionSearch {
     result.path_length = uint32_t(reversed.size());
     result.path.reserve(reversed.size() * words_);
     for (auto it = reversed.rbegin(); it != reversed.rend(); ++it)
-      result.path.insert(result.path.end(), table_.words(*it), table_.words(*it) + words_);
+      result.path.insert(result.path.end(), words_of(*it), words_of(*it) + words_);
   }
 
   const Domain& domain_;
   uint32_t words_;
   uint32_t heuristics_;  // values per state in h_ and per successor in the batch
   StateTable table_;
+  DenseTable dense_table_;
+  bool use_dense_index_ = true;
+  bool dense_ = false;  // this search numbers states by dense_table_
   std::vector<double> g_;
   std::vector<double> h_;  // heuristics_ values per state, state-major
   std::vector<double> start_h_;
