@@ -218,6 +218,42 @@ TEST_CASE("Unreachable goals end in no_path and expansion limits in expansion_li
   REQUIRE(none.generated == 90);  // every cell of the start's room, and nothing else
 }
 
+TEST_CASE("An external stop ends the search as stopped within 16 iterations of the request") {
+  Grid2D grid = make_grid(config_map("quickstart.map"), "[1, 7, 21]");
+  auto problems = random_problems(grid, 1, 21, "finest");
+  const auto& p = problems[0];
+  grid.set_problem(p);
+  MultiResolutionSearch<Grid2D> engine(grid);
+  SearchResult full = engine.solve(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr);
+  REQUIRE(full.status == SearchStatus::kSolved);
+  REQUIRE(full.total_expansions > 100);
+  // The stop turns true at its 3rd poll: the polls come at iterations 0, 16 and 32.
+  int polls = 0;
+  mra::search::SearchLimits limits;
+  limits.should_stop = [&polls] { return ++polls >= 3; };
+  SearchResult stopped =
+      engine.solve(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr, limits);
+  REQUIRE(stopped.status == SearchStatus::kStopped);
+  REQUIRE(std::string(mra::search::to_string(stopped.status)) == "stopped");
+  REQUIRE(polls == 3);
+  REQUIRE(stopped.total_expansions == 32);
+  // MRA* polls the same way; a stop that never fires changes nothing.
+  limits.should_stop = [] { return false; };
+  auto rr1 = round_robin(), rr2 = round_robin();
+  SearchResult a = engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), p.start.data(), rr1.get());
+  SearchResult b =
+      engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), p.start.data(), rr2.get(), limits);
+  REQUIRE(a.status == SearchStatus::kSolved);
+  REQUIRE(b.status == SearchStatus::kSolved);
+  REQUIRE(a.expansions == b.expansions);
+  limits.should_stop = [] { return true; };
+  auto rr3 = round_robin();
+  SearchResult c =
+      engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), p.start.data(), rr3.get(), limits);
+  REQUIRE(c.status == SearchStatus::kStopped);
+  REQUIRE(c.total_expansions == 0);
+}
+
 TEST_CASE("passing_round_robin picks only queues that pass the w2 test, in turn") {
   auto sched = passing_round_robin();
   sched->reset(4);

@@ -119,6 +119,7 @@ class EnginePlanner : public Planner {
       search::SearchLimits limits;
       limits.time_limit_seconds = termination.time_limit_seconds;
       limits.max_expansions = termination.max_expansions;
+      limits.should_stop = termination.should_stop;
       result = context.engine.solve(spec_, start, scheduler.get(), limits);
     } catch (const std::exception& ex) {
       result.status = search::SearchStatus::kError;

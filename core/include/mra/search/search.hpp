@@ -24,13 +24,15 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
 
 namespace mra::search {
 
-enum class SearchStatus { kSolved, kNoPath, kTimeout, kExpansionLimit, kError };
+// kStopped: the caller's SearchLimits::should_stop asked the search to end.
+enum class SearchStatus { kSolved, kNoPath, kTimeout, kExpansionLimit, kError, kStopped };
 
 inline const char* to_string(SearchStatus s) {
   switch (s) {
@@ -39,6 +41,7 @@ inline const char* to_string(SearchStatus s) {
     case SearchStatus::kTimeout: return "timeout";
     case SearchStatus::kExpansionLimit: return "expansion_limit";
     case SearchStatus::kError: return "error";
+    case SearchStatus::kStopped: return "stopped";
   }
   return "error";
 }
@@ -46,6 +49,9 @@ inline const char* to_string(SearchStatus s) {
 struct SearchLimits {
   double time_limit_seconds = std::numeric_limits<double>::infinity();
   uint64_t max_expansions = std::numeric_limits<uint64_t>::max();
+  // An external stop (the host's should_stop), polled with the clock every 16 iterations; empty
+  // for none. True ends the search as kStopped.
+  std::function<bool()> should_stop;
 };
 
 struct SearchResult {
@@ -306,9 +312,15 @@ class MultiResolutionSearch {
     for (uint64_t iteration = 0;; ++iteration) {
       // A clock read costs about 20 ns against several hundred per expansion: every 16th
       // iteration keeps the overshoot to microseconds.
-      if ((iteration & 15) == 0 && iteration > 0 && past_limit()) {
-        result.status = SearchStatus::kTimeout;
-        return;
+      if ((iteration & 15) == 0) {
+        if (iteration > 0 && past_limit()) {
+          result.status = SearchStatus::kTimeout;
+          return;
+        }
+        if (limits.should_stop && limits.should_stop()) {
+          result.status = SearchStatus::kStopped;
+          return;
+        }
       }
       if (result.total_expansions >= limits.max_expansions) {
         result.status = SearchStatus::kExpansionLimit;
