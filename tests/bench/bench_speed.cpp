@@ -2,7 +2,7 @@
 //
 //   bench_speed [--problems N] [--maps A,B] [--size S] [--min-distance D] [--time-limit T]
 //               [--growth-sizes 1024,3000,10000] [--growth-problems K] [--paper-problems P]
-//               [--astar-cap E] [--sections 1,2a,2b,3]
+//               [--astar-cap E] [--sections 1,2a,2b,3] [--planners "A*,WA-High hash"]
 //
 // 1. Trial independence: MRA* and WA-Low on each problem alone (fresh engine) and right after an
 //    A* trial on the same engine; time and engine memory both ways.
@@ -56,6 +56,7 @@ struct Options {
   double time_limit = 30.0;
   std::string data = MRA_SHARED_DATA_DIR;
   std::vector<std::string> sections = {"1", "2a", "2b", "3"};
+  std::vector<std::string> planners;  // empty: every planner of each section
   bool runs(const std::string& section) const {
     return std::find(sections.begin(), sections.end(), section) != sections.end();
   }
@@ -281,6 +282,13 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       "A*",           "A* hash", "monolithic A*", "MRA* (Alg. 1)", "MRA* (Alg. 1) hash",
       "MRA* passing", "WA-High", "WA-High hash",  "WA-Low",        "WA-MR"};
   if (!only.empty()) labels = only;
+  if (!o.planners.empty()) {
+    std::vector<std::string> kept;
+    for (const std::string& label : labels)
+      if (std::find(o.planners.begin(), o.planners.end(), label) != o.planners.end())
+        kept.push_back(label);
+    labels = kept;
+  }
   const std::map<std::string, PlannerSpec> specs = {
       {"A*", PlannerSpec::weighted_a(0, 1.0)},
       {"MRA* (Alg. 1)", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
@@ -339,7 +347,10 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
     std::fprintf(stderr, "\r%s %s: problem %u/%u   ", name.c_str(), size.c_str(), i + 1, count);
   }
   std::fprintf(stderr, "\n");
-  print_rows(labels, rows, labels.size() > 6 ? "WA-High" : labels[0]);
+  if (labels.empty()) return;
+  const std::string reference = only.empty() || only[0] != "A*" ? "WA-High" : "A*";
+  const bool listed = std::find(labels.begin(), labels.end(), reference) != labels.end();
+  print_rows(labels, rows, listed ? reference : labels[0]);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   std::printf("process peak resident so far: %.0f MiB\n", double(usage.ru_maxrss) / 1024.0);
@@ -414,6 +425,8 @@ int main(int argc, char** argv) {
       o.maps = split(value);
     else if (key == "--sections")
       o.sections = split(value);
+    else if (key == "--planners")
+      o.planners = split(value);
     else if (key == "--growth-sizes")
       o.growth_sizes = split(value);
     else {
