@@ -22,6 +22,8 @@ class IndexedHeap {
     return nodes_.empty() ? std::numeric_limits<double>::infinity() : nodes_[0].key;
   }
   uint32_t top() const { return nodes_[0].id; }
+  // The tie value of the top (the engine's h of the top in this queue's heuristic).
+  double top_tie() const { return nodes_[0].tie; }
   bool contains(uint32_t id) const { return id < position_.size() && position_[id] != kAbsent; }
 
   void clear() {

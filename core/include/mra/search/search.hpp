@@ -271,8 +271,8 @@ class MultiResolutionSearch {
       s.size = open.size();
       s.expansions = expansions[q];
       s.min_key = open.min_key();
-      s.min_h = open.empty() ? std::numeric_limits<double>::infinity()
-                             : h_[size_t(open.top()) * heuristics_ + spec.queues[q].heuristic];
+      // The heap entry carries h (its tie value): no per-iteration load from the state's h.
+      s.min_h = open.empty() ? std::numeric_limits<double>::infinity() : open.top_tie();
       s.heuristic = spec.queues[q].heuristic;
       s.anchor_bound = anchor_bound;
     }
