@@ -18,6 +18,7 @@
 #include <mra/search/search.hpp>
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -70,6 +71,12 @@ std::vector<std::string> split(const std::string& value) {
     begin = comma + 1;
   }
   return out;
+}
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 double mean(const std::vector<double>& v) {
@@ -223,13 +230,15 @@ struct Row {
   std::map<int, double> time_of;
   size_t peak_bytes = 0;
   double all_bytes = 0, all_generated = 0;  // engine memory and generated states, every trial
+  // Thread CPU seconds, every trial: not inflated by preemption on a loaded machine.
+  double all_cpu = 0;
   int trials = 0;
 };
 
 void print_rows(const std::vector<std::string>& labels, std::map<std::string, Row>& rows,
                 const std::string& reference) {
-  std::printf("%-18s %8s %10s %10s %12s %9s %9s %7s %10s\n", "planner", "success", "mean t[s]",
-              "median t", "mean exp", "us/exp", "peak MiB", "B/gen", "speed-up");
+  std::printf("%-18s %8s %10s %10s %12s %9s %9s %9s %7s %10s\n", "planner", "success", "mean t[s]",
+              "median t", "mean exp", "us/exp", "cpu us/e", "peak MiB", "B/gen", "speed-up");
   std::printf("  (last column: %s mean time / planner mean time, on problems both solved)\n",
               reference.c_str());
   for (const std::string& label : labels) {
@@ -251,10 +260,11 @@ void print_rows(const std::vector<std::string>& labels, std::map<std::string, Ro
       if (r.all_generated > 0)
         std::snprintf(per_state, sizeof per_state, "%.0f", r.all_bytes / r.all_generated);
     }
-    std::printf("%-18s %7.0f%% %10.4f %10.4f %12.0f %9.3f %9s %7s %9.2fx\n", label.c_str(),
+    std::printf("%-18s %7.0f%% %10.4f %10.4f %12.0f %9.3f %9.3f %9s %7s %9.2fx\n", label.c_str(),
                 r.trials ? 100.0 * double(r.seconds.size()) / double(r.trials) : 0.0,
                 mean(r.seconds), median(r.seconds), mean(r.expansions),
-                total_e > 0 ? 1e6 * total_t / total_e : 0.0, peak, per_state,
+                total_e > 0 ? 1e6 * total_t / total_e : 0.0,
+                r.all_expansions > 0 ? 1e6 * r.all_cpu / r.all_expansions : 0.0, peak, per_state,
                 mean(mine) > 0 ? mean(theirs) / mean(mine) : 0.0);
   }
 }
@@ -311,9 +321,11 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       const std::string& label = labels[(k + i) % labels.size()];
       Row& row = rows[label];
       ++row.trials;
+      double cpu0 = thread_cpu_seconds();
       if (label == "monolithic A*") {
         auto r = mono.solve(native, native_problems[i].start.data(), native_problems[i].goal.data(),
                             capped ? o.astar_cap : ~0ull);
+        row.all_cpu += thread_cpu_seconds() - cpu0;
         row.all_seconds += r.seconds;
         row.all_expansions += double(r.expansions);
         if (r.solved) {
@@ -330,9 +342,11 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       if (planner == "MRA* passing") sched = scheduler(p.passing, i);
       SearchLimits trial_limits = limits;
       if (planner == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
+      cpu0 = thread_cpu_seconds();  // the scheduler's creation is not the search's
       SearchResult r =
           (hash ? hash_engine : engine)
               .solve(specs.at(planner), problem.start.data(), sched.get(), trial_limits);
+      row.all_cpu += thread_cpu_seconds() - cpu0;
       row.all_bytes += double(r.memory_bytes);
       row.all_generated += double(r.generated);
       row.all_seconds += r.seconds;
