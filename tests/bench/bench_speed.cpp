@@ -2,20 +2,23 @@
 //
 //   bench_speed [--problems N] [--maps A,B] [--size S] [--min-distance D] [--time-limit T]
 //               [--growth-sizes 1024,3000,10000] [--growth-problems K] [--paper-problems P]
-//               [--astar-cap E] [--sections 1,2a,2b,3]
+//               [--astar-cap E] [--sections 1,2a,2b,3] [--planners "A*,WA-High hash"]
 //
 // 1. Trial independence: MRA* and WA-Low on each problem alone (fresh engine) and right after an
 //    A* trial on the same engine; time and engine memory both ways.
 // 2. Long problems (start and goal >= D finest cells apart on an SxS upscale) and the paper's
 //    configuration (random problems on the coarsest lattice): A*, the monolithic A* (dense
 //    arrays, grid2d compiled in, no plugin, no hash), MRA* with round-robin (Alg. 1) and with
-//    passing_round_robin, WA-High, WA-Low, WA-MR; planners interleaved per problem.
+//    passing_round_robin, WA-High, WA-Low, WA-MR; planners interleaved per problem. A label
+//    ending in " hash" is the same planner on an engine that ignores the domain's dense index
+//    (mra.dense_index/1) and numbers states by its hash table: old and new in one run.
 // 3. Growth: A* and MRA* microseconds per expansion at several map sides.
 #include <grid2d.hpp>
 #include <mra/loader/plugin_loader.hpp>
 #include <mra/search/search.hpp>
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -54,6 +57,7 @@ struct Options {
   double time_limit = 30.0;
   std::string data = MRA_SHARED_DATA_DIR;
   std::vector<std::string> sections = {"1", "2a", "2b", "3"};
+  std::vector<std::string> planners;  // empty: every planner of each section
   bool runs(const std::string& section) const {
     return std::find(sections.begin(), sections.end(), section) != sections.end();
   }
@@ -67,6 +71,12 @@ std::vector<std::string> split(const std::string& value) {
     begin = comma + 1;
   }
   return out;
+}
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 double mean(const std::vector<double>& v) {
@@ -219,13 +229,16 @@ struct Row {
   std::vector<int> solved;                     // problem indices
   std::map<int, double> time_of;
   size_t peak_bytes = 0;
+  double all_bytes = 0, all_generated = 0;  // engine memory and generated states, every trial
+  // Thread CPU seconds, every trial: not inflated by preemption on a loaded machine.
+  double all_cpu = 0;
   int trials = 0;
 };
 
 void print_rows(const std::vector<std::string>& labels, std::map<std::string, Row>& rows,
                 const std::string& reference) {
-  std::printf("%-14s %8s %10s %10s %12s %9s %11s %10s\n", "planner", "success", "mean t[s]",
-              "median t", "mean exp", "us/exp", "peak MiB", "speed-up");
+  std::printf("%-18s %8s %10s %10s %12s %9s %9s %9s %7s %10s\n", "planner", "success", "mean t[s]",
+              "median t", "mean exp", "us/exp", "cpu us/e", "peak MiB", "B/gen", "speed-up");
   std::printf("  (last column: %s mean time / planner mean time, on problems both solved)\n",
               reference.c_str());
   for (const std::string& label : labels) {
@@ -241,13 +254,17 @@ void print_rows(const std::vector<std::string>& labels, std::map<std::string, Ro
       theirs.push_back(it->second);
     }
     // The monolithic A* has no engine tables (its calloc'd arrays are backed only where touched).
-    char peak[32] = "-";
-    if (label != "monolithic A*")
+    char peak[32] = "-", per_state[32] = "-";
+    if (label != "monolithic A*") {
       std::snprintf(peak, sizeof peak, "%.1f", double(r.peak_bytes) / (1024.0 * 1024.0));
-    std::printf("%-14s %7.0f%% %10.4f %10.4f %12.0f %9.3f %11s %9.2fx\n", label.c_str(),
+      if (r.all_generated > 0)
+        std::snprintf(per_state, sizeof per_state, "%.0f", r.all_bytes / r.all_generated);
+    }
+    std::printf("%-18s %7.0f%% %10.4f %10.4f %12.0f %9.3f %9.3f %9s %7s %9.2fx\n", label.c_str(),
                 r.trials ? 100.0 * double(r.seconds.size()) / double(r.trials) : 0.0,
                 mean(r.seconds), median(r.seconds), mean(r.expansions),
-                total_e > 0 ? 1e6 * total_t / total_e : 0.0, peak,
+                total_e > 0 ? 1e6 * total_t / total_e : 0.0,
+                r.all_expansions > 0 ? 1e6 * r.all_cpu / r.all_expansions : 0.0, peak, per_state,
                 mean(mine) > 0 ? mean(theirs) / mean(mine) : 0.0);
   }
 }
@@ -271,9 +288,17 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   const auto problem_config = tree_of(problems_yaml(count_wanted, lattice, min_distance));
   const uint32_t count = domain.load_problems(*problem_config);
   auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
-  std::vector<std::string> labels = {"A*",      "monolithic A*", "MRA* (Alg. 1)", "MRA* passing",
-                                     "WA-High", "WA-Low",        "WA-MR"};
+  std::vector<std::string> labels = {
+      "A*",           "A* hash", "monolithic A*", "MRA* (Alg. 1)", "MRA* (Alg. 1) hash",
+      "MRA* passing", "WA-High", "WA-High hash",  "WA-Low",        "WA-MR"};
   if (!only.empty()) labels = only;
+  if (!o.planners.empty()) {
+    std::vector<std::string> kept;
+    for (const std::string& label : labels)
+      if (std::find(o.planners.begin(), o.planners.end(), label) != o.planners.end())
+        kept.push_back(label);
+    labels = kept;
+  }
   const std::map<std::string, PlannerSpec> specs = {
       {"A*", PlannerSpec::weighted_a(0, 1.0)},
       {"MRA* (Alg. 1)", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
@@ -282,7 +307,8 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
       {"WA-MR", PlannerSpec::weighted_a_mr({0, 1, 2}, 3.0)}};
   std::map<std::string, Row> rows;
-  MultiResolutionSearch<AbiDomain> engine(domain);
+  MultiResolutionSearch<AbiDomain> engine(domain), hash_engine(domain);
+  hash_engine.set_use_dense_index(false);
   MonolithicAStar mono;
   SearchLimits limits;
   limits.time_limit_seconds = o.time_limit;
@@ -295,9 +321,11 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       const std::string& label = labels[(k + i) % labels.size()];
       Row& row = rows[label];
       ++row.trials;
+      double cpu0 = thread_cpu_seconds();
       if (label == "monolithic A*") {
         auto r = mono.solve(native, native_problems[i].start.data(), native_problems[i].goal.data(),
                             capped ? o.astar_cap : ~0ull);
+        row.all_cpu += thread_cpu_seconds() - cpu0;
         row.all_seconds += r.seconds;
         row.all_expansions += double(r.expansions);
         if (r.solved) {
@@ -307,13 +335,20 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
         }
         continue;
       }
+      const bool hash = label.size() > 5 && label.compare(label.size() - 5, 5, " hash") == 0;
+      const std::string planner = hash ? label.substr(0, label.size() - 5) : label;
       std::unique_ptr<AbiScheduler> sched;
-      if (label == "MRA* (Alg. 1)") sched = scheduler(p.rr, i);
-      if (label == "MRA* passing") sched = scheduler(p.passing, i);
+      if (planner == "MRA* (Alg. 1)") sched = scheduler(p.rr, i);
+      if (planner == "MRA* passing") sched = scheduler(p.passing, i);
       SearchLimits trial_limits = limits;
-      if (label == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
+      if (planner == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
+      cpu0 = thread_cpu_seconds();  // the scheduler's creation is not the search's
       SearchResult r =
-          engine.solve(specs.at(label), problem.start.data(), sched.get(), trial_limits);
+          (hash ? hash_engine : engine)
+              .solve(specs.at(planner), problem.start.data(), sched.get(), trial_limits);
+      row.all_cpu += thread_cpu_seconds() - cpu0;
+      row.all_bytes += double(r.memory_bytes);
+      row.all_generated += double(r.generated);
       row.all_seconds += r.seconds;
       row.all_expansions += double(r.total_expansions);
       row.peak_bytes = std::max(row.peak_bytes, r.memory_bytes);
@@ -326,7 +361,13 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
     std::fprintf(stderr, "\r%s %s: problem %u/%u   ", name.c_str(), size.c_str(), i + 1, count);
   }
   std::fprintf(stderr, "\n");
-  print_rows(labels, rows, labels.size() > 4 ? "WA-High" : labels[0]);
+  if (labels.empty()) return;
+  const std::string reference = only.empty() || only[0] != "A*" ? "WA-High" : "A*";
+  const bool listed = std::find(labels.begin(), labels.end(), reference) != labels.end();
+  print_rows(labels, rows, listed ? reference : labels[0]);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("process peak resident so far: %.0f MiB\n", double(usage.ru_maxrss) / 1024.0);
 }
 
 void section_independence(const Options& o, const Plugins& p, const std::string& name) {
@@ -398,6 +439,8 @@ int main(int argc, char** argv) {
       o.maps = split(value);
     else if (key == "--sections")
       o.sections = split(value);
+    else if (key == "--planners")
+      o.planners = split(value);
     else if (key == "--growth-sizes")
       o.growth_sizes = split(value);
     else {
@@ -427,7 +470,9 @@ int main(int argc, char** argv) {
           "lattice ==\n",
           name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
       section_problems(o, p, name, o.size, "coarsest", 0.0, o.paper_problems,
-                       {"MRA* (Alg. 1)", "MRA* passing", "WA-High", "WA-Low", "WA-MR"}, false);
+                       {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "WA-High",
+                        "WA-High hash", "WA-Low", "WA-MR"},
+                       false);
     }
     if (o.runs("3"))
       std::printf("\n== 3. Growth: %s, %d problems >= a fifth of the side apart ==\n",
@@ -436,7 +481,8 @@ int main(int argc, char** argv) {
       if (!o.runs("3")) break;
       std::printf("\nside %s\n", size.c_str());
       section_problems(o, p, o.maps[0], size, "finest", std::stod(size) / 5.0, o.growth_problems,
-                       {"A*", "monolithic A*", "MRA* passing"}, true);
+                       {"A*", "A* hash", "monolithic A*", "MRA* passing", "MRA* passing hash"},
+                       true);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_speed: %s\n", e.what());
