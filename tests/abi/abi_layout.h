@@ -13,6 +13,8 @@
 #ifndef MRA_TESTS_ABI_LAYOUT_H
 #define MRA_TESTS_ABI_LAYOUT_H
 
+#include <mra/abi/ext/continuous_space.h>
+#include <mra/abi/ext/grid_occupancy.h>
 #include <mra/abi/ext/render_png.h>
 #include <mra/abi/plugin.h>
 
@@ -149,6 +151,34 @@ MRA_CHECK_OFFSET(mra_render_request, path_states, 40);
 MRA_CHECK_OFFSET(mra_render_request, path_count, 48);
 
 MRA_CHECK_OFFSET(mra_render_png_extension, render, 8);
+
+/* mra.continuous_space/1 and mra.grid_occupancy/1 */
+MRA_CHECK_OFFSET(mra_continuous_info, struct_size, 0);
+MRA_CHECK_OFFSET(mra_continuous_info, dimension, 4);
+MRA_CHECK_OFFSET(mra_continuous_info, lower, 8);
+MRA_CHECK_OFFSET(mra_continuous_info, upper, 16);
+MRA_CHECK_OFFSET(mra_continuous_info, wraps, 24);
+MRA_CHECK_OFFSET(mra_continuous_info, motion_resolution, 32);
+MRA_CHECK_OFFSET(mra_continuous_goal, struct_size, 0);
+MRA_CHECK_OFFSET(mra_continuous_goal, kind, 4);
+MRA_CHECK_OFFSET(mra_continuous_goal, point, 8);
+MRA_CHECK_OFFSET(mra_continuous_goal, tolerance, 16);
+MRA_CHECK_OFFSET(mra_continuous_space_extension, struct_size, 0);
+MRA_CHECK_OFFSET(mra_continuous_space_extension, get_info, 8);
+MRA_CHECK_OFFSET(mra_continuous_space_extension, state_to_point, 16);
+MRA_CHECK_OFFSET(mra_continuous_space_extension, point_valid, 24);
+MRA_CHECK_OFFSET(mra_continuous_space_extension, motion_valid, 32);
+MRA_CHECK_OFFSET(mra_continuous_space_extension, motion_cost, 40);
+MRA_CHECK_OFFSET(mra_continuous_space_extension, get_goal, 48);
+MRA_CHECK_OFFSET(mra_continuous_space_extension, goal_distance, 56);
+MRA_CHECK_OFFSET(mra_continuous_space_extension, sample_goal, 64);
+MRA_CHECK_OFFSET(mra_grid_occupancy_info, struct_size, 0);
+MRA_CHECK_OFFSET(mra_grid_occupancy_info, width, 4);
+MRA_CHECK_OFFSET(mra_grid_occupancy_info, height, 8);
+MRA_CHECK_OFFSET(mra_grid_occupancy_extension, struct_size, 0);
+MRA_CHECK_OFFSET(mra_grid_occupancy_extension, get_info, 8);
+MRA_CHECK_OFFSET(mra_grid_occupancy_extension, read_row, 16);
+MRA_CHECK_OFFSET(mra_grid_occupancy_extension, state_to_cell, 24);
 
 MRA_CHECK_OFFSET(mra_queue_stats, resolution, 4);
 MRA_CHECK_OFFSET(mra_queue_stats, size, 8);
