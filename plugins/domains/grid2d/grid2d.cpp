@@ -68,6 +68,7 @@ Grid2D::Grid2D(const Config& config, const Host& host) : host_(host) {
   parse_upscaling(config);
   check_fixed_memory(config);
   build_levels();
+  continuous_ = {{0.0, 0.0}, {double(width_), double(height_)}, {0, 0}, 0.0};
 }
 
 const std::vector<std::string>& Grid2D::heuristic_names() const {

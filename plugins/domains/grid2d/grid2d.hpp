@@ -53,6 +53,21 @@ class Grid2D {
   std::string state_to_text(const int32_t* state) const;
   void render_png(const mra_render_request& request) const;
 
+  // ---- mra.continuous_space/1 and mra.grid_occupancy/1 (continuous.cpp) -----------------------
+  // Finest cell (x, y) is the unit square [x, x + 1] x [y, y + 1]; see grid_common/supercover.hpp.
+  const mra::sdk::ContinuousSpace& continuous_space() const { return continuous_; }
+  void state_to_point(const int32_t* state, double* point) const;
+  bool point_valid(const double* point) const;
+  bool motion_valid(const double* from, const double* to) const;
+  double motion_cost(const double* from, const double* to) const;
+  mra::sdk::ContinuousGoal continuous_goal() const;
+  double goal_distance(const double* point) const;
+  bool sample_goal(uint64_t draw, double* point) const;
+  uint32_t occupancy_width() const { return width_; }
+  uint32_t occupancy_height() const { return height_; }
+  void read_occupancy_row(uint32_t y, uint32_t x0, uint32_t count, uint8_t* free_cells) const;
+  void state_to_cell(const int32_t* state, uint32_t* x, uint32_t* y) const;
+
   // ---- Queries (tests, tools) ----------------------------------------------------------------
   int32_t width() const { return static_cast<int32_t>(width_); }            // finest grid
   int32_t height() const { return static_cast<int32_t>(height_); }          // finest grid
@@ -132,6 +147,8 @@ class Grid2D {
   // 8-connected components of the original map (0 = blocked), computed on first need. Nearest-
   // neighbour upscaling preserves connectivity, so the original map's labels serve every grid.
   std::vector<uint32_t> components_;
+
+  mra::sdk::ContinuousSpace continuous_;  // [0, width] x [0, height], set with the grid
 
   bool has_problem_ = false;
   int32_t start_x_ = -1, start_y_ = -1;

@@ -88,6 +88,8 @@ Grid3D::Grid3D(const Config& config, const Host& host) : host_(host) {
   parse_scale(config);
   check_fixed_memory(config);
   build_levels();
+  continuous_ = {
+      {0.0, 0.0, 0.0}, {double(size_x_), double(size_y_), double(size_z_)}, {0, 0, 0}, 0.0};
 }
 
 void Grid3D::read_map(const Config& map_key) {

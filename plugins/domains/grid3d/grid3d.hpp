@@ -90,6 +90,18 @@ class Grid3D {
   std::string state_to_text(const int32_t* state) const;
   void render_png(const mra_render_request& request) const;
 
+  // ---- mra.continuous_space/1 (continuous.cpp) ------------------------------------------------
+  // Finest voxel (x, y, z) is the unit cube [x, x + 1] x [y, y + 1] x [z, z + 1]; see
+  // grid_common/supercover.hpp.
+  const mra::sdk::ContinuousSpace& continuous_space() const { return continuous_; }
+  void state_to_point(const int32_t* state, double* point) const;
+  bool point_valid(const double* point) const;
+  bool motion_valid(const double* from, const double* to) const;
+  double motion_cost(const double* from, const double* to) const;
+  mra::sdk::ContinuousGoal continuous_goal() const;
+  double goal_distance(const double* point) const;
+  bool sample_goal(uint64_t draw, double* point) const;
+
   // ---- Queries (tests, tools) ----------------------------------------------------------------
   int32_t size_x() const { return static_cast<int32_t>(size_x_); }  // finest grid
   int32_t size_y() const { return static_cast<int32_t>(size_y_); }
@@ -195,6 +207,8 @@ class Grid3D {
   std::vector<uint32_t> run_begin_;  // per (y, z) row: its first run; one extra entry at the end
   std::vector<RunSpan> run_x_;
   std::vector<uint32_t> run_label_;
+
+  mra::sdk::ContinuousSpace continuous_;  // [0, size] per axis, set with the grid
 
   bool has_problem_ = false;
   int32_t start_[3] = {-1, -1, -1};

@@ -16,12 +16,29 @@
 // and optionally
 //   const std::vector<std::string>& heuristic_names() const;  // default: one, "h"; [0] admissible
 //   void render_png(const mra_render_request& request) const;  // offers MRA_EXTENSION_RENDER_PNG
+// and, to offer MRA_EXTENSION_CONTINUOUS_SPACE (see ContinuousSpace below), all of
+//   const mra::sdk::ContinuousSpace& continuous_space() const;
+//   void state_to_point(const int32_t* state, double* point) const;
+//   bool point_valid(const double* point) const;
+//   bool motion_valid(const double* from, const double* to) const;
+//   double motion_cost(const double* from, const double* to) const;
+//   mra::sdk::ContinuousGoal continuous_goal() const;
+//   double goal_distance(const double* point) const;
+//   bool sample_goal(uint64_t draw, double* point) const;  // false: this draw gave none
+// and, to offer MRA_EXTENSION_GRID_OCCUPANCY, all of
+//   uint32_t occupancy_width() const;
+//   uint32_t occupancy_height() const;
+//   void read_occupancy_row(uint32_t y, uint32_t x0, uint32_t count, uint8_t* free) const;
+//   void state_to_cell(const int32_t* state, uint32_t* x, uint32_t* y) const;
+// (the binding checks read_row's range before calling).
 //
 // Every exception is caught here and becomes a status code plus the instance's last_error (with
 // the configuration node an sdk::Error names): none crosses the ABI.
 #pragma once
 
 #include <mra/abi/domain.h>
+#include <mra/abi/ext/continuous_space.h>
+#include <mra/abi/ext/grid_occupancy.h>
 #include <mra/abi/ext/render_png.h>
 #include <mra/sdk/config.hpp>
 #include <mra/sdk/host.hpp>
@@ -46,6 +63,21 @@ struct Problem {
   std::vector<int32_t> goal;
   std::string goal_text;         // for records; "" means state_to_text(goal)
   double reference_cost = -1.0;  // negative: unknown
+};
+
+// A domain's continuous space (mra.continuous_space/1): per dimension its bounds and whether it
+// wraps, and how motion_valid checks a segment (0: exactly).
+struct ContinuousSpace {
+  std::vector<double> lower, upper;
+  std::vector<uint8_t> wraps;
+  double motion_resolution = 0.0;
+};
+
+// The current problem's goal in that space.
+struct ContinuousGoal {
+  uint32_t kind = MRA_CONTINUOUS_GOAL_STATE;
+  std::vector<double> point;  // the goal (STATE) or one point of the region (REGION)
+  double tolerance = 0.0;     // REGION: goal_distance(q) <= tolerance
 };
 
 // Thrown by SuccessorSink when the host's batch is full; the adapter reports
@@ -128,6 +160,18 @@ struct has_render_png : std::false_type {};
 template <class T>
 struct has_render_png<T, std::void_t<decltype(std::declval<const T&>().render_png(
                              std::declval<const mra_render_request&>()))>> : std::true_type {};
+
+template <class T, class = void>
+struct has_continuous_space : std::false_type {};
+template <class T>
+struct has_continuous_space<T, std::void_t<decltype(std::declval<const T&>().continuous_space())>>
+    : std::true_type {};
+
+template <class T, class = void>
+struct has_grid_occupancy : std::false_type {};
+template <class T>
+struct has_grid_occupancy<T, std::void_t<decltype(std::declval<const T&>().occupancy_width())>>
+    : std::true_type {};
 
 template <class T, class = void>
 struct has_heuristic_names : std::false_type {};
@@ -280,10 +324,113 @@ class DomainBinding {
       if constexpr (has_render_png<T>::value) in.domain->render_png(*request);
     });
   }
+  // ---- mra.continuous_space/1 ----
+  template <class Body>
+  static mra_status continuous_call(const mra_domain* self, bool args_ok, const char* call,
+                                    Body&& body) {
+    Instance& in = self_of(self);
+    if (!args_ok) return refuse(in, std::string(call) + ": NULL argument");
+    return guarded(in.error, [&] { body(*in.domain); });
+  }
+  static mra_status cs_get_info(const mra_domain* self, mra_continuous_info* info) {
+    constexpr size_t kSize = offsetof(mra_continuous_info, motion_resolution) + sizeof(double);
+    return continuous_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
+      const ContinuousSpace& space = d.continuous_space();
+      info->dimension = static_cast<uint32_t>(space.lower.size());
+      info->lower = space.lower.data();
+      info->upper = space.upper.data();
+      info->wraps = space.wraps.data();
+      info->motion_resolution = space.motion_resolution;
+    });
+  }
+  static mra_status cs_state_to_point(const mra_domain* self, const int32_t* state, double* p) {
+    return continuous_call(self, state && p, "state_to_point",
+                           [&](const T& d) { d.state_to_point(state, p); });
+  }
+  static mra_status cs_point_valid(const mra_domain* self, const double* p, int32_t* valid) {
+    return continuous_call(self, p && valid, "point_valid",
+                           [&](const T& d) { *valid = d.point_valid(p) ? 1 : 0; });
+  }
+  static mra_status cs_motion_valid(const mra_domain* self, const double* a, const double* b,
+                                    int32_t* valid) {
+    return continuous_call(self, a && b && valid, "motion_valid",
+                           [&](const T& d) { *valid = d.motion_valid(a, b) ? 1 : 0; });
+  }
+  static mra_status cs_motion_cost(const mra_domain* self, const double* a, const double* b,
+                                   double* cost) {
+    return continuous_call(self, a && b && cost, "motion_cost",
+                           [&](const T& d) { *cost = d.motion_cost(a, b); });
+  }
+  static mra_status cs_get_goal(const mra_domain* self, mra_continuous_goal* goal) {
+    constexpr size_t kSize = offsetof(mra_continuous_goal, tolerance) + sizeof(double);
+    return continuous_call(
+        self, goal && goal->struct_size >= kSize && goal->point, "get_goal", [&](const T& d) {
+          const ContinuousGoal g = d.continuous_goal();
+          goal->kind = g.kind;
+          std::memcpy(goal->point, g.point.data(), g.point.size() * sizeof(double));
+          goal->tolerance = g.tolerance;
+        });
+  }
+  static mra_status cs_goal_distance(const mra_domain* self, const double* p, double* distance) {
+    return continuous_call(self, p && distance, "goal_distance",
+                           [&](const T& d) { *distance = d.goal_distance(p); });
+  }
+  static mra_status cs_sample_goal(const mra_domain* self, uint64_t draw, double* p) {
+    bool found = true;
+    const mra_status status = continuous_call(self, p != nullptr, "sample_goal",
+                                              [&](const T& d) { found = d.sample_goal(draw, p); });
+    if (status != MRA_OK || found) return status;
+    self_of(self).error = ErrorRecord{"sample_goal: no goal point from this draw", nullptr};
+    return MRA_ERROR_NOT_FOUND;
+  }
+
+  // ---- mra.grid_occupancy/1 ----
+  static mra_status go_get_info(const mra_domain* self, mra_grid_occupancy_info* info) {
+    constexpr size_t kSize = offsetof(mra_grid_occupancy_info, height) + sizeof(uint32_t);
+    return continuous_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
+      info->width = d.occupancy_width();
+      info->height = d.occupancy_height();
+    });
+  }
+  static mra_status go_read_row(const mra_domain* self, uint32_t y, uint32_t x0, uint32_t count,
+                                uint8_t* free_cells) {
+    return continuous_call(self, free_cells || count == 0, "read_row", [&](const T& d) {
+      if (y >= d.occupancy_height() || x0 > d.occupancy_width() || count > d.occupancy_width() - x0)
+        throw Error("read_row: cells " + std::to_string(x0) + ".." + std::to_string(x0 + count) +
+                        " of row " + std::to_string(y) + " leave the " +
+                        std::to_string(d.occupancy_width()) + "x" +
+                        std::to_string(d.occupancy_height()) + " grid",
+                    nullptr, MRA_ERROR_INVALID_ARGUMENT);
+      d.read_occupancy_row(y, x0, count, free_cells);
+    });
+  }
+  static mra_status go_state_to_cell(const mra_domain* self, const int32_t* state, uint32_t* x,
+                                     uint32_t* y) {
+    return continuous_call(self, state && x && y, "state_to_cell",
+                           [&](const T& d) { d.state_to_cell(state, x, y); });
+  }
+
   static const void* get_extension(const mra_domain*, const char* id) {
     if constexpr (has_render_png<T>::value) {
       static const mra_render_png_extension ext = {sizeof(mra_render_png_extension), &render};
       if (id && std::strcmp(id, MRA_EXTENSION_RENDER_PNG) == 0) return &ext;
+    }
+    if constexpr (has_continuous_space<T>::value) {
+      static const mra_continuous_space_extension ext = {sizeof(mra_continuous_space_extension),
+                                                         &cs_get_info,
+                                                         &cs_state_to_point,
+                                                         &cs_point_valid,
+                                                         &cs_motion_valid,
+                                                         &cs_motion_cost,
+                                                         &cs_get_goal,
+                                                         &cs_goal_distance,
+                                                         &cs_sample_goal};
+      if (id && std::strcmp(id, MRA_EXTENSION_CONTINUOUS_SPACE) == 0) return &ext;
+    }
+    if constexpr (has_grid_occupancy<T>::value) {
+      static const mra_grid_occupancy_extension ext = {
+          sizeof(mra_grid_occupancy_extension), &go_get_info, &go_read_row, &go_state_to_cell};
+      if (id && std::strcmp(id, MRA_EXTENSION_GRID_OCCUPANCY) == 0) return &ext;
     }
     (void)id;
     return nullptr;
