@@ -5,6 +5,7 @@
 #include <mra/loader/plugin_loader.hpp>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -60,7 +61,9 @@ struct PlannerConfig {
   std::vector<QueueConfig> queues;  // mra only: explicit (resolution, heuristic) queues
   PluginRef scheduler;              // mra only
   uint64_t max_expansions = 0;      // 0: no limit
-  std::string canonical;            // the planner's mapping as flow-style YAML
+  // The numeric and boolean keys of other kinds (rrt_star's `range`, `refine` as 0 or 1), by key.
+  std::map<std::string, double> options;
+  std::string canonical;  // the planner's mapping as flow-style YAML
   SourceLocation location;
 };
 

@@ -1,5 +1,6 @@
 // One trial: a planner on a problem, its path checked against the domain's own successors.
 #include "campaign.hpp"
+#include "planners/continuous_space.hpp"
 #include "text.hpp"
 
 #include <mra/search/path_check.hpp>
@@ -103,12 +104,19 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
     rec.path_states = result.path_length;
     std::string problem_text;
     try {
-      problem_text = check_path(*r.domain, result.path, result.path_length, start.data(),
-                                result.cost, r.planners[planner]->path_resolutions());
-      const uint32_t words = r.domain->state_words();
-      if (problem_text.empty())
-        for (uint32_t i = 0; i < result.path_length; ++i)
-          out.path.push_back(r.domain->state_to_text(result.path.data() + size_t(i) * words));
+      if (const ContinuousSpace* space = r.planners[planner]->continuous_space()) {
+        problem_text = check_continuous_path(*space, result.points, start.data(), result.cost);
+        if (problem_text.empty())
+          for (size_t i = 0; i < result.points.size(); i += space->dimension())
+            out.path.push_back(space->point_text(result.points.data() + i));
+      } else {
+        problem_text = check_path(*r.domain, result.path, result.path_length, start.data(),
+                                  result.cost, r.planners[planner]->path_resolutions());
+        const uint32_t words = r.domain->state_words();
+        if (problem_text.empty())
+          for (uint32_t i = 0; i < result.path_length; ++i)
+            out.path.push_back(r.domain->state_to_text(result.path.data() + size_t(i) * words));
+      }
     } catch (const std::exception& ex) {
       problem_text = ex.what();
     }

@@ -20,6 +20,7 @@
 namespace mra::host {
 
 class Reader;
+class ContinuousSpace;
 
 // When a solve must end. The time limit and the expansion budget are checked by the planner;
 // `should_stop` is an external stop a planner polls where it can. The campaign also enforces the
@@ -31,11 +32,14 @@ struct Termination {
 };
 
 // What one solve found. `status` is one of the trial statuses (solved, no_path, timeout,
-// expansion_limit, error); the path is start first, state_words() words per state.
+// expansion_limit, error); the path is start first, state_words() words per state. A planner
+// whose paths are continuous (Planner::continuous_space) returns them in `points` instead,
+// dimension() values per point, and path_length counts the points.
 struct PlannerResult {
   std::string status = "error";
   double cost = -1.0;
   std::vector<int32_t> path;
+  std::vector<double> points;
   uint32_t path_length = 0;
   std::vector<uint64_t> expansions;  // per queue, anchor first for MRA*
   uint64_t total_expansions = 0;
@@ -69,6 +73,9 @@ class Planner {
   // The domain resolutions (a mask) whose actions a returned path may use: what the path check
   // re-derives each step from.
   virtual uint32_t path_resolutions() const = 0;
+  // Non-null for a planner whose paths are continuous (PlannerResult::points): the space they are
+  // checked in, by check_continuous_path instead of the lattice path check.
+  virtual const ContinuousSpace* continuous_space() const { return nullptr; }
   // The plugins this planner runs besides the domain, with their role, for plugins.json.
   virtual std::vector<std::pair<std::string, const loader::Plugin*>> plugins() const { return {}; }
 };
@@ -100,5 +107,10 @@ const PlannerKind* find_planner_kind(const std::string& algorithm);
 
 // The search-engine kinds: mra, wa, wa_mr, astar.
 std::vector<PlannerKind> engine_planner_kinds();
+// The sampling-based kinds through OMPL: rrt_connect, rrt_star (listed, and refusing to run
+// with a clear error, when mra was built without OMPL).
+std::vector<PlannerKind> ompl_planner_kinds();
+// QDTree: weighted A* over a quadtree of a 2D grid.
+std::vector<PlannerKind> qdtree_planner_kinds();
 
 }  // namespace mra::host

@@ -7,6 +7,8 @@ const std::vector<PlannerKind>& planner_kinds() {
   static const std::vector<PlannerKind> kinds = [] {
     std::vector<PlannerKind> all;
     for (PlannerKind& k : engine_planner_kinds()) all.push_back(std::move(k));
+    for (PlannerKind& k : ompl_planner_kinds()) all.push_back(std::move(k));
+    for (PlannerKind& k : qdtree_planner_kinds()) all.push_back(std::move(k));
     return all;
   }();
   return kinds;

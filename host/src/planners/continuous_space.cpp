@@ -1,0 +1,288 @@
+#include "planners/continuous_space.hpp"
+
+#include "text.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <iomanip>
+#include <sstream>
+
+namespace mra::host {
+namespace {
+
+// The plugin's last_error, made printable.
+std::string last_error(const loader::AbiDomain& domain) {
+  char buffer[1024] = {0};
+  mra_error error{sizeof(mra_error), {buffer, sizeof(buffer)}, nullptr};
+  domain.raw()->last_error(domain.raw(), &error);
+  buffer[sizeof(buffer) - 1] = '\0';
+  return printable(buffer, 400);
+}
+
+std::string status_failure(const loader::AbiDomain& domain, const char* extension, const char* call,
+                           mra_status status) {
+  const std::string text = last_error(domain);
+  return domain.name() + ": " + extension + " " + call + ": " + (text.empty() ? "" : text + " ") +
+         "(" + loader::status_name(status) + ")";
+}
+
+std::string number_text(double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
+  return std::string(buffer, result.ptr);
+}
+
+// Whether `ext` (struct_size bytes) covers the function pointer at `offset` and it is set.
+template <class Ext, class Fn>
+bool has_function(const Ext& ext, size_t offset, Fn fn) {
+  return ext.struct_size >= offset + sizeof(void*) && fn != nullptr;
+}
+
+}  // namespace
+
+std::unique_ptr<ContinuousSpace> ContinuousSpace::find(const loader::AbiDomain& domain) {
+  const mra_domain* raw = domain.raw();
+  if (!raw->get_extension) return nullptr;
+  auto* ext = static_cast<const mra_continuous_space_extension*>(
+      raw->get_extension(raw, MRA_EXTENSION_CONTINUOUS_SPACE));
+  if (!ext) return nullptr;
+  const std::string prefix = domain.name() + ": " + MRA_EXTENSION_CONTINUOUS_SPACE + ": ";
+#define MRA_CS_REQUIRE(fn)                                                             \
+  if (!has_function(*ext, offsetof(mra_continuous_space_extension, fn), ext->fn))      \
+    throw loader::PluginError(prefix + "function '" #fn "' is missing (struct_size " + \
+                              std::to_string(ext->struct_size) + ")");
+  MRA_CS_REQUIRE(get_info)
+  MRA_CS_REQUIRE(state_to_point)
+  MRA_CS_REQUIRE(point_valid)
+  MRA_CS_REQUIRE(motion_valid)
+  MRA_CS_REQUIRE(motion_cost)
+  MRA_CS_REQUIRE(get_goal)
+  MRA_CS_REQUIRE(goal_distance)
+  MRA_CS_REQUIRE(sample_goal)
+#undef MRA_CS_REQUIRE
+  std::unique_ptr<ContinuousSpace> space(new ContinuousSpace(domain, *ext));
+  mra_continuous_info info{};
+  info.struct_size = sizeof(info);
+  const mra_status status = ext->get_info(raw, &info);
+  if (status != MRA_OK) space->fail("get_info", status);
+  if (info.dimension < 1 || info.dimension > MRA_CONTINUOUS_MAX_DIMENSION)
+    space->bad_value("get_info", "dimension " + std::to_string(info.dimension) + " is not in 1.." +
+                                     std::to_string(MRA_CONTINUOUS_MAX_DIMENSION));
+  if (!info.lower || !info.upper || !info.wraps)
+    space->bad_value("get_info", "lower, upper or wraps is NULL");
+  for (uint32_t i = 0; i < info.dimension; ++i)
+    if (!std::isfinite(info.lower[i]) || !std::isfinite(info.upper[i]) ||
+        !(info.lower[i] < info.upper[i]))
+      space->bad_value("get_info", "bounds of dimension " + std::to_string(i) + " are [" +
+                                       number_text(info.lower[i]) + ", " +
+                                       number_text(info.upper[i]) + "]");
+  if (!std::isfinite(info.motion_resolution) || info.motion_resolution < 0)
+    space->bad_value("get_info", "motion_resolution " + number_text(info.motion_resolution) +
+                                     " is not finite and >= 0");
+  space->lower_.assign(info.lower, info.lower + info.dimension);
+  space->upper_.assign(info.upper, info.upper + info.dimension);
+  space->wraps_.assign(info.wraps, info.wraps + info.dimension);
+  space->motion_resolution_ = info.motion_resolution;
+  return space;
+}
+
+void ContinuousSpace::fail(const char* call, mra_status status) const {
+  throw loader::PluginError(status_failure(domain_, MRA_EXTENSION_CONTINUOUS_SPACE, call, status));
+}
+
+void ContinuousSpace::bad_value(const char* call, const std::string& what) const {
+  throw loader::PluginError(domain_.name() + ": " + MRA_EXTENSION_CONTINUOUS_SPACE + " " + call +
+                            ": " + what);
+}
+
+std::vector<double> ContinuousSpace::point_of(const int32_t* state) const {
+  std::vector<double> point(dimension());
+  const mra_status status = ext_.state_to_point(domain_.raw(), state, point.data());
+  if (status != MRA_OK) fail("state_to_point", status);
+  for (uint32_t i = 0; i < dimension(); ++i)
+    if (!std::isfinite(point[i]) || point[i] < lower_[i] || point[i] > upper_[i])
+      bad_value("state_to_point", "state " + domain_.state_to_text(state) + " gave " +
+                                      point_text(point.data()) + ", outside the bounds");
+  return point;
+}
+
+bool ContinuousSpace::valid(const double* point) const {
+  int32_t valid = 0;
+  const mra_status status = ext_.point_valid(domain_.raw(), point, &valid);
+  if (status != MRA_OK) fail("point_valid", status);
+  return valid != 0;
+}
+
+bool ContinuousSpace::motion_valid(const double* from, const double* to) const {
+  int32_t valid = 0;
+  const mra_status status = ext_.motion_valid(domain_.raw(), from, to, &valid);
+  if (status != MRA_OK) fail("motion_valid", status);
+  return valid != 0;
+}
+
+double ContinuousSpace::motion_cost(const double* from, const double* to) const {
+  double cost = -1;
+  const mra_status status = ext_.motion_cost(domain_.raw(), from, to, &cost);
+  if (status != MRA_OK) fail("motion_cost", status);
+  if (!std::isfinite(cost) || cost < 0)
+    bad_value("motion_cost", "the cost from " + point_text(from) + " to " + point_text(to) +
+                                 " is " + number_text(cost) + ", not finite and >= 0");
+  return cost;
+}
+
+ContinuousSpace::Goal ContinuousSpace::goal() const {
+  Goal goal;
+  goal.point.assign(dimension(), 0.0);
+  mra_continuous_goal raw{sizeof(mra_continuous_goal), 0, goal.point.data(), 0.0};
+  const mra_status status = ext_.get_goal(domain_.raw(), &raw);
+  if (status != MRA_OK) fail("get_goal", status);
+  if (raw.kind != MRA_CONTINUOUS_GOAL_STATE && raw.kind != MRA_CONTINUOUS_GOAL_REGION)
+    bad_value("get_goal", "unknown goal kind " + std::to_string(raw.kind));
+  for (uint32_t i = 0; i < dimension(); ++i)
+    if (!std::isfinite(goal.point[i]) || goal.point[i] < lower_[i] || goal.point[i] > upper_[i])
+      bad_value("get_goal",
+                "the goal point " + point_text(goal.point.data()) + " is outside the bounds");
+  if (raw.kind == MRA_CONTINUOUS_GOAL_REGION &&
+      (!std::isfinite(raw.tolerance) || raw.tolerance < 0))
+    bad_value("get_goal", "tolerance " + number_text(raw.tolerance) + " is not finite and >= 0");
+  goal.kind = raw.kind;
+  goal.tolerance = raw.kind == MRA_CONTINUOUS_GOAL_REGION ? raw.tolerance : 0.0;
+  return goal;
+}
+
+double ContinuousSpace::goal_distance(const double* point) const {
+  double distance = -1;
+  const mra_status status = ext_.goal_distance(domain_.raw(), point, &distance);
+  if (status != MRA_OK) fail("goal_distance", status);
+  if (!std::isfinite(distance) || distance < 0)
+    bad_value("goal_distance", "the distance of " + point_text(point) + " is " +
+                                   number_text(distance) + ", not finite and >= 0");
+  return distance;
+}
+
+bool ContinuousSpace::sample_goal(uint64_t draw, double* point) const {
+  const mra_status status = ext_.sample_goal(domain_.raw(), draw, point);
+  if (status == MRA_ERROR_NOT_FOUND) return false;
+  if (status != MRA_OK) fail("sample_goal", status);
+  for (uint32_t i = 0; i < dimension(); ++i)
+    if (!std::isfinite(point[i]) || point[i] < lower_[i] || point[i] > upper_[i])
+      bad_value("sample_goal", "the point " + point_text(point) + " is outside the bounds");
+  return true;
+}
+
+bool ContinuousSpace::satisfies(const Goal& goal, const double* point) const {
+  if (goal.kind == MRA_CONTINUOUS_GOAL_REGION) return goal_distance(point) <= goal.tolerance;
+  for (uint32_t i = 0; i < dimension(); ++i)
+    if (std::fabs(point[i] - goal.point[i]) > 1e-9 * std::max(1.0, std::fabs(goal.point[i])))
+      return false;
+  return true;
+}
+
+std::string ContinuousSpace::point_text(const double* point) const {
+  std::string text = "(";
+  for (uint32_t i = 0; i < dimension(); ++i) text += (i ? ", " : "") + number_text(point[i]);
+  return text + ")";
+}
+
+// ---- GridOccupancy ------------------------------------------------------------------------
+
+std::unique_ptr<GridOccupancy> GridOccupancy::find(const loader::AbiDomain& domain) {
+  const mra_domain* raw = domain.raw();
+  if (!raw->get_extension) return nullptr;
+  auto* ext = static_cast<const mra_grid_occupancy_extension*>(
+      raw->get_extension(raw, MRA_EXTENSION_GRID_OCCUPANCY));
+  if (!ext) return nullptr;
+  const std::string prefix = domain.name() + ": " + MRA_EXTENSION_GRID_OCCUPANCY + ": ";
+  if (!has_function(*ext, offsetof(mra_grid_occupancy_extension, get_info), ext->get_info) ||
+      !has_function(*ext, offsetof(mra_grid_occupancy_extension, read_row), ext->read_row) ||
+      !has_function(*ext, offsetof(mra_grid_occupancy_extension, state_to_cell),
+                    ext->state_to_cell))
+    throw loader::PluginError(prefix + "a function is missing (struct_size " +
+                              std::to_string(ext->struct_size) + ")");
+  std::unique_ptr<GridOccupancy> grid(new GridOccupancy(domain, *ext));
+  mra_grid_occupancy_info info{sizeof(info), 0, 0};
+  const mra_status status = ext->get_info(raw, &info);
+  if (status != MRA_OK) grid->fail("get_info", status);
+  if (info.width < 1 || info.height < 1)
+    throw loader::PluginError(prefix + "get_info: a " + std::to_string(info.width) + "x" +
+                              std::to_string(info.height) + " grid");
+  grid->width_ = info.width;
+  grid->height_ = info.height;
+  return grid;
+}
+
+void GridOccupancy::fail(const char* call, mra_status status) const {
+  throw loader::PluginError(status_failure(domain_, MRA_EXTENSION_GRID_OCCUPANCY, call, status));
+}
+
+void GridOccupancy::read_row(uint32_t y, uint32_t x0, uint32_t count, uint8_t* free_cells) const {
+  const mra_status status = ext_.read_row(domain_.raw(), y, x0, count, free_cells);
+  if (status != MRA_OK) fail("read_row", status);
+  for (uint32_t i = 0; i < count; ++i)
+    if (free_cells[i] > 1)
+      throw loader::PluginError(domain_.name() + ": " + MRA_EXTENSION_GRID_OCCUPANCY +
+                                " read_row: cell (" + std::to_string(x0 + i) + ", " +
+                                std::to_string(y) + ") is " + std::to_string(free_cells[i]) +
+                                ", not 0 or 1");
+}
+
+void GridOccupancy::state_to_cell(const int32_t* state, uint32_t* x, uint32_t* y) const {
+  const mra_status status = ext_.state_to_cell(domain_.raw(), state, x, y);
+  if (status != MRA_OK) fail("state_to_cell", status);
+  if (*x >= width_ || *y >= height_)
+    throw loader::PluginError(domain_.name() + ": " + MRA_EXTENSION_GRID_OCCUPANCY +
+                              " state_to_cell: state " + domain_.state_to_text(state) +
+                              " gave cell (" + std::to_string(*x) + ", " + std::to_string(*y) +
+                              "), outside the grid");
+}
+
+std::string missing_extension(const std::string& label, const std::string& algorithm,
+                              const char* extension, const loader::AbiDomain& domain) {
+  return "planner '" + label + "': algorithm '" + algorithm + "' needs extension " + extension +
+         ", which domain '" + printable(domain.plugin().id(), 200) + "' does not provide";
+}
+
+// ---- The continuous path check --------------------------------------------------------------
+
+std::string check_continuous_path(const ContinuousSpace& space, const std::vector<double>& points,
+                                  const int32_t* start, double cost) {
+  const uint32_t n = space.dimension();
+  if (points.empty() || points.size() % n != 0) return "the path is empty or malformed";
+  const size_t count = points.size() / n;
+  auto point = [&](size_t i) { return points.data() + i * n; };
+  for (double v : points)
+    if (!std::isfinite(v)) return "the path holds a coordinate that is not finite";
+  const std::vector<double> start_point = space.point_of(start);
+  for (uint32_t i = 0; i < n; ++i)
+    if (point(0)[i] != start_point[i])
+      return "the path does not begin at the start " + space.point_text(start_point.data());
+  for (size_t i = 0; i < count; ++i) {
+    for (uint32_t d = 0; d < n; ++d)
+      if (point(i)[d] < space.lower()[d] || point(i)[d] > space.upper()[d])
+        return "point " + std::to_string(i) + " " + space.point_text(point(i)) +
+               " is outside the bounds";
+    if (!space.valid(point(i)))
+      return "point " + std::to_string(i) + " " + space.point_text(point(i)) + " is not valid";
+  }
+  if (!space.satisfies(space.goal(), point(count - 1)))
+    return "the path does not end in the goal (it ends at " + space.point_text(point(count - 1)) +
+           ")";
+  double summed = 0;
+  for (size_t i = 0; i + 1 < count; ++i) {
+    if (!space.motion_valid(point(i), point(i + 1)))
+      return "motion " + std::to_string(i) + " is not valid (" + space.point_text(point(i)) +
+             " -> " + space.point_text(point(i + 1)) + ")";
+    summed += space.motion_cost(point(i), point(i + 1));
+  }
+  if (std::fabs(summed - cost) > 1e-9 * std::max(1.0, std::fabs(cost))) {
+    std::ostringstream s;
+    s << std::setprecision(12) << "the motions sum to " << summed << " but the planner reported "
+      << cost;
+    return s.str();
+  }
+  return "";
+}
+
+}  // namespace mra::host

@@ -1,0 +1,481 @@
+// RRT-Connect and RRT* through OMPL (Debian libompl-dev 1.5), on any domain that offers
+// mra.continuous_space/1: OMPL samples and grows its trees, and every check it makes (a point, a
+// motion, the cost of a motion) is the domain's own, so times and costs compare like with like
+// with the lattice planners. Built without OMPL, both kinds still parse their keys and refuse to
+// run with one clear error.
+//
+// Seeds: OMPL's RNG::setSeed is process-global and ignored once any RNG exists, and a worker
+// solves many trials, so it is never used. Instead every random number a solve draws comes from
+// RNGs seeded here from the trial's seed: the planner's own (goal bias), the state sampler's (our
+// sampler, seeded per allocation) and the goal region's draws. The nearest-neighbour structure's
+// pivots still come from OMPL's global seed, but its queries are exact, so they change only how
+// fast a query is answered, never its answer.
+#include "planners/continuous_space.hpp"
+#include "planners/planner.hpp"
+#include "yaml_reader.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#if MRA_HAVE_OMPL
+#include <ompl/base/Goal.h>
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#endif
+
+namespace mra::host {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+bool read_flag(const Reader& r, const char* key, bool fallback) {
+  YAML::Node n = r.get(key);
+  if (!n) return fallback;
+  bool v = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
+    r.fail(n, r.key_path(key) + ": expected true or false, got '" + Reader::scalar_text(n) + "'");
+  return v;
+}
+
+void parse_sampling_planner(const Reader& r, PlannerConfig& p, const std::string&) {
+  if (r.has("range")) {
+    const double range = r.number("range", 0.0);
+    if (!(range > 0))
+      r.fail(r.get("range"), r.key_path("range") + ": must be > 0, got " + r.get("range").Scalar());
+    p.options["range"] = range;
+  }
+  if (p.algorithm != "rrt_star") return;
+  const double bias = r.number("goal_bias", 0.05);
+  if (bias < 0 || bias > 1)
+    r.fail(r.get("goal_bias"),
+           r.key_path("goal_bias") + ": must be in [0, 1], got " + r.get("goal_bias").Scalar());
+  p.options["goal_bias"] = bias;
+  p.options["refine"] = read_flag(r, "refine", false) ? 1.0 : 0.0;
+}
+
+// A 32-bit seed for one of OMPL's RNGs, distinct per `stream`.
+uint32_t sub_seed(uint64_t seed, uint64_t stream) {
+  uint64_t x = seed + 0x9e3779b97f4a7c15ull * (stream + 1);
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  x ^= x >> 31;
+  return uint32_t(x ^ (x >> 32));
+}
+
+#if MRA_HAVE_OMPL
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+// OMPL's console: nothing reaches stdout or stderr (they belong to the progress display and the
+// worker protocol); the last warning or error is kept for the trial's error text.
+class QuietOutput : public ompl::msg::OutputHandler {
+ public:
+  void log(const std::string& text, ompl::msg::LogLevel level, const char*, int) override {
+    if (level >= ompl::msg::LOG_WARN) last_ = text;
+  }
+  std::string take() { return std::move(last_); }
+
+ private:
+  std::string last_;
+};
+
+QuietOutput& quiet_output() {
+  static QuietOutput handler;
+  static const bool installed = [] {
+    ompl::msg::useOutputHandler(&handler);
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    return true;
+  }();
+  (void)installed;
+  return handler;
+}
+
+const double* values(const ob::State* s) {
+  return s->as<ob::RealVectorStateSpace::StateType>()->values;
+}
+double* values(ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
+
+// What a solve counts, for the record and for max_expansions.
+struct Counters {
+  uint64_t motions = 0;  // motion checks: each is one attempt to extend a tree
+  uint64_t points = 0;   // point checks
+};
+
+// The domain's space: a box whose wrapping dimensions are periodic (distance, interpolation and
+// bounds along the shorter arc), sampled by seeded samplers.
+class DomainStateSpace : public ob::RealVectorStateSpace {
+ public:
+  DomainStateSpace(const ContinuousSpace& space, uint32_t seed)
+      : ob::RealVectorStateSpace(space.dimension()), space_(space), seed_(seed) {
+    ob::RealVectorBounds bounds(space.dimension());
+    for (uint32_t i = 0; i < space.dimension(); ++i) {
+      bounds.setLow(i, space.lower()[i]);
+      bounds.setHigh(i, space.upper()[i]);
+    }
+    setBounds(bounds);
+  }
+
+  // The difference b - a along dimension i, the shorter way round when it wraps.
+  double difference(uint32_t i, double a, double b) const {
+    double d = b - a;
+    if (!space_.wraps(i)) return d;
+    const double period = space_.upper()[i] - space_.lower()[i];
+    d = std::remainder(d, period);
+    return d;
+  }
+  double distance(const ob::State* a, const ob::State* b) const override {
+    const double *x = values(a), *y = values(b);
+    double sum = 0;
+    for (uint32_t i = 0; i < dimension_; ++i) {
+      const double d = difference(i, x[i], y[i]);
+      sum += d * d;
+    }
+    return std::sqrt(sum);
+  }
+  void interpolate(const ob::State* from, const ob::State* to, double t,
+                   ob::State* state) const override {
+    const double *x = values(from), *y = values(to);
+    double* out = values(state);
+    for (uint32_t i = 0; i < dimension_; ++i) out[i] = x[i] + t * difference(i, x[i], y[i]);
+    enforceBounds(state);
+  }
+  void enforceBounds(ob::State* state) const override {
+    double* v = values(state);
+    for (uint32_t i = 0; i < dimension_; ++i) {
+      const double lo = space_.lower()[i], hi = space_.upper()[i];
+      if (space_.wraps(i)) {
+        v[i] = lo + std::fmod(std::fmod(v[i] - lo, hi - lo) + (hi - lo), hi - lo);
+      } else {
+        v[i] = std::min(std::max(v[i], lo), hi);
+      }
+    }
+  }
+  double getMaximumExtent() const override {
+    double sum = 0;
+    for (uint32_t i = 0; i < dimension_; ++i) {
+      const double side = (space_.upper()[i] - space_.lower()[i]) * (space_.wraps(i) ? 0.5 : 1.0);
+      sum += side * side;
+    }
+    return std::sqrt(sum);
+  }
+  ob::StateSamplerPtr allocDefaultStateSampler() const override;
+
+  const ContinuousSpace& space() const { return space_; }
+  uint32_t next_seed() const { return sub_seed(seed_, samplers_++); }
+
+ private:
+  const ContinuousSpace& space_;
+  uint32_t seed_;
+  mutable uint64_t samplers_ = 0;
+};
+
+class SeededSampler : public ob::StateSampler {
+ public:
+  SeededSampler(const DomainStateSpace* space, uint32_t seed)
+      : ob::StateSampler(space), space_(space) {
+    rng_.setLocalSeed(seed);
+  }
+  void sampleUniform(ob::State* state) override {
+    double* v = values(state);
+    const ContinuousSpace& s = space_->space();
+    for (uint32_t i = 0; i < s.dimension(); ++i)
+      v[i] = rng_.uniformReal(s.lower()[i], s.upper()[i]);
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    double* v = values(state);
+    const double* c = values(near);
+    for (uint32_t i = 0; i < space_->space().dimension(); ++i)
+      v[i] = rng_.uniformReal(c[i] - distance, c[i] + distance);
+    space_->enforceBounds(state);
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double stddev) override {
+    double* v = values(state);
+    const double* c = values(mean);
+    for (uint32_t i = 0; i < space_->space().dimension(); ++i) v[i] = rng_.gaussian(c[i], stddev);
+    space_->enforceBounds(state);
+  }
+
+ private:
+  const DomainStateSpace* space_;
+};
+
+ob::StateSamplerPtr DomainStateSpace::allocDefaultStateSampler() const {
+  return std::make_shared<SeededSampler>(this, next_seed());
+}
+
+class DomainValidity : public ob::StateValidityChecker {
+ public:
+  DomainValidity(const ob::SpaceInformationPtr& si, const ContinuousSpace& space, Counters& c)
+      : ob::StateValidityChecker(si), space_(space), counters_(c) {}
+  bool isValid(const ob::State* state) const override {
+    ++counters_.points;
+    return space_.valid(values(state));
+  }
+
+ private:
+  const ContinuousSpace& space_;
+  Counters& counters_;
+};
+
+class DomainMotions : public ob::MotionValidator {
+ public:
+  DomainMotions(const ob::SpaceInformationPtr& si, const ContinuousSpace& space, Counters& c)
+      : ob::MotionValidator(si), space_(space), counters_(c) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    ++counters_.motions;
+    const bool ok = space_.motion_valid(values(a), values(b));
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  // The domain answers for the whole motion only, so the last valid state is the first one.
+  bool checkMotion(const ob::State* a, const ob::State* b,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const bool ok = checkMotion(a, b);
+    if (!ok) {
+      if (last_valid.first) si_->copyState(last_valid.first, a);
+      last_valid.second = 0.0;
+    }
+    return ok;
+  }
+
+ private:
+  const ContinuousSpace& space_;
+  Counters& counters_;
+};
+
+// A goal region of the domain, sampled through its sample_goal with seeded draws.
+class DomainGoalRegion : public ob::GoalSampleableRegion {
+ public:
+  static constexpr unsigned kMaxGoalSamples = 16;  // goal states the goal tree starts from
+  DomainGoalRegion(const ob::SpaceInformationPtr& si, const ContinuousSpace& space,
+                   ContinuousSpace::Goal goal, uint64_t seed)
+      : ob::GoalSampleableRegion(si), space_(space), goal_(std::move(goal)), seed_(seed) {
+    setThreshold(goal_.tolerance);
+  }
+  double distanceGoal(const ob::State* state) const override {
+    return space_.goal_distance(values(state));
+  }
+  void sampleGoal(ob::State* state) const override {
+    for (int attempt = 0; attempt < 64; ++attempt)
+      if (space_.sample_goal(seed_ + draws_++, values(state))) return;
+    // The region's own point, valid by the extension's contract.
+    std::copy(goal_.point.begin(), goal_.point.end(), values(state));
+  }
+  unsigned int maxSampleCount() const override { return kMaxGoalSamples; }
+
+ private:
+  const ContinuousSpace& space_;
+  ContinuousSpace::Goal goal_;
+  uint64_t seed_;
+  mutable uint64_t draws_ = 0;
+};
+
+// Path cost in the domain's metric: what RRT* minimises and what every record reports.
+class DomainCost : public ob::PathLengthOptimizationObjective {
+ public:
+  DomainCost(const ob::SpaceInformationPtr& si, const ContinuousSpace& space)
+      : ob::PathLengthOptimizationObjective(si), space_(space) {}
+  ob::Cost motionCost(const ob::State* a, const ob::State* b) const override {
+    return ob::Cost(space_.motion_cost(values(a), values(b)));
+  }
+  // A straight motion is the cheapest way between its ends (the extension's contract).
+  ob::Cost motionCostHeuristic(const ob::State* a, const ob::State* b) const override {
+    return motionCost(a, b);
+  }
+
+ private:
+  const ContinuousSpace& space_;
+};
+
+// The planners with their own RNG (RRT*'s goal bias) seeded per solve.
+class SeededRRTConnect : public og::RRTConnect {
+ public:
+  using og::RRTConnect::RRTConnect;
+  void seed(uint32_t s) { rng_.setLocalSeed(s); }
+};
+class SeededRRTstar : public og::RRTstar {
+ public:
+  using og::RRTstar::RRTstar;
+  void seed(uint32_t s) { rng_.setLocalSeed(s); }
+};
+
+class OmplPlanner : public Planner {
+ public:
+  OmplPlanner(const PlannerConfig& config, std::unique_ptr<ContinuousSpace> space)
+      : config_(config), space_(std::move(space)) {}
+
+  PlannerResult solve(const int32_t* start, const TrialContext& context,
+                      const Termination& termination) override {
+    PlannerResult out;
+    out.queue_count = 0;
+    QuietOutput& console = quiet_output();
+    console.take();
+    const auto t0 = Clock::now();
+    Counters counters;
+    try {
+      const ContinuousSpace& cs = *space_;
+      auto state_space = std::make_shared<DomainStateSpace>(cs, sub_seed(context.seed, 0));
+      auto si = std::make_shared<ob::SpaceInformation>(state_space);
+      si->setStateValidityChecker(std::make_shared<DomainValidity>(si, cs, counters));
+      si->setMotionValidator(std::make_shared<DomainMotions>(si, cs, counters));
+      si->setup();
+      auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+      ob::ScopedState<> start_state(state_space);
+      const std::vector<double> start_point = cs.point_of(start);
+      std::copy(start_point.begin(), start_point.end(), values(start_state.get()));
+      pdef->addStartState(start_state);
+      const ContinuousSpace::Goal goal = cs.goal();
+      if (goal.kind == MRA_CONTINUOUS_GOAL_STATE) {
+        auto goal_state = std::make_shared<ob::GoalState>(si);
+        ob::ScopedState<> g(state_space);
+        std::copy(goal.point.begin(), goal.point.end(), values(g.get()));
+        goal_state->setState(g);
+        // Reached only by connecting to the goal state itself, so the path ends exactly there.
+        goal_state->setThreshold(0.0);
+        pdef->setGoal(goal_state);
+      } else {
+        pdef->setGoal(std::make_shared<DomainGoalRegion>(si, cs, goal, sub_seed(context.seed, 1)));
+      }
+      auto objective = std::make_shared<DomainCost>(si, cs);
+      const bool refine = config_.options.count("refine") && config_.options.at("refine") != 0;
+      // The paper's RRT* stops at its first solution: every cost satisfies an infinite threshold.
+      objective->setCostThreshold(ob::Cost(refine ? 0.0 : std::numeric_limits<double>::infinity()));
+      pdef->setOptimizationObjective(objective);
+
+      ob::PlannerPtr planner;
+      if (config_.algorithm == "rrt_connect") {
+        auto p = std::make_shared<SeededRRTConnect>(si);
+        p->seed(sub_seed(context.seed, 2));
+        if (config_.options.count("range")) p->setRange(config_.options.at("range"));
+        planner = p;
+      } else {
+        auto p = std::make_shared<SeededRRTstar>(si);
+        p->seed(sub_seed(context.seed, 2));
+        if (config_.options.count("range")) p->setRange(config_.options.at("range"));
+        p->setGoalBias(config_.options.at("goal_bias"));
+        planner = p;
+      }
+      planner->setProblemDefinition(pdef);
+      planner->setup();
+      out.setup_seconds = since(t0);
+
+      const auto t1 = Clock::now();
+      bool out_of_time = false, out_of_checks = false;
+      ob::PlannerTerminationCondition ptc([&] {
+        if (counters.motions >= termination.max_expansions) out_of_checks = true;
+        if (since(t1) >= termination.time_limit_seconds) out_of_time = true;
+        return out_of_checks || out_of_time ||
+               (termination.should_stop && termination.should_stop());
+      });
+      const ob::PlannerStatus status = planner->solve(ptc);
+      out.search_seconds = since(t1);
+
+      const auto t2 = Clock::now();
+      out.total_expansions = counters.motions;
+      out.expansions = {counters.motions};
+      out.generated = counters.points;
+      if (status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution()) {
+        const auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
+        const uint32_t n = cs.dimension();
+        out.points.reserve(path.getStateCount() * n);
+        for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+          const double* v = values(path.getState(i));
+          out.points.insert(out.points.end(), v, v + n);
+        }
+        out.path_length = uint32_t(path.getStateCount());
+        out.cost = 0;
+        for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i)
+          out.cost += cs.motion_cost(out.points.data() + i * n, out.points.data() + (i + 1) * n);
+        out.status = "solved";
+      } else if (status == ob::PlannerStatus::INVALID_START ||
+                 status == ob::PlannerStatus::INVALID_GOAL ||
+                 status == ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE ||
+                 status == ob::PlannerStatus::CRASH || status == ob::PlannerStatus::ABORT) {
+        out.status = "error";
+        const std::string said = console.take();
+        out.error = "OMPL: " + status.asString() + (said.empty() ? "" : ": " + said);
+      } else {
+        out.status = out_of_checks ? "expansion_limit" : "timeout";
+      }
+      out.post_seconds = since(t2);
+    } catch (const std::exception& ex) {
+      out.status = "error";
+      out.error = ex.what();
+      out.points.clear();
+    }
+    return out;
+  }
+
+  uint32_t path_resolutions() const override { return 0; }
+  const ContinuousSpace* continuous_space() const override { return space_.get(); }
+
+ private:
+  const PlannerConfig& config_;
+  std::unique_ptr<ContinuousSpace> space_;
+};
+
+#endif  // MRA_HAVE_OMPL
+
+std::unique_ptr<Planner> create_sampling_planner(const PlannerConfig& config,
+                                                 const PlannerEnv& env) {
+#if MRA_HAVE_OMPL
+  std::unique_ptr<ContinuousSpace> space;
+  try {
+    space = ContinuousSpace::find(env.domain);
+  } catch (const loader::PluginError& ex) {
+    throw InputError(config.location.where() + ": planner '" + config.label + "': " + ex.what());
+  }
+  if (!space)
+    throw InputError(config.location.where() + ": " +
+                     missing_extension(config.label, config.algorithm,
+                                       MRA_EXTENSION_CONTINUOUS_SPACE, env.domain));
+  return std::make_unique<OmplPlanner>(config, std::move(space));
+#else
+  (void)env;
+  throw InputError(config.location.where() + ": planner '" + config.label + "': algorithm '" +
+                   config.algorithm +
+                   "' is not available: mra was built without OMPL (install libompl-dev, "
+                   "libboost-serialization-dev and libboost-filesystem-dev and configure again)");
+#endif
+}
+
+PlannerKind sampling_kind(const char* algorithm, const char* display, std::vector<std::string> keys,
+                          std::vector<std::string> grid_keys) {
+  PlannerKind k;
+  k.algorithm = algorithm;
+  k.display = display;
+  k.keys = std::move(keys);
+  k.grid_keys = std::move(grid_keys);
+  k.parse = parse_sampling_planner;
+  k.create = create_sampling_planner;
+  return k;
+}
+
+}  // namespace
+
+std::vector<PlannerKind> ompl_planner_kinds() {
+  return {
+      sampling_kind("rrt_connect", "RRT-Connect", {"range"}, {"range"}),
+      sampling_kind("rrt_star", "RRT*", {"range", "goal_bias", "refine"}, {"range", "goal_bias"})};
+}
+
+}  // namespace mra::host
