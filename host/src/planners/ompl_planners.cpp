@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -349,8 +350,9 @@ class OmplPlanner : public Planner {
         ob::ScopedState<> g(state_space);
         std::copy(goal.point.begin(), goal.point.end(), values(g.get()));
         goal_state->setState(g);
-        // Reached only by connecting to the goal state itself, so the path ends exactly there.
-        goal_state->setThreshold(0.0);
+        // OMPL's goal test is distance < threshold: only the goal state itself (copied in by the
+        // goal bias or the goal tree, at distance 0) passes, so the path ends exactly there.
+        goal_state->setThreshold(std::numeric_limits<double>::min());
         pdef->setGoal(goal_state);
       } else {
         pdef->setGoal(std::make_shared<DomainGoalRegion>(si, cs, goal, sub_seed(context.seed, 1)));
