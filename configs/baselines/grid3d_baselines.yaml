@@ -1,0 +1,25 @@
+# RRT-Connect and RRT* beside MRA* on the generated city voxel map (mra.continuous_space/1 of
+# grid3d). QDTree is 2D only. Run: build/bin/mra run configs/baselines/grid3d_baselines.yaml
+name: grid3d_baselines
+seed: 1
+time_limit: 30
+output: ../../results/grid3d_baselines
+
+domain:
+  plugin: grid3d
+  config:
+    map: ../maps/city.3dmap
+    resolutions: [1, 9, 27]
+
+problems:
+  kind: random
+  count: 5
+  seed: 3
+  lattice: coarsest
+
+planners:
+  - {label: MRA*, algorithm: mra, w1: 3, w2: 3, resolutions: [1, 9, 27]}
+  - {label: RRT-Connect, algorithm: rrt_connect}
+  - {label: RRT*, algorithm: rrt_star}
+
+reference: MRA*

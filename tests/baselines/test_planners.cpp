@@ -1,0 +1,369 @@
+// The baseline planner kinds through the host's own runner: experiments written by the test are
+// parsed, resolved (real grid2d/grid3d plugins) and run trial by trial, so every path passes the
+// same continuous path check a campaign applies. Also the check itself (a tampered path fails),
+// seeding, the errors of domains without the extensions, bad planner keys, and one end-to-end
+// `mra run` of all the new kinds beside MRA*.
+#include <catch2/catch.hpp>
+
+#include "campaign.hpp"
+#include "experiment.hpp"
+#include "planners/continuous_space.hpp"
+#include "planners/planner.hpp"
+
+#include <support/maps.hpp>
+#include <support/temp_dir.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using mra::host::Experiment;
+using mra::host::InputError;
+using mra::host::PlannerResult;
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// A 64x64 map: two walls, each with a gap at the opposite end, so every path winds.
+std::string winding_map(bool sealed = false) {
+  std::vector<std::string> rows(64, std::string(64, '.'));
+  for (int y = 0; y < 64; ++y) {
+    if (y <= 50 || sealed) rows[y][20] = '@';
+    if (y >= 13 || sealed) rows[y][40] = '@';
+  }
+  return mra::test::octile_map(rows);
+}
+
+// A 16^3 voxel map with a floor at z = 8 holed at x, y in 12..13.
+std::string holed_floor() {
+  std::vector<mra::test::Voxel> blocked;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x)
+      if (!(x >= 12 && x <= 13 && y >= 12 && y <= 13)) blocked.push_back({x, y, 8});
+  return mra::test::voxel_map(16, 16, 16, blocked);
+}
+
+const char* kPlanners2d =
+    "planners:\n"
+    "  - {label: MRA, algorithm: mra, w1: 2, w2: 2, resolutions: [1, 3]}\n"
+    "  - {label: RRTC, algorithm: rrt_connect}\n"
+    "  - {label: RRTS, algorithm: rrt_star, range: 10}\n"
+    "  - {label: QDT, algorithm: qdtree, weight: 3}\n";
+
+// An experiment file in `dir`: the domain section and the rest as given.
+std::string write_experiment(const mra::test::TempDir& dir, const std::string& domain,
+                             const std::string& problems, const std::string& planners,
+                             double time_limit = 20) {
+  std::ostringstream head;
+  head << "name: t\nseed: 5\ntime_limit: " << time_limit << "\noutput: " << dir.file("out") << "\n";
+  return dir.write("exp.yaml", head.str() + domain + problems + planners);
+}
+
+std::string grid2d_domain(const std::string& map) {
+  return std::string("domain:\n  plugin: ") + MRA_GRID2D_PLUGIN + "\n  config: {map: " + map +
+         ", resolutions: [1, 3]}\n";
+}
+
+// An experiment resolved as `mra run` resolves it, trials run as a worker runs them.
+struct Run {
+  explicit Run(const std::string& yaml)
+      : experiment(mra::host::load_experiment(yaml)),
+        resolved(mra::host::resolve_experiment(experiment, log)),
+        engine(std::make_unique<mra::host::Engine>(*resolved.domain)) {}
+
+  size_t index(const std::string& label) const {
+    for (size_t i = 0; i < experiment.planners.size(); ++i)
+      if (experiment.planners[i].label == label) return i;
+    throw std::logic_error("test bug: no planner " + label);
+  }
+  mra::host::TrialOutcome trial(const std::string& label, uint32_t problem) {
+    return mra::host::run_trial(resolved, *engine, index(label), problem, experiment.output_dir,
+                                log);
+  }
+  PlannerResult solve(const std::string& label, uint32_t problem, uint64_t seed) {
+    resolved.domain->set_problem(problem);
+    resolved.host->set_trial_seed(seed);
+    mra::host::TrialContext context{*resolved.domain, *engine, *resolved.host, seed, false};
+    mra::host::Termination termination;
+    termination.time_limit_seconds = 20;
+    return resolved.planners[index(label)]->solve(resolved.problems[problem].start.data(), context,
+                                                  termination);
+  }
+  const mra::host::ContinuousSpace& space(const std::string& label) const {
+    return *resolved.planners[index(label)]->continuous_space();
+  }
+
+  Experiment experiment;
+  std::ostringstream log;
+  mra::host::ResolvedExperiment resolved;
+  std::unique_ptr<mra::host::Engine> engine;
+};
+
+// The InputError resolving (or loading) `yaml` raises.
+std::string input_error(const std::string& yaml) {
+  try {
+    Run run(yaml);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST_CASE("RRT-Connect, RRT* and QDTree solve 2D problems; their paths pass the check",
+          "[baselines][grid2d][ompl]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  Run run(write_experiment(dir, grid2d_domain(map),
+                           "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}, "
+                           "{start: [5, 60], goal: [60, 3]}]}\n",
+                           kPlanners2d));
+  for (const char* label : {"MRA", "RRTC", "RRTS", "QDT"})
+    for (uint32_t problem = 0; problem < 2; ++problem) {
+      INFO(label << " problem " << problem);
+      const mra::host::TrialOutcome out = run.trial(label, problem);
+      INFO(out.record.error);
+      REQUIRE(out.record.status == "solved");
+      REQUIRE(out.path.size() >= 3);  // the walls are in the way: no straight line
+      // Lattice paths in the domain's text, continuous ones as points (cell centres).
+      const bool lattice = std::string(label) == "MRA";
+      CHECK(out.path.front() == (problem == 0 ? (lattice ? "(5, 5)" : "(5.5, 5.5)")
+                                              : (lattice ? "(5, 60)" : "(5.5, 60.5)")));
+      // At least the straight-line distance, at most a generous detour.
+      const double straight = problem == 0 ? std::hypot(55, 55) : std::hypot(55, 57);
+      CHECK(out.record.cost > straight);
+      CHECK(out.record.cost < 20 * straight);
+    }
+  // QDTree's precompute (the quadtree) is its setup phase, the A* its search.
+  const PlannerResult qdt = run.solve("QDT", 0, 1);
+  CHECK(qdt.setup_seconds > 0);
+  CHECK(qdt.search_seconds > 0);
+  CHECK(qdt.total_expansions > 0);
+}
+
+TEST_CASE("the continuous path check fails tampered paths", "[baselines][check][ompl]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  Run run(write_experiment(dir, grid2d_domain(map),
+                           "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n",
+                           kPlanners2d));
+  for (const char* label : {"RRTC", "QDT"}) {
+    const PlannerResult result = run.solve(label, 0, 3);
+    REQUIRE(result.status == "solved");
+    const mra::host::ContinuousSpace& space = run.space(label);
+    const int32_t* start = run.resolved.problems[0].start.data();
+    REQUIRE(mra::host::check_continuous_path(space, result.points, start, result.cost) == "");
+
+    std::vector<double> through_wall = result.points;
+    through_wall.insert(through_wall.begin() + 2, {20.5, 30.5});  // a blocked cell
+    CHECK(contains(mra::host::check_continuous_path(space, through_wall, start, result.cost),
+                   "is not valid"));
+    std::vector<double> shortcut = {result.points[0], result.points[1], result.points.end()[-2],
+                                    result.points.end()[-1]};
+    CHECK(contains(mra::host::check_continuous_path(space, shortcut, start, std::hypot(55.0, 55.0)),
+                   "motion 0 is not valid"));
+    CHECK(contains(mra::host::check_continuous_path(space, result.points, start, result.cost + 1),
+                   "sum to"));
+    std::vector<double> short_of_goal(result.points.begin(), result.points.end() - 2);
+    CHECK(contains(mra::host::check_continuous_path(space, short_of_goal, start, result.cost),
+                   "does not end in the goal"));
+    std::vector<double> moved_start = result.points;
+    moved_start[0] += 0.25;
+    CHECK(contains(mra::host::check_continuous_path(space, moved_start, start, result.cost),
+                   "does not begin at the start"));
+  }
+}
+
+TEST_CASE("RRT-Connect and RRT* solve a 3D problem through a hole", "[baselines][grid3d][ompl]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("f.3dmap", holed_floor());
+  Run run(
+      write_experiment(dir,
+                       std::string("domain:\n  plugin: ") + MRA_GRID3D_PLUGIN +
+                           "\n  config: {map: " + map + ", resolutions: [1, 3]}\n",
+                       "problems: {kind: list, problems: [{start: [2, 2, 2], goal: [3, 3, 13]}]}\n",
+                       "planners:\n  - {label: RRTC, algorithm: rrt_connect}\n"
+                       "  - {label: RRTS, algorithm: rrt_star}\n"));
+  for (const char* label : {"RRTC", "RRTS"}) {
+    INFO(label);
+    const mra::host::TrialOutcome out = run.trial(label, 0);
+    INFO(out.record.error);
+    REQUIRE(out.record.status == "solved");
+    CHECK(out.path.front() == "(2.5, 2.5, 2.5)");
+    CHECK(out.path.back() == "(3.5, 3.5, 13.5)");
+    // Through the hole: at least the distance via its nearest point.
+    CHECK(out.record.cost >= std::hypot(9.5, 9.5, 5.5) + std::hypot(8.5, 8.5, 5.5) - 1e-9);
+  }
+}
+
+TEST_CASE("RRT-Connect with a fixed seed gives the same path, whatever ran before",
+          "[baselines][seed][ompl]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  Run run(write_experiment(dir, grid2d_domain(map),
+                           "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}, "
+                           "{start: [5, 60], goal: [60, 3]}]}\n",
+                           kPlanners2d));
+  const PlannerResult first = run.solve("RRTC", 0, 42);
+  REQUIRE(first.status == "solved");
+  // Other solves in between draw from OMPL's RNGs; the seeded ones must not notice.
+  REQUIRE(run.solve("RRTS", 1, 7).status == "solved");
+  const PlannerResult other_seed = run.solve("RRTC", 0, 43);
+  REQUIRE(other_seed.status == "solved");
+  const PlannerResult again = run.solve("RRTC", 0, 42);
+  REQUIRE(again.status == "solved");
+  CHECK(again.points == first.points);
+  CHECK(again.cost == first.cost);
+  CHECK(again.total_expansions == first.total_expansions);
+  CHECK(other_seed.points != first.points);
+  const PlannerResult star = run.solve("RRTS", 0, 9), star_again = run.solve("RRTS", 0, 9);
+  CHECK(star.points == star_again.points);
+}
+
+TEST_CASE("RRT* stops at its first solution unless told to refine", "[baselines][rrt_star][ompl]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  Run run(write_experiment(dir, grid2d_domain(map),
+                           "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n",
+                           "planners:\n  - {label: First, algorithm: rrt_star}\n"
+                           "  - {label: Refine, algorithm: rrt_star, refine: true}\n",
+                           1.5));
+  const mra::host::TrialOutcome first = run.trial("First", 0), refined = run.trial("Refine", 0);
+  REQUIRE(first.record.status == "solved");
+  REQUIRE(refined.record.status == "solved");
+  CHECK(first.record.search_seconds < 1.0);
+  CHECK(refined.record.search_seconds >= 1.5);
+  CHECK(refined.record.total_expansions > first.record.total_expansions);
+}
+
+TEST_CASE("QDTree reports failure when start and goal are disconnected", "[baselines][qdtree]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("s.map", winding_map(true));
+  Run run(write_experiment(dir, grid2d_domain(map),
+                           "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}, "
+                           "{start: [5, 5], goal: [10, 60]}]}\n",
+                           kPlanners2d));
+  const mra::host::TrialOutcome cut = run.trial("QDT", 0);
+  CHECK(cut.record.status == "no_path");
+  CHECK(cut.record.total_expansions > 0);
+  CHECK(cut.path.empty());
+  CHECK(run.trial("QDT", 1).record.status == "solved");
+}
+
+TEST_CASE("a domain without the extensions gets an error naming planner and domain",
+          "[baselines][errors]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string line =
+      std::string("domain:\n  plugin: ") + MRA_FIXTURE_C_DOMAIN + "\n  config: {length: 64}\n";
+  const std::string problems = "problems: {start: [0], goal: [40]}\n";
+  std::string message = input_error(
+      write_experiment(dir, line, problems, "planners:\n  - {label: R, algorithm: rrt_connect}\n"));
+  CHECK(contains(message,
+                 "planner 'R': algorithm 'rrt_connect' needs extension "
+                 "mra.continuous_space/1, which domain 'mra.test.c_domain' does not "
+                 "provide"));
+  CHECK(contains(message, dir.file("exp.yaml") + ":"));
+  message = input_error(
+      write_experiment(dir, line, problems, "planners:\n  - {label: S, algorithm: rrt_star}\n"));
+  CHECK(contains(message, "algorithm 'rrt_star' needs extension mra.continuous_space/1"));
+  message = input_error(
+      write_experiment(dir, line, problems, "planners:\n  - {label: Q, algorithm: qdtree}\n"));
+  CHECK(contains(message, "algorithm 'qdtree' needs extension mra.grid_occupancy/1"));
+  // grid3d has a continuous space but no 2D occupancy.
+  const std::string map = dir.write("f.3dmap", holed_floor());
+  message = input_error(
+      write_experiment(dir,
+                       std::string("domain:\n  plugin: ") + MRA_GRID3D_PLUGIN +
+                           "\n  config: {map: " + map + ", resolutions: [1, 3]}\n",
+                       "problems: {kind: list, problems: [{start: [2, 2, 2], goal: [3, 3, 13]}]}\n",
+                       "planners:\n  - {label: Q, algorithm: qdtree}\n"));
+  CHECK(contains(message, "which domain 'grid3d' does not provide"));
+}
+
+TEST_CASE("bad keys of the baseline planners are named", "[baselines][errors]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  const std::string problems =
+      "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n";
+  struct Case {
+    const char* planner;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"{label: R, algorithm: rrt_connect, weight: 3}", "planners[0].weight"},
+      {"{label: R, algorithm: rrt_connect, range: abc}", "planners[0].range: expected a number"},
+      {"{label: R, algorithm: rrt_connect, range: -1}", "planners[0].range: must be > 0"},
+      {"{label: R, algorithm: rrt_star, refine: maybe}",
+       "planners[0].refine: expected true or false, got 'maybe'"},
+      {"{label: R, algorithm: rrt_star, goal_bias: 2}", "planners[0].goal_bias: must be in [0, 1]"},
+      {"{label: R, algorithm: rrt_connect, refine: true}", "planners[0].refine"},
+      {"{label: Q, algorithm: qdtree, weight: 0.5}", "planners[0].weight: must be >= 1"},
+      {"{label: Q, algorithm: qdtree, weight: [1, x]}", "planners[0].weight"},
+      {"{label: Q, algorithm: qdtre}", "qdtre"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.planner);
+    const std::string message = input_error(write_experiment(
+        dir, grid2d_domain(map), problems, std::string("planners:\n  - ") + c.planner + "\n"));
+    CHECK(contains(message, c.says));
+    CHECK(contains(message, dir.file("exp.yaml") + ":"));
+  }
+}
+
+TEST_CASE("mra run: RRT-Connect, RRT* and QDTree beside MRA*, every path recorded",
+          "[baselines][e2e][ompl]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  const std::string yaml = write_experiment(
+      dir, grid2d_domain(map), "problems: {kind: random, count: 3, seed: 4, min_distance: 30}\n",
+      kPlanners2d);
+  const std::string command = std::string(MRA_BIN) + " run " + yaml + " --quiet > " +
+                              dir.file("stdout") + " 2> " + dir.file("stderr");
+  const int status = std::system(command.c_str());
+  INFO(read_text(dir.file("stderr")));
+  REQUIRE(status == 0);
+  const std::vector<std::string> trials = lines_of(read_text(dir.file("out/trials.jsonl")));
+  const std::vector<std::string> paths = lines_of(read_text(dir.file("out/paths.jsonl")));
+  REQUIRE(trials.size() == 12);
+  REQUIRE(paths.size() == 12);
+  for (const char* label : {"MRA", "RRTC", "RRTS", "QDT"}) {
+    int solved = 0, recorded = 0;
+    for (const std::string& t : trials)
+      if (contains(t, std::string("\"planner\":\"") + label + "\"") &&
+          contains(t, "\"status\":\"solved\""))
+        ++solved;
+    for (const std::string& p : paths)
+      if (contains(p, std::string("\"planner\":\"") + label + "\"")) ++recorded;
+    INFO(label);
+    CHECK(solved == 3);
+    CHECK(recorded == 3);
+  }
+  const std::string summary = read_text(dir.file("stdout"));
+  CHECK(contains(summary, "RRTC"));
+  CHECK(contains(summary, "QDT"));
+  // OMPL's console never reaches the output.
+  CHECK(!contains(summary, "Info:"));
+  CHECK(!contains(summary, "Debug:"));
+  CHECK(!contains(read_text(dir.file("stderr")), "RRTConnect"));
+}
