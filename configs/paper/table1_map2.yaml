@@ -20,6 +20,7 @@ planners:
   - {label: WA-High, algorithm: wa, weight: 3, resolutions: [1]}
   - {label: WA-Low, algorithm: wa, weight: 3, resolutions: [21]}
   - {label: WA-MR, algorithm: wa_mr, weight: 3, resolutions: [1, 7, 21]}
+  - {label: QDTree, algorithm: qdtree, weight: 3}   # the quadtree is its setup phase (setup_s)
 
 reference: MRA*
 pictures: {planners: [MRA*, WA-High], problems: [0, 1]}
