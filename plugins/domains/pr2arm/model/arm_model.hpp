@@ -33,21 +33,29 @@ class ModelError : public std::runtime_error {
 
 // What to load. Filled by the domain from its YAML keys.
 struct RobotSpec {
-  std::string urdf_path;                       // file; `package://P/...` resolves through packages
+  std::string urdf_path;                        // file; `package://P/...` resolves through packages
   std::map<std::string, std::string> packages;  // package name -> folder
-  std::string base_link = "base_footprint";    // frame of poses and scenes
-  std::string chain_root = "torso_lift_link";  // first link of the planning chain
-  std::string tip_link = "r_wrist_roll_link";  // last link of the chain; links below it ride along
+  std::string base_link = "base_footprint";     // frame of poses and scenes
+  std::string chain_root = "torso_lift_link";   // first link of the planning chain
+  std::string tip_link = "r_wrist_roll_link";   // last link of the chain; links below it ride along
   // Joint values for every non-chain joint (torso height, left arm tucked, head); missing = 0.
   std::map<std::string, double> fixed_joints;
 };
 
 struct JointInfo {
   std::string name;
-  double lower = 0;  // radians; for a wrapping joint, -pi
-  double upper = 0;  // radians; for a wrapping joint, +pi
+  double lower = 0;    // radians; for a wrapping joint, -pi
+  double upper = 0;    // radians; for a wrapping joint, +pi
   bool wraps = false;  // continuous joint: angles are taken modulo 2 pi
 };
+
+// The default PR2 under the shared data folder `data_dir` (…/shared/data): urdf/robot.xml,
+// `package://moveit_resources_pr2_description/` -> <data_dir>/pr2/pr2_description, and the
+// fixed joints of pr2_tucked_fixed_joints().
+RobotSpec pr2_default_spec(const std::string& data_dir);
+// torso_lift_joint 0 (all the way down), head straight ahead, the left arm in the PR2's standard
+// tucked pose; every other non-chain joint (grippers, casters) at 0.
+std::map<std::string, double> pr2_tucked_fixed_joints();
 
 class ArmModel {
  public:
@@ -59,7 +67,9 @@ class ArmModel {
   virtual const std::vector<JointInfo>& joints() const = 0;
   // Pose of tip_link in the base frame. Allocation-free; well under 1 µs.
   virtual Eigen::Isometry3d tip_pose(const double* q) const = 0;
-  // Origins of every chain link (chain_root first, tip last), for heuristics and pictures.
+  // Origins of the chain's frames, for heuristics and pictures: chain_root first, then the child
+  // link of each chain joint (dof() + 1 points), then tip_link when a fixed joint separates it
+  // from the last joint's child (the default PR2 chain has none: 8 points).
   virtual void link_origins(const double* q, std::vector<Eigen::Vector3d>& out) const = 0;
   // A bound L with |tip(q) - tip(q')| <= L * sum_i |q_i - q'_i| for all q, q' (the largest
   // distance from any chain joint's axis to any point of the tip frame's origin). It makes
@@ -68,7 +78,7 @@ class ArmModel {
   // Numerical IK for the 6-DoF pose of tip_link, joint-limit-aware, seeded restarts drawn from
   // rng. On success writes dof() values to out and returns true.
   struct IkOptions {
-    double position_tolerance = 0.005;     // metres
+    double position_tolerance = 0.005;    // metres
     double orientation_tolerance = 0.02;  // radians (angle of the rotation error)
     int restarts = 8;
     int iterations = 200;
@@ -97,7 +107,7 @@ struct Scene {
   Eigen::AlignedBox3d bounds() const;
 };
 
-// Reads a scene YAML file (see docs/pr2arm.md). Throws ModelError naming the file and line.
+// Reads a scene YAML file (see docs/pr2arm-model.md). Throws ModelError naming the file and line.
 Scene load_scene(const std::string& path);
 
 struct CollisionSpec {

@@ -1,0 +1,17 @@
+# The pr2arm robot model (issue 9): kinematics against KDL, IK, scenes, Bullet collision.
+find_package(orocos_kdl REQUIRED)
+find_package(urdfdom REQUIRED)
+# kdl_parser's pkg-config and CMake files pull in ROS's urdf and pluginlib; the library itself
+# needs only urdfdom and KDL, so it is found directly.
+find_library(MRA_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+
+add_executable(test_pr2arm_model test_kinematics.cpp)
+target_link_libraries(test_pr2arm_model PRIVATE mra_pr2arm_model mra_test_support
+                      ${MRA_KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
+                      Catch2::Catch2WithMain)
+target_include_directories(test_pr2arm_model SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS}
+                           ${urdfdom_INCLUDE_DIRS})
+target_compile_definitions(test_pr2arm_model PRIVATE
+  MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
+  MRA_PR2ARM_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+catch_discover_tests(test_pr2arm_model PROPERTIES LABELS "pr2arm_model")
