@@ -9,7 +9,8 @@ find_package(assimp REQUIRED)
 # precision; BT_USE_DOUBLE_PRECISION is never defined, so headers and libraries agree.
 set(MRA_BULLET_INCLUDE_DIR ${BULLET_INCLUDE_DIR})
 
-add_library(mra_pr2arm_model STATIC arm_model.hpp urdf_arm.hpp urdf_arm.cpp)
+add_library(mra_pr2arm_model STATIC arm_model.hpp urdf_arm.hpp urdf_arm.cpp mesh.hpp mesh.cpp
+            scene.cpp)
 set_target_properties(mra_pr2arm_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(mra_pr2arm_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(mra_pr2arm_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS}

@@ -98,17 +98,24 @@ struct Shape {
   double length = 0;                               // cylinder
   std::string mesh_path;                           // mesh (binary or ASCII STL, any assimp format)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  // mesh: the scaled vertices' bounds in the shape's own frame (load_scene fills it; when empty,
+  // Scene::bounds() reads the mesh).
+  Eigen::AlignedBox3d mesh_bounds;
 };
 
 struct Scene {
   std::string name;
   std::vector<Shape> shapes;
+  std::string frame;        // the file's `frame`, "" when not given
+  std::string frame_where;  // FILE:LINE of `frame`
   // Axis-aligned bounds of all shapes (for the workspace voxel grid).
   Eigen::AlignedBox3d bounds() const;
 };
 
 // Reads a scene YAML file (see docs/pr2arm-model.md). Throws ModelError naming the file and line.
 Scene load_scene(const std::string& path);
+// The same, and a `frame` other than `base_link` is an error.
+Scene load_scene(const std::string& path, const std::string& base_link);
 
 struct CollisionSpec {
   enum class RobotModel { meshes, spheres };
