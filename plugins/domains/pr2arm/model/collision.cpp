@@ -1,0 +1,576 @@
+// Collision checking with Bullet's GJK on convex elements: the arm's links (URDF collision
+// meshes as simplified convex hulls and primitives, or the SMPL sphere model) against the scene
+// and the rest of the robot (static), and against each other.
+//
+// Why not btCollisionWorld: a full performDiscreteCollisionDetection per state rebuilds pair
+// caches and reports near misses as contacts; here one check is per-element AABB queries of a
+// btDbvt over the static world, an AABB test per enabled self pair, and GJK distance (no EPA)
+// on what overlaps, stopping at the first penetration, with no allocation.
+#include "mesh.hpp"
+#include "urdf_arm.hpp"
+
+#include <mra/loader/config_tree.hpp>
+#include <mra/sdk/config.hpp>
+
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btShapeHull.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletCollision/CollisionShapes/btTriangleShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpa2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace mra::pr2arm {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Samples for the disabled pairs, and the share of them a pair must collide in to count as
+// always colliding (MoveIt's setup assistant uses 95 %).
+constexpr int kPairSamples = 2000;
+constexpr double kAlwaysFraction = 0.95;
+
+btTransform to_bullet(const Eigen::Isometry3d& t) {
+  const Eigen::Matrix3d& r = t.linear();
+  return btTransform(btMatrix3x3(static_cast<btScalar>(r(0, 0)), static_cast<btScalar>(r(0, 1)),
+                                 static_cast<btScalar>(r(0, 2)), static_cast<btScalar>(r(1, 0)),
+                                 static_cast<btScalar>(r(1, 1)), static_cast<btScalar>(r(1, 2)),
+                                 static_cast<btScalar>(r(2, 0)), static_cast<btScalar>(r(2, 1)),
+                                 static_cast<btScalar>(r(2, 2))),
+                     btVector3(static_cast<btScalar>(t.translation().x()),
+                               static_cast<btScalar>(t.translation().y()),
+                               static_cast<btScalar>(t.translation().z())));
+}
+
+// One convex piece. Its margin is kept at 0 except for spheres (a point core with the radius as
+// margin); `inflate` is the margin plus any padding, so two elements collide when their cores
+// are closer than the sum of their inflations.
+struct Element {
+  const btConvexShape* shape = nullptr;
+  btTransform local;  // arm: in its chain frame; static: in the base frame
+  btScalar inflate = 0;
+  btVector3 center, half;  // AABB of the inflated element in its own frame
+  int link = -1;           // arm elements: arm link; static: body link, -1 for the scene
+  int frame = 0;
+};
+
+bool penetrates(const Element& a, const btTransform& ta, const Element& b, const btTransform& tb) {
+  btGjkEpaSolver2::sResults r;
+  const btVector3 guess = tb.getOrigin() - ta.getOrigin();
+  if (btGjkEpaSolver2::Distance(a.shape, ta, b.shape, tb, guess, r))
+    return r.distance < a.inflate + b.inflate;
+  if (r.status == btGjkEpaSolver2::sResults::Penetrating) return true;
+  // GJK failed, which happens when the cores just touch: EPA decides.
+  return btGjkEpaSolver2::Penetration(a.shape, ta, b.shape, tb, guess, r, false) &&
+         r.distance < a.inflate + b.inflate;
+}
+
+void world_aabb(const Element& e, const btTransform& t, btVector3& lo, btVector3& hi) {
+  const btVector3 c = t(e.center);
+  const btVector3 h = t.getBasis().absolute() * e.half;
+  lo = c - h;
+  hi = c + h;
+}
+
+// Separating axis test of the two elements' oriented boxes (their own-frame AABBs placed by
+// their transforms; Gottschalk's 15 axes). Far cheaper than GJK and much tighter than world
+// AABBs for long links at an angle, so it screens pairs before GJK.
+bool boxes_overlap(const Element& a, const btTransform& ta, const Element& b,
+                   const btTransform& tb) {
+  const btMatrix3x3& ra = ta.getBasis();
+  const btMatrix3x3& rb = tb.getBasis();
+  const btMatrix3x3 r = ra.transposeTimes(rb);  // b's axes in a's frame
+  const btVector3 t = ra.transpose() * (tb(b.center) - ta(a.center));
+  const btVector3& ea = a.half;
+  const btVector3& eb = b.half;
+  btScalar abs_r[3][3];
+  const btScalar eps = btScalar(1e-6);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) abs_r[i][j] = std::abs(r[i][j]) + eps;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(t[i]) > ea[i] + eb[0] * abs_r[i][0] + eb[1] * abs_r[i][1] + eb[2] * abs_r[i][2])
+      return false;
+  for (int j = 0; j < 3; ++j)
+    if (std::abs(t[0] * r[0][j] + t[1] * r[1][j] + t[2] * r[2][j]) >
+        eb[j] + ea[0] * abs_r[0][j] + ea[1] * abs_r[1][j] + ea[2] * abs_r[2][j])
+      return false;
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const btScalar ra_ = ea[i1] * abs_r[i2][j] + ea[i2] * abs_r[i1][j];
+      const btScalar rb_ = eb[j1] * abs_r[i][j2] + eb[j2] * abs_r[i][j1];
+      if (std::abs(t[i2] * r[i1][j] - t[i1] * r[i2][j]) > ra_ + rb_) return false;
+    }
+  }
+  return true;
+}
+
+bool overlap(const btVector3& alo, const btVector3& ahi, const btVector3& blo,
+             const btVector3& bhi) {
+  return alo.x() <= bhi.x() && blo.x() <= ahi.x() && alo.y() <= bhi.y() && blo.y() <= ahi.y() &&
+         alo.z() <= bhi.z() && blo.z() <= ahi.z();
+}
+
+double wrap(double a) {
+  a = std::fmod(a + kPi, 2 * kPi);
+  if (a < 0) a += 2 * kPi;
+  return a - kPi;
+}
+
+// One sphere of the SMPL model, in its link's frame.
+struct Sphere {
+  Eigen::Vector3d center;
+  double radius;
+};
+
+// robot_collision_model.spheres_models of an SMPL collision model file: link -> spheres.
+std::map<std::string, std::vector<Sphere>> read_spheres(const std::string& path,
+                                                        const UrdfArm& arm) {
+  std::ifstream in(path);
+  if (path.empty() || !in)
+    throw ModelError(path.empty() ? "spheres_path" : path, "cannot read the sphere model");
+  std::stringstream text;
+  text << in.rdbuf();
+  mra::loader::ConfigTree tree(path, "");
+  std::map<std::string, std::vector<Sphere>> out;
+  try {
+    mra::loader::ConfigTree::parse_into(tree, text.str());
+    const mra::sdk::Config root(tree.root(), "");
+    const mra::sdk::Config models = root.require("robot_collision_model").require("spheres_models");
+    for (const mra::sdk::Config& m : models.items()) {
+      const mra::sdk::Config name = m.require("link_name");
+      const std::string link = name.as_string();
+      bool known = false;
+      for (const RobotLink& l : arm.links()) known = known || l.name == link;
+      if (!known) name.fail("no link '" + link + "' in the URDF");
+      for (const mra::sdk::Config& s : m.require("spheres").items()) {
+        Sphere sphere{
+            {s.require("x").as_double(), s.require("y").as_double(), s.require("z").as_double()},
+            s.require("radius").as_double()};
+        if (!(sphere.radius > 0)) s.get("radius").fail("must be positive");
+        out[link].push_back(sphere);
+      }
+    }
+  } catch (const mra::loader::ConfigError& e) {
+    throw ModelError(path, e.what());
+  } catch (const mra::sdk::Error& e) {
+    throw ModelError(e.node() ? mra::loader::ConfigTree::where(e.node()) : path, e.what());
+  }
+  return out;
+}
+
+class BulletChecker : public CollisionChecker {
+ public:
+  BulletChecker(const UrdfArm& arm, const Scene& scene, const CollisionSpec& spec);
+  ~BulletChecker() override { world_tree_.clear(); }
+
+  bool state_free(const double* q) override;
+  bool motion_free(const double* a, const double* b, double max_step) override;
+  std::vector<std::pair<std::string, std::string>> disabled_pairs() const override;
+  std::uint64_t state_checks() const override { return checks_; }
+
+ private:
+  // A link that has collision elements: arm links move, body links are static.
+  struct LinkEntry {
+    std::string name;
+    bool arm = false;
+    int index = 0;  // within the arm or the body list
+  };
+
+  const btConvexShape* own(btConvexShape* s) {
+    shapes_.emplace_back(s);
+    return s;
+  }
+  const btConvexShape* hull_of(const std::string& path, const Eigen::Vector3d& scale,
+                               const std::string& link);
+  void add_element(const Shape& g, const Eigen::Isometry3d& pose, int link, int frame, bool arm,
+                   double padding, const std::string& link_name);
+  void add_scene(const Scene& scene);
+  void finish_elements();
+  void place(const double* q);
+  bool arm_hits_world(std::size_t e);
+  // Every colliding link pair of q (no early exit), for sampling the disabled pairs; `hits` has a
+  // slot per arm x (arm + body) link pair.
+  void colliding_pairs(const double* q, std::vector<char>& hits);
+  void compute_disabled_pairs(std::uint64_t seed);
+  void disable(const std::string& a, const std::string& b);
+  int pair_slot(int arm_link, bool other_arm, int other) const {
+    return arm_link * (n_arm_ + n_body_) + (other_arm ? other : n_arm_ + other);
+  }
+  void build_pair_tables();
+
+  const UrdfArm& arm_;
+  std::vector<std::unique_ptr<btConvexShape>> shapes_;
+  std::map<std::pair<std::string, std::string>, const btConvexShape*> hulls_;
+  std::vector<std::string> arm_names_, body_names_;
+  std::vector<int> arm_parent_frame_;
+  int n_arm_ = 0, n_body_ = 0;
+  std::vector<Element> arm_elems_, static_elems_;
+  btDbvt world_tree_;
+  std::set<std::pair<std::string, std::string>> disabled_;
+  std::vector<char> pair_enabled_;               // pair_slot -> checked
+  std::vector<std::pair<int, int>> self_pairs_;  // arm element pairs of enabled link pairs
+  // Per-check scratch, sized once.
+  std::vector<btTransform> frames_bt_, arm_world_;
+  std::vector<btVector3> arm_lo_, arm_hi_;
+  std::vector<const btDbvtNode*> stack_;
+  std::vector<double> motion_q_;
+  std::uint64_t checks_ = 0;
+};
+
+const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen::Vector3d& scale,
+                                            const std::string& link) {
+  std::ostringstream key;
+  key << scale.x() << ' ' << scale.y() << ' ' << scale.z();
+  auto found = hulls_.find({path, key.str()});
+  if (found != hulls_.end()) return found->second;
+  TriangleMesh mesh;
+  try {
+    mesh = read_mesh(path, scale, path);
+  } catch (const ModelError& e) {
+    throw ModelError(e.where(), "link '" + link + "': " + e.what());
+  }
+  btConvexHullShape full;
+  for (const Eigen::Vector3d& v : mesh.vertices)
+    full.addPoint(btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
+                            static_cast<btScalar>(v.z())),
+                  false);
+  full.recalcLocalAabb();
+  full.setMargin(0);
+  btShapeHull simple(&full);
+  simple.buildHull(0);
+  auto* hull = new btConvexHullShape(&simple.getVertexPointer()->getX(), simple.numVertices());
+  hull->setMargin(0);
+  const btConvexShape* out = own(hull);
+  hulls_[{path, key.str()}] = out;
+  return out;
+}
+
+void BulletChecker::add_element(const Shape& g, const Eigen::Isometry3d& pose, int link, int frame,
+                                bool arm, double padding, const std::string& link_name) {
+  Element e;
+  e.link = link;
+  e.frame = frame;
+  e.local = to_bullet(pose * g.pose);
+  switch (g.kind) {
+    case Shape::Kind::box: {
+      auto* s = new btBoxShape(btVector3(static_cast<btScalar>(g.size.x() / 2),
+                                         static_cast<btScalar>(g.size.y() / 2),
+                                         static_cast<btScalar>(g.size.z() / 2)));
+      s->setMargin(0);
+      e.shape = own(s);
+      break;
+    }
+    case Shape::Kind::cylinder: {
+      auto* s = new btCylinderShapeZ(btVector3(static_cast<btScalar>(g.radius),
+                                               static_cast<btScalar>(g.radius),
+                                               static_cast<btScalar>(g.length / 2)));
+      s->setMargin(0);
+      e.shape = own(s);
+      break;
+    }
+    case Shape::Kind::sphere:
+      e.shape = own(new btSphereShape(static_cast<btScalar>(g.radius)));
+      break;
+    case Shape::Kind::mesh: e.shape = hull_of(g.mesh_path, g.mesh_scale, link_name); break;
+  }
+  e.inflate = e.shape->getMargin() + static_cast<btScalar>(arm ? padding : 0.0);
+  btTransform id;
+  id.setIdentity();
+  btVector3 lo, hi;
+  e.shape->getAabb(id, lo, hi);  // includes the margin
+  const btVector3 pad(e.inflate - e.shape->getMargin(), e.inflate - e.shape->getMargin(),
+                      e.inflate - e.shape->getMargin());
+  e.center = (lo + hi) * btScalar(0.5);
+  e.half = (hi - lo) * btScalar(0.5) + pad;
+  (arm ? arm_elems_ : static_elems_).push_back(e);
+}
+
+void BulletChecker::add_scene(const Scene& scene) {
+  for (const Shape& s : scene.shapes) {
+    if (s.kind != Shape::Kind::mesh) {
+      add_element(s, Eigen::Isometry3d::Identity(), -1, 0, false, 0, s.name);
+      continue;
+    }
+    // A scene mesh need not be convex (a shelf, a kitchen): every triangle is its own element.
+    const TriangleMesh mesh = read_mesh(s.mesh_path, s.mesh_scale, s.mesh_path);
+    for (const auto& t : mesh.triangles) {
+      btVector3 v[3];
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d p = s.pose * mesh.vertices[t[k]];
+        v[k] = btVector3(static_cast<btScalar>(p.x()), static_cast<btScalar>(p.y()),
+                         static_cast<btScalar>(p.z()));
+      }
+      if ((v[1] - v[0]).cross(v[2] - v[0]).length2() <= 0) continue;  // degenerate
+      auto* tri = new btTriangleShape(v[0], v[1], v[2]);
+      tri->setMargin(0);
+      Element e;
+      e.shape = own(tri);
+      e.local.setIdentity();
+      btVector3 lo, hi;
+      tri->getAabb(e.local, lo, hi);
+      e.center = (lo + hi) * btScalar(0.5);
+      e.half = (hi - lo) * btScalar(0.5);
+      static_elems_.push_back(e);
+    }
+  }
+}
+
+void BulletChecker::finish_elements() {
+  for (std::size_t i = 0; i < static_elems_.size(); ++i) {
+    btVector3 lo, hi;
+    world_aabb(static_elems_[i], static_elems_[i].local, lo, hi);
+    world_tree_.insert(btDbvtVolume::FromMM(lo, hi), reinterpret_cast<void*>(i));
+  }
+  world_tree_.optimizeTopDown();
+  frames_bt_.resize(arm_.dof() + 1);
+  arm_world_.resize(arm_elems_.size());
+  arm_lo_.resize(arm_elems_.size());
+  arm_hi_.resize(arm_elems_.size());
+  stack_.reserve(256);
+  motion_q_.resize(arm_.dof());
+}
+
+BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const CollisionSpec& spec)
+    : arm_(arm) {
+  if (!(spec.padding >= 0)) throw ModelError("padding", "must be 0 or more");
+  std::map<std::string, std::vector<Sphere>> spheres;
+  if (spec.robot_model == CollisionSpec::RobotModel::spheres)
+    spheres = read_spheres(spec.spheres_path, arm);
+  const std::vector<RobotLink>& links = arm.links();
+  std::vector<int> link_slot(links.size(), -1);
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const RobotLink& l = links[i];
+    std::vector<Shape> geometry;
+    if (spec.robot_model == CollisionSpec::RobotModel::meshes) {
+      geometry = l.collision;
+    } else if (spheres.count(l.name)) {
+      for (const Sphere& s : spheres.at(l.name)) {
+        Shape g;
+        g.kind = Shape::Kind::sphere;
+        g.radius = s.radius;
+        g.pose.translation() = s.center;
+        geometry.push_back(g);
+      }
+    }
+    if (geometry.empty()) continue;
+    const bool moving = l.frame > 0;
+    const int index = moving ? n_arm_++ : n_body_++;
+    (moving ? arm_names_ : body_names_).push_back(l.name);
+    if (moving) arm_parent_frame_.push_back(l.frame);
+    link_slot[i] = index;
+    for (const Shape& g : geometry)
+      add_element(g, l.pose, index, l.frame, moving, spec.padding, l.name);
+  }
+  add_scene(scene);
+  // The arm's elements in chain order, so the shoulder's come first.
+  std::stable_sort(arm_elems_.begin(), arm_elems_.end(),
+                   [](const Element& a, const Element& b) { return a.frame < b.frame; });
+  finish_elements();
+
+  if (spec.disabled_pairs.empty()) {
+    // Adjacent links (the nearest ancestor that has geometry, as MoveIt does) are never checked.
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      if (link_slot[i] < 0) continue;
+      int up = links[i].parent;
+      while (up >= 0 && link_slot[up] < 0) up = links[up].parent;
+      if (up >= 0 && (links[i].frame > 0 || links[up].frame > 0))
+        disable(links[i].name, links[up].name);
+    }
+    compute_disabled_pairs(spec.sampling_seed);
+  } else {
+    for (const auto& [a, b] : spec.disabled_pairs) {
+      for (const std::string& name : {a, b}) {
+        bool known = false;
+        for (const RobotLink& l : links) known = known || l.name == name;
+        if (!known) throw ModelError("disabled_pairs", "no link '" + name + "' in the URDF");
+      }
+      disable(a, b);
+    }
+    build_pair_tables();
+  }
+}
+
+void BulletChecker::disable(const std::string& a, const std::string& b) {
+  disabled_.insert(a < b ? std::make_pair(a, b) : std::make_pair(b, a));
+}
+
+void BulletChecker::build_pair_tables() {
+  pair_enabled_.assign(static_cast<std::size_t>(n_arm_) * (n_arm_ + n_body_), 1);
+  auto off = [&](const std::string& a, const std::string& b) {
+    return disabled_.count(a < b ? std::make_pair(a, b) : std::make_pair(b, a)) > 0;
+  };
+  for (int i = 0; i < n_arm_; ++i) {
+    for (int j = 0; j < n_arm_; ++j)
+      pair_enabled_[pair_slot(i, true, j)] = i != j &&
+                                             arm_parent_frame_[i] != arm_parent_frame_[j] &&
+                                             !off(arm_names_[i], arm_names_[j]);
+    for (int j = 0; j < n_body_; ++j)
+      pair_enabled_[pair_slot(i, false, j)] = !off(arm_names_[i], body_names_[j]);
+  }
+  self_pairs_.clear();
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a)
+    for (std::size_t b = a + 1; b < arm_elems_.size(); ++b)
+      if (pair_enabled_[pair_slot(arm_elems_[a].link, true, arm_elems_[b].link)])
+        self_pairs_.emplace_back(static_cast<int>(a), static_cast<int>(b));
+}
+
+void BulletChecker::compute_disabled_pairs(std::uint64_t seed) {
+  // Links on one rigid body never move against each other: nothing to learn from checking them.
+  for (int i = 0; i < n_arm_; ++i)
+    for (int j = i + 1; j < n_arm_; ++j)
+      if (arm_parent_frame_[i] == arm_parent_frame_[j]) disable(arm_names_[i], arm_names_[j]);
+  build_pair_tables();
+  const std::size_t slots = pair_enabled_.size();
+  std::vector<char> hits(slots);
+  // In collision at the default configuration (0, or the nearest limit).
+  std::vector<double> q(arm_.dof(), 0.0);
+  arm_.project(q.data());
+  colliding_pairs(q.data(), hits);
+  std::vector<int> count(slots, 0);
+  for (std::size_t s = 0; s < slots; ++s) count[s] = hits[s] ? kPairSamples : 0;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int n = 0; n < kPairSamples; ++n) {
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const JointInfo& j = arm_.joints()[i];
+      q[i] = j.lower + unit(rng) * (j.upper - j.lower);
+    }
+    colliding_pairs(q.data(), hits);
+    for (std::size_t s = 0; s < slots; ++s) count[s] += hits[s];
+  }
+  for (int i = 0; i < n_arm_; ++i) {
+    for (int j = 0; j < n_arm_ + n_body_; ++j) {
+      const bool other_arm = j < n_arm_;
+      const int slot = pair_slot(i, other_arm, other_arm ? j : j - n_arm_);
+      if (pair_enabled_[slot] && count[slot] >= kAlwaysFraction * kPairSamples)
+        disable(arm_names_[i], other_arm ? arm_names_[j] : body_names_[j - n_arm_]);
+    }
+  }
+  build_pair_tables();
+}
+
+void BulletChecker::colliding_pairs(const double* q, std::vector<char>& hits) {
+  std::fill(hits.begin(), hits.end(), 0);
+  place(q);
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
+    const Element& e = arm_elems_[a];
+    for (const Element& s : static_elems_) {
+      if (s.link < 0) continue;  // the scene is not part of the robot's own pairs
+      const int slot = pair_slot(e.link, false, s.link);
+      if (!pair_enabled_[slot] || hits[slot]) continue;
+      btVector3 lo, hi;
+      world_aabb(s, s.local, lo, hi);
+      if (overlap(arm_lo_[a], arm_hi_[a], lo, hi) && boxes_overlap(e, arm_world_[a], s, s.local) &&
+          penetrates(e, arm_world_[a], s, s.local))
+        hits[slot] = 1;
+    }
+    for (std::size_t b = a + 1; b < arm_elems_.size(); ++b) {
+      const int slot = pair_slot(e.link, true, arm_elems_[b].link);
+      if (!pair_enabled_[slot] || hits[slot]) continue;
+      if (overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b]) &&
+          boxes_overlap(e, arm_world_[a], arm_elems_[b], arm_world_[b]) &&
+          penetrates(e, arm_world_[a], arm_elems_[b], arm_world_[b])) {
+        hits[slot] = 1;
+        hits[pair_slot(arm_elems_[b].link, true, e.link)] = 1;
+      }
+    }
+  }
+}
+
+void BulletChecker::place(const double* q) {
+  Eigen::Isometry3d f[kMaxDof + 1];
+  arm_.frames(q, f);
+  for (std::size_t k = 0; k <= arm_.dof(); ++k) frames_bt_[k] = to_bullet(f[k]);
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
+    arm_world_[a] = frames_bt_[arm_elems_[a].frame] * arm_elems_[a].local;
+    world_aabb(arm_elems_[a], arm_world_[a], arm_lo_[a], arm_hi_[a]);
+  }
+}
+
+bool BulletChecker::arm_hits_world(std::size_t a) {
+  const Element& e = arm_elems_[a];
+  if (!world_tree_.m_root) return false;
+  const btDbvtVolume volume = btDbvtVolume::FromMM(arm_lo_[a], arm_hi_[a]);
+  stack_.clear();
+  stack_.push_back(world_tree_.m_root);
+  while (!stack_.empty()) {
+    const btDbvtNode* node = stack_.back();
+    stack_.pop_back();
+    if (!Intersect(node->volume, volume)) continue;
+    if (node->isinternal()) {
+      stack_.push_back(node->childs[0]);
+      stack_.push_back(node->childs[1]);
+      continue;
+    }
+    const Element& s = static_elems_[reinterpret_cast<std::size_t>(node->data)];
+    if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
+    if (boxes_overlap(e, arm_world_[a], s, s.local) && penetrates(e, arm_world_[a], s, s.local))
+      return true;
+  }
+  return false;
+}
+
+bool BulletChecker::state_free(const double* q) {
+  ++checks_;
+  if (!arm_.within_limits(q)) return false;
+  place(q);
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a)
+    if (arm_hits_world(a)) return false;
+  for (const auto& [a, b] : self_pairs_)
+    if (overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b]) &&
+        boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
+        penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]))
+      return false;
+  return true;
+}
+
+bool BulletChecker::motion_free(const double* a, const double* b, double max_step) {
+  if (!(max_step > 0)) throw ModelError("max_step", "must be positive");
+  const std::size_t n = arm_.dof();
+  double longest = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = arm_.joints()[i].wraps ? wrap(b[i] - a[i]) : b[i] - a[i];
+    longest = std::max(longest, std::abs(d));
+  }
+  const long steps = std::max(1L, static_cast<long>(std::ceil(longest / max_step)));
+  if (!state_free(a) || !state_free(b)) return false;
+  for (long s = 1; s < steps; ++s) {
+    const double t = static_cast<double>(s) / static_cast<double>(steps);
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool wraps = arm_.joints()[i].wraps;
+      const double d = wraps ? wrap(b[i] - a[i]) : b[i] - a[i];
+      motion_q_[i] = wraps ? wrap(a[i] + t * d) : a[i] + t * d;
+    }
+    if (!state_free(motion_q_.data())) return false;
+  }
+  return true;
+}
+
+std::vector<std::pair<std::string, std::string>> BulletChecker::disabled_pairs() const {
+  return {disabled_.begin(), disabled_.end()};
+}
+
+}  // namespace
+
+std::unique_ptr<CollisionChecker> CollisionChecker::create(const ArmModel& arm, const Scene& scene,
+                                                           const CollisionSpec& spec) {
+  const auto* urdf_arm = dynamic_cast<const UrdfArm*>(&arm);
+  if (!urdf_arm) throw ModelError("robot", "the collision checker needs an ArmModel::load model");
+  if (!scene.frame.empty() && scene.frame != urdf_arm->spec().base_link)
+    throw ModelError(scene.frame_where.empty() ? scene.name : scene.frame_where,
+                     "key 'frame': the scene is in '" + scene.frame +
+                         "', the robot's base frame is '" + urdf_arm->spec().base_link + "'");
+  return std::make_unique<BulletChecker>(*urdf_arm, scene, spec);
+}
+
+}  // namespace mra::pr2arm
