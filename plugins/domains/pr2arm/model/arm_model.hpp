@@ -51,11 +51,12 @@ struct JointInfo {
 
 // The default PR2 under the shared data folder `data_dir` (…/shared/data): urdf/robot.xml,
 // `package://moveit_resources_pr2_description/` -> <data_dir>/pr2/pr2_description, and the
-// fixed joints of pr2_tucked_fixed_joints().
+// fixed joints of pr2_default_fixed_joints().
 RobotSpec pr2_default_spec(const std::string& data_dir);
-// torso_lift_joint 0 (all the way down), head straight ahead, the left arm in the PR2's standard
-// tucked pose; every other non-chain joint (grippers, casters) at 0.
-std::map<std::string, double> pr2_tucked_fixed_joints();
+// torso_lift_joint 0 (all the way down), head straight ahead, the left arm folded at its side
+// (pr2_tuck_arms' untucked pose: 0.4, 1.0, 0, -2.05, 0, -0.1, 0); every other non-chain joint
+// (grippers, casters) at 0.
+std::map<std::string, double> pr2_default_fixed_joints();
 
 class ArmModel {
  public:
@@ -145,6 +146,9 @@ class CollisionChecker {
   virtual std::vector<std::pair<std::string, std::string>> disabled_pairs() const = 0;
   // Full-state checks done so far (for the per-trial count).
   virtual std::uint64_t state_checks() const = 0;
+  // Every checked pair in collision at q, for diagnostics (slow: no early exit): (arm link,
+  // other link) or (arm link, "scene:OBJECT"). Joint limits are not looked at.
+  virtual std::vector<std::pair<std::string, std::string>> contacts(const double* q) = 0;
 };
 
 }  // namespace mra::pr2arm

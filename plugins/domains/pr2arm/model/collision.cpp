@@ -59,6 +59,7 @@ struct Element {
   btScalar inflate = 0;
   btVector3 center, half;  // AABB of the inflated element in its own frame
   int link = -1;           // arm elements: arm link; static: body link, -1 for the scene
+  int object = -1;         // scene elements: index of the scene object
   int frame = 0;
 };
 
@@ -177,6 +178,7 @@ class BulletChecker : public CollisionChecker {
   bool motion_free(const double* a, const double* b, double max_step) override;
   std::vector<std::pair<std::string, std::string>> disabled_pairs() const override;
   std::uint64_t state_checks() const override { return checks_; }
+  std::vector<std::pair<std::string, std::string>> contacts(const double* q) override;
 
  private:
   // A link that has collision elements: arm links move, body links are static.
@@ -195,6 +197,7 @@ class BulletChecker : public CollisionChecker {
   void add_element(const Shape& g, const Eigen::Isometry3d& pose, int link, int frame, bool arm,
                    double padding, const std::string& link_name);
   void add_scene(const Scene& scene);
+  void add_triangles(const Shape& s, int object, int link, const std::string& owner);
   void finish_elements();
   void place(const double* q);
   bool arm_hits_world(std::size_t e);
@@ -209,6 +212,7 @@ class BulletChecker : public CollisionChecker {
   void build_pair_tables();
 
   const UrdfArm& arm_;
+  std::vector<std::string> object_names_;
   std::vector<std::unique_ptr<btConvexShape>> shapes_;
   std::map<std::pair<std::string, std::string>, const btConvexShape*> hulls_;
   std::vector<std::string> arm_names_, body_names_;
@@ -297,31 +301,45 @@ void BulletChecker::add_element(const Shape& g, const Eigen::Isometry3d& pose, i
 
 void BulletChecker::add_scene(const Scene& scene) {
   for (const Shape& s : scene.shapes) {
+    const int object = static_cast<int>(object_names_.size());
+    object_names_.push_back(s.name);
     if (s.kind != Shape::Kind::mesh) {
       add_element(s, Eigen::Isometry3d::Identity(), -1, 0, false, 0, s.name);
-      continue;
+      static_elems_.back().object = object;
+    } else {
+      // A scene mesh need not be convex (a shelf, a kitchen): every triangle is an element.
+      add_triangles(s, object, -1, s.name);
     }
-    // A scene mesh need not be convex (a shelf, a kitchen): every triangle is its own element.
-    const TriangleMesh mesh = read_mesh(s.mesh_path, s.mesh_scale, s.mesh_path);
-    for (const auto& t : mesh.triangles) {
-      btVector3 v[3];
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3d p = s.pose * mesh.vertices[t[k]];
-        v[k] = btVector3(static_cast<btScalar>(p.x()), static_cast<btScalar>(p.y()),
-                         static_cast<btScalar>(p.z()));
-      }
-      if ((v[1] - v[0]).cross(v[2] - v[0]).length2() <= 0) continue;  // degenerate
-      auto* tri = new btTriangleShape(v[0], v[1], v[2]);
-      tri->setMargin(0);
-      Element e;
-      e.shape = own(tri);
-      e.local.setIdentity();
-      btVector3 lo, hi;
-      tri->getAabb(e.local, lo, hi);
-      e.center = (lo + hi) * btScalar(0.5);
-      e.half = (hi - lo) * btScalar(0.5);
-      static_elems_.push_back(e);
+  }
+}
+
+void BulletChecker::add_triangles(const Shape& s, int object, int link, const std::string& owner) {
+  TriangleMesh mesh;
+  try {
+    mesh = read_mesh(s.mesh_path, s.mesh_scale, s.mesh_path);
+  } catch (const ModelError& e) {
+    throw ModelError(e.where(), (link >= 0 ? "link '" : "object '") + owner + "': " + e.what());
+  }
+  for (const auto& t : mesh.triangles) {
+    btVector3 v[3];
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d p = s.pose * mesh.vertices[t[k]];
+      v[k] = btVector3(static_cast<btScalar>(p.x()), static_cast<btScalar>(p.y()),
+                       static_cast<btScalar>(p.z()));
     }
+    if ((v[1] - v[0]).cross(v[2] - v[0]).length2() <= 0) continue;  // degenerate
+    auto* tri = new btTriangleShape(v[0], v[1], v[2]);
+    tri->setMargin(0);
+    Element e;
+    e.object = object;
+    e.link = link;
+    e.shape = own(tri);
+    e.local.setIdentity();
+    btVector3 lo, hi;
+    tri->getAabb(e.local, lo, hi);
+    e.center = (lo + hi) * btScalar(0.5);
+    e.half = (hi - lo) * btScalar(0.5);
+    static_elems_.push_back(e);
   }
 }
 
@@ -554,6 +572,25 @@ bool BulletChecker::motion_free(const double* a, const double* b, double max_ste
     if (!state_free(motion_q_.data())) return false;
   }
   return true;
+}
+
+std::vector<std::pair<std::string, std::string>> BulletChecker::contacts(const double* q) {
+  std::set<std::pair<std::string, std::string>> out;
+  place(q);
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
+    const Element& e = arm_elems_[a];
+    for (const Element& s : static_elems_) {
+      if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
+      if (penetrates(e, arm_world_[a], s, s.local))
+        out.emplace(arm_names_[e.link],
+                    s.link >= 0 ? body_names_[s.link] : "scene:" + object_names_[s.object]);
+    }
+    for (std::size_t b = a + 1; b < arm_elems_.size(); ++b)
+      if (pair_enabled_[pair_slot(e.link, true, arm_elems_[b].link)] &&
+          penetrates(e, arm_world_[a], arm_elems_[b], arm_world_[b]))
+        out.emplace(arm_names_[e.link], arm_names_[arm_elems_[b].link]);
+  }
+  return {out.begin(), out.end()};
 }
 
 std::vector<std::pair<std::string, std::string>> BulletChecker::disabled_pairs() const {

@@ -444,23 +444,20 @@ RobotSpec pr2_default_spec(const std::string& data_dir) {
   const std::string description = data_dir + "/pr2/pr2_description";
   spec.urdf_path = description + "/urdf/robot.xml";
   spec.packages["moveit_resources_pr2_description"] = description;
-  spec.fixed_joints = pr2_tucked_fixed_joints();
+  spec.fixed_joints = pr2_default_fixed_joints();
   return spec;
 }
 
-std::map<std::string, double> pr2_tucked_fixed_joints() {
-  // The left arm in the PR2's standard tucked pose (pr2_tuck_arms_action), torso all the way
-  // down, head straight ahead: the body the right arm plans around.
-  return {{"torso_lift_joint", 0.0},
-          {"head_pan_joint", 0.0},
-          {"head_tilt_joint", 0.0},
-          {"l_shoulder_pan_joint", 0.06024},
-          {"l_shoulder_lift_joint", 1.248526},
-          {"l_upper_arm_roll_joint", 1.789070},
-          {"l_elbow_flex_joint", -1.683386},
-          {"l_forearm_roll_joint", -1.7343417},
-          {"l_wrist_flex_joint", -0.0962141},
-          {"l_wrist_roll_joint", -0.0864407}};
+std::map<std::string, double> pr2_default_fixed_joints() {
+  // The left arm in pr2_tuck_arms' "untucked" pose, folded at its own side. Not the full tuck:
+  // there the left forearm crosses in front of the right shoulder, inside the convex hull of
+  // r_shoulder_pan_link, and 88 % of random right-arm configurations collide with the body
+  // (49 % with the sphere model); folded at the side, both models agree at about 50 %.
+  return {{"torso_lift_joint", 0.0},      {"head_pan_joint", 0.0},
+          {"head_tilt_joint", 0.0},       {"l_shoulder_pan_joint", 0.4},
+          {"l_shoulder_lift_joint", 1.0}, {"l_upper_arm_roll_joint", 0.0},
+          {"l_elbow_flex_joint", -2.05},  {"l_forearm_roll_joint", 0.0},
+          {"l_wrist_flex_joint", -0.1},   {"l_wrist_roll_joint", 0.0}};
 }
 
 }  // namespace mra::pr2arm

@@ -1,0 +1,256 @@
+// Collision checking of the PR2 arm with both robot models: the shelf fixture, self-collision,
+// agreement of meshes and spheres on clear cases, motion checks, disabled pairs, bad input.
+#include <catch2/catch.hpp>
+
+#include <arm_model.hpp>
+#include <support/shared_data.hpp>
+#include <support/temp_dir.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+using namespace mra::pr2arm;
+
+namespace {
+
+const std::string kFixtures = MRA_PR2ARM_FIXTURES;
+
+bool have_pr2() {
+  if (std::filesystem::exists(mra::test::shared_data_file("pr2/pr2_description/urdf", "robot.xml")))
+    return true;
+  WARN("skipped: no PR2 description under " << mra::test::shared_data_dir());
+  return false;
+}
+
+CollisionSpec model_spec(CollisionSpec::RobotModel model) {
+  CollisionSpec spec;
+  spec.robot_model = model;
+  spec.spheres_path =
+      mra::test::shared_data_file("pr2/sbpl_collision_models", "smpl_collision_model_pr2.yaml");
+  return spec;
+}
+
+const CollisionSpec::RobotModel kModels[] = {CollisionSpec::RobotModel::meshes,
+                                             CollisionSpec::RobotModel::spheres};
+const char* name_of(CollisionSpec::RobotModel m) {
+  return m == CollisionSpec::RobotModel::meshes ? "meshes" : "spheres";
+}
+
+Shape box(const std::string& name, const Eigen::Vector3d& center, double side) {
+  Shape s;
+  s.name = name;
+  s.kind = Shape::Kind::box;
+  s.size = Eigen::Vector3d::Constant(side);
+  s.pose.translation() = center;
+  return s;
+}
+
+// The arm straight ahead, level with board_mid's top: the gripper rests in the board.
+const std::vector<double> kIntoBoard = {-0.3, 0, 0, -0.15, 0, -0.1, 0};
+// Raised 0.1 rad: the gripper between board_mid and board_high.
+const std::vector<double> kBetweenBoards = {-0.3, -0.1, 0, -0.15, 0, -0.1, 0};
+// Elbow and wrist folded all the way: the gripper on the upper arm.
+const std::vector<double> kFolded = {-0.5, 0, 0, -2.12, 0, -2.0, 0};
+// Arm straight out to the right side.
+const std::vector<double> kSide = {-1.5, -0.1, 0, -0.15, 0, -0.1, 0};
+
+}  // namespace
+
+TEST_CASE("collision: the shelf fixture, into a board and between boards", "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const Scene shelf = load_scene(kFixtures + "/shelf.yaml", "base_footprint");
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    auto empty = CollisionChecker::create(*arm, Scene{}, model_spec(model));
+    auto checker = CollisionChecker::create(*arm, shelf, model_spec(model));
+    CHECK(empty->state_free(kIntoBoard.data()));
+    CHECK_FALSE(checker->state_free(kIntoBoard.data()));
+    bool board = false;
+    for (const auto& [a, b] : checker->contacts(kIntoBoard.data()))
+      board = board || b == "scene:board_mid";
+    CHECK(board);
+    CHECK(checker->state_free(kBetweenBoards.data()));
+    CHECK(checker->state_free(kSide.data()));
+    CHECK(checker->state_checks() == 3);
+  }
+}
+
+TEST_CASE("collision: self-collision of a folded arm", "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    auto checker = CollisionChecker::create(*arm, Scene{}, model_spec(model));
+    CHECK_FALSE(checker->state_free(kFolded.data()));
+    const auto contacts = checker->contacts(kFolded.data());
+    REQUIRE_FALSE(contacts.empty());
+    for (const auto& [a, b] : contacts) {
+      INFO(a << " - " << b);
+      CHECK(a.rfind("r_", 0) == 0);
+      CHECK(b.rfind("r_", 0) == 0);  // arm against arm, not body or scene
+    }
+  }
+}
+
+TEST_CASE("collision: outside the joint limits is never free", "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  auto checker = CollisionChecker::create(*arm, Scene{}, model_spec(kModels[1]));
+  std::vector<double> q = kSide;
+  REQUIRE(checker->state_free(q.data()));
+  q[3] = 0.1;  // elbow past its soft limit
+  CHECK_FALSE(checker->state_free(q.data()));
+  q = kSide;
+  q[4] = 9.0;  // a wrapping joint has no limit
+  CHECK(checker->state_free(q.data()));
+}
+
+TEST_CASE("collision: meshes and spheres agree on clear cases", "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  auto mesh_self = CollisionChecker::create(*arm, Scene{}, model_spec(kModels[0]));
+  auto sphere_self = CollisionChecker::create(*arm, Scene{}, model_spec(kModels[1]));
+  std::mt19937_64 rng(5);
+  int compared = 0;
+  for (int n = 0; n < 400 && compared < 40; ++n) {
+    std::vector<double> q;
+    for (const JointInfo& j : arm->joints())
+      q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+    if (!mesh_self->state_free(q.data()) || !sphere_self->state_free(q.data())) continue;
+    ++compared;
+    const Eigen::Vector3d wrist = arm->tip_pose(q.data()).translation();
+    Scene far, deep;
+    far.shapes = {box("far", Eigen::Vector3d(3, 3, 0.5), 0.5)};
+    deep.shapes = {box("around_wrist", wrist, 0.5)};
+    for (auto model : kModels) {
+      INFO(name_of(model) << " config " << n);
+      // The pairs sampled once, so 160 checkers cost no sampling.
+      CollisionSpec spec = model_spec(model);
+      spec.disabled_pairs = (model == kModels[0] ? mesh_self : sphere_self)->disabled_pairs();
+      CHECK(CollisionChecker::create(*arm, far, spec)->state_free(q.data()));
+      CHECK_FALSE(CollisionChecker::create(*arm, deep, spec)->state_free(q.data()));
+    }
+  }
+  CHECK(compared == 40);
+}
+
+TEST_CASE("collision: motion_free catches an obstacle between two free ends", "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const std::vector<double> a = kSide, b = kBetweenBoards;
+  std::vector<double> mid = a;
+  for (std::size_t i = 0; i < mid.size(); ++i) mid[i] = (a[i] + b[i]) / 2;
+  Scene post;
+  post.shapes = {box("post", arm->tip_pose(mid.data()).translation(), 0.1)};
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    auto checker = CollisionChecker::create(*arm, post, model_spec(model));
+    REQUIRE(checker->state_free(a.data()));
+    REQUIRE(checker->state_free(b.data()));
+    CHECK_FALSE(checker->state_free(mid.data()));
+    CHECK_FALSE(checker->motion_free(a.data(), b.data(), 0.02));
+    auto clear = CollisionChecker::create(*arm, Scene{}, model_spec(model));
+    // 1.2 rad of shoulder pan at 0.02 rad a step: 60 steps, 61 states with both ends.
+    CHECK(clear->motion_free(a.data(), b.data(), 0.02));
+    CHECK(clear->state_checks() == 61);
+  }
+  SECTION("a wrapping joint moves the short way round") {
+    auto checker = CollisionChecker::create(*arm, Scene{}, model_spec(kModels[1]));
+    std::vector<double> from = kSide, to = kSide;
+    from[4] = 3.0;
+    to[4] = -3.0;  // 0.283 rad apart across +-pi, not 6 rad
+    CHECK(checker->motion_free(from.data(), to.data(), 0.1));
+    CHECK(checker->state_checks() == 4);  // ceil(0.283 / 0.1) = 3 steps, 4 states
+  }
+}
+
+TEST_CASE("collision: disabled pairs are sampled, deterministic, and can be given back",
+          "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const Scene shelf = load_scene(kFixtures + "/shelf.yaml");
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    auto checker = CollisionChecker::create(*arm, shelf, model_spec(model));
+    const auto pairs = checker->disabled_pairs();
+    CHECK(pairs == CollisionChecker::create(*arm, shelf, model_spec(model))->disabled_pairs());
+    // Adjacent: the shoulder pan link and the torso it is mounted on.
+    CHECK(std::find(pairs.begin(), pairs.end(),
+                    std::make_pair(std::string("r_shoulder_pan_link"),
+                                   std::string("torso_lift_link"))) != pairs.end());
+    // Far apart links are checked.
+    CHECK(std::find(pairs.begin(), pairs.end(),
+                    std::make_pair(std::string("base_link"), std::string("r_wrist_roll_link"))) ==
+          pairs.end());
+    CollisionSpec given = model_spec(model);
+    given.disabled_pairs = pairs;
+    auto cached = CollisionChecker::create(*arm, shelf, given);
+    CHECK(cached->disabled_pairs() == pairs);
+    std::mt19937_64 rng(9);
+    for (int n = 0; n < 200; ++n) {
+      std::vector<double> q;
+      for (const JointInfo& j : arm->joints())
+        q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+      REQUIRE(cached->state_free(q.data()) == checker->state_free(q.data()));
+    }
+  }
+}
+
+TEST_CASE("collision: bad input is a ModelError naming the file or key", "[pr2arm_model]") {
+  mra::test::TempDir dir("pr2arm_collision_");
+  SECTION("unreadable mesh") {
+    dir.write("garbage.stl", "this is not a mesh");
+    RobotSpec spec;
+    spec.base_link = "base";
+    spec.chain_root = "base";
+    spec.tip_link = "arm";
+    spec.urdf_path =
+        dir.write("r.urdf",
+                  "<robot name='r'><link name='base'/><link name='arm'><collision><geometry>"
+                  "<mesh filename='garbage.stl'/></geometry></collision></link>"
+                  "<joint name='j' type='continuous'><parent link='base'/><child link='arm'/>"
+                  "<axis xyz='0 0 1'/></joint></robot>");
+    auto arm = ArmModel::load(spec);
+    try {
+      CollisionChecker::create(*arm, Scene{}, CollisionSpec{});
+      FAIL("no error");
+    } catch (const ModelError& e) {
+      CHECK(e.where() == dir.file("garbage.stl"));
+      CHECK_THAT(e.what(), Catch::Contains("link 'arm'") && Catch::Contains("cannot read mesh"));
+    }
+  }
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  SECTION("scene in another frame") {
+    const std::string path = dir.write("s.yaml", "name: s\nframe: odom_combined\nobjects: []\n");
+    try {
+      CollisionChecker::create(*arm, load_scene(path), CollisionSpec{});
+      FAIL("no error");
+    } catch (const ModelError& e) {
+      CHECK(e.where() == path + ":2");
+    }
+  }
+  SECTION("missing sphere model") {
+    CollisionSpec spec = model_spec(kModels[1]);
+    spec.spheres_path = dir.file("none.yaml");
+    try {
+      CollisionChecker::create(*arm, Scene{}, spec);
+      FAIL("no error");
+    } catch (const ModelError& e) {
+      CHECK(e.where() == spec.spheres_path);
+    }
+  }
+  SECTION("unknown link in disabled_pairs") {
+    CollisionSpec spec;
+    spec.disabled_pairs = {{"r_shoulder_pan_link", "no_such_link"}};
+    try {
+      CollisionChecker::create(*arm, Scene{}, spec);
+      FAIL("no error");
+    } catch (const ModelError& e) {
+      CHECK(e.where() == "disabled_pairs");
+      CHECK_THAT(e.what(), Catch::Contains("no_such_link"));
+    }
+  }
+}
