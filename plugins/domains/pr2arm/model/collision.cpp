@@ -63,7 +63,9 @@ struct Element {
   int frame = 0;
 };
 
-bool penetrates(const Element& a, const btTransform& ta, const Element& b, const btTransform& tb) {
+// What Bullet's GJK distance says: the cores closer than the two inflations.
+bool penetrates_by_distance(const Element& a, const btTransform& ta, const Element& b,
+                            const btTransform& tb) {
   btGjkEpaSolver2::sResults r;
   const btVector3 guess = tb.getOrigin() - ta.getOrigin();
   if (btGjkEpaSolver2::Distance(a.shape, ta, b.shape, tb, guess, r))
@@ -72,6 +74,97 @@ bool penetrates(const Element& a, const btTransform& ta, const Element& b, const
   // GJK failed, which happens when the cores just touch: EPA decides.
   return btGjkEpaSolver2::Penetration(a.shape, ta, b.shape, tb, guess, r, false) &&
          r.distance < a.inflate + b.inflate;
+}
+
+// Support point of the inflated element in world direction d (not zero), from Bullet's support
+// mapping of its core.
+inline btVector3 support(const Element& e, const btTransform& t, const btVector3& d) {
+  btVector3 p = t(e.shape->localGetSupportVertexWithoutMarginNonVirtual(d * t.getBasis()));
+  if (e.inflate > 0) p += d * (e.inflate / d.length());
+  return p;
+}
+
+enum class Gjk { separated, intersecting, unsure };
+
+// The simplex step of a boolean GJK: reduces `s` (newest point last) to the feature nearest the
+// origin and sets the next search direction. Face normals are oriented by the opposite vertex,
+// so no winding bookkeeping is needed.
+Gjk reduce(btVector3* s, int& n, btVector3& d) {
+  constexpr btScalar kTiny = btScalar(1e-14);
+  for (;;) {
+    const btVector3 a = s[n - 1], ao = -a;
+    if (n == 2) {
+      const btVector3 ab = s[0] - a;
+      if (ab.dot(ao) > 0) {
+        d = ab.cross(ao).cross(ab);
+        if (d.length2() < kTiny) return Gjk::unsure;  // origin on the segment
+      } else {
+        s[0] = a;
+        n = 1;
+        d = ao;
+      }
+      return Gjk::separated;  // "keep searching"
+    }
+    if (n == 3) {
+      const btVector3 b = s[1], c = s[0];
+      const btVector3 ab = b - a, ac = c - a, normal = ab.cross(ac);
+      if (ab.cross(normal).dot(ao) > 0) {
+        s[0] = b;
+        s[1] = a;
+        n = 2;
+        continue;
+      }
+      if (normal.cross(ac).dot(ao) > 0) {
+        s[0] = c;
+        s[1] = a;
+        n = 2;
+        continue;
+      }
+      const btScalar side = normal.dot(ao);
+      if (std::abs(side) < kTiny) return Gjk::unsure;  // origin in the triangle
+      d = side > 0 ? normal : -normal;
+      return Gjk::separated;
+    }
+    // Tetrahedron: the faces through the newest point, each against its opposite vertex.
+    const btVector3 b = s[2], c = s[1], dd = s[0];
+    const btVector3 faces[3][3] = {{b, c, dd}, {c, dd, b}, {dd, b, c}};
+    bool outside = false;
+    for (const auto& f : faces) {
+      btVector3 normal = (f[0] - a).cross(f[1] - a);
+      if (normal.dot(f[2] - a) > 0) normal = -normal;
+      if (normal.dot(ao) > 0) {
+        s[0] = f[1];
+        s[1] = f[0];
+        s[2] = a;
+        n = 3;
+        outside = true;
+        break;
+      }
+    }
+    if (!outside) return Gjk::intersecting;
+  }
+}
+
+// Boolean GJK on the inflated elements. Its "separated" is a certificate (a support point w with
+// w.d < 0: the whole Minkowski difference lies on one side of a plane through the origin), found
+// after a few support calls, which is what makes a free state cheap. Its "intersecting" (in float,
+// a flat tetrahedron can seem to enclose the origin) and every undecided case go to Bullet's GJK
+// distance, which alone decides a collision.
+bool penetrates(const Element& a, const btTransform& ta, const Element& b, const btTransform& tb) {
+  btVector3 d = tb(b.center) - ta(a.center);
+  if (d.length2() < btScalar(1e-12)) d = btVector3(1, 0, 0);
+  btVector3 s[4];
+  int n = 0;
+  s[n++] = support(a, ta, d) - support(b, tb, -d);
+  d = -s[0];
+  for (int iteration = 0; iteration < 48; ++iteration) {
+    if (d.length2() < btScalar(1e-14)) break;  // the origin is a support point: touching
+    const btVector3 w = support(a, ta, d) - support(b, tb, -d);
+    if (w.dot(d) < 0) return false;  // a plane through the origin separates
+    s[n++] = w;
+    if (reduce(s, n, d) != Gjk::separated) break;
+  }
+  return penetrates_by_distance(a, ta, b, tb);
 }
 
 void world_aabb(const Element& e, const btTransform& t, btVector3& lo, btVector3& hi) {
@@ -581,13 +674,13 @@ std::vector<std::pair<std::string, std::string>> BulletChecker::contacts(const d
     const Element& e = arm_elems_[a];
     for (const Element& s : static_elems_) {
       if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
-      if (penetrates(e, arm_world_[a], s, s.local))
+      if (penetrates_by_distance(e, arm_world_[a], s, s.local))
         out.emplace(arm_names_[e.link],
                     s.link >= 0 ? body_names_[s.link] : "scene:" + object_names_[s.object]);
     }
     for (std::size_t b = a + 1; b < arm_elems_.size(); ++b)
       if (pair_enabled_[pair_slot(e.link, true, arm_elems_[b].link)] &&
-          penetrates(e, arm_world_[a], arm_elems_[b], arm_world_[b]))
+          penetrates_by_distance(e, arm_world_[a], arm_elems_[b], arm_world_[b]))
         out.emplace(arm_names_[e.link], arm_names_[arm_elems_[b].link]);
   }
   return {out.begin(), out.end()};
