@@ -16,3 +16,10 @@ target_compile_definitions(bench_speed PRIVATE
   MRA_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:round_robin>"
   MRA_PASSING_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:passing_round_robin>")
 add_dependencies(bench_speed grid2d round_robin passing_round_robin)
+
+# The pr2arm robot model (issue 9): FK and state checks. Run: build/bin/bench_pr2arm_model
+add_executable(bench_pr2arm_model bench_pr2arm_model.cpp)
+target_link_libraries(bench_pr2arm_model PRIVATE mra_pr2arm_model)
+target_compile_definitions(bench_pr2arm_model PRIVATE
+  MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
+  MRA_PR2ARM_FIXTURES="${CMAKE_SOURCE_DIR}/tests/pr2arm_model/fixtures")

@@ -1,0 +1,104 @@
+// The pr2arm robot model's speed: forward kinematics, and full-arm state checks with the mesh
+// and the sphere robot models on the shelf fixture, free and colliding configurations apart.
+// Prints a table; not a test. Run: build/bin/bench_pr2arm_model [samples]
+#include <arm_model.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace mra::pr2arm;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Stats {
+  double median = 0, p95 = 0;
+  std::size_t n = 0;
+};
+
+Stats stats(std::vector<double> v) {
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.median = v[v.size() / 2];
+  s.p95 = v[std::min(v.size() - 1, v.size() * 95 / 100)];
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int samples = argc > 1 ? std::atoi(argv[1]) : 20000;
+  const std::string data = MRA_SHARED_DATA_DIR;
+  if (!std::filesystem::exists(data + "/pr2/pr2_description/urdf/robot.xml")) {
+    std::printf("no PR2 description under %s\n", data.c_str());
+    return 1;
+  }
+  auto arm = ArmModel::load(pr2_default_spec(data));
+  const Scene shelf = load_scene(std::string(MRA_PR2ARM_FIXTURES) + "/shelf.yaml");
+  std::mt19937_64 rng(42);
+  std::vector<std::vector<double>> configs(samples);
+  for (auto& q : configs)
+    for (const JointInfo& j : arm->joints())
+      q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+
+  // FK: batches of 32 calls, since one call is near the clock's resolution.
+  std::vector<double> fk_ns;
+  double sink = 0;
+  for (int round = 0; round < 5; ++round)
+    for (std::size_t i = 0; i + 32 <= configs.size(); i += 32) {
+      const auto t0 = Clock::now();
+      for (std::size_t k = i; k < i + 32; ++k) sink += arm->tip_pose(configs[k].data())(0, 3);
+      fk_ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / 32);
+    }
+  const Stats fk = stats(fk_ns);
+
+  std::printf("pr2arm model, %d random in-limit configurations, scene: shelf fixture (%zu boxes)\n",
+              samples, shelf.shapes.size());
+  std::printf("\n| what | n | median | p95 | per second |\n|---|---|---|---|---|\n");
+  std::printf("| FK tip_pose [ns] | %zu | %.0f | %.0f | %.2e |\n", fk.n, fk.median, fk.p95,
+              1e9 / fk.median);
+  for (auto model : {CollisionSpec::RobotModel::meshes, CollisionSpec::RobotModel::spheres}) {
+    CollisionSpec spec;
+    spec.robot_model = model;
+    spec.spheres_path = data + "/pr2/sbpl_collision_models/smpl_collision_model_pr2.yaml";
+    const auto t0 = Clock::now();
+    auto checker = CollisionChecker::create(*arm, shelf, spec);
+    const double create_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    const char* name = model == CollisionSpec::RobotModel::meshes ? "meshes" : "spheres";
+    // Warm-up pass classifies; three timed passes.
+    std::vector<char> free(configs.size());
+    for (std::size_t i = 0; i < configs.size(); ++i)
+      free[i] = checker->state_free(configs[i].data());
+    std::vector<double> free_us, hit_us;
+    double total_s = 0;
+    std::size_t total_n = 0;
+    for (int round = 0; round < 3; ++round)
+      for (std::size_t i = 0; i < configs.size(); ++i) {
+        const auto s0 = Clock::now();
+        const bool f = checker->state_free(configs[i].data());
+        const double us = std::chrono::duration<double, std::micro>(Clock::now() - s0).count();
+        (f ? free_us : hit_us).push_back(us);
+        total_s += us * 1e-6;
+        ++total_n;
+      }
+    const Stats fs = stats(free_us), hs = stats(hit_us);
+    std::printf("| %s state check, free [us] | %zu | %.2f | %.2f | %.2e |\n", name, fs.n, fs.median,
+                fs.p95, 1e6 / fs.median);
+    std::printf("| %s state check, colliding [us] | %zu | %.2f | %.2f | %.2e |\n", name, hs.n,
+                hs.median, hs.p95, 1e6 / hs.median);
+    std::printf("| %s state check, all (checks/s) | %zu | | | %.2e |\n", name, total_n,
+                static_cast<double>(total_n) / total_s);
+    std::printf("| %s create (sampling %zu disabled pairs) [ms] | 1 | %.0f | | |\n", name,
+                checker->disabled_pairs().size(), create_ms);
+  }
+  std::printf("\n(fk checksum %.3f)\n", sink);
+  return 0;
+}
