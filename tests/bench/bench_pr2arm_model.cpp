@@ -89,12 +89,33 @@ int main(int argc, char** argv) {
         total_s += us * 1e-6;
         ++total_n;
       }
-    const Stats fs = stats(free_us), hs = stats(hit_us);
-    std::printf("| %s state check, free [us] | %zu | %.2f | %.2f | %.2e |\n", name, fs.n, fs.median,
-                fs.p95, 1e6 / fs.median);
-    std::printf("| %s state check, colliding [us] | %zu | %.2f | %.2f | %.2e |\n", name, hs.n,
+    // The planner's pattern: the 14 lattice successors of a state (one joint +-0.07 rad), one
+    // after another, for 2000 states drawn from the free ones.
+    std::vector<double> nfree_us, nhit_us;
+    std::vector<double> q;
+    for (std::size_t i = 0, used = 0; i < configs.size() && used < 2000; ++i) {
+      if (!free[i]) continue;
+      ++used;
+      for (std::size_t j = 0; j < 2 * arm->dof(); ++j) {
+        q = configs[i];
+        q[j / 2] += j % 2 ? 0.07 : -0.07;
+        const auto s0 = Clock::now();
+        const bool f = checker->state_free(q.data());
+        (f ? nfree_us : nhit_us)
+            .push_back(std::chrono::duration<double, std::micro>(Clock::now() - s0).count());
+      }
+    }
+    const Stats fs = stats(free_us), hs = stats(hit_us), nfs = stats(nfree_us),
+                nhs = stats(nhit_us);
+    std::printf("| %s random state, free [us] | %zu | %.2f | %.2f | %.2e |\n", name, fs.n,
+                fs.median, fs.p95, 1e6 / fs.median);
+    std::printf("| %s random state, colliding [us] | %zu | %.2f | %.2f | %.2e |\n", name, hs.n,
                 hs.median, hs.p95, 1e6 / hs.median);
-    std::printf("| %s state check, all (checks/s) | %zu | | | %.2e |\n", name, total_n,
+    std::printf("| %s lattice successor, free [us] | %zu | %.2f | %.2f | %.2e |\n", name, nfs.n,
+                nfs.median, nfs.p95, 1e6 / nfs.median);
+    std::printf("| %s lattice successor, colliding [us] | %zu | %.2f | %.2f | %.2e |\n", name,
+                nhs.n, nhs.median, nhs.p95, 1e6 / nhs.median);
+    std::printf("| %s random state, all (checks/s) | %zu | | | %.2e |\n", name, total_n,
                 static_cast<double>(total_n) / total_s);
     std::printf("| %s create (sampling %zu disabled pairs) [ms] | 1 | %.0f | | |\n", name,
                 checker->disabled_pairs().size(), create_ms);

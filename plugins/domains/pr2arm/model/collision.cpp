@@ -149,18 +149,28 @@ Gjk reduce(btVector3* s, int& n, btVector3& d) {
 // w.d < 0: the whole Minkowski difference lies on one side of a plane through the origin), found
 // after a few support calls, which is what makes a free state cheap. Its "intersecting" (in float,
 // a flat tetrahedron can seem to enclose the origin) and every undecided case go to Bullet's GJK
-// distance, which alone decides a collision.
-bool penetrates(const Element& a, const btTransform& ta, const Element& b, const btTransform& tb) {
-  btVector3 d = tb(b.center) - ta(a.center);
+// distance, which alone decides a collision. `axis`, when given, holds the pair's last separating
+// direction: the planner checks neighbouring states one after another, and there the old axis
+// usually still separates, after one support call.
+bool penetrates(const Element& a, const btTransform& ta, const Element& b, const btTransform& tb,
+                btVector3* axis = nullptr) {
+  btVector3 d = axis && axis->length2() > 0 ? *axis : tb(b.center) - ta(a.center);
   if (d.length2() < btScalar(1e-12)) d = btVector3(1, 0, 0);
   btVector3 s[4];
   int n = 0;
   s[n++] = support(a, ta, d) - support(b, tb, -d);
+  if (s[0].dot(d) < 0) {  // the first direction already separates
+    if (axis) *axis = d;
+    return false;
+  }
   d = -s[0];
   for (int iteration = 0; iteration < 48; ++iteration) {
     if (d.length2() < btScalar(1e-14)) break;  // the origin is a support point: touching
     const btVector3 w = support(a, ta, d) - support(b, tb, -d);
-    if (w.dot(d) < 0) return false;  // a plane through the origin separates
+    if (w.dot(d) < 0) {  // a plane through the origin separates
+      if (axis) *axis = d;
+      return false;
+    }
     s[n++] = w;
     if (reduce(s, n, d) != Gjk::separated) break;
   }
@@ -314,8 +324,9 @@ class BulletChecker : public CollisionChecker {
   std::vector<Element> arm_elems_, static_elems_;
   btDbvt world_tree_;
   std::set<std::pair<std::string, std::string>> disabled_;
-  std::vector<char> pair_enabled_;               // pair_slot -> checked
-  std::vector<std::pair<int, int>> self_pairs_;  // arm element pairs of enabled link pairs
+  std::vector<char> pair_enabled_;                 // pair_slot -> checked
+  std::vector<std::pair<int, int>> self_pairs_;    // arm element pairs of enabled link pairs
+  std::vector<btVector3> self_axis_, world_axis_;  // last separating directions
   // Per-check scratch, sized once.
   std::vector<btTransform> frames_bt_, arm_world_;
   std::vector<btVector3> arm_lo_, arm_hi_;
@@ -448,6 +459,10 @@ void BulletChecker::finish_elements() {
   arm_lo_.resize(arm_elems_.size());
   arm_hi_.resize(arm_elems_.size());
   stack_.reserve(256);
+  // Separating axes per (arm element, static element), unless a huge scene mesh makes the table
+  // too big (64 MiB).
+  if (arm_elems_.size() * static_elems_.size() <= (std::size_t{1} << 22))
+    world_axis_.assign(arm_elems_.size() * static_elems_.size(), btVector3(0, 0, 0));
   motion_q_.resize(arm_.dof());
 }
 
@@ -533,6 +548,7 @@ void BulletChecker::build_pair_tables() {
     for (std::size_t b = a + 1; b < arm_elems_.size(); ++b)
       if (pair_enabled_[pair_slot(arm_elems_[a].link, true, arm_elems_[b].link)])
         self_pairs_.emplace_back(static_cast<int>(a), static_cast<int>(b));
+  self_axis_.assign(self_pairs_.size(), btVector3(0, 0, 0));
 }
 
 void BulletChecker::compute_disabled_pairs(std::uint64_t seed) {
@@ -623,9 +639,12 @@ bool BulletChecker::arm_hits_world(std::size_t a) {
       stack_.push_back(node->childs[1]);
       continue;
     }
-    const Element& s = static_elems_[reinterpret_cast<std::size_t>(node->data)];
+    const std::size_t index = reinterpret_cast<std::size_t>(node->data);
+    const Element& s = static_elems_[index];
     if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
-    if (boxes_overlap(e, arm_world_[a], s, s.local) && penetrates(e, arm_world_[a], s, s.local))
+    if (boxes_overlap(e, arm_world_[a], s, s.local) &&
+        penetrates(e, arm_world_[a], s, s.local,
+                   world_axis_.empty() ? nullptr : &world_axis_[a * static_elems_.size() + index]))
       return true;
   }
   return false;
@@ -637,11 +656,13 @@ bool BulletChecker::state_free(const double* q) {
   place(q);
   for (std::size_t a = 0; a < arm_elems_.size(); ++a)
     if (arm_hits_world(a)) return false;
-  for (const auto& [a, b] : self_pairs_)
+  for (std::size_t p = 0; p < self_pairs_.size(); ++p) {
+    const auto [a, b] = self_pairs_[p];
     if (overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b]) &&
         boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
-        penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]))
+        penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b], &self_axis_[p]))
       return false;
+  }
   return true;
 }
 
