@@ -355,8 +355,10 @@ const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen
   full.recalcLocalAabb();
   full.setMargin(0);
   btShapeHull simple(&full);
-  simple.buildHull(0);
-  auto* hull = new btConvexHullShape(&simple.getVertexPointer()->getX(), simple.numVertices());
+  // A flat or degenerate mesh can defeat the simplification; the full point set is still a hull.
+  auto* hull = simple.buildHull(0) && simple.numVertices() > 0
+                   ? new btConvexHullShape(&simple.getVertexPointer()->getX(), simple.numVertices())
+                   : new btConvexHullShape(&full.getUnscaledPoints()->getX(), full.getNumPoints());
   hull->setMargin(0);
   const btConvexShape* out = own(hull);
   hulls_[{path, key.str()}] = out;

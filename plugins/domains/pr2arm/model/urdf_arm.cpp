@@ -5,6 +5,7 @@
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
