@@ -21,6 +21,7 @@ packages=(
   libyaml-cpp-dev
   catch2
   libpng-dev
+  libcairo2-dev
   python3
   python3-matplotlib
   clang-format

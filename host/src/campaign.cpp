@@ -48,11 +48,19 @@ void reset_peak_rss() {
   ::close(fd);
 }
 
-std::string json_path_line(const TrialRecord& rec, const std::vector<std::string>& states) {
+std::string json_path_line(const TrialRecord& rec, const std::vector<std::string>& states,
+                           const std::vector<std::string>& processed) {
   std::string line = "{\"planner\":" + json_string(rec.planner) +
                      ",\"problem\":" + std::to_string(rec.problem) + ",\"states\":[";
   for (size_t i = 0; i < states.size(); ++i) line += (i ? "," : "") + json_string(states[i]);
-  return line + "]}";
+  line += "]";
+  if (!processed.empty()) {
+    line += ",\"processed\":[";
+    for (size_t i = 0; i < processed.size(); ++i)
+      line += (i ? "," : "") + json_string(processed[i]);
+    line += "]";
+  }
+  return line + "}";
 }
 
 // The worker: reads "PLANNER PROBLEM\n" tasks, answers each with the path line ("P ...") when
@@ -96,7 +104,8 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
     outcome.record.peak_rss_bytes = read_peak_rss();
     outcome.record.jobs = jobs;
     std::string reply;
-    if (!outcome.path.empty()) reply += "P " + json_path_line(outcome.record, outcome.path) + "\n";
+    if (!outcome.path.empty())
+      reply += "P " + json_path_line(outcome.record, outcome.path, outcome.processed_path) + "\n";
     reply += "R " + outcome.record.to_json() + "\n";
     if (!process::write_all(out, reply)) ::_exit(0);
     if (outcome.record.status == "out_of_memory") ::_exit(0);  // a fresh worker, a clean heap

@@ -50,6 +50,7 @@ ResolvedExperiment resolve_experiment(const Experiment& experiment, std::ostream
 struct TrialOutcome {
   TrialRecord record;
   std::vector<std::string> path;
+  std::vector<std::string> processed_path;  // from a domain that post-processes; may be empty
 };
 TrialOutcome run_trial(ResolvedExperiment& resolved, Engine& engine, size_t planner,
                        uint32_t problem, const std::string& output_dir, std::ostream& log);

@@ -73,6 +73,16 @@ std::string TrialRecord::to_json() const {
   s << ",\"peak_rss_bytes\":" << peak_rss_bytes << ",\"jobs\":" << jobs
     << ",\"setup_s\":" << number(setup_seconds) << ",\"search_s\":" << number(search_seconds)
     << ",\"post_s\":" << number(post_seconds);
+  if (processed_cost >= 0)
+    s << ",\"processed_cost\":" << number(processed_cost)
+      << ",\"processed_states\":" << processed_states
+      << ",\"processed_s\":" << number(processed_seconds);
+  if (!domain_stats.empty()) {
+    s << ",\"domain_stats\":{";
+    for (size_t i = 0; i < domain_stats.size(); ++i)
+      s << (i ? "," : "") << quote(domain_stats[i].first) << ":" << number(domain_stats[i].second);
+    s << "}";
+  }
   s << "}";
   return s.str();
 }
@@ -109,6 +119,13 @@ TrialRecord TrialRecord::from_json(const std::string& line) {
     r.setup_seconds = opt_number("setup_s", 0.0);
     r.search_seconds = opt_number("search_s", 0.0);
     r.post_seconds = opt_number("post_s", 0.0);
+    r.processed_cost = opt_number("processed_cost", -1.0);
+    r.processed_states = n["processed_states"] ? n["processed_states"].as<uint32_t>() : 0;
+    r.processed_seconds = opt_number("processed_s", 0.0);
+    if (n["domain_stats"] && n["domain_stats"].IsMap())
+      for (const auto& kv : n["domain_stats"])
+        r.domain_stats.emplace_back(kv.first.as<std::string>(),
+                                    kv.second.IsNull() ? 0.0 : kv.second.as<double>());
     return r;
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(std::string("not a trial record: ") + e.what());

@@ -32,6 +32,13 @@ struct TrialRecord {
   uint64_t peak_rss_bytes = 0;  // the worker's peak resident set during this trial
   uint32_t jobs = 0;            // how many trials the campaign ran at once
   double setup_seconds = 0, search_seconds = 0, post_seconds = 0;  // phases of the solve
+  // From a domain with mra.post_process/1: the processed path's cost and length (-1, 0 when
+  // none) and the time processing took (not part of `seconds`).
+  double processed_cost = -1.0;
+  uint32_t processed_states = 0;
+  double processed_seconds = 0;
+  // From a domain with mra.trial_stats/1: its counters by name, in its order.
+  std::vector<std::pair<std::string, double>> domain_stats;
 
   std::string to_json() const;
   // Parses one line of to_json's form; throws std::runtime_error when it is not a record.

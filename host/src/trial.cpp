@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 
 namespace fs = std::filesystem;
 
@@ -61,6 +63,46 @@ TrialRecord trial_header(const ResolvedExperiment& r, size_t planner, uint32_t p
   return rec;
 }
 
+namespace {
+
+// The domain's processed path of a checked solution: its cost and length into the record, its
+// states into the path line, and the trajectory (processed, else raw), one waypoint per line,
+// into trajectories/LABEL-problemN.txt. A failure costs the processed part only.
+void post_process(ResolvedExperiment& r, const PlannerResult& result, uint64_t seed,
+                  const std::string& output_dir, const std::string& label, uint32_t problem,
+                  TrialOutcome& out) {
+  TrialRecord& rec = out.record;
+  const uint32_t words = r.domain->state_words();
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    loader::AbiDomain::Processed processed =
+        r.domain->post_process(result.path, result.path_length, seed);
+    rec.processed_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rec.processed_cost = processed.cost;
+    rec.processed_states = processed.count;
+    for (uint32_t i = 0; i < processed.count; ++i)
+      out.processed_path.push_back(
+          r.domain->state_to_text(processed.states.data() + size_t(i) * words));
+  } catch (const std::exception& ex) {
+    rec.error = "post-processing failed: " + std::string(ex.what());
+  }
+  const fs::path folder = fs::path(output_dir) / "trajectories";
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  std::ofstream file(folder /
+                     (safe_file_name(label) + "-problem" + std::to_string(problem) + ".txt"));
+  file << "# " << label << " problem " << problem << ": raw cost " << rec.cost << " ("
+       << out.path.size() << " states)";
+  if (rec.processed_cost >= 0)
+    file << ", processed cost " << rec.processed_cost << " (" << rec.processed_states << " states)";
+  file << "\n";
+  for (const std::string& line : out.processed_path.empty() ? out.path : out.processed_path)
+    file << line << "\n";
+}
+
+}  // namespace
+
 TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, uint32_t problem,
                        const std::string& output_dir, std::ostream& log) {
   const Experiment& e = *r.experiment;
@@ -98,6 +140,12 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
   rec.generated = result.generated;
   rec.memory_bytes = result.memory_bytes;
   rec.error = result.error;
+  // Read before the path check, whose re-expansions the domain would count as this trial's.
+  try {
+    rec.domain_stats = r.domain->trial_stats();
+  } catch (const std::exception& ex) {
+    log << "warning: " << printable(ex.what()) << "\n";
+  }
   if (result.status == "solved") {
     rec.cost = result.cost;
     rec.path_states = result.path_length;
@@ -116,6 +164,8 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
       rec.status = "error";
       rec.error = "path check failed: " + problem_text;
       out.path.clear();
+    } else if (r.domain->can_post_process()) {
+      post_process(r, result, seed, output_dir, p.label, problem, out);
     }
   }
   if (picture) {

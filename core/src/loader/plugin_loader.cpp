@@ -763,6 +763,66 @@ void AbiDomain::render_png(const mra_render_request& request) const {
   if (status != MRA_OK) fail("render", status);
 }
 
+bool AbiDomain::can_post_process() const {
+  if (!domain_->get_extension) return false;
+  auto* ext = static_cast<const mra_post_process_extension*>(
+      domain_->get_extension(domain_, MRA_EXTENSION_POST_PROCESS));
+  return ext && ext->struct_size >= offsetof(mra_post_process_extension, process) + sizeof(void*) &&
+         ext->process;
+}
+
+AbiDomain::Processed AbiDomain::post_process(const std::vector<int32_t>& path, uint32_t path_count,
+                                             uint64_t seed) const {
+  if (!can_post_process())
+    throw PluginError(name() + " cannot post-process paths (no " + MRA_EXTENSION_POST_PROCESS +
+                      ")");
+  auto* ext = static_cast<const mra_post_process_extension*>(
+      domain_->get_extension(domain_, MRA_EXTENSION_POST_PROCESS));
+  Processed out;
+  out.states.assign(size_t(path_count) * info_.state_words, 0);
+  mra_post_process_request request{
+      sizeof(mra_post_process_request), path.data(), path_count, seed, out.states.data(), 0, -1.0};
+  const mra_status status = ext->process(domain_, &request);
+  if (status != MRA_OK) fail("post_process", status);
+  if (request.processed_count == 0 || request.processed_count > path_count)
+    throw PluginError(name() + ": post_process: returned " +
+                      std::to_string(request.processed_count) + " states for a path of " +
+                      std::to_string(path_count));
+  if (!std::isfinite(request.processed_cost) || request.processed_cost < 0)
+    throw PluginError(name() + ": post_process: returned a cost that is not finite and >= 0");
+  out.count = request.processed_count;
+  out.cost = request.processed_cost;
+  out.states.resize(size_t(out.count) * info_.state_words);
+  return out;
+}
+
+std::vector<std::pair<std::string, double>> AbiDomain::trial_stats() const {
+  if (!domain_->get_extension) return {};
+  auto* ext = static_cast<const mra_trial_stats_extension*>(
+      domain_->get_extension(domain_, MRA_EXTENSION_TRIAL_STATS));
+  if (!ext || ext->struct_size < offsetof(mra_trial_stats_extension, read) + sizeof(void*) ||
+      !ext->read || !ext->stat_names || ext->stat_count == 0 || ext->stat_count > 64)
+    return {};
+  std::vector<double> values(ext->stat_count, 0.0);
+  const mra_status status = ext->read(domain_, values.data());
+  if (status != MRA_OK) fail("trial_stats", status);
+  std::vector<std::pair<std::string, double>> out;
+  for (uint32_t i = 0; i < ext->stat_count; ++i) {
+    std::string stat = ext->stat_names[i] ? ext->stat_names[i] : "";
+    const bool ok =
+        !stat.empty() && stat.size() <= 64 && std::all_of(stat.begin(), stat.end(), [](char c) {
+          return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+        });
+    if (!ok)
+      throw PluginError(name() + ": trial_stats: stat " + std::to_string(i) +
+                        " has no valid name (lowercase letters, digits, '_')");
+    if (!std::isfinite(values[i]))
+      throw PluginError(name() + ": trial_stats: '" + stat + "' is not finite");
+    out.emplace_back(std::move(stat), values[i]);
+  }
+  return out;
+}
+
 // ---- AbiScheduler -------------------------------------------------------------------------
 
 namespace {

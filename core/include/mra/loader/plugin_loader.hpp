@@ -8,6 +8,7 @@
 // candidate file is probed in a child process.
 #pragma once
 
+#include <mra/abi/ext/post_process.h>
 #include <mra/abi/ext/render_png.h>
 #include <mra/abi/plugin.h>
 #include <mra/loader/config_tree.hpp>
@@ -137,6 +138,19 @@ class AbiDomain {
   std::string state_to_text(const int32_t* state) const;
   const mra_render_png_extension* render_extension() const;
   void render_png(const mra_render_request& request) const;
+  // mra.post_process/1: whether the domain offers it, and the processed path of `path`
+  // (path_count states) with its cost. Checks what comes back.
+  bool can_post_process() const;
+  struct Processed {
+    std::vector<int32_t> states;
+    uint32_t count = 0;
+    double cost = -1.0;
+  };
+  Processed post_process(const std::vector<int32_t>& path, uint32_t path_count,
+                         uint64_t seed) const;
+  // mra.trial_stats/1: the domain's named counters of the current problem; empty when it does
+  // not offer them.
+  std::vector<std::pair<std::string, double>> trial_stats() const;
   const mra_domain* raw() const { return domain_; }
   const Plugin& plugin() const { return plugin_; }
   // "domain 'grid2d' (/path/grid2d.so)": how messages name this plugin.

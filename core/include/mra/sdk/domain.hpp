@@ -16,12 +16,16 @@
 // and optionally
 //   const std::vector<std::string>& heuristic_names() const;  // default: one, "h"; [0] admissible
 //   void render_png(const mra_render_request& request) const;  // offers MRA_EXTENSION_RENDER_PNG
+//   void post_process(mra_post_process_request& request) const;  // MRA_EXTENSION_POST_PROCESS
+//   static const std::vector<const char*>& trial_stat_names();   // with the next one, offers
+//   void trial_stats(double* values) const;                       // MRA_EXTENSION_TRIAL_STATS
 //
 // Every exception is caught here and becomes a status code plus the instance's last_error (with
 // the configuration node an sdk::Error names): none crosses the ABI.
 #pragma once
 
 #include <mra/abi/domain.h>
+#include <mra/abi/ext/post_process.h>
 #include <mra/abi/ext/render_png.h>
 #include <mra/sdk/config.hpp>
 #include <mra/sdk/host.hpp>
@@ -128,6 +132,19 @@ struct has_render_png : std::false_type {};
 template <class T>
 struct has_render_png<T, std::void_t<decltype(std::declval<const T&>().render_png(
                              std::declval<const mra_render_request&>()))>> : std::true_type {};
+
+template <class T, class = void>
+struct has_post_process : std::false_type {};
+template <class T>
+struct has_post_process<T, std::void_t<decltype(std::declval<const T&>().post_process(
+                               std::declval<mra_post_process_request&>()))>> : std::true_type {};
+
+template <class T, class = void>
+struct has_trial_stats : std::false_type {};
+template <class T>
+struct has_trial_stats<
+    T, std::void_t<decltype(std::declval<const T&>().trial_stats(std::declval<double*>())),
+                   decltype(T::trial_stat_names())>> : std::true_type {};
 
 template <class T, class = void>
 struct has_heuristic_names : std::false_type {};
@@ -280,10 +297,36 @@ class DomainBinding {
       if constexpr (has_render_png<T>::value) in.domain->render_png(*request);
     });
   }
+  static mra_status post_process(const mra_domain* self, mra_post_process_request* request) {
+    Instance& in = self_of(self);
+    if (!request || !request->path_states || !request->processed_states || request->path_count == 0)
+      return refuse(in, "post_process: NULL argument or empty path");
+    return guarded(in.error, [&] {
+      if constexpr (has_post_process<T>::value) in.domain->post_process(*request);
+    });
+  }
+  static mra_status trial_stats(const mra_domain* self, double* values) {
+    Instance& in = self_of(self);
+    if (!values) return refuse(in, "trial_stats: values is NULL");
+    return guarded(in.error, [&] {
+      if constexpr (has_trial_stats<T>::value) in.domain->trial_stats(values);
+    });
+  }
   static const void* get_extension(const mra_domain*, const char* id) {
     if constexpr (has_render_png<T>::value) {
       static const mra_render_png_extension ext = {sizeof(mra_render_png_extension), &render};
       if (id && std::strcmp(id, MRA_EXTENSION_RENDER_PNG) == 0) return &ext;
+    }
+    if constexpr (has_post_process<T>::value) {
+      static const mra_post_process_extension ext = {sizeof(mra_post_process_extension),
+                                                     &post_process};
+      if (id && std::strcmp(id, MRA_EXTENSION_POST_PROCESS) == 0) return &ext;
+    }
+    if constexpr (has_trial_stats<T>::value) {
+      static const mra_trial_stats_extension ext = {
+          sizeof(mra_trial_stats_extension), static_cast<uint32_t>(T::trial_stat_names().size()),
+          T::trial_stat_names().data(), &trial_stats};
+      if (id && std::strcmp(id, MRA_EXTENSION_TRIAL_STATS) == 0) return &ext;
     }
     (void)id;
     return nullptr;

@@ -1,1 +1,28 @@
 # The pr2arm domain and plugin; see ../model/arm_model.hpp for what it uses of the robot.
+#
+# mra_pr2arm_domain holds the domain logic (lattice, heuristics, problems, smoothing, pictures)
+# written against the model's contract only, so tests can drive it with an arm model of their
+# own; config.cpp (the experiment keys, which load the real model) goes with the plugin.
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(assimp REQUIRED)
+
+add_library(mra_pr2arm_domain STATIC
+  lattice.cpp lattice.hpp
+  workspace.cpp workspace.hpp
+  smoothing.cpp smoothing.hpp
+  pr2arm.cpp pr2arm.hpp
+  problems.cpp
+  picture.cpp)
+target_include_directories(mra_pr2arm_domain PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_CURRENT_SOURCE_DIR}/../model)
+target_link_libraries(mra_pr2arm_domain PUBLIC mra::plugin_api Eigen3::Eigen
+                      PRIVATE PkgConfig::CAIRO assimp::assimp)
+
+# The plugin needs the robot model library; without it (a tree where model/ builds nothing yet)
+# only the domain library and its tests build.
+if(TARGET mra_pr2arm_model)
+  mra_add_plugin(pr2arm plugin.cpp config.cpp)
+  target_link_libraries(pr2arm PRIVATE mra_pr2arm_domain mra_pr2arm_model)
+endif()

@@ -1,0 +1,181 @@
+// The pr2arm domain's keys (docs/pr2arm.md): the robot, the scene, the collision model and the
+// lattice, turned into the parts the (parts) constructor takes. Kept apart from pr2arm.cpp so a
+// test that brings its own ArmModel links none of the model library.
+#include "pr2arm.hpp"
+
+#include <filesystem>
+
+namespace mra::pr2arm {
+namespace {
+
+using mra::sdk::Config;
+
+double positive(const Config& c, const std::string& key, double fallback) {
+  const double v = c.get_double(key, fallback);
+  if (!(v > 0)) c.get(key).fail("must be > 0");
+  return v;
+}
+
+std::string existing_file(const Config& key) {
+  const std::string path = key.as_path();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) key.fail("no such file: " + path);
+  return path;
+}
+
+// A ModelError as one line about the key whose value the model could not use.
+[[noreturn]] void model_failed(const ModelError& e, const Config& key) {
+  throw mra::sdk::Error(
+      (key.path().empty() ? "" : "key '" + key.path() + "': ") + e.where() + ": " + e.what(),
+      key.nearest_node());
+}
+
+RobotSpec robot_spec(const Config& c) {
+  RobotSpec spec;
+  spec.urdf_path = existing_file(c.require("urdf"));
+  const Config packages = c.get("packages");
+  if (!packages.is_null()) {
+    if (!packages.is_mapping()) packages.fail("expected a mapping of package name to folder");
+    for (std::size_t i = 0; i < packages.size(); ++i)
+      spec.packages[packages.at(i).key()] = packages.at(i).as_path();
+  }
+  spec.base_link = c.get_string("base_link", spec.base_link);
+  spec.chain_root = c.get_string("chain_root", spec.chain_root);
+  spec.tip_link = c.get_string("tip_link", spec.tip_link);
+  const Config fixed = c.get("fixed_joints");
+  if (!fixed.is_null()) {
+    if (!fixed.is_mapping()) fixed.fail("expected a mapping of joint name to radians");
+    for (std::size_t i = 0; i < fixed.size(); ++i)
+      spec.fixed_joints[fixed.at(i).key()] = fixed.at(i).as_double();
+  }
+  return spec;
+}
+
+CollisionSpec collision_spec(const Config& c) {
+  CollisionSpec spec;
+  c.reject_unknown_keys({"robot_model", "spheres", "padding", "disabled_pairs", "sampling_seed"});
+  const std::string model = c.get_string("robot_model", "meshes");
+  if (model == "meshes")
+    spec.robot_model = CollisionSpec::RobotModel::meshes;
+  else if (model == "spheres")
+    spec.robot_model = CollisionSpec::RobotModel::spheres;
+  else
+    c.get("robot_model").fail("expected 'meshes' or 'spheres', got '" + model + "'");
+  if (c.has("spheres")) spec.spheres_path = existing_file(c.get("spheres"));
+  if (spec.robot_model == CollisionSpec::RobotModel::spheres && spec.spheres_path.empty())
+    c.require("spheres");
+  spec.padding = c.get_double("padding", 0.0);
+  if (spec.padding < 0) c.get("padding").fail("must be >= 0");
+  for (const Config& pair : c.get("disabled_pairs").items()) {
+    const std::vector<std::string> names = pair.as_string_list();
+    if (names.size() != 2) pair.fail("expected [link_a, link_b]");
+    spec.disabled_pairs.emplace_back(names[0], names[1]);
+  }
+  spec.sampling_seed = static_cast<std::uint64_t>(c.get_int("sampling_seed", 1));
+  return spec;
+}
+
+Settings settings_from(const Config& c) {
+  Settings s;
+  if (c.has("resolutions")) {
+    s.steps.clear();
+    for (const Config& item : c.get("resolutions").items()) {
+      const double units = item.as_double() * kUnitsPerDegree;
+      if (std::abs(units - std::round(units)) > 1e-6 || units <= 0)
+        item.fail("a step must be a positive multiple of 0.01 degrees");
+      s.steps.push_back(static_cast<int32_t>(std::lround(units)));
+    }
+    if (s.steps.empty()) c.get("resolutions").fail("expected a non-empty list of degrees");
+  }
+  s.motion_step = positive(c, "motion_step", 3.0) * kPi / 180;
+  if (c.has("heuristics")) {
+    s.heuristics = c.get("heuristics").as_string_list();
+    for (std::size_t i = 0; i < s.heuristics.size(); ++i)
+      if (s.heuristics[i] != "tip_distance" && s.heuristics[i] != "bfs3d")
+        c.get("heuristics")
+            .at(i)
+            .fail("expected tip_distance or bfs3d, got '" + s.heuristics[i] + "'");
+    if (s.heuristics.empty() || s.heuristics.size() > 2)
+      c.get("heuristics").fail("expected one or two of tip_distance, bfs3d");
+  }
+  const Config w = c.get("workspace");
+  w.reject_unknown_keys({"voxel_size", "inflation", "min", "max"});
+  s.voxel_size = positive(w, "voxel_size", s.voxel_size);
+  s.inflation = w.get_double("inflation", s.inflation);
+  if (s.inflation < 0) w.get("inflation").fail("must be >= 0");
+  if (w.has("min") != w.has("max")) w.require(w.has("min") ? "max" : "min");
+  if (w.has("min")) {
+    const std::vector<double> lo = w.get("min").as_double_list(),
+                              hi = w.get("max").as_double_list();
+    if (lo.size() != 3) w.get("min").fail("expected [x, y, z]");
+    if (hi.size() != 3) w.get("max").fail("expected [x, y, z]");
+    s.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(lo[0], lo[1], lo[2]),
+                                   Eigen::Vector3d(hi[0], hi[1], hi[2]));
+    if (!(hi[0] > lo[0] && hi[1] > lo[1] && hi[2] > lo[2])) w.get("max").fail("must exceed min");
+    s.has_bounds = true;
+  }
+  const Config goal = c.get("goal_tolerance");
+  goal.reject_unknown_keys({"position", "orientation"});
+  s.position_tolerance = positive(goal, "position", s.position_tolerance);
+  s.orientation_tolerance = positive(goal, "orientation", s.orientation_tolerance);
+  const Config snap = c.get("snap");
+  snap.reject_unknown_keys({"distance", "ik_restarts", "ik_iterations"});
+  s.snap_distance = snap.get_double("distance", s.snap_distance);
+  if (s.snap_distance < 0) snap.get("distance").fail("must be >= 0");
+  s.snap_ik.restarts = static_cast<int>(snap.get_int("ik_restarts", s.snap_ik.restarts));
+  s.snap_ik.iterations = static_cast<int>(snap.get_int("ik_iterations", s.snap_ik.iterations));
+  if (s.snap_ik.restarts < 0) snap.get("ik_restarts").fail("must be >= 0");
+  if (s.snap_ik.iterations < 1) snap.get("ik_iterations").fail("must be >= 1");
+  const Config smoothing = c.get("smoothing");
+  smoothing.reject_unknown_keys({"attempts"});
+  const long long attempts = smoothing.get_int("attempts", s.smoothing_attempts);
+  if (attempts < 0 || attempts > 1000000) smoothing.get("attempts").fail("must be in 0..1000000");
+  s.smoothing_attempts = static_cast<uint32_t>(attempts);
+  const long long size = c.get_int("picture_size", s.picture_size);
+  if (size < 64 || size > 4096) c.get("picture_size").fail("must be in 64..4096");
+  s.picture_size = static_cast<int>(size);
+  return s;
+}
+
+}  // namespace
+
+Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
+  if (!config.is_mapping()) config.fail("expected a mapping with 'urdf' and 'scene'");
+  config.reject_unknown_keys({"urdf", "packages", "base_link", "chain_root", "tip_link",
+                              "fixed_joints", "scene", "collision", "resolutions", "motion_step",
+                              "heuristics", "workspace", "goal_tolerance", "snap", "smoothing",
+                              "picture_size"});
+  const RobotSpec robot = robot_spec(config);
+  const Config scene_key = config.require("scene");
+  const std::string scene_path = existing_file(scene_key);
+  const CollisionSpec collision = collision_spec(config.get("collision"));
+  settings_ = settings_from(config);
+  try {
+    arm_ = ArmModel::load(robot);
+  } catch (const ModelError& e) {
+    const std::string& where = e.where();
+    for (const char* key : {"fixed_joints", "chain_root", "tip_link", "base_link", "packages"})
+      if (where.find(key) != std::string::npos && config.has(key)) model_failed(e, config.get(key));
+    model_failed(e, config.get("urdf"));
+  }
+  try {
+    scene_ = load_scene(scene_path);
+  } catch (const ModelError& e) {
+    model_failed(e, scene_key);
+  }
+  try {
+    checker_ = CollisionChecker::create(*arm_, scene_, collision);
+  } catch (const ModelError& e) {
+    model_failed(e, config.has("collision") ? config.get("collision") : config.get("urdf"));
+  }
+  try {
+    finish_setup();
+  } catch (const std::invalid_argument& e) {
+    const char* key =
+        std::string(e.what()).find("heuristic") != std::string::npos ? "heuristics" : "resolutions";
+    throw mra::sdk::Error(std::string("key '") + key + "': " + e.what(),
+                          config.get(key).nearest_node());
+  }
+}
+
+}  // namespace mra::pr2arm

@@ -1,0 +1,278 @@
+#include "pr2arm.hpp"
+
+#include "smoothing.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mra::pr2arm {
+namespace {
+
+uint64_t mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+uint64_t hash_state(const int32_t* s, std::size_t n) {
+  uint64_t h = 0x243f6a8885a308d3ull;
+  for (std::size_t i = 0; i < n; ++i) h = mix(h ^ static_cast<uint32_t>(s[i]));
+  return h;
+}
+
+}  // namespace
+
+Pr2Arm::Pr2Arm(std::unique_ptr<ArmModel> arm, Scene scene,
+               std::unique_ptr<CollisionChecker> checker, Settings settings,
+               const mra::sdk::Host& host)
+    : host_(host),
+      arm_(std::move(arm)),
+      scene_(std::move(scene)),
+      checker_(std::move(checker)),
+      settings_(std::move(settings)) {
+  finish_setup();
+}
+
+Pr2Arm::~Pr2Arm() = default;
+
+void Pr2Arm::finish_setup() {
+  if (!arm_ || !checker_) throw std::invalid_argument("pr2arm needs an arm model and a checker");
+  std::vector<Lattice::Joint> joints;
+  for (const JointInfo& info : arm_->joints()) {
+    Lattice::Joint j;
+    j.wraps = info.wraps;
+    if (!info.wraps) {
+      // Rounded inwards, so every lattice angle is within the URDF's limits.
+      j.lower = static_cast<int32_t>(std::ceil(info.lower / kRadiansPerUnit - 1e-9));
+      j.upper = static_cast<int32_t>(std::floor(info.upper / kRadiansPerUnit + 1e-9));
+    }
+    joints.push_back(j);
+  }
+  lattice_ = Lattice(std::move(joints), settings_.steps);
+  resolution_names_.clear();
+  for (int32_t step : settings_.steps) resolution_names_.push_back(degrees_name(step));
+  heuristic_kinds_.clear();
+  for (const std::string& name : settings_.heuristics) {
+    if (name == "tip_distance")
+      heuristic_kinds_.push_back(HeuristicKind::tip_distance);
+    else if (name == "bfs3d")
+      heuristic_kinds_.push_back(HeuristicKind::bfs3d);
+    else
+      throw std::invalid_argument("unknown heuristic '" + name +
+                                  "' (expected tip_distance or bfs3d)");
+  }
+  if (heuristic_kinds_.empty() || heuristic_kinds_.size() > MRA_MAX_HEURISTICS)
+    throw std::invalid_argument("give one or two heuristics");
+  if (!(settings_.motion_step > 0)) throw std::invalid_argument("the motion step must be positive");
+  lever_ = arm_->max_tip_lever();
+  if (!(lever_ > 0) || !std::isfinite(lever_))
+    throw std::invalid_argument("the arm model's max_tip_lever is not a positive number");
+
+  const std::size_t dof = lattice_.dof();
+  qa_.assign(dof, 0.0);
+  qb_.assign(dof, 0.0);
+  qc_.assign(dof, 0.0);
+  next_.assign(dof, 0);
+  h_.assign(heuristic_kinds_.size(), 0.0);
+
+  Eigen::AlignedBox3d bounds = settings_.bounds;
+  if (!settings_.has_bounds) {
+    std::vector<Eigen::Vector3d> origins;
+    arm_->link_origins(qa_.data(), origins);
+    // The first joint's origin is the shoulder; the tip stays within the lever of it.
+    const Eigen::Vector3d centre = origins.size() > 1 ? origins[1] : origins.front();
+    const double reach = lever_ + 2 * settings_.voxel_size;
+    bounds = Eigen::AlignedBox3d(centre.array() - reach, centre.array() + reach);
+  }
+  if (!(settings_.voxel_size > 0)) throw std::invalid_argument("the voxel size must be positive");
+  const Eigen::Vector3d cells = (bounds.sizes() / settings_.voxel_size).array().ceil();
+  const double count = cells.prod();
+  // A byte of occupancy, a float of distance and up to one heap entry per cell.
+  const uint64_t bytes = count > 1e12 ? UINT64_MAX : static_cast<uint64_t>(count * 13);
+  host_.check_budget(bytes, "the workspace voxel grid", mra::sdk::Config());
+  workspace_ = std::make_unique<WorkspaceDistance>(
+      VoxelGrid(scene_, bounds, settings_.voxel_size, settings_.inflation));
+}
+
+bool Pr2Arm::state_free(const int32_t* s) const {
+  lattice_.to_radians(s, qc_.data());
+  return checker_->state_free(qc_.data());
+}
+
+bool Pr2Arm::motion_valid(const int32_t* a, const int32_t* b) const {
+  const std::size_t n = lattice_.dof();
+  int32_t largest = 0;
+  for (std::size_t j = 0; j < n; ++j)
+    largest = std::max(largest, std::abs(lattice_.difference(a, b, j)));
+  if (largest == 0) return true;
+  const int steps = std::max(
+      1, static_cast<int>(std::ceil(largest * kRadiansPerUnit / settings_.motion_step - 1e-9)));
+  // The end first: a blocked successor is found with one check more often than not.
+  for (int i = steps; i >= 1; --i) {
+    const double t = static_cast<double>(i) / steps;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double v = to_radians(a[j]) + t * to_radians(lattice_.difference(a, b, j));
+      qc_[j] = lattice_.joint(j).wraps ? wrap_radians(v) : v;
+    }
+    if (i == steps) lattice_.to_radians(b, qc_.data());  // exactly b, no rounding drift
+    if (!checker_->state_free(qc_.data())) return false;
+  }
+  return true;
+}
+
+double Pr2Arm::tip_distance_heuristic(const Eigen::Vector3d& tip) const {
+  const double d = (tip - goal_.pose.translation()).norm() - goal_.position_tolerance;
+  return d > 0 ? d / lever_ : 0.0;
+}
+
+double Pr2Arm::bfs_heuristic(const Eigen::Vector3d& tip) const {
+  const double d = workspace_->distance(tip) - goal_.position_tolerance;
+  return d > 0 ? d / lever_ : 0.0;
+}
+
+void Pr2Arm::heuristics(const int32_t* state, double* h) const {
+  lattice_.to_radians(state, qb_.data());
+  const Eigen::Vector3d tip = arm_->tip_pose(qb_.data()).translation();
+  for (std::size_t k = 0; k < heuristic_kinds_.size(); ++k)
+    h[k] = heuristic_kinds_[k] == HeuristicKind::tip_distance ? tip_distance_heuristic(tip)
+                                                              : bfs_heuristic(tip);
+}
+
+bool Pr2Arm::satisfies_goal(const int32_t* state) const {
+  if (!has_goal_) return false;
+  lattice_.to_radians(state, qb_.data());
+  const Eigen::Isometry3d pose = arm_->tip_pose(qb_.data());
+  if ((pose.translation() - goal_.pose.translation()).norm() > goal_.position_tolerance)
+    return false;
+  const Eigen::AngleAxisd error(goal_.pose.linear().transpose() * pose.linear());
+  return std::abs(error.angle()) <= goal_.orientation_tolerance;
+}
+
+void Pr2Arm::evaluate(const int32_t* state, double* h, uint32_t* space_mask,
+                      uint32_t* flags) const {
+  heuristics(state, h);
+  *space_mask = lattice_.space_mask(state);
+  *flags = satisfies_goal(state) ? MRA_STATE_FLAG_GOAL : 0u;
+}
+
+bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
+  if (!has_goal_) return false;
+  lattice_.to_radians(state, qa_.data());
+  const Eigen::Vector3d tip = arm_->tip_pose(qa_.data()).translation();
+  if ((tip - goal_.pose.translation()).norm() > settings_.snap_distance) return false;
+  ++snaps_tried_;
+  std::mt19937_64 rng(hash_state(state, lattice_.dof()) ^ problem_seed_);
+  if (!arm_->ik(goal_.pose, qa_.data(), settings_.snap_ik, rng, qb_.data())) return false;
+  if (!lattice_.from_radians(qb_.data(), out)) return false;
+  if (std::equal(state, state + lattice_.dof(), out)) return false;
+  if (!satisfies_goal(out) || !motion_valid(state, out)) return false;
+  ++snaps_made_;
+  return true;
+}
+
+void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const {
+  if (resolution >= lattice_.resolution_count()) return;
+  if (!((lattice_.space_mask(state) >> resolution) & 1u)) return;
+  mra::sdk::SuccessorSink sink(out, state_words());
+  int32_t* next = next_.data();
+  uint32_t mask, flags;
+  for (uint32_t k = 0; k < lattice_.primitive_count(); ++k) {
+    if (!lattice_.apply(state, resolution, k, next)) continue;
+    if (!motion_valid(state, next)) continue;
+    evaluate(next, h_.data(), &mask, &flags);
+    sink.push(next, lattice_.distance(state, next), h_.data(), mask, flags);
+  }
+  if (snap(state, next)) {
+    evaluate(next, h_.data(), &mask, &flags);
+    sink.push(next, lattice_.distance(state, next), h_.data(), mask, flags);
+  }
+}
+
+void Pr2Arm::set_goal(const GoalPose& goal) {
+  goal_ = goal;
+  has_goal_ = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  workspace_->set_goal(goal.pose.translation(),
+                       std::max(goal.position_tolerance, settings_.inflation));
+  setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
+  if (problem.index >= problem_goals_.size())
+    throw mra::sdk::Error("pr2arm: no problem " + std::to_string(problem.index));
+  if (problem.start.size() != lattice_.dof() || !lattice_.within_limits(problem.start.data()))
+    throw mra::sdk::Error("problem " + std::to_string(problem.index) +
+                          ": the start is not a configuration within the joint limits");
+  if (!state_free(problem.start.data()))
+    throw mra::sdk::Error("problem " + std::to_string(problem.index) +
+                          ": the start is in collision");
+  problem_seed_ = mix(0x7072326172ull ^ problem.index);
+  set_goal(problem_goals_[problem.index].goal);
+  checks_at_set_ = checker_->state_checks();
+  snaps_tried_ = snaps_made_ = 0;
+}
+
+std::string Pr2Arm::goal_text(const GoalPose& goal) const {
+  const Eigen::Vector3d p = goal.pose.translation();
+  // Fixed axes X, Y, Z (the scene files' rpy) are Euler Z, Y', X'' read backwards.
+  const Eigen::Vector3d ypr = goal.pose.linear().eulerAngles(2, 1, 0);
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "tip (%.4f, %.4f, %.4f) rpy (%.4f, %.4f, %.4f) +/- %.4g m, %.4g rad", p.x(), p.y(),
+                p.z(), ypr[2], ypr[1], ypr[0], goal.position_tolerance, goal.orientation_tolerance);
+  return text;
+}
+
+std::string Pr2Arm::state_to_text(const int32_t* state) const {
+  std::string text;
+  char word[32];
+  for (std::size_t j = 0; j < lattice_.dof(); ++j) {
+    std::snprintf(word, sizeof word, "%s%.6f", j ? " " : "", to_radians(state[j]));
+    text += word;
+  }
+  return text;
+}
+
+std::vector<uint32_t> Pr2Arm::smooth(const int32_t* states, uint32_t count, uint64_t seed) const {
+  const std::size_t n = lattice_.dof();
+  auto at = [&](uint32_t i) { return states + static_cast<std::size_t>(i) * n; };
+  std::mt19937_64 rng(seed);
+  return shortcut(
+      count, [&](uint32_t i, uint32_t j) { return lattice_.distance(at(i), at(j)); },
+      [&](uint32_t i, uint32_t j) { return motion_valid(at(i), at(j)); },
+      settings_.smoothing_attempts, rng);
+}
+
+void Pr2Arm::post_process(mra_post_process_request& request) const {
+  const std::size_t n = lattice_.dof();
+  const std::vector<uint32_t> kept = smooth(request.path_states, request.path_count, request.seed);
+  double cost = 0;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    std::copy(request.path_states + kept[i] * n, request.path_states + (kept[i] + 1) * n,
+              request.processed_states + i * n);
+    if (i)
+      cost += lattice_.distance(request.path_states + kept[i - 1] * n,
+                                request.path_states + kept[i] * n);
+  }
+  request.processed_count = static_cast<uint32_t>(kept.size());
+  request.processed_cost = cost;
+}
+
+const std::vector<const char*>& Pr2Arm::trial_stat_names() {
+  static const std::vector<const char*> names{"collision_checks", "heuristic_setup_s",
+                                              "snap_attempts", "snaps"};
+  return names;
+}
+
+void Pr2Arm::trial_stats(double* values) const {
+  values[0] = static_cast<double>(checker_->state_checks() - checks_at_set_);
+  values[1] = setup_seconds_;
+  values[2] = static_cast<double>(snaps_tried_);
+  values[3] = static_cast<double>(snaps_made_);
+}
+
+}  // namespace mra::pr2arm

@@ -1,0 +1,155 @@
+// The pr2arm domain: a 7-DoF arm on the paper's multi-resolution joint lattice (27, 9 and 3
+// degree primitives by default), a 6-DoF end-effector goal pose with tolerances, an adaptive IK
+// "snap" successor near the goal, two heuristics (a joint-space admissible one and a workspace
+// Dijkstra), seeded random problems, shortcut smoothing and pictures.
+//
+// The robot (kinematics, collision, scenes) is model/arm_model.hpp; this class sees it through
+// that contract only. The (Config, Host) constructor loads it from the experiment's keys
+// (config.cpp); the other one takes ready parts, so tests can use any ArmModel.
+#pragma once
+
+#include <mra/abi/domain.h>
+#include <mra/abi/ext/post_process.h>
+#include <mra/abi/ext/render_png.h>
+#include <mra/sdk/config.hpp>
+#include <mra/sdk/domain.hpp>
+#include <mra/sdk/host.hpp>
+
+#include "arm_model.hpp"
+#include "lattice.hpp"
+#include "workspace.hpp"
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace mra::pr2arm {
+
+// What a goal is: the tip link's pose, within a position and an orientation tolerance.
+struct GoalPose {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  double position_tolerance = 0.015;    // metres
+  double orientation_tolerance = 0.05;  // radians
+};
+
+// Everything the domain's keys set besides the robot and the scene.
+struct Settings {
+  std::vector<int32_t> steps{3 * kUnitsPerDegree, 9 * kUnitsPerDegree, 27 * kUnitsPerDegree};
+  double motion_step = 3 * kPi / 180;  // radians between collision-checked configurations
+  // The domain's heuristics in order (index 0 is the anchor's): "tip_distance", "bfs3d".
+  std::vector<std::string> heuristics{"tip_distance", "bfs3d"};
+  // Workspace Dijkstra.
+  double voxel_size = 0.02;
+  double inflation = 0.04;
+  bool has_bounds = false;
+  Eigen::AlignedBox3d bounds;  // default: the arm's reach around its first chain link
+  // Goal tolerances (problems may override).
+  double position_tolerance = 0.015;
+  double orientation_tolerance = 0.05;
+  // Snap: IK toward the goal pose from states whose tip is this close to the goal position.
+  double snap_distance = 0.15;
+  ArmModel::IkOptions snap_ik{0.002, 0.01, 2, 100};
+  // Goal poses of list problems must have a collision-free IK solution; tries this many seeds.
+  int goal_ik_attempts = 40;
+  // Shortcut smoothing.
+  uint32_t smoothing_attempts = 200;
+  int picture_size = 640;  // pixels per view
+};
+
+class Pr2Arm {
+ public:
+  // From the experiment's domain keys (config.cpp): loads the URDF and the scene, builds the
+  // collision checker. Throws mra::sdk::Error naming the key or file.
+  Pr2Arm(const mra::sdk::Config& config, const mra::sdk::Host& host);
+  // From ready parts (tests, tools). The checker must check against `scene`.
+  Pr2Arm(std::unique_ptr<ArmModel> arm, Scene scene, std::unique_ptr<CollisionChecker> checker,
+         Settings settings, const mra::sdk::Host& host = mra::sdk::Host());
+  ~Pr2Arm();
+
+  // ---- The search engine's domain concept ------------------------------------------------
+  uint32_t state_words() const { return static_cast<uint32_t>(lattice_.dof()); }
+  uint32_t max_successors() const { return lattice_.primitive_count() + 1; }
+  const std::vector<std::string>& resolution_names() const { return resolution_names_; }
+  uint32_t heuristic_count() const { return static_cast<uint32_t>(heuristic_kinds_.size()); }
+  void expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const;
+  void evaluate(const int32_t* state, double* h, uint32_t* space_mask, uint32_t* flags) const;
+
+  // ---- Host-facing -------------------------------------------------------------------------
+  const std::vector<std::string>& heuristic_names() const { return settings_.heuristics; }
+  std::vector<mra::sdk::Problem> load_problems(const mra::sdk::Config& problems);
+  void set_problem(const mra::sdk::Problem& problem);
+  std::string state_to_text(const int32_t* state) const;  // joint angles in radians
+  void render_png(const mra_render_request& request) const;
+  void post_process(mra_post_process_request& request) const;
+  // Counters of the current problem (since set_problem), in post_process.h's order.
+  void trial_stats(double* values) const;
+  static const std::vector<const char*>& trial_stat_names();
+
+  // ---- Queries (tests, tools) --------------------------------------------------------------
+  const Lattice& lattice() const { return lattice_; }
+  const ArmModel& arm() const { return *arm_; }
+  CollisionChecker& checker() const { return *checker_; }
+  const Scene& scene() const { return scene_; }
+  const Settings& settings() const { return settings_; }
+  const WorkspaceDistance& workspace() const { return *workspace_; }
+  const GoalPose& goal() const { return goal_; }
+  // Makes `goal` current directly (tests); runs the workspace Dijkstra.
+  void set_goal(const GoalPose& goal);
+  bool satisfies_goal(const int32_t* state) const;
+  // Heuristic values of `state`, in heuristic_names() order.
+  void heuristics(const int32_t* state, double* h) const;
+  // Joint-space admissible: max(0, |tip - goal| - position tolerance) / max_tip_lever.
+  double tip_distance_heuristic(const Eigen::Vector3d& tip) const;
+  double bfs_heuristic(const Eigen::Vector3d& tip) const;
+  // The snap successor of `state` into `out`, or false when there is none (too far, no IK, not
+  // free). Deterministic: its IK restarts are seeded from the state and the problem.
+  bool snap(const int32_t* state, int32_t* out) const;
+  // Whether the straight joint motion a -> b is free, checked every motion_step (ends included).
+  bool motion_valid(const int32_t* a, const int32_t* b) const;
+  // Indices of the smoothed path's waypoints among `count` states (start and goal kept).
+  std::vector<uint32_t> smooth(const int32_t* states, uint32_t count, uint64_t seed) const;
+  double setup_seconds() const { return setup_seconds_; }
+
+ private:
+  enum class HeuristicKind { tip_distance, bfs3d };
+  struct ProblemGoal {
+    GoalPose goal;
+  };
+
+  void finish_setup();
+  std::vector<mra::sdk::Problem> load_random(const mra::sdk::Config& problems);
+  std::vector<mra::sdk::Problem> load_list(const mra::sdk::Config& problems);
+  std::string goal_text(const GoalPose& goal) const;
+  bool state_free(const int32_t* s) const;
+
+  mra::sdk::Host host_;
+  std::unique_ptr<ArmModel> arm_;
+  Scene scene_;
+  std::unique_ptr<CollisionChecker> checker_;
+  Settings settings_;
+  Lattice lattice_;
+  std::vector<std::string> resolution_names_;
+  std::vector<HeuristicKind> heuristic_kinds_;
+  std::unique_ptr<WorkspaceDistance> workspace_;
+  double lever_ = 1.0;
+
+  std::vector<ProblemGoal> problem_goals_;
+  GoalPose goal_;
+  bool has_goal_ = false;
+  uint64_t problem_seed_ = 0;
+  double setup_seconds_ = 0;  // the last set_problem's workspace Dijkstra
+  uint64_t checks_at_set_ = 0;
+  mutable uint64_t snaps_tried_ = 0, snaps_made_ = 0;
+
+  // Scratch for the hot path, sized once: expand and evaluate allocate nothing.
+  mutable std::vector<double> qa_, qb_, qc_;
+  mutable std::vector<int32_t> next_;
+  mutable std::vector<double> h_;
+};
+
+}  // namespace mra::pr2arm

@@ -1,0 +1,206 @@
+#include "workspace.hpp"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <assimp/Importer.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+namespace mra::pr2arm {
+namespace {
+
+// The mesh's bounding box in its own frame, scaled.
+Eigen::AlignedBox3d mesh_box(const Shape& shape) {
+  Assimp::Importer importer;
+  const aiScene* s = importer.ReadFile(shape.mesh_path, aiProcess_Triangulate);
+  if (!s || !s->mNumMeshes)
+    throw ModelError(shape.mesh_path, "cannot read mesh of object '" + shape.name +
+                                          "': " + importer.GetErrorString());
+  Eigen::AlignedBox3d box;
+  for (unsigned m = 0; m < s->mNumMeshes; ++m)
+    for (unsigned v = 0; v < s->mMeshes[m]->mNumVertices; ++v) {
+      const aiVector3D& p = s->mMeshes[m]->mVertices[v];
+      box.extend(Eigen::Vector3d(p.x, p.y, p.z).cwiseProduct(shape.mesh_scale));
+    }
+  return box;
+}
+
+double box_distance(const Eigen::Vector3d& local, const Eigen::Vector3d& half) {
+  return (local.cwiseAbs() - half).cwiseMax(0.0).norm();
+}
+
+}  // namespace
+
+Shape as_primitive(const Shape& shape) {
+  if (shape.kind != Shape::Kind::mesh) return shape;
+  const Eigen::AlignedBox3d box = mesh_box(shape);
+  Shape out = shape;
+  out.kind = Shape::Kind::box;
+  out.size = box.sizes();
+  out.pose = shape.pose * Eigen::Translation3d(box.center());
+  return out;
+}
+
+namespace {
+
+// The world-axis box around a primitive.
+Eigen::AlignedBox3d world_box(const Shape& shape) {
+  Eigen::Vector3d half;
+  switch (shape.kind) {
+    case Shape::Kind::sphere: half = Eigen::Vector3d::Constant(shape.radius); break;
+    case Shape::Kind::cylinder:
+      half = Eigen::Vector3d(shape.radius, shape.radius, shape.length / 2);
+      break;
+    default: half = shape.size / 2; break;
+  }
+  const Eigen::Matrix3d r = shape.pose.linear().cwiseAbs();
+  const Eigen::Vector3d extent = r * half;
+  return Eigen::AlignedBox3d(shape.pose.translation() - extent, shape.pose.translation() + extent);
+}
+
+}  // namespace
+
+double distance_to_shape(const Shape& input, const Eigen::Vector3d& p) {
+  const Shape shape = as_primitive(input);
+  const Eigen::Vector3d local = shape.pose.inverse() * p;
+  switch (shape.kind) {
+    case Shape::Kind::sphere: return std::max(0.0, local.norm() - shape.radius);
+    case Shape::Kind::cylinder: {
+      const double radial = std::max(0.0, local.head<2>().norm() - shape.radius);
+      const double axial = std::max(0.0, std::abs(local.z()) - shape.length / 2);
+      return std::hypot(radial, axial);
+    }
+    default: return box_distance(local, shape.size / 2);
+  }
+}
+
+VoxelGrid::VoxelGrid(const Scene& scene, const Eigen::AlignedBox3d& bounds, double voxel_size,
+                     double inflation)
+    : origin_(bounds.min()), voxel_(voxel_size) {
+  const Eigen::Vector3d n = (bounds.sizes() / voxel_size).array().ceil();
+  nx_ = std::max(1, static_cast<int>(n.x()));
+  ny_ = std::max(1, static_cast<int>(n.y()));
+  nz_ = std::max(1, static_cast<int>(n.z()));
+  blocked_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, 0);
+  for (const Shape& input : scene.shapes) {
+    const Shape shape = as_primitive(input);
+    const Eigen::Isometry3d to_local = shape.pose.inverse();
+    Eigen::AlignedBox3d box = world_box(shape);
+    box.min().array() -= inflation;
+    box.max().array() += inflation;
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const int count = a == 0 ? nx_ : a == 1 ? ny_ : nz_;
+      lo[a] = std::max(0, static_cast<int>(std::floor((box.min()[a] - origin_[a]) / voxel_)));
+      hi[a] =
+          std::min(count - 1, static_cast<int>(std::floor((box.max()[a] - origin_[a]) / voxel_)));
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x) {
+          const Eigen::Vector3d local = to_local * centre(x, y, z);
+          double d;
+          switch (shape.kind) {
+            case Shape::Kind::sphere: d = std::max(0.0, local.norm() - shape.radius); break;
+            case Shape::Kind::cylinder:
+              d = std::hypot(std::max(0.0, local.head<2>().norm() - shape.radius),
+                             std::max(0.0, std::abs(local.z()) - shape.length / 2));
+              break;
+            default: d = box_distance(local, shape.size / 2); break;
+          }
+          if (d <= inflation) blocked_[index(x, y, z)] = 1;
+        }
+  }
+}
+
+bool VoxelGrid::cell_of(const Eigen::Vector3d& p, int& x, int& y, int& z) const {
+  const Eigen::Vector3d c = (p - origin_) / voxel_;
+  if (!(c.x() >= 0 && c.y() >= 0 && c.z() >= 0)) return false;
+  x = static_cast<int>(c.x());
+  y = static_cast<int>(c.y());
+  z = static_cast<int>(c.z());
+  return x < nx_ && y < ny_ && z < nz_;
+}
+
+WorkspaceDistance::WorkspaceDistance(VoxelGrid grid) : grid_(std::move(grid)) {}
+
+void WorkspaceDistance::set_goal(const Eigen::Vector3d& goal, double clear_radius) {
+  goal_ = goal;
+  dist_.assign(grid_.cell_count(), kUnreached);
+  max_reached_ = 0;
+  int gx, gy, gz;
+  if (!grid_.cell_of(goal, gx, gy, gz)) return;
+  const double voxel = grid_.voxel_size();
+  // A cell whose centre is within the clear radius (plus half a cell diagonal) counts as free.
+  const double clear = clear_radius + voxel * std::sqrt(3.0) / 2;
+  auto is_free = [&](int x, int y, int z) {
+    return !grid_.blocked(x, y, z) || (grid_.centre(x, y, z) - goal).norm() <= clear;
+  };
+  const float steps[4] = {0.0f, static_cast<float>(voxel),
+                          static_cast<float>(voxel * std::sqrt(2.0)),
+                          static_cast<float>(voxel * std::sqrt(3.0))};
+  heap_.clear();
+  const uint32_t start = static_cast<uint32_t>(grid_.index(gx, gy, gz));
+  dist_[start] = 0.0f;
+  heap_.push_back({0.0f, start});
+  const auto later = [](const std::pair<float, uint32_t>& a, const std::pair<float, uint32_t>& b) {
+    return a.first > b.first;
+  };
+  const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), later);
+    const auto [d, i] = heap_.back();
+    heap_.pop_back();
+    if (d > dist_[i]) continue;
+    max_reached_ = std::max(max_reached_, static_cast<double>(d));
+    const int x = static_cast<int>(i % nx), y = static_cast<int>((i / nx) % ny),
+              z = static_cast<int>(i / (static_cast<std::size_t>(nx) * ny));
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int k = std::abs(dx) + std::abs(dy) + std::abs(dz);
+          if (k == 0) continue;
+          const int x2 = x + dx, y2 = y + dy, z2 = z + dz;
+          if (x2 < 0 || y2 < 0 || z2 < 0 || x2 >= nx || y2 >= ny || z2 >= nz) continue;
+          if (!is_free(x2, y2, z2)) continue;
+          const uint32_t j = static_cast<uint32_t>(grid_.index(x2, y2, z2));
+          const float nd = d + steps[k];
+          if (dist_[j] != kUnreached && dist_[j] <= nd) continue;
+          dist_[j] = nd;
+          heap_.push_back({nd, j});
+          std::push_heap(heap_.begin(), heap_.end(), later);
+        }
+  }
+}
+
+double WorkspaceDistance::distance(const Eigen::Vector3d& p) const {
+  int x, y, z;
+  const double straight = (p - goal_).norm();
+  if (dist_.empty() || !grid_.cell_of(p, x, y, z)) return max_reached_ + straight;
+  double d = dist_[grid_.index(x, y, z)];
+  if (d == 0.0) return straight;
+  if (d == kUnreached) {
+    // A tip inside the inflation (the arm brushing a shelf) goes by its nearest reached
+    // neighbour, so a thin inflated layer is no cliff in the heuristic.
+    d = std::numeric_limits<double>::infinity();
+    const double voxel = grid_.voxel_size();
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x2 = x + dx, y2 = y + dy, z2 = z + dz;
+          if (x2 < 0 || y2 < 0 || z2 < 0 || x2 >= grid_.nx() || y2 >= grid_.ny() ||
+              z2 >= grid_.nz())
+            continue;
+          const float n = dist_[grid_.index(x2, y2, z2)];
+          if (n != kUnreached)
+            d = std::min(d, n + voxel * std::sqrt(double(dx * dx + dy * dy + dz * dz)));
+        }
+    if (!std::isfinite(d)) return max_reached_ + straight;
+  }
+  return std::max(d, straight);
+}
+
+}  // namespace mra::pr2arm
