@@ -159,7 +159,7 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
     model_failed(e, config.get("urdf"));
   }
   try {
-    scene_ = load_scene(scene_path);
+    scene_ = load_scene(scene_path, robot.base_link);
   } catch (const ModelError& e) {
     model_failed(e, scene_key);
   }

@@ -36,7 +36,7 @@ double box_distance(const Eigen::Vector3d& local, const Eigen::Vector3d& half) {
 
 Shape as_primitive(const Shape& shape) {
   if (shape.kind != Shape::Kind::mesh) return shape;
-  const Eigen::AlignedBox3d box = mesh_box(shape);
+  const Eigen::AlignedBox3d box = shape.mesh_bounds.isEmpty() ? mesh_box(shape) : shape.mesh_bounds;
   Shape out = shape;
   out.kind = Shape::Kind::box;
   out.size = box.sizes();

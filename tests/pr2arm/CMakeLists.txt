@@ -1,0 +1,11 @@
+# pr2arm domain tests (issue 9): the domain logic with the real PR2 kinematics and a checker of
+# the test's own, and, when the plugin builds, end to end through `mra run`.
+if(NOT DEFINED MRA_SHARED_DATA_DIR)
+  get_filename_component(MRA_SHARED_DATA_DIR ${CMAKE_SOURCE_DIR}/../shared/data ABSOLUTE)
+endif()
+
+add_executable(test_pr2arm_domain test_pr2arm_domain.cpp)
+target_link_libraries(test_pr2arm_domain PRIVATE mra_pr2arm_domain mra_pr2arm_model
+                      mra::config_tree mra_test_support Catch2::Catch2WithMain)
+target_compile_definitions(test_pr2arm_domain PRIVATE MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
+catch_discover_tests(test_pr2arm_domain PROPERTIES LABELS "pr2arm")

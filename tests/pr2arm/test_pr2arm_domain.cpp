@@ -1,0 +1,525 @@
+// The pr2arm domain's logic with the real PR2 kinematics (model/) and a collision checker of
+// this test's own (points along the arm's links against the scene's shapes), so the lattice,
+// heuristics, snap, problems and smoothing are tested apart from the Bullet checker.
+#include <catch2/catch.hpp>
+
+#include <lattice.hpp>
+#include <mra/loader/config_tree.hpp>
+#include <pr2arm.hpp>
+#include <smoothing.hpp>
+#include <support/shared_data.hpp>
+#include <workspace.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <random>
+
+using namespace mra::pr2arm;
+
+namespace {
+
+bool have_pr2() {
+  if (std::filesystem::exists(mra::test::shared_data_file("pr2/pr2_description/urdf", "robot.xml")))
+    return true;
+  WARN("skipped: no PR2 description under " << mra::test::shared_data_dir());
+  return false;
+}
+
+// Points every 2 cm along the chain's links from the shoulder on, each a ball of `radius_`,
+// against the scene's shapes; limits from the model. Simple and independent of model/'s
+// Bullet checker.
+class PointChecker : public CollisionChecker {
+ public:
+  PointChecker(const ArmModel& arm, const Scene& scene, double radius = 0.04)
+      : arm_(arm), scene_(scene), radius_(radius) {}
+  bool state_free(const double* q) override {
+    ++checks_;
+    for (std::size_t j = 0; j < arm_.dof(); ++j) {
+      const JointInfo& info = arm_.joints()[j];
+      if (!info.wraps && (q[j] < info.lower - 1e-9 || q[j] > info.upper + 1e-9)) return false;
+    }
+    arm_.link_origins(q, origins_);
+    for (std::size_t i = 1; i + 1 < origins_.size(); ++i) {
+      const Eigen::Vector3d a = origins_[i], b = origins_[i + 1];
+      const int n = std::max(1, static_cast<int>((b - a).norm() / 0.02));
+      for (int k = 0; k <= n; ++k) {
+        const Eigen::Vector3d p = a + (b - a) * (double(k) / n);
+        for (const Shape& s : scene_.shapes)
+          if (distance_to_shape(s, p) < radius_) return false;
+      }
+    }
+    return true;
+  }
+  bool motion_free(const double* a, const double* b, double max_step) override {
+    const std::size_t n = arm_.dof();
+    double largest = 0;
+    std::vector<double> d(n), q(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      d[j] = arm_.joints()[j].wraps ? wrap_radians(b[j] - a[j]) : b[j] - a[j];
+      largest = std::max(largest, std::abs(d[j]));
+    }
+    const int steps = std::max(1, static_cast<int>(std::ceil(largest / max_step)));
+    for (int i = 0; i <= steps; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        q[j] = a[j] + d[j] * i / steps;
+        if (arm_.joints()[j].wraps) q[j] = wrap_radians(q[j]);
+      }
+      if (!state_free(q.data())) return false;
+    }
+    return true;
+  }
+  std::vector<std::pair<std::string, std::string>> disabled_pairs() const override { return {}; }
+  std::uint64_t state_checks() const override { return checks_; }
+
+ private:
+  const ArmModel& arm_;
+  const Scene& scene_;
+  double radius_;
+  std::uint64_t checks_ = 0;
+  std::vector<Eigen::Vector3d> origins_;
+};
+
+Shape box(const std::string& name, Eigen::Vector3d size, Eigen::Vector3d position) {
+  Shape s;
+  s.kind = Shape::Kind::box;
+  s.name = name;
+  s.size = size;
+  s.pose = Eigen::Isometry3d(Eigen::Translation3d(position));
+  return s;
+}
+
+// A table in front of the robot and a post beside it.
+Scene table_scene() {
+  Scene scene;
+  scene.name = "table";
+  scene.shapes.push_back(box("table", {0.6, 1.2, 0.05}, {0.75, -0.2, 0.55}));
+  Shape post;
+  post.kind = Shape::Kind::cylinder;
+  post.name = "post";
+  post.radius = 0.05;
+  post.length = 1.0;
+  post.pose = Eigen::Isometry3d(Eigen::Translation3d(0.6, -0.6, 1.0));
+  scene.shapes.push_back(post);
+  return scene;
+}
+
+// The checker holds references to the arm and the scene: the holder keeps the scene where the
+// checker can see it (the domain keeps its own copy).
+struct Holder {
+  std::unique_ptr<Scene> scene;
+  std::unique_ptr<Pr2Arm> domain;
+};
+
+Holder build(Scene scene, Settings settings = Settings()) {
+  Holder h;
+  h.scene = std::make_unique<Scene>(std::move(scene));
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const ArmModel& arm_ref = *arm;
+  auto checker = std::make_unique<PointChecker>(arm_ref, *h.scene);
+  h.domain = std::make_unique<Pr2Arm>(std::move(arm), *h.scene, std::move(checker), settings);
+  return h;
+}
+
+std::vector<int32_t> random_lattice_state(const Lattice& lattice, std::size_t r,
+                                          std::mt19937_64& rng) {
+  std::vector<int32_t> s(lattice.dof());
+  const int32_t step = lattice.step(r);
+  for (std::size_t j = 0; j < lattice.dof(); ++j) {
+    const Lattice::Joint& joint = lattice.joint(j);
+    const int32_t lo = joint.wraps ? -kHalfTurn : joint.lower;
+    const int32_t hi = joint.wraps ? kHalfTurn - 1 : joint.upper;
+    s[j] = step * std::uniform_int_distribution<int32_t>(
+                      static_cast<int32_t>(std::ceil(double(lo) / step)),
+                      static_cast<int32_t>(std::floor(double(hi) / step)))(rng);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("lattice: 14 primitives per resolution, one joint by one step each", "[pr2arm]") {
+  std::vector<Lattice::Joint> joints(7);
+  for (auto& j : joints) j = {-9000, 9000, false};
+  joints[4].wraps = true;
+  Lattice lattice(joints, {300, 900, 2700});
+  REQUIRE(lattice.primitive_count() == 14);
+  const std::vector<int32_t> s{0, 2700, -2700, 5400, 0, 0, 8100};
+  std::vector<int32_t> out(7);
+  for (std::size_t r = 0; r < 3; ++r)
+    for (uint32_t k = 0; k < 14; ++k) {
+      const bool ok = lattice.apply(s.data(), r, k, out.data());
+      const std::size_t j = k / 2;
+      // Only joint 6 at +27 degrees (8100 + 2700 = 10800) leaves its limit of 90 degrees.
+      if (j == 6 && (k & 1) && r == 2) {
+        CHECK_FALSE(ok);
+        continue;
+      }
+      REQUIRE(ok);
+      for (std::size_t i = 0; i < 7; ++i)
+        CHECK(out[i] == (i == j ? s[i] + ((k & 1) ? 1 : -1) * lattice.step(r) : s[i]));
+      CHECK(lattice.distance(s.data(), out.data()) == Approx(lattice.step(r) * kRadiansPerUnit));
+    }
+}
+
+TEST_CASE("lattice: states of the coarse lattices are the same words on the finer ones",
+          "[pr2arm]") {
+  std::vector<Lattice::Joint> joints(7, Lattice::Joint{-18000, 18000, false});
+  Lattice lattice(joints, {300, 900, 2700});
+  const std::vector<int32_t> coarse{2700, -5400, 0, 8100, 2700, 0, -2700};
+  CHECK(lattice.space_mask(coarse.data()) == 0b111u);
+  const std::vector<int32_t> middle{900, -5400, 0, 8100, 2700, 0, -2700};
+  CHECK(lattice.space_mask(middle.data()) == 0b011u);
+  const std::vector<int32_t> fine{300, -5400, 0, 8100, 2700, 0, -2700};
+  CHECK(lattice.space_mask(fine.data()) == 0b001u);
+  const std::vector<int32_t> off{301, -5400, 0, 8100, 2700, 0, -2700};
+  CHECK(lattice.space_mask(off.data()) == 0u);
+  // Three 9-degree moves and nine 3-degree moves reach the same state as one 27-degree move.
+  std::vector<int32_t> a = coarse, b = coarse, c(7), tmp(7);
+  REQUIRE(lattice.apply(coarse.data(), 2, 1, c.data()));
+  for (int i = 0; i < 3; ++i) {
+    REQUIRE(lattice.apply(a.data(), 1, 1, tmp.data()));
+    a = tmp;
+  }
+  for (int i = 0; i < 9; ++i) {
+    REQUIRE(lattice.apply(b.data(), 0, 1, tmp.data()));
+    b = tmp;
+  }
+  CHECK(a == c);
+  CHECK(b == c);
+  CHECK(lattice.space_mask(c.data()) == 0b111u);
+  // Misnested resolutions are refused.
+  CHECK_THROWS_AS(Lattice(joints, {300, 800}), std::invalid_argument);
+}
+
+TEST_CASE("lattice: continuous joints wrap and move the short way round", "[pr2arm]") {
+  std::vector<Lattice::Joint> joints(2);
+  joints[0] = {-9000, 9000, false};
+  joints[1].wraps = true;
+  Lattice lattice(joints, {300, 900, 2700});
+  const std::vector<int32_t> s{0, 17700};
+  std::vector<int32_t> out(2);
+  REQUIRE(lattice.apply(s.data(), 0, 3, out.data()));  // joint 1, +3 degrees
+  CHECK(out[1] == -18000);
+  REQUIRE(lattice.apply(s.data(), 1, 3, out.data()));  // +9 degrees: 186 -> -174
+  CHECK(out[1] == -17400);
+  CHECK(lattice.distance(s.data(), out.data()) == Approx(900 * kRadiansPerUnit));
+  CHECK(wrap_units(36000 + 100) == 100);
+  CHECK(wrap_units(-18001) == 17999);
+  CHECK(wrap_radians(kPi + 0.1) == Approx(-kPi + 0.1));
+  std::vector<int32_t> from_q(2);
+  const double q[2] = {0.5, 2 * kPi + 0.25};
+  REQUIRE(lattice.from_radians(q, from_q.data()));
+  CHECK(from_q[1] == to_units(0.25));
+  // A non-wrapping joint past its limit is refused, not wrapped.
+  const std::vector<int32_t> edge{9000, 0};
+  CHECK_FALSE(lattice.apply(edge.data(), 0, 1, out.data()));
+  CHECK(degrees_name(2700) == "27");
+  CHECK(degrees_name(250) == "2.5");
+}
+
+TEST_CASE("pr2arm: heuristic 0 is admissible and consistent on random edges", "[pr2arm]") {
+  if (!have_pr2()) return;
+  Holder h = build(table_scene());
+  Pr2Arm& d = *h.domain;
+  const Lattice& lattice = d.lattice();
+  std::mt19937_64 rng(5);
+  std::vector<double> q(7);
+  std::size_t edges = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    // A goal at the tip pose of a random configuration g: h0(s) <= Manhattan(s, g) for every s.
+    const std::vector<int32_t> g = random_lattice_state(lattice, 0, rng);
+    lattice.to_radians(g.data(), q.data());
+    GoalPose goal;
+    goal.pose = d.arm().tip_pose(q.data());
+    d.set_goal(goal);
+    double hg[2];
+    d.heuristics(g.data(), hg);
+    CHECK(hg[0] == 0.0);
+    CHECK(d.satisfies_goal(g.data()));
+    for (int e = 0; e < 200; ++e) {
+      const std::size_t r = static_cast<std::size_t>(rng() % 3);
+      const std::vector<int32_t> s = random_lattice_state(lattice, r, rng);
+      std::vector<int32_t> t(7);
+      if (!lattice.apply(s.data(), r, static_cast<uint32_t>(rng() % 14), t.data())) continue;
+      double hs[2], ht[2];
+      d.heuristics(s.data(), hs);
+      d.heuristics(t.data(), ht);
+      const double c = lattice.distance(s.data(), t.data());
+      CHECK(hs[0] <= c + ht[0] + 1e-12);
+      CHECK(ht[0] <= c + hs[0] + 1e-12);
+      CHECK(hs[0] <= lattice.distance(s.data(), g.data()) + 1e-12);
+      CHECK(hs[1] >= 0);
+      ++edges;
+    }
+  }
+  CHECK(edges > 2000);
+}
+
+TEST_CASE("workspace Dijkstra equals a brute-force relaxation on a small scene", "[pr2arm]") {
+  Scene scene;
+  scene.shapes.push_back(box("wall", {0.05, 0.8, 0.6}, {0.5, 0.3, 0.3}));
+  Shape ball;
+  ball.kind = Shape::Kind::sphere;
+  ball.name = "ball";
+  ball.radius = 0.12;
+  ball.pose = Eigen::Isometry3d(Eigen::Translation3d(0.25, 0.7, 0.4));
+  scene.shapes.push_back(ball);
+  Shape pipe;
+  pipe.kind = Shape::Kind::cylinder;
+  pipe.name = "pipe";
+  pipe.radius = 0.04;
+  pipe.length = 1.0;
+  pipe.pose =
+      Eigen::Translation3d(0.75, 0.5, 0.3) * Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX());
+  scene.shapes.push_back(pipe);
+  const Eigen::AlignedBox3d bounds(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0.6));
+  VoxelGrid grid(scene, bounds, 0.05, 0.03);
+  REQUIRE(grid.nx() == 20);
+  REQUIRE(grid.nz() == 12);
+  // A cell at the wall's centre is blocked, one far from every shape is free.
+  int x, y, z;
+  REQUIRE(grid.cell_of({0.5, 0.3, 0.3}, x, y, z));
+  CHECK(grid.blocked(x, y, z));
+  REQUIRE(grid.cell_of({0.1, 0.1, 0.1}, x, y, z));
+  CHECK_FALSE(grid.blocked(x, y, z));
+
+  WorkspaceDistance dist(grid);
+  const Eigen::Vector3d goal(0.8, 0.2, 0.1);
+  dist.set_goal(goal, 0.0);
+  // Bellman-Ford over the same 26-connected graph of free cells.
+  const std::size_t n = grid.cell_count();
+  std::vector<double> ref(n, std::numeric_limits<double>::infinity());
+  int gx, gy, gz;
+  REQUIRE(grid.cell_of(goal, gx, gy, gz));
+  ref[grid.index(gx, gy, gz)] = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int cz = 0; cz < grid.nz(); ++cz)
+      for (int cy = 0; cy < grid.ny(); ++cy)
+        for (int cx = 0; cx < grid.nx(); ++cx) {
+          const std::size_t i = grid.index(cx, cy, cz);
+          if (grid.blocked(i) || !std::isfinite(ref[i])) continue;
+          for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx) {
+                const int ax = cx + dx, ay = cy + dy, az = cz + dz;
+                if ((!dx && !dy && !dz) || ax < 0 || ay < 0 || az < 0 || ax >= grid.nx() ||
+                    ay >= grid.ny() || az >= grid.nz())
+                  continue;
+                const std::size_t j = grid.index(ax, ay, az);
+                if (grid.blocked(j)) continue;
+                const double nd = ref[i] + 0.05 * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+                if (nd < ref[j] - 1e-12) {
+                  ref[j] = nd;
+                  changed = true;
+                }
+              }
+        }
+  }
+  std::size_t reached = 0, blocked_seen = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(ref[i])) {
+      CHECK(dist.cell_distance(i) == WorkspaceDistance::kUnreached);
+      blocked_seen += grid.blocked(i);
+      continue;
+    }
+    ++reached;
+    CHECK(dist.cell_distance(i) == Approx(ref[i]).epsilon(1e-5));
+  }
+  CHECK(reached > n / 2);
+  CHECK(blocked_seen > 50);
+  // Around the wall is longer than through it.
+  const Eigen::Vector3d behind(0.2, 0.2, 0.1);
+  CHECK(dist.distance(behind) >= (behind - goal).norm());
+}
+
+TEST_CASE("pr2arm: the snap successor reaches the goal pose within tolerance", "[pr2arm]") {
+  if (!have_pr2()) return;
+  Holder h = build(table_scene());
+  Pr2Arm& d = *h.domain;
+  const Lattice& lattice = d.lattice();
+  std::mt19937_64 rng(11);
+  std::vector<double> q(7);
+  int snapped = 0;
+  for (int trial = 0; trial < 40 && snapped < 5; ++trial) {
+    // A free goal configuration, and the nearest coarse lattice state to it as the expanded one.
+    std::vector<int32_t> g = random_lattice_state(lattice, 0, rng);
+    lattice.to_radians(g.data(), q.data());
+    if (!d.checker().state_free(q.data())) continue;
+    GoalPose goal;
+    goal.pose = d.arm().tip_pose(q.data());
+    d.set_goal(goal);
+    std::vector<int32_t> s = g;
+    s[3] += s[3] - 300 >= lattice.joint(3).lower ? -300 : 300;  // one 3-degree step away
+    s[5] += s[5] - 300 >= lattice.joint(5).lower ? -300 : 300;
+    lattice.to_radians(s.data(), q.data());
+    if (!d.checker().state_free(q.data())) continue;
+    std::vector<int32_t> out(7);
+    if (!d.snap(s.data(), out.data())) continue;
+    ++snapped;
+    lattice.to_radians(out.data(), q.data());
+    const Eigen::Isometry3d pose = d.arm().tip_pose(q.data());
+    CHECK((pose.translation() - goal.pose.translation()).norm() <= goal.position_tolerance);
+    CHECK(Eigen::AngleAxisd(goal.pose.linear().transpose() * pose.linear()).angle() <=
+          goal.orientation_tolerance);
+    CHECK(d.satisfies_goal(out.data()));
+    CHECK(d.checker().state_free(q.data()));
+    // As a successor: flagged, with its Manhattan cost, and the same batch every time.
+    std::vector<int32_t> states(15 * 7);
+    std::vector<double> costs(15), hs(30);
+    std::vector<uint32_t> masks(15), flags(15);
+    mra_successor_batch batch{sizeof(batch), 15,           0,         2,
+                              states.data(), costs.data(), hs.data(), masks.data(),
+                              flags.data()};
+    // s is on the finest lattice only when g was; expand at resolution 0.
+    d.expand(s.data(), 0, batch);
+    bool found = false;
+    for (uint32_t i = 0; i < batch.count; ++i)
+      if (std::equal(out.begin(), out.end(), states.begin() + i * 7)) {
+        found = true;
+        CHECK((flags[i] & MRA_STATE_FLAG_GOAL));
+        CHECK(costs[i] == Approx(lattice.distance(s.data(), out.data())));
+      }
+    CHECK(found);
+    std::vector<int32_t> again(7);
+    REQUIRE(d.snap(s.data(), again.data()));
+    CHECK(again == out);
+  }
+  CHECK(snapped >= 3);
+  // Too far from the goal position: no snap.
+  GoalPose far;
+  far.pose = Eigen::Isometry3d(Eigen::Translation3d(0.6, -0.2, 1.6));
+  d.set_goal(far);
+  const std::vector<int32_t> zero(7, 0);
+  std::vector<int32_t> out(7);
+  lattice.to_radians(zero.data(), q.data());
+  REQUIRE((d.arm().tip_pose(q.data()).translation() - far.pose.translation()).norm() >
+          d.settings().snap_distance);
+  CHECK_FALSE(d.snap(zero.data(), out.data()));
+}
+
+TEST_CASE("shortcut smoothing keeps only valid, cheaper segments; fixed seed, same result",
+          "[pr2arm]") {
+  // Waypoints zig-zag in 2D around a forbidden square: shortcuts may cut the zig-zags but not
+  // cross the square.
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i <= 20; ++i) pts.push_back({double(i), (i % 2) ? 1.0 : 0.0});
+  auto cost = [&](uint32_t a, uint32_t b) { return (pts[a] - pts[b]).lpNorm<1>(); };
+  auto valid = [&](uint32_t a, uint32_t b) {
+    for (int k = 0; k <= 100; ++k) {
+      const Eigen::Vector2d p = pts[a] + (pts[b] - pts[a]) * (k / 100.0);
+      if (p.x() > 8 && p.x() < 12 && p.y() > 0.4 && p.y() < 0.6) return false;
+    }
+    return true;
+  };
+  std::mt19937_64 rng1(3), rng2(3);
+  const std::vector<uint32_t> kept = shortcut(21, cost, valid, 200, rng1);
+  CHECK(kept == shortcut(21, cost, valid, 200, rng2));
+  REQUIRE(kept.front() == 0);
+  REQUIRE(kept.back() == 20);
+  double before = 0, after = 0;
+  for (uint32_t i = 0; i < 20; ++i) before += cost(i, i + 1);
+  for (std::size_t i = 0; i + 1 < kept.size(); ++i) {
+    CHECK(kept[i] < kept[i + 1]);
+    CHECK(valid(kept[i], kept[i + 1]));
+    after += cost(kept[i], kept[i + 1]);
+  }
+  CHECK(after < before);
+  CHECK(kept.size() < 21);
+  // Nothing valid to shortcut: the path stays.
+  std::mt19937_64 rng3(3);
+  CHECK(shortcut(
+            21, cost, [](uint32_t, uint32_t) { return false; }, 100, rng3)
+            .size() == 21);
+}
+
+TEST_CASE("pr2arm: random problems are seeded, free, on the coarsest lattice", "[pr2arm]") {
+  if (!have_pr2()) return;
+  Holder h = build(table_scene());
+  Pr2Arm& d = *h.domain;
+  auto load = [&](const std::string& yaml) {
+    mra::loader::ConfigTree tree("problems.yaml", "");
+    mra::loader::ConfigTree::parse_into(tree, yaml);
+    const mra_config view = tree.view();
+    return d.load_problems(mra::sdk::Config(view));
+  };
+  const auto a = load("{kind: random, count: 6, seed: 4, min_distance: 0.3}");
+  const auto b = load("{kind: random, count: 6, seed: 4, min_distance: 0.3}");
+  const auto c = load("{kind: random, count: 6, seed: 5, min_distance: 0.3}");
+  REQUIRE(a.size() == 6);
+  std::vector<double> q(7);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].start == b[i].start);
+    CHECK(a[i].goal_text == b[i].goal_text);
+    CHECK(d.lattice().space_mask(a[i].start.data()) == 0b111u);
+    d.lattice().to_radians(a[i].start.data(), q.data());
+    CHECK(d.checker().state_free(q.data()));
+    CHECK(a[i].goal_text.rfind("tip (", 0) == 0);
+  }
+  CHECK(a[0].start != c[0].start);
+  // Errors name the key.
+  CHECK_THROWS_WITH(load("{kind: random}"), Catch::Contains("count"));
+  CHECK_THROWS_WITH(load("{kind: maze, count: 2}"), Catch::Contains("kind"));
+  CHECK_THROWS_WITH(load("{kind: random, count: 2, colour: red}"),
+                    Catch::Contains("unknown key 'colour'"));
+}
+
+TEST_CASE("pr2arm: list problems refuse a start in collision and an unreachable goal pose",
+          "[pr2arm]") {
+  if (!have_pr2()) return;
+  Holder h = build(table_scene());
+  Pr2Arm& d = *h.domain;
+  auto load = [&](const std::string& yaml) {
+    mra::loader::ConfigTree tree("problems.yaml", "");
+    mra::loader::ConfigTree::parse_into(tree, yaml);
+    const mra_config view = tree.view();
+    return d.load_problems(mra::sdk::Config(view));
+  };
+  // A free start, a start in collision and a reachable goal pose, found with the test's checker.
+  std::mt19937_64 rng(2);
+  std::vector<double> q(7);
+  std::vector<int32_t> free_start, hit_start, goal_state;
+  while (free_start.empty() || hit_start.empty() || goal_state.empty()) {
+    const std::vector<int32_t> s = random_lattice_state(d.lattice(), 2, rng);
+    d.lattice().to_radians(s.data(), q.data());
+    const bool free = d.checker().state_free(q.data());
+    if (free && free_start.empty())
+      free_start = s;
+    else if (free && goal_state.empty())
+      goal_state = s;
+    else if (!free && hit_start.empty())
+      hit_start = s;
+  }
+  auto degrees = [](const std::vector<int32_t>& s) {
+    std::string text = "[";
+    for (std::size_t j = 0; j < s.size(); ++j)
+      text += (j ? ", " : "") + std::to_string(s[j] / kUnitsPerDegree);
+    return text + "]";
+  };
+  d.lattice().to_radians(goal_state.data(), q.data());
+  const Eigen::Isometry3d pose = d.arm().tip_pose(q.data());
+  const Eigen::Vector3d ypr = pose.linear().eulerAngles(2, 1, 0);
+  char goal_text[200];
+  std::snprintf(goal_text, sizeof goal_text,
+                "{position: [%.6f, %.6f, %.6f], rpy: [%.6f, %.6f, %.6f]}", pose.translation().x(),
+                pose.translation().y(), pose.translation().z(), ypr[2], ypr[1], ypr[0]);
+  const std::string reachable_goal = goal_text;
+  const auto ok = load("{kind: list, problems: [{start: " + degrees(free_start) +
+                       ", goal: " + reachable_goal + "}]}");
+  REQUIRE(ok.size() == 1);
+  CHECK(ok[0].start == free_start);
+  CHECK_THROWS_WITH(load("{kind: list, problems: [{start: " + degrees(hit_start) +
+                         ", goal: " + reachable_goal + "}]}"),
+                    Catch::Contains("problems[0].start") && Catch::Contains("in collision"));
+  CHECK_THROWS_WITH(load("{kind: list, problems: [{start: " + degrees(free_start) +
+                         ", goal: {position: [2.5, 0, 1.0]}}]}"),
+                    Catch::Contains("problems[0].goal") && Catch::Contains("unreachable"));
+  CHECK_THROWS_WITH(load("{kind: list, problems: [{start: [1, 0, 0, 0, 0, 0, 0], goal: " +
+                         std::string(reachable_goal) + "}]}"),
+                    Catch::Contains("finest lattice"));
+  CHECK_THROWS_WITH(load("{kind: list, problems: [{start: [0, 0, 0], goal: " +
+                         std::string(reachable_goal) + "}]}"),
+                    Catch::Contains("expected 7 joint angles"));
+}
