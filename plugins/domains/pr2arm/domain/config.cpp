@@ -43,7 +43,11 @@ RobotSpec robot_spec(const Config& c) {
   spec.chain_root = c.get_string("chain_root", spec.chain_root);
   spec.tip_link = c.get_string("tip_link", spec.tip_link);
   const Config fixed = c.get("fixed_joints");
-  if (!fixed.is_null()) {
+  if (fixed.is_scalar()) {
+    if (fixed.as_string() != "pr2_tucked")
+      fixed.fail("expected a mapping of joint name to radians, or 'pr2_tucked'");
+    spec.fixed_joints = pr2_tucked_fixed_joints();
+  } else if (!fixed.is_null()) {
     if (!fixed.is_mapping()) fixed.fail("expected a mapping of joint name to radians");
     for (std::size_t i = 0; i < fixed.size(); ++i)
       spec.fixed_joints[fixed.at(i).key()] = fixed.at(i).as_double();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mra::pr2arm {
 namespace {
@@ -28,6 +29,21 @@ Eigen::Isometry3d pose_from(const Config& goal) {
   return pose;
 }
 
+// An axis-aligned box {min: [x, y, z], max: [x, y, z]}, or everything when the key is absent.
+Eigen::AlignedBox3d region(const Config& key) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (key.is_null()) return Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-inf),
+                                                Eigen::Vector3d::Constant(inf));
+  key.reject_unknown_keys({"min", "max"});
+  const std::vector<double> lo = key.require("min").as_double_list(),
+                            hi = key.require("max").as_double_list();
+  if (lo.size() != 3) key.get("min").fail("expected [x, y, z]");
+  if (hi.size() != 3) key.get("max").fail("expected [x, y, z]");
+  if (!(hi[0] > lo[0] && hi[1] > lo[1] && hi[2] > lo[2])) key.get("max").fail("must exceed min");
+  return Eigen::AlignedBox3d(Eigen::Vector3d(lo[0], lo[1], lo[2]),
+                             Eigen::Vector3d(hi[0], hi[1], hi[2]));
+}
+
 double positive(const Config& c, const std::string& key, double fallback) {
   const double v = c.get_double(key, fallback);
   if (!(v > 0)) c.get(key).fail("must be > 0");
@@ -46,7 +62,10 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_problems(const Config& problems) {
 
 std::vector<mra::sdk::Problem> Pr2Arm::load_random(const Config& problems) {
   problems.reject_unknown_keys({"kind", "count", "seed", "min_distance", "max_attempts",
-                                "position_tolerance", "orientation_tolerance"});
+                                "position_tolerance", "orientation_tolerance", "start_region",
+                                "goal_region"});
+  const Eigen::AlignedBox3d start_region = region(problems.get("start_region"));
+  const Eigen::AlignedBox3d goal_region = region(problems.get("goal_region"));
   const long long count = problems.require("count").as_int();
   if (count < 1 || count > 100000) problems.get("count").fail("must be in 1..100000");
   const uint64_t seed = static_cast<uint64_t>(problems.get_int("seed", 1));
@@ -73,7 +92,9 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_random(const Config& problems) {
                     last = static_cast<int32_t>(std::floor(double(hi) / coarse));
       start[j] = coarse * std::uniform_int_distribution<int32_t>(first, last)(rng);
     }
-    return state_free(start.data());
+    lattice_.to_radians(start.data(), q.data());
+    return start_region.contains(arm_->tip_pose(q.data()).translation()) &&
+           state_free(start.data());
   };
   auto draw_goal = [&] {
     for (std::size_t j = 0; j < n; ++j) {
@@ -82,7 +103,9 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_random(const Config& problems) {
       const int32_t hi = joint.wraps ? kHalfTurn - 1 : joint.upper;
       goal_state[j] = std::uniform_int_distribution<int32_t>(lo, hi)(rng);
     }
-    return state_free(goal_state.data());
+    lattice_.to_radians(goal_state.data(), q.data());
+    return goal_region.contains(arm_->tip_pose(q.data()).translation()) &&
+           state_free(goal_state.data());
   };
 
   std::vector<mra::sdk::Problem> out;

@@ -1,0 +1,48 @@
+# The paper's 7D experiment (Du, Islam & Likhachev, AAAI 2020, "7D Space Planning Results",
+# Table 2) in our industrial scene: pipes, a riser, an overhead I-beam on columns, a pump and a tank
+# (scenes/industrial.yaml; docs/pr2arm.md says how it was built). The PR2's right arm, 7 joints,
+# on the 3/9/27-degree joint lattice with the IK snap; MRA* with w1 = 20, w2 = 25 and the DTS
+# scheduler as in the paper, MRA* with round-robin beside it, and WA-MR with w = 25; 70 seeded
+# random problems. Reads the PR2 model from ../shared/data (never copied).
+#
+# Every queue, as in the paper, orders by the workspace Dijkstra heuristic (bfs3d); the anchor
+# orders by heuristic 0, the admissible tip_distance, so the cost bound w2 (25 x the anchor
+# space's optimum) holds. To run the anchor on bfs3d too (the paper's exact setting, with no
+# bound), list heuristics: [bfs3d, tip_distance] in the domain config (docs/pr2arm.md).
+#
+# Run: build/bin/mra run configs/pr2arm/industrial.yaml
+name: pr2arm_industrial
+seed: 1
+time_limit: 60
+output: ../../results/pr2arm_industrial
+
+domain:
+  plugin: pr2arm
+  config:
+    urdf: ../../../shared/data/pr2/pr2_description/urdf/robot.xml
+    packages: {moveit_resources_pr2_description: ../../../shared/data/pr2/pr2_description}
+    fixed_joints: pr2_tucked        # torso down, head ahead, the left arm tucked
+    scene: scenes/industrial.yaml
+    collision: {robot_model: meshes}
+    resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
+    motion_step: 3                  # degrees between collision checks along an edge
+    heuristics: [tip_distance, bfs3d]
+    workspace: {voxel_size: 0.02, inflation: 0.04}
+    goal_tolerance: {position: 0.015, orientation: 0.05}
+    snap: {distance: 0.15}
+
+problems:
+  kind: random
+  count: 70
+  seed: 1
+  min_distance: 0.3                 # metres between the start's and the goal's tip
+
+planners:
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: dts}
+  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: round_robin}
+  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d}
+
+reference: MRA*
+pictures:
+  planners: [MRA*]
+  problems: [0]

@@ -1,0 +1,50 @@
+# The paper's 7D experiment (Du, Islam & Likhachev, AAAI 2020, "7D Space Planning Results",
+# Table 2) in our narrow_passage scene: a wall with one 0.30 x 0.26 m slot; goals behind it
+# (scenes/narrow_passage.yaml; docs/pr2arm.md says how it was built). The PR2's right arm, 7 joints,
+# on the 3/9/27-degree joint lattice with the IK snap; MRA* with w1 = 20, w2 = 25 and the DTS
+# scheduler as in the paper, MRA* with round-robin beside it, and WA-MR with w = 25; 70 seeded
+# random problems. Reads the PR2 model from ../shared/data (never copied).
+#
+# Every queue, as in the paper, orders by the workspace Dijkstra heuristic (bfs3d); the anchor
+# orders by heuristic 0, the admissible tip_distance, so the cost bound w2 (25 x the anchor
+# space's optimum) holds. To run the anchor on bfs3d too (the paper's exact setting, with no
+# bound), list heuristics: [bfs3d, tip_distance] in the domain config (docs/pr2arm.md).
+#
+# Run: build/bin/mra run configs/pr2arm/narrow_passage.yaml
+name: pr2arm_narrow_passage
+seed: 1
+time_limit: 60
+output: ../../results/pr2arm_narrow_passage
+
+domain:
+  plugin: pr2arm
+  config:
+    urdf: ../../../shared/data/pr2/pr2_description/urdf/robot.xml
+    packages: {moveit_resources_pr2_description: ../../../shared/data/pr2/pr2_description}
+    fixed_joints: pr2_tucked        # torso down, head ahead, the left arm tucked
+    scene: scenes/narrow_passage.yaml
+    collision: {robot_model: meshes}
+    resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
+    motion_step: 3                  # degrees between collision checks along an edge
+    heuristics: [tip_distance, bfs3d]
+    workspace: {voxel_size: 0.02, inflation: 0.04}
+    goal_tolerance: {position: 0.015, orientation: 0.05}
+    snap: {distance: 0.15}
+
+problems:
+  kind: random
+  count: 70
+  seed: 1
+  min_distance: 0.3                 # metres between the start's and the goal's tip
+  start_region: {min: [-1.0, -1.5, 0.0], max: [0.45, 1.0, 2.0]}   # tips in front of the wall
+  goal_region: {min: [0.56, -0.60, 0.55], max: [0.90, 0.20, 1.10]}  # tips behind it
+
+planners:
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: dts}
+  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: round_robin}
+  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d}
+
+reference: MRA*
+pictures:
+  planners: [MRA*]
+  problems: [0]
