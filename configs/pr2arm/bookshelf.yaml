@@ -23,7 +23,11 @@ domain:
     packages: {moveit_resources_pr2_description: ../../../shared/data/pr2/pr2_description}
     fixed_joints: pr2_tucked        # torso down, head ahead, the left arm tucked
     scene: scenes/bookshelf.yaml
-    collision: {robot_model: meshes}
+    # The SMPL sphere model, as the paper's SMPL planner used; `meshes` checks Bullet convex hulls
+    # of the URDF's meshes instead.
+    collision:
+      robot_model: spheres
+      spheres: ../../../shared/data/pr2/sbpl_collision_models/smpl_collision_model_pr2.yaml
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
     heuristics: [tip_distance, bfs3d]
@@ -36,6 +40,7 @@ problems:
   count: 70
   seed: 1
   min_distance: 0.3                 # metres between the start's and the goal's tip
+  start_region: {min: [-1.0, -1.5, 0.0], max: [0.44, 1.0, 2.0]}   # tips in front of the shelf
   goal_region: {min: [0.47, -0.88, 0.0], max: [0.80, 0.28, 1.42]}   # tips inside the shelf
 
 planners:

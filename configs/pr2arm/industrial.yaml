@@ -23,7 +23,11 @@ domain:
     packages: {moveit_resources_pr2_description: ../../../shared/data/pr2/pr2_description}
     fixed_joints: pr2_tucked        # torso down, head ahead, the left arm tucked
     scene: scenes/industrial.yaml
-    collision: {robot_model: meshes}
+    # The SMPL sphere model, as the paper's SMPL planner used; `meshes` checks Bullet convex hulls
+    # of the URDF's meshes instead.
+    collision:
+      robot_model: spheres
+      spheres: ../../../shared/data/pr2/sbpl_collision_models/smpl_collision_model_pr2.yaml
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
     heuristics: [tip_distance, bfs3d]

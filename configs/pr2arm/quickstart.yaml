@@ -1,10 +1,10 @@
 # Quick start for the PR2 arm: 6 seeded random problems in the bookshelf scene, MRA* (w1 = 20,
-# w2 = 25, DTS) and WA-MR (w = 25) as in the paper's 7D experiment, 20 s per trial; runs in under
+# w2 = 25, DTS) and WA-MR (w = 25) as in the paper's 7D experiment, 5 s per trial; runs in under
 # a minute. Reads the PR2 model from ../shared/data (never copied).
 # Run: build/bin/mra run configs/pr2arm/quickstart.yaml
 name: pr2arm_quickstart
 seed: 1
-time_limit: 20
+time_limit: 5
 output: ../../results/pr2arm_quickstart
 
 domain:
@@ -14,7 +14,11 @@ domain:
     packages: {moveit_resources_pr2_description: ../../../shared/data/pr2/pr2_description}
     fixed_joints: pr2_tucked
     scene: scenes/bookshelf.yaml
-    collision: {robot_model: meshes}
+    # The SMPL sphere model, as the paper's SMPL planner used; `meshes` checks Bullet convex hulls
+    # of the URDF's meshes instead.
+    collision:
+      robot_model: spheres
+      spheres: ../../../shared/data/pr2/sbpl_collision_models/smpl_collision_model_pr2.yaml
     resolutions: [3, 9, 27]
     heuristics: [tip_distance, bfs3d]
 
@@ -23,6 +27,8 @@ problems:
   count: 6
   seed: 1
   min_distance: 0.3
+  start_region: {min: [-1.0, -1.5, 0.0], max: [0.44, 1.0, 2.0]}   # tips in front of the shelf
+  goal_region: {min: [0.47, -0.88, 0.0], max: [0.80, 0.28, 1.42]}   # and inside it
 
 planners:
   - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: dts}
