@@ -1,4 +1,4 @@
-# Quick start for the PR2 arm: 6 seeded random problems in the bookshelf scene, MRA* (w1 = 20,
+# Quick start for the PR2 arm: 4 seeded random problems in the bookshelf scene, MRA* (w1 = 20,
 # w2 = 25, DTS) and WA-MR (w = 25) as in the paper's 7D experiment, 5 s per trial; runs in under
 # a minute. Reads the PR2 model from ../shared/data (never copied).
 # Run: build/bin/mra run configs/pr2arm/quickstart.yaml
@@ -19,12 +19,14 @@ domain:
     collision:
       robot_model: spheres
       spheres: ../../../shared/data/pr2/sbpl_collision_models/smpl_collision_model_pr2.yaml
+      padding: 0.022                # >= max_tip_lever (0.821 m) x motion_step / 2: no collision
+                                    # between the samples of a motion can be missed
     resolutions: [3, 9, 27]
     heuristics: [tip_distance, bfs3d]
 
 problems:
   kind: random
-  count: 6
+  count: 4
   seed: 1
   min_distance: 0.3
   start_region: {min: [-1.0, -1.5, 0.0], max: [0.44, 1.0, 2.0]}   # tips in front of the shelf

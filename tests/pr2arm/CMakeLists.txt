@@ -9,3 +9,15 @@ target_link_libraries(test_pr2arm_domain PRIVATE mra_pr2arm_domain mra_pr2arm_mo
                       mra::config_tree mra_test_support Catch2::Catch2WithMain)
 target_compile_definitions(test_pr2arm_domain PRIVATE MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
 catch_discover_tests(test_pr2arm_domain PROPERTIES LABELS "pr2arm")
+
+if(TARGET pr2arm)
+  add_executable(test_pr2arm_run test_pr2arm_run.cpp)
+  target_link_libraries(test_pr2arm_run PRIVATE mra_pr2arm_domain mra_pr2arm_model yaml-cpp
+                        mra_test_support Catch2::Catch2WithMain)
+  target_compile_definitions(test_pr2arm_run PRIVATE
+    MRA_BIN="$<TARGET_FILE:mra>"
+    MRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
+  add_dependencies(test_pr2arm_run mra pr2arm dts round_robin)
+  catch_discover_tests(test_pr2arm_run PROPERTIES LABELS "pr2arm")
+endif()

@@ -174,6 +174,12 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   }
   try {
     finish_setup();
+    const double cover = lever_ * settings_.motion_step / 2;
+    if (collision.padding < cover)
+      host_.log(MRA_LOG_INFO,
+                "pr2arm: collision.padding " + std::to_string(collision.padding) +
+                    " m is below max_tip_lever * motion_step / 2 = " + std::to_string(cover) +
+                    " m: motions are checked at their samples only, not in between");
   } catch (const std::invalid_argument& e) {
     const char* key =
         std::string(e.what()).find("heuristic") != std::string::npos ? "heuristics" : "resolutions";

@@ -105,20 +105,25 @@ bool Pr2Arm::state_free(const int32_t* s) const {
 
 bool Pr2Arm::motion_valid(const int32_t* a, const int32_t* b) const {
   const std::size_t n = lattice_.dof();
-  int32_t largest = 0;
-  for (std::size_t j = 0; j < n; ++j)
-    largest = std::max(largest, std::abs(lattice_.difference(a, b, j)));
-  if (largest == 0) return true;
+  int64_t manhattan = 0;
+  for (std::size_t j = 0; j < n; ++j) manhattan += std::abs(lattice_.difference(a, b, j));
+  if (manhattan == 0) return true;
+  // Samples at most motion_step apart in the sum of the joints' motions: no point of the arm
+  // then moves more than max_tip_lever * motion_step between two samples, so a collision
+  // padding of half that makes the sampled check cover the whole motion (docs/pr2arm.md).
   const int steps = std::max(
-      1, static_cast<int>(std::ceil(largest * kRadiansPerUnit / settings_.motion_step - 1e-9)));
+      1, static_cast<int>(std::ceil(manhattan * kRadiansPerUnit / settings_.motion_step - 1e-9)));
   // The end first: a blocked successor is found with one check more often than not.
   for (int i = steps; i >= 1; --i) {
-    const double t = static_cast<double>(i) / steps;
-    for (std::size_t j = 0; j < n; ++j) {
-      const double v = to_radians(a[j]) + t * to_radians(lattice_.difference(a, b, j));
-      qc_[j] = lattice_.joint(j).wraps ? wrap_radians(v) : v;
+    if (i == steps) {
+      lattice_.to_radians(b, qc_.data());  // exactly b, no rounding drift
+    } else {
+      const double t = static_cast<double>(i) / steps;
+      for (std::size_t j = 0; j < n; ++j) {
+        const double v = to_radians(a[j]) + t * to_radians(lattice_.difference(a, b, j));
+        qc_[j] = lattice_.joint(j).wraps ? wrap_radians(v) : v;
+      }
     }
-    if (i == steps) lattice_.to_radians(b, qc_.data());  // exactly b, no rounding drift
     if (!checker_->state_free(qc_.data())) return false;
   }
   return true;

@@ -109,7 +109,8 @@ class Pr2Arm {
   // The snap successor of `state` into `out`, or false when there is none (too far, no IK, not
   // free). Deterministic: its IK restarts are seeded from the state and the problem.
   bool snap(const int32_t* state, int32_t* out) const;
-  // Whether the straight joint motion a -> b is free, checked every motion_step (ends included).
+  // Whether the straight joint motion a -> b is free: b and the configurations between, at most
+  // motion_step apart in the sum of the joint motions (a is a state the domain produced, free).
   bool motion_valid(const int32_t* a, const int32_t* b) const;
   // Indices of the smoothed path's waypoints among `count` states (start and goal kept).
   std::vector<uint32_t> smooth(const int32_t* states, uint32_t count, uint64_t seed) const;

@@ -32,8 +32,8 @@ Eigen::Isometry3d pose_from(const Config& goal) {
 // An axis-aligned box {min: [x, y, z], max: [x, y, z]}, or everything when the key is absent.
 Eigen::AlignedBox3d region(const Config& key) {
   const double inf = std::numeric_limits<double>::infinity();
-  if (key.is_null()) return Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-inf),
-                                                Eigen::Vector3d::Constant(inf));
+  if (key.is_null())
+    return Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-inf), Eigen::Vector3d::Constant(inf));
   key.reject_unknown_keys({"min", "max"});
   const std::vector<double> lo = key.require("min").as_double_list(),
                             hi = key.require("max").as_double_list();
