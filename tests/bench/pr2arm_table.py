@@ -1,0 +1,57 @@
+"""Prints the pr2arm benchmark table from mra output folders: run_pr2arm.sh's last step.
+
+Arguments: SCENE=OUTPUT_DIR ...; each folder's trials.jsonl is read. Times and costs are over
+the solved trials; expansions per second over every trial's search time; collision checks per
+expansion from the domain's counter (domain_stats.collision_checks, mra.trial_stats/1).
+"""
+import json
+import statistics
+import sys
+
+# The paper's Table 2 (Du, Islam & Likhachev, AAAI 2020): success %, mean time s, mean cost rad,
+# processed mean cost rad.
+PAPER = {
+    "kitchen": {"MRA*": (95.24, 3.44, 7.57, 6.96), "WA-MR": (46.03, 9.19, 5.96, 5.26)},
+    "bookshelf": {"MRA*": (100.0, 2.83, 11.21, 10.77), "WA-MR": (47.54, 11.62, 10.38, 9.15)},
+    "industrial": {"MRA*": (96.92, 3.13, 13.12, 12.67), "WA-MR": (15.38, 15.48, 11.10, 10.53)},
+    "narrow_passage": {"MRA*": (100.0, 4.30, 11.92, 11.59), "WA-MR": (40.91, 15.21, 10.12, 9.91)},
+}
+
+
+def rows(scene, folder):
+    planners = {}
+    with open(folder + "/trials.jsonl") as f:
+        for line in f:
+            r = json.loads(line)
+            planners.setdefault(r["planner"], []).append(r)
+    for planner, trials in planners.items():
+        solved = [t for t in trials if t["status"] == "solved"]
+        times = [t["time_s"] for t in solved]
+        search = sum(t.get("search_s", 0) for t in trials)
+        expansions = sum(t["total_expansions"] for t in trials)
+        checks = sum(t.get("domain_stats", {}).get("collision_checks", 0) for t in trials)
+        processed = [t["processed_cost"] for t in solved if t.get("processed_cost") is not None]
+        paper = PAPER.get(scene, {}).get(planner.split("-RR")[0] if planner == "MRA*" else planner)
+        yield (scene, planner, len(trials), 100.0 * len(solved) / len(trials),
+               statistics.mean(times) if times else float("nan"),
+               statistics.median(times) if times else float("nan"),
+               statistics.mean(t["cost"] for t in solved) if solved else float("nan"),
+               statistics.mean(processed) if processed else float("nan"),
+               expansions / search if search > 0 else float("nan"),
+               checks / expansions if expansions else float("nan"), paper)
+
+
+def main():
+    header = ("scene", "planner", "trials", "success%", "mean t[s]", "median t", "raw cost",
+              "proc cost", "exp/s", "checks/exp", "paper: success% / mean t / cost / proc")
+    print("%-15s %-8s %6s %8s %9s %9s %8s %9s %8s %10s  %s" % header)
+    for arg in sys.argv[1:]:
+        scene, folder = arg.split("=", 1)
+        for r in rows(scene, folder):
+            paper = "%.1f / %.2f / %.2f / %.2f" % r[10] if r[10] else "-"
+            print("%-15s %-8s %6d %8.1f %9.3f %9.3f %8.2f %9.2f %8.0f %10.1f  %s"
+                  % (r[:10] + (paper,)))
+
+
+if __name__ == "__main__":
+    main()

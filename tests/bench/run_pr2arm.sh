@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The paper's 7D experiment (Table 2) on our four PR2 scenes: runs configs/pr2arm/<scene>.yaml
+# through `mra run` and prints per scene and planner the success rate, mean and median time,
+# mean raw and processed cost, expansions per second and collision checks per expansion, beside
+# the paper's numbers. Results go to results/bench/pr2arm_<scene>/ (each run starts afresh).
+#
+#   tests/bench/run_pr2arm.sh [--problems N] [--time-limit S] [--jobs J] [SCENE...]
+#
+# --problems and --time-limit override the configs' 70 problems and 60 s (for a shorter run);
+# the default scenes are kitchen, bookshelf, industrial and narrow_passage. Needs ../shared/data.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+problems="" time_limit="" jobs=1 scenes=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --problems) problems="$2"; shift 2 ;;
+    --time-limit) time_limit="$2"; shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
+    -*) echo "run_pr2arm.sh: unknown option $1" >&2; exit 2 ;;
+    *) scenes+=("$1"); shift ;;
+  esac
+done
+[[ ${#scenes[@]} -gt 0 ]] || scenes=(kitchen bookshelf industrial narrow_passage)
+[[ -x "$root/build/bin/mra" ]] || bash "$root/scripts/build.sh" >/dev/null
+mra="$root/build/bin/mra"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+outs=()
+for scene in "${scenes[@]}"; do
+  config="$root/configs/pr2arm/$scene.yaml"
+  [[ -f "$config" ]] || { echo "run_pr2arm.sh: no such scene config: $config" >&2; exit 2; }
+  # A copy beside the original, so its relative paths still resolve, with the overrides applied.
+  copy="$root/configs/pr2arm/.bench_$scene.yaml"
+  python3 - "$config" "$copy" "$problems" "$time_limit" <<'PY'
+import re, sys
+src, dst, problems, limit = sys.argv[1:]
+text = open(src).read()
+if problems:
+    text = re.sub(r"(?m)^  count: \d+", "  count: " + problems, text, count=1)
+if limit:
+    text = re.sub(r"(?m)^time_limit: \S+", "time_limit: " + limit, text, count=1)
+open(dst, "w").write(text)
+PY
+  out="$root/results/bench/pr2arm_$scene"
+  rm -rf "$out"
+  echo "== $scene ==" >&2
+  status=0
+  "$mra" run "$copy" --output "$out" --quiet --jobs "$jobs" >"$work/$scene.log" 2>&1 || status=$?
+  rm -f "$copy"
+  if [[ $status -ne 0 ]]; then cat "$work/$scene.log" >&2; exit $status; fi
+  outs+=("$scene=$out")
+done
+python3 "$root/tests/bench/pr2arm_table.py" "${outs[@]}"
