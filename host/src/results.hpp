@@ -36,6 +36,13 @@ struct TrialRecord {
   // MRA*'s weights, when a record carries them (records merged from other tools may; the
   // report reads them before the experiment file's).
   std::optional<double> w1, w2;
+  // From a domain with mra.post_process/1: the processed path's cost and length (-1, 0 when
+  // none) and the time processing took (not part of `seconds`).
+  double processed_cost = -1.0;
+  uint32_t processed_states = 0;
+  double processed_seconds = 0;
+  // From a domain with mra.trial_stats/1: its counters by name, in its order.
+  std::vector<std::pair<std::string, double>> domain_stats;
 
   std::string to_json() const;
   // Parses one line of to_json's form; throws std::runtime_error when it is not a record.
