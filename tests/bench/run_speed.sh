@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds a Release tree and runs the search-speed benchmark (issue 8); extra arguments go to
-# bench_speed. The defaults take a few minutes; the full size is
+# bench_speed (tables of old and new engines, interleaved; docs/benchmarks.md). The defaults
+# take about ten minutes on a loaded machine; the full size is
 #   tests/bench/run_speed.sh --problems 50 --paper-problems 100 --growth-problems 20
 # Needs ../shared/data.
 set -euo pipefail
