@@ -8,8 +8,9 @@ target_compile_definitions(test_search PRIVATE
   MRA_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs"
   MRA_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:round_robin>"
   MRA_PASSING_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:passing_round_robin>"
-  MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>")
-add_dependencies(test_search round_robin passing_round_robin grid2d)
+  MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>"
+  MRA_LINE_DOMAIN_PLUGIN="$<TARGET_FILE:loader_fixture_c_domain>")
+add_dependencies(test_search round_robin passing_round_robin grid2d loader_fixture_c_domain)
 catch_discover_tests(test_search)
 
 # Several heuristics and goals that are not states, on a domain defined in the test itself.

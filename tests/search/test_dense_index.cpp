@@ -223,3 +223,33 @@ TEST_CASE("A domain whose box does not hold its states ends the search as an err
       f, reference.solve(PlannerSpec::weighted_a(0, 1.0), crossing.start.data(), nullptr));
   REQUIRE(f.status == SearchStatus::kSolved);
 }
+
+TEST_CASE("A plugin whose box does not hold its states ends the trial as an error") {
+  // The loader's C fixture: a line of 64 cells, offering a box of `dense_box` cells.
+  mra::loader::Plugin plugin = mra::loader::Plugin::load(MRA_LINE_DOMAIN_PLUGIN);
+  mra::test::YamlConfig problems("{start: [5], goal: [50]}");
+  auto solve = [&](const std::string& config, bool use_dense) {
+    mra::test::YamlConfig domain_config(config);
+    mra::loader::AbiDomain domain(plugin, domain_config.tree(), mra::test::host_services());
+    REQUIRE(domain.load_problems(problems.tree()) == 1);
+    domain.set_problem(0);
+    MultiResolutionSearch<mra::loader::AbiDomain> engine(domain);
+    engine.set_use_dense_index(use_dense);
+    auto unused = round_robin();
+    SearchResult r =
+        engine.solve(PlannerSpec::weighted_a(0, 1.0), domain.problem(0).start.data(), unused.get());
+    REQUIRE(engine.used_dense_index() ==
+            (use_dense && config.find("dense_box") != std::string::npos));
+    return r;
+  };
+  const SearchResult hash = solve("{length: 64}", true);
+  REQUIRE(hash.status == SearchStatus::kSolved);
+  REQUIRE(hash.cost == 45.0);
+  require_same_search(solve("{length: 64, dense_box: 64}", true), hash);
+  // A box of 20 cells: the search reaches x = 20 and stops there, as an error.
+  const SearchResult lying = solve("{length: 64, dense_box: 20}", true);
+  REQUIRE(lying.status == SearchStatus::kError);
+  REQUIRE_THAT(lying.error, Catch::Contains("[20]") && Catch::Contains("outside the box"));
+  // Told not to use the index, the engine never asks for the box.
+  require_same_search(solve("{length: 64, dense_box: 20}", false), hash);
+}
