@@ -8,6 +8,12 @@
 // as an IK snap) enters no queue: it can be reached, and end the search, but never be expanded.
 // Each queue orders by one of the domain's heuristics (QueueSpec::heuristic); the anchor's is 0.
 //
+// States are numbered by the hash table (StateTable), or, when the domain declares a box that
+// holds its states (mra.dense_index/1, the optional dense_box of the domain concept), by their
+// position in it (DenseTable): no hashing and no comparing of words, about twice as fast on
+// large grids. Every state is checked against the box; one outside it ends the search as an
+// error. SearchLimits::should_stop is polled with the clock.
+//
 // The engine object is reusable, and a trial does not depend on the trials before it: solve()
 // releases the previous search's tables before its clock starts, and each search grows its own
 // geometrically from a small size. A trial's time and memory_bytes are then proportional to what
