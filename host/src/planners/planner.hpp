@@ -112,5 +112,7 @@ std::vector<PlannerKind> engine_planner_kinds();
 std::vector<PlannerKind> ompl_planner_kinds();
 // QDTree: weighted A* over a quadtree of a 2D grid.
 std::vector<PlannerKind> qdtree_planner_kinds();
+// WA-AD: weighted A* with adaptive dimensionality over mra.projection/1.
+std::vector<PlannerKind> wa_ad_planner_kinds();
 
 }  // namespace mra::host

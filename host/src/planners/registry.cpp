@@ -9,6 +9,7 @@ const std::vector<PlannerKind>& planner_kinds() {
     for (PlannerKind& k : engine_planner_kinds()) all.push_back(std::move(k));
     for (PlannerKind& k : ompl_planner_kinds()) all.push_back(std::move(k));
     for (PlannerKind& k : qdtree_planner_kinds()) all.push_back(std::move(k));
+    for (PlannerKind& k : wa_ad_planner_kinds()) all.push_back(std::move(k));
     return all;
   }();
   return kinds;

@@ -102,6 +102,17 @@ class Grid3D {
   double goal_distance(const double* point) const;
   bool sample_goal(uint64_t draw, double* point) const;
 
+  // ---- mra.projection/1 (projection.cpp): (x, y, z) -> (x, y), for WA-AD ----------------------
+  // The low space: columns holding a free voxel, 8-connected, a diagonal only when both side
+  // columns hold one, Euclidean costs; so every 26-move projects onto a low move no dearer.
+  mra::sdk::ProjectionInfo projection_info() const;
+  void project(const int32_t* state, int32_t* low) const;
+  uint32_t lift(const int32_t* low, uint32_t capacity, int32_t* states) const;
+  uint32_t expand_low(const int32_t* low, uint32_t capacity, int32_t* states, double* costs) const;
+  double low_heuristic(const int32_t* low) const;
+  double low_distance(const int32_t* a, const int32_t* b) const;
+  void goal_projection(int32_t* low) const;
+
   // ---- Queries (tests, tools) ----------------------------------------------------------------
   int32_t size_x() const { return static_cast<int32_t>(size_x_); }  // finest grid
   int32_t size_y() const { return static_cast<int32_t>(size_y_); }
@@ -209,6 +220,9 @@ class Grid3D {
   std::vector<uint32_t> run_label_;
 
   mra::sdk::ContinuousSpace continuous_;  // [0, size] per axis, set with the grid
+  // Bit y * size_x + x set iff column (x, y) holds a free voxel; built on first use.
+  mutable Bitset open_columns_;
+  bool column_open(int32_t x, int32_t y) const;
 
   bool has_problem_ = false;
   int32_t start_[3] = {-1, -1, -1};

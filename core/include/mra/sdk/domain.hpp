@@ -30,7 +30,15 @@
 //   uint32_t occupancy_height() const;
 //   void read_occupancy_row(uint32_t y, uint32_t x0, uint32_t count, uint8_t* free) const;
 //   void state_to_cell(const int32_t* state, uint32_t* x, uint32_t* y) const;
-// (the binding checks read_row's range before calling).
+// (the binding checks read_row's range before calling), and, to offer MRA_EXTENSION_PROJECTION,
+//   mra::sdk::ProjectionInfo projection_info() const;
+//   void project(const int32_t* state, int32_t* low) const;
+//   uint32_t lift(const int32_t* low, uint32_t capacity, int32_t* states) const;  // the count
+//   uint32_t expand_low(const int32_t* low, uint32_t capacity, int32_t* states,
+//                       double* costs) const;                                   // the count
+//   double low_heuristic(const int32_t* low) const;
+//   double low_distance(const int32_t* a, const int32_t* b) const;
+//   void goal_projection(int32_t* low) const;
 //
 // Every exception is caught here and becomes a status code plus the instance's last_error (with
 // the configuration node an sdk::Error names): none crosses the ABI.
@@ -39,6 +47,7 @@
 #include <mra/abi/domain.h>
 #include <mra/abi/ext/continuous_space.h>
 #include <mra/abi/ext/grid_occupancy.h>
+#include <mra/abi/ext/projection.h>
 #include <mra/abi/ext/render_png.h>
 #include <mra/sdk/config.hpp>
 #include <mra/sdk/host.hpp>
@@ -78,6 +87,11 @@ struct ContinuousGoal {
   uint32_t kind = MRA_CONTINUOUS_GOAL_STATE;
   std::vector<double> point;  // the goal (STATE) or one point of the region (REGION)
   double tolerance = 0.0;     // REGION: goal_distance(q) <= tolerance
+};
+
+// The sizes of a domain's projection (mra.projection/1).
+struct ProjectionInfo {
+  uint32_t low_words = 1, max_low_successors = 0, max_lifted = 0;
 };
 
 // Thrown by SuccessorSink when the host's batch is full; the adapter reports
@@ -171,6 +185,12 @@ template <class T, class = void>
 struct has_grid_occupancy : std::false_type {};
 template <class T>
 struct has_grid_occupancy<T, std::void_t<decltype(std::declval<const T&>().occupancy_width())>>
+    : std::true_type {};
+
+template <class T, class = void>
+struct has_projection : std::false_type {};
+template <class T>
+struct has_projection<T, std::void_t<decltype(std::declval<const T&>().projection_info())>>
     : std::true_type {};
 
 template <class T, class = void>
@@ -410,6 +430,45 @@ class DomainBinding {
                            [&](const T& d) { d.state_to_cell(state, x, y); });
   }
 
+  // ---- mra.projection/1 ----
+  static mra_status pr_get_info(const mra_domain* self, mra_projection_info* info) {
+    constexpr size_t kSize = offsetof(mra_projection_info, max_lifted) + sizeof(uint32_t);
+    return continuous_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
+      const ProjectionInfo p = d.projection_info();
+      info->low_words = p.low_words;
+      info->max_low_successors = p.max_low_successors;
+      info->max_lifted = p.max_lifted;
+    });
+  }
+  static mra_status pr_project(const mra_domain* self, const int32_t* state, int32_t* low) {
+    return continuous_call(self, state && low, "project",
+                           [&](const T& d) { d.project(state, low); });
+  }
+  static mra_status pr_lift(const mra_domain* self, const int32_t* low, uint32_t capacity,
+                            int32_t* states, uint32_t* count) {
+    return continuous_call(self, low && states && count, "lift",
+                           [&](const T& d) { *count = d.lift(low, capacity, states); });
+  }
+  static mra_status pr_expand_low(const mra_domain* self, const int32_t* low, uint32_t capacity,
+                                  int32_t* states, double* costs, uint32_t* count) {
+    return continuous_call(self, low && states && costs && count, "expand_low", [&](const T& d) {
+      *count = d.expand_low(low, capacity, states, costs);
+    });
+  }
+  static mra_status pr_low_heuristic(const mra_domain* self, const int32_t* low, double* h) {
+    return continuous_call(self, low && h, "low_heuristic",
+                           [&](const T& d) { *h = d.low_heuristic(low); });
+  }
+  static mra_status pr_low_distance(const mra_domain* self, const int32_t* a, const int32_t* b,
+                                    double* distance) {
+    return continuous_call(self, a && b && distance, "low_distance",
+                           [&](const T& d) { *distance = d.low_distance(a, b); });
+  }
+  static mra_status pr_goal_projection(const mra_domain* self, int32_t* low) {
+    return continuous_call(self, low != nullptr, "goal_projection",
+                           [&](const T& d) { d.goal_projection(low); });
+  }
+
   static const void* get_extension(const mra_domain*, const char* id) {
     if constexpr (has_render_png<T>::value) {
       static const mra_render_png_extension ext = {sizeof(mra_render_png_extension), &render};
@@ -426,6 +485,17 @@ class DomainBinding {
                                                          &cs_goal_distance,
                                                          &cs_sample_goal};
       if (id && std::strcmp(id, MRA_EXTENSION_CONTINUOUS_SPACE) == 0) return &ext;
+    }
+    if constexpr (has_projection<T>::value) {
+      static const mra_projection_extension ext = {sizeof(mra_projection_extension),
+                                                   &pr_get_info,
+                                                   &pr_project,
+                                                   &pr_lift,
+                                                   &pr_expand_low,
+                                                   &pr_low_heuristic,
+                                                   &pr_low_distance,
+                                                   &pr_goal_projection};
+      if (id && std::strcmp(id, MRA_EXTENSION_PROJECTION) == 0) return &ext;
     }
     if constexpr (has_grid_occupancy<T>::value) {
       static const mra_grid_occupancy_extension ext = {
