@@ -15,6 +15,7 @@
 
 #include <mra/abi/ext/continuous_space.h>
 #include <mra/abi/ext/grid_occupancy.h>
+#include <mra/abi/ext/projection.h>
 #include <mra/abi/ext/render_png.h>
 #include <mra/abi/plugin.h>
 
@@ -179,6 +180,20 @@ MRA_CHECK_OFFSET(mra_grid_occupancy_extension, struct_size, 0);
 MRA_CHECK_OFFSET(mra_grid_occupancy_extension, get_info, 8);
 MRA_CHECK_OFFSET(mra_grid_occupancy_extension, read_row, 16);
 MRA_CHECK_OFFSET(mra_grid_occupancy_extension, state_to_cell, 24);
+
+/* mra.projection/1 */
+MRA_CHECK_OFFSET(mra_projection_info, struct_size, 0);
+MRA_CHECK_OFFSET(mra_projection_info, low_words, 4);
+MRA_CHECK_OFFSET(mra_projection_info, max_low_successors, 8);
+MRA_CHECK_OFFSET(mra_projection_info, max_lifted, 12);
+MRA_CHECK_OFFSET(mra_projection_extension, struct_size, 0);
+MRA_CHECK_OFFSET(mra_projection_extension, get_info, 8);
+MRA_CHECK_OFFSET(mra_projection_extension, project, 16);
+MRA_CHECK_OFFSET(mra_projection_extension, lift, 24);
+MRA_CHECK_OFFSET(mra_projection_extension, expand_low, 32);
+MRA_CHECK_OFFSET(mra_projection_extension, low_heuristic, 40);
+MRA_CHECK_OFFSET(mra_projection_extension, low_distance, 48);
+MRA_CHECK_OFFSET(mra_projection_extension, goal_projection, 56);
 
 MRA_CHECK_OFFSET(mra_queue_stats, resolution, 4);
 MRA_CHECK_OFFSET(mra_queue_stats, size, 8);

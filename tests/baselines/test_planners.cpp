@@ -367,3 +367,96 @@ TEST_CASE("mra run: RRT-Connect, RRT* and QDTree beside MRA*, every path recorde
   CHECK(!contains(summary, "Debug:"));
   CHECK(!contains(read_text(dir.file("stderr")), "RRTConnect"));
 }
+
+// ---- WA-AD ------------------------------------------------------------------------------------
+
+namespace {
+
+// A 24 x 24 x 12 box split by a floor at z = 6, holed only far from the straight line between
+// the test's start and goal: every column holds a free voxel, so the ground-plane projection sees
+// open space and the first tracking fails, until regions make the planner look at the floor.
+std::string floor_far_hole(bool sealed) {
+  std::vector<mra::test::Voxel> blocked;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x)
+      if (sealed || !(x >= 20 && y >= 20)) blocked.push_back({x, y, 6});
+  return mra::test::voxel_map(24, 24, 12, blocked);
+}
+
+std::string grid3d_domain(const std::string& map) {
+  return std::string("domain:\n  plugin: ") + MRA_GRID3D_PLUGIN + "\n  config: {map: " + map +
+         ", resolutions: [1, 3]}\n";
+}
+
+}  // namespace
+
+TEST_CASE("WA-AD solves 3D problems with valid full-dimensional paths", "[baselines][wa_ad]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("f.3dmap", floor_far_hole(false));
+  Run run(write_experiment(
+      dir, grid3d_domain(map),
+      "problems: {kind: list, problems: [{start: [2, 2, 2], goal: [3, 3, 10]}, "
+      "{start: [2, 2, 2], goal: [18, 3, 2]}]}\n",
+      "planners:\n  - {label: AD, algorithm: wa_ad, weight: 2, track_weight: 1.5, tunnel: 2}\n"
+      "  - {label: AStar, algorithm: astar}\n"));
+  for (uint32_t problem = 0; problem < 2; ++problem) {
+    INFO("problem " << problem);
+    // run_trial re-derives every step from grid3d's own 26-connected moves.
+    const mra::host::TrialOutcome ad = run.trial("AD", problem);
+    INFO(ad.record.error);
+    REQUIRE(ad.record.status == "solved");
+    CHECK(ad.path.front() == "(2, 2, 2)");
+    const mra::host::TrialOutcome optimal = run.trial("AStar", problem);
+    REQUIRE(optimal.record.status == "solved");
+    // The documented bound: weight * track_weight times the optimum.
+    CHECK(ad.record.cost >= optimal.record.cost - 1e-9);
+    CHECK(ad.record.cost <= 2 * 1.5 * optimal.record.cost + 1e-9);
+  }
+  // Through the floor the straight low-dimensional plan cannot be tracked: regions were added.
+  const PlannerResult through = run.solve("AD", 0, 1);
+  REQUIRE(through.status == "solved");
+  CHECK(through.iterations > 1);  // tracking failed, a region was added or grown
+  CHECK(through.expansions.size() == 2);
+  CHECK(through.expansions[1] > 0);
+  // Beside the floor it tracks at once.
+  const PlannerResult beside = run.solve("AD", 1, 1);
+  REQUIRE(beside.status == "solved");
+  CHECK(beside.iterations == 1);
+}
+
+TEST_CASE("WA-AD fails cleanly on an unreachable goal", "[baselines][wa_ad]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("f.3dmap", floor_far_hole(true));
+  Run run(
+      write_experiment(dir, grid3d_domain(map),
+                       "problems: {kind: list, problems: [{start: [2, 2, 2], goal: [3, 3, 10]}]}\n",
+                       "planners:\n  - {label: AD, algorithm: wa_ad}\n"));
+  const mra::host::TrialOutcome out = run.trial("AD", 0);
+  CHECK(out.record.status == "no_path");
+  CHECK(out.record.error.empty());
+  CHECK(out.path.empty());
+}
+
+TEST_CASE("WA-AD needs mra.projection/1 and checks its keys", "[baselines][wa_ad][errors]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  const std::string problems =
+      "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n";
+  CHECK(contains(input_error(write_experiment(dir, grid2d_domain(map), problems,
+                                              "planners:\n  - {label: AD, algorithm: wa_ad}\n")),
+                 "planner 'AD': algorithm 'wa_ad' needs extension mra.projection/1, which domain "
+                 "'grid2d' does not provide"));
+  const std::string map3 = dir.write("f.3dmap", floor_far_hole(false));
+  const std::string problems3 =
+      "problems: {kind: list, problems: [{start: [2, 2, 2], goal: [3, 3, 10]}]}\n";
+  for (auto [planner, says] : std::vector<std::pair<std::string, std::string>>{
+           {"{label: AD, algorithm: wa_ad, track_weight: 0.5}", "track_weight: must be >= 1"},
+           {"{label: AD, algorithm: wa_ad, tunnel: 0}", "tunnel: must be > 0"},
+           {"{label: AD, algorithm: wa_ad, region_radius: x}", "region_radius: expected a number"},
+           {"{label: AD, algorithm: wa_ad, range: 3}", "planners[0].range"}}) {
+    INFO(planner);
+    CHECK(contains(input_error(write_experiment(dir, grid3d_domain(map3), problems3,
+                                                "planners:\n  - " + planner + "\n")),
+                   says));
+  }
+}

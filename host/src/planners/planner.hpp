@@ -45,6 +45,7 @@ struct PlannerResult {
   uint64_t total_expansions = 0;
   uint64_t generated = 0;
   uint64_t memory_bytes = 0;
+  uint32_t iterations = 1;  // rounds of a planner that iterates (WA-AD: plan, then track)
   double setup_seconds = 0, search_seconds = 0, post_seconds = 0;
   std::string error;
   // Filled when asked (pictures): each expanded state and the queue that expanded it.

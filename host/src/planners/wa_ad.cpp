@@ -199,7 +199,7 @@ class WaAdPlanner : public Planner {
       regions_.push_back({low, radius});
       proj_.goal_projection(low.data());
       regions_.push_back({low, radius});
-      for (uint32_t iteration = 1;; ++iteration) {
+      for (out_.iterations = 1;; ++out_.iterations) {
         if (!plan(start)) {
           out_.status = "no_path";
           return;
@@ -207,7 +207,6 @@ class WaAdPlanner : public Planner {
         uint32_t fail_at = 0;
         if (track(start, fail_at)) return;
         add_region(fail_at);
-        out_.generated = regions_.size();
       }
     }
 
@@ -500,7 +499,7 @@ class WaAdPlanner : public Planner {
     void finish() {
       out_.status = "solved";
       out_.total_expansions = out_.expansions[0] + out_.expansions[1];
-      out_.generated = regions_.size();
+      out_.generated = nodes_.size() + full_.size();
       out_.memory_bytes = nodes_.memory_bytes() + full_.memory_bytes() + tunnel_.memory_bytes();
     }
 
