@@ -1,5 +1,6 @@
 # RRT-Connect and RRT* (mra.continuous_space/1) and WA-AD (mra.projection/1: grid3d projected
-# onto its ground plane) beside MRA* on the generated city voxel map. QDTree is 2D only. Run: build/bin/mra run configs/baselines/grid3d_baselines.yaml
+# onto its ground plane) beside MRA* on the generated city voxel map. QDTree is 2D only.
+# Run: build/bin/mra run configs/baselines/grid3d_baselines.yaml
 name: grid3d_baselines
 seed: 1
 time_limit: 30
