@@ -131,7 +131,7 @@ std::string input_error(const std::string& yaml) {
 
 }  // namespace
 
-TEST_CASE("RRT-Connect, RRT* and QDTree solve 2D problems; their paths pass the check",
+TEST_CASE("RRT-Connect, RRT* and QDTree solve 2D problems and their paths pass the check",
           "[baselines][grid2d][ompl]") {
   mra::test::TempDir dir("mra-baselines-");
   const std::string map = dir.write("w.map", winding_map());
