@@ -42,11 +42,6 @@
 namespace mra::host {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 bool read_flag(const Reader& r, const char* key, bool fallback) {
   YAML::Node n = r.get(key);
   if (!n) return fallback;
@@ -72,6 +67,16 @@ void parse_sampling_planner(const Reader& r, PlannerConfig& p, const std::string
   p.options["refine"] = read_flag(r, "refine", false) ? 1.0 : 0.0;
 }
 
+#if MRA_HAVE_OMPL
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
 // A 32-bit seed for one of OMPL's RNGs, distinct per `stream`.
 uint32_t sub_seed(uint64_t seed, uint64_t stream) {
   uint64_t x = seed + 0x9e3779b97f4a7c15ull * (stream + 1);
@@ -80,11 +85,6 @@ uint32_t sub_seed(uint64_t seed, uint64_t stream) {
   x ^= x >> 31;
   return uint32_t(x ^ (x >> 32));
 }
-
-#if MRA_HAVE_OMPL
-
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
 
 // OMPL's console: nothing reaches stdout or stderr (they belong to the progress display and the
 // worker protocol); the last warning or error is kept for the trial's error text.
