@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <arm_model.hpp>
+#include <support/allocations.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
 
@@ -252,5 +253,39 @@ TEST_CASE("collision: bad input is a ModelError naming the file or key", "[pr2ar
       CHECK(e.where() == "disabled_pairs");
       CHECK_THAT(e.what(), Catch::Contains("no_such_link"));
     }
+  }
+}
+
+TEST_CASE("collision: state, motion, FK and IK calls allocate nothing once warm",
+          "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const Scene shelf = load_scene(kFixtures + "/shelf.yaml");
+  std::mt19937_64 rng(2);
+  std::vector<std::vector<double>> configs;
+  for (int n = 0; n < 300; ++n) {
+    std::vector<double> q;
+    for (const JointInfo& j : arm->joints())
+      q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+    configs.push_back(q);
+  }
+  std::vector<double> out(7);
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    auto checker = CollisionChecker::create(*arm, shelf, model_spec(model));
+    for (const auto& q : configs) checker->state_free(q.data());  // warm: the traversal stack
+    mra::test::reset_largest_allocation();
+    int free = 0;
+    for (const auto& q : configs) free += checker->state_free(q.data());
+    for (std::size_t i = 0; i + 1 < configs.size(); i += 2)
+      checker->motion_free(configs[i].data(), configs[i + 1].data(), 0.05);
+    double x = 0;
+    for (const auto& q : configs) x += arm->tip_pose(q.data()).translation().x();
+    ArmModel::IkOptions options;
+    arm->ik(arm->tip_pose(configs[0].data()), configs[1].data(), options, rng, out.data());
+    CHECK(mra::test::largest_allocation() == 0);
+    CHECK(free > 0);
+    CHECK(free < 300);
+    CHECK(std::isfinite(x));
   }
 }
