@@ -78,6 +78,25 @@ TEST_CASE("collision: the shelf fixture, into a board and between boards", "[pr2
   }
 }
 
+TEST_CASE("collision: padding inflates the arm", "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const Scene shelf = load_scene(kFixtures + "/shelf.yaml");
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    CollisionSpec spec = model_spec(model);
+    CHECK(CollisionChecker::create(*arm, shelf, spec)->state_free(kBetweenBoards.data()));
+    // The gripper is about 6 cm above board_mid.
+    spec.padding = 0.1;
+    auto padded = CollisionChecker::create(*arm, shelf, spec);
+    CHECK_FALSE(padded->state_free(kBetweenBoards.data()));
+    bool board = false;
+    for (const auto& [a, b] : padded->contacts(kBetweenBoards.data()))
+      board = board || b == "scene:board_mid";
+    CHECK(board);
+  }
+}
+
 TEST_CASE("collision: self-collision of a folded arm", "[pr2arm_model]") {
   if (!have_pr2()) return;
   auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
@@ -241,6 +260,20 @@ TEST_CASE("collision: bad input is a ModelError naming the file or key", "[pr2ar
       FAIL("no error");
     } catch (const ModelError& e) {
       CHECK(e.where() == spec.spheres_path);
+    }
+  }
+  SECTION("malformed sphere model") {
+    CollisionSpec spec = model_spec(kModels[1]);
+    spec.spheres_path = dir.write("spheres.yaml",
+                                  "robot_collision_model:\n  spheres_models:\n"
+                                  "    - link_name: r_shoulder_pan_link\n      spheres:\n"
+                                  "        - { name: s0, x: 0.1, y: 0, z: 0 }\n");
+    try {
+      CollisionChecker::create(*arm, Scene{}, spec);
+      FAIL("no error");
+    } catch (const ModelError& e) {
+      CHECK(e.where() == spec.spheres_path + ":5");
+      CHECK_THAT(e.what(), Catch::Contains("radius"));
     }
   }
   SECTION("unknown link in disabled_pairs") {
