@@ -356,7 +356,7 @@ const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen
   full.setMargin(0);
   // btShapeHull keeps the mesh's support points in 42 directions, so the hull lies inside the
   // mesh's own convex hull (PR2: up to 37 mm short for upper_arm.stl, 2 to 11 mm for the rest).
-  // Its 256-direction set is within 2.6 mm but made a check 2.6 times slower; see
+  // Its 256-direction set is within 2.6 mm but made a check 2 to 2.6 times slower; see
   // docs/pr2arm-model.md. `padding` makes up the difference where that matters.
   btShapeHull simple(&full);
   // A flat or degenerate mesh can defeat the simplification; the full point set is still a hull.
