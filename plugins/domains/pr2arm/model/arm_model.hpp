@@ -4,7 +4,6 @@
 //
 // Units: metres and radians. Every pose is in the robot's base frame (RobotSpec::base_link),
 // which is also the frame of scene files.
-// IMPLEMENTER: read model/IMPLEMENTING.md first (scene file format, rules, deadline).
 #pragma once
 
 #include <Eigen/Geometry>
