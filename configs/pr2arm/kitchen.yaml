@@ -35,7 +35,7 @@ domain:
     heuristics: [tip_distance, bfs3d]
     workspace: {voxel_size: 0.02, inflation: 0.04}
     goal_tolerance: {position: 0.015, orientation: 0.05}
-    snap: {distance: 0.15}
+    snap: {distance: 0.3}
 
 problems:
   kind: random

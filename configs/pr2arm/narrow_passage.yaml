@@ -35,14 +35,14 @@ domain:
     heuristics: [tip_distance, bfs3d]
     workspace: {voxel_size: 0.02, inflation: 0.04}
     goal_tolerance: {position: 0.015, orientation: 0.05}
-    snap: {distance: 0.15}
+    snap: {distance: 0.3}
 
 problems:
   kind: random
   count: 70
   seed: 1
   min_distance: 0.3                 # metres between the start's and the goal's tip
-  start_region: {min: [-1.0, -1.5, 0.0], max: [0.36, 1.0, 2.0]}   # tips in front of the wall
+  start_region: {min: [-1.0, -1.5, 0.55], max: [0.36, 1.0, 1.20]}  # tips in front of the wall, near the slot's height
   goal_region: {min: [0.48, -0.60, 0.60], max: [0.90, 0.20, 1.10]}  # tips behind it
 
 planners:

@@ -171,7 +171,12 @@ TEST_CASE("pr2arm end to end: the quick start solves, every trajectory re-checks
 TEST_CASE("pr2arm end to end: a fixed seed gives the same paths twice", "[pr2arm]") {
   if (!have_pr2()) return;
   mra::test::TempDir dir("pr2arm_det_");
-  const std::string config = dir.write("e.yaml", experiment(kScene, kRandom));
+  // An expansion budget, not a clock, ends a search here: the same work whatever the load.
+  const std::string config = dir.write(
+      "e.yaml", experiment(kScene, kRandom,
+                           "  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: [\"3\", "
+                           "\"9\", \"27\"], heuristics: [bfs3d], scheduler: dts, max_expansions: "
+                           "3000}\n"));
   std::vector<std::string> lines[2];
   for (int k = 0; k < 2; ++k) {
     const fs::path out = dir.path() / ("out" + std::to_string(k));
