@@ -59,10 +59,13 @@ struct Element {
   btScalar inflate = 0;
   btVector3 center, half;  // AABB of the inflated element in its own frame
   int link = -1;           // arm elements: arm link; static: body link, -1 for the scene
+  int object = -1;         // scene elements: index of the scene object
   int frame = 0;
 };
 
-bool penetrates(const Element& a, const btTransform& ta, const Element& b, const btTransform& tb) {
+// What Bullet's GJK distance says: the cores closer than the two inflations.
+bool penetrates_by_distance(const Element& a, const btTransform& ta, const Element& b,
+                            const btTransform& tb) {
   btGjkEpaSolver2::sResults r;
   const btVector3 guess = tb.getOrigin() - ta.getOrigin();
   if (btGjkEpaSolver2::Distance(a.shape, ta, b.shape, tb, guess, r))
@@ -71,6 +74,107 @@ bool penetrates(const Element& a, const btTransform& ta, const Element& b, const
   // GJK failed, which happens when the cores just touch: EPA decides.
   return btGjkEpaSolver2::Penetration(a.shape, ta, b.shape, tb, guess, r, false) &&
          r.distance < a.inflate + b.inflate;
+}
+
+// Support point of the inflated element in world direction d (not zero), from Bullet's support
+// mapping of its core.
+inline btVector3 support(const Element& e, const btTransform& t, const btVector3& d) {
+  btVector3 p = t(e.shape->localGetSupportVertexWithoutMarginNonVirtual(d * t.getBasis()));
+  if (e.inflate > 0) p += d * (e.inflate / d.length());
+  return p;
+}
+
+enum class Gjk { separated, intersecting, unsure };
+
+// The simplex step of a boolean GJK: reduces `s` (newest point last) to the feature nearest the
+// origin and sets the next search direction. Face normals are oriented by the opposite vertex,
+// so no winding bookkeeping is needed.
+Gjk reduce(btVector3* s, int& n, btVector3& d) {
+  constexpr btScalar kTiny = btScalar(1e-14);
+  for (;;) {
+    const btVector3 a = s[n - 1], ao = -a;
+    if (n == 2) {
+      const btVector3 ab = s[0] - a;
+      if (ab.dot(ao) > 0) {
+        d = ab.cross(ao).cross(ab);
+        if (d.length2() < kTiny) return Gjk::unsure;  // origin on the segment
+      } else {
+        s[0] = a;
+        n = 1;
+        d = ao;
+      }
+      return Gjk::separated;  // "keep searching"
+    }
+    if (n == 3) {
+      const btVector3 b = s[1], c = s[0];
+      const btVector3 ab = b - a, ac = c - a, normal = ab.cross(ac);
+      if (ab.cross(normal).dot(ao) > 0) {
+        s[0] = b;
+        s[1] = a;
+        n = 2;
+        continue;
+      }
+      if (normal.cross(ac).dot(ao) > 0) {
+        s[0] = c;
+        s[1] = a;
+        n = 2;
+        continue;
+      }
+      const btScalar side = normal.dot(ao);
+      if (std::abs(side) < kTiny) return Gjk::unsure;  // origin in the triangle
+      d = side > 0 ? normal : -normal;
+      return Gjk::separated;
+    }
+    // Tetrahedron: the faces through the newest point, each against its opposite vertex.
+    const btVector3 b = s[2], c = s[1], dd = s[0];
+    const btVector3 faces[3][3] = {{b, c, dd}, {c, dd, b}, {dd, b, c}};
+    bool outside = false;
+    for (const auto& f : faces) {
+      btVector3 normal = (f[0] - a).cross(f[1] - a);
+      if (normal.dot(f[2] - a) > 0) normal = -normal;
+      if (normal.dot(ao) > 0) {
+        s[0] = f[1];
+        s[1] = f[0];
+        s[2] = a;
+        n = 3;
+        outside = true;
+        break;
+      }
+    }
+    if (!outside) return Gjk::intersecting;
+  }
+}
+
+// Boolean GJK on the inflated elements. Its "separated" is a certificate (a support point w with
+// w.d < 0: the whole Minkowski difference lies on one side of a plane through the origin), found
+// after a few support calls, which is what makes a free state cheap. Its "intersecting" (in float,
+// a flat tetrahedron can seem to enclose the origin) and every undecided case go to Bullet's GJK
+// distance, which alone decides a collision. `axis`, when given, holds the pair's last separating
+// direction: the planner checks neighbouring states one after another, and there the old axis
+// usually still separates, after one support call.
+bool penetrates(const Element& a, const btTransform& ta, const Element& b, const btTransform& tb,
+                btVector3* axis = nullptr) {
+  btVector3 d = axis && axis->length2() > 0 ? *axis : tb(b.center) - ta(a.center);
+  if (d.length2() < btScalar(1e-12)) d = btVector3(1, 0, 0);
+  btVector3 s[4];
+  int n = 0;
+  s[n++] = support(a, ta, d) - support(b, tb, -d);
+  if (s[0].dot(d) < 0) {  // the first direction already separates
+    if (axis) *axis = d;
+    return false;
+  }
+  d = -s[0];
+  for (int iteration = 0; iteration < 48; ++iteration) {
+    if (d.length2() < btScalar(1e-14)) break;  // the origin is a support point: touching
+    const btVector3 w = support(a, ta, d) - support(b, tb, -d);
+    if (w.dot(d) < 0) {  // a plane through the origin separates
+      if (axis) *axis = d;
+      return false;
+    }
+    s[n++] = w;
+    if (reduce(s, n, d) != Gjk::separated) break;
+  }
+  return penetrates_by_distance(a, ta, b, tb);
 }
 
 void world_aabb(const Element& e, const btTransform& t, btVector3& lo, btVector3& hi) {
@@ -177,6 +281,7 @@ class BulletChecker : public CollisionChecker {
   bool motion_free(const double* a, const double* b, double max_step) override;
   std::vector<std::pair<std::string, std::string>> disabled_pairs() const override;
   std::uint64_t state_checks() const override { return checks_; }
+  std::vector<std::pair<std::string, std::string>> contacts(const double* q) override;
 
  private:
   // A link that has collision elements: arm links move, body links are static.
@@ -195,6 +300,7 @@ class BulletChecker : public CollisionChecker {
   void add_element(const Shape& g, const Eigen::Isometry3d& pose, int link, int frame, bool arm,
                    double padding, const std::string& link_name);
   void add_scene(const Scene& scene);
+  void add_triangles(const Shape& s, int object, int link, const std::string& owner);
   void finish_elements();
   void place(const double* q);
   bool arm_hits_world(std::size_t e);
@@ -209,6 +315,7 @@ class BulletChecker : public CollisionChecker {
   void build_pair_tables();
 
   const UrdfArm& arm_;
+  std::vector<std::string> object_names_;
   std::vector<std::unique_ptr<btConvexShape>> shapes_;
   std::map<std::pair<std::string, std::string>, const btConvexShape*> hulls_;
   std::vector<std::string> arm_names_, body_names_;
@@ -217,8 +324,9 @@ class BulletChecker : public CollisionChecker {
   std::vector<Element> arm_elems_, static_elems_;
   btDbvt world_tree_;
   std::set<std::pair<std::string, std::string>> disabled_;
-  std::vector<char> pair_enabled_;               // pair_slot -> checked
-  std::vector<std::pair<int, int>> self_pairs_;  // arm element pairs of enabled link pairs
+  std::vector<char> pair_enabled_;                 // pair_slot -> checked
+  std::vector<std::pair<int, int>> self_pairs_;    // arm element pairs of enabled link pairs
+  std::vector<btVector3> self_axis_, world_axis_;  // last separating directions
   // Per-check scratch, sized once.
   std::vector<btTransform> frames_bt_, arm_world_;
   std::vector<btVector3> arm_lo_, arm_hi_;
@@ -247,8 +355,10 @@ const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen
   full.recalcLocalAabb();
   full.setMargin(0);
   btShapeHull simple(&full);
-  simple.buildHull(0);
-  auto* hull = new btConvexHullShape(&simple.getVertexPointer()->getX(), simple.numVertices());
+  // A flat or degenerate mesh can defeat the simplification; the full point set is still a hull.
+  auto* hull = simple.buildHull(0) && simple.numVertices() > 0
+                   ? new btConvexHullShape(&simple.getVertexPointer()->getX(), simple.numVertices())
+                   : new btConvexHullShape(&full.getUnscaledPoints()->getX(), full.getNumPoints());
   hull->setMargin(0);
   const btConvexShape* out = own(hull);
   hulls_[{path, key.str()}] = out;
@@ -297,31 +407,45 @@ void BulletChecker::add_element(const Shape& g, const Eigen::Isometry3d& pose, i
 
 void BulletChecker::add_scene(const Scene& scene) {
   for (const Shape& s : scene.shapes) {
+    const int object = static_cast<int>(object_names_.size());
+    object_names_.push_back(s.name);
     if (s.kind != Shape::Kind::mesh) {
       add_element(s, Eigen::Isometry3d::Identity(), -1, 0, false, 0, s.name);
-      continue;
+      static_elems_.back().object = object;
+    } else {
+      // A scene mesh need not be convex (a shelf, a kitchen): every triangle is an element.
+      add_triangles(s, object, -1, s.name);
     }
-    // A scene mesh need not be convex (a shelf, a kitchen): every triangle is its own element.
-    const TriangleMesh mesh = read_mesh(s.mesh_path, s.mesh_scale, s.mesh_path);
-    for (const auto& t : mesh.triangles) {
-      btVector3 v[3];
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3d p = s.pose * mesh.vertices[t[k]];
-        v[k] = btVector3(static_cast<btScalar>(p.x()), static_cast<btScalar>(p.y()),
-                         static_cast<btScalar>(p.z()));
-      }
-      if ((v[1] - v[0]).cross(v[2] - v[0]).length2() <= 0) continue;  // degenerate
-      auto* tri = new btTriangleShape(v[0], v[1], v[2]);
-      tri->setMargin(0);
-      Element e;
-      e.shape = own(tri);
-      e.local.setIdentity();
-      btVector3 lo, hi;
-      tri->getAabb(e.local, lo, hi);
-      e.center = (lo + hi) * btScalar(0.5);
-      e.half = (hi - lo) * btScalar(0.5);
-      static_elems_.push_back(e);
+  }
+}
+
+void BulletChecker::add_triangles(const Shape& s, int object, int link, const std::string& owner) {
+  TriangleMesh mesh;
+  try {
+    mesh = read_mesh(s.mesh_path, s.mesh_scale, s.mesh_path);
+  } catch (const ModelError& e) {
+    throw ModelError(e.where(), (link >= 0 ? "link '" : "object '") + owner + "': " + e.what());
+  }
+  for (const auto& t : mesh.triangles) {
+    btVector3 v[3];
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d p = s.pose * mesh.vertices[t[k]];
+      v[k] = btVector3(static_cast<btScalar>(p.x()), static_cast<btScalar>(p.y()),
+                       static_cast<btScalar>(p.z()));
     }
+    if ((v[1] - v[0]).cross(v[2] - v[0]).length2() <= 0) continue;  // degenerate
+    auto* tri = new btTriangleShape(v[0], v[1], v[2]);
+    tri->setMargin(0);
+    Element e;
+    e.object = object;
+    e.link = link;
+    e.shape = own(tri);
+    e.local.setIdentity();
+    btVector3 lo, hi;
+    tri->getAabb(e.local, lo, hi);
+    e.center = (lo + hi) * btScalar(0.5);
+    e.half = (hi - lo) * btScalar(0.5);
+    static_elems_.push_back(e);
   }
 }
 
@@ -337,6 +461,10 @@ void BulletChecker::finish_elements() {
   arm_lo_.resize(arm_elems_.size());
   arm_hi_.resize(arm_elems_.size());
   stack_.reserve(256);
+  // Separating axes per (arm element, static element), unless a huge scene mesh makes the table
+  // too big (64 MiB).
+  if (arm_elems_.size() * static_elems_.size() <= (std::size_t{1} << 22))
+    world_axis_.assign(arm_elems_.size() * static_elems_.size(), btVector3(0, 0, 0));
   motion_q_.resize(arm_.dof());
 }
 
@@ -422,6 +550,7 @@ void BulletChecker::build_pair_tables() {
     for (std::size_t b = a + 1; b < arm_elems_.size(); ++b)
       if (pair_enabled_[pair_slot(arm_elems_[a].link, true, arm_elems_[b].link)])
         self_pairs_.emplace_back(static_cast<int>(a), static_cast<int>(b));
+  self_axis_.assign(self_pairs_.size(), btVector3(0, 0, 0));
 }
 
 void BulletChecker::compute_disabled_pairs(std::uint64_t seed) {
@@ -512,9 +641,12 @@ bool BulletChecker::arm_hits_world(std::size_t a) {
       stack_.push_back(node->childs[1]);
       continue;
     }
-    const Element& s = static_elems_[reinterpret_cast<std::size_t>(node->data)];
+    const std::size_t index = reinterpret_cast<std::size_t>(node->data);
+    const Element& s = static_elems_[index];
     if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
-    if (boxes_overlap(e, arm_world_[a], s, s.local) && penetrates(e, arm_world_[a], s, s.local))
+    if (boxes_overlap(e, arm_world_[a], s, s.local) &&
+        penetrates(e, arm_world_[a], s, s.local,
+                   world_axis_.empty() ? nullptr : &world_axis_[a * static_elems_.size() + index]))
       return true;
   }
   return false;
@@ -526,11 +658,13 @@ bool BulletChecker::state_free(const double* q) {
   place(q);
   for (std::size_t a = 0; a < arm_elems_.size(); ++a)
     if (arm_hits_world(a)) return false;
-  for (const auto& [a, b] : self_pairs_)
+  for (std::size_t p = 0; p < self_pairs_.size(); ++p) {
+    const auto [a, b] = self_pairs_[p];
     if (overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b]) &&
         boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
-        penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]))
+        penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b], &self_axis_[p]))
       return false;
+  }
   return true;
 }
 
@@ -554,6 +688,25 @@ bool BulletChecker::motion_free(const double* a, const double* b, double max_ste
     if (!state_free(motion_q_.data())) return false;
   }
   return true;
+}
+
+std::vector<std::pair<std::string, std::string>> BulletChecker::contacts(const double* q) {
+  std::set<std::pair<std::string, std::string>> out;
+  place(q);
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
+    const Element& e = arm_elems_[a];
+    for (const Element& s : static_elems_) {
+      if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
+      if (penetrates_by_distance(e, arm_world_[a], s, s.local))
+        out.emplace(arm_names_[e.link],
+                    s.link >= 0 ? body_names_[s.link] : "scene:" + object_names_[s.object]);
+    }
+    for (std::size_t b = a + 1; b < arm_elems_.size(); ++b)
+      if (pair_enabled_[pair_slot(e.link, true, arm_elems_[b].link)] &&
+          penetrates_by_distance(e, arm_world_[a], arm_elems_[b], arm_world_[b]))
+        out.emplace(arm_names_[e.link], arm_names_[arm_elems_[b].link]);
+  }
+  return {out.begin(), out.end()};
 }
 
 std::vector<std::pair<std::string, std::string>> BulletChecker::disabled_pairs() const {
