@@ -21,7 +21,7 @@ domain:
   config:
     urdf: ../../../shared/data/pr2/pr2_description/urdf/robot.xml
     packages: {moveit_resources_pr2_description: ../../../shared/data/pr2/pr2_description}
-    fixed_joints: pr2_tucked        # torso down, head ahead, the left arm tucked
+    fixed_joints: pr2_default       # torso down, head ahead, the left arm folded at its side
     scene: scenes/bookshelf.yaml
     # The SMPL sphere model, as the paper's SMPL planner used; `meshes` checks Bullet convex hulls
     # of the URDF's meshes instead.

@@ -72,6 +72,7 @@ class PointChecker : public CollisionChecker {
   }
   std::vector<std::pair<std::string, std::string>> disabled_pairs() const override { return {}; }
   std::uint64_t state_checks() const override { return checks_; }
+  std::vector<std::pair<std::string, std::string>> contacts(const double*) override { return {}; }
 
  private:
   const ArmModel& arm_;

@@ -44,9 +44,9 @@ RobotSpec robot_spec(const Config& c) {
   spec.tip_link = c.get_string("tip_link", spec.tip_link);
   const Config fixed = c.get("fixed_joints");
   if (fixed.is_scalar()) {
-    if (fixed.as_string() != "pr2_tucked")
-      fixed.fail("expected a mapping of joint name to radians, or 'pr2_tucked'");
-    spec.fixed_joints = pr2_tucked_fixed_joints();
+    if (fixed.as_string() != "pr2_default")
+      fixed.fail("expected a mapping of joint name to radians, or 'pr2_default'");
+    spec.fixed_joints = pr2_default_fixed_joints();
   } else if (!fixed.is_null()) {
     if (!fixed.is_mapping()) fixed.fail("expected a mapping of joint name to radians");
     for (std::size_t i = 0; i < fixed.size(); ++i)
