@@ -401,8 +401,9 @@ TEST_CASE("pr2arm: the snap successor reaches the goal pose within tolerance", "
   CHECK_FALSE(d.snap(zero.data(), out.data()));
 }
 
-TEST_CASE("shortcut smoothing keeps only valid, cheaper segments; fixed seed, same result",
-          "[pr2arm]") {
+TEST_CASE(
+    "shortcut smoothing keeps only valid, cheaper segments, and a fixed seed gives the same result",
+    "[pr2arm]") {
   // Waypoints zig-zag in 2D around a forbidden square: shortcuts may cut the zig-zags but not
   // cross the square.
   std::vector<Eigen::Vector2d> pts;
