@@ -33,6 +33,28 @@ namespace {
 // Past the time limit a worker gets this long to return on its own before it is killed.
 double grace_seconds(double time_limit) { return 1.0 + 0.1 * time_limit; }
 
+// After an interrupt, a running trial gets this long to notice the stop before it is killed.
+constexpr double kStopSeconds = 5.0;
+
+// The signal that interrupted the campaign (parent), 0 while none has.
+volatile sig_atomic_t g_interrupt = 0;
+void on_interrupt(int signal) { g_interrupt = signal; }
+
+// The worker's host services, so its signal handler can ask the running trial to stop.
+loader::HostServices* g_worker_host = nullptr;
+void on_worker_interrupt(int) {
+  if (g_worker_host) g_worker_host->request_stop(true);  // an atomic store: signal-safe
+}
+
+void set_interrupt_handler(void (*handler)(int), struct sigaction* old_int,
+                           struct sigaction* old_term) {
+  struct sigaction action {};
+  action.sa_handler = handler;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, old_int);
+  ::sigaction(SIGTERM, &action, old_term);
+}
+
 uint64_t read_peak_rss() {
   std::ifstream in("/proc/self/status");
   for (std::string line; std::getline(in, line);)
@@ -69,6 +91,10 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
 [[noreturn]] void worker_main(ResolvedExperiment& r, const std::string& output_dir,
                               uint64_t memory_limit, unsigned jobs, int in, int out) {
   ::dup2(STDERR_FILENO, STDOUT_FILENO);
+  // Ctrl-C reaches the whole process group: the worker stops its trial and waits for the parent
+  // instead of dying (which the parent would record as a crash).
+  g_worker_host = r.host.get();
+  set_interrupt_handler(&on_worker_interrupt, nullptr, nullptr);
   if (memory_limit) {
     rlimit limit{memory_limit, memory_limit};
     ::setrlimit(RLIMIT_AS, &limit);
@@ -201,7 +227,7 @@ OutputLock::~OutputLock() {
 
 std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& options,
                                       const std::string& output, std::vector<TrialRecord> previous,
-                                      std::ostream& log, bool* any_error) {
+                                      std::ostream& log, bool* any_error, int* interrupted_by) {
   const Experiment& e = *r.experiment;
   const std::string trials_path = (fs::path(output) / "trials.jsonl").string();
   TrialLog trials(trials_path);
@@ -235,9 +261,17 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
   ignore.sa_handler = SIG_IGN;
   struct sigaction old_pipe {};
   ::sigaction(SIGPIPE, &ignore, &old_pipe);
+  struct sigaction old_int {
+  }, old_term{};
+  g_interrupt = 0;
+  set_interrupt_handler(&on_interrupt, &old_int, &old_term);
+  bool stopping = false;
 
   Progress progress(tasks.size(), options.quiet);
   auto finish = [&](TrialRecord rec, const std::string& path_line) {
+    // A trial that was running when the campaign was interrupted has no result: it runs again
+    // on --resume.
+    if (stopping) return;
     if (!path_line.empty()) paths.append_line(path_line);
     trials.append(rec);
     if (failed(rec.status)) *any_error = true;
@@ -288,6 +322,16 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
 
   while (!pending.empty() ||
          std::any_of(workers.begin(), workers.end(), [](const Worker& w) { return w.task >= 0; })) {
+    if (g_interrupt && !stopping) {
+      stopping = true;
+      pending.clear();
+      // The signal may have come to this process alone (kill PID), not to its group.
+      for (Worker& w : workers)
+        if (w.task >= 0) {
+          ::kill(w.child.pid, SIGTERM);
+          w.kill_at = std::min(w.kill_at, process::after_seconds(kStopSeconds));
+        }
+    }
     for (Worker& w : workers) {
       if (w.task >= 0 || pending.empty()) continue;
       if (w.child.pid < 0)
@@ -343,10 +387,10 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
             break;
           }
           w.task = -1;
+          const bool out_of_memory = rec.status == "out_of_memory";
           finish(std::move(rec), w.path_line);
           w.path_line.clear();
-          if (records.back().status == "out_of_memory")
-            process::reap(w.child, false, process::after_seconds(2.0));
+          if (out_of_memory) process::reap(w.child, false, process::after_seconds(2.0));
         }
       } else if (process::ms_until(w.kill_at) == 0) {
         lost(w, true);
@@ -357,6 +401,9 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
   for (Worker& w : workers)
     if (w.child.pid >= 0) process::reap(w.child, false, process::after_seconds(5.0));
   ::sigaction(SIGPIPE, &old_pipe, nullptr);
+  ::sigaction(SIGINT, &old_int, nullptr);
+  ::sigaction(SIGTERM, &old_term, nullptr);
+  *interrupted_by = g_interrupt;
   if (skipped && !options.quiet) log << "resumed: skipped " << skipped << " recorded trials\n";
   return records;
 }

@@ -87,9 +87,14 @@ class OutputLock {
 
 // Runs every trial not yet recorded in the output directory; returns all records (old and new)
 // and sets `any_error` when some trial ended in error, crashed or out_of_memory.
+//
+// SIGINT or SIGTERM (Ctrl-C, scancel, a batch system's time limit) interrupts the campaign
+// cleanly: no new trial starts, the running ones are asked to stop (the planners' external stop
+// and the plugins' mra_host.should_stop) and are not recorded, so --resume runs them again. The
+// signal is returned in `interrupted_by` (0 when the campaign ran to its end).
 std::vector<TrialRecord> run_campaign(ResolvedExperiment& resolved, const RunOptions& options,
                                       const std::string& output_dir,
                                       std::vector<TrialRecord> previous, std::ostream& log,
-                                      bool* any_error);
+                                      bool* any_error, int* interrupted_by);
 
 }  // namespace mra::host

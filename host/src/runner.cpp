@@ -1,5 +1,6 @@
 #include "runner.hpp"
 
+#include "process/child.hpp"
 #include "report/planner_table.hpp"
 
 #include "text.hpp"
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <thread>
 
@@ -217,8 +219,9 @@ int run_experiment(const Experiment& e, const RunOptions& given, std::ostream& l
         << resolved.domain_plugin.file_hash() << "), output " << output << "\n";
 
   bool any_error = false;
-  std::vector<TrialRecord> records =
-      run_campaign(resolved, options, output, std::move(previous), log, &any_error);
+  int interrupted_by = 0;
+  std::vector<TrialRecord> records = run_campaign(resolved, options, output, std::move(previous),
+                                                  log, &any_error, &interrupted_by);
 
   std::vector<std::string> order;
   for (const PlannerConfig& p : e.planners) order.push_back(p.label);
@@ -226,6 +229,12 @@ int run_experiment(const Experiment& e, const RunOptions& given, std::ostream& l
   log << "\n" << report::format_summary(rows, e.reference);
   report::write_summary_csv((fs::path(output) / "summary.csv").string(), rows, e.reference);
   log << "wrote " << trials_path << " and " << (fs::path(output) / "summary.csv").string() << "\n";
+  if (interrupted_by) {
+    std::cerr << "mra: interrupted by " << process::signal_name(interrupted_by) << ": "
+              << records.size() << " trials recorded in " << trials_path
+              << "; run the same command with --resume to finish the campaign\n";
+    return 128 + interrupted_by;
+  }
   return any_error ? 1 : 0;
 }
 

@@ -120,6 +120,8 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
   Termination termination;
   termination.time_limit_seconds = e.time_limit;
   if (p.max_expansions) termination.max_expansions = p.max_expansions;
+  // Set by the worker's SIGINT/SIGTERM handler: the campaign is being interrupted.
+  termination.should_stop = [&r] { return r.host->stop_requested(); };
   const uint64_t seed = trial_seed(e.seed, p.label, problem);
   PlannerResult result;
   try {

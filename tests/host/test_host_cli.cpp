@@ -1999,6 +1999,61 @@ TEST_CASE("durable: SIGKILL at 10 random moments, then --resume: every trial exa
   CHECK(by_key(trials).size() == total);
 }
 
+TEST_CASE("interrupt: SIGTERM stops a campaign cleanly; --resume finishes it",
+          "[host][resume][interrupt]") {
+  World w;
+  w.yaml.domain += "    scale: 16\n";  // 1024 x 1024: the campaign outlasts the signal
+  w.yaml.problems = "problems:\n  kind: random\n  count: 30\n  seed: 7\n";
+  w.write();
+  const size_t total = 30 * kPlanners.size();
+  // As a batch system does: SIGTERM to the campaign's process, which passes it to its workers.
+  const RunResult stopped =
+      w.sb.shell("{ " + shell_quote(MRA_BIN) + " run " + shell_quote(w.exp.string()) +
+                 " --jobs 2 --quiet & pid=$!; sleep 0.7; kill -TERM $pid; "
+                 "wait $pid; }");
+  INFO(stopped.describe());
+  REQUIRE(stopped.code == 128 + SIGTERM);
+  CHECK(contains(stopped.err, "interrupted by SIGTERM"));
+  CHECK(contains(stopped.err, "--resume"));
+  // Only complete trials were recorded: none of the interrupted ones as crashed or stopped.
+  // (On a very busy machine no trial may have ended yet: the file is then empty.)
+  auto recorded = [&] {
+    const fs::path file = w.default_output() / "trials.jsonl";
+    return read_text(file).empty() ? std::vector<Trial>() : read_trials(file);
+  };
+  const std::vector<Trial> partial = recorded();
+  CHECK(partial.size() < total);
+  for (const Trial& t : partial) {
+    INFO(t.raw);
+    const std::string status = t.node["status"].as<std::string>();
+    CHECK((status == "solved" || status == "no_path"));
+  }
+  CHECK(fs::exists(w.default_output() / "summary.csv"));
+
+  // As Ctrl-C does: the signal to the workers too, at the same moment. A worker must stop its
+  // trial, not die (which would be recorded as a crash).
+  const RunResult grouped = w.sb.shell(
+      "{ " + shell_quote(MRA_BIN) + " run " + shell_quote(w.exp.string()) +
+      " --resume --jobs 2 --quiet & pid=$!; sleep 0.7; pkill -TERM -P $pid; kill -TERM $pid; "
+      "wait $pid; }");
+  INFO(grouped.describe());
+  REQUIRE(grouped.code == 128 + SIGTERM);
+  CHECK(contains(grouped.err, "interrupted by SIGTERM"));
+  const std::vector<Trial> more = recorded();
+  CHECK(more.size() >= partial.size());
+  for (const Trial& t : more) {
+    INFO(t.raw);
+    const std::string status = t.node["status"].as<std::string>();
+    CHECK((status == "solved" || status == "no_path"));
+  }
+
+  RunResult rest = w.run({"--resume", "--quiet"});
+  require_good_run(rest);
+  const std::vector<Trial> all = read_trials(w.default_output() / "trials.jsonl");
+  CHECK(all.size() == total);
+  CHECK(by_key(all).size() == total);
+}
+
 TEST_CASE("run: progress on stderr off a terminal; --quiet silences it", "[host][run]") {
   World w;
   w.write();

@@ -52,6 +52,7 @@ class HostServices {
   void set_trial_seed(uint64_t seed) { seed_ = seed; }
   // From any thread or a signal handler: asks the current long plugin call to stop.
   void request_stop(bool stop) { stop_.store(stop); }
+  bool stop_requested() const { return stop_.load(); }
   uint64_t memory_budget() const { return host_.memory_budget_bytes; }
 
  private:
