@@ -174,7 +174,8 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
       rec.status = "error";
       rec.error = "path check failed: " + problem_text;
       out.path.clear();
-    } else if (r.domain->can_post_process()) {
+    } else if (result.points.empty() && r.domain->can_post_process()) {
+      // Post-processing takes lattice states; continuous paths (rrt_*, qdtree) have none.
       post_process(r, result, seed, output_dir, p.label, problem, out);
     }
   }

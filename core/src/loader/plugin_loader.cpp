@@ -791,6 +791,10 @@ AbiDomain::Processed AbiDomain::post_process(const std::vector<int32_t>& path, u
   if (!can_post_process())
     throw PluginError(name() + " cannot post-process paths (no " + MRA_EXTENSION_POST_PROCESS +
                       ")");
+  const size_t words = info_.state_words;
+  if (path_count == 0 || path.size() != size_t(path_count) * words)
+    throw PluginError(name() + ": post_process: the path has " + std::to_string(path.size()) +
+                      " words, not " + std::to_string(path_count) + " states");
   auto* ext = static_cast<const mra_post_process_extension*>(
       domain_->get_extension(domain_, MRA_EXTENSION_POST_PROCESS));
   Processed out;
@@ -807,7 +811,15 @@ AbiDomain::Processed AbiDomain::post_process(const std::vector<int32_t>& path, u
     throw PluginError(name() + ": post_process: returned a cost that is not finite and >= 0");
   out.count = request.processed_count;
   out.cost = request.processed_cost;
-  out.states.resize(size_t(out.count) * info_.state_words);
+  out.states.resize(size_t(out.count) * words);
+  // The processed path must still solve the problem: the same start, a goal at its end.
+  if (!std::equal(path.begin(), path.begin() + long(words), out.states.begin()))
+    throw PluginError(name() + ": post_process: the processed path does not begin at the start");
+  std::vector<double> h(std::max<uint32_t>(1, heuristic_count()));
+  uint32_t mask = 0, flags = 0;
+  evaluate(out.states.data() + (out.count - 1) * words, h.data(), &mask, &flags);
+  if (!(flags & MRA_STATE_FLAG_GOAL))
+    throw PluginError(name() + ": post_process: the processed path does not end at a goal");
   return out;
 }
 
@@ -815,9 +827,12 @@ std::vector<std::pair<std::string, double>> AbiDomain::trial_stats() const {
   if (!domain_->get_extension) return {};
   auto* ext = static_cast<const mra_trial_stats_extension*>(
       domain_->get_extension(domain_, MRA_EXTENSION_TRIAL_STATS));
-  if (!ext || ext->struct_size < offsetof(mra_trial_stats_extension, read) + sizeof(void*) ||
-      !ext->read || !ext->stat_names || ext->stat_count == 0 || ext->stat_count > 64)
-    return {};
+  if (!ext) return {};
+  if (ext->struct_size < offsetof(mra_trial_stats_extension, read) + sizeof(void*) || !ext->read ||
+      !ext->stat_names || ext->stat_count == 0 || ext->stat_count > 64)
+    throw PluginError(name() + ": " + MRA_EXTENSION_TRIAL_STATS +
+                      " is malformed (struct_size, read, stat_names, or a stat_count outside "
+                      "1..64)");
   std::vector<double> values(ext->stat_count, 0.0);
   const mra_status status = ext->read(domain_, values.data());
   if (status != MRA_OK) fail("trial_stats", status);
@@ -833,6 +848,8 @@ std::vector<std::pair<std::string, double>> AbiDomain::trial_stats() const {
                         " has no valid name (lowercase letters, digits, '_')");
     if (!std::isfinite(values[i]))
       throw PluginError(name() + ": trial_stats: '" + stat + "' is not finite");
+    for (const auto& [seen, value] : out)
+      if (seen == stat) throw PluginError(name() + ": trial_stats: '" + stat + "' is named twice");
     out.emplace_back(std::move(stat), values[i]);
   }
   return out;
