@@ -50,8 +50,8 @@
 #pragma once
 
 #include <mra/abi/domain.h>
-#include <mra/abi/ext/dense_index.h>
 #include <mra/abi/ext/continuous_space.h>
+#include <mra/abi/ext/dense_index.h>
 #include <mra/abi/ext/grid_occupancy.h>
 #include <mra/abi/ext/post_process.h>
 #include <mra/abi/ext/projection.h>
@@ -383,18 +383,27 @@ class DomainBinding {
       in.error = ErrorRecord{"get_box: no dense-index box for this problem", nullptr};
     return guard != MRA_OK ? guard : status;
   }
-  // ---- mra.continuous_space/1 ----
+  // The thunks of the extensions (mra.continuous_space/1, mra.grid_occupancy/1,
+  // mra.projection/1): NULL arguments refused, exceptions turned into a status and last_error.
   template <class Body>
-  static mra_status continuous_call(const mra_domain* self, bool args_ok, const char* call,
-                                    Body&& body) {
+  static mra_status extension_call(const mra_domain* self, bool args_ok, const char* call,
+                                   Body&& body) {
     Instance& in = self_of(self);
     if (!args_ok) return refuse(in, std::string(call) + ": NULL argument");
     return guarded(in.error, [&] { body(*in.domain); });
   }
   static mra_status cs_get_info(const mra_domain* self, mra_continuous_info* info) {
     constexpr size_t kSize = offsetof(mra_continuous_info, motion_resolution) + sizeof(double);
-    return continuous_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
+    return extension_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
       const ContinuousSpace& space = d.continuous_space();
+      // The host reads `dimension` values of each array: they must all hold that many.
+      if (space.lower.empty() || space.upper.size() != space.lower.size() ||
+          space.wraps.size() != space.lower.size())
+        throw Error("get_info: continuous_space() has " + std::to_string(space.lower.size()) +
+                        " lower, " + std::to_string(space.upper.size()) + " upper and " +
+                        std::to_string(space.wraps.size()) +
+                        " wraps values; they must be equal and >= 1",
+                    nullptr, MRA_ERROR_INTERNAL);
       info->dimension = static_cast<uint32_t>(space.lower.size());
       info->lower = space.lower.data();
       info->upper = space.upper.data();
@@ -403,41 +412,48 @@ class DomainBinding {
     });
   }
   static mra_status cs_state_to_point(const mra_domain* self, const int32_t* state, double* p) {
-    return continuous_call(self, state && p, "state_to_point",
-                           [&](const T& d) { d.state_to_point(state, p); });
+    return extension_call(self, state && p, "state_to_point",
+                          [&](const T& d) { d.state_to_point(state, p); });
   }
   static mra_status cs_point_valid(const mra_domain* self, const double* p, int32_t* valid) {
-    return continuous_call(self, p && valid, "point_valid",
-                           [&](const T& d) { *valid = d.point_valid(p) ? 1 : 0; });
+    return extension_call(self, p && valid, "point_valid",
+                          [&](const T& d) { *valid = d.point_valid(p) ? 1 : 0; });
   }
   static mra_status cs_motion_valid(const mra_domain* self, const double* a, const double* b,
                                     int32_t* valid) {
-    return continuous_call(self, a && b && valid, "motion_valid",
-                           [&](const T& d) { *valid = d.motion_valid(a, b) ? 1 : 0; });
+    return extension_call(self, a && b && valid, "motion_valid",
+                          [&](const T& d) { *valid = d.motion_valid(a, b) ? 1 : 0; });
   }
   static mra_status cs_motion_cost(const mra_domain* self, const double* a, const double* b,
                                    double* cost) {
-    return continuous_call(self, a && b && cost, "motion_cost",
-                           [&](const T& d) { *cost = d.motion_cost(a, b); });
+    return extension_call(self, a && b && cost, "motion_cost",
+                          [&](const T& d) { *cost = d.motion_cost(a, b); });
   }
   static mra_status cs_get_goal(const mra_domain* self, mra_continuous_goal* goal) {
     constexpr size_t kSize = offsetof(mra_continuous_goal, tolerance) + sizeof(double);
-    return continuous_call(
+    return extension_call(
         self, goal && goal->struct_size >= kSize && goal->point, "get_goal", [&](const T& d) {
           const ContinuousGoal g = d.continuous_goal();
+          // goal->point holds the space's dimension values, no more.
+          const size_t dimension = d.continuous_space().lower.size();
+          if (g.point.size() != dimension)
+            throw Error("get_goal: continuous_goal() has a point of " +
+                            std::to_string(g.point.size()) + " values in a " +
+                            std::to_string(dimension) + "-dimensional space",
+                        nullptr, MRA_ERROR_INTERNAL);
           goal->kind = g.kind;
           std::memcpy(goal->point, g.point.data(), g.point.size() * sizeof(double));
           goal->tolerance = g.tolerance;
         });
   }
   static mra_status cs_goal_distance(const mra_domain* self, const double* p, double* distance) {
-    return continuous_call(self, p && distance, "goal_distance",
-                           [&](const T& d) { *distance = d.goal_distance(p); });
+    return extension_call(self, p && distance, "goal_distance",
+                          [&](const T& d) { *distance = d.goal_distance(p); });
   }
   static mra_status cs_sample_goal(const mra_domain* self, uint64_t draw, double* p) {
     bool found = true;
-    const mra_status status = continuous_call(self, p != nullptr, "sample_goal",
-                                              [&](const T& d) { found = d.sample_goal(draw, p); });
+    const mra_status status = extension_call(self, p != nullptr, "sample_goal",
+                                             [&](const T& d) { found = d.sample_goal(draw, p); });
     if (status != MRA_OK || found) return status;
     self_of(self).error = ErrorRecord{"sample_goal: no goal point from this draw", nullptr};
     return MRA_ERROR_NOT_FOUND;
@@ -446,14 +462,14 @@ class DomainBinding {
   // ---- mra.grid_occupancy/1 ----
   static mra_status go_get_info(const mra_domain* self, mra_grid_occupancy_info* info) {
     constexpr size_t kSize = offsetof(mra_grid_occupancy_info, height) + sizeof(uint32_t);
-    return continuous_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
+    return extension_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
       info->width = d.occupancy_width();
       info->height = d.occupancy_height();
     });
   }
   static mra_status go_read_row(const mra_domain* self, uint32_t y, uint32_t x0, uint32_t count,
                                 uint8_t* free_cells) {
-    return continuous_call(self, free_cells || count == 0, "read_row", [&](const T& d) {
+    return extension_call(self, free_cells || count == 0, "read_row", [&](const T& d) {
       if (y >= d.occupancy_height() || x0 > d.occupancy_width() || count > d.occupancy_width() - x0)
         throw Error("read_row: cells " + std::to_string(x0) + ".." + std::to_string(x0 + count) +
                         " of row " + std::to_string(y) + " leave the " +
@@ -465,8 +481,8 @@ class DomainBinding {
   }
   static mra_status go_state_to_cell(const mra_domain* self, const int32_t* state, uint32_t* x,
                                      uint32_t* y) {
-    return continuous_call(self, state && x && y, "state_to_cell",
-                           [&](const T& d) { d.state_to_cell(state, x, y); });
+    return extension_call(self, state && x && y, "state_to_cell",
+                          [&](const T& d) { d.state_to_cell(state, x, y); });
   }
 
   static mra_status post_process(const mra_domain* self, mra_post_process_request* request) {
@@ -487,7 +503,7 @@ class DomainBinding {
   // ---- mra.projection/1 ----
   static mra_status pr_get_info(const mra_domain* self, mra_projection_info* info) {
     constexpr size_t kSize = offsetof(mra_projection_info, max_lifted) + sizeof(uint32_t);
-    return continuous_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
+    return extension_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
       const ProjectionInfo p = d.projection_info();
       info->low_words = p.low_words;
       info->max_low_successors = p.max_low_successors;
@@ -495,32 +511,31 @@ class DomainBinding {
     });
   }
   static mra_status pr_project(const mra_domain* self, const int32_t* state, int32_t* low) {
-    return continuous_call(self, state && low, "project",
-                           [&](const T& d) { d.project(state, low); });
+    return extension_call(self, state && low, "project",
+                          [&](const T& d) { d.project(state, low); });
   }
   static mra_status pr_lift(const mra_domain* self, const int32_t* low, uint32_t capacity,
                             int32_t* states, uint32_t* count) {
-    return continuous_call(self, low && states && count, "lift",
-                           [&](const T& d) { *count = d.lift(low, capacity, states); });
+    return extension_call(self, low && states && count, "lift",
+                          [&](const T& d) { *count = d.lift(low, capacity, states); });
   }
   static mra_status pr_expand_low(const mra_domain* self, const int32_t* low, uint32_t capacity,
                                   int32_t* states, double* costs, uint32_t* count) {
-    return continuous_call(self, low && states && costs && count, "expand_low", [&](const T& d) {
-      *count = d.expand_low(low, capacity, states, costs);
-    });
+    return extension_call(self, low && states && costs && count, "expand_low",
+                          [&](const T& d) { *count = d.expand_low(low, capacity, states, costs); });
   }
   static mra_status pr_low_heuristic(const mra_domain* self, const int32_t* low, double* h) {
-    return continuous_call(self, low && h, "low_heuristic",
-                           [&](const T& d) { *h = d.low_heuristic(low); });
+    return extension_call(self, low && h, "low_heuristic",
+                          [&](const T& d) { *h = d.low_heuristic(low); });
   }
   static mra_status pr_low_distance(const mra_domain* self, const int32_t* a, const int32_t* b,
                                     double* distance) {
-    return continuous_call(self, a && b && distance, "low_distance",
-                           [&](const T& d) { *distance = d.low_distance(a, b); });
+    return extension_call(self, a && b && distance, "low_distance",
+                          [&](const T& d) { *distance = d.low_distance(a, b); });
   }
   static mra_status pr_goal_projection(const mra_domain* self, int32_t* low) {
-    return continuous_call(self, low != nullptr, "goal_projection",
-                           [&](const T& d) { d.goal_projection(low); });
+    return extension_call(self, low != nullptr, "goal_projection",
+                          [&](const T& d) { d.goal_projection(low); });
   }
 
   static const void* get_extension(const mra_domain*, const char* id) {
