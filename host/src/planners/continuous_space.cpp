@@ -21,23 +21,21 @@ std::string last_error(const loader::AbiDomain& domain) {
   return printable(buffer, 400);
 }
 
-std::string status_failure(const loader::AbiDomain& domain, const char* extension, const char* call,
-                           mra_status status) {
+}  // namespace
+
+std::string extension_failure(const loader::AbiDomain& domain, const char* extension,
+                              const char* call, mra_status status) {
   const std::string text = last_error(domain);
   return domain.name() + ": " + extension + " " + call + ": " + (text.empty() ? "" : text + " ") +
          "(" + loader::status_name(status) + ")";
 }
 
+namespace {
+
 std::string number_text(double v) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
   return std::string(buffer, result.ptr);
-}
-
-// Whether `ext` (struct_size bytes) covers the function pointer at `offset` and it is set.
-template <class Ext, class Fn>
-bool has_function(const Ext& ext, size_t offset, Fn fn) {
-  return ext.struct_size >= offset + sizeof(void*) && fn != nullptr;
 }
 
 }  // namespace
@@ -49,9 +47,11 @@ std::unique_ptr<ContinuousSpace> ContinuousSpace::find(const loader::AbiDomain& 
       raw->get_extension(raw, MRA_EXTENSION_CONTINUOUS_SPACE));
   if (!ext) return nullptr;
   const std::string prefix = domain.name() + ": " + MRA_EXTENSION_CONTINUOUS_SPACE + ": ";
-#define MRA_CS_REQUIRE(fn)                                                             \
-  if (!has_function(*ext, offsetof(mra_continuous_space_extension, fn), ext->fn))      \
-    throw loader::PluginError(prefix + "function '" #fn "' is missing (struct_size " + \
+  // The pointer is read only once struct_size is known to cover it.
+#define MRA_CS_REQUIRE(fn)                                                                        \
+  if (!covers(ext->struct_size, offsetof(mra_continuous_space_extension, fn), sizeof(ext->fn)) || \
+      !ext->fn)                                                                                   \
+    throw loader::PluginError(prefix + "function '" #fn "' is missing (struct_size " +            \
                               std::to_string(ext->struct_size) + ")");
   MRA_CS_REQUIRE(get_info)
   MRA_CS_REQUIRE(state_to_point)
@@ -89,7 +89,8 @@ std::unique_ptr<ContinuousSpace> ContinuousSpace::find(const loader::AbiDomain& 
 }
 
 void ContinuousSpace::fail(const char* call, mra_status status) const {
-  throw loader::PluginError(status_failure(domain_, MRA_EXTENSION_CONTINUOUS_SPACE, call, status));
+  throw loader::PluginError(
+      extension_failure(domain_, MRA_EXTENSION_CONTINUOUS_SPACE, call, status));
 }
 
 void ContinuousSpace::bad_value(const char* call, const std::string& what) const {
@@ -195,10 +196,10 @@ std::unique_ptr<GridOccupancy> GridOccupancy::find(const loader::AbiDomain& doma
       raw->get_extension(raw, MRA_EXTENSION_GRID_OCCUPANCY));
   if (!ext) return nullptr;
   const std::string prefix = domain.name() + ": " + MRA_EXTENSION_GRID_OCCUPANCY + ": ";
-  if (!has_function(*ext, offsetof(mra_grid_occupancy_extension, get_info), ext->get_info) ||
-      !has_function(*ext, offsetof(mra_grid_occupancy_extension, read_row), ext->read_row) ||
-      !has_function(*ext, offsetof(mra_grid_occupancy_extension, state_to_cell),
-                    ext->state_to_cell))
+  // Every pointer is read only once struct_size is known to cover it.
+  if (!covers(ext->struct_size, offsetof(mra_grid_occupancy_extension, state_to_cell),
+              sizeof(ext->state_to_cell)) ||
+      !ext->get_info || !ext->read_row || !ext->state_to_cell)
     throw loader::PluginError(prefix + "a function is missing (struct_size " +
                               std::to_string(ext->struct_size) + ")");
   std::unique_ptr<GridOccupancy> grid(new GridOccupancy(domain, *ext));
@@ -214,7 +215,7 @@ std::unique_ptr<GridOccupancy> GridOccupancy::find(const loader::AbiDomain& doma
 }
 
 void GridOccupancy::fail(const char* call, mra_status status) const {
-  throw loader::PluginError(status_failure(domain_, MRA_EXTENSION_GRID_OCCUPANCY, call, status));
+  throw loader::PluginError(extension_failure(domain_, MRA_EXTENSION_GRID_OCCUPANCY, call, status));
 }
 
 void GridOccupancy::read_row(uint32_t y, uint32_t x0, uint32_t count, uint8_t* free_cells) const {
@@ -242,6 +243,15 @@ std::string missing_extension(const std::string& label, const std::string& algor
                               const char* extension, const loader::AbiDomain& domain) {
   return "planner '" + label + "': algorithm '" + algorithm + "' needs extension " + extension +
          ", which domain '" + printable(domain.plugin().id(), 200) + "' does not provide";
+}
+
+void fill_continuous_result(PlannerResult& out, const ContinuousSpace& space) {
+  const uint32_t n = space.dimension();
+  out.path_length = uint32_t(out.points.size() / n);
+  out.cost = 0;
+  for (size_t i = 0; i + 1 < out.path_length; ++i)
+    out.cost += space.motion_cost(out.points.data() + i * n, out.points.data() + (i + 1) * n);
+  out.status = "solved";
 }
 
 // ---- The continuous path check --------------------------------------------------------------

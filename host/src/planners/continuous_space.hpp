@@ -8,6 +8,10 @@
 #include <mra/abi/ext/grid_occupancy.h>
 #include <mra/loader/plugin_loader.hpp>
 
+#include "experiment.hpp"
+#include "planners/planner.hpp"
+
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -78,9 +82,40 @@ class GridOccupancy {
   uint32_t width_ = 0, height_ = 0;
 };
 
+// Whether a plugin struct of `struct_size` bytes wholly holds the member at `offset` of `size`
+// bytes. A reader checks this before it reads the member.
+inline bool covers(uint32_t struct_size, size_t offset, size_t size) {
+  return struct_size >= offset + size;
+}
+
+// "<domain>: <extension> <call>: <the plugin's last_error> (<STATUS>)": a failed extension call.
+std::string extension_failure(const loader::AbiDomain& domain, const char* extension,
+                              const char* call, mra_status status);
+
 // The error of a planner kind that needs an extension the domain lacks.
 std::string missing_extension(const std::string& label, const std::string& algorithm,
                               const char* extension, const loader::AbiDomain& domain);
+
+// The checked wrapper `find(domain)` returns (a std::unique_ptr) for planner `config`: a
+// malformed extension (PluginError) and a missing one are InputErrors at the planner's line.
+template <class Find>
+auto require_extension(const PlannerConfig& config, const loader::AbiDomain& domain,
+                       const char* extension, Find&& find) {
+  decltype(find(domain)) found;
+  try {
+    found = find(domain);
+  } catch (const loader::PluginError& ex) {
+    throw InputError(config.location.where() + ": planner '" + config.label + "': " + ex.what());
+  }
+  if (!found)
+    throw InputError(config.location.where() + ": " +
+                     missing_extension(config.label, config.algorithm, extension, domain));
+  return found;
+}
+
+// A continuous planner's solved result from its path `out.points`: path_length, the cost as
+// the sum of the domain's motion costs, status solved.
+void fill_continuous_result(PlannerResult& out, const ContinuousSpace& space);
 
 // Independent check of a continuous path (`points`: count * dimension values): it begins at the
 // start state's point, every point is valid, every motion between consecutive points is valid

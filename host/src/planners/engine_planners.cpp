@@ -3,17 +3,11 @@
 #include "planners/planner.hpp"
 #include "yaml_reader.hpp"
 
-#include <chrono>
 #include <set>
 #include <stdexcept>
 
 namespace mra::host {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // The index of `name` among the domain's `names` (resolutions or heuristics), or an error at
 // `where` listing them.

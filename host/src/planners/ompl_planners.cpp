@@ -14,7 +14,6 @@
 #include "planners/planner.hpp"
 #include "yaml_reader.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -71,11 +70,6 @@ void parse_sampling_planner(const Reader& r, PlannerConfig& p, const std::string
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // A 32-bit seed for one of OMPL's RNGs, distinct per `stream`.
 uint32_t sub_seed(uint64_t seed, uint64_t stream) {
@@ -331,6 +325,8 @@ class OmplPlanner : public Planner {
     QuietOutput& console = quiet_output();
     console.take();
     const auto t0 = Clock::now();
+    // The time limit counts from here: setting up the space and the planner is part of it.
+    const Deadline deadline(termination, t0);
     Counters counters;
     try {
       const ContinuousSpace& cs = *space_;
@@ -381,12 +377,10 @@ class OmplPlanner : public Planner {
       out.setup_seconds = since(t0);
 
       const auto t1 = Clock::now();
-      bool out_of_time = false, out_of_checks = false;
+      bool out_of_checks = false;
       ob::PlannerTerminationCondition ptc([&] {
-        if (counters.motions >= termination.max_expansions) out_of_checks = true;
-        if (since(t1) >= termination.time_limit_seconds) out_of_time = true;
-        return out_of_checks || out_of_time ||
-               (termination.should_stop && termination.should_stop());
+        if (deadline.over_budget(counters.motions)) out_of_checks = true;
+        return out_of_checks || deadline.expired();
       });
       const ob::PlannerStatus status = planner->solve(ptc);
       out.search_seconds = since(t1);
@@ -403,11 +397,7 @@ class OmplPlanner : public Planner {
           const double* v = values(path.getState(i));
           out.points.insert(out.points.end(), v, v + n);
         }
-        out.path_length = uint32_t(path.getStateCount());
-        out.cost = 0;
-        for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i)
-          out.cost += cs.motion_cost(out.points.data() + i * n, out.points.data() + (i + 1) * n);
-        out.status = "solved";
+        fill_continuous_result(out, cs);
       } else if (status == ob::PlannerStatus::INVALID_START ||
                  status == ob::PlannerStatus::INVALID_GOAL ||
                  status == ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE ||
@@ -440,16 +430,8 @@ class OmplPlanner : public Planner {
 std::unique_ptr<Planner> create_sampling_planner(const PlannerConfig& config,
                                                  const PlannerEnv& env) {
 #if MRA_HAVE_OMPL
-  std::unique_ptr<ContinuousSpace> space;
-  try {
-    space = ContinuousSpace::find(env.domain);
-  } catch (const loader::PluginError& ex) {
-    throw InputError(config.location.where() + ": planner '" + config.label + "': " + ex.what());
-  }
-  if (!space)
-    throw InputError(config.location.where() + ": " +
-                     missing_extension(config.label, config.algorithm,
-                                       MRA_EXTENSION_CONTINUOUS_SPACE, env.domain));
+  std::unique_ptr<ContinuousSpace> space =
+      require_extension(config, env.domain, MRA_EXTENSION_CONTINUOUS_SPACE, ContinuousSpace::find);
   return std::make_unique<OmplPlanner>(config, std::move(space));
 #else
   (void)env;

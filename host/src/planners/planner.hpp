@@ -9,6 +9,7 @@
 #include <mra/loader/plugin_loader.hpp>
 #include <mra/search/search.hpp>
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -29,6 +30,31 @@ struct Termination {
   double time_limit_seconds = std::numeric_limits<double>::infinity();
   uint64_t max_expansions = std::numeric_limits<uint64_t>::max();
   std::function<bool()> should_stop;
+};
+
+// The clock every planner times its phases by; since(t0) is the seconds from t0 to now.
+using Clock = std::chrono::steady_clock;
+inline double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// A solve's Termination, its time limit counted from the solve's start (setup and precompute
+// included), so every planner stops at the same moment of its trial.
+class Deadline {
+ public:
+  Deadline(const Termination& termination, Clock::time_point start)
+      : termination_(termination), start_(start) {}
+  // The time limit is reached or the external stop is asked.
+  bool expired() const {
+    return since(start_) >= termination_.time_limit_seconds ||
+           (termination_.should_stop && termination_.should_stop());
+  }
+  // `expansions` have used up the expansion budget.
+  bool over_budget(uint64_t expansions) const { return expansions >= termination_.max_expansions; }
+
+ private:
+  const Termination& termination_;
+  Clock::time_point start_;
 };
 
 // What one solve found. `status` is one of the trial statuses (solved, no_path, timeout,

@@ -5,7 +5,6 @@
 #include "yaml_reader.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <queue>
 
@@ -131,11 +130,6 @@ uint64_t QuadTree::memory_bytes() const {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 // Weighted A* over the free leaves of the quadtree, between leaf centres (edges only across
 // shared sides: a segment between the centres of two leaves sharing a side stays inside them,
 // so every edge is valid on the fine grid), from the start's leaf to the goal's.
@@ -149,16 +143,18 @@ class QdTreePlanner : public Planner {
                       const Termination& termination) override {
     PlannerResult out;
     const auto t0 = Clock::now();
+    // The time limit covers the precompute as well as the search.
+    const Deadline deadline(termination, t0);
     try {
-      auto stop = [&] { return termination.should_stop && termination.should_stop(); };
       // The precompute: the map read row by row and decomposed. Reported as the setup phase.
       const GridOccupancy& grid = *grid_;
       qdtree::QuadTree tree(
           grid.width(), grid.height(),
-          [&](uint32_t y, uint8_t* row) { grid.read_row(y, 0, grid.width(), row); }, stop);
+          [&](uint32_t y, uint8_t* row) { grid.read_row(y, 0, grid.width(), row); },
+          [&] { return deadline.expired(); });
       out.setup_seconds = since(t0);
       const auto t1 = Clock::now();
-      search(tree, start, termination, t1, out);
+      search(tree, start, deadline, out);
       out.search_seconds = since(t1);
       out.memory_bytes += tree.memory_bytes();
     } catch (const qdtree::QuadTree::Cancelled&) {
@@ -177,8 +173,8 @@ class QdTreePlanner : public Planner {
   const ContinuousSpace* continuous_space() const override { return space_.get(); }
 
  private:
-  void search(const qdtree::QuadTree& tree, const int32_t* start, const Termination& termination,
-              Clock::time_point t1, PlannerResult& out) const {
+  void search(const qdtree::QuadTree& tree, const int32_t* start, const Deadline& deadline,
+              PlannerResult& out) const {
     const ContinuousSpace& cs = *space_;
     const std::vector<double> start_point = cs.point_of(start);
     const ContinuousSpace::Goal goal = cs.goal();
@@ -201,19 +197,12 @@ class QdTreePlanner : public Planner {
       if (n >= 2 && out.points[n - 2] == p[0] && out.points[n - 1] == p[1]) return;
       out.points.insert(out.points.end(), {p[0], p[1]});
     };
-    auto finish = [&] {
-      out.path_length = uint32_t(out.points.size() / 2);
-      out.cost = 0;
-      for (size_t i = 0; i + 1 < out.path_length; ++i)
-        out.cost += cs.motion_cost(out.points.data() + 2 * i, out.points.data() + 2 * i + 2);
-      out.status = "solved";
-    };
     if (!leaves[start_leaf].free || !leaves[goal_leaf].free)
       throw std::runtime_error("the start or the goal lies in a blocked leaf");
     if (start_leaf == goal_leaf) {  // one free square: the straight line stays inside it
       push_point(start_point.data());
       push_point(goal.point.data());
-      finish();
+      fill_continuous_result(out, cs);
       return;
     }
     const double w = config_.weight;
@@ -235,7 +224,7 @@ class QdTreePlanner : public Planner {
     g[start_leaf] = cs.motion_cost(start_point.data(), c);
     open.push({g[start_leaf] + w * h(c), start_leaf});
     uint64_t expansions = 0;
-    bool found = false;
+    bool found = false, stopped = false;
     while (!open.empty()) {
       const uint32_t i = open.top().second;
       open.pop();
@@ -245,13 +234,14 @@ class QdTreePlanner : public Planner {
         break;
       }
       closed[i] = 1;
-      if (++expansions >= termination.max_expansions) {
+      if (deadline.over_budget(++expansions)) {
         out.status = "expansion_limit";
+        stopped = true;
         break;
       }
-      if ((expansions & 1023) == 0 && (since(t1) >= termination.time_limit_seconds ||
-                                       (termination.should_stop && termination.should_stop()))) {
+      if ((expansions & 1023) == 0 && deadline.expired()) {
         out.status = "timeout";
+        stopped = true;
         break;
       }
       centre(i, c);
@@ -272,7 +262,7 @@ class QdTreePlanner : public Planner {
     out.total_expansions = expansions;
     out.expansions = {expansions};
     if (!found) {
-      if (out.status == "error") out.status = "no_path";  // the start's region is exhausted
+      if (!stopped) out.status = "no_path";  // the start's region is exhausted
       return;
     }
     std::vector<uint32_t> chain;
@@ -283,7 +273,7 @@ class QdTreePlanner : public Planner {
       push_point(c);
     }
     push_point(goal.point.data());
-    finish();
+    fill_continuous_result(out, cs);
   }
 
   const PlannerConfig& config_;
@@ -299,19 +289,10 @@ void parse_qdtree(const Reader& r, PlannerConfig& p, const std::string&) {
 }
 
 std::unique_ptr<Planner> create_qdtree(const PlannerConfig& config, const PlannerEnv& env) {
-  std::unique_ptr<ContinuousSpace> space;
-  std::unique_ptr<GridOccupancy> grid;
-  try {
-    space = ContinuousSpace::find(env.domain);
-    grid = GridOccupancy::find(env.domain);
-  } catch (const loader::PluginError& ex) {
-    throw InputError(config.location.where() + ": planner '" + config.label + "': " + ex.what());
-  }
-  for (auto [present, id] : {std::pair<bool, const char*>{bool(grid), MRA_EXTENSION_GRID_OCCUPANCY},
-                             {bool(space), MRA_EXTENSION_CONTINUOUS_SPACE}})
-    if (!present)
-      throw InputError(config.location.where() + ": " +
-                       missing_extension(config.label, config.algorithm, id, env.domain));
+  std::unique_ptr<GridOccupancy> grid =
+      require_extension(config, env.domain, MRA_EXTENSION_GRID_OCCUPANCY, GridOccupancy::find);
+  std::unique_ptr<ContinuousSpace> space =
+      require_extension(config, env.domain, MRA_EXTENSION_CONTINUOUS_SPACE, ContinuousSpace::find);
   if (space->dimension() != 2)
     throw InputError(config.location.where() + ": planner '" + config.label +
                      "': algorithm 'qdtree' plans on 2D grids; domain '" +

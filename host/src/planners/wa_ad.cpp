@@ -10,8 +10,8 @@
 // the loop plans again. The hybrid path's cost is at most `weight` times the full optimum (the
 // projection's moves never cost more than full ones, and one consistent heuristic, the low one,
 // orders both kinds of state), so the result costs at most weight * track_weight times it.
+#include "planners/continuous_space.hpp"
 #include "planners/planner.hpp"
-#include "text.hpp"
 #include "yaml_reader.hpp"
 
 #include <mra/abi/ext/projection.h>
@@ -19,18 +19,12 @@
 #include <mra/search/state_table.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 
 namespace mra::host {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // The domain's mra.projection/1, every value checked.
 class Projection {
@@ -42,7 +36,9 @@ class Projection {
         raw->get_extension(raw, MRA_EXTENSION_PROJECTION));
     if (!ext) return nullptr;
     std::unique_ptr<Projection> p(new Projection(domain, *ext));
-    if (ext->struct_size < offsetof(mra_projection_extension, goal_projection) + sizeof(void*) ||
+    // The pointers are read only once struct_size is known to cover them all.
+    if (!covers(ext->struct_size, offsetof(mra_projection_extension, goal_projection),
+                sizeof(ext->goal_projection)) ||
         !ext->get_info || !ext->project || !ext->lift || !ext->expand_low || !ext->low_heuristic ||
         !ext->low_distance || !ext->goal_projection)
       p->bad("get_extension",
@@ -67,10 +63,19 @@ class Projection {
   void project(const int32_t* state, int32_t* low) const {
     check(ext_.project(domain_.raw(), state, low), "project");
   }
-  uint32_t lift(const int32_t* low, int32_t* states) const {
+  // `scratch` holds low_words() values: each lifted state's projection is checked against `low`.
+  uint32_t lift(const int32_t* low, int32_t* states, int32_t* scratch) const {
     uint32_t count = 0;
     check(ext_.lift(domain_.raw(), low, info_.max_lifted, states, &count), "lift");
     if (count > info_.max_lifted) bad("lift", "count " + std::to_string(count) + " past capacity");
+    const uint32_t words = domain_.state_words();
+    for (uint32_t i = 0; i < count; ++i) {
+      const int32_t* state = states + size_t(i) * words;
+      project(state, scratch);
+      if (!std::equal(scratch, scratch + info_.low_words, low))
+        bad("lift", "state " + domain_.state_to_text(state) +
+                        " does not project back onto the low state it was lifted from");
+    }
     return count;
   }
   uint32_t expand_low(const int32_t* low, int32_t* states, double* costs) const {
@@ -104,13 +109,8 @@ class Projection {
   Projection(const loader::AbiDomain& domain, const mra_projection_extension& ext)
       : domain_(domain), ext_(ext) {}
   void check(mra_status status, const char* call) const {
-    if (status == MRA_OK) return;
-    char buffer[1024] = {0};
-    mra_error error{sizeof(mra_error), {buffer, sizeof(buffer)}, nullptr};
-    domain_.raw()->last_error(domain_.raw(), &error);
-    buffer[sizeof(buffer) - 1] = '\0';
-    throw loader::PluginError(domain_.name() + ": " + MRA_EXTENSION_PROJECTION + " " + call + ": " +
-                              printable(buffer, 400) + " (" + loader::status_name(status) + ")");
+    if (status != MRA_OK)
+      throw loader::PluginError(extension_failure(domain_, MRA_EXTENSION_PROJECTION, call, status));
   }
   [[noreturn]] void bad(const char* call, const std::string& what) const {
     throw loader::PluginError(domain_.name() + ": " + MRA_EXTENSION_PROJECTION + " " + call + ": " +
@@ -166,8 +166,7 @@ class WaAdPlanner : public Planner {
         : p_(p),
           proj_(*p.projection_),
           domain_(d),
-          termination_(t),
-          t0_(t0),
+          deadline_(t, t0),
           out_(out),
           words_(d.state_words()),
           low_(proj_.low_words()),
@@ -179,6 +178,8 @@ class WaAdPlanner : public Planner {
           low_states_(size_t(proj_.max_low_successors()) * low_),
           low_costs_(proj_.max_low_successors()),
           lifted_(size_t(proj_.max_lifted()) * words_),
+          lift_check_(low_),
+          here_(low_),
           eval_h_(d.heuristic_count()) {
       batch_ = mra_successor_batch{sizeof(mra_successor_batch),
                                    d.max_successors(),
@@ -197,6 +198,7 @@ class WaAdPlanner : public Planner {
       proj_.project(start, low.data());
       const double radius = p_.config_.options.at("region_radius");
       regions_.push_back({low, radius});
+      region_cache_.set_state_words(low_);
       proj_.goal_projection(low.data());
       regions_.push_back({low, radius});
       for (out_.iterations = 1;; ++out_.iterations) {
@@ -216,16 +218,25 @@ class WaAdPlanner : public Planner {
 
     void poll() {
       const uint64_t total = out_.expansions[0] + out_.expansions[1];
-      if (total >= termination_.max_expansions) throw Stop{"expansion_limit"};
-      if ((total & 255) == 0 && (since(t0_) >= termination_.time_limit_seconds ||
-                                 (termination_.should_stop && termination_.should_stop())))
-        throw Stop{"timeout"};
+      if (deadline_.over_budget(total)) throw Stop{"expansion_limit"};
+      if ((total & 255) == 0 && deadline_.expired()) throw Stop{"timeout"};
     }
 
-    bool in_region(const int32_t* low) const {
-      for (const Region& r : regions_)
-        if (proj_.low_distance(low, r.centre.data()) <= r.radius) return true;
-      return false;
+    // Membership is cached per low state (regions_ is fixed during a plan; add_region clears
+    // the cache), so a low state costs the O(regions) low_distance calls once per iteration.
+    bool in_region(const int32_t* low) {
+      bool inserted = false;
+      const uint32_t id = region_cache_.find_or_insert(low, inserted);
+      if (inserted) {
+        uint8_t member = 0;
+        for (const Region& r : regions_)
+          if (proj_.low_distance(low, r.centre.data()) <= r.radius) {
+            member = 1;
+            break;
+          }
+        region_member_.push_back(member);
+      }
+      return region_member_[id] != 0;
     }
 
     // Weighted A* over the hybrid graph; fills path_ (node ids, start first).
@@ -311,7 +322,7 @@ class WaAdPlanner : public Planner {
             }
             // Into a region: the full states over v, at the low move's cost (no dearer than
             // any full move into them, by the projection's contract).
-            const uint32_t m = proj_.lift(v, lifted_.data());
+            const uint32_t m = proj_.lift(v, lifted_.data(), lift_check_.data());
             for (uint32_t j = 0; j < m; ++j) {
               const int32_t* t = lifted_.data() + size_t(j) * words_;
               uint32_t flags = 0;
@@ -361,9 +372,10 @@ class WaAdPlanner : public Planner {
       }
       for (size_t f = 0; f < frontier.size(); ++f) {
         poll_time();
-        std::vector<int32_t> here(tunnel_.words(frontier[f]), tunnel_.words(frontier[f]) + low_);
+        // A copy: find_or_insert below may move the table's words.
+        std::copy(tunnel_.words(frontier[f]), tunnel_.words(frontier[f]) + low_, here_.begin());
         const uint32_t origin = tunnel_index_[frontier[f]];
-        const uint32_t m = proj_.expand_low(here.data(), low_states_.data(), low_costs_.data());
+        const uint32_t m = proj_.expand_low(here_.data(), low_states_.data(), low_costs_.data());
         for (uint32_t k = 0; k < m; ++k) {
           const int32_t* v = low_states_.data() + size_t(k) * low_;
           if (proj_.low_distance(v, lows[origin].data()) > width) continue;
@@ -395,6 +407,8 @@ class WaAdPlanner : public Planner {
       fcost_.assign(1, 0);
       uint32_t space = 0, flags = 0;
       domain_.evaluate(start, eval_h_.data(), &space, &flags);
+      // The goal flag of each full state, kept from when it was generated.
+      fgoal_.assign(1, (flags & MRA_STATE_FLAG_GOAL) ? 1 : 0);
       fopen_.push_or_decrease(s, eval_h_[0], 0.0);
       uint32_t reached = 0;  // the furthest path index tracking expanded
       std::vector<int32_t> current(words_);
@@ -403,8 +417,7 @@ class WaAdPlanner : public Planner {
         const uint32_t id = fopen_.top();
         fopen_.pop();
         std::copy(full_.words(id), full_.words(id) + words_, current.begin());
-        domain_.evaluate(current.data(), eval_h_.data(), &space, &flags);
-        if (flags & MRA_STATE_FLAG_GOAL) {
+        if (fgoal_[id]) {
           goal = id;
           break;
         }
@@ -425,6 +438,7 @@ class WaAdPlanner : public Planner {
             fparent_.push_back(UINT32_MAX);
             fclosed_.push_back(0);
             fcost_.push_back(0);
+            fgoal_.push_back((batch_flags_[k] & MRA_STATE_FLAG_GOAL) ? 1 : 0);
           }
           const double g = fg_[id] + batch_costs_[k];
           if (fclosed_[to] || g >= fg_[to]) continue;
@@ -464,12 +478,12 @@ class WaAdPlanner : public Planner {
     }
 
     void poll_time() {
-      if (since(t0_) >= termination_.time_limit_seconds ||
-          (termination_.should_stop && termination_.should_stop()))
-        throw Stop{"timeout"};
+      if (deadline_.expired()) throw Stop{"timeout"};
     }
 
     void add_region(uint32_t at) {
+      region_cache_.clear();
+      region_member_.clear();
       std::vector<int32_t> centre(low_);
       const int32_t* w = nodes_.words(path_[at]);
       if (w[0] == kLow)
@@ -506,8 +520,7 @@ class WaAdPlanner : public Planner {
     const WaAdPlanner& p_;
     const Projection& proj_;
     const loader::AbiDomain& domain_;
-    const Termination& termination_;
-    Clock::time_point t0_;
+    const Deadline deadline_;
     PlannerResult& out_;
     const uint32_t words_, low_;
     std::vector<int32_t> batch_states_;
@@ -516,9 +529,11 @@ class WaAdPlanner : public Planner {
     mra_successor_batch batch_{};
     std::vector<int32_t> low_states_;
     std::vector<double> low_costs_;
-    std::vector<int32_t> lifted_;
+    std::vector<int32_t> lifted_, lift_check_, here_;
     std::vector<double> eval_h_;
     std::vector<Region> regions_;
+    search::StateTable region_cache_;
+    std::vector<uint8_t> region_member_;
     // The hybrid search.
     search::StateTable nodes_;
     std::vector<double> g_;
@@ -529,7 +544,7 @@ class WaAdPlanner : public Planner {
     search::StateTable tunnel_, full_;
     std::vector<uint32_t> tunnel_index_, fparent_;
     std::vector<double> fg_, fcost_;
-    std::vector<uint8_t> fclosed_;
+    std::vector<uint8_t> fclosed_, fgoal_;
     search::IndexedHeap fopen_;
   };
 
@@ -552,17 +567,9 @@ void parse_wa_ad(const Reader& r, PlannerConfig& p, const std::string&) {
 }
 
 std::unique_ptr<Planner> create_wa_ad(const PlannerConfig& config, const PlannerEnv& env) {
-  std::unique_ptr<Projection> projection;
-  try {
-    projection = Projection::find(env.domain);
-  } catch (const loader::PluginError& ex) {
-    throw InputError(config.location.where() + ": planner '" + config.label + "': " + ex.what());
-  }
-  if (!projection)
-    throw InputError(config.location.where() + ": planner '" + config.label + "': algorithm '" +
-                     config.algorithm + "' needs extension " + MRA_EXTENSION_PROJECTION +
-                     ", which domain '" + printable(env.domain.plugin().id(), 200) +
-                     "' does not provide");
+  std::unique_ptr<Projection> projection =
+      require_extension(config, env.domain, MRA_EXTENSION_PROJECTION,
+                        [](const loader::AbiDomain& domain) { return Projection::find(domain); });
   return std::make_unique<WaAdPlanner>(config, std::move(projection));
 }
 
