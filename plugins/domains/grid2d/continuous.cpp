@@ -45,6 +45,7 @@ mra::sdk::ContinuousGoal Grid2D::continuous_goal() const {
 }
 
 double Grid2D::goal_distance(const double* point) const {
+  if (!has_problem_) throw mra::sdk::Error("goal_distance: no problem is set");
   return std::hypot(point[0] - (goal_x_ + 0.5), point[1] - (goal_y_ + 0.5));
 }
 

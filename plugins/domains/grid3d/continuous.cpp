@@ -50,6 +50,7 @@ mra::sdk::ContinuousGoal Grid3D::continuous_goal() const {
 }
 
 double Grid3D::goal_distance(const double* point) const {
+  if (!has_problem_) throw mra::sdk::Error("goal_distance: no problem is set");
   const double goal[3] = {goal_[0] + 0.5, goal_[1] + 0.5, goal_[2] + 0.5};
   return distance(point, goal);
 }

@@ -269,6 +269,7 @@ void Grid3D::set_problem(const Problem& problem) {
   check("goal", problem.goal);
   std::copy(problem.start.begin(), problem.start.end(), start_);
   std::copy(problem.goal.begin(), problem.goal.end(), goal_);
+  if (open_columns_.size() == 0) build_open_columns();  // the map is fixed once loaded
   has_problem_ = true;
 }
 

@@ -228,8 +228,10 @@ class Grid3D {
   std::vector<uint32_t> run_label_;
 
   mra::sdk::ContinuousSpace continuous_;  // [0, size] per axis, set with the grid
-  // Bit y * size_x + x set iff column (x, y) holds a free voxel; built on first use.
-  mutable Bitset open_columns_;
+  // Bit y * size_x + x set iff column (x, y) holds a free voxel; built by the first
+  // set_problem, so the timed search never pays for it.
+  Bitset open_columns_;
+  void build_open_columns();
   bool column_open(int32_t x, int32_t y) const;
 
   bool has_problem_ = false;

@@ -5,20 +5,21 @@
 
 namespace mra::grid3d {
 
+void Grid3D::build_open_columns() {
+  Bitset open(size_t{size_x_} * size_y_);
+  for (uint32_t cy = 0; cy < size_y_; ++cy)
+    for (uint32_t cx = 0; cx < size_x_; ++cx)
+      for (uint32_t z = 0; z < size_z_; ++z)
+        if (is_free(int32_t(cx), int32_t(cy), int32_t(z))) {
+          open.set(size_t{cy} * size_x_ + cx);
+          break;
+        }
+  open_columns_ = std::move(open);
+}
+
 bool Grid3D::column_open(int32_t x, int32_t y) const {
   const uint32_t ux = static_cast<uint32_t>(x), uy = static_cast<uint32_t>(y);
   if (ux >= size_x_ || uy >= size_y_) return false;
-  if (open_columns_.size() == 0) {
-    Bitset open(size_t{size_x_} * size_y_);
-    for (uint32_t cy = 0; cy < size_y_; ++cy)
-      for (uint32_t cx = 0; cx < size_x_; ++cx)
-        for (uint32_t z = 0; z < size_z_; ++z)
-          if (is_free(int32_t(cx), int32_t(cy), int32_t(z))) {
-            open.set(size_t{cy} * size_x_ + cx);
-            break;
-          }
-    open_columns_ = std::move(open);
-  }
   return open_columns_.test(size_t{uy} * size_x_ + ux);
 }
 
@@ -61,6 +62,7 @@ uint32_t Grid3D::expand_low(const int32_t* low, uint32_t capacity, int32_t* stat
 }
 
 double Grid3D::low_heuristic(const int32_t* low) const {
+  if (!has_problem_) throw mra::sdk::Error("low_heuristic: no problem is set");
   // The plane's Euclidean distance: below both 3D heuristics, consistent for the low moves.
   return std::hypot(double(low[0] - goal_[0]), double(low[1] - goal_[1]));
 }

@@ -90,18 +90,15 @@ bool segment_free(const double* a, const double* b, Free&& free) {
     }
     next_t[i] = d[i] != 0 ? (static_cast<double>(next_k[i]) - a[i]) / d[i] : kNever;
   }
+  // A still coordinate keeps the cells of its start throughout.
+  detail::point_cells<N>(a, low, both);
   // The cell of a moving coordinate between crossings: below its next boundary when rising,
-  // above it when falling. A still coordinate keeps the cells of its start.
+  // above it when falling.
   auto moving_cells = [&]() {
     for (size_t i = 0; i < N; ++i) {
-      if (d[i] == 0) {
-        const double f = std::floor(a[i]);
-        both[i] = f == a[i];
-        low[i] = static_cast<int64_t>(f) - (both[i] ? 1 : 0);
-      } else {
-        both[i] = false;
-        low[i] = d[i] > 0 ? next_k[i] - 1 : next_k[i];
-      }
+      if (d[i] == 0) continue;
+      both[i] = false;
+      low[i] = d[i] > 0 ? next_k[i] - 1 : next_k[i];
     }
   };
   for (;;) {
@@ -111,8 +108,8 @@ bool segment_free(const double* a, const double* b, Free&& free) {
     moving_cells();
     if (!detail::cells_free<N>(low, both, free)) return false;
     if (t >= 1.0 - kTie) return true;  // the end point was checked first
-    // The crossing: every coordinate crossing at (about) t sits on its boundary.
-    moving_cells();
+    // The crossing: every coordinate crossing at (about) t sits on its boundary; the others keep
+    // the open piece's cells.
     for (size_t i = 0; i < N; ++i) {
       if (next_t[i] > t + kTie) continue;
       low[i] = next_k[i] - 1;
