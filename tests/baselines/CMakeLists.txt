@@ -7,6 +7,23 @@ target_link_libraries(test_baselines_geometry PRIVATE mra_host mra_grid2d_domain
                       mra_grid3d_domain mra_test_support Catch2::Catch2WithMain)
 catch_discover_tests(test_baselines_geometry PROPERTIES LABELS "baselines")
 
+# fixtures/bad_domain.cpp once per misbehaviour: grid2d (grid3d for lift) with one extension
+# value wrong. Target and file baselines_bad_<mode>.
+set(MRA_BAD_MODES nan_cost negative_cost occupancy goal_dimension bounds lift)
+foreach(mode IN LISTS MRA_BAD_MODES)
+  mra_add_plugin(baselines_bad_${mode} NO_INSTALL fixtures/bad_domain.cpp)
+  # Beside the test, not among the bundled plugins (they share one id).
+  set_target_properties(baselines_bad_${mode} PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
+  string(TOUPPER ${mode} upper)
+  target_compile_definitions(baselines_bad_${mode} PRIVATE MRA_BAD_${upper})
+  if(mode STREQUAL "lift")
+    target_link_libraries(baselines_bad_${mode} PRIVATE mra_grid3d_domain)
+  else()
+    target_link_libraries(baselines_bad_${mode} PRIVATE mra_grid2d_domain)
+  endif()
+endforeach()
+
 add_executable(test_baselines_planners test_planners.cpp)
 target_link_libraries(test_baselines_planners PRIVATE mra_host mra_test_support
                       Catch2::Catch2WithMain)
@@ -14,8 +31,12 @@ target_compile_definitions(test_baselines_planners PRIVATE
   MRA_BIN="$<TARGET_FILE:mra>"
   MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>"
   MRA_GRID3D_PLUGIN="$<TARGET_FILE:grid3d>"
-  MRA_FIXTURE_C_DOMAIN="$<TARGET_FILE:loader_fixture_c_domain>")
+  MRA_FIXTURE_C_DOMAIN="$<TARGET_FILE:loader_fixture_c_domain>"
+  MRA_BAD_DOMAIN_DIR="$<TARGET_FILE_DIR:baselines_bad_lift>")
 add_dependencies(test_baselines_planners mra grid2d grid3d round_robin loader_fixture_c_domain)
+foreach(mode IN LISTS MRA_BAD_MODES)
+  add_dependencies(test_baselines_planners baselines_bad_${mode})
+endforeach()
 # Without OMPL the sampling kinds refuse to run: only the cases that need no OMPL are run.
 if(MRA_HAVE_OMPL)
   catch_discover_tests(test_baselines_planners PROPERTIES LABELS "baselines")

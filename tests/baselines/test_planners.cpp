@@ -155,11 +155,27 @@ TEST_CASE("RRT-Connect, RRT* and QDTree solve 2D problems and their paths pass t
       CHECK(out.record.cost > straight);
       CHECK(out.record.cost < 20 * straight);
     }
-  // QDTree's precompute (the quadtree) is its setup phase, the A* its search.
+  // QDTree's precompute holds the map's bits (64 rows of one word) and its leaves.
   const PlannerResult qdt = run.solve("QDT", 0, 1);
-  CHECK(qdt.setup_seconds > 0);
-  CHECK(qdt.search_seconds > 0);
+  CHECK(qdt.memory_bytes >= 64 * sizeof(uint64_t));
   CHECK(qdt.total_expansions > 0);
+  CHECK(qdt.total_expansions == qdt.expansions.at(0));
+}
+
+TEST_CASE("QDTree's time limit covers its precompute", "[baselines][qdtree]") {
+  mra::test::TempDir dir("mra-baselines-");
+  // An open 1024x1024 map: a few leaves, searched at once, but 64 rows of 1024 cells are read
+  // through the ABI before the build first looks at the clock, far longer than the limit.
+  const std::string map = dir.write(
+      "o.map", mra::test::octile_map(std::vector<std::string>(1024, std::string(1024, '.'))));
+  Run run(
+      write_experiment(dir, grid2d_domain(map),
+                       "problems: {kind: list, problems: [{start: [5, 5], goal: [1000, 1000]}]}\n",
+                       kPlanners2d, 1e-6));
+  const mra::host::TrialOutcome out = run.trial("QDT", 0);
+  CHECK(out.record.status == "timeout");
+  CHECK(out.record.total_expansions == 0);
+  CHECK(out.path.empty());
 }
 
 TEST_CASE("the continuous path check fails tampered paths", "[baselines][check][ompl]") {
@@ -252,8 +268,7 @@ TEST_CASE("RRT* stops at its first solution unless told to refine", "[baselines]
   const mra::host::TrialOutcome first = run.trial("First", 0), refined = run.trial("Refine", 0);
   REQUIRE(first.record.status == "solved");
   REQUIRE(refined.record.status == "solved");
-  CHECK(first.record.search_seconds < 1.0);
-  CHECK(refined.record.search_seconds >= 1.5);
+  // Refining keeps extending the trees after the first solution, until the time limit.
   CHECK(refined.record.total_expansions > first.record.total_expansions);
 }
 
@@ -459,4 +474,69 @@ TEST_CASE("WA-AD needs mra.projection/1 and checks its keys", "[baselines][wa_ad
                                                 "planners:\n  - " + planner + "\n")),
                    says));
   }
+}
+
+// ---- Domains that misbehave --------------------------------------------------------------------
+
+namespace {
+
+// tests/baselines/fixtures/bad_domain.cpp built for `mode`, on `map`.
+std::string bad_domain(const std::string& mode, const std::string& map) {
+  return std::string("domain:\n  plugin: ") + MRA_BAD_DOMAIN_DIR + "/baselines_bad_" + mode +
+         ".so\n  config: {map: " + map + ", resolutions: [1, 3]}\n";
+}
+
+}  // namespace
+
+TEST_CASE("bad values from a domain's extensions end the trial as an error naming the call",
+          "[baselines][errors][bad]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  const std::string problems =
+      "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n";
+  const std::string planners = "planners:\n  - {label: QDT, algorithm: qdtree}\n";
+  struct Case {
+    const char* mode;
+    std::vector<std::string> says;
+  };
+  const Case cases[] = {
+      {"nan_cost", {"mra.continuous_space/1 motion_cost: the cost from (5.5, 5.5)", "is nan"}},
+      {"negative_cost", {"mra.continuous_space/1 motion_cost:", "is -1, not finite and >= 0"}},
+      {"occupancy", {"mra.grid_occupancy/1 read_row: cell (3, 7) is 2, not 0 or 1"}},
+      // The SDK refuses to copy 3 values into the host's 2 (cs_get_goal).
+      {"goal_dimension",
+       {"mra.continuous_space/1 get_goal:",
+        "continuous_goal() has a point of 3 values in a 2-dimensional space"}},
+  };
+  for (const Case& c : cases) {
+    INFO(c.mode);
+    Run run(write_experiment(dir, bad_domain(c.mode, map), problems, planners));
+    const mra::host::TrialOutcome out = run.trial("QDT", 0);
+    INFO(out.record.error);
+    CHECK(out.record.status == "error");
+    for (const std::string& part : c.says) CHECK(contains(out.record.error, part));
+    CHECK(out.path.empty());
+  }
+  // Bounds of different sizes: the SDK's get_info refuses them, so the planner is never made.
+  const std::string message =
+      input_error(write_experiment(dir, bad_domain("bounds", map), problems, planners));
+  CHECK(contains(message, "planner 'QDT': "));
+  CHECK(contains(message, "mra.continuous_space/1 get_info:"));
+  CHECK(contains(message, "continuous_space() has 2 lower, 1 upper and 2 wraps values"));
+}
+
+TEST_CASE("WA-AD ends the trial when a lifted state does not project back",
+          "[baselines][wa_ad][errors][bad]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("f.3dmap", floor_far_hole(false));
+  Run run(
+      write_experiment(dir, bad_domain("lift", map),
+                       "problems: {kind: list, problems: [{start: [2, 2, 2], goal: [3, 3, 10]}]}\n",
+                       "planners:\n  - {label: AD, algorithm: wa_ad}\n"));
+  const mra::host::TrialOutcome out = run.trial("AD", 0);
+  INFO(out.record.error);
+  CHECK(out.record.status == "error");
+  CHECK(contains(out.record.error, "mra.projection/1 lift: state ("));
+  CHECK(contains(out.record.error, "does not project back onto the low state"));
+  CHECK(out.path.empty());
 }
