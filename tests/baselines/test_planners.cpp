@@ -316,6 +316,23 @@ TEST_CASE("a domain without the extensions gets an error naming planner and doma
   CHECK(contains(message, "which domain 'grid3d' does not provide"));
 }
 
+TEST_CASE("QDTree refuses a grid whose bits exceed the memory budget", "[baselines][qdtree]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  // Upscaled 64 times: grid2d keeps the 64x64 map, QDTree would keep 4096 x 4096 bits (2 MiB).
+  const std::string domain = std::string("domain:\n  plugin: ") + MRA_GRID2D_PLUGIN +
+                             "\n  config: {map: " + map + ", resolutions: [1], scale: 64}\n";
+  const std::string yaml = write_experiment(
+      dir, domain,
+      "memory_budget: 1MiB\nproblems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n",
+      "planners:\n  - {label: Q, algorithm: qdtree}\n");
+  const std::string message = input_error(yaml);
+  CHECK(contains(message,
+                 "planner 'Q': algorithm 'qdtree' would hold the 4096x4096 occupancy "
+                 "grid in 2097152 bytes, over the memory budget of 1048576 bytes"));
+  CHECK(contains(message, dir.file("exp.yaml") + ":"));
+}
+
 TEST_CASE("bad keys of the baseline planners are named", "[baselines][errors]") {
   mra::test::TempDir dir("mra-baselines-");
   const std::string map = dir.write("w.map", winding_map());

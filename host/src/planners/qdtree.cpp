@@ -298,6 +298,16 @@ std::unique_ptr<Planner> create_qdtree(const PlannerConfig& config, const Planne
                      "': algorithm 'qdtree' plans on 2D grids; domain '" +
                      env.domain.plugin().id() + "' has a " + std::to_string(space->dimension()) +
                      "-dimensional continuous space");
+  // The build keeps the whole grid as bits (rows padded to words), fixed memory the budget
+  // covers; the leaves come on top. 0: no budget.
+  const uint64_t bits_bytes = (uint64_t{grid->width()} + 63) / 64 * 8 * grid->height();
+  const uint64_t budget = env.host.memory_budget();
+  if (budget != 0 && bits_bytes > budget)
+    throw InputError(config.location.where() + ": planner '" + config.label +
+                     "': algorithm 'qdtree' would hold the " + std::to_string(grid->width()) + "x" +
+                     std::to_string(grid->height()) + " occupancy grid in " +
+                     std::to_string(bits_bytes) + " bytes, over the memory budget of " +
+                     std::to_string(budget) + " bytes");
   return std::make_unique<QdTreePlanner>(config, std::move(space), std::move(grid));
 }
 
