@@ -14,6 +14,7 @@
 #include <support/temp_dir.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -540,6 +541,16 @@ TEST_CASE("bad values from a domain's extensions end the trial as an error namin
   CHECK(contains(message, "planner 'QDT': "));
   CHECK(contains(message, "mra.continuous_space/1 get_info:"));
   CHECK(contains(message, "continuous_space() has 2 lower, 1 upper and 2 wraps values"));
+  // A struct_size holding only get_info: the first pointer past it is named, none is read.
+  const std::string short_struct =
+      input_error(write_experiment(dir, bad_domain("short_struct", map), problems, planners));
+  INFO(short_struct);
+  CHECK(contains(short_struct, "planner 'QDT': "));
+  CHECK(contains(short_struct,
+                 "mra.continuous_space/1: function 'state_to_point' is missing "
+                 "(struct_size " +
+                     std::to_string(offsetof(mra_continuous_space_extension, state_to_point)) +
+                     ")"));
 }
 
 TEST_CASE("WA-AD ends the trial when a lifted state does not project back",
