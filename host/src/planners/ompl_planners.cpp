@@ -321,7 +321,6 @@ class OmplPlanner : public Planner {
   PlannerResult solve(const int32_t* start, const TrialContext& context,
                       const Termination& termination) override {
     PlannerResult out;
-    out.queue_count = 0;
     QuietOutput& console = quiet_output();
     console.take();
     const auto t0 = Clock::now();
