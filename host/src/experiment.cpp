@@ -68,25 +68,38 @@ uint64_t parse_bytes(const Reader& r, const YAML::Node& node, const char* key) {
   return uint64_t(value * it->second);
 }
 
-void emit_sorted(YAML::Emitter& out, const YAML::Node& node) {
+// Thrown by emit_sorted when a document expands (through aliases) past its node budget.
+struct TooLarge {};
+
+// `node` into `out` with every mapping's keys sorted, visiting at most `budget` nodes: aliases
+// expand here, and 8 nested aliases of 10 items are 10^8 nodes.
+void emit_sorted(YAML::Emitter& out, const YAML::Node& node, size_t& budget) {
+  if (budget == 0) throw TooLarge{};
+  --budget;
   if (node.IsMap()) {
     // Keys are sorted through a map of indices: assigning a YAML::Node (as std::sort would)
-    // rewrites the document it refers to.
-    std::vector<YAML::Node> values;
-    std::map<std::string, size_t> order;
+    // rewrites the document it refers to. A key that is not a scalar sorts by its flow form; a
+    // repeated key (refused elsewhere) is kept, not dropped.
+    std::vector<std::pair<YAML::Node, YAML::Node>> items;
+    std::multimap<std::string, size_t> order;
     for (const auto& item : node) {
-      order.emplace(item.first.Scalar(), values.size());
-      values.push_back(item.second);
+      YAML::Emitter key;
+      key << YAML::Flow;
+      emit_sorted(key, item.first, budget);
+      order.emplace(key.c_str(), items.size());
+      items.emplace_back(item.first, item.second);
     }
     out << YAML::BeginMap;
-    for (const auto& [key, index] : order) {
-      out << YAML::Key << key << YAML::Value;
-      emit_sorted(out, values[index]);
+    for (const auto& entry : order) {
+      out << YAML::Key;
+      emit_sorted(out, items[entry.second].first, budget);
+      out << YAML::Value;
+      emit_sorted(out, items[entry.second].second, budget);
     }
     out << YAML::EndMap;
   } else if (node.IsSequence()) {
     out << YAML::BeginSeq;
-    for (const auto& item : node) emit_sorted(out, item);
+    for (const auto& item : node) emit_sorted(out, item, budget);
     out << YAML::EndSeq;
   } else {
     out << node;
@@ -94,12 +107,21 @@ void emit_sorted(YAML::Emitter& out, const YAML::Node& node) {
 }
 
 // The meaning of a YAML value as one flow-style line, mapping keys sorted: --resume compares
-// these, and reordering keys (or switching block and flow style) changes no experiment.
+// these, and reordering keys (or switching block and flow style) changes no experiment. A value
+// too large to expand keeps its written order and aliases; the configuration tree refuses it
+// later with its file and line.
 std::string flow(const YAML::Node& node) {
-  YAML::Emitter out;
-  out << YAML::Flow;
-  emit_sorted(out, node);
-  return out.c_str();
+  size_t budget = loader::ConfigLimits().max_nodes;
+  try {
+    YAML::Emitter out;
+    out << YAML::Flow;
+    emit_sorted(out, node, budget);
+    return out.c_str();
+  } catch (const TooLarge&) {
+    YAML::Emitter out;
+    out << YAML::Flow << node;
+    return out.c_str();
+  }
 }
 
 // Planner `index` of the experiment; a list on one of its kind's grid keys (`w1: [2, 3]`)
