@@ -1750,8 +1750,19 @@ TEST_CASE("experiment: bad input is one error line naming file, line and key",
 namespace {
 // The line fixture whose expand misbehaves ($MRA_TEST_MISBEHAVE, see fixtures/misbehaving.c) at
 // cell 10: problem 0 (0 -> 40) reaches it, problem 1 (30 -> 50) does not.
-void use_misbehaving_fixture(World& w, const std::string& time_limit = "0.5") {
-  w.yaml.head = "name: host_test\nseed: 1\ntime_limit: " + time_limit + "\nmemory_limit: 256MiB\n";
+#ifdef MRA_TEST_SANITIZED
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
+// memory_limit is RLIMIT_AS, and a sanitizer has reserved terabytes of address space by then:
+// under one a limited worker can map nothing more and every trial crashes. So there the limit
+// is set only where a test needs it (`limit_memory`).
+void use_misbehaving_fixture(World& w, const std::string& time_limit = "0.5",
+                             bool limit_memory = !kSanitized) {
+  w.yaml.head = "name: host_test\nseed: 1\ntime_limit: " + time_limit + "\n" +
+                (limit_memory ? "memory_limit: 256MiB\n" : "");
   w.yaml.domain = "domain:\n  plugin: " + std::string(MRA_FIXTURE_MISBEHAVING) +
                   "\n  config:\n    length: 64\n";
   w.yaml.problems = "problems: {start: [0, 30], goal: [40, 50]}\n";
@@ -1760,12 +1771,6 @@ void use_misbehaving_fixture(World& w, const std::string& time_limit = "0.5") {
       "  - {label: AStar, algorithm: astar}\n"
       "  - {label: MRA, algorithm: mra, w1: 2, w2: 2}\n";
 }
-
-#ifdef MRA_TEST_SANITIZED
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
 
 RunEnv misbehaving(const std::string& how) {
   RunEnv env;
@@ -1791,7 +1796,8 @@ TEST_CASE("isolation: a plugin that crashes, aborts, exits, hangs or hogs memory
                         Case{"hog", "out_of_memory", "", "memory", 1}}) {
     World w;
     // Touching a few hundred MiB page by page takes a while on a loaded machine.
-    use_misbehaving_fixture(w, std::string(c.how) == "hog" ? "30" : "0.5");
+    const bool hog = std::string(c.how) == "hog";
+    use_misbehaving_fixture(w, hog ? "30" : "0.5", hog || !kSanitized);
     w.write();
     RunResult r = w.run({"--jobs", "2"}, misbehaving(c.how));
     INFO(c.how << "\n" << r.describe());
@@ -1816,6 +1822,8 @@ TEST_CASE("isolation: a plugin that crashes, aborts, exits, hangs or hogs memory
         if (*c.signal) CHECK(bad["signal"].as<std::string>() == c.signal);
       }
       CHECK(bad["jobs"].as<int>() == 2);
+      // (Under a sanitizer the memory limit the hog needs leaves no worker room to run.)
+      if (kSanitized && hog) continue;
       const YAML::Node& good = trials.at(planner + "#1").node;
       CHECK(good["status"].as<std::string>() == "solved");
       CHECK(good["peak_rss_bytes"].as<uint64_t>() > 0);
