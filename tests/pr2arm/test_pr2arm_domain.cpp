@@ -7,6 +7,7 @@
 #include <mra/loader/config_tree.hpp>
 #include <pr2arm.hpp>
 #include <smoothing.hpp>
+#include <support/pr2_data.hpp>
 #include <support/shared_data.hpp>
 #include <workspace.hpp>
 
@@ -20,12 +21,7 @@ using namespace mra::pr2arm;
 
 namespace {
 
-bool have_pr2() {
-  if (std::filesystem::exists(mra::test::shared_data_file("pr2/pr2_description/urdf", "robot.xml")))
-    return true;
-  WARN("skipped: no PR2 description under " << mra::test::shared_data_dir());
-  return false;
-}
+using mra::test::have_pr2;
 
 // Points every 2 cm along the chain's links from the shoulder on, each a ball of `radius_`,
 // against the scene's shapes; limits from the model. Simple and independent of model/'s

@@ -6,6 +6,7 @@
 
 #include <arm_model.hpp>
 #include <lattice.hpp>
+#include <support/pr2_data.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
 
@@ -22,11 +23,7 @@ using namespace mra::pr2arm;
 
 namespace {
 
-bool have_pr2() {
-  if (fs::exists(mra::test::shared_data_file("pr2/pr2_description/urdf", "robot.xml"))) return true;
-  WARN("skipped: no PR2 description under " << mra::test::shared_data_dir());
-  return false;
-}
+using mra::test::have_pr2;
 
 std::string read(const fs::path& path) {
   std::ifstream in(path);

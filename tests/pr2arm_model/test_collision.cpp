@@ -4,6 +4,7 @@
 
 #include <arm_model.hpp>
 #include <support/allocations.hpp>
+#include <support/pr2_data.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
 
@@ -17,12 +18,7 @@ namespace {
 
 const std::string kFixtures = MRA_PR2ARM_FIXTURES;
 
-bool have_pr2() {
-  if (std::filesystem::exists(mra::test::shared_data_file("pr2/pr2_description/urdf", "robot.xml")))
-    return true;
-  WARN("skipped: no PR2 description under " << mra::test::shared_data_dir());
-  return false;
-}
+using mra::test::have_pr2;
 
 CollisionSpec model_spec(CollisionSpec::RobotModel model) {
   CollisionSpec spec;

@@ -7,6 +7,7 @@
 #include <kdl_parser/kdl_parser.hpp>
 
 #include <arm_model.hpp>
+#include <support/pr2_data.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
 
@@ -18,12 +19,7 @@ using namespace mra::pr2arm;
 
 namespace {
 
-bool have_pr2() {
-  if (std::filesystem::exists(mra::test::shared_data_file("pr2/pr2_description/urdf", "robot.xml")))
-    return true;
-  WARN("skipped: no PR2 description under " << mra::test::shared_data_dir());
-  return false;
-}
+using mra::test::have_pr2;
 
 RobotSpec pr2() { return pr2_default_spec(mra::test::shared_data_dir()); }
 
