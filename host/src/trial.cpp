@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 namespace fs = std::filesystem;
 
@@ -66,26 +67,23 @@ TrialRecord trial_header(const ResolvedExperiment& r, size_t planner, uint32_t p
 
 namespace {
 
-// The domain's processed path of a checked solution: its cost and length into the record, its
-// states into the path line, and the trajectory (processed, else raw), one waypoint per line,
-// into trajectories/LABEL-problemN.txt. A failure costs the processed part only.
-void post_process(ResolvedExperiment& r, const PlannerResult& result, uint64_t seed,
-                  const std::string& output_dir, const std::string& label, uint32_t problem,
-                  TrialOutcome& out) {
+// The domain's processed path of a checked solution: `process` puts its cost, its length and
+// its waypoints' texts into the record and the path line (or throws); then the trajectory
+// (processed, else raw), one waypoint per line, goes to trajectories/LABEL-problemN.txt. A
+// failure costs the processed part only.
+template <class Process>
+void post_process(const std::string& output_dir, const std::string& label, uint32_t problem,
+                  TrialOutcome& out, Process&& process) {
   TrialRecord& rec = out.record;
-  const uint32_t words = r.domain->state_words();
   try {
     const auto t0 = std::chrono::steady_clock::now();
-    loader::AbiDomain::Processed processed =
-        r.domain->post_process(result.path, result.path_length, seed);
+    process();
     rec.processed_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rec.processed_cost = processed.cost;
-    rec.processed_states = processed.count;
-    for (uint32_t i = 0; i < processed.count; ++i)
-      out.processed_path.push_back(
-          r.domain->state_to_text(processed.states.data() + size_t(i) * words));
   } catch (const std::exception& ex) {
+    rec.processed_cost = -1.0;
+    rec.processed_states = 0;
+    out.processed_path.clear();
     rec.error = "post-processing failed: " + std::string(ex.what());
   }
   const fs::path folder = fs::path(output_dir) / "trajectories";
@@ -174,9 +172,31 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
       rec.status = "error";
       rec.error = "path check failed: " + problem_text;
       out.path.clear();
-    } else if (result.points.empty() && r.domain->can_post_process()) {
-      // Post-processing takes lattice states; continuous paths (rrt_*, qdtree) have none.
-      post_process(r, result, seed, output_dir, p.label, problem, out);
+    } else if (const ContinuousSpace* space = r.planners[planner]->continuous_space()) {
+      // A continuous path (rrt_*, qdtree) through the extension's process_points, when offered;
+      // the processed path must pass the same check as the raw one.
+      if (can_process_points(*space))
+        post_process(output_dir, p.label, problem, out, [&] {
+          const ProcessedPoints processed = process_points(*space, result.points, seed);
+          const std::string wrong =
+              check_continuous_path(*space, processed.points, start.data(), processed.cost);
+          if (!wrong.empty()) throw std::runtime_error("the processed path: " + wrong);
+          rec.processed_cost = processed.cost;
+          rec.processed_states = uint32_t(processed.points.size() / space->dimension());
+          for (size_t i = 0; i < processed.points.size(); i += space->dimension())
+            out.processed_path.push_back(space->point_text(processed.points.data() + i));
+        });
+    } else if (r.domain->can_post_process()) {
+      post_process(output_dir, p.label, problem, out, [&] {
+        const uint32_t words = r.domain->state_words();
+        const loader::AbiDomain::Processed processed =
+            r.domain->post_process(result.path, result.path_length, seed);
+        rec.processed_cost = processed.cost;
+        rec.processed_states = processed.count;
+        for (uint32_t i = 0; i < processed.count; ++i)
+          out.processed_path.push_back(
+              r.domain->state_to_text(processed.states.data() + size_t(i) * words));
+      });
     }
   }
   if (picture) {

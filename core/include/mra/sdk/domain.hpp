@@ -42,6 +42,8 @@
 //   void goal_projection(int32_t* low) const;
 // and, for a processed path and per-trial counters,
 //   void post_process(mra_post_process_request& request) const;  // MRA_EXTENSION_POST_PROCESS
+//   void post_process_points(mra_post_process_points_request& request) const;  // with it: the
+//       // same for continuous paths (the extension's process_points)
 //   static const std::vector<const char*>& trial_stat_names();   // with the next one, offers
 //   void trial_stats(double* values) const;                       // MRA_EXTENSION_TRIAL_STATS
 //
@@ -206,6 +208,13 @@ struct has_post_process : std::false_type {};
 template <class T>
 struct has_post_process<T, std::void_t<decltype(std::declval<const T&>().post_process(
                                std::declval<mra_post_process_request&>()))>> : std::true_type {};
+
+template <class T, class = void>
+struct has_post_process_points : std::false_type {};
+template <class T>
+struct has_post_process_points<T, std::void_t<decltype(std::declval<const T&>().post_process_points(
+                                      std::declval<mra_post_process_points_request&>()))>>
+    : std::true_type {};
 
 template <class T, class = void>
 struct has_trial_stats : std::false_type {};
@@ -493,6 +502,15 @@ class DomainBinding {
       if constexpr (has_post_process<T>::value) in.domain->post_process(*request);
     });
   }
+  static mra_status post_process_points(const mra_domain* self,
+                                        mra_post_process_points_request* request) {
+    Instance& in = self_of(self);
+    if (!request || !request->path_points || !request->processed_points || request->path_count == 0)
+      return refuse(in, "post_process_points: NULL argument or empty path");
+    return guarded(in.error, [&] {
+      if constexpr (has_post_process_points<T>::value) in.domain->post_process_points(*request);
+    });
+  }
   static mra_status trial_stats(const mra_domain* self, double* values) {
     Instance& in = self_of(self);
     if (!values) return refuse(in, "trial_stats: values is NULL");
@@ -576,8 +594,9 @@ class DomainBinding {
       if (id && std::strcmp(id, MRA_EXTENSION_GRID_OCCUPANCY) == 0) return &ext;
     }
     if constexpr (has_post_process<T>::value) {
-      static const mra_post_process_extension ext = {sizeof(mra_post_process_extension),
-                                                     &post_process};
+      static const mra_post_process_extension ext = {
+          sizeof(mra_post_process_extension), &post_process,
+          has_post_process_points<T>::value ? &post_process_points : nullptr};
       if (id && std::strcmp(id, MRA_EXTENSION_POST_PROCESS) == 0) return &ext;
     }
     if constexpr (has_trial_stats<T>::value) {

@@ -13,6 +13,8 @@ add_library(mra_pr2arm_domain STATIC
   workspace.cpp workspace.hpp
   smoothing.cpp smoothing.hpp
   pr2arm.cpp pr2arm.hpp
+  continuous.cpp
+  projection.cpp
   problems.cpp
   picture.cpp)
 target_include_directories(mra_pr2arm_domain PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

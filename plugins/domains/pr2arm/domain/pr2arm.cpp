@@ -96,6 +96,7 @@ void Pr2Arm::finish_setup() {
   host_.check_budget(bytes, "the workspace voxel grid", mra::sdk::Config());
   workspace_ = std::make_unique<WorkspaceDistance>(
       VoxelGrid(scene_, bounds, settings_.voxel_size, settings_.inflation));
+  setup_continuous();
 }
 
 bool Pr2Arm::state_free(const int32_t* s) const {
@@ -200,6 +201,7 @@ void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_bat
 void Pr2Arm::set_goal(const GoalPose& goal) {
   goal_ = goal;
   has_goal_ = true;
+  goal_point_ready_ = false;
   const auto t0 = std::chrono::steady_clock::now();
   workspace_->set_goal(goal.pose.translation(),
                        std::max(goal.position_tolerance, settings_.inflation));

@@ -116,6 +116,26 @@ class Pr2Arm {
   std::vector<uint32_t> smooth(const int32_t* states, uint32_t count, uint64_t seed) const;
   double setup_seconds() const { return setup_seconds_; }
 
+  // ---- mra.continuous_space/1 (continuous.cpp): the joint space, the lattice's checks -------
+  const mra::sdk::ContinuousSpace& continuous_space() const { return continuous_; }
+  void state_to_point(const int32_t* state, double* point) const;
+  bool point_valid(const double* point) const;
+  bool motion_valid(const double* from, const double* to) const;
+  double motion_cost(const double* from, const double* to) const;
+  mra::sdk::ContinuousGoal continuous_goal() const;
+  double goal_distance(const double* point) const;
+  bool sample_goal(uint64_t draw, double* point) const;
+  void post_process_points(mra_post_process_points_request& request) const;
+
+  // ---- mra.projection/1 (projection.cpp): the tip's cell of the workspace voxel grid --------
+  mra::sdk::ProjectionInfo projection_info() const;
+  void project(const int32_t* state, int32_t* low) const;
+  uint32_t lift(const int32_t* low, uint32_t capacity, int32_t* states) const;
+  uint32_t expand_low(const int32_t* low, uint32_t capacity, int32_t* states, double* costs) const;
+  double low_heuristic(const int32_t* low) const;
+  double low_distance(const int32_t* a, const int32_t* b) const;
+  void goal_projection(int32_t* low) const;
+
  private:
   enum class HeuristicKind { tip_distance, bfs3d };
   struct ProblemGoal {
@@ -127,6 +147,13 @@ class Pr2Arm {
   std::vector<mra::sdk::Problem> load_list(const mra::sdk::Config& problems);
   std::string goal_text(const GoalPose& goal) const;
   bool state_free(const int32_t* s) const;
+  void setup_continuous();  // continuous.cpp, from finish_setup
+
+  // The continuous space (continuous.cpp): bounds, wraps; the current goal's valid point, found
+  // on first use after set_goal.
+  mra::sdk::ContinuousSpace continuous_;
+  mutable std::vector<double> goal_point_, cq_;
+  mutable bool goal_point_ready_ = false;
 
   mra::sdk::Host host_;
   std::unique_ptr<ArmModel> arm_;

@@ -40,11 +40,31 @@ typedef struct mra_post_process_request {
   double processed_cost;    /* out: its cost in the domain's units, finite and >= 0 */
 } mra_post_process_request;
 
+/* One continuous path to process: waypoints of the domain's mra.continuous_space/1 (the paths
+ * of RRT-Connect, RRT* and QDTree). Caller-owned, arrays included. */
+typedef struct mra_post_process_points_request {
+  uint32_t struct_size;
+  const double* path_points; /* in: path_count * dimension values, start first, goal last */
+  uint32_t path_count;       /* in: >= 1 */
+  uint32_t dimension;        /* in: the continuous space's dimension */
+  uint64_t seed;             /* in: the trial's seed */
+  /* out: the processed path, at most path_count points (room for path_count * dimension
+   * values), starting at the path's first point and ending in the goal; each motion between
+   * consecutive points valid by the extension's motion_valid. */
+  double* processed_points;
+  uint32_t processed_count; /* out: 1..path_count */
+  double processed_cost;    /* out: the sum of its motion costs, finite and >= 0 */
+} mra_post_process_points_request;
+
 typedef struct mra_post_process_extension {
   uint32_t struct_size;
   /* Processes the current problem's solved path. On failure the message is the instance's
    * last_error. [instance-thread] */
   mra_status (*process)(const mra_domain* self, mra_post_process_request* request);
+  /* Appended (read only when struct_size covers it): processes a continuous path the same way,
+   * or NULL when the domain processes lattice paths only. The host checks the result with the
+   * continuous path check. [instance-thread] */
+  mra_status (*process_points)(const mra_domain* self, mra_post_process_points_request* request);
 } mra_post_process_extension;
 
 typedef struct mra_trial_stats_extension {
