@@ -40,7 +40,7 @@ problems:
 
 planners:
   - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: dts}
-  - {label: WA-AD, algorithm: wa_ad, weight: 25, track_weight: 2, tunnel: 3, region_radius: 5}
+  - {label: WA-AD, algorithm: wa_ad, weight: 25, track_weight: 2, tunnel: 3, region_radius: 5, track_search_weight: 25, track_heuristic: low}
   - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d}
   - {label: RRT-C, algorithm: rrt_connect}
   - {label: RRT*, algorithm: rrt_star}

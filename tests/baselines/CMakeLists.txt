@@ -43,3 +43,21 @@ if(MRA_HAVE_OMPL)
 else()
   catch_discover_tests(test_baselines_planners TEST_SPEC "~[ompl]" PROPERTIES LABELS "baselines")
 endif()
+
+# The baselines on the PR2 arm (RRT-Connect, RRT*, WA-AD through the pr2arm plugin); the cases
+# warn and return when the PR2 data is absent.
+if(TARGET pr2arm)
+  add_executable(test_pr2arm_baselines test_pr2arm_baselines.cpp)
+  target_link_libraries(test_pr2arm_baselines PRIVATE mra_host mra_pr2arm_model
+                        mra_test_support Catch2::Catch2WithMain)
+  target_compile_definitions(test_pr2arm_baselines PRIVATE
+    MRA_PR2ARM_PLUGIN="$<TARGET_FILE:pr2arm>"
+    MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
+  add_dependencies(test_pr2arm_baselines pr2arm)
+  if(MRA_HAVE_OMPL)
+    catch_discover_tests(test_pr2arm_baselines PROPERTIES LABELS "baselines;pr2arm")
+  else()
+    catch_discover_tests(test_pr2arm_baselines TEST_SPEC "~[ompl]"
+                         PROPERTIES LABELS "baselines;pr2arm")
+  endif()
+endif()

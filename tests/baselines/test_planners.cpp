@@ -10,6 +10,8 @@
 #include "planners/continuous_space.hpp"
 #include "planners/planner.hpp"
 
+#include "host_run.hpp"
+
 #include <support/maps.hpp>
 #include <support/temp_dir.hpp>
 
@@ -25,6 +27,8 @@
 
 namespace {
 
+using mra::test::Run;
+using mra::test::write_experiment;
 using mra::host::Experiment;
 using mra::host::InputError;
 using mra::host::PlannerResult;
@@ -71,54 +75,10 @@ const char* kPlanners2d =
     "  - {label: RRTS, algorithm: rrt_star, range: 10}\n"
     "  - {label: QDT, algorithm: qdtree, weight: 3}\n";
 
-// An experiment file in `dir`: the domain section and the rest as given.
-std::string write_experiment(const mra::test::TempDir& dir, const std::string& domain,
-                             const std::string& problems, const std::string& planners,
-                             double time_limit = 20) {
-  std::ostringstream head;
-  head << "name: t\nseed: 5\ntime_limit: " << time_limit << "\noutput: " << dir.file("out") << "\n";
-  return dir.write("exp.yaml", head.str() + domain + problems + planners);
-}
-
 std::string grid2d_domain(const std::string& map) {
   return std::string("domain:\n  plugin: ") + MRA_GRID2D_PLUGIN + "\n  config: {map: " + map +
          ", resolutions: [1, 3]}\n";
 }
-
-// An experiment resolved as `mra run` resolves it, trials run as a worker runs them.
-struct Run {
-  explicit Run(const std::string& yaml)
-      : experiment(mra::host::load_experiment(yaml)),
-        resolved(mra::host::resolve_experiment(experiment, log)),
-        engine(std::make_unique<mra::host::Engine>(*resolved.domain)) {}
-
-  size_t index(const std::string& label) const {
-    for (size_t i = 0; i < experiment.planners.size(); ++i)
-      if (experiment.planners[i].label == label) return i;
-    throw std::logic_error("test bug: no planner " + label);
-  }
-  mra::host::TrialOutcome trial(const std::string& label, uint32_t problem) {
-    return mra::host::run_trial(resolved, *engine, index(label), problem, experiment.output_dir,
-                                log);
-  }
-  PlannerResult solve(const std::string& label, uint32_t problem, uint64_t seed) {
-    resolved.domain->set_problem(problem);
-    resolved.host->set_trial_seed(seed);
-    mra::host::TrialContext context{*resolved.domain, *engine, *resolved.host, seed, false};
-    mra::host::Termination termination;
-    termination.time_limit_seconds = 20;
-    return resolved.planners[index(label)]->solve(resolved.problems[problem].start.data(), context,
-                                                  termination);
-  }
-  const mra::host::ContinuousSpace& space(const std::string& label) const {
-    return *resolved.planners[index(label)]->continuous_space();
-  }
-
-  Experiment experiment;
-  std::ostringstream log;
-  mra::host::ResolvedExperiment resolved;
-  std::unique_ptr<mra::host::Engine> engine;
-};
 
 // The InputError resolving (or loading) `yaml` raises.
 std::string input_error(const std::string& yaml) {

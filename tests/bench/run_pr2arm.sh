@@ -4,18 +4,21 @@
 # mean raw and processed cost, expansions per second and collision checks per expansion, beside
 # the paper's numbers. Results go to results/bench/pr2arm_<scene>/ (each run starts afresh).
 #
-#   tests/bench/run_pr2arm.sh [--problems N] [--time-limit S] [--jobs J] [SCENE...]
+#   tests/bench/run_pr2arm.sh [--problems N] [--time-limit S] [--jobs J] [--baselines] [SCENE...]
 #
+# --baselines runs configs/baselines/pr2arm_<scene>.yaml instead: the same scenes and problems
+# with every planner of the paper's Table 2 (MRA*, WA-AD, WA-MR, RRT-Connect, RRT*).
 # --problems and --time-limit override the configs' 70 problems and 60 s (for a shorter run);
 # the default scenes are kitchen, bookshelf, industrial and narrow_passage. Needs ../shared/data.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-problems="" time_limit="" jobs=1 scenes=()
+problems="" time_limit="" jobs=1 scenes=() configs="configs/pr2arm" prefix=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --problems) problems="$2"; shift 2 ;;
     --time-limit) time_limit="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
+    --baselines) configs="configs/baselines" prefix="pr2arm_"; shift ;;
     -*) echo "run_pr2arm.sh: unknown option $1" >&2; exit 2 ;;
     *) scenes+=("$1"); shift ;;
   esac
@@ -27,10 +30,10 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 outs=()
 for scene in "${scenes[@]}"; do
-  config="$root/configs/pr2arm/$scene.yaml"
+  config="$root/$configs/$prefix$scene.yaml"
   [[ -f "$config" ]] || { echo "run_pr2arm.sh: no such scene config: $config" >&2; exit 2; }
   # A copy beside the original, so its relative paths still resolve, with the overrides applied.
-  copy="$root/configs/pr2arm/.bench_$scene.yaml"
+  copy="$root/$configs/.bench_$scene.yaml"
   python3 - "$config" "$copy" "$problems" "$time_limit" <<'PY'
 import re, sys
 src, dst, problems, limit = sys.argv[1:]
@@ -41,7 +44,7 @@ if limit:
     text = re.sub(r"(?m)^time_limit: \S+", "time_limit: " + limit, text, count=1)
 open(dst, "w").write(text)
 PY
-  out="$root/results/bench/pr2arm_$scene"
+  out="$root/results/bench/pr2arm_${prefix:+baselines_}$scene"
   rm -rf "$out"
   echo "== $scene ==" >&2
   status=0

@@ -335,9 +335,10 @@ class WaAdPlanner : public Planner {
       return false;
     }
 
-    // A* in full dimension inside the tunnel around the hybrid path. True (out_ filled) when it
-    // finds a path within track_weight of the hybrid one; else `fail_at` is the hybrid path index
-    // where a region should go.
+    // Weighted A* (track_search_weight; 1: A*) in full dimension inside the tunnel around the
+    // hybrid path: the weight changes how fast a path is found, never which one is accepted. True
+    // (out_ filled) when it finds a path within track_weight of the hybrid one; else `fail_at` is
+    // the hybrid path index where a region should go.
     bool track(const int32_t* start, uint32_t& fail_at) {
       const uint32_t n = uint32_t(path_.size());
       std::vector<std::vector<int32_t>> lows(n, std::vector<int32_t>(low_));
@@ -409,7 +410,15 @@ class WaAdPlanner : public Planner {
       domain_.evaluate(start, eval_h_.data(), &space, &flags);
       // The goal flag of each full state, kept from when it was generated.
       fgoal_.assign(1, (flags & MRA_STATE_FLAG_GOAL) ? 1 : 0);
-      fopen_.push_or_decrease(s, eval_h_[0], 0.0);
+      const double track_search = p_.config_.options.at("track_search_weight");
+      const bool low_h = p_.config_.options.at("track_low_heuristic") != 0;
+      // track_heuristic: the domain's heuristic 0 or the low heuristic of the projection.
+      auto track_h = [&](const int32_t* state, double domain_h) {
+        if (!low_h) return domain_h;
+        proj_.project(state, low.data());
+        return proj_.low_heuristic(low.data());
+      };
+      fopen_.push_or_decrease(s, track_search * track_h(start, eval_h_[0]), 0.0);
       uint32_t reached = 0;  // the furthest path index tracking expanded
       std::vector<int32_t> current(words_);
       uint32_t goal = UINT32_MAX;
@@ -445,7 +454,9 @@ class WaAdPlanner : public Planner {
           fg_[to] = g;
           fparent_[to] = id;
           fcost_[to] = batch_costs_[k];
-          fopen_.push_or_decrease(to, g + batch_h_[size_t(k) * batch_.heuristic_count], 0.0);
+          fopen_.push_or_decrease(
+              to, g + track_search * track_h(t, batch_h_[size_t(k) * batch_.heuristic_count]),
+              0.0);
         }
       }
       const double bound = p_.config_.options.at("track_weight") * hybrid_cost;
@@ -564,6 +575,13 @@ void parse_wa_ad(const Reader& r, PlannerConfig& p, const std::string&) {
   p.options["track_weight"] = at_least("track_weight", 1.5, 1.0, false);
   p.options["tunnel"] = at_least("tunnel", 3.0, 0.0, true);
   p.options["region_radius"] = at_least("region_radius", 5.0, 0.0, true);
+  p.options["track_search_weight"] = at_least("track_search_weight", 1.0, 1.0, false);
+  const YAML::Node heuristic = r.get("track_heuristic");
+  if (heuristic && (!heuristic.IsScalar() ||
+                    (heuristic.Scalar() != "domain" && heuristic.Scalar() != "low")))
+    r.fail(heuristic, r.key_path("track_heuristic") + ": expected domain or low, got '" +
+                          Reader::scalar_text(heuristic) + "'");
+  p.options["track_low_heuristic"] = heuristic && heuristic.Scalar() == "low" ? 1.0 : 0.0;
 }
 
 std::unique_ptr<Planner> create_wa_ad(const PlannerConfig& config, const PlannerEnv& env) {
@@ -579,8 +597,9 @@ std::vector<PlannerKind> wa_ad_planner_kinds() {
   PlannerKind k;
   k.algorithm = "wa_ad";
   k.display = "WA-AD";
-  k.keys = {"weight", "track_weight", "tunnel", "region_radius"};
-  k.grid_keys = {"weight", "track_weight", "tunnel", "region_radius"};
+  k.keys = {"weight",        "track_weight",        "tunnel",
+            "region_radius", "track_search_weight", "track_heuristic"};
+  k.grid_keys = {"weight", "track_weight", "tunnel", "region_radius", "track_search_weight"};
   k.parse = parse_wa_ad;
   k.create = create_wa_ad;
   return {k};

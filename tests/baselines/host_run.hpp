@@ -1,0 +1,67 @@
+// The baseline tests' way of running an experiment inside the test process: written by the
+// test, parsed and resolved as `mra run` does, trials run as a worker runs them (so every path
+// passes the runner's path checks), or single solves with a chosen seed.
+#pragma once
+
+#include "campaign.hpp"
+#include "experiment.hpp"
+#include "planners/continuous_space.hpp"
+#include "planners/planner.hpp"
+
+#include <support/temp_dir.hpp>
+
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace mra::test {
+
+using mra::host::PlannerResult;
+
+// An experiment file in `dir`: the domain section and the rest as given.
+inline std::string write_experiment(const mra::test::TempDir& dir, const std::string& domain,
+                             const std::string& problems, const std::string& planners,
+                             double time_limit = 20) {
+  std::ostringstream head;
+  head << "name: t\nseed: 5\ntime_limit: " << time_limit << "\noutput: " << dir.file("out") << "\n";
+  return dir.write("exp.yaml", head.str() + domain + problems + planners);
+}
+
+// An experiment resolved as `mra run` resolves it, trials run as a worker runs them.
+struct Run {
+  explicit Run(const std::string& yaml)
+      : experiment(mra::host::load_experiment(yaml)),
+        resolved(mra::host::resolve_experiment(experiment, log)),
+        engine(std::make_unique<mra::host::Engine>(*resolved.domain)) {}
+
+  size_t index(const std::string& label) const {
+    for (size_t i = 0; i < experiment.planners.size(); ++i)
+      if (experiment.planners[i].label == label) return i;
+    throw std::logic_error("test bug: no planner " + label);
+  }
+  mra::host::TrialOutcome trial(const std::string& label, uint32_t problem) {
+    return mra::host::run_trial(resolved, *engine, index(label), problem, experiment.output_dir,
+                                log);
+  }
+  PlannerResult solve(const std::string& label, uint32_t problem, uint64_t seed,
+                      double time_limit = 20) {
+    resolved.domain->set_problem(problem);
+    resolved.host->set_trial_seed(seed);
+    mra::host::TrialContext context{*resolved.domain, *engine, *resolved.host, seed, false};
+    mra::host::Termination termination;
+    termination.time_limit_seconds = time_limit;
+    return resolved.planners[index(label)]->solve(resolved.problems[problem].start.data(), context,
+                                                  termination);
+  }
+  const mra::host::ContinuousSpace& space(const std::string& label) const {
+    return *resolved.planners[index(label)]->continuous_space();
+  }
+
+  mra::host::Experiment experiment;
+  std::ostringstream log;
+  mra::host::ResolvedExperiment resolved;
+  std::unique_ptr<mra::host::Engine> engine;
+};
+
+}  // namespace mra::test
