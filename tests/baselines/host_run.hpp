@@ -3,6 +3,8 @@
 // passes the runner's path checks), or single solves with a chosen seed.
 #pragma once
 
+#include <catch2/catch.hpp>
+
 #include "campaign.hpp"
 #include "experiment.hpp"
 #include "planners/continuous_space.hpp"
@@ -21,8 +23,8 @@ using mra::host::PlannerResult;
 
 // An experiment file in `dir`: the domain section and the rest as given.
 inline std::string write_experiment(const mra::test::TempDir& dir, const std::string& domain,
-                             const std::string& problems, const std::string& planners,
-                             double time_limit = 20) {
+                                    const std::string& problems, const std::string& planners,
+                                    double time_limit = 20) {
   std::ostringstream head;
   head << "name: t\nseed: 5\ntime_limit: " << time_limit << "\noutput: " << dir.file("out") << "\n";
   return dir.write("exp.yaml", head.str() + domain + problems + planners);
@@ -63,5 +65,22 @@ struct Run {
   mra::host::ResolvedExperiment resolved;
   std::unique_ptr<mra::host::Engine> engine;
 };
+
+// `label` (RRT-Connect) solves problem 0 with seed 42 twice, with solves between (`other` on
+// problem 1, `label` with seed 43) that draw from OMPL's RNGs: the seeded ones must not notice.
+// The same path, cost and counts; the other seed gives another path.
+inline void check_seeded_repeat(Run& run, const std::string& label, const std::string& other) {
+  const PlannerResult first = run.solve(label, 0, 42);
+  REQUIRE(first.status == "solved");
+  REQUIRE(run.solve(other, 1, 7).status == "solved");
+  const PlannerResult other_seed = run.solve(label, 0, 43);
+  REQUIRE(other_seed.status == "solved");
+  const PlannerResult again = run.solve(label, 0, 42);
+  REQUIRE(again.status == "solved");
+  CHECK(again.points == first.points);
+  CHECK(again.cost == first.cost);
+  CHECK(again.total_expansions == first.total_expansions);
+  CHECK(other_seed.points != first.points);
+}
 
 }  // namespace mra::test

@@ -27,11 +27,11 @@
 
 namespace {
 
-using mra::test::Run;
-using mra::test::write_experiment;
 using mra::host::Experiment;
 using mra::host::InputError;
 using mra::host::PlannerResult;
+using mra::test::Run;
+using mra::test::write_experiment;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -202,18 +202,7 @@ TEST_CASE("RRT-Connect with a fixed seed gives the same path, whatever ran befor
                            "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}, "
                            "{start: [5, 60], goal: [60, 3]}]}\n",
                            kPlanners2d));
-  const PlannerResult first = run.solve("RRTC", 0, 42);
-  REQUIRE(first.status == "solved");
-  // Other solves in between draw from OMPL's RNGs; the seeded ones must not notice.
-  REQUIRE(run.solve("RRTS", 1, 7).status == "solved");
-  const PlannerResult other_seed = run.solve("RRTC", 0, 43);
-  REQUIRE(other_seed.status == "solved");
-  const PlannerResult again = run.solve("RRTC", 0, 42);
-  REQUIRE(again.status == "solved");
-  CHECK(again.points == first.points);
-  CHECK(again.cost == first.cost);
-  CHECK(again.total_expansions == first.total_expansions);
-  CHECK(other_seed.points != first.points);
+  mra::test::check_seeded_repeat(run, "RRTC", "RRTS");
   const PlannerResult star = run.solve("RRTS", 0, 9), star_again = run.solve("RRTS", 0, 9);
   CHECK(star.points == star_again.points);
 }
@@ -446,6 +435,11 @@ TEST_CASE("WA-AD needs mra.projection/1 and checks its keys", "[baselines][wa_ad
            {"{label: AD, algorithm: wa_ad, track_weight: 0.5}", "track_weight: must be >= 1"},
            {"{label: AD, algorithm: wa_ad, tunnel: 0}", "tunnel: must be > 0"},
            {"{label: AD, algorithm: wa_ad, region_radius: x}", "region_radius: expected a number"},
+           {"{label: AD, algorithm: wa_ad, track_search_weight: 0}",
+            "track_search_weight: must be >= 1"},
+           {"{label: AD, algorithm: wa_ad, track_heuristic: tip}",
+            "track_heuristic: expected domain or low, got 'tip'"},
+           {"{label: AD, algorithm: wa_ad, track_heuristic: [low]}", "track_heuristic: expected"},
            {"{label: AD, algorithm: wa_ad, range: 3}", "planners[0].range"}}) {
     INFO(planner);
     CHECK(contains(input_error(write_experiment(dir, grid3d_domain(map3), problems3,
@@ -494,6 +488,18 @@ TEST_CASE("bad values from a domain's extensions end the trial as an error namin
     CHECK(out.record.status == "error");
     for (const std::string& part : c.says) CHECK(contains(out.record.error, part));
     CHECK(out.path.empty());
+  }
+  // A processed continuous path through the walls: the continuous path check refuses it, the
+  // raw result stands and the processed part is dropped.
+  {
+    Run run(write_experiment(dir, bad_domain("points", map), problems, planners));
+    const mra::host::TrialOutcome out = run.trial("QDT", 0);
+    CHECK(out.record.status == "solved");
+    CHECK(contains(out.record.error,
+                   "post-processing failed: the processed path: motion 0 is not valid"));
+    CHECK(out.record.processed_cost == -1.0);
+    CHECK(out.processed_path.empty());
+    CHECK(!out.path.empty());
   }
   // Bounds of different sizes: the SDK's get_info refuses them, so the planner is never made.
   const std::string message =

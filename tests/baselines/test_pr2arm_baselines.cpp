@@ -77,8 +77,9 @@ double short_difference(double a, double b) { return std::remainder(b - a, 2 * k
 
 }  // namespace
 
-TEST_CASE("RRT-Connect and RRT* solve easy arm problems; their paths pass the check and are smoothed",
-          "[baselines][pr2arm][ompl]") {
+TEST_CASE(
+    "RRT-Connect and RRT* solve easy arm problems; their paths pass the check and are smoothed",
+    "[baselines][pr2arm][ompl]") {
   if (!have_pr2()) return;
   mra::test::TempDir dir("mra-arm-baselines-");
   Run run(write_experiment(dir, arm_domain(dir), kRandomProblems, kSampling));
@@ -111,9 +112,12 @@ TEST_CASE("RRT-Connect and RRT* solve easy arm problems; their paths pass the ch
       CHECK(out.processed_path.front() == out.path.front());
       CHECK(out.processed_path.back() == out.path.back());
       // The end satisfies the pose goal: within the tolerances (goal_distance is in their units).
-      const PlannerResult again = run.solve(label, problem, mra::host::trial_seed(5, label, problem));
+      const PlannerResult again =
+          run.solve(label, problem, mra::host::trial_seed(5, label, problem));
       REQUIRE(again.status == "solved");
       CHECK(space.goal_distance(again.points.data() + again.points.size() - 7) <= 1.0);
+      // The trees' states (OMPL's state struct and 7 doubles each), the path's among them.
+      CHECK(again.memory_bytes >= again.points.size() / 7 * (7 * sizeof(double) + sizeof(void*)));
       CHECK(mra::host::check_continuous_path(space, again.points,
                                              run.resolved.problems[problem].start.data(),
                                              again.cost) == "");
@@ -125,17 +129,7 @@ TEST_CASE("RRT-Connect with a fixed seed gives the same arm path, whatever ran b
   if (!have_pr2()) return;
   mra::test::TempDir dir("mra-arm-baselines-");
   Run run(write_experiment(dir, arm_domain(dir), kRandomProblems, kSampling));
-  const PlannerResult first = run.solve("RRTC", 0, 42);
-  REQUIRE(first.status == "solved");
-  REQUIRE(run.solve("RRTS", 1, 7).status == "solved");
-  const PlannerResult other_seed = run.solve("RRTC", 0, 43);
-  REQUIRE(other_seed.status == "solved");
-  const PlannerResult again = run.solve("RRTC", 0, 42);
-  REQUIRE(again.status == "solved");
-  CHECK(again.points == first.points);
-  CHECK(again.cost == first.cost);
-  CHECK(again.total_expansions == first.total_expansions);
-  CHECK(other_seed.points != first.points);
+  mra::test::check_seeded_repeat(run, "RRTC", "RRTS");
 }
 
 TEST_CASE("a wrapping joint's motion goes the short way across +-180 degrees",
@@ -144,12 +138,11 @@ TEST_CASE("a wrapping joint's motion goes the short way across +-180 degrees",
   mra::test::TempDir dir("mra-arm-baselines-");
   // Both roll joints start 3 degrees short of +180, so the short way to half of their range
   // crosses the wrap.
-  Run run(write_experiment(
-      dir, arm_domain(dir),
-      "problems:\n  kind: list\n  problems:\n"
-      "    - start: [-30, 30, 0, -60, 177, -30, 177]\n"
-      "      goal: {position: [0.55, -0.45, 0.75], rpy: [0, 0, 0]}\n",
-      kSampling));
+  Run run(write_experiment(dir, arm_domain(dir),
+                           "problems:\n  kind: list\n  problems:\n"
+                           "    - start: [-30, 30, 0, -60, 177, -30, 177]\n"
+                           "      goal: {position: [0.55, -0.45, 0.75], rpy: [0, 0, 0]}\n",
+                           kSampling));
   const mra::host::ContinuousSpace& space = run.space("RRTC");
   const std::vector<double> start = space.point_of(run.resolved.problems[0].start.data());
   REQUIRE(start[kForearmRoll] == Approx(177 * kDegree));
@@ -176,9 +169,8 @@ TEST_CASE("a wrapping joint's motion goes the short way across +-180 degrees",
         INFO(label << " seed " << seed);
         const PlannerResult out = run.solve(label, 0, seed);
         REQUIRE(out.status == "solved");
-        CHECK(mra::host::check_continuous_path(space, out.points,
-                                               run.resolved.problems[0].start.data(),
-                                               out.cost) == "");
+        CHECK(mra::host::check_continuous_path(
+                  space, out.points, run.resolved.problems[0].start.data(), out.cost) == "");
         double raw = 0, wrapped = 0;
         for (size_t i = 7; i < out.points.size(); i += 7)
           for (int j = 0; j < 7; ++j) {
@@ -240,9 +232,10 @@ TEST_CASE("WA-AD fails cleanly on an unreachable goal", "[baselines][pr2arm][wa_
   // cells of a small workspace grid and the few full states) is exhausted.
   Run run(write_experiment(
       dir,
-      arm_domain(dir,
-                 "    resolutions: [90]\n    snap: {distance: 0}\n"
-                 "    workspace: {voxel_size: 0.04, min: [-0.4, -1.0, 0.2], max: [0.8, 0.6, 1.4]}\n"),
+      arm_domain(
+          dir,
+          "    resolutions: [90]\n    snap: {distance: 0}\n"
+          "    workspace: {voxel_size: 0.04, min: [-0.4, -1.0, 0.2], max: [0.8, 0.6, 1.4]}\n"),
       "problems:\n  kind: list\n  problems:\n"
       "    - start: [0, 0, 0, -90, 0, -90, 0]\n"
       "      goal: {position: [0.55, -0.45, 0.75], rpy: [0, 0, 0]}\n",
@@ -253,4 +246,3 @@ TEST_CASE("WA-AD fails cleanly on an unreachable goal", "[baselines][pr2arm][wa_
   CHECK(out.record.error.empty());
   CHECK(out.path.empty());
 }
-

@@ -282,15 +282,14 @@ ProcessedPoints process_points(const ContinuousSpace& space, const std::vector<d
   const loader::AbiDomain& domain = space.domain();
   const mra_post_process_extension* ext = points_processor(domain);
   const uint32_t n = space.dimension();
-  if (!ext)
-    throw loader::PluginError(domain.name() + " cannot post-process continuous paths");
+  if (!ext) throw loader::PluginError(domain.name() + " cannot post-process continuous paths");
   if (points.empty() || points.size() % n != 0)
     throw loader::PluginError("post_process_points: the path is empty or malformed");
   const uint32_t count = uint32_t(points.size() / n);
   ProcessedPoints out;
   out.points.assign(points.size(), 0.0);
-  mra_post_process_points_request request{sizeof(request), points.data(), count, n,   seed,
-                                          out.points.data(), 0,              -1.0};
+  mra_post_process_points_request request{
+      sizeof(request), points.data(), count, n, seed, out.points.data(), 0, -1.0};
   const mra_status status = ext->process_points(domain.raw(), &request);
   if (status != MRA_OK)
     throw loader::PluginError(

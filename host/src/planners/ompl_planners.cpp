@@ -22,6 +22,7 @@
 #if MRA_HAVE_OMPL
 #include <ompl/base/Goal.h>
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -385,6 +386,12 @@ class OmplPlanner : public Planner {
       out.search_seconds = since(t1);
 
       const auto t2 = Clock::now();
+      // The trees' states: OMPL's own structures are not measured, the states they hold are.
+      ob::PlannerData trees(si);
+      planner->getPlannerData(trees);
+      out.memory_bytes =
+          uint64_t(trees.numVertices()) *
+          (sizeof(ob::RealVectorStateSpace::StateType) + cs.dimension() * sizeof(double));
       out.total_expansions = counters.motions;
       out.expansions = {counters.motions};
       out.generated = counters.points;

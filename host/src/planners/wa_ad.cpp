@@ -455,8 +455,7 @@ class WaAdPlanner : public Planner {
           fparent_[to] = id;
           fcost_[to] = batch_costs_[k];
           fopen_.push_or_decrease(
-              to, g + track_search * track_h(t, batch_h_[size_t(k) * batch_.heuristic_count]),
-              0.0);
+              to, g + track_search * track_h(t, batch_h_[size_t(k) * batch_.heuristic_count]), 0.0);
         }
       }
       const double bound = p_.config_.options.at("track_weight") * hybrid_cost;
@@ -577,8 +576,8 @@ void parse_wa_ad(const Reader& r, PlannerConfig& p, const std::string&) {
   p.options["region_radius"] = at_least("region_radius", 5.0, 0.0, true);
   p.options["track_search_weight"] = at_least("track_search_weight", 1.0, 1.0, false);
   const YAML::Node heuristic = r.get("track_heuristic");
-  if (heuristic && (!heuristic.IsScalar() ||
-                    (heuristic.Scalar() != "domain" && heuristic.Scalar() != "low")))
+  if (heuristic &&
+      (!heuristic.IsScalar() || (heuristic.Scalar() != "domain" && heuristic.Scalar() != "low")))
     r.fail(heuristic, r.key_path("track_heuristic") + ": expected domain or low, got '" +
                           Reader::scalar_text(heuristic) + "'");
   p.options["track_low_heuristic"] = heuristic && heuristic.Scalar() == "low" ? 1.0 : 0.0;

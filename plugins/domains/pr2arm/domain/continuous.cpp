@@ -97,7 +97,8 @@ bool Pr2Arm::sample_goal(uint64_t draw, double* point) const {
   // Deterministic per (problem, draw); the IK restarts come from the same generator.
   std::mt19937_64 rng(problem_seed_ ^ (0x9e3779b97f4a7c15ull * (draw + 1)));
   for (std::size_t j = 0; j < n; ++j)
-    cq_[j] = std::uniform_real_distribution<double>(continuous_.lower[j], continuous_.upper[j])(rng);
+    cq_[j] =
+        std::uniform_real_distribution<double>(continuous_.lower[j], continuous_.upper[j])(rng);
   ArmModel::IkOptions options = settings_.snap_ik;
   // Strictly inside the goal's tolerances, so the point satisfies it with room to spare.
   options.position_tolerance = std::min(options.position_tolerance, goal_.position_tolerance / 2);

@@ -1,0 +1,50 @@
+# The paper's 7D experiment with every planner of its Table 2 in our bookshelf scene
+# (a bookshelf of eight compartments, problems ending inside it):
+# MRA* (w1 = 20, w2 = 25, DTS), WA-AD, WA-MR (w = 25), RRT-Connect and RRT* (first solution)
+# on the same problems, the same collision checker and the same motion check (docs/baselines.md).
+# The domain and the problems are those of configs/pr2arm/bookshelf.yaml.
+#
+# Run: build/bin/mra run configs/baselines/pr2arm_bookshelf.yaml
+# (tests/bench/run_pr2arm_baselines.sh runs the four scenes and prints the table.)
+name: pr2arm_baselines_bookshelf
+seed: 1
+time_limit: 10
+output: ../../results/pr2arm_baselines_bookshelf
+
+domain:
+  plugin: pr2arm
+  config:
+    urdf: ../../../shared/data/pr2/pr2_description/urdf/robot.xml
+    packages: {moveit_resources_pr2_description: ../../../shared/data/pr2/pr2_description}
+    fixed_joints: pr2_default       # torso down, head ahead, the left arm folded at its side
+    scene: ../pr2arm/scenes/bookshelf.yaml
+    # The SMPL sphere model, as the paper's SMPL planner used; `meshes` checks Bullet convex hulls
+    # of the URDF's meshes instead.
+    collision:
+      robot_model: spheres
+      spheres: ../../../shared/data/pr2/sbpl_collision_models/smpl_collision_model_pr2.yaml
+      padding: 0.022                # >= max_tip_lever (0.821 m) x motion_step / 2: no collision
+                                    # between the samples of a motion can be missed
+    resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
+    motion_step: 3                  # degrees between collision checks along an edge
+    heuristics: [tip_distance, bfs3d]
+    workspace: {voxel_size: 0.02, inflation: 0.04}
+    goal_tolerance: {position: 0.015, orientation: 0.05}
+    snap: {distance: 0.3}
+
+problems:
+  kind: random
+  count: 10
+  seed: 1
+  min_distance: 0.3                 # metres between the start's and the goal's tip
+  start_region: {min: [-1.0, -1.5, 0.0], max: [0.44, 1.0, 2.0]}   # tips in front of the shelf
+  goal_region: {min: [0.47, -0.88, 0.0], max: [0.80, 0.28, 1.42]}   # tips inside the shelf
+
+planners:
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: dts}
+  - {label: WA-AD, algorithm: wa_ad, weight: 25, track_weight: 2, tunnel: 3, region_radius: 5, track_search_weight: 25, track_heuristic: low}
+  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d}
+  - {label: RRT-C, algorithm: rrt_connect}
+  - {label: RRT*, algorithm: rrt_star}
+
+reference: MRA*
