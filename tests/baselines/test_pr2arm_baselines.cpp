@@ -245,4 +245,8 @@ TEST_CASE("WA-AD fails cleanly on an unreachable goal", "[baselines][pr2arm][wa_
   CHECK(out.record.status == "no_path");
   CHECK(out.record.error.empty());
   CHECK(out.path.empty());
+  // The work of the failed search is recorded: the plans' and the trackings' expansions.
+  REQUIRE(out.record.expansions.size() == 2);
+  CHECK(out.record.expansions[0] > 0);
+  CHECK(out.record.total_expansions == out.record.expansions[0] + out.record.expansions[1]);
 }

@@ -36,7 +36,9 @@ def rows(scene, folder):
         solved = [t for t in trials if t["status"] == "solved"]
         times = [t["time_s"] for t in solved]
         search = sum(t.get("search_s", 0) for t in trials)
-        expansions = sum(t["total_expansions"] for t in trials)
+        # A WA-AD trial stopped by the time limit recorded total_expansions 0 before the fix
+        # of 2026-12-15; its per-phase counts are right in either case.
+        expansions = sum(t["total_expansions"] or sum(t.get("expansions", [])) for t in trials)
         checks = sum(t.get("domain_stats", {}).get("collision_checks", 0) for t in trials)
         processed = [t["processed_cost"] for t in solved if t.get("processed_cost") is not None]
         paper = PAPER.get(scene, {}).get(planner.split("-RR")[0] if planner == "MRA*" else planner)

@@ -152,6 +152,11 @@ class WaAdPlanner : public Planner {
       out.error = ex.what();
       out.path.clear();
     }
+    // An unsolved search counts its work too (finish() sums it for a solved one).
+    if (out.status != "solved") {
+      out.total_expansions = 0;
+      for (uint64_t e : out.expansions) out.total_expansions += e;
+    }
     return out;
   }
 
