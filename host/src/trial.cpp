@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -88,11 +90,14 @@ void post_process(ResolvedExperiment& r, const PlannerResult& result, uint64_t s
   } catch (const std::exception& ex) {
     rec.error = "post-processing failed: " + std::string(ex.what());
   }
+  // A trajectory that cannot be written costs that file only: the record says so, the trial
+  // keeps its result.
   const fs::path folder = fs::path(output_dir) / "trajectories";
+  const fs::path file_name =
+      folder / (safe_file_name(label) + "-problem" + std::to_string(problem) + ".txt");
   std::error_code ec;
   fs::create_directories(folder, ec);
-  std::ofstream file(folder /
-                     (safe_file_name(label) + "-problem" + std::to_string(problem) + ".txt"));
+  std::ofstream file(file_name);
   file << "# " << label << " problem " << problem << ": raw cost " << rec.cost << " ("
        << out.path.size() << " states)";
   if (rec.processed_cost >= 0)
@@ -100,6 +105,12 @@ void post_process(ResolvedExperiment& r, const PlannerResult& result, uint64_t s
   file << "\n";
   for (const std::string& line : out.processed_path.empty() ? out.path : out.processed_path)
     file << line << "\n";
+  file.close();
+  if (!file) {
+    const std::string why = ec ? ec.message() : std::string(std::strerror(errno));
+    rec.error += std::string(rec.error.empty() ? "" : "; ") + "cannot write the trajectory " +
+                 file_name.string() + ": " + why;
+  }
 }
 
 }  // namespace

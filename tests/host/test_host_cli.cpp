@@ -1222,11 +1222,12 @@ TEST_CASE("run: plugins.json records each plugin's path, version, ABI and hash",
 
 namespace {
 // An experiment on the loader's plain-C line fixture (a line of 64 cells; see
-// tests/loader/fixtures/line_domain.c) whose expand returns `corrupt` at cell 10.
-void use_line_fixture(World& w, const std::string& corrupt) {
+// tests/loader/fixtures/line_domain.c) whose expand returns `corrupt` at cell 10, with more
+// domain config lines `extra`.
+void use_line_fixture(World& w, const std::string& corrupt, const std::string& extra = "") {
   w.yaml.domain = "domain:\n  plugin: " + std::string(MRA_FIXTURE_C_DOMAIN) +
                   "\n  config:\n    length: 64\n" +
-                  (corrupt.empty() ? "" : "    corrupt: {kind: " + corrupt + ", at: 10}\n");
+                  (corrupt.empty() ? "" : "    corrupt: {kind: " + corrupt + ", at: 10}\n") + extra;
   w.yaml.problems = "problems: {start: [0, 30], goal: [40, 50]}\n";
   w.yaml.planners =
       "planners:\n"
@@ -1258,6 +1259,73 @@ TEST_CASE("untrusted plugin: a bad value from expand ends only the trials it rea
       CHECK(contains(error, "'mra.test.c_domain' (" + std::string(MRA_FIXTURE_C_DOMAIN) + ")"));
       CHECK(trials.at(planner + "#1").node["status"].as<std::string>() == "solved");
     }
+  }
+}
+
+TEST_CASE("untrusted plugin: a bad processed path or bad counters cost only themselves",
+          "[host][untrusted][post_process]") {
+  {  // the good case, for contrast: processed cost, counters and trajectory files
+    World w;
+    use_line_fixture(w, "", "    post_process: ok\n    trial_stats: ok\n");
+    w.write();
+    RunResult r = w.run();
+    INFO(r.describe());
+    REQUIRE(r.code == 0);
+    const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
+    REQUIRE(trials.size() == 4);
+    const YAML::Node& astar = trials.at("AStar#0").node;
+    CHECK(astar["status"].as<std::string>() == "solved");
+    CHECK(astar["cost"].as<double>() == 40.0);
+    CHECK(astar["processed_cost"].as<double>() == 40.0);
+    CHECK(astar["domain_stats"]["problem"].as<double>() == 0.0);
+    CHECK(trials.at("MRA#1").node["domain_stats"]["problem"].as<double>() == 1.0);
+    CHECK(astar["domain_stats"]["expansions"].as<double>() >= 40.0);
+    const std::string trajectory =
+        read_text(w.default_output() / "trajectories/AStar-problem0.txt");
+    CHECK(contains(trajectory, "processed cost 40 (2 states)"));
+    CHECK(contains(trajectory, "\nx=0\nx=40\n"));
+  }
+  {  // a processed path that ends off the goal, and duplicate counter names
+    World w;
+    use_line_fixture(w, "", "    post_process: not_goal\n    trial_stats: duplicate_name\n");
+    w.write();
+    RunResult r = w.run();
+    INFO(r.describe());
+    REQUIRE_FALSE(r.crashed);
+    CHECK(r.code == 0);  // every search solved; the defects are recorded, not fatal
+    CHECK(contains(r.err, "trial_stats: 'expansions' is named twice"));
+    const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
+    REQUIRE(trials.size() == 4);
+    for (const auto& [key, trial] : trials) {
+      INFO(key);
+      CHECK(trial.node["status"].as<std::string>() == "solved");
+      CHECK(trial.node["cost"].as<double>() > 0);
+      CHECK_FALSE(trial.node["processed_cost"]);
+      CHECK_FALSE(trial.node["domain_stats"]);
+      const std::string error = trial.node["error"].as<std::string>();
+      CHECK(contains(error, "post-processing failed: "));
+      CHECK(contains(error, "the processed path does not end at a goal"));
+    }
+    // The raw path still goes to its trajectory file.
+    CHECK(contains(read_text(w.default_output() / "trajectories/MRA-problem1.txt"), "x=50\n"));
+  }
+  {  // a trajectory that cannot be written is named in the record; the result stays
+    World w;
+    use_line_fixture(w, "", "    post_process: ok\n");
+    w.write();
+    fs::create_directories(w.default_output());
+    w.sb.write("results/host_test/trajectories", "a file where the folder should be\n");
+    RunResult r = w.run({"--resume"});
+    INFO(r.describe());
+    REQUIRE_FALSE(r.crashed);
+    const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
+    REQUIRE(trials.size() == 4);
+    const YAML::Node& astar = trials.at("AStar#0").node;
+    CHECK(astar["status"].as<std::string>() == "solved");
+    CHECK(astar["processed_cost"].as<double>() == 40.0);
+    const std::string error = astar["error"].as<std::string>();
+    CHECK(contains(error, "cannot write the trajectory "));
+    CHECK(contains(error, "AStar-problem0.txt"));
   }
 }
 

@@ -796,6 +796,81 @@ TEST_CASE("bad values from evaluate and failed calls end the call with the plugi
   }
 }
 
+TEST_CASE("post_process: a good processed path is kept, every bad one refused by name",
+          "[loader][refuse][runtime][post_process]") {
+  const std::vector<int32_t> path = {3, 4, 5, 6, 7, 8};
+  {
+    auto plain = line("{length: 30}", "{start: [3], goal: [8]}");
+    CHECK_FALSE(plain->can_post_process());
+    CHECK_THROWS_WITH(plain->post_process(path, 6, 1), Contains("cannot post-process paths"));
+  }
+  {
+    auto domain = line("{length: 30, post_process: ok}", "{start: [3], goal: [8]}");
+    domain->set_problem(0);
+    REQUIRE(domain->can_post_process());
+    const AbiDomain::Processed processed = domain->post_process(path, 6, 1);
+    CHECK(processed.count == 2u);
+    CHECK(processed.states == std::vector<int32_t>{3, 8});
+    CHECK(processed.cost == 5.0);
+    CHECK_THROWS_WITH(domain->post_process(path, 5, 1),
+                      Contains("post_process: the path has 6 words, not 5 states"));
+  }
+  const std::pair<const char*, const char*> cases[] = {
+      {"wrong_start", "post_process: the processed path does not begin at the start"},
+      {"not_goal", "post_process: the processed path does not end at a goal"},
+      {"count_zero", "post_process: returned 0 states for a path of 6"},
+      {"count_past", "post_process: returned 7 states for a path of 6"},
+      {"nan_cost", "post_process: returned a cost that is not finite and >= 0"},
+      {"negative_cost", "post_process: returned a cost that is not finite and >= 0"},
+      {"fail", "post_process: fixture: post_process fails on purpose"},
+  };
+  for (const auto& [kind, message] : cases) {
+    INFO(kind);
+    auto domain =
+        line(std::string("{length: 30, post_process: ") + kind + "}", "{start: [3], goal: [8]}");
+    domain->set_problem(0);
+    CHECK_THROWS_WITH(domain->post_process(path, 6, 1),
+                      Contains(named(MRA_TEST_C_DOMAIN)) && Contains(message));
+  }
+}
+
+TEST_CASE("trial_stats: counters come by name, malformed ones are refused by name",
+          "[loader][refuse][runtime][trial_stats]") {
+  {
+    auto domain = line("{length: 30, trial_stats: ok}", "{start: [3, 4], goal: [8, 9]}");
+    domain->set_problem(1);
+    Batch batch(*domain);
+    const int32_t x = 5;
+    domain->expand(&x, 0, batch.fresh());
+    domain->expand(&x, 1, batch.fresh());
+    const auto stats = domain->trial_stats();
+    REQUIRE(stats.size() == 2u);
+    CHECK(stats[0] == std::pair<std::string, double>("expansions", 2.0));
+    CHECK(stats[1] == std::pair<std::string, double>("problem", 1.0));
+    domain->set_problem(0);
+    CHECK(domain->trial_stats()[0].second == 0.0);
+    CHECK(line("{length: 30}", "{start: [3], goal: [8]}")->trial_stats().empty());
+  }
+  const std::pair<const char*, const char*> cases[] = {
+      {"duplicate_name", "trial_stats: 'expansions' is named twice"},
+      {"bad_name", "trial_stats: stat 1 has no valid name (lowercase letters, digits, '_')"},
+      {"null_name", "trial_stats: stat 1 has no valid name"},
+      {"nan_value", "trial_stats: 'problem' is not finite"},
+      {"count_zero", "mra.trial_stats/1 is malformed"},
+      {"count_65", "mra.trial_stats/1 is malformed"},
+      {"null_read", "mra.trial_stats/1 is malformed"},
+      {"fail", "trial_stats: fixture: trial_stats fails on purpose"},
+  };
+  for (const auto& [kind, message] : cases) {
+    INFO(kind);
+    auto domain =
+        line(std::string("{length: 30, trial_stats: ") + kind + "}", "{start: [3], goal: [8]}");
+    domain->set_problem(0);
+    CHECK_THROWS_WITH(domain->trial_stats(),
+                      Contains(named(MRA_TEST_C_DOMAIN)) && Contains(message));
+  }
+}
+
 TEST_CASE("a bad value ends the search as an error instead of a wrong answer or a hang",
           "[loader][refuse][runtime]") {
   // Before the checks: a NaN cost gave no_path, a negative one looped the back-pointers.
