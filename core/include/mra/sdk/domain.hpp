@@ -15,48 +15,22 @@
 //   std::string state_to_text(const int32_t* state) const;
 // and optionally
 //   const std::vector<std::string>& heuristic_names() const;  // default: one, "h"; [0] admissible
-//   void render_png(const mra_render_request& request) const;  // offers MRA_EXTENSION_RENDER_PNG
-//   bool dense_box(int32_t* lower, uint32_t* extent) const;  // offers MRA_EXTENSION_DENSE_INDEX
-// and, to offer MRA_EXTENSION_CONTINUOUS_SPACE (see ContinuousSpace below), all of
-//   const mra::sdk::ContinuousSpace& continuous_space() const;
-//   void state_to_point(const int32_t* state, double* point) const;
-//   bool point_valid(const double* point) const;
-//   bool motion_valid(const double* from, const double* to) const;
-//   double motion_cost(const double* from, const double* to) const;
-//   mra::sdk::ContinuousGoal continuous_goal() const;
-//   double goal_distance(const double* point) const;
-//   bool sample_goal(uint64_t draw, double* point) const;  // false: this draw gave none
-// and, to offer MRA_EXTENSION_GRID_OCCUPANCY, all of
-//   uint32_t occupancy_width() const;
-//   uint32_t occupancy_height() const;
-//   void read_occupancy_row(uint32_t y, uint32_t x0, uint32_t count, uint8_t* free) const;
-//   void state_to_cell(const int32_t* state, uint32_t* x, uint32_t* y) const;
-// (the binding checks read_row's range before calling), and, to offer MRA_EXTENSION_PROJECTION,
-//   mra::sdk::ProjectionInfo projection_info() const;
-//   void project(const int32_t* state, int32_t* low) const;
-//   uint32_t lift(const int32_t* low, uint32_t capacity, int32_t* states) const;  // the count
-//   uint32_t expand_low(const int32_t* low, uint32_t capacity, int32_t* states,
-//                       double* costs) const;                                   // the count
-//   double low_heuristic(const int32_t* low) const;
-//   double low_distance(const int32_t* a, const int32_t* b) const;
-//   void goal_projection(int32_t* low) const;
-// and, for a processed path and per-trial counters,
-//   void post_process(mra_post_process_request& request) const;  // MRA_EXTENSION_POST_PROCESS
-//   static const std::vector<const char*>& trial_stat_names();   // with the next one, offers
-//   void trial_stats(double* values) const;                       // MRA_EXTENSION_TRIAL_STATS
+// plus the members of any extension it offers, each listed in its header under sdk/ext/:
+// render_png, dense_index, continuous_space, grid_occupancy, projection, post_process (with
+// trial_stats). A class offers an extension exactly when it has those members.
 //
 // Every exception is caught here and becomes a status code plus the instance's last_error (with
 // the configuration node an sdk::Error names): none crosses the ABI.
 #pragma once
 
 #include <mra/abi/domain.h>
-#include <mra/abi/ext/continuous_space.h>
-#include <mra/abi/ext/dense_index.h>
-#include <mra/abi/ext/grid_occupancy.h>
-#include <mra/abi/ext/post_process.h>
-#include <mra/abi/ext/projection.h>
-#include <mra/abi/ext/render_png.h>
 #include <mra/sdk/config.hpp>
+#include <mra/sdk/ext/continuous_space.hpp>
+#include <mra/sdk/ext/dense_index.hpp>
+#include <mra/sdk/ext/grid_occupancy.hpp>
+#include <mra/sdk/ext/post_process.hpp>
+#include <mra/sdk/ext/projection.hpp>
+#include <mra/sdk/ext/render_png.hpp>
 #include <mra/sdk/host.hpp>
 
 #include <cstddef>
@@ -79,26 +53,6 @@ struct Problem {
   std::vector<int32_t> goal;
   std::string goal_text;         // for records; "" means state_to_text(goal)
   double reference_cost = -1.0;  // negative: unknown
-};
-
-// A domain's continuous space (mra.continuous_space/1): per dimension its bounds and whether it
-// wraps, and how motion_valid checks a segment (0: exactly).
-struct ContinuousSpace {
-  std::vector<double> lower, upper;
-  std::vector<uint8_t> wraps;
-  double motion_resolution = 0.0;
-};
-
-// The current problem's goal in that space.
-struct ContinuousGoal {
-  uint32_t kind = MRA_CONTINUOUS_GOAL_STATE;
-  std::vector<double> point;  // the goal (STATE) or one point of the region (REGION)
-  double tolerance = 0.0;     // REGION: goal_distance(q) <= tolerance
-};
-
-// The sizes of a domain's projection (mra.projection/1).
-struct ProjectionInfo {
-  uint32_t low_words = 1, max_low_successors = 0, max_lifted = 0;
 };
 
 // Thrown by SuccessorSink when the host's batch is full; the adapter reports
@@ -175,50 +129,6 @@ mra_status guarded(ErrorRecord& record, Body&& body) noexcept {
     return MRA_ERROR_INTERNAL;
   }
 }
-
-template <class T, class = void>
-struct has_render_png : std::false_type {};
-template <class T>
-struct has_render_png<T, std::void_t<decltype(std::declval<const T&>().render_png(
-                             std::declval<const mra_render_request&>()))>> : std::true_type {};
-
-template <class T, class = void>
-struct has_dense_box : std::false_type {};
-template <class T>
-struct has_dense_box<T, std::void_t<decltype(std::declval<const T&>().dense_box(
-                            std::declval<int32_t*>(), std::declval<uint32_t*>()))>>
-    : std::true_type {};
-
-template <class T, class = void>
-struct has_continuous_space : std::false_type {};
-template <class T>
-struct has_continuous_space<T, std::void_t<decltype(std::declval<const T&>().continuous_space())>>
-    : std::true_type {};
-
-template <class T, class = void>
-struct has_grid_occupancy : std::false_type {};
-template <class T>
-struct has_grid_occupancy<T, std::void_t<decltype(std::declval<const T&>().occupancy_width())>>
-    : std::true_type {};
-
-template <class T, class = void>
-struct has_post_process : std::false_type {};
-template <class T>
-struct has_post_process<T, std::void_t<decltype(std::declval<const T&>().post_process(
-                               std::declval<mra_post_process_request&>()))>> : std::true_type {};
-
-template <class T, class = void>
-struct has_trial_stats : std::false_type {};
-template <class T>
-struct has_trial_stats<
-    T, std::void_t<decltype(std::declval<const T&>().trial_stats(std::declval<double*>())),
-                   decltype(T::trial_stat_names())>> : std::true_type {};
-
-template <class T, class = void>
-struct has_projection : std::false_type {};
-template <class T>
-struct has_projection<T, std::void_t<decltype(std::declval<const T&>().projection_info())>>
-    : std::true_type {};
 
 template <class T, class = void>
 struct has_heuristic_names : std::false_type {};
@@ -364,229 +274,31 @@ class DomainBinding {
     if (!state) return refuse(in, "state_to_text: state is NULL");
     return guarded(in.error, [&] { write_message(text, in.domain->state_to_text(state)); });
   }
-  static mra_status render(const mra_domain* self, const mra_render_request* request) {
-    Instance& in = self_of(self);
-    if (!request) return refuse(in, "render: request is NULL");
-    return guarded(in.error, [&] {
-      if constexpr (has_render_png<T>::value) in.domain->render_png(*request);
-    });
-  }
-  static mra_status get_box(const mra_domain* self, int32_t* lower, uint32_t* extent) {
-    Instance& in = self_of(self);
-    if (!lower || !extent) return refuse(in, "get_box: NULL argument");
-    mra_status status = MRA_OK;
-    const mra_status guard = guarded(in.error, [&] {
-      if constexpr (has_dense_box<T>::value)
-        if (!in.domain->dense_box(lower, extent)) status = MRA_ERROR_UNSUPPORTED;
-    });
-    if (guard == MRA_OK && status != MRA_OK)
-      in.error = ErrorRecord{"get_box: no dense-index box for this problem", nullptr};
-    return guard != MRA_OK ? guard : status;
-  }
-  // The thunks of the extensions (mra.continuous_space/1, mra.grid_occupancy/1,
-  // mra.projection/1): NULL arguments refused, exceptions turned into a status and last_error.
-  template <class Body>
-  static mra_status extension_call(const mra_domain* self, bool args_ok, const char* call,
-                                   Body&& body) {
-    Instance& in = self_of(self);
-    if (!args_ok) return refuse(in, std::string(call) + ": NULL argument");
-    return guarded(in.error, [&] { body(*in.domain); });
-  }
-  static mra_status cs_get_info(const mra_domain* self, mra_continuous_info* info) {
-    constexpr size_t kSize = offsetof(mra_continuous_info, motion_resolution) + sizeof(double);
-    return extension_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
-      const ContinuousSpace& space = d.continuous_space();
-      // The host reads `dimension` values of each array: they must all hold that many.
-      if (space.lower.empty() || space.upper.size() != space.lower.size() ||
-          space.wraps.size() != space.lower.size())
-        throw Error("get_info: continuous_space() has " + std::to_string(space.lower.size()) +
-                        " lower, " + std::to_string(space.upper.size()) + " upper and " +
-                        std::to_string(space.wraps.size()) +
-                        " wraps values; they must be equal and >= 1",
-                    nullptr, MRA_ERROR_INTERNAL);
-      info->dimension = static_cast<uint32_t>(space.lower.size());
-      info->lower = space.lower.data();
-      info->upper = space.upper.data();
-      info->wraps = space.wraps.data();
-      info->motion_resolution = space.motion_resolution;
-    });
-  }
-  static mra_status cs_state_to_point(const mra_domain* self, const int32_t* state, double* p) {
-    return extension_call(self, state && p, "state_to_point",
-                          [&](const T& d) { d.state_to_point(state, p); });
-  }
-  static mra_status cs_point_valid(const mra_domain* self, const double* p, int32_t* valid) {
-    return extension_call(self, p && valid, "point_valid",
-                          [&](const T& d) { *valid = d.point_valid(p) ? 1 : 0; });
-  }
-  static mra_status cs_motion_valid(const mra_domain* self, const double* a, const double* b,
-                                    int32_t* valid) {
-    return extension_call(self, a && b && valid, "motion_valid",
-                          [&](const T& d) { *valid = d.motion_valid(a, b) ? 1 : 0; });
-  }
-  static mra_status cs_motion_cost(const mra_domain* self, const double* a, const double* b,
-                                   double* cost) {
-    return extension_call(self, a && b && cost, "motion_cost",
-                          [&](const T& d) { *cost = d.motion_cost(a, b); });
-  }
-  static mra_status cs_get_goal(const mra_domain* self, mra_continuous_goal* goal) {
-    constexpr size_t kSize = offsetof(mra_continuous_goal, tolerance) + sizeof(double);
-    return extension_call(
-        self, goal && goal->struct_size >= kSize && goal->point, "get_goal", [&](const T& d) {
-          const ContinuousGoal g = d.continuous_goal();
-          // goal->point holds the space's dimension values, no more.
-          const size_t dimension = d.continuous_space().lower.size();
-          if (g.point.size() != dimension)
-            throw Error("get_goal: continuous_goal() has a point of " +
-                            std::to_string(g.point.size()) + " values in a " +
-                            std::to_string(dimension) + "-dimensional space",
-                        nullptr, MRA_ERROR_INTERNAL);
-          goal->kind = g.kind;
-          std::memcpy(goal->point, g.point.data(), g.point.size() * sizeof(double));
-          goal->tolerance = g.tolerance;
-        });
-  }
-  static mra_status cs_goal_distance(const mra_domain* self, const double* p, double* distance) {
-    return extension_call(self, p && distance, "goal_distance",
-                          [&](const T& d) { *distance = d.goal_distance(p); });
-  }
-  static mra_status cs_sample_goal(const mra_domain* self, uint64_t draw, double* p) {
-    bool found = true;
-    const mra_status status = extension_call(self, p != nullptr, "sample_goal",
-                                             [&](const T& d) { found = d.sample_goal(draw, p); });
-    if (status != MRA_OK || found) return status;
-    self_of(self).error = ErrorRecord{"sample_goal: no goal point from this draw", nullptr};
-    return MRA_ERROR_NOT_FOUND;
-  }
-
-  // ---- mra.grid_occupancy/1 ----
-  static mra_status go_get_info(const mra_domain* self, mra_grid_occupancy_info* info) {
-    constexpr size_t kSize = offsetof(mra_grid_occupancy_info, height) + sizeof(uint32_t);
-    return extension_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
-      info->width = d.occupancy_width();
-      info->height = d.occupancy_height();
-    });
-  }
-  static mra_status go_read_row(const mra_domain* self, uint32_t y, uint32_t x0, uint32_t count,
-                                uint8_t* free_cells) {
-    return extension_call(self, free_cells || count == 0, "read_row", [&](const T& d) {
-      if (y >= d.occupancy_height() || x0 > d.occupancy_width() || count > d.occupancy_width() - x0)
-        throw Error("read_row: cells " + std::to_string(x0) + ".." + std::to_string(x0 + count) +
-                        " of row " + std::to_string(y) + " leave the " +
-                        std::to_string(d.occupancy_width()) + "x" +
-                        std::to_string(d.occupancy_height()) + " grid",
-                    nullptr, MRA_ERROR_INVALID_ARGUMENT);
-      d.read_occupancy_row(y, x0, count, free_cells);
-    });
-  }
-  static mra_status go_state_to_cell(const mra_domain* self, const int32_t* state, uint32_t* x,
-                                     uint32_t* y) {
-    return extension_call(self, state && x && y, "state_to_cell",
-                          [&](const T& d) { d.state_to_cell(state, x, y); });
-  }
-
-  static mra_status post_process(const mra_domain* self, mra_post_process_request* request) {
-    Instance& in = self_of(self);
-    if (!request || !request->path_states || !request->processed_states || request->path_count == 0)
-      return refuse(in, "post_process: NULL argument or empty path");
-    return guarded(in.error, [&] {
-      if constexpr (has_post_process<T>::value) in.domain->post_process(*request);
-    });
-  }
-  static mra_status trial_stats(const mra_domain* self, double* values) {
-    Instance& in = self_of(self);
-    if (!values) return refuse(in, "trial_stats: values is NULL");
-    return guarded(in.error, [&] {
-      if constexpr (has_trial_stats<T>::value) in.domain->trial_stats(values);
-    });
-  }
-  // ---- mra.projection/1 ----
-  static mra_status pr_get_info(const mra_domain* self, mra_projection_info* info) {
-    constexpr size_t kSize = offsetof(mra_projection_info, max_lifted) + sizeof(uint32_t);
-    return extension_call(self, info && info->struct_size >= kSize, "get_info", [&](const T& d) {
-      const ProjectionInfo p = d.projection_info();
-      info->low_words = p.low_words;
-      info->max_low_successors = p.max_low_successors;
-      info->max_lifted = p.max_lifted;
-    });
-  }
-  static mra_status pr_project(const mra_domain* self, const int32_t* state, int32_t* low) {
-    return extension_call(self, state && low, "project",
-                          [&](const T& d) { d.project(state, low); });
-  }
-  static mra_status pr_lift(const mra_domain* self, const int32_t* low, uint32_t capacity,
-                            int32_t* states, uint32_t* count) {
-    return extension_call(self, low && states && count, "lift",
-                          [&](const T& d) { *count = d.lift(low, capacity, states); });
-  }
-  static mra_status pr_expand_low(const mra_domain* self, const int32_t* low, uint32_t capacity,
-                                  int32_t* states, double* costs, uint32_t* count) {
-    return extension_call(self, low && states && costs && count, "expand_low",
-                          [&](const T& d) { *count = d.expand_low(low, capacity, states, costs); });
-  }
-  static mra_status pr_low_heuristic(const mra_domain* self, const int32_t* low, double* h) {
-    return extension_call(self, low && h, "low_heuristic",
-                          [&](const T& d) { *h = d.low_heuristic(low); });
-  }
-  static mra_status pr_low_distance(const mra_domain* self, const int32_t* a, const int32_t* b,
-                                    double* distance) {
-    return extension_call(self, a && b && distance, "low_distance",
-                          [&](const T& d) { *distance = d.low_distance(a, b); });
-  }
-  static mra_status pr_goal_projection(const mra_domain* self, int32_t* low) {
-    return extension_call(self, low != nullptr, "goal_projection",
-                          [&](const T& d) { d.goal_projection(low); });
-  }
+  // What the extension bindings of sdk/ext/ reach of an instance.
+  struct Access {
+    // Runs body(domain) with NULL arguments refused, exceptions turned into a status and
+    // last_error.
+    template <class Body>
+    static mra_status call(const mra_domain* self, bool args_ok, const char* name, Body&& body) {
+      Instance& in = self_of(self);
+      if (!args_ok) return refuse(in, std::string(name) + ": NULL argument");
+      return guarded(in.error, [&] { body(static_cast<const T&>(*in.domain)); });
+    }
+    static mra_status fail(const mra_domain* self, const char* message, mra_status status) {
+      self_of(self).error = ErrorRecord{message, nullptr};
+      return status;
+    }
+  };
 
   static const void* get_extension(const mra_domain*, const char* id) {
-    if constexpr (has_dense_box<T>::value) {
-      static const mra_dense_index_extension ext = {sizeof(mra_dense_index_extension), &get_box};
-      if (id && std::strcmp(id, MRA_EXTENSION_DENSE_INDEX) == 0) return &ext;
-    }
-    if constexpr (has_render_png<T>::value) {
-      static const mra_render_png_extension ext = {sizeof(mra_render_png_extension), &render};
-      if (id && std::strcmp(id, MRA_EXTENSION_RENDER_PNG) == 0) return &ext;
-    }
-    if constexpr (has_continuous_space<T>::value) {
-      static const mra_continuous_space_extension ext = {sizeof(mra_continuous_space_extension),
-                                                         &cs_get_info,
-                                                         &cs_state_to_point,
-                                                         &cs_point_valid,
-                                                         &cs_motion_valid,
-                                                         &cs_motion_cost,
-                                                         &cs_get_goal,
-                                                         &cs_goal_distance,
-                                                         &cs_sample_goal};
-      if (id && std::strcmp(id, MRA_EXTENSION_CONTINUOUS_SPACE) == 0) return &ext;
-    }
-    if constexpr (has_projection<T>::value) {
-      static const mra_projection_extension ext = {sizeof(mra_projection_extension),
-                                                   &pr_get_info,
-                                                   &pr_project,
-                                                   &pr_lift,
-                                                   &pr_expand_low,
-                                                   &pr_low_heuristic,
-                                                   &pr_low_distance,
-                                                   &pr_goal_projection};
-      if (id && std::strcmp(id, MRA_EXTENSION_PROJECTION) == 0) return &ext;
-    }
-    if constexpr (has_grid_occupancy<T>::value) {
-      static const mra_grid_occupancy_extension ext = {
-          sizeof(mra_grid_occupancy_extension), &go_get_info, &go_read_row, &go_state_to_cell};
-      if (id && std::strcmp(id, MRA_EXTENSION_GRID_OCCUPANCY) == 0) return &ext;
-    }
-    if constexpr (has_post_process<T>::value) {
-      static const mra_post_process_extension ext = {sizeof(mra_post_process_extension),
-                                                     &post_process};
-      if (id && std::strcmp(id, MRA_EXTENSION_POST_PROCESS) == 0) return &ext;
-    }
-    if constexpr (has_trial_stats<T>::value) {
-      static const mra_trial_stats_extension ext = {
-          sizeof(mra_trial_stats_extension), static_cast<uint32_t>(T::trial_stat_names().size()),
-          T::trial_stat_names().data(), &trial_stats};
-      if (id && std::strcmp(id, MRA_EXTENSION_TRIAL_STATS) == 0) return &ext;
-    }
-    (void)id;
+    if (!id) return nullptr;
+    for (const void* table :
+         {ext::DenseIndexBinding<T, Access>::find(id), ext::RenderPngBinding<T, Access>::find(id),
+          ext::ContinuousSpaceBinding<T, Access>::find(id),
+          ext::ProjectionBinding<T, Access>::find(id),
+          ext::GridOccupancyBinding<T, Access>::find(id),
+          ext::PostProcessBinding<T, Access>::find(id)})
+      if (table) return table;
     return nullptr;
   }
   static void last_error(const mra_domain* self, mra_error* error) {

@@ -1,0 +1,39 @@
+// The SDK's side of mra.render_png/1 (abi/ext/render_png.h). A class T offers it by having
+//   void render_png(const mra_render_request& request) const;
+#pragma once
+
+#include <mra/abi/ext/render_png.h>
+
+#include <cstring>
+#include <type_traits>
+#include <utility>
+
+namespace mra::sdk::ext {
+
+template <class T, class = void>
+struct has_render_png : std::false_type {};
+template <class T>
+struct has_render_png<T, std::void_t<decltype(std::declval<const T&>().render_png(
+                             std::declval<const mra_render_request&>()))>> : std::true_type {};
+
+// `Access`: see ContinuousSpaceBinding (sdk/ext/continuous_space.hpp).
+template <class T, class Access>
+struct RenderPngBinding {
+  static const void* find(const char* id) {
+    if constexpr (has_render_png<T>::value) {
+      static const mra_render_png_extension table = {sizeof(mra_render_png_extension), &render};
+      if (std::strcmp(id, MRA_EXTENSION_RENDER_PNG) == 0) return &table;
+    }
+    (void)id;
+    return nullptr;
+  }
+
+ private:
+  static mra_status render(const mra_domain* self, const mra_render_request* request) {
+    return Access::call(self, request != nullptr, "render", [&](const T& d) {
+      if constexpr (has_render_png<T>::value) d.render_png(*request);
+    });
+  }
+};
+
+}  // namespace mra::sdk::ext
