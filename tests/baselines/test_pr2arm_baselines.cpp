@@ -188,6 +188,16 @@ TEST_CASE("a wrapping joint's motion goes the short way across +-180 degrees",
     // With the rolls 3 degrees from the wrap, the trees grow across it (a bridge that did not
     // wrap would never produce such a motion).
     CHECK(crossings > 0);
+    // The smoothing's shortcuts take the short way too: the processed path passes the check.
+    for (const char* label : {"RRTC", "RRTS"}) {
+      INFO(label);
+      const TrialOutcome out = run.trial(label, 0);
+      INFO(out.record.error);
+      REQUIRE(out.record.status == "solved");
+      CHECK(out.record.error.empty());
+      CHECK(out.record.processed_cost >= 0);
+      CHECK(out.record.processed_cost <= out.record.cost + 1e-9);
+    }
   }
 }
 
