@@ -78,7 +78,7 @@ double short_difference(double a, double b) { return std::remainder(b - a, 2 * k
 }  // namespace
 
 TEST_CASE(
-    "RRT-Connect and RRT* solve easy arm problems; their paths pass the check and are smoothed",
+    "RRT-Connect and RRT* solve easy arm problems, their paths pass the check and are smoothed",
     "[baselines][pr2arm][ompl]") {
   if (!have_pr2()) return;
   mra::test::TempDir dir("mra-arm-baselines-");
