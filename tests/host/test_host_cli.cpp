@@ -1863,9 +1863,12 @@ TEST_CASE("isolation: a plugin that crashes, aborts, exits, hangs or hogs memory
                         Case{"hang", "timeout", "", "did not return", 0},
                         Case{"hog", "out_of_memory", "", "memory", 1}}) {
     World w;
-    // Touching a few hundred MiB page by page takes a while on a loaded machine.
+    // Touching a few hundred MiB page by page takes a while on a loaded machine, and so does a
+    // sanitizer's report of a crash (it symbolizes the stack before the worker dies): with the
+    // short limit such a worker is killed as a hang first.
     const bool hog = std::string(c.how) == "hog";
-    use_misbehaving_fixture(w, hog ? "30" : "0.5", hog || !kSanitized);
+    const bool sanitizer_report = kSanitized && std::string(c.status) == "crashed";
+    use_misbehaving_fixture(w, hog ? "30" : sanitizer_report ? "20" : "0.5", hog || !kSanitized);
     w.write();
     RunResult r = w.run({"--jobs", "2"}, misbehaving(c.how));
     INFO(c.how << "\n" << r.describe());
