@@ -3,6 +3,7 @@
 //   bench_speed [--problems N] [--maps A,B] [--size S] [--min-distance D] [--time-limit T]
 //               [--growth-sizes 1024,3000,10000] [--growth-problems K] [--paper-problems P]
 //               [--astar-cap E] [--sections 1,2a,2b,3] [--planners "A*,WA-High hash"]
+//               [--only-problems 3,7] [--per-problem 1]
 //
 // 1. Trial independence: MRA* and WA-Low on each problem alone (fresh engine) and right after an
 //    A* trial on the same engine; time and engine memory both ways.
@@ -58,6 +59,8 @@ struct Options {
   std::string data = MRA_SHARED_DATA_DIR;
   std::vector<std::string> sections = {"1", "2a", "2b", "3"};
   std::vector<std::string> planners;  // empty: every planner of each section
+  std::vector<int> only_problems;      // empty: every problem drawn; else these indices
+  bool per_problem = false;            // a line per trial: time, expansions per queue
   bool runs(const std::string& section) const {
     return std::find(sections.begin(), sections.end(), section) != sections.end();
   }
@@ -313,6 +316,9 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   SearchLimits limits;
   limits.time_limit_seconds = o.time_limit;
   for (uint32_t i = 0; i < count; ++i) {
+    if (!o.only_problems.empty() &&
+        std::find(o.only_problems.begin(), o.only_problems.end(), int(i)) == o.only_problems.end())
+      continue;
     const auto problem = domain.problem(i);
     domain.set_problem(i);
     native.set_problem(native_problems[i]);
@@ -352,6 +358,13 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       row.all_seconds += r.seconds;
       row.all_expansions += double(r.total_expansions);
       row.peak_bytes = std::max(row.peak_bytes, r.memory_bytes);
+      if (o.per_problem) {
+        std::string queues;
+        for (uint64_t e : r.expansions) queues += " " + std::to_string(e);
+        std::fprintf(stderr, "\n  problem %u %-18s %-8s t %.4f s cpu %.4f s cost %.1f exp%s", i,
+                     label.c_str(), mra::search::to_string(r.status), r.seconds, thread_cpu_seconds() - cpu0,
+                     r.cost, queues.c_str());
+      }
       if (r.status == SearchStatus::kSolved) {
         row.seconds.push_back(r.seconds);
         row.expansions.push_back(double(r.total_expansions));
@@ -441,6 +454,10 @@ int main(int argc, char** argv) {
       o.sections = split(value);
     else if (key == "--planners")
       o.planners = split(value);
+    else if (key == "--only-problems") {
+      for (const std::string& index : split(value)) o.only_problems.push_back(std::stoi(index));
+    } else if (key == "--per-problem")
+      o.per_problem = value != "0";
     else if (key == "--growth-sizes")
       o.growth_sizes = split(value);
     else {
