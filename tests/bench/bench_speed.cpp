@@ -36,6 +36,7 @@ using mra::loader::AbiScheduler;
 using mra::loader::ConfigTree;
 using mra::loader::HostServices;
 using mra::loader::Plugin;
+using mra::search::MraVariant;
 using mra::search::MultiResolutionSearch;
 using mra::search::PlannerSpec;
 using mra::search::SearchLimits;
@@ -293,7 +294,7 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
   std::vector<std::string> labels = {
       "A*",           "A* hash", "monolithic A*", "MRA* (Alg. 1)", "MRA* (Alg. 1) hash",
-      "MRA* passing", "WA-High", "WA-High hash",  "WA-Low",        "WA-MR"};
+      "MRA* passing", "MRA* shared", "MRA* shared passing", "MRA* wbound", "MRA* wbound passing", "WA-High", "WA-High hash", "WA-Low", "WA-MR"};
   if (!only.empty()) labels = only;
   if (!o.planners.empty()) {
     std::vector<std::string> kept;
@@ -306,6 +307,12 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       {"A*", PlannerSpec::weighted_a(0, 1.0)},
       {"MRA* (Alg. 1)", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
       {"MRA* passing", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
+      {"MRA* shared", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
+      {"MRA* shared passing",
+       PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
+      {"MRA* wbound", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kWeightedBound)},
+      {"MRA* wbound passing",
+       PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kWeightedBound)},
       {"WA-High", PlannerSpec::weighted_a(0, 3.0)},
       {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
       {"WA-MR", PlannerSpec::weighted_a_mr({0, 1, 2}, 3.0)}};
@@ -345,7 +352,10 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       const std::string planner = hash ? label.substr(0, label.size() - 5) : label;
       std::unique_ptr<AbiScheduler> sched;
       if (planner == "MRA* (Alg. 1)") sched = scheduler(p.rr, i);
-      if (planner == "MRA* passing") sched = scheduler(p.passing, i);
+      if (planner == "MRA* passing" || planner == "MRA* shared passing" ||
+          planner == "MRA* wbound passing")
+        sched = scheduler(p.passing, i);
+      if (planner == "MRA* shared" || planner == "MRA* wbound") sched = scheduler(p.rr, i);
       SearchLimits trial_limits = limits;
       if (planner == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
       cpu0 = thread_cpu_seconds();  // the scheduler's creation is not the search's
@@ -361,9 +371,12 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       if (o.per_problem) {
         std::string queues;
         for (uint64_t e : r.expansions) queues += " " + std::to_string(e);
-        std::fprintf(stderr, "\n  problem %u %-18s %-8s t %.4f s cpu %.4f s cost %.1f exp%s", i,
-                     label.c_str(), mra::search::to_string(r.status), r.seconds, thread_cpu_seconds() - cpu0,
-                     r.cost, queues.c_str());
+        std::fprintf(stderr,
+                     "\n  problem %u %-18s %-8s t %.4f s cpu %.4f s cost %.1f exp%s repeat %llu "
+                     "dropped %llu",
+                     i, label.c_str(), mra::search::to_string(r.status), r.seconds,
+                     thread_cpu_seconds() - cpu0, r.cost, queues.c_str(),
+                     (unsigned long long)r.repeat_expansions, (unsigned long long)r.dropped);
       }
       if (r.status == SearchStatus::kSolved) {
         row.seconds.push_back(r.seconds);
@@ -487,8 +500,8 @@ int main(int argc, char** argv) {
           "lattice ==\n",
           name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
       section_problems(o, p, name, o.size, "coarsest", 0.0, o.paper_problems,
-                       {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "WA-High",
-                        "WA-High hash", "WA-Low", "WA-MR"},
+                       {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "MRA* shared",
+                        "MRA* shared passing", "MRA* wbound", "MRA* wbound passing", "WA-High", "WA-High hash", "WA-Low", "WA-MR"},
                        false);
     }
     if (o.runs("3"))

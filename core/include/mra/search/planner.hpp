@@ -29,8 +29,47 @@ struct QueueSpec {
   uint32_t heuristic = 0;   // the domain heuristic this queue orders by (0: the admissible one)
 };
 
+// How MRA*'s queues share expansions. Every variant keeps Alg. 1's w2 test and termination tests,
+// so the w2 bound of the paper's Theorem 3 (docs/architecture.md has the proof for each).
+enum class MraVariant {
+  // Alg. 1 exactly: a state stays in OPEN_j until queue j pops it, also when another queue with
+  // the same actions has already expanded it at its current g (the engine then skips the
+  // re-expansion, which generates nothing; it counts as an expansion of j, as in the paper).
+  kAlg1,
+  // A queue drops a state from its OPEN once every action it would apply to it has been applied
+  // at the state's current g by any queue (SMHA*-style sharing restricted to equal successor
+  // sets; the state re-enters when its g improves). The anchor's MinKey then no longer waits on
+  // states a same-resolution inadmissible queue already settled.
+  kSharedActions,
+  // Alg. 1 with a second lower bound on the anchor-space optimum C*: OPEN_q.MinKey / w_q of every
+  // inadmissible queue q that searches the anchor's space with the anchor's actions and its
+  // admissible, consistent heuristic 0 (a WA* over the anchor space keeps MinKey <= w * C*).
+  // The w2 test and the anchor's termination test use max(OPEN_0.MinKey, that) in place of
+  // OPEN_0.MinKey.
+  kWeightedBound,
+};
+
+inline const char* to_string(MraVariant v) {
+  switch (v) {
+    case MraVariant::kSharedActions: return "shared_actions";
+    case MraVariant::kWeightedBound: return "weighted_bound";
+    case MraVariant::kAlg1: break;
+  }
+  return "alg1";
+}
+// The variant named `name` in YAML; false for an unknown name.
+inline bool mra_variant_of(const std::string& name, MraVariant& out) {
+  for (MraVariant v : {MraVariant::kAlg1, MraVariant::kSharedActions, MraVariant::kWeightedBound})
+    if (name == to_string(v)) {
+      out = v;
+      return true;
+    }
+  return false;
+}
+
 struct PlannerSpec {
   Algorithm algorithm = Algorithm::kWeightedA;
+  MraVariant variant = MraVariant::kAlg1;
   // queues[0] is the anchor when `anchored`; queues[1..] are the scheduled inadmissible ones.
   std::vector<QueueSpec> queues;
   bool anchored = false;
@@ -50,10 +89,12 @@ struct PlannerSpec {
   // anchor uses the finest resolution among them and heuristic 0; the inadmissible queues use
   // heuristic `heuristic` each.
   static PlannerSpec mra(const std::vector<uint32_t>& resolutions, double w1, double w2,
-                         uint32_t heuristic = 0) {
+                         uint32_t heuristic = 0, MraVariant variant = MraVariant::kAlg1) {
     std::vector<Queue> queues;
     for (uint32_t r : resolutions) queues.push_back(Queue{r, heuristic});
-    return mra_queues(queues, w1, w2);
+    PlannerSpec spec = mra_queues(queues, w1, w2);
+    spec.variant = variant;
+    return spec;
   }
   // MRA* over explicit (resolution, heuristic) queues; a resolution may appear with several
   // heuristics (one queue per pair, MHA*-style).

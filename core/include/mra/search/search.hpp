@@ -27,6 +27,7 @@
 #include <mra/search/planner.hpp>
 #include <mra/search/state_table.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -68,6 +69,12 @@ struct SearchResult {
   uint32_t path_length = 0;          // states on the path
   std::vector<uint64_t> expansions;  // per queue, queue 0 first
   uint64_t total_expansions = 0;
+  // Expansions (counted above) whose actions had all been applied to the state at its current g
+  // by another queue: they generate nothing, so the engine skips the domain call (Alg. 1).
+  uint64_t repeat_expansions = 0;
+  // States a queue dropped unexpanded because their actions were applied at their current g
+  // (MraVariant::kSharedActions only; not counted as expansions).
+  uint64_t dropped = 0;
   uint64_t generated = 0;  // distinct states generated
   double seconds = 0.0;
   size_t memory_bytes = 0;  // engine tables at the end of the search
@@ -116,6 +123,10 @@ class MultiResolutionSearch {
   void set_use_dense_index(bool on) { use_dense_index_ = on; }
   // Whether the last solve() used the dense-index table.
   bool used_dense_index() const { return dense_; }
+  // Whether an expansion skips the actions already applied to the state at its current g (on by
+  // default; such a re-expansion improves no g, so the search is the same either way; off lets
+  // a test show that).
+  void set_skip_repeat_actions(bool on) { skip_repeat_actions_ = on; }
 
   SearchResult solve(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
                      const SearchLimits& limits = {}) {
@@ -147,7 +158,9 @@ class MultiResolutionSearch {
     size_t bytes = table_.memory_bytes() + dense_table_.memory_bytes() +
                    g_.capacity() * sizeof(double) +
                    (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
-                   (parent_.capacity() + space_.capacity() + closed_.capacity()) * sizeof(uint32_t);
+                   (parent_.capacity() + space_.capacity() + closed_.capacity() +
+                    applied_.capacity()) *
+                       sizeof(uint32_t);
     for (const IndexedHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
   }
@@ -165,6 +178,7 @@ class MultiResolutionSearch {
     free_vector(parent_edge_cost_);
     free_vector(space_);
     free_vector(closed_);
+    free_vector(applied_);
     free_vector(open_);
     free_vector(log_states_);
     free_vector(log_queues_);
@@ -221,6 +235,7 @@ class MultiResolutionSearch {
       parent_edge_cost_.push_back(0.0);
       space_.push_back(space);
       closed_.push_back(0);
+      applied_.push_back(0);
     }
     return id;
   }
@@ -235,13 +250,19 @@ class MultiResolutionSearch {
     }
   }
 
-  void expand(const PlannerSpec& spec, uint32_t q, uint32_t id) {
+  // Returns false when every action was already applied at the state's current g (nothing to do).
+  bool expand(const PlannerSpec& spec, uint32_t q, uint32_t id) {
     closed_[id] |= 1u << q;
     if (record_expansions_) {
       log_states_.push_back(id);
       log_queues_.push_back(q);
     }
-    const uint32_t actions = spec.queues[q].action_mask & space_[id];
+    // Actions applied at the current g (by this or another queue with the same resolution) left
+    // every successor with g <= g(id) + c: applying them again would improve nothing.
+    const uint32_t actions =
+        spec.queues[q].action_mask & space_[id] & (skip_repeat_actions_ ? ~applied_[id] : ~0u);
+    if (actions == 0) return false;
+    applied_[id] |= actions;
     for (uint32_t r = 0; r < 32; ++r) {
       if (!((actions >> r) & 1u)) continue;
       batch_.count = 0;
@@ -255,6 +276,7 @@ class MultiResolutionSearch {
         double g_new = g_parent + batch_costs_[i];
         if (!(g_new < g_[succ])) continue;
         g_[succ] = g_new;
+        applied_[succ] = 0;  // a lower g makes every action worth applying again
         parent_[succ] = id;
         parent_edge_cost_[succ] = batch_costs_[i];
         if ((batch_flags_[i] & MRA_STATE_FLAG_GOAL) && g_new < goal_g_) {
@@ -264,11 +286,53 @@ class MultiResolutionSearch {
         offer(spec, succ);
       }
     }
+    return true;
+  }
+
+  // MraVariant::kSharedActions: drops from OPEN_q's top every state whose actions for q have all
+  // been applied at its current g. Such a state is not closed for q: if its g improves, offer()
+  // puts it back. Returns how many were dropped.
+  uint64_t drop_applied_tops(const PlannerSpec& spec, uint32_t q) {
+    uint64_t dropped = 0;
+    IndexedHeap& open = open_[q];
+    while (!open.empty()) {
+      const uint32_t id = open.top();
+      if ((spec.queues[q].action_mask & space_[id] & ~applied_[id]) != 0) break;
+      open.pop();
+      ++dropped;
+    }
+    return dropped;
+  }
+
+  // A lower bound on the anchor-space optimum: OPEN_0.MinKey (infinite when the anchor is empty,
+  // as in Alg. 1), raised by MinKey / w of each queue in bound_queues_ (MraVariant::kWeightedBound).
+  double lower_bound(const PlannerSpec& spec) const {
+    double bound = open_[0].min_key();
+    if (open_[0].empty()) return bound;
+    for (uint32_t q = 1; q < spec.queues.size(); ++q)
+      if (((bound_queues_ >> q) & 1u) && !open_[q].empty())
+        bound = std::max(bound, open_[q].min_key() / spec.queues[q].weight);
+    return bound;
+  }
+
+  // The queues whose MinKey / weight bounds the anchor-space optimum from below: same space and
+  // actions as the anchor, heuristic 0. Only for MraVariant::kWeightedBound.
+  static uint32_t weighted_bound_queues(const PlannerSpec& spec) {
+    if (!spec.anchored || spec.variant != MraVariant::kWeightedBound) return 0;
+    uint32_t mask = 0;
+    const QueueSpec& anchor = spec.queues[0];
+    for (uint32_t q = 1; q < spec.queues.size(); ++q) {
+      const QueueSpec& queue = spec.queues[q];
+      if (queue.space_mask == anchor.space_mask && queue.action_mask == anchor.action_mask &&
+          queue.heuristic == 0)
+        mask |= 1u << q;
+    }
+    return mask;
   }
 
   void fill_stats(const PlannerSpec& spec, const std::vector<uint64_t>& expansions) {
-    const double anchor_bound =
-        open_[0].empty() ? std::numeric_limits<double>::infinity() : spec.w2 * open_[0].min_key();
+    const double anchor_bound = open_[0].empty() ? std::numeric_limits<double>::infinity()
+                                                 : spec.w2 * lower_bound(spec);
     for (uint32_t q = 1; q < spec.queues.size(); ++q) {
       mra_queue_stats& s = stats_[q - 1];
       const IndexedHeap& open = open_[q];
@@ -296,6 +360,7 @@ class MultiResolutionSearch {
                                   std::to_string(spec.heuristics_needed() - 1) +
                                   ", but the domain offers " + std::to_string(heuristics_));
     reset(spec);
+    bound_queues_ = weighted_bound_queues(spec);
     result.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible, mra_queue_stats{});
     if (inadmissible > 0) scheduler->reset(inadmissible);
@@ -332,6 +397,8 @@ class MultiResolutionSearch {
         result.status = SearchStatus::kExpansionLimit;
         return;
       }
+      if (spec.variant == MraVariant::kSharedActions)
+        for (uint32_t q = 0; q < queue_count; ++q) result.dropped += drop_applied_tops(spec, q);
       bool any_open = false;
       for (uint32_t q = 0; q < queue_count; ++q) any_open = any_open || !open_[q].empty();
       if (!any_open) {
@@ -345,6 +412,8 @@ class MultiResolutionSearch {
 
       uint32_t chosen = 0;        // 0: the anchor (or the single queue of a baseline)
       uint32_t picked = kNoPick;  // the scheduler's choice, whether or not it passed the w2 test
+      // Alg. 1's OPEN_0.MinKey, or a larger lower bound on the anchor-space optimum.
+      const double bound = bound_queues_ ? lower_bound(spec) : open_[0].min_key();
       if (inadmissible > 0) {
         bool any_inadmissible = false;
         for (uint32_t q = 1; q < queue_count; ++q)
@@ -357,7 +426,7 @@ class MultiResolutionSearch {
                                      ", which is out of range or empty");
           uint32_t i = pick + 1;
           picked = pick;
-          if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
+          if (open_[i].min_key() <= spec.w2 * bound) chosen = i;
         }
       }
       if (chosen != 0) {
@@ -365,10 +434,10 @@ class MultiResolutionSearch {
       } else {
         // Reached with a non-empty anchor: an empty anchor makes w2 * MinKey infinite, so any
         // non-empty inadmissible queue passes the test above.
-        if (goal_g_ <= spec.w2 * open_[0].min_key()) break;
+        if (goal_g_ <= spec.w2 * bound) break;
       }
       uint32_t id = open_[chosen].pop();
-      expand(spec, chosen, id);
+      if (!expand(spec, chosen, id)) ++result.repeat_expansions;
       ++result.expansions[chosen];
       ++result.total_expansions;
       // Feedback follows every choice, also when the anchor expanded in the chosen queue's place:
@@ -414,6 +483,11 @@ class MultiResolutionSearch {
   // back-pointer path; summing these edges gives the path's true cost.
   std::vector<double> parent_edge_cost_;
   std::vector<uint32_t> parent_, space_, closed_;
+  // Per state: the resolutions whose actions were applied to it at its current g (cleared when g
+  // improves).
+  std::vector<uint32_t> applied_;
+  bool skip_repeat_actions_ = true;
+  uint32_t bound_queues_ = 0;  // bit q: queue q's MinKey / w_q bounds C* (kWeightedBound)
   std::vector<IndexedHeap> open_;
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;
