@@ -60,6 +60,7 @@ struct PlannerConfig {
   std::vector<std::string> heuristics;
   std::vector<QueueConfig> queues;  // mra only: explicit (resolution, heuristic) queues
   PluginRef scheduler;              // mra only
+  std::string variant = "alg1";     // mra only: search::MraVariant by its YAML name
   uint64_t max_expansions = 0;      // 0: no limit
   // The numeric and boolean keys of other kinds (rrt_star's `range`, `refine` as 0 or 1), by key.
   std::map<std::string, double> options;

@@ -127,8 +127,10 @@ class MonolithicAStar {
     double seconds = 0;
   };
 
+  // Stops before expanding a state with f >= f_stop (then `solved` stays false).
   Result solve(const mra::grid2d::Grid2D& grid, const int32_t* start, const int32_t* goal,
-               uint64_t max_expansions) {
+               uint64_t max_expansions,
+               double f_stop = std::numeric_limits<double>::infinity()) {
     const auto t0 = std::chrono::steady_clock::now();
     const size_t width = size_t(grid.width()), cells = width * size_t(grid.height());
     // g = 0 in calloc'd memory means "never reached"; g is stored plus one so the start's 0 fits.
@@ -148,6 +150,7 @@ class MonolithicAStar {
     push(where, Node{Grid2D_h(grid, start), Grid2D_h(grid, start), uint32_t(start_cell)});
     while (!heap_.empty()) {
       const Node top = pop(where);
+      if (top.f >= f_stop) break;
       const uint32_t cell = top.cell;
       where[cell] = kClosed;
       if (cell == goal_cell) {
@@ -294,7 +297,7 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
   std::vector<std::string> labels = {
       "A*",           "A* hash", "monolithic A*", "MRA* (Alg. 1)", "MRA* (Alg. 1) hash",
-      "MRA* passing", "MRA* shared", "MRA* shared passing", "MRA* wbound", "MRA* wbound passing", "WA-High", "WA-High hash", "WA-Low", "WA-MR"};
+      "MRA* passing", "MRA* shared", "MRA* shared passing", "WA-High", "WA-High hash", "WA-Low", "WA-MR"};
   if (!only.empty()) labels = only;
   if (!o.planners.empty()) {
     std::vector<std::string> kept;
@@ -310,9 +313,6 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       {"MRA* shared", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
       {"MRA* shared passing",
        PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
-      {"MRA* wbound", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kWeightedBound)},
-      {"MRA* wbound passing",
-       PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kWeightedBound)},
       {"WA-High", PlannerSpec::weighted_a(0, 3.0)},
       {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
       {"WA-MR", PlannerSpec::weighted_a_mr({0, 1, 2}, 3.0)}};
@@ -352,10 +352,9 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       const std::string planner = hash ? label.substr(0, label.size() - 5) : label;
       std::unique_ptr<AbiScheduler> sched;
       if (planner == "MRA* (Alg. 1)") sched = scheduler(p.rr, i);
-      if (planner == "MRA* passing" || planner == "MRA* shared passing" ||
-          planner == "MRA* wbound passing")
+      if (planner == "MRA* passing" || planner == "MRA* shared passing")
         sched = scheduler(p.passing, i);
-      if (planner == "MRA* shared" || planner == "MRA* wbound") sched = scheduler(p.rr, i);
+      if (planner == "MRA* shared") sched = scheduler(p.rr, i);
       SearchLimits trial_limits = limits;
       if (planner == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
       cpu0 = thread_cpu_seconds();  // the scheduler's creation is not the search's
@@ -394,6 +393,46 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   std::printf("process peak resident so far: %.0f MiB\n", double(usage.ru_maxrss) / 1024.0);
+}
+
+// How many anchor expansions any w2-bounded search that certifies with OPEN_0.MinKey needs: its
+// anchor is an A* and may stop only once g(goal) <= w2 * OPEN_0.MinKey, so it expands at least
+// every state with f < g(goal) / w2 (the count of a plain A* stopped there, up to ties).
+void section_floor(const Options& o, const Plugins& p, const std::string& name) {
+  const auto config = tree_of(domain_yaml(o, name, o.size));
+  AbiDomain domain(p.grid, *config, host_services());
+  mra::grid2d::Grid2D native{mra::sdk::Config(config->view())};
+  const auto problem_config = tree_of(problems_yaml(o.paper_problems, "coarsest", 0.0));
+  const uint32_t count = domain.load_problems(*problem_config);
+  auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
+  MultiResolutionSearch<AbiDomain> engine(domain);
+  MonolithicAStar mono;
+  std::printf("%-8s %9s %9s %7s %12s %12s %12s %12s\n", "problem", "h(start)", "MRA* cost",
+              "ratio", "MRA* anchor", "floor", "MRA* total", "WA-High");
+  double sum_floor = 0, sum_high = 0, sum_mra = 0;
+  for (uint32_t i = 0; i < count; ++i) {
+    const auto problem = domain.problem(i);
+    domain.set_problem(i);
+    native.set_problem(native_problems[i]);
+    auto rr = scheduler(p.rr, i);
+    SearchResult mra = engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), problem.start.data(),
+                                    rr.get());
+    SearchResult high =
+        engine.solve(PlannerSpec::weighted_a(0, 3.0), problem.start.data(), nullptr);
+    if (mra.status != SearchStatus::kSolved || high.status != SearchStatus::kSolved) continue;
+    const auto floor = mono.solve(native, native_problems[i].start.data(),
+                                  native_problems[i].goal.data(), ~0ull, mra.goal_g / 3.0);
+    const double h0 = native.heuristic(native_problems[i].start[0], native_problems[i].start[1]);
+    std::printf("%-8u %9.1f %9.1f %7.2f %12llu %12llu %12llu %12llu\n", i, h0, mra.cost,
+                mra.cost / h0, (unsigned long long)mra.expansions[0],
+                (unsigned long long)floor.expansions, (unsigned long long)mra.total_expansions,
+                (unsigned long long)high.total_expansions);
+    sum_floor += double(floor.expansions);
+    sum_high += double(high.total_expansions);
+    sum_mra += double(mra.total_expansions);
+  }
+  std::printf("sum: floor %.0f, MRA* %.0f, WA-High %.0f expansions; WA-High / floor %.2fx\n",
+              sum_floor, sum_mra, sum_high, sum_floor > 0 ? sum_high / sum_floor : 0.0);
 }
 
 void section_independence(const Options& o, const Plugins& p, const std::string& name) {
@@ -486,6 +525,13 @@ int main(int argc, char** argv) {
       section_independence(o, p, o.maps.back());
     }
     for (const std::string& name : o.maps) {
+      if (!o.runs("floor")) break;
+      std::printf("\n== floor: %s %sx%s, %d paper problems: anchor expansions a w2 = 3 certificate "
+                  "needs ==\n",
+                  name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
+      section_floor(o, p, name);
+    }
+    for (const std::string& name : o.maps) {
       if (!o.runs("2a")) break;
       std::printf(
           "\n== 2a. Long problems: %s %sx%s, %d problems >= %.0f cells apart, resolutions "
@@ -501,7 +547,7 @@ int main(int argc, char** argv) {
           name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
       section_problems(o, p, name, o.size, "coarsest", 0.0, o.paper_problems,
                        {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "MRA* shared",
-                        "MRA* shared passing", "MRA* wbound", "MRA* wbound passing", "WA-High", "WA-High hash", "WA-Low", "WA-MR"},
+                        "MRA* shared passing", "WA-High", "WA-High hash", "WA-Low", "WA-MR"},
                        false);
     }
     if (o.runs("3"))

@@ -68,7 +68,9 @@ search::PlannerSpec planner_spec(const PlannerConfig& p,
       if (p.queues.empty())
         for (uint32_t r : resolution_indices(p, resolutions))
           for (uint32_t h : hs) queues.push_back({r, h});
-      return search::PlannerSpec::mra_queues(queues, p.w1, p.w2);
+      search::PlannerSpec spec = search::PlannerSpec::mra_queues(queues, p.w1, p.w2);
+      search::mra_variant_of(p.variant, spec.variant);  // checked when parsed
+      return spec;
     }
     std::vector<uint32_t> rs = resolution_indices(p, resolutions);
     if (p.algorithm == "wa_mr") return search::PlannerSpec::weighted_a_mr(rs, p.weight, hs[0]);
@@ -199,6 +201,12 @@ void parse_engine_planner(const Reader& r, PlannerConfig& p, const std::string& 
           QueueConfig{q.string("resolution", "", true), q.string("heuristic", ""), q.location()});
     }
   }
+  p.variant = r.string("variant", "alg1");
+  search::MraVariant variant;
+  if (!search::mra_variant_of(p.variant, variant))
+    r.fail(r.get("variant"), r.key_path("variant") +
+                                 ": must be alg1 or shared_actions, got '" +
+                                 p.variant + "'");
   p.scheduler.plugin = r.string("scheduler", "round_robin");
   p.scheduler.location = r.has("scheduler") ? r.location(r.get("scheduler")) : r.location();
   p.scheduler.config = config_of(r, r.get("scheduler_config"), r.key_path("scheduler_config"),
@@ -225,7 +233,7 @@ std::vector<PlannerKind> engine_planner_kinds() {
   return {
       engine_kind("mra", "MRA*",
                   {"w1", "w2", "resolutions", "heuristic", "heuristics", "queues", "scheduler",
-                   "scheduler_config"},
+                   "scheduler_config", "variant"},
                   {"w1", "w2"}),
       engine_kind("wa", "WA*", {"weight", "resolutions", "heuristic", "heuristics"}, {"weight"}),
       engine_kind("wa_mr", "WA-MR", {"weight", "resolutions", "heuristic", "heuristics"},

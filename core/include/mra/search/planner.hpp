@@ -41,25 +41,14 @@ enum class MraVariant {
   // sets; the state re-enters when its g improves). The anchor's MinKey then no longer waits on
   // states a same-resolution inadmissible queue already settled.
   kSharedActions,
-  // Alg. 1 with a second lower bound on the anchor-space optimum C*: OPEN_q.MinKey / w_q of every
-  // inadmissible queue q that searches the anchor's space with the anchor's actions and its
-  // admissible, consistent heuristic 0 (a WA* over the anchor space keeps MinKey <= w * C*).
-  // The w2 test and the anchor's termination test use max(OPEN_0.MinKey, that) in place of
-  // OPEN_0.MinKey.
-  kWeightedBound,
 };
 
 inline const char* to_string(MraVariant v) {
-  switch (v) {
-    case MraVariant::kSharedActions: return "shared_actions";
-    case MraVariant::kWeightedBound: return "weighted_bound";
-    case MraVariant::kAlg1: break;
-  }
-  return "alg1";
+  return v == MraVariant::kSharedActions ? "shared_actions" : "alg1";
 }
 // The variant named `name` in YAML; false for an unknown name.
 inline bool mra_variant_of(const std::string& name, MraVariant& out) {
-  for (MraVariant v : {MraVariant::kAlg1, MraVariant::kSharedActions, MraVariant::kWeightedBound})
+  for (MraVariant v : {MraVariant::kAlg1, MraVariant::kSharedActions})
     if (name == to_string(v)) {
       out = v;
       return true;

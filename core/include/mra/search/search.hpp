@@ -27,7 +27,6 @@
 #include <mra/search/planner.hpp>
 #include <mra/search/state_table.hpp>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -304,35 +303,9 @@ class MultiResolutionSearch {
     return dropped;
   }
 
-  // A lower bound on the anchor-space optimum: OPEN_0.MinKey (infinite when the anchor is empty,
-  // as in Alg. 1), raised by MinKey / w of each queue in bound_queues_ (MraVariant::kWeightedBound).
-  double lower_bound(const PlannerSpec& spec) const {
-    double bound = open_[0].min_key();
-    if (open_[0].empty()) return bound;
-    for (uint32_t q = 1; q < spec.queues.size(); ++q)
-      if (((bound_queues_ >> q) & 1u) && !open_[q].empty())
-        bound = std::max(bound, open_[q].min_key() / spec.queues[q].weight);
-    return bound;
-  }
-
-  // The queues whose MinKey / weight bounds the anchor-space optimum from below: same space and
-  // actions as the anchor, heuristic 0. Only for MraVariant::kWeightedBound.
-  static uint32_t weighted_bound_queues(const PlannerSpec& spec) {
-    if (!spec.anchored || spec.variant != MraVariant::kWeightedBound) return 0;
-    uint32_t mask = 0;
-    const QueueSpec& anchor = spec.queues[0];
-    for (uint32_t q = 1; q < spec.queues.size(); ++q) {
-      const QueueSpec& queue = spec.queues[q];
-      if (queue.space_mask == anchor.space_mask && queue.action_mask == anchor.action_mask &&
-          queue.heuristic == 0)
-        mask |= 1u << q;
-    }
-    return mask;
-  }
-
   void fill_stats(const PlannerSpec& spec, const std::vector<uint64_t>& expansions) {
-    const double anchor_bound = open_[0].empty() ? std::numeric_limits<double>::infinity()
-                                                 : spec.w2 * lower_bound(spec);
+    const double anchor_bound =
+        open_[0].empty() ? std::numeric_limits<double>::infinity() : spec.w2 * open_[0].min_key();
     for (uint32_t q = 1; q < spec.queues.size(); ++q) {
       mra_queue_stats& s = stats_[q - 1];
       const IndexedHeap& open = open_[q];
@@ -360,7 +333,6 @@ class MultiResolutionSearch {
                                   std::to_string(spec.heuristics_needed() - 1) +
                                   ", but the domain offers " + std::to_string(heuristics_));
     reset(spec);
-    bound_queues_ = weighted_bound_queues(spec);
     result.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible, mra_queue_stats{});
     if (inadmissible > 0) scheduler->reset(inadmissible);
@@ -412,8 +384,6 @@ class MultiResolutionSearch {
 
       uint32_t chosen = 0;        // 0: the anchor (or the single queue of a baseline)
       uint32_t picked = kNoPick;  // the scheduler's choice, whether or not it passed the w2 test
-      // Alg. 1's OPEN_0.MinKey, or a larger lower bound on the anchor-space optimum.
-      const double bound = bound_queues_ ? lower_bound(spec) : open_[0].min_key();
       if (inadmissible > 0) {
         bool any_inadmissible = false;
         for (uint32_t q = 1; q < queue_count; ++q)
@@ -426,7 +396,7 @@ class MultiResolutionSearch {
                                      ", which is out of range or empty");
           uint32_t i = pick + 1;
           picked = pick;
-          if (open_[i].min_key() <= spec.w2 * bound) chosen = i;
+          if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
         }
       }
       if (chosen != 0) {
@@ -434,7 +404,7 @@ class MultiResolutionSearch {
       } else {
         // Reached with a non-empty anchor: an empty anchor makes w2 * MinKey infinite, so any
         // non-empty inadmissible queue passes the test above.
-        if (goal_g_ <= spec.w2 * bound) break;
+        if (goal_g_ <= spec.w2 * open_[0].min_key()) break;
       }
       uint32_t id = open_[chosen].pop();
       if (!expand(spec, chosen, id)) ++result.repeat_expansions;
@@ -487,7 +457,6 @@ class MultiResolutionSearch {
   // improves).
   std::vector<uint32_t> applied_;
   bool skip_repeat_actions_ = true;
-  uint32_t bound_queues_ = 0;  // bit q: queue q's MinKey / w_q bounds C* (kWeightedBound)
   std::vector<IndexedHeap> open_;
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;

@@ -1,0 +1,129 @@
+// MRA*'s variants (PlannerSpec::variant) and the engine's skipping of repeated actions, on real
+// searches: grid2d compiled in, the round-robin plugin loaded for real.
+#include <grid2d.hpp>
+#include <support/domain_config.hpp>
+#include <support/search.hpp>
+#include <support/shared_data.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using mra::grid2d::Grid2D;
+using mra::search::MraVariant;
+using mra::search::MultiResolutionSearch;
+using mra::search::PlannerSpec;
+using mra::search::SearchResult;
+using mra::search::SearchStatus;
+using mra::test::random_problems;
+using mra::test::RandomScheduler;
+using mra::test::round_robin;
+using mra::test::solve_checked;
+using mra::test::Weights;
+
+namespace {
+
+std::vector<std::string> test_maps() {
+  std::vector<std::string> maps = {std::string(MRA_CONFIGS_DIR) + "/maps/quickstart.map",
+                                   std::string(MRA_CONFIGS_DIR) + "/maps/narrow_passage.map"};
+  const std::string aftershock = mra::test::shared_data_file("movingai/sc1", "Aftershock.map");
+  if (fs::exists(aftershock)) maps.push_back(aftershock);
+  return maps;
+}
+
+Grid2D make_grid(const std::string& map) {
+  return mra::test::make_domain<Grid2D>(map, "resolutions: [1, 7, 21]");
+}
+
+SearchResult solve_on(Grid2D& grid, const mra::sdk::Problem& problem, const PlannerSpec& spec,
+                      bool skip_repeats) {
+  grid.set_problem(problem);
+  MultiResolutionSearch<Grid2D> engine(grid);
+  engine.set_skip_repeat_actions(skip_repeats);
+  auto rr = round_robin();
+  return engine.solve(spec, problem.start.data(), rr.get());
+}
+
+}  // namespace
+
+TEST_CASE("every MRA* variant keeps cost <= w2 x the A* optimum, round-robin and adversarial") {
+  const std::vector<Weights> weights = {{3, 3}, {10, 2}, {1.5, 3}};
+  int compared = 0;
+  for (const std::string& map : test_maps()) {
+    Grid2D grid = make_grid(map);
+    auto problems = random_problems(grid, 8, 23, "coarsest");
+    for (size_t i = 0; i < problems.size(); ++i) {
+      SearchResult optimal = solve_checked(grid, problems[i], PlannerSpec::weighted_a(0, 1.0));
+      REQUIRE(optimal.status == SearchStatus::kSolved);
+      for (MraVariant variant : {MraVariant::kSharedActions})
+        for (const Weights& w : weights) {
+          INFO(map << " problem " << i << " " << to_string(variant) << " w1=" << w.w1
+                   << " w2=" << w.w2);
+          const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, w.w1, w.w2, 0, variant);
+          auto rr = round_robin();
+          SearchResult r = solve_checked(grid, problems[i], spec, rr.get());
+          REQUIRE(r.status == SearchStatus::kSolved);
+          REQUIRE(r.cost <= w.w2 * optimal.cost * (1 + 1e-12));
+          REQUIRE(r.cost >= optimal.cost * (1 - 1e-12));
+          RandomScheduler random(i * 13 + 5);
+          SearchResult adversarial = solve_checked(grid, problems[i], spec, &random);
+          REQUIRE(adversarial.status == SearchStatus::kSolved);
+          REQUIRE(adversarial.cost <= w.w2 * optimal.cost * (1 + 1e-12));
+          ++compared;
+        }
+    }
+  }
+  REQUIRE(compared >= 3 * 16);
+}
+
+TEST_CASE("skipping actions applied at the same g leaves Alg. 1's search unchanged") {
+  uint64_t repeats = 0;
+  for (const std::string& map : test_maps()) {
+    Grid2D grid = make_grid(map);
+    auto problems = random_problems(grid, 6, 29, "coarsest");
+    for (size_t i = 0; i < problems.size(); ++i) {
+      INFO(map << " problem " << i);
+      const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, 3.0, 3.0);
+      SearchResult skipping = solve_on(grid, problems[i], spec, true);
+      SearchResult full = solve_on(grid, problems[i], spec, false);
+      REQUIRE(skipping.status == SearchStatus::kSolved);
+      REQUIRE(skipping.expansions == full.expansions);
+      REQUIRE(skipping.path == full.path);
+      REQUIRE(skipping.cost == full.cost);
+      REQUIRE(skipping.goal_g == full.goal_g);
+      REQUIRE(skipping.generated == full.generated);
+      REQUIRE(full.repeat_expansions == 0);
+      repeats += skipping.repeat_expansions;
+    }
+  }
+  // The anchor and the finest inadmissible queue apply the same actions: some states are popped
+  // by both at one g, and the second pop calls no domain code.
+  REQUIRE(repeats > 0);
+}
+
+TEST_CASE("shared_actions drops settled states instead of re-expanding them") {
+  uint64_t dropped = 0, alg1_repeats = 0;
+  for (const std::string& map : test_maps()) {
+    Grid2D grid = make_grid(map);
+    auto problems = random_problems(grid, 6, 31, "coarsest");
+    for (size_t i = 0; i < problems.size(); ++i) {
+      INFO(map << " problem " << i);
+      SearchResult shared = solve_on(
+          grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions),
+          true);
+      SearchResult alg1 = solve_on(grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), true);
+      REQUIRE(shared.status == SearchStatus::kSolved);
+      // No queue ever pops a state whose actions for it were applied at its current g.
+      REQUIRE(shared.repeat_expansions == 0);
+      REQUIRE(alg1.dropped == 0);
+      dropped += shared.dropped;
+      alg1_repeats += alg1.repeat_expansions;
+    }
+  }
+  REQUIRE(alg1_repeats > 0);
+  REQUIRE(dropped > 0);
+}
+
