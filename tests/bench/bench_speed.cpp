@@ -297,7 +297,7 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
   std::vector<std::string> labels = {
       "A*",           "A* hash", "monolithic A*", "MRA* (Alg. 1)", "MRA* (Alg. 1) hash",
-      "MRA* passing", "MRA* shared", "MRA* shared passing", "WA-High", "WA-High hash", "WA-Low", "WA-MR"};
+      "MRA* passing", "MRA* shared", "MRA* shared passing", "MRA* optimistic", "WA-High", "WA-High hash", "WA-Low", "WA-MR"};
   if (!only.empty()) labels = only;
   if (!o.planners.empty()) {
     std::vector<std::string> kept;
@@ -313,6 +313,7 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       {"MRA* shared", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
       {"MRA* shared passing",
        PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
+      {"MRA* optimistic", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic)},
       {"WA-High", PlannerSpec::weighted_a(0, 3.0)},
       {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
       {"WA-MR", PlannerSpec::weighted_a_mr({0, 1, 2}, 3.0)}};
@@ -354,7 +355,7 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       if (planner == "MRA* (Alg. 1)") sched = scheduler(p.rr, i);
       if (planner == "MRA* passing" || planner == "MRA* shared passing")
         sched = scheduler(p.passing, i);
-      if (planner == "MRA* shared") sched = scheduler(p.rr, i);
+      if (planner == "MRA* shared" || planner == "MRA* optimistic") sched = scheduler(p.rr, i);
       SearchLimits trial_limits = limits;
       if (planner == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
       cpu0 = thread_cpu_seconds();  // the scheduler's creation is not the search's
@@ -547,7 +548,7 @@ int main(int argc, char** argv) {
           name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
       section_problems(o, p, name, o.size, "coarsest", 0.0, o.paper_problems,
                        {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "MRA* shared",
-                        "MRA* shared passing", "WA-High", "WA-High hash", "WA-Low", "WA-MR"},
+                        "MRA* shared passing", "MRA* optimistic", "WA-High", "WA-High hash", "WA-Low", "WA-MR"},
                        false);
     }
     if (o.runs("3"))

@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -50,7 +51,7 @@ SearchResult solve_on(Grid2D& grid, const mra::sdk::Problem& problem, const Plan
 }  // namespace
 
 TEST_CASE("every MRA* variant keeps cost <= w2 x the A* optimum, round-robin and adversarial") {
-  const std::vector<Weights> weights = {{3, 3}, {10, 2}, {1.5, 3}};
+  const std::vector<Weights> weights = {{3, 3}, {10, 2}, {1.5, 3}, {3, 1.2}};
   int compared = 0;
   for (const std::string& map : test_maps()) {
     Grid2D grid = make_grid(map);
@@ -58,7 +59,7 @@ TEST_CASE("every MRA* variant keeps cost <= w2 x the A* optimum, round-robin and
     for (size_t i = 0; i < problems.size(); ++i) {
       SearchResult optimal = solve_checked(grid, problems[i], PlannerSpec::weighted_a(0, 1.0));
       REQUIRE(optimal.status == SearchStatus::kSolved);
-      for (MraVariant variant : {MraVariant::kSharedActions})
+      for (MraVariant variant : {MraVariant::kSharedActions, MraVariant::kOptimistic})
         for (const Weights& w : weights) {
           INFO(map << " problem " << i << " " << to_string(variant) << " w1=" << w.w1
                    << " w2=" << w.w2);
@@ -76,7 +77,7 @@ TEST_CASE("every MRA* variant keeps cost <= w2 x the A* optimum, round-robin and
         }
     }
   }
-  REQUIRE(compared >= 3 * 16);
+  REQUIRE(compared >= 2 * 4 * 16);
 }
 
 TEST_CASE("skipping actions applied at the same g leaves Alg. 1's search unchanged") {
@@ -127,3 +128,62 @@ TEST_CASE("shared_actions drops settled states instead of re-expanding them") {
   REQUIRE(dropped > 0);
 }
 
+
+TEST_CASE("optimistic with w2 = 1 returns the optimum; the anchor certifies the goal") {
+  int compared = 0, anchored = 0;
+  for (const std::string& map : test_maps()) {
+    Grid2D grid = make_grid(map);
+    auto problems = random_problems(grid, 6, 43, "coarsest");
+    for (size_t i = 0; i < problems.size(); ++i) {
+      INFO(map << " problem " << i);
+      SearchResult optimal = solve_checked(grid, problems[i], PlannerSpec::weighted_a(0, 1.0));
+      auto rr = round_robin();
+      SearchResult r = solve_checked(
+          grid, problems[i], PlannerSpec::mra({0, 1, 2}, 5.0, 1.0, 0, MraVariant::kOptimistic),
+          rr.get());
+      REQUIRE(r.status == SearchStatus::kSolved);
+      REQUIRE(std::abs(r.cost - optimal.cost) <= 1e-9 * optimal.cost);
+      // Only the anchor's f reaching g(goal) ends it: unless h(start) is already the optimum
+      // (a straight line), the anchor must have worked.
+      grid.set_problem(problems[i]);
+      const double h_start = grid.heuristic(problems[i].start[0], problems[i].start[1]);
+      if (optimal.cost > h_start * (1 + 1e-9)) {
+        REQUIRE(r.expansions[0] > 0);
+        ++anchored;
+      }
+      ++compared;
+    }
+  }
+  REQUIRE(compared >= 12);
+  REQUIRE(anchored >= 6);
+}
+
+TEST_CASE("optimistic expands the anchor only once a goal is reached") {
+  // Alg. 1 spends anchor expansions whenever a chosen queue fails the w2 test; the optimistic
+  // variant spends none while the inadmissible queues search, so with a loose bound (w2 = 3,
+  // the paper's) the anchor often does nothing at all, and with a tight one it works after the
+  // first solution.
+  uint64_t anchor_loose = 0, anchor_alg1 = 0, anchor_tight = 0;
+  for (const std::string& map : test_maps()) {
+    Grid2D grid = make_grid(map);
+    auto problems = random_problems(grid, 6, 47, "coarsest");
+    for (size_t i = 0; i < problems.size(); ++i) {
+      INFO(map << " problem " << i);
+      SearchResult loose = solve_on(
+          grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic),
+          true);
+      SearchResult alg1 = solve_on(grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), true);
+      SearchResult tight = solve_on(
+          grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 1.05, 0, MraVariant::kOptimistic),
+          true);
+      REQUIRE(loose.status == SearchStatus::kSolved);
+      REQUIRE(tight.status == SearchStatus::kSolved);
+      REQUIRE(tight.cost <= loose.goal_g * (1 + 1e-12) + 1e-9);
+      anchor_loose += loose.expansions[0];
+      anchor_alg1 += alg1.expansions[0];
+      anchor_tight += tight.expansions[0];
+    }
+  }
+  REQUIRE(anchor_loose < anchor_alg1);
+  REQUIRE(anchor_tight > anchor_loose);
+}

@@ -41,14 +41,24 @@ enum class MraVariant {
   // sets; the state re-enters when its g improves). The anchor's MinKey then no longer waits on
   // states a same-resolution inadmissible queue already settled.
   kSharedActions,
+  // Optimistic search (Thayer & Ruml, ICAPS 2008) over MRA*'s queues: the inadmissible queues
+  // expand without the w2 test; once a goal is reached the anchor takes every other turn; the
+  // search stops when g(goal) <= w2 * OPEN_0.MinKey. The w2 test of Alg. 1 is what makes its
+  // other stop (g(goal) <= OPEN_i.MinKey) safe; with only the anchor's stop it is not needed.
+  kOptimistic,
 };
 
 inline const char* to_string(MraVariant v) {
-  return v == MraVariant::kSharedActions ? "shared_actions" : "alg1";
+  switch (v) {
+    case MraVariant::kSharedActions: return "shared_actions";
+    case MraVariant::kOptimistic: return "optimistic";
+    case MraVariant::kAlg1: break;
+  }
+  return "alg1";
 }
 // The variant named `name` in YAML; false for an unknown name.
 inline bool mra_variant_of(const std::string& name, MraVariant& out) {
-  for (MraVariant v : {MraVariant::kAlg1, MraVariant::kSharedActions})
+  for (MraVariant v : {MraVariant::kAlg1, MraVariant::kSharedActions, MraVariant::kOptimistic})
     if (name == to_string(v)) {
       out = v;
       return true;

@@ -333,6 +333,8 @@ class MultiResolutionSearch {
                                   std::to_string(spec.heuristics_needed() - 1) +
                                   ", but the domain offers " + std::to_string(heuristics_));
     reset(spec);
+    const bool optimistic = spec.variant == MraVariant::kOptimistic && inadmissible > 0;
+    bool anchor_turn = false;  // kOptimistic: alternates once a goal is reached
     result.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible, mra_queue_stats{});
     if (inadmissible > 0) scheduler->reset(inadmissible);
@@ -384,7 +386,26 @@ class MultiResolutionSearch {
 
       uint32_t chosen = 0;        // 0: the anchor (or the single queue of a baseline)
       uint32_t picked = kNoPick;  // the scheduler's choice, whether or not it passed the w2 test
-      if (inadmissible > 0) {
+      if (optimistic) {
+        // The only stop: an anchor-certified goal (an empty anchor with a goal: every anchor
+        // state was expanded, so g(goal) is within the anchor-space optimum).
+        if (goal_ != StateTable::kNone && goal_g_ <= spec.w2 * open_[0].min_key()) break;
+        bool any_inadmissible = false;
+        for (uint32_t q = 1; q < queue_count; ++q)
+          any_inadmissible = any_inadmissible || !open_[q].empty();
+        // Before a goal is reached the anchor expands only when every other queue is empty.
+        if (goal_ != StateTable::kNone) anchor_turn = !anchor_turn;
+        const bool anchor_expands =
+            !open_[0].empty() && (!any_inadmissible || (goal_ != StateTable::kNone && anchor_turn));
+        if (!anchor_expands) {
+          fill_stats(spec, result.expansions);
+          picked = scheduler->choose(stats_.data(), inadmissible);
+          if (picked >= inadmissible || open_[picked + 1].empty())
+            throw std::runtime_error("scheduler chose queue " + std::to_string(picked) +
+                                     ", which is out of range or empty");
+          chosen = picked + 1;
+        }
+      } else if (inadmissible > 0) {
         bool any_inadmissible = false;
         for (uint32_t q = 1; q < queue_count; ++q)
           any_inadmissible = any_inadmissible || !open_[q].empty();
@@ -399,7 +420,9 @@ class MultiResolutionSearch {
           if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
         }
       }
-      if (chosen != 0) {
+      if (optimistic) {
+        // Stopped above or not at all.
+      } else if (chosen != 0) {
         if (goal_g_ <= open_[chosen].min_key()) break;
       } else {
         // Reached with a non-empty anchor: an empty anchor makes w2 * MinKey infinite, so any
