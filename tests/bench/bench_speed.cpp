@@ -60,8 +60,8 @@ struct Options {
   std::string data = MRA_SHARED_DATA_DIR;
   std::vector<std::string> sections = {"1", "2a", "2b", "3"};
   std::vector<std::string> planners;  // empty: every planner of each section
-  std::vector<int> only_problems;      // empty: every problem drawn; else these indices
-  bool per_problem = false;            // a line per trial: time, expansions per queue
+  std::vector<int> only_problems;     // empty: every problem drawn; else these indices
+  bool per_problem = false;           // a line per trial: time, expansions per queue
   bool runs(const std::string& section) const {
     return std::find(sections.begin(), sections.end(), section) != sections.end();
   }
@@ -129,8 +129,7 @@ class MonolithicAStar {
 
   // Stops before expanding a state with f >= f_stop (then `solved` stays false).
   Result solve(const mra::grid2d::Grid2D& grid, const int32_t* start, const int32_t* goal,
-               uint64_t max_expansions,
-               double f_stop = std::numeric_limits<double>::infinity()) {
+               uint64_t max_expansions, double f_stop = std::numeric_limits<double>::infinity()) {
     const auto t0 = std::chrono::steady_clock::now();
     const size_t width = size_t(grid.width()), cells = width * size_t(grid.height());
     // g = 0 in calloc'd memory means "never reached"; g is stored plus one so the start's 0 fits.
@@ -295,9 +294,19 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   const auto problem_config = tree_of(problems_yaml(count_wanted, lattice, min_distance));
   const uint32_t count = domain.load_problems(*problem_config);
   auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
-  std::vector<std::string> labels = {
-      "A*",           "A* hash", "monolithic A*", "MRA* (Alg. 1)", "MRA* (Alg. 1) hash",
-      "MRA* passing", "MRA* shared", "MRA* shared passing", "MRA* optimistic", "WA-High", "WA-High hash", "WA-Low", "WA-MR"};
+  std::vector<std::string> labels = {"A*",
+                                     "A* hash",
+                                     "monolithic A*",
+                                     "MRA* (Alg. 1)",
+                                     "MRA* (Alg. 1) hash",
+                                     "MRA* passing",
+                                     "MRA* shared",
+                                     "MRA* shared passing",
+                                     "MRA* optimistic",
+                                     "WA-High",
+                                     "WA-High hash",
+                                     "WA-Low",
+                                     "WA-MR"};
   if (!only.empty()) labels = only;
   if (!o.planners.empty()) {
     std::vector<std::string> kept;
@@ -311,8 +320,7 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       {"MRA* (Alg. 1)", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
       {"MRA* passing", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
       {"MRA* shared", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
-      {"MRA* shared passing",
-       PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
+      {"MRA* shared passing", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
       {"MRA* optimistic", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic)},
       {"WA-High", PlannerSpec::weighted_a(0, 3.0)},
       {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
@@ -408,16 +416,16 @@ void section_floor(const Options& o, const Plugins& p, const std::string& name) 
   auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
   MultiResolutionSearch<AbiDomain> engine(domain);
   MonolithicAStar mono;
-  std::printf("%-8s %9s %9s %7s %12s %12s %12s %12s\n", "problem", "h(start)", "MRA* cost",
-              "ratio", "MRA* anchor", "floor", "MRA* total", "WA-High");
+  std::printf("%-8s %9s %9s %7s %12s %12s %12s %12s\n", "problem", "h(start)", "MRA* cost", "ratio",
+              "MRA* anchor", "floor", "MRA* total", "WA-High");
   double sum_floor = 0, sum_high = 0, sum_mra = 0;
   for (uint32_t i = 0; i < count; ++i) {
     const auto problem = domain.problem(i);
     domain.set_problem(i);
     native.set_problem(native_problems[i]);
     auto rr = scheduler(p.rr, i);
-    SearchResult mra = engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), problem.start.data(),
-                                    rr.get());
+    SearchResult mra =
+        engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), problem.start.data(), rr.get());
     SearchResult high =
         engine.solve(PlannerSpec::weighted_a(0, 3.0), problem.start.data(), nullptr);
     if (mra.status != SearchStatus::kSolved || high.status != SearchStatus::kSolved) continue;
@@ -527,9 +535,10 @@ int main(int argc, char** argv) {
     }
     for (const std::string& name : o.maps) {
       if (!o.runs("floor")) break;
-      std::printf("\n== floor: %s %sx%s, %d paper problems: anchor expansions a w2 = 3 certificate "
-                  "needs ==\n",
-                  name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
+      std::printf(
+          "\n== floor: %s %sx%s, %d paper problems: anchor expansions a w2 = 3 certificate "
+          "needs ==\n",
+          name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
       section_floor(o, p, name);
     }
     for (const std::string& name : o.maps) {
@@ -546,10 +555,11 @@ int main(int argc, char** argv) {
           "\n== 2b. The paper's configuration: %s %sx%s, %d random problems on the coarsest "
           "lattice ==\n",
           name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
-      section_problems(o, p, name, o.size, "coarsest", 0.0, o.paper_problems,
-                       {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "MRA* shared",
-                        "MRA* shared passing", "MRA* optimistic", "WA-High", "WA-High hash", "WA-Low", "WA-MR"},
-                       false);
+      section_problems(
+          o, p, name, o.size, "coarsest", 0.0, o.paper_problems,
+          {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "MRA* shared",
+           "MRA* shared passing", "MRA* optimistic", "WA-High", "WA-High hash", "WA-Low", "WA-MR"},
+          false);
     }
     if (o.runs("3"))
       std::printf("\n== 3. Growth: %s, %d problems >= a fifth of the side apart ==\n",

@@ -1175,6 +1175,35 @@ TEST_CASE("run: explicit MRA* queues by resolution and heuristic", "[host][heuri
   require_experiment_error(bad, r, {at_line(bad.exp, bad.line("resolution: 5")), "resolution '5'"});
 }
 
+TEST_CASE("run: MRA* variants from YAML keep the w2 bound and change the search", "[host][run]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: Alg1, algorithm: mra, w1: 3, w2: 2}\n"
+      "  - {label: Shared, algorithm: mra, w1: 3, w2: 2, variant: shared_actions}\n"
+      "  - {label: Optimistic, algorithm: mra, w1: 3, w2: 2, variant: optimistic}\n"
+      "  - {label: AStar, algorithm: astar}\n";
+  w.write();
+  RunResult r = w.run();
+  require_good_run(r);
+  const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
+  int differing = 0;
+  for (size_t p = 0; p < kProblems; ++p) {
+    const std::string n = "#" + std::to_string(p);
+    const double optimum = trials.at("AStar" + n).node["cost"].as<double>();
+    const YAML::Node& alg1 = trials.at("Alg1" + n).node;
+    for (const char* label : {"Alg1", "Shared", "Optimistic"}) {
+      const YAML::Node& t = trials.at(label + n).node;
+      INFO(label << n);
+      CHECK(t["status"].as<std::string>() == "solved");
+      CHECK(t["cost"].as<double>() <= 2 * optimum + 1e-9);
+    }
+    differing += trials.at("Optimistic" + n).node["expansions"].as<std::vector<uint64_t>>() !=
+                 alg1["expansions"].as<std::vector<uint64_t>>();
+  }
+  CHECK(differing > 0);
+}
+
 TEST_CASE("run: max_expansions ends a trial as expansion_limit", "[host][run]") {
   World w;
   w.yaml.planners = "planners:\n  - {label: AStar, algorithm: astar, max_expansions: 3}\n";

@@ -112,9 +112,9 @@ TEST_CASE("shared_actions drops settled states instead of re-expanding them") {
     auto problems = random_problems(grid, 6, 31, "coarsest");
     for (size_t i = 0; i < problems.size(); ++i) {
       INFO(map << " problem " << i);
-      SearchResult shared = solve_on(
-          grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions),
-          true);
+      SearchResult shared =
+          solve_on(grid, problems[i],
+                   PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions), true);
       SearchResult alg1 = solve_on(grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), true);
       REQUIRE(shared.status == SearchStatus::kSolved);
       // No queue ever pops a state whose actions for it were applied at its current g.
@@ -127,7 +127,6 @@ TEST_CASE("shared_actions drops settled states instead of re-expanding them") {
   REQUIRE(alg1_repeats > 0);
   REQUIRE(dropped > 0);
 }
-
 
 TEST_CASE("optimistic with w2 = 1 returns the optimum; the anchor certifies the goal") {
   int compared = 0, anchored = 0;
@@ -169,13 +168,13 @@ TEST_CASE("optimistic expands the anchor only once a goal is reached") {
     auto problems = random_problems(grid, 6, 47, "coarsest");
     for (size_t i = 0; i < problems.size(); ++i) {
       INFO(map << " problem " << i);
-      SearchResult loose = solve_on(
-          grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic),
-          true);
+      SearchResult loose =
+          solve_on(grid, problems[i],
+                   PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic), true);
       SearchResult alg1 = solve_on(grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), true);
-      SearchResult tight = solve_on(
-          grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 1.05, 0, MraVariant::kOptimistic),
-          true);
+      SearchResult tight =
+          solve_on(grid, problems[i],
+                   PlannerSpec::mra({0, 1, 2}, 3.0, 1.05, 0, MraVariant::kOptimistic), true);
       REQUIRE(loose.status == SearchStatus::kSolved);
       REQUIRE(tight.status == SearchStatus::kSolved);
       REQUIRE(tight.cost <= loose.goal_g * (1 + 1e-12) + 1e-9);

@@ -204,9 +204,8 @@ void parse_engine_planner(const Reader& r, PlannerConfig& p, const std::string& 
   p.variant = r.string("variant", "alg1");
   search::MraVariant variant;
   if (!search::mra_variant_of(p.variant, variant))
-    r.fail(r.get("variant"), r.key_path("variant") +
-                                 ": must be alg1 or shared_actions, got '" +
-                                 p.variant + "'");
+    r.fail(r.get("variant"),
+           r.key_path("variant") + ": must be alg1 or shared_actions, got '" + p.variant + "'");
   p.scheduler.plugin = r.string("scheduler", "round_robin");
   p.scheduler.location = r.has("scheduler") ? r.location(r.get("scheduler")) : r.location();
   p.scheduler.config = config_of(r, r.get("scheduler_config"), r.key_path("scheduler_config"),

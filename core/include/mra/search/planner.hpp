@@ -41,9 +41,10 @@ enum class MraVariant {
   // sets; the state re-enters when its g improves). The anchor's MinKey then no longer waits on
   // states a same-resolution inadmissible queue already settled.
   kSharedActions,
-  // Optimistic search (Thayer & Ruml, ICAPS 2008) over MRA*'s queues: the inadmissible queues
-  // expand without the w2 test; once a goal is reached the anchor takes every other turn; the
-  // search stops when g(goal) <= w2 * OPEN_0.MinKey. The w2 test of Alg. 1 is what makes its
+  // Optimistic search (Thayer & Ruml, ICAPS 2008) over MRA*'s queues: the scheduler's queue
+  // expands without the w2 test while its MinKey is below g(goal) (always before a goal is
+  // reached), the anchor otherwise; the search stops when g(goal) <= w2 * OPEN_0.MinKey. The w2
+  // test of Alg. 1 is what makes its
   // other stop (g(goal) <= OPEN_i.MinKey) safe; with only the anchor's stop it is not needed.
   kOptimistic,
 };

@@ -154,12 +154,11 @@ class MultiResolutionSearch {
   }
 
   size_t memory_bytes() const {
-    size_t bytes = table_.memory_bytes() + dense_table_.memory_bytes() +
-                   g_.capacity() * sizeof(double) +
-                   (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
-                   (parent_.capacity() + space_.capacity() + closed_.capacity() +
-                    applied_.capacity()) *
-                       sizeof(uint32_t);
+    size_t bytes =
+        table_.memory_bytes() + dense_table_.memory_bytes() + g_.capacity() * sizeof(double) +
+        (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
+        (parent_.capacity() + space_.capacity() + closed_.capacity() + applied_.capacity()) *
+            sizeof(uint32_t);
     for (const IndexedHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
   }
@@ -334,7 +333,6 @@ class MultiResolutionSearch {
                                   ", but the domain offers " + std::to_string(heuristics_));
     reset(spec);
     const bool optimistic = spec.variant == MraVariant::kOptimistic && inadmissible > 0;
-    bool anchor_turn = false;  // kOptimistic: alternates once a goal is reached
     result.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible, mra_queue_stats{});
     if (inadmissible > 0) scheduler->reset(inadmissible);
@@ -393,17 +391,16 @@ class MultiResolutionSearch {
         bool any_inadmissible = false;
         for (uint32_t q = 1; q < queue_count; ++q)
           any_inadmissible = any_inadmissible || !open_[q].empty();
-        // Before a goal is reached the anchor expands only when every other queue is empty.
-        if (goal_ != StateTable::kNone) anchor_turn = !anchor_turn;
-        const bool anchor_expands =
-            !open_[0].empty() && (!any_inadmissible || (goal_ != StateTable::kNone && anchor_turn));
-        if (!anchor_expands) {
+        // The scheduler's queue expands while it may still improve on the goal reached (its
+        // MinKey below g(goal); always before a goal is reached); otherwise the anchor raises
+        // OPEN_0.MinKey towards the certificate.
+        if (any_inadmissible) {
           fill_stats(spec, result.expansions);
           picked = scheduler->choose(stats_.data(), inadmissible);
           if (picked >= inadmissible || open_[picked + 1].empty())
             throw std::runtime_error("scheduler chose queue " + std::to_string(picked) +
                                      ", which is out of range or empty");
-          chosen = picked + 1;
+          if (open_[picked + 1].min_key() < goal_g_ || open_[0].empty()) chosen = picked + 1;
         }
       } else if (inadmissible > 0) {
         bool any_inadmissible = false;
