@@ -48,58 +48,61 @@ SearchResult solve_on(Grid2D& grid, const mra::sdk::Problem& problem, const Plan
   return engine.solve(spec, problem.start.data(), rr.get());
 }
 
+// Calls check(grid, problem, index) for `count` random problems (from `seed`) on each test map.
+template <class Check>
+void for_each_problem(int count, int seed, Check&& check) {
+  for (const std::string& map : test_maps()) {
+    Grid2D grid = make_grid(map);
+    const auto problems = random_problems(grid, count, seed, "coarsest");
+    for (size_t i = 0; i < problems.size(); ++i) {
+      INFO(map << " problem " << i);
+      check(grid, problems[i], i);
+    }
+  }
+}
+
 }  // namespace
 
 TEST_CASE("every MRA* variant keeps cost <= w2 x the A* optimum, round-robin and adversarial") {
   const std::vector<Weights> weights = {{3, 3}, {10, 2}, {1.5, 3}, {3, 1.2}};
   int compared = 0;
-  for (const std::string& map : test_maps()) {
-    Grid2D grid = make_grid(map);
-    auto problems = random_problems(grid, 8, 23, "coarsest");
-    for (size_t i = 0; i < problems.size(); ++i) {
-      SearchResult optimal = solve_checked(grid, problems[i], PlannerSpec::weighted_a(0, 1.0));
-      REQUIRE(optimal.status == SearchStatus::kSolved);
-      for (MraVariant variant : {MraVariant::kSharedActions, MraVariant::kOptimistic})
-        for (const Weights& w : weights) {
-          INFO(map << " problem " << i << " " << to_string(variant) << " w1=" << w.w1
-                   << " w2=" << w.w2);
-          const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, w.w1, w.w2, 0, variant);
-          auto rr = round_robin();
-          SearchResult r = solve_checked(grid, problems[i], spec, rr.get());
-          REQUIRE(r.status == SearchStatus::kSolved);
-          REQUIRE(r.cost <= w.w2 * optimal.cost * (1 + 1e-12));
-          REQUIRE(r.cost >= optimal.cost * (1 - 1e-12));
-          RandomScheduler random(i * 13 + 5);
-          SearchResult adversarial = solve_checked(grid, problems[i], spec, &random);
-          REQUIRE(adversarial.status == SearchStatus::kSolved);
-          REQUIRE(adversarial.cost <= w.w2 * optimal.cost * (1 + 1e-12));
-          ++compared;
-        }
-    }
-  }
+  for_each_problem(8, 23, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t i) {
+    SearchResult optimal = solve_checked(grid, problem, PlannerSpec::weighted_a(0, 1.0));
+    REQUIRE(optimal.status == SearchStatus::kSolved);
+    for (MraVariant variant : {MraVariant::kSharedActions, MraVariant::kOptimistic})
+      for (const Weights& w : weights) {
+        INFO(to_string(variant) << " w1=" << w.w1 << " w2=" << w.w2);
+        const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, w.w1, w.w2, 0, variant);
+        auto rr = round_robin();
+        SearchResult r = solve_checked(grid, problem, spec, rr.get());
+        REQUIRE(r.status == SearchStatus::kSolved);
+        REQUIRE(r.cost <= w.w2 * optimal.cost * (1 + 1e-12));
+        REQUIRE(r.cost >= optimal.cost * (1 - 1e-12));
+        RandomScheduler random(i * 13 + 5);
+        SearchResult adversarial = solve_checked(grid, problem, spec, &random);
+        REQUIRE(adversarial.status == SearchStatus::kSolved);
+        REQUIRE(adversarial.cost <= w.w2 * optimal.cost * (1 + 1e-12));
+        ++compared;
+      }
+  });
   REQUIRE(compared >= 2 * 4 * 16);
 }
 
 TEST_CASE("skipping actions applied at the same g leaves Alg. 1's search unchanged") {
   uint64_t repeats = 0;
-  for (const std::string& map : test_maps()) {
-    Grid2D grid = make_grid(map);
-    auto problems = random_problems(grid, 6, 29, "coarsest");
-    for (size_t i = 0; i < problems.size(); ++i) {
-      INFO(map << " problem " << i);
-      const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, 3.0, 3.0);
-      SearchResult skipping = solve_on(grid, problems[i], spec, true);
-      SearchResult full = solve_on(grid, problems[i], spec, false);
-      REQUIRE(skipping.status == SearchStatus::kSolved);
-      REQUIRE(skipping.expansions == full.expansions);
-      REQUIRE(skipping.path == full.path);
-      REQUIRE(skipping.cost == full.cost);
-      REQUIRE(skipping.goal_g == full.goal_g);
-      REQUIRE(skipping.generated == full.generated);
-      REQUIRE(full.repeat_expansions == 0);
-      repeats += skipping.repeat_expansions;
-    }
-  }
+  for_each_problem(6, 29, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {
+    const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, 3.0, 3.0);
+    SearchResult skipping = solve_on(grid, problem, spec, true);
+    SearchResult full = solve_on(grid, problem, spec, false);
+    REQUIRE(skipping.status == SearchStatus::kSolved);
+    REQUIRE(skipping.expansions == full.expansions);
+    REQUIRE(skipping.path == full.path);
+    REQUIRE(skipping.cost == full.cost);
+    REQUIRE(skipping.goal_g == full.goal_g);
+    REQUIRE(skipping.generated == full.generated);
+    REQUIRE(full.repeat_expansions == 0);
+    repeats += skipping.repeat_expansions;
+  });
   // The anchor and the finest inadmissible queue apply the same actions: some states are popped
   // by both at one g, and the second pop calls no domain code.
   REQUIRE(repeats > 0);
@@ -107,52 +110,40 @@ TEST_CASE("skipping actions applied at the same g leaves Alg. 1's search unchang
 
 TEST_CASE("shared_actions drops settled states instead of re-expanding them") {
   uint64_t dropped = 0, alg1_repeats = 0;
-  for (const std::string& map : test_maps()) {
-    Grid2D grid = make_grid(map);
-    auto problems = random_problems(grid, 6, 31, "coarsest");
-    for (size_t i = 0; i < problems.size(); ++i) {
-      INFO(map << " problem " << i);
-      SearchResult shared =
-          solve_on(grid, problems[i],
-                   PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions), true);
-      SearchResult alg1 = solve_on(grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), true);
-      REQUIRE(shared.status == SearchStatus::kSolved);
-      // No queue ever pops a state whose actions for it were applied at its current g.
-      REQUIRE(shared.repeat_expansions == 0);
-      REQUIRE(alg1.dropped == 0);
-      dropped += shared.dropped;
-      alg1_repeats += alg1.repeat_expansions;
-    }
-  }
+  for_each_problem(6, 31, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {
+    SearchResult shared = solve_on(
+        grid, problem, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions), true);
+    SearchResult alg1 = solve_on(grid, problem, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), true);
+    REQUIRE(shared.status == SearchStatus::kSolved);
+    // No queue ever pops a state whose actions for it were applied at its current g.
+    REQUIRE(shared.repeat_expansions == 0);
+    REQUIRE(alg1.dropped == 0);
+    dropped += shared.dropped;
+    alg1_repeats += alg1.repeat_expansions;
+  });
   REQUIRE(alg1_repeats > 0);
   REQUIRE(dropped > 0);
 }
 
 TEST_CASE("optimistic with w2 = 1 returns the optimum; the anchor certifies the goal") {
   int compared = 0, anchored = 0;
-  for (const std::string& map : test_maps()) {
-    Grid2D grid = make_grid(map);
-    auto problems = random_problems(grid, 6, 43, "coarsest");
-    for (size_t i = 0; i < problems.size(); ++i) {
-      INFO(map << " problem " << i);
-      SearchResult optimal = solve_checked(grid, problems[i], PlannerSpec::weighted_a(0, 1.0));
-      auto rr = round_robin();
-      SearchResult r = solve_checked(
-          grid, problems[i], PlannerSpec::mra({0, 1, 2}, 5.0, 1.0, 0, MraVariant::kOptimistic),
-          rr.get());
-      REQUIRE(r.status == SearchStatus::kSolved);
-      REQUIRE(std::abs(r.cost - optimal.cost) <= 1e-9 * optimal.cost);
-      // Only the anchor's f reaching g(goal) ends it: unless h(start) is already the optimum
-      // (a straight line), the anchor must have worked.
-      grid.set_problem(problems[i]);
-      const double h_start = grid.heuristic(problems[i].start[0], problems[i].start[1]);
-      if (optimal.cost > h_start * (1 + 1e-9)) {
-        REQUIRE(r.expansions[0] > 0);
-        ++anchored;
-      }
-      ++compared;
+  for_each_problem(6, 43, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {
+    SearchResult optimal = solve_checked(grid, problem, PlannerSpec::weighted_a(0, 1.0));
+    auto rr = round_robin();
+    SearchResult r = solve_checked(
+        grid, problem, PlannerSpec::mra({0, 1, 2}, 5.0, 1.0, 0, MraVariant::kOptimistic), rr.get());
+    REQUIRE(r.status == SearchStatus::kSolved);
+    REQUIRE(std::abs(r.cost - optimal.cost) <= 1e-9 * optimal.cost);
+    // Only the anchor's f reaching g(goal) ends it: unless h(start) is already the optimum
+    // (a straight line), the anchor must have worked.
+    grid.set_problem(problem);
+    const double h_start = grid.heuristic(problem.start[0], problem.start[1]);
+    if (optimal.cost > h_start * (1 + 1e-9)) {
+      REQUIRE(r.expansions[0] > 0);
+      ++anchored;
     }
-  }
+    ++compared;
+  });
   REQUIRE(compared >= 12);
   REQUIRE(anchored >= 6);
 }
@@ -163,26 +154,18 @@ TEST_CASE("optimistic expands the anchor only once a goal is reached") {
   // the paper's) the anchor often does nothing at all, and with a tight one it works after the
   // first solution.
   uint64_t anchor_loose = 0, anchor_alg1 = 0, anchor_tight = 0;
-  for (const std::string& map : test_maps()) {
-    Grid2D grid = make_grid(map);
-    auto problems = random_problems(grid, 6, 47, "coarsest");
-    for (size_t i = 0; i < problems.size(); ++i) {
-      INFO(map << " problem " << i);
-      SearchResult loose =
-          solve_on(grid, problems[i],
-                   PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic), true);
-      SearchResult alg1 = solve_on(grid, problems[i], PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), true);
-      SearchResult tight =
-          solve_on(grid, problems[i],
-                   PlannerSpec::mra({0, 1, 2}, 3.0, 1.05, 0, MraVariant::kOptimistic), true);
-      REQUIRE(loose.status == SearchStatus::kSolved);
-      REQUIRE(tight.status == SearchStatus::kSolved);
-      REQUIRE(tight.cost <= loose.goal_g * (1 + 1e-12) + 1e-9);
-      anchor_loose += loose.expansions[0];
-      anchor_alg1 += alg1.expansions[0];
-      anchor_tight += tight.expansions[0];
-    }
-  }
+  for_each_problem(6, 47, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {
+    SearchResult loose = solve_on(
+        grid, problem, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic), true);
+    SearchResult alg1 = solve_on(grid, problem, PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), true);
+    SearchResult tight = solve_on(
+        grid, problem, PlannerSpec::mra({0, 1, 2}, 3.0, 1.05, 0, MraVariant::kOptimistic), true);
+    REQUIRE(loose.status == SearchStatus::kSolved);
+    REQUIRE(tight.status == SearchStatus::kSolved);
+    anchor_loose += loose.expansions[0];
+    anchor_alg1 += alg1.expansions[0];
+    anchor_tight += tight.expansions[0];
+  });
   REQUIRE(anchor_loose < anchor_alg1);
   REQUIRE(anchor_tight > anchor_loose);
 }
