@@ -3,6 +3,7 @@
 //   bench_speed [--problems N] [--maps A,B] [--size S] [--min-distance D] [--time-limit T]
 //               [--growth-sizes 1024,3000,10000] [--growth-problems K] [--paper-problems P]
 //               [--astar-cap E] [--sections 1,2a,2b,3] [--planners "A*,WA-High hash"]
+//               [--only-problems 3,7] [--per-problem 1]
 //
 // 1. Trial independence: MRA* and WA-Low on each problem alone (fresh engine) and right after an
 //    A* trial on the same engine; time and engine memory both ways.
@@ -35,6 +36,7 @@ using mra::loader::AbiScheduler;
 using mra::loader::ConfigTree;
 using mra::loader::HostServices;
 using mra::loader::Plugin;
+using mra::search::MraVariant;
 using mra::search::MultiResolutionSearch;
 using mra::search::PlannerSpec;
 using mra::search::SearchLimits;
@@ -58,6 +60,8 @@ struct Options {
   std::string data = MRA_SHARED_DATA_DIR;
   std::vector<std::string> sections = {"1", "2a", "2b", "3"};
   std::vector<std::string> planners;  // empty: every planner of each section
+  std::vector<int> only_problems;     // empty: every problem drawn; else these indices
+  bool per_problem = false;           // a line per trial: time, expansions per queue
   bool runs(const std::string& section) const {
     return std::find(sections.begin(), sections.end(), section) != sections.end();
   }
@@ -123,8 +127,9 @@ class MonolithicAStar {
     double seconds = 0;
   };
 
+  // Stops before expanding a state with f >= f_stop (then `solved` stays false).
   Result solve(const mra::grid2d::Grid2D& grid, const int32_t* start, const int32_t* goal,
-               uint64_t max_expansions) {
+               uint64_t max_expansions, double f_stop = std::numeric_limits<double>::infinity()) {
     const auto t0 = std::chrono::steady_clock::now();
     const size_t width = size_t(grid.width()), cells = width * size_t(grid.height());
     // g = 0 in calloc'd memory means "never reached"; g is stored plus one so the start's 0 fits.
@@ -144,6 +149,7 @@ class MonolithicAStar {
     push(where, Node{Grid2D_h(grid, start), Grid2D_h(grid, start), uint32_t(start_cell)});
     while (!heap_.empty()) {
       const Node top = pop(where);
+      if (top.f >= f_stop) break;
       const uint32_t cell = top.cell;
       where[cell] = kClosed;
       if (cell == goal_cell) {
@@ -288,9 +294,19 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   const auto problem_config = tree_of(problems_yaml(count_wanted, lattice, min_distance));
   const uint32_t count = domain.load_problems(*problem_config);
   auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
-  std::vector<std::string> labels = {
-      "A*",           "A* hash", "monolithic A*", "MRA* (Alg. 1)", "MRA* (Alg. 1) hash",
-      "MRA* passing", "WA-High", "WA-High hash",  "WA-Low",        "WA-MR"};
+  std::vector<std::string> labels = {"A*",
+                                     "A* hash",
+                                     "monolithic A*",
+                                     "MRA* (Alg. 1)",
+                                     "MRA* (Alg. 1) hash",
+                                     "MRA* passing",
+                                     "MRA* shared",
+                                     "MRA* shared passing",
+                                     "MRA* optimistic",
+                                     "WA-High",
+                                     "WA-High hash",
+                                     "WA-Low",
+                                     "WA-MR"};
   if (!only.empty()) labels = only;
   if (!o.planners.empty()) {
     std::vector<std::string> kept;
@@ -303,6 +319,9 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       {"A*", PlannerSpec::weighted_a(0, 1.0)},
       {"MRA* (Alg. 1)", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
       {"MRA* passing", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
+      {"MRA* shared", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
+      {"MRA* shared passing", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
+      {"MRA* optimistic", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic)},
       {"WA-High", PlannerSpec::weighted_a(0, 3.0)},
       {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
       {"WA-MR", PlannerSpec::weighted_a_mr({0, 1, 2}, 3.0)}};
@@ -313,6 +332,9 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   SearchLimits limits;
   limits.time_limit_seconds = o.time_limit;
   for (uint32_t i = 0; i < count; ++i) {
+    if (!o.only_problems.empty() &&
+        std::find(o.only_problems.begin(), o.only_problems.end(), int(i)) == o.only_problems.end())
+      continue;
     const auto problem = domain.problem(i);
     domain.set_problem(i);
     native.set_problem(native_problems[i]);
@@ -339,7 +361,9 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       const std::string planner = hash ? label.substr(0, label.size() - 5) : label;
       std::unique_ptr<AbiScheduler> sched;
       if (planner == "MRA* (Alg. 1)") sched = scheduler(p.rr, i);
-      if (planner == "MRA* passing") sched = scheduler(p.passing, i);
+      if (planner == "MRA* passing" || planner == "MRA* shared passing")
+        sched = scheduler(p.passing, i);
+      if (planner == "MRA* shared" || planner == "MRA* optimistic") sched = scheduler(p.rr, i);
       SearchLimits trial_limits = limits;
       if (planner == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
       cpu0 = thread_cpu_seconds();  // the scheduler's creation is not the search's
@@ -352,6 +376,16 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       row.all_seconds += r.seconds;
       row.all_expansions += double(r.total_expansions);
       row.peak_bytes = std::max(row.peak_bytes, r.memory_bytes);
+      if (o.per_problem) {
+        std::string queues;
+        for (uint64_t e : r.expansions) queues += " " + std::to_string(e);
+        std::fprintf(stderr,
+                     "\n  problem %u %-18s %-8s t %.4f s cpu %.4f s cost %.1f exp%s repeat %llu "
+                     "dropped %llu",
+                     i, label.c_str(), mra::search::to_string(r.status), r.seconds,
+                     thread_cpu_seconds() - cpu0, r.cost, queues.c_str(),
+                     (unsigned long long)r.repeat_expansions, (unsigned long long)r.dropped);
+      }
       if (r.status == SearchStatus::kSolved) {
         row.seconds.push_back(r.seconds);
         row.expansions.push_back(double(r.total_expansions));
@@ -368,6 +402,46 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   std::printf("process peak resident so far: %.0f MiB\n", double(usage.ru_maxrss) / 1024.0);
+}
+
+// How many anchor expansions any w2-bounded search that certifies with OPEN_0.MinKey needs: its
+// anchor is an A* and may stop only once g(goal) <= w2 * OPEN_0.MinKey, so it expands at least
+// every state with f < g(goal) / w2 (the count of a plain A* stopped there, up to ties).
+void section_floor(const Options& o, const Plugins& p, const std::string& name) {
+  const auto config = tree_of(domain_yaml(o, name, o.size));
+  AbiDomain domain(p.grid, *config, host_services());
+  mra::grid2d::Grid2D native{mra::sdk::Config(config->view())};
+  const auto problem_config = tree_of(problems_yaml(o.paper_problems, "coarsest", 0.0));
+  const uint32_t count = domain.load_problems(*problem_config);
+  auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
+  MultiResolutionSearch<AbiDomain> engine(domain);
+  MonolithicAStar mono;
+  std::printf("%-8s %9s %9s %7s %12s %12s %12s %12s\n", "problem", "h(start)", "MRA* cost", "ratio",
+              "MRA* anchor", "floor", "MRA* total", "WA-High");
+  double sum_floor = 0, sum_high = 0, sum_mra = 0;
+  for (uint32_t i = 0; i < count; ++i) {
+    const auto problem = domain.problem(i);
+    domain.set_problem(i);
+    native.set_problem(native_problems[i]);
+    auto rr = scheduler(p.rr, i);
+    SearchResult mra =
+        engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), problem.start.data(), rr.get());
+    SearchResult high =
+        engine.solve(PlannerSpec::weighted_a(0, 3.0), problem.start.data(), nullptr);
+    if (mra.status != SearchStatus::kSolved || high.status != SearchStatus::kSolved) continue;
+    const auto floor = mono.solve(native, native_problems[i].start.data(),
+                                  native_problems[i].goal.data(), ~0ull, mra.goal_g / 3.0);
+    const double h0 = native.heuristic(native_problems[i].start[0], native_problems[i].start[1]);
+    std::printf("%-8u %9.1f %9.1f %7.2f %12llu %12llu %12llu %12llu\n", i, h0, mra.cost,
+                mra.cost / h0, (unsigned long long)mra.expansions[0],
+                (unsigned long long)floor.expansions, (unsigned long long)mra.total_expansions,
+                (unsigned long long)high.total_expansions);
+    sum_floor += double(floor.expansions);
+    sum_high += double(high.total_expansions);
+    sum_mra += double(mra.total_expansions);
+  }
+  std::printf("sum: floor %.0f, MRA* %.0f, WA-High %.0f expansions; WA-High / floor %.2fx\n",
+              sum_floor, sum_mra, sum_high, sum_floor > 0 ? sum_high / sum_floor : 0.0);
 }
 
 void section_independence(const Options& o, const Plugins& p, const std::string& name) {
@@ -441,6 +515,10 @@ int main(int argc, char** argv) {
       o.sections = split(value);
     else if (key == "--planners")
       o.planners = split(value);
+    else if (key == "--only-problems") {
+      for (const std::string& index : split(value)) o.only_problems.push_back(std::stoi(index));
+    } else if (key == "--per-problem")
+      o.per_problem = value != "0";
     else if (key == "--growth-sizes")
       o.growth_sizes = split(value);
     else {
@@ -456,6 +534,14 @@ int main(int argc, char** argv) {
       section_independence(o, p, o.maps.back());
     }
     for (const std::string& name : o.maps) {
+      if (!o.runs("floor")) break;
+      std::printf(
+          "\n== floor: %s %sx%s, %d paper problems: anchor expansions a w2 = 3 certificate "
+          "needs ==\n",
+          name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
+      section_floor(o, p, name);
+    }
+    for (const std::string& name : o.maps) {
       if (!o.runs("2a")) break;
       std::printf(
           "\n== 2a. Long problems: %s %sx%s, %d problems >= %.0f cells apart, resolutions "
@@ -469,10 +555,11 @@ int main(int argc, char** argv) {
           "\n== 2b. The paper's configuration: %s %sx%s, %d random problems on the coarsest "
           "lattice ==\n",
           name.c_str(), o.size.c_str(), o.size.c_str(), o.paper_problems);
-      section_problems(o, p, name, o.size, "coarsest", 0.0, o.paper_problems,
-                       {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "WA-High",
-                        "WA-High hash", "WA-Low", "WA-MR"},
-                       false);
+      section_problems(
+          o, p, name, o.size, "coarsest", 0.0, o.paper_problems,
+          {"MRA* (Alg. 1)", "MRA* (Alg. 1) hash", "MRA* passing", "MRA* shared",
+           "MRA* shared passing", "MRA* optimistic", "WA-High", "WA-High hash", "WA-Low", "WA-MR"},
+          false);
     }
     if (o.runs("3"))
       std::printf("\n== 3. Growth: %s, %d problems >= a fifth of the side apart ==\n",

@@ -68,6 +68,12 @@ struct SearchResult {
   uint32_t path_length = 0;          // states on the path
   std::vector<uint64_t> expansions;  // per queue, queue 0 first
   uint64_t total_expansions = 0;
+  // Expansions (counted above) whose actions had all been applied to the state at its current g
+  // by another queue: they generate nothing, so the engine skips the domain call (Alg. 1).
+  uint64_t repeat_expansions = 0;
+  // States a queue dropped unexpanded because their actions were applied at their current g
+  // (MraVariant::kSharedActions only; not counted as expansions).
+  uint64_t dropped = 0;
   uint64_t generated = 0;  // distinct states generated
   double seconds = 0.0;
   size_t memory_bytes = 0;  // engine tables at the end of the search
@@ -116,6 +122,10 @@ class MultiResolutionSearch {
   void set_use_dense_index(bool on) { use_dense_index_ = on; }
   // Whether the last solve() used the dense-index table.
   bool used_dense_index() const { return dense_; }
+  // Whether an expansion skips the actions already applied to the state at its current g (on by
+  // default; such a re-expansion improves no g, so the search is the same either way; off lets
+  // a test show that).
+  void set_skip_repeat_actions(bool on) { skip_repeat_actions_ = on; }
 
   SearchResult solve(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
                      const SearchLimits& limits = {}) {
@@ -144,10 +154,11 @@ class MultiResolutionSearch {
   }
 
   size_t memory_bytes() const {
-    size_t bytes = table_.memory_bytes() + dense_table_.memory_bytes() +
-                   g_.capacity() * sizeof(double) +
-                   (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
-                   (parent_.capacity() + space_.capacity() + closed_.capacity()) * sizeof(uint32_t);
+    size_t bytes =
+        table_.memory_bytes() + dense_table_.memory_bytes() + g_.capacity() * sizeof(double) +
+        (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
+        (parent_.capacity() + space_.capacity() + closed_.capacity() + applied_.capacity()) *
+            sizeof(uint32_t);
     for (const IndexedHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
   }
@@ -165,6 +176,7 @@ class MultiResolutionSearch {
     free_vector(parent_edge_cost_);
     free_vector(space_);
     free_vector(closed_);
+    free_vector(applied_);
     free_vector(open_);
     free_vector(log_states_);
     free_vector(log_queues_);
@@ -221,6 +233,7 @@ class MultiResolutionSearch {
       parent_edge_cost_.push_back(0.0);
       space_.push_back(space);
       closed_.push_back(0);
+      applied_.push_back(0);
     }
     return id;
   }
@@ -235,13 +248,19 @@ class MultiResolutionSearch {
     }
   }
 
-  void expand(const PlannerSpec& spec, uint32_t q, uint32_t id) {
+  // Returns false when every action was already applied at the state's current g (nothing to do).
+  bool expand(const PlannerSpec& spec, uint32_t q, uint32_t id) {
     closed_[id] |= 1u << q;
     if (record_expansions_) {
       log_states_.push_back(id);
       log_queues_.push_back(q);
     }
-    const uint32_t actions = spec.queues[q].action_mask & space_[id];
+    // Actions applied at the current g (by this or another queue with the same resolution) left
+    // every successor with g <= g(id) + c: applying them again would improve nothing.
+    const uint32_t actions =
+        spec.queues[q].action_mask & space_[id] & (skip_repeat_actions_ ? ~applied_[id] : ~0u);
+    if (actions == 0) return false;
+    applied_[id] |= actions;
     for (uint32_t r = 0; r < 32; ++r) {
       if (!((actions >> r) & 1u)) continue;
       batch_.count = 0;
@@ -255,6 +274,7 @@ class MultiResolutionSearch {
         double g_new = g_parent + batch_costs_[i];
         if (!(g_new < g_[succ])) continue;
         g_[succ] = g_new;
+        applied_[succ] = 0;  // a lower g makes every action worth applying again
         parent_[succ] = id;
         parent_edge_cost_[succ] = batch_costs_[i];
         if ((batch_flags_[i] & MRA_STATE_FLAG_GOAL) && g_new < goal_g_) {
@@ -264,6 +284,22 @@ class MultiResolutionSearch {
         offer(spec, succ);
       }
     }
+    return true;
+  }
+
+  // MraVariant::kSharedActions: drops from OPEN_q's top every state whose actions for q have all
+  // been applied at its current g. Such a state is not closed for q: if its g improves, offer()
+  // puts it back. Returns how many were dropped.
+  uint64_t drop_applied_tops(const PlannerSpec& spec, uint32_t q) {
+    uint64_t dropped = 0;
+    IndexedHeap& open = open_[q];
+    while (!open.empty()) {
+      const uint32_t id = open.top();
+      if ((spec.queues[q].action_mask & space_[id] & ~applied_[id]) != 0) break;
+      open.pop();
+      ++dropped;
+    }
+    return dropped;
   }
 
   void fill_stats(const PlannerSpec& spec, const std::vector<uint64_t>& expansions) {
@@ -296,6 +332,7 @@ class MultiResolutionSearch {
                                   std::to_string(spec.heuristics_needed() - 1) +
                                   ", but the domain offers " + std::to_string(heuristics_));
     reset(spec);
+    const bool optimistic = spec.variant == MraVariant::kOptimistic && inadmissible > 0;
     result.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible, mra_queue_stats{});
     if (inadmissible > 0) scheduler->reset(inadmissible);
@@ -332,6 +369,8 @@ class MultiResolutionSearch {
         result.status = SearchStatus::kExpansionLimit;
         return;
       }
+      if (spec.variant == MraVariant::kSharedActions)
+        for (uint32_t q = 0; q < queue_count; ++q) result.dropped += drop_applied_tops(spec, q);
       bool any_open = false;
       for (uint32_t q = 0; q < queue_count; ++q) any_open = any_open || !open_[q].empty();
       if (!any_open) {
@@ -345,7 +384,25 @@ class MultiResolutionSearch {
 
       uint32_t chosen = 0;        // 0: the anchor (or the single queue of a baseline)
       uint32_t picked = kNoPick;  // the scheduler's choice, whether or not it passed the w2 test
-      if (inadmissible > 0) {
+      if (optimistic) {
+        // The only stop: an anchor-certified goal (an empty anchor with a goal: every anchor
+        // state was expanded, so g(goal) is within the anchor-space optimum).
+        if (goal_ != StateTable::kNone && goal_g_ <= spec.w2 * open_[0].min_key()) break;
+        bool any_inadmissible = false;
+        for (uint32_t q = 1; q < queue_count; ++q)
+          any_inadmissible = any_inadmissible || !open_[q].empty();
+        // The scheduler's queue expands while it may still improve on the goal reached (its
+        // MinKey below g(goal); always before a goal is reached); otherwise the anchor raises
+        // OPEN_0.MinKey towards the certificate.
+        if (any_inadmissible) {
+          fill_stats(spec, result.expansions);
+          picked = scheduler->choose(stats_.data(), inadmissible);
+          if (picked >= inadmissible || open_[picked + 1].empty())
+            throw std::runtime_error("scheduler chose queue " + std::to_string(picked) +
+                                     ", which is out of range or empty");
+          if (open_[picked + 1].min_key() < goal_g_ || open_[0].empty()) chosen = picked + 1;
+        }
+      } else if (inadmissible > 0) {
         bool any_inadmissible = false;
         for (uint32_t q = 1; q < queue_count; ++q)
           any_inadmissible = any_inadmissible || !open_[q].empty();
@@ -360,7 +417,9 @@ class MultiResolutionSearch {
           if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
         }
       }
-      if (chosen != 0) {
+      if (optimistic) {
+        // Stopped above or not at all.
+      } else if (chosen != 0) {
         if (goal_g_ <= open_[chosen].min_key()) break;
       } else {
         // Reached with a non-empty anchor: an empty anchor makes w2 * MinKey infinite, so any
@@ -368,7 +427,7 @@ class MultiResolutionSearch {
         if (goal_g_ <= spec.w2 * open_[0].min_key()) break;
       }
       uint32_t id = open_[chosen].pop();
-      expand(spec, chosen, id);
+      if (!expand(spec, chosen, id)) ++result.repeat_expansions;
       ++result.expansions[chosen];
       ++result.total_expansions;
       // Feedback follows every choice, also when the anchor expanded in the chosen queue's place:
@@ -414,6 +473,10 @@ class MultiResolutionSearch {
   // back-pointer path; summing these edges gives the path's true cost.
   std::vector<double> parent_edge_cost_;
   std::vector<uint32_t> parent_, space_, closed_;
+  // Per state: the resolutions whose actions were applied to it at its current g (cleared when g
+  // improves).
+  std::vector<uint32_t> applied_;
+  bool skip_repeat_actions_ = true;
   std::vector<IndexedHeap> open_;
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;
