@@ -5,10 +5,13 @@
 # scheduler as in the paper, MRA* with round-robin beside it, and WA-MR with w = 25; 70 seeded
 # random problems. Reads the PR2 model from ../shared/data (never copied).
 #
-# Every queue, as in the paper, orders by the workspace Dijkstra heuristic (bfs3d); the anchor
-# orders by heuristic 0, the admissible tip_distance, so the cost bound w2 (25 x the anchor
-# space's optimum) holds. To run the anchor on bfs3d too (the paper's exact setting, with no
-# bound), list heuristics: [bfs3d, tip_distance] in the domain config (docs/pr2arm.md).
+# Every inadmissible queue orders by the workspace Dijkstra heuristic plus the tip's orientation
+# error (bfs3d_pose; the paper's bfs3d guides the position only, and without the orientation
+# term most searches stall with the tip at the goal and the wrist turned wrong, docs/pr2arm.md);
+# the anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
+# anchor space's optimum) holds. To run the anchor on the inadmissible heuristic too (the
+# paper's setting, with no bound), list heuristics: [bfs3d_pose, pose_distance] in the domain
+# config; for the paper's position-only heuristic, [tip_distance, bfs3d] and bfs3d.
 #
 # Run: build/bin/mra run configs/pr2arm/narrow_passage.yaml
 name: pr2arm_narrow_passage
@@ -32,7 +35,7 @@ domain:
                                     # between the samples of a motion can be missed
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
-    heuristics: [tip_distance, bfs3d]
+    heuristics: [pose_distance, bfs3d_pose]
     workspace: {voxel_size: 0.02, inflation: 0.04}
     goal_tolerance: {position: 0.015, orientation: 0.05}
     snap: {distance: 0.3}
@@ -46,9 +49,9 @@ problems:
   goal_region: {min: [0.48, -0.60, 0.60], max: [0.90, 0.20, 1.10]}  # tips behind it
 
 planners:
-  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: dts}
-  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: round_robin}
-  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d}
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: dts}
+  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: round_robin}
+  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose}
 
 reference: MRA*
 pictures:

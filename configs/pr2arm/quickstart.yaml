@@ -22,7 +22,7 @@ domain:
       padding: 0.022                # >= max_tip_lever (0.821 m) x motion_step / 2: no collision
                                     # between the samples of a motion can be missed
     resolutions: [3, 9, 27]
-    heuristics: [tip_distance, bfs3d]
+    heuristics: [pose_distance, bfs3d_pose]
 
 problems:
   kind: random
@@ -33,8 +33,8 @@ problems:
   goal_region: {min: [0.47, -0.88, 0.0], max: [0.80, 0.28, 1.42]}   # and inside it
 
 planners:
-  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: dts}
-  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d}
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: dts}
+  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose}
 
 reference: MRA*
 pictures:

@@ -3,6 +3,7 @@
 // test that brings its own ArmModel links none of the model library.
 #include "pr2arm.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace mra::pr2arm {
@@ -94,13 +95,16 @@ Settings settings_from(const Config& c) {
   s.motion_step = positive(c, "motion_step", 3.0) * kPi / 180;
   if (c.has("heuristics")) {
     s.heuristics = c.get("heuristics").as_string_list();
+    const std::vector<std::string>& known = Pr2Arm::known_heuristics();
     for (std::size_t i = 0; i < s.heuristics.size(); ++i)
-      if (s.heuristics[i] != "tip_distance" && s.heuristics[i] != "bfs3d")
+      if (std::find(known.begin(), known.end(), s.heuristics[i]) == known.end())
         c.get("heuristics")
             .at(i)
-            .fail("expected tip_distance or bfs3d, got '" + s.heuristics[i] + "'");
-    if (s.heuristics.empty() || s.heuristics.size() > 2)
-      c.get("heuristics").fail("expected one or two of tip_distance, bfs3d");
+            .fail("expected one of " + Pr2Arm::known_heuristics_text() + ", got '" +
+                  s.heuristics[i] + "'");
+    if (s.heuristics.empty() || s.heuristics.size() > known.size())
+      c.get("heuristics").fail("expected 1 to " + std::to_string(known.size()) + " of " +
+                               Pr2Arm::known_heuristics_text());
   }
   const Config w = c.get("workspace");
   w.reject_unknown_keys({"voxel_size", "inflation", "min", "max"});

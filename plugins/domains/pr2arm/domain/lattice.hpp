@@ -4,6 +4,7 @@
 // step: 2 * dof primitives per resolution.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -108,6 +109,11 @@ class Lattice {
 
   void to_radians(const int32_t* s, double* q) const {
     for (std::size_t j = 0; j < joints_.size(); ++j) q[j] = pr2arm::to_radians(s[j]);
+  }
+  // Moves every non-wrapping joint of `s` into its limits.
+  void clamp(int32_t* s) const {
+    for (std::size_t j = 0; j < joints_.size(); ++j)
+      if (!joints_[j].wraps) s[j] = std::min(std::max(s[j], joints_[j].lower), joints_[j].upper);
   }
   // Nearest state; false when it lies outside the joint limits.
   bool from_radians(const double* q, int32_t* s) const {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 namespace mra::pr2arm {
@@ -57,16 +58,15 @@ void Pr2Arm::finish_setup() {
   for (int32_t step : settings_.steps) resolution_names_.push_back(degrees_name(step));
   heuristic_kinds_.clear();
   for (const std::string& name : settings_.heuristics) {
-    if (name == "tip_distance")
-      heuristic_kinds_.push_back(HeuristicKind::tip_distance);
-    else if (name == "bfs3d")
-      heuristic_kinds_.push_back(HeuristicKind::bfs3d);
-    else
-      throw std::invalid_argument("unknown heuristic '" + name +
-                                  "' (expected tip_distance or bfs3d)");
+    const auto& names = known_heuristics();
+    const auto found = std::find(names.begin(), names.end(), name);
+    if (found == names.end())
+      throw std::invalid_argument("unknown heuristic '" + name + "' (expected " +
+                                  known_heuristics_text() + ")");
+    heuristic_kinds_.push_back(static_cast<HeuristicKind>(found - names.begin()));
   }
   if (heuristic_kinds_.empty() || heuristic_kinds_.size() > MRA_MAX_HEURISTICS)
-    throw std::invalid_argument("give one or two heuristics");
+    throw std::invalid_argument("give 1 to " + std::to_string(MRA_MAX_HEURISTICS) + " heuristics");
   if (!(settings_.motion_step > 0)) throw std::invalid_argument("the motion step must be positive");
   lever_ = arm_->max_tip_lever();
   if (!(lever_ > 0) || !std::isfinite(lever_))
@@ -139,44 +139,106 @@ double Pr2Arm::bfs_heuristic(const Eigen::Vector3d& tip) const {
   return d > 0 ? d / lever_ : 0.0;
 }
 
+double Pr2Arm::orientation_error(const Eigen::Isometry3d& pose) const {
+  return std::abs(Eigen::AngleAxisd(goal_.pose.linear().transpose() * pose.linear()).angle());
+}
+
+double Pr2Arm::orientation_heuristic(const Eigen::Isometry3d& pose) const {
+  const double d = orientation_error(pose) - goal_.orientation_tolerance;
+  return d > 0 ? d : 0.0;
+}
+
+void Pr2Arm::heuristics_at(const Eigen::Isometry3d& pose, double* h) const {
+  const Eigen::Vector3d tip = pose.translation();
+  for (std::size_t k = 0; k < heuristic_kinds_.size(); ++k) {
+    switch (heuristic_kinds_[k]) {
+      case HeuristicKind::tip_distance: h[k] = tip_distance_heuristic(tip); break;
+      case HeuristicKind::bfs3d: h[k] = bfs_heuristic(tip); break;
+      case HeuristicKind::pose_distance:
+        h[k] = std::max(tip_distance_heuristic(tip), orientation_heuristic(pose));
+        break;
+      case HeuristicKind::bfs3d_pose:
+        h[k] = bfs_heuristic(tip) + orientation_heuristic(pose);
+        break;
+    }
+  }
+}
+
+const std::vector<std::string>& Pr2Arm::known_heuristics() {
+  // In HeuristicKind's order.
+  static const std::vector<std::string> names{"tip_distance", "bfs3d", "pose_distance",
+                                              "bfs3d_pose"};
+  return names;
+}
+
+std::string Pr2Arm::known_heuristics_text() {
+  std::string text;
+  for (const std::string& name : known_heuristics()) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+bool Pr2Arm::pose_satisfies_goal(const Eigen::Isometry3d& pose) const {
+  if (!has_goal_) return false;
+  if ((pose.translation() - goal_.pose.translation()).norm() > goal_.position_tolerance)
+    return false;
+  return orientation_error(pose) <= goal_.orientation_tolerance;
+}
+
 void Pr2Arm::heuristics(const int32_t* state, double* h) const {
   lattice_.to_radians(state, qb_.data());
-  const Eigen::Vector3d tip = arm_->tip_pose(qb_.data()).translation();
-  for (std::size_t k = 0; k < heuristic_kinds_.size(); ++k)
-    h[k] = heuristic_kinds_[k] == HeuristicKind::tip_distance ? tip_distance_heuristic(tip)
-                                                              : bfs_heuristic(tip);
+  heuristics_at(arm_->tip_pose(qb_.data()), h);
 }
 
 bool Pr2Arm::satisfies_goal(const int32_t* state) const {
-  if (!has_goal_) return false;
   lattice_.to_radians(state, qb_.data());
-  const Eigen::Isometry3d pose = arm_->tip_pose(qb_.data());
-  if ((pose.translation() - goal_.pose.translation()).norm() > goal_.position_tolerance)
-    return false;
-  const Eigen::AngleAxisd error(goal_.pose.linear().transpose() * pose.linear());
-  return std::abs(error.angle()) <= goal_.orientation_tolerance;
+  return pose_satisfies_goal(arm_->tip_pose(qb_.data()));
 }
 
 void Pr2Arm::evaluate(const int32_t* state, double* h, uint32_t* space_mask,
                       uint32_t* flags) const {
-  heuristics(state, h);
+  // One forward kinematics for the heuristics and the goal test.
+  lattice_.to_radians(state, qb_.data());
+  const Eigen::Isometry3d pose = arm_->tip_pose(qb_.data());
+  heuristics_at(pose, h);
   *space_mask = lattice_.space_mask(state);
-  *flags = satisfies_goal(state) ? MRA_STATE_FLAG_GOAL : 0u;
+  *flags = pose_satisfies_goal(pose) ? MRA_STATE_FLAG_GOAL : 0u;
+  if (has_goal_)
+    closest_goal_ = std::min(closest_goal_, (pose.translation() - goal_.pose.translation()).norm());
 }
 
 bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
   if (!has_goal_) return false;
+  const std::size_t n = lattice_.dof();
   lattice_.to_radians(state, qa_.data());
   const Eigen::Vector3d tip = arm_->tip_pose(qa_.data()).translation();
   if ((tip - goal_.pose.translation()).norm() > settings_.snap_distance) return false;
   ++snaps_tried_;
-  std::mt19937_64 rng(hash_state(state, lattice_.dof()) ^ problem_seed_);
-  if (!arm_->ik(goal_.pose, qa_.data(), settings_.snap_ik, rng, qb_.data())) return false;
-  if (!lattice_.from_radians(qb_.data(), out)) return false;
-  if (std::equal(state, state + lattice_.dof(), out)) return false;
-  if (!satisfies_goal(out) || !motion_valid(state, out)) return false;
-  ++snaps_made_;
-  return true;
+  // Every attempt starts at the state (the first exactly, the others a little off it), never at
+  // a configuration drawn over the whole joint range: the snap is one straight joint motion, and
+  // an IK solution far from the state is a motion through the scene that is nearly always
+  // blocked. Seeded by the state and the problem, so the same state always snaps the same way.
+  std::mt19937_64 rng(hash_state(state, n) ^ problem_seed_);
+  std::normal_distribution<double> jitter(0.0, settings_.snap_jitter);
+  ArmModel::IkOptions options = settings_.snap_ik;
+  options.restarts = 0;
+  bool solved = false, reached = false;
+  for (int attempt = 0; attempt <= settings_.snap_ik.restarts; ++attempt) {
+    for (std::size_t j = 0; j < n; ++j)
+      qc_[j] = to_radians(state[j]) + (attempt ? jitter(rng) : 0.0);
+    if (!arm_->ik(goal_.pose, qc_.data(), options, rng, qb_.data())) continue;
+    solved = true;
+    lattice_.from_radians(qb_.data(), out);
+    // IK may stop on a joint limit, which rounding to units can push past the lattice's limit
+    // (rounded inwards): clamp, the goal test below decides.
+    lattice_.clamp(out);
+    if (std::equal(state, state + n, out) || !satisfies_goal(out)) continue;
+    reached = true;
+    if (!motion_valid(state, out)) continue;
+    ++snaps_made_;
+    return true;
+  }
+  ++(!solved ? snap_no_ik_ : !reached ? snap_not_goal_ : snap_blocked_);
+  return false;
 }
 
 void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const {
@@ -218,7 +280,8 @@ void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
   problem_seed_ = mix(0x7072326172ull ^ problem.index);
   set_goal(problem_goals_[problem.index].goal);
   checks_at_set_ = checker_->state_checks();
-  snaps_tried_ = snaps_made_ = 0;
+  snaps_tried_ = snaps_made_ = snap_no_ik_ = snap_not_goal_ = snap_blocked_ = 0;
+  closest_goal_ = std::numeric_limits<double>::infinity();
 }
 
 std::string Pr2Arm::goal_text(const GoalPose& goal) const {
@@ -268,8 +331,9 @@ void Pr2Arm::post_process(mra_post_process_request& request) const {
 }
 
 const std::vector<const char*>& Pr2Arm::trial_stat_names() {
-  static const std::vector<const char*> names{"collision_checks", "heuristic_setup_s",
-                                              "snap_attempts", "snaps"};
+  static const std::vector<const char*> names{
+      "collision_checks", "heuristic_setup_s", "snap_attempts", "snaps",
+      "snap_no_ik",       "snap_not_goal",     "snap_blocked",  "closest_goal_m"};
   return names;
 }
 
@@ -278,6 +342,10 @@ void Pr2Arm::trial_stats(double* values) const {
   values[1] = setup_seconds_;
   values[2] = static_cast<double>(snaps_tried_);
   values[3] = static_cast<double>(snaps_made_);
+  values[4] = static_cast<double>(snap_no_ik_);
+  values[5] = static_cast<double>(snap_not_goal_);
+  values[6] = static_cast<double>(snap_blocked_);
+  values[7] = std::isfinite(closest_goal_) ? closest_goal_ : -1.0;
 }
 
 }  // namespace mra::pr2arm

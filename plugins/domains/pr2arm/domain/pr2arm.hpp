@@ -41,7 +41,9 @@ struct GoalPose {
 struct Settings {
   std::vector<int32_t> steps{3 * kUnitsPerDegree, 9 * kUnitsPerDegree, 27 * kUnitsPerDegree};
   double motion_step = 3 * kPi / 180;  // radians between collision-checked configurations
-  // The domain's heuristics in order (index 0 is the anchor's): "tip_distance", "bfs3d".
+  // The domain's heuristics in order (index 0 is the anchor's), of Pr2Arm::known_heuristics():
+  // "tip_distance", "bfs3d", "pose_distance" (max of tip_distance and the orientation term,
+  // admissible) and "bfs3d_pose" (bfs3d plus the orientation term).
   std::vector<std::string> heuristics{"tip_distance", "bfs3d"};
   // Workspace Dijkstra.
   double voxel_size = 0.02;
@@ -53,7 +55,10 @@ struct Settings {
   double orientation_tolerance = 0.05;
   // Snap: IK toward the goal pose from states whose tip is this close to the goal position.
   double snap_distance = 0.15;
+  // IK options of the snap; its `restarts` are further attempts from the state jittered by
+  // snap_jitter radians (standard deviation per joint), not from random configurations.
   ArmModel::IkOptions snap_ik{0.002, 0.01, 2, 100};
+  double snap_jitter = 0.1;
   // Goal poses of list problems must have a collision-free IK solution; tries this many seeds.
   int goal_ik_attempts = 40;
   // Shortcut smoothing.
@@ -106,6 +111,13 @@ class Pr2Arm {
   // Joint-space admissible: max(0, |tip - goal| - position tolerance) / max_tip_lever.
   double tip_distance_heuristic(const Eigen::Vector3d& tip) const;
   double bfs_heuristic(const Eigen::Vector3d& tip) const;
+  // max(0, orientation error - orientation tolerance), radians: a tip rotation by an angle a
+  // needs joint motion of at least a (each revolute joint turns the tip frame by its own motion,
+  // and the rotation angle is a metric), so it is admissible and consistent for the Manhattan cost.
+  double orientation_heuristic(const Eigen::Isometry3d& tip_pose) const;
+  // The heuristic names a config may list, and them as "a, b, c" for error messages.
+  static const std::vector<std::string>& known_heuristics();
+  static std::string known_heuristics_text();
   // The snap successor of `state` into `out`, or false when there is none (too far, no IK, not
   // free). Deterministic: its IK restarts are seeded from the state and the problem.
   bool snap(const int32_t* state, int32_t* out) const;
@@ -117,7 +129,8 @@ class Pr2Arm {
   double setup_seconds() const { return setup_seconds_; }
 
  private:
-  enum class HeuristicKind { tip_distance, bfs3d };
+  // In known_heuristics()' order.
+  enum class HeuristicKind { tip_distance, bfs3d, pose_distance, bfs3d_pose };
   struct ProblemGoal {
     GoalPose goal;
   };
@@ -127,6 +140,9 @@ class Pr2Arm {
   std::vector<mra::sdk::Problem> load_list(const mra::sdk::Config& problems);
   std::string goal_text(const GoalPose& goal) const;
   bool state_free(const int32_t* s) const;
+  void heuristics_at(const Eigen::Isometry3d& tip_pose, double* h) const;
+  double orientation_error(const Eigen::Isometry3d& tip_pose) const;  // radians to the goal's
+  bool pose_satisfies_goal(const Eigen::Isometry3d& pose) const;
 
   mra::sdk::Host host_;
   std::unique_ptr<ArmModel> arm_;
@@ -146,6 +162,9 @@ class Pr2Arm {
   double setup_seconds_ = 0;  // the last set_problem's workspace Dijkstra
   uint64_t checks_at_set_ = 0;
   mutable uint64_t snaps_tried_ = 0, snaps_made_ = 0;
+  // Why snaps failed: no IK solution, a solution off the limits or the goal, a blocked motion.
+  mutable uint64_t snap_no_ik_ = 0, snap_not_goal_ = 0, snap_blocked_ = 0;
+  mutable double closest_goal_ = 0;  // the least tip-to-goal distance of an evaluated state
 
   // Scratch for the hot path, sized once: expand and evaluate allocate nothing.
   mutable std::vector<double> qa_, qb_, qc_;
