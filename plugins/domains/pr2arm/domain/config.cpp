@@ -103,8 +103,9 @@ Settings settings_from(const Config& c) {
             .fail("expected one of " + Pr2Arm::known_heuristics_text() + ", got '" +
                   s.heuristics[i] + "'");
     if (s.heuristics.empty() || s.heuristics.size() > known.size())
-      c.get("heuristics").fail("expected 1 to " + std::to_string(known.size()) + " of " +
-                               Pr2Arm::known_heuristics_text());
+      c.get("heuristics")
+          .fail("expected 1 to " + std::to_string(known.size()) + " of " +
+                Pr2Arm::known_heuristics_text());
   }
   const Config w = c.get("workspace");
   w.reject_unknown_keys({"voxel_size", "inflation", "min", "max"});
