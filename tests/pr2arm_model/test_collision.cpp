@@ -152,6 +152,46 @@ TEST_CASE("collision: meshes and spheres agree on clear cases", "[pr2arm_model]"
   CHECK(compared == 40);
 }
 
+TEST_CASE("collision: the sphere model's closed-form tests agree with Bullet's GJK",
+          "[pr2arm_model]") {
+  // state_free takes sphere-sphere and sphere-box pairs in closed form; contacts() runs GJK on
+  // every pair. On random states against boxes and spheres around the arm they must agree.
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  Scene scene;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> x(0.1, 0.8), y(-0.8, 0.4), z(0.3, 1.3), r(0.03, 0.15);
+  for (int i = 0; i < 12; ++i) {
+    Shape s = box("box" + std::to_string(i), Eigen::Vector3d(x(rng), y(rng), z(rng)), r(rng));
+    s.pose.linear() =
+        Eigen::AngleAxisd(x(rng) * 4, Eigen::Vector3d(x(rng), y(rng), z(rng)).normalized())
+            .toRotationMatrix();
+    scene.shapes.push_back(s);
+    Shape ball;
+    ball.name = "ball" + std::to_string(i);
+    ball.kind = Shape::Kind::sphere;
+    ball.radius = r(rng);
+    ball.pose.translation() = Eigen::Vector3d(x(rng), y(rng), z(rng));
+    scene.shapes.push_back(ball);
+  }
+  CollisionSpec spec = model_spec(CollisionSpec::RobotModel::spheres);
+  spec.padding = 0.02;
+  auto checker = CollisionChecker::create(*arm, scene, spec);
+  int free = 0, blocked = 0;
+  for (int n = 0; n < 3000; ++n) {
+    std::vector<double> q;
+    for (const JointInfo& j : arm->joints())
+      q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+    const bool is_free = checker->state_free(q.data());
+    INFO("config " << n);
+    CHECK(is_free == checker->contacts(q.data()).empty());
+    ++(is_free ? free : blocked);
+  }
+  // Both outcomes occur often, so the agreement says something.
+  CHECK(free > 50);
+  CHECK(blocked > 300);
+}
+
 TEST_CASE("collision: motion_free catches an obstacle between two free ends", "[pr2arm_model]") {
   if (!have_pr2()) return;
   auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));

@@ -54,6 +54,11 @@ btTransform to_bullet(const Eigen::Isometry3d& t) {
 // margin); `inflate` is the margin plus any padding, so two elements collide when their cores
 // are closer than the sum of their inflations.
 struct Element {
+  // sphere: a point core at the origin of `local` (the SMPL model is all spheres); box: a box of
+  // half extents `half` about that origin, no margin. Pairs of these have exact closed-form tests.
+  enum class Form { convex, sphere, box };
+  Form form = Form::convex;
+  btVector3 box_half{0, 0, 0};  // box: the core's half extents (without any padding)
   const btConvexShape* shape = nullptr;
   btTransform local;  // arm: in its chain frame; static: in the base frame
   btScalar inflate = 0;
@@ -175,6 +180,22 @@ bool penetrates(const Element& a, const btTransform& ta, const Element& b, const
     if (reduce(s, n, d) != Gjk::separated) break;
   }
   return penetrates_by_distance(a, ta, b, tb);
+}
+
+// The sphere-sphere and sphere-box pairs (every pair the sphere model makes against a scene of
+// boxes, spheres and itself) in closed form, exactly: 1 or 0, and -1 for a pair that needs GJK.
+// `a` is the arm's element.
+inline int penetrates_exactly(const Element& a, const btTransform& ta, const Element& b,
+                              const btTransform& tb) {
+  if (a.form != Element::Form::sphere || b.form == Element::Form::convex) return -1;
+  const btScalar reach = a.inflate + b.inflate;
+  const btVector3& centre = ta.getOrigin();
+  if (b.form == Element::Form::sphere) return (tb.getOrigin() - centre).length2() < reach * reach;
+  const btVector3 local = tb.invXform(centre);
+  const btVector3 outside(std::max(std::abs(local.x()) - b.box_half.x(), btScalar(0)),
+                          std::max(std::abs(local.y()) - b.box_half.y(), btScalar(0)),
+                          std::max(std::abs(local.z()) - b.box_half.z(), btScalar(0)));
+  return outside.length2() < reach * reach;
 }
 
 void world_aabb(const Element& e, const btTransform& t, btVector3& lo, btVector3& hi) {
@@ -382,6 +403,8 @@ void BulletChecker::add_element(const Shape& g, const Eigen::Isometry3d& pose, i
                                          static_cast<btScalar>(g.size.z() / 2)));
       s->setMargin(0);
       e.shape = own(s);
+      e.form = Element::Form::box;
+      e.box_half = s->getHalfExtentsWithoutMargin();
       break;
     }
     case Shape::Kind::cylinder: {
@@ -394,6 +417,7 @@ void BulletChecker::add_element(const Shape& g, const Eigen::Isometry3d& pose, i
     }
     case Shape::Kind::sphere:
       e.shape = own(new btSphereShape(static_cast<btScalar>(g.radius)));
+      e.form = Element::Form::sphere;
       break;
     case Shape::Kind::mesh: e.shape = hull_of(g.mesh_path, g.mesh_scale, link_name); break;
   }
@@ -648,6 +672,11 @@ bool BulletChecker::arm_hits_world(std::size_t a) {
     const std::size_t index = reinterpret_cast<std::size_t>(node->data);
     const Element& s = static_elems_[index];
     if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
+    const int exact = penetrates_exactly(e, arm_world_[a], s, s.local);
+    if (exact >= 0) {
+      if (exact) return true;
+      continue;
+    }
     if (boxes_overlap(e, arm_world_[a], s, s.local) &&
         penetrates(e, arm_world_[a], s, s.local,
                    world_axis_.empty() ? nullptr : &world_axis_[a * static_elems_.size() + index]))
@@ -664,8 +693,14 @@ bool BulletChecker::state_free(const double* q) {
     if (arm_hits_world(a)) return false;
   for (std::size_t p = 0; p < self_pairs_.size(); ++p) {
     const auto [a, b] = self_pairs_[p];
-    if (overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b]) &&
-        boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
+    if (!overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b])) continue;
+    const int exact =
+        penetrates_exactly(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]);
+    if (exact >= 0) {
+      if (exact) return false;
+      continue;
+    }
+    if (boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
         penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b], &self_axis_[p]))
       return false;
   }
