@@ -1,5 +1,5 @@
 # The paper's 7D experiment (Du, Islam & Likhachev, AAAI 2020, "7D Space Planning Results",
-# Table 2) in our narrow_passage scene: a wall with one 0.36 x 0.30 m slot; goals behind it
+# Table 2) in our narrow_passage scene: a wall 0.55 m ahead with one 0.44 x 0.40 m slot; goals behind it
 # (scenes/narrow_passage.yaml; docs/pr2arm.md says how it was built). The PR2's right arm, 7 joints,
 # on the 3/9/27-degree joint lattice with the IK snap; MRA* with w1 = 20, w2 = 25 and the DTS
 # scheduler as in the paper, MRA* with round-robin beside it, and WA-MR with w = 25; 70 seeded
@@ -45,8 +45,8 @@ problems:
   count: 70
   seed: 1
   min_distance: 0.3                 # metres between the start's and the goal's tip
-  start_region: {min: [-1.0, -1.5, 0.55], max: [0.36, 1.0, 1.20]}  # tips in front of the wall, near the slot's height
-  goal_region: {min: [0.48, -0.60, 0.60], max: [0.90, 0.20, 1.10]}  # tips behind it
+  start_region: {min: [-1.0, -1.5, 0.55], max: [0.45, 1.0, 1.20]}  # tips in front of the wall, near the slot's height
+  goal_region: {min: [0.62, -0.60, 0.60], max: [0.95, 0.20, 1.10]}  # tips behind it
 
 planners:
   - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: dts}

@@ -1,16 +1,23 @@
 # Narrow passage (after the paper's Fig. 7 and Cohen, Chitta & Likhachev, IJRR 2014): a wall
-# 0.40 m ahead of the robot (8 cm in front of its base) with one slot, 0.36 m wide and 0.30 m
+# 0.55 m ahead of the robot (0.21 m in front of its base) with one slot, 0.44 m wide and 0.40 m
 # high, in front of the right shoulder; behind it a table with a crate on it. Reaching anything
 # behind the wall means passing the gripper and the forearm through the slot. Built as four
 # boxes around the slot. Frame: base_footprint (x ahead, z up); the right shoulder is at
 # (-0.05, -0.188, 0.79).
+#
+# Redesigned on 2026-12-15: the first wall stood 0.40 m ahead with a 0.36 x 0.30 m slot, so a
+# goal behind it (0.73 m ahead or more) was at the wrist's full reach (0.82 m from the shoulder)
+# and only a nearly straight arm with the elbow itself inside the slot could get there; no
+# planner solved one problem in 60 s (400k expansions) and the tip never came within 0.38 m of
+# a goal. Now the elbow stays in front of the wall and the forearm and gripper thread the slot
+# (docs/pr2arm.md).
 name: narrow_passage
 frame: base_footprint
 objects:
-  # The slot spans y in [-0.37, -0.01] and z in [0.68, 0.98].
-  - {name: wall_below, box: [0.04, 2.00, 0.68], position: [0.42, -0.20, 0.34]}
-  - {name: wall_above, box: [0.04, 2.00, 0.82], position: [0.42, -0.20, 1.39]}
-  - {name: wall_left,  box: [0.04, 0.81, 0.30], position: [0.42, 0.395, 0.83]}
-  - {name: wall_right, box: [0.04, 0.83, 0.30], position: [0.42, -0.785, 0.83]}
-  - {name: table,      box: [0.40, 1.00, 0.04], position: [0.75, -0.20, 0.56]}
-  - {name: crate,      box: [0.16, 0.20, 0.14], position: [0.80, 0.10, 0.65]}
+  # The slot spans y in [-0.41, 0.03] and z in [0.63, 1.03].
+  - {name: wall_below, box: [0.04, 2.00, 0.63], position: [0.55, -0.20, 0.315]}
+  - {name: wall_above, box: [0.04, 2.00, 0.77], position: [0.55, -0.20, 1.415]}
+  - {name: wall_left,  box: [0.04, 0.77, 0.40], position: [0.55, 0.415, 0.83]}
+  - {name: wall_right, box: [0.04, 0.79, 0.40], position: [0.55, -0.805, 0.83]}
+  - {name: table,      box: [0.40, 1.00, 0.04], position: [0.79, -0.20, 0.56]}
+  - {name: crate,      box: [0.16, 0.20, 0.14], position: [0.85, 0.10, 0.65]}

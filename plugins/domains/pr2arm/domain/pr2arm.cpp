@@ -233,7 +233,9 @@ bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
     lattice_.clamp(out);
     if (std::equal(state, state + n, out) || !satisfies_goal(out)) continue;
     reached = true;
-    if (!motion_valid(state, out)) continue;
+    // A blocked motion ends the snap: the other seeds lie near the first and converge to
+    // solutions near its one, so their motions are blocked too, and IK is the snap's cost.
+    if (!motion_valid(state, out)) break;
     ++snaps_made_;
     return true;
   }
