@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -89,10 +91,19 @@ void post_process(ResolvedExperiment& r, const PlannerResult& result, uint64_t s
     rec.error = "post-processing failed: " + std::string(ex.what());
   }
   const fs::path folder = fs::path(output_dir) / "trajectories";
+  const fs::path path =
+      folder / (safe_file_name(label) + "-problem" + std::to_string(problem) + ".txt");
+  // A trajectory that cannot be written fails the trial (status error, so `mra run` exits
+  // non-zero) with the file and the reason, instead of leaving a solved trial without its file.
+  auto cannot_write = [&](const std::string& why) {
+    rec.status = "error";
+    rec.error = "cannot write the trajectory file " + path.string() + ": " + why;
+  };
   std::error_code ec;
   fs::create_directories(folder, ec);
-  std::ofstream file(folder /
-                     (safe_file_name(label) + "-problem" + std::to_string(problem) + ".txt"));
+  if (ec) return cannot_write(ec.message());
+  std::ofstream file(path);
+  if (!file) return cannot_write(std::strerror(errno));
   file << "# " << label << " problem " << problem << ": raw cost " << rec.cost << " ("
        << out.path.size() << " states)";
   if (rec.processed_cost >= 0)
@@ -100,6 +111,8 @@ void post_process(ResolvedExperiment& r, const PlannerResult& result, uint64_t s
   file << "\n";
   for (const std::string& line : out.processed_path.empty() ? out.path : out.processed_path)
     file << line << "\n";
+  file.close();
+  if (!file) cannot_write(std::strerror(errno));
 }
 
 }  // namespace

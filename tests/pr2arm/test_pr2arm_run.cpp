@@ -190,6 +190,28 @@ TEST_CASE("pr2arm end to end: a fixed seed gives the same paths twice", "[pr2arm
   CHECK(lines[0] == lines[1]);
 }
 
+TEST_CASE("pr2arm end to end: a trajectory file that cannot be written fails the trial",
+          "[pr2arm]") {
+  if (!have_pr2()) return;
+  mra::test::TempDir dir("pr2arm_traj_");
+  const std::string config = dir.write(
+      "e.yaml",
+      experiment(kScene + "    heuristics: [pose_distance, bfs3d_pose]\n", kRandom,
+                 "  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: [\"3\", \"9\", "
+                 "\"27\"], heuristics: [bfs3d_pose], scheduler: dts, max_expansions: 20000}\n"));
+  // A plain file where the trajectories folder should go.
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "trajectories") << "in the way\n";
+  const Run r = run_mra({"run", config, "--output", out.string()}, dir.path());
+  INFO(r.out << r.err);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.out + r.err, Catch::Contains("cannot write the trajectory file") &&
+                                Catch::Contains((out / "trajectories").string()));
+  const std::string trials = read(out / "trials.jsonl");
+  CHECK_THAT(trials, Catch::Contains("\"status\":\"error\""));
+}
+
 TEST_CASE("pr2arm bad input: one error line naming the file or key, exit 2", "[pr2arm]") {
   if (!have_pr2()) return;
   mra::test::TempDir dir("pr2arm_bad_");

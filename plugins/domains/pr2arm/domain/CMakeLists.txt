@@ -6,7 +6,6 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-find_package(assimp REQUIRED)
 
 add_library(mra_pr2arm_domain STATIC
   lattice.cpp lattice.hpp
@@ -18,7 +17,7 @@ add_library(mra_pr2arm_domain STATIC
 target_include_directories(mra_pr2arm_domain PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/../model)
 target_link_libraries(mra_pr2arm_domain PUBLIC mra::plugin_api Eigen3::Eigen
-                      PRIVATE PkgConfig::CAIRO assimp::assimp)
+                      PRIVATE PkgConfig::CAIRO)
 
 # The plugin needs the robot model library; without it (a tree where model/ builds nothing yet)
 # only the domain library and its tests build.

@@ -91,6 +91,11 @@ Settings settings_from(const Config& c) {
       s.steps.push_back(static_cast<int32_t>(std::lround(units)));
     }
     if (s.steps.empty()) c.get("resolutions").fail("expected a non-empty list of degrees");
+    try {
+      Lattice({Lattice::Joint()}, s.steps);  // the steps' own rules: ascending, nested
+    } catch (const std::invalid_argument& e) {
+      c.get("resolutions").fail(e.what());
+    }
   }
   s.motion_step = positive(c, "motion_step", 3.0) * kPi / 180;
   if (c.has("heuristics")) {
@@ -162,9 +167,15 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   try {
     arm_ = ArmModel::load(robot);
   } catch (const ModelError& e) {
+    // The model names the RobotSpec field at fault ("chain_root", "fixed_joints.JOINT") or a
+    // file; only a field name, exactly, is blamed on that key, so a path that merely contains
+    // "tip_link" is not.
     const std::string& where = e.where();
-    for (const char* key : {"fixed_joints", "chain_root", "tip_link", "base_link", "packages"})
-      if (where.find(key) != std::string::npos && config.has(key)) model_failed(e, config.get(key));
+    for (const char* key : {"fixed_joints", "chain_root", "tip_link", "base_link", "packages"}) {
+      const std::string k = key;
+      const bool names_key = where == k || where.compare(0, k.size() + 1, k + ".") == 0;
+      if (names_key && config.has(key)) model_failed(e, config.get(key));
+    }
     model_failed(e, config.get("urdf"));
   }
   try {
@@ -186,10 +197,10 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
                     " m is below max_tip_lever * motion_step / 2 = " + std::to_string(cover) +
                     " m: motions are checked at their samples only, not in between");
   } catch (const std::invalid_argument& e) {
-    const char* key =
-        std::string(e.what()).find("heuristic") != std::string::npos ? "heuristics" : "resolutions";
-    throw mra::sdk::Error(std::string("key '") + key + "': " + e.what(),
-                          config.get(key).nearest_node());
+    // settings_from has checked every key finish_setup looks at (heuristics, resolutions,
+    // motion_step, workspace), so what is left is the robot model's (its max_tip_lever).
+    throw mra::sdk::Error(std::string("key 'urdf': ") + e.what(),
+                          config.get("urdf").nearest_node());
   }
 }
 

@@ -4,6 +4,8 @@
 // step: 2 * dof primitives per resolution.
 #pragma once
 
+#include "arm_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -30,11 +32,7 @@ inline int32_t wrap_units(int32_t v) {
   if (v >= kHalfTurn) v -= kFullTurn;
   return v;
 }
-inline double wrap_radians(double v) {
-  v = std::fmod(v + kPi, 2 * kPi);
-  if (v < 0) v += 2 * kPi;
-  return v - kPi;
-}
+inline double wrap_radians(double v) { return wrap_angle(v); }
 
 class Lattice {
  public:

@@ -76,6 +76,8 @@ void Pr2Arm::finish_setup() {
   qa_.assign(dof, 0.0);
   qb_.assign(dof, 0.0);
   qc_.assign(dof, 0.0);
+  from_.assign(dof, 0.0);
+  to_.assign(dof, 0.0);
   next_.assign(dof, 0);
   h_.assign(heuristic_kinds_.size(), 0.0);
 
@@ -113,16 +115,15 @@ bool Pr2Arm::motion_valid(const int32_t* a, const int32_t* b) const {
   // padding of half that makes the sampled check cover the whole motion (docs/pr2arm.md).
   const int steps = std::max(
       1, static_cast<int>(std::ceil(manhattan * kRadiansPerUnit / settings_.motion_step - 1e-9)));
+  lattice_.to_radians(a, from_.data());
+  lattice_.to_radians(b, to_.data());
   // The end first: a blocked successor is found with one check more often than not.
   for (int i = steps; i >= 1; --i) {
     if (i == steps) {
       lattice_.to_radians(b, qc_.data());  // exactly b, no rounding drift
     } else {
-      const double t = static_cast<double>(i) / steps;
-      for (std::size_t j = 0; j < n; ++j) {
-        const double v = to_radians(a[j]) + t * to_radians(lattice_.difference(a, b, j));
-        qc_[j] = lattice_.joint(j).wraps ? wrap_radians(v) : v;
-      }
+      interpolate_joints(arm_->joints(), from_.data(), to_.data(), static_cast<double>(i) / steps,
+                         qc_.data());
     }
     if (!checker_->state_free(qc_.data())) return false;
   }
@@ -288,12 +289,11 @@ void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
 
 std::string Pr2Arm::goal_text(const GoalPose& goal) const {
   const Eigen::Vector3d p = goal.pose.translation();
-  // Fixed axes X, Y, Z (the scene files' rpy) are Euler Z, Y', X'' read backwards.
-  const Eigen::Vector3d ypr = goal.pose.linear().eulerAngles(2, 1, 0);
+  const Eigen::Vector3d rpy = rpy_from_rotation(goal.pose.linear());
   char text[160];
   std::snprintf(text, sizeof text,
                 "tip (%.4f, %.4f, %.4f) rpy (%.4f, %.4f, %.4f) +/- %.4g m, %.4g rad", p.x(), p.y(),
-                p.z(), ypr[2], ypr[1], ypr[0], goal.position_tolerance, goal.orientation_tolerance);
+                p.z(), rpy[0], rpy[1], rpy[2], goal.position_tolerance, goal.orientation_tolerance);
   return text;
 }
 

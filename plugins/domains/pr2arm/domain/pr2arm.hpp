@@ -167,7 +167,7 @@ class Pr2Arm {
   mutable double closest_goal_ = 0;  // the least tip-to-goal distance of an evaluated state
 
   // Scratch for the hot path, sized once: expand and evaluate allocate nothing.
-  mutable std::vector<double> qa_, qb_, qc_;
+  mutable std::vector<double> qa_, qb_, qc_, from_, to_;
   mutable std::vector<int32_t> next_;
   mutable std::vector<double> h_;
 };

@@ -22,10 +22,7 @@ Eigen::Isometry3d pose_from(const Config& goal) {
   }
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-  pose.linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
-                   Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                   Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
-                      .toRotationMatrix();
+  pose.linear() = rotation_from_rpy(Eigen::Vector3d(rpy[0], rpy[1], rpy[2]));
   return pose;
 }
 

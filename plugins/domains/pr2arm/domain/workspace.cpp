@@ -1,9 +1,5 @@
 #include "workspace.hpp"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-#include <assimp/Importer.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -11,22 +7,6 @@
 
 namespace mra::pr2arm {
 namespace {
-
-// The mesh's bounding box in its own frame, scaled.
-Eigen::AlignedBox3d mesh_box(const Shape& shape) {
-  Assimp::Importer importer;
-  const aiScene* s = importer.ReadFile(shape.mesh_path, aiProcess_Triangulate);
-  if (!s || !s->mNumMeshes)
-    throw ModelError(shape.mesh_path, "cannot read mesh of object '" + shape.name +
-                                          "': " + importer.GetErrorString());
-  Eigen::AlignedBox3d box;
-  for (unsigned m = 0; m < s->mNumMeshes; ++m)
-    for (unsigned v = 0; v < s->mMeshes[m]->mNumVertices; ++v) {
-      const aiVector3D& p = s->mMeshes[m]->mVertices[v];
-      box.extend(Eigen::Vector3d(p.x, p.y, p.z).cwiseProduct(shape.mesh_scale));
-    }
-  return box;
-}
 
 double box_distance(const Eigen::Vector3d& local, const Eigen::Vector3d& half) {
   return (local.cwiseAbs() - half).cwiseMax(0.0).norm();
@@ -36,7 +16,13 @@ double box_distance(const Eigen::Vector3d& local, const Eigen::Vector3d& half) {
 
 Shape as_primitive(const Shape& shape) {
   if (shape.kind != Shape::Kind::mesh) return shape;
-  const Eigen::AlignedBox3d box = shape.mesh_bounds.isEmpty() ? mesh_box(shape) : shape.mesh_bounds;
+  // load_scene reads every mesh once (with the model's assimp reader) and keeps its bounds; the
+  // domain does not read meshes again.
+  if (shape.mesh_bounds.isEmpty())
+    throw ModelError(shape.mesh_path.empty() ? shape.name : shape.mesh_path,
+                     "mesh object '" + shape.name +
+                         "' has no mesh_bounds (scenes loaded with load_scene have them)");
+  const Eigen::AlignedBox3d& box = shape.mesh_bounds;
   Shape out = shape;
   out.kind = Shape::Kind::box;
   out.size = box.sizes();

@@ -18,7 +18,7 @@ class VoxelGrid {
   VoxelGrid() = default;
   // Cells of `voxel_size` metres covering `bounds`; a cell is blocked when its centre lies
   // within `inflation` metres of a shape. Boxes, cylinders and spheres are voxelised
-  // analytically; a mesh by its bounding box (read with assimp), which over-approximates it.
+  // analytically; a mesh by its bounding box (Shape::mesh_bounds), which over-approximates it.
   // Throws ModelError for an unreadable mesh.
   VoxelGrid(const Scene& scene, const Eigen::AlignedBox3d& bounds, double voxel_size,
             double inflation);
@@ -48,8 +48,8 @@ class VoxelGrid {
   std::vector<uint8_t> blocked_;
 };
 
-// The shape as a primitive: a mesh becomes the box around it (read with assimp; throws
-// ModelError naming the file when it cannot be read); the others stay as they are.
+// The shape as a primitive: a mesh becomes the box of its mesh_bounds (throws ModelError when a
+// mesh has none); the others stay as they are.
 Shape as_primitive(const Shape& shape);
 // The distance from a point to a shape (0 inside); meshes by their bounding box.
 double distance_to_shape(const Shape& shape, const Eigen::Vector3d& p);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -47,6 +48,41 @@ struct JointInfo {
   double upper = 0;    // radians; for a wrapping joint, +pi
   bool wraps = false;  // continuous joint: angles are taken modulo 2 pi
 };
+
+// ---- Angles and poses, shared by the model and the domain (one implementation each) ----------
+
+// An angle in [-pi, pi).
+inline double wrap_angle(double a) {
+  constexpr double kTwoPi = 6.28318530717958647692;
+  a = std::fmod(a + kTwoPi / 2, kTwoPi);
+  if (a < 0) a += kTwoPi;
+  return a - kTwoPi / 2;
+}
+
+// The configuration at fraction t of the straight joint-space motion a -> b; a joint that wraps
+// moves the short way round and stays in [-pi, pi).
+inline void interpolate_joints(const std::vector<JointInfo>& joints, const double* a,
+                               const double* b, double t, double* out) {
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (joints[j].wraps)
+      out[j] = wrap_angle(a[j] + t * wrap_angle(b[j] - a[j]));
+    else
+      out[j] = a[j] + t * (b[j] - a[j]);
+  }
+}
+
+// The rotation of roll, pitch, yaw about the fixed axes X, Y, Z (URDF's and the scene files'
+// rpy), and back.
+inline Eigen::Matrix3d rotation_from_rpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+inline Eigen::Vector3d rpy_from_rotation(const Eigen::Matrix3d& r) {
+  const Eigen::Vector3d ypr = r.eulerAngles(2, 1, 0);  // Z, Y', X'' = fixed X, Y, Z read back
+  return {ypr[2], ypr[1], ypr[0]};
+}
 
 // The default PR2 under the shared data folder `data_dir` (…/shared/data): urdf/robot.xml,
 // `package://moveit_resources_pr2_description/` -> <data_dir>/pr2/pr2_description, and the

@@ -32,7 +32,6 @@ namespace mra::pr2arm {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Samples for the disabled pairs, and the share of them a pair must collide in to count as
 // always colliding (MoveIt's setup assistant uses 95 %).
 constexpr int kPairSamples = 2000;
@@ -243,12 +242,6 @@ bool overlap(const btVector3& alo, const btVector3& ahi, const btVector3& blo,
              const btVector3& bhi) {
   return alo.x() <= bhi.x() && blo.x() <= ahi.x() && alo.y() <= bhi.y() && blo.y() <= ahi.y() &&
          alo.z() <= bhi.z() && blo.z() <= ahi.z();
-}
-
-double wrap(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
 }
 
 // One sphere of the SMPL model, in its link's frame.
@@ -712,18 +705,14 @@ bool BulletChecker::motion_free(const double* a, const double* b, double max_ste
   const std::size_t n = arm_.dof();
   double longest = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double d = arm_.joints()[i].wraps ? wrap(b[i] - a[i]) : b[i] - a[i];
+    const double d = arm_.joints()[i].wraps ? wrap_angle(b[i] - a[i]) : b[i] - a[i];
     longest = std::max(longest, std::abs(d));
   }
   const long steps = std::max(1L, static_cast<long>(std::ceil(longest / max_step)));
   if (!state_free(a) || !state_free(b)) return false;
   for (long s = 1; s < steps; ++s) {
     const double t = static_cast<double>(s) / static_cast<double>(steps);
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool wraps = arm_.joints()[i].wraps;
-      const double d = wraps ? wrap(b[i] - a[i]) : b[i] - a[i];
-      motion_q_[i] = wraps ? wrap(a[i] + t * d) : a[i] + t * d;
-    }
+    interpolate_joints(arm_.joints(), a, b, t, motion_q_.data());
     if (!state_free(motion_q_.data())) return false;
   }
   return true;

@@ -68,10 +68,7 @@ Shape read_object(const Config& o, std::set<std::string>& names) {
   if (o.has("rpy")) {
     const Eigen::Vector3d rpy = triple(o.get("rpy"), false);
     // Fixed axes X, then Y, then Z (URDF's convention): R = Rz(yaw) Ry(pitch) Rx(roll).
-    s.pose.linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
-                       Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                       Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
-                          .toRotationMatrix();
+    s.pose.linear() = rotation_from_rpy(rpy);
   }
   return s;
 }

@@ -63,12 +63,6 @@ Eigen::Isometry3d joint_transform(const urdf::Joint& j, double v) {
   return t;
 }
 
-double wrap_angle(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
-}
-
 }  // namespace
 
 std::string resolve_robot_path(const std::string& uri,
