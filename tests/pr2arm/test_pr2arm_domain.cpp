@@ -218,7 +218,13 @@ TEST_CASE("lattice: continuous joints wrap and move the short way round", "[pr2a
 
 TEST_CASE("pr2arm: heuristic 0 is admissible and consistent on random edges", "[pr2arm]") {
   if (!have_pr2()) return;
-  Holder h = build(table_scene());
+  // Both admissible heuristics as heuristic 0: tip_distance, and pose_distance with its
+  // orientation term; the inadmissible one beside it only has to be non-negative.
+  Settings settings;
+  const bool with_orientation = GENERATE(false, true);
+  if (with_orientation) settings.heuristics = {"pose_distance", "bfs3d_pose"};
+  INFO("heuristics " << settings.heuristics[0] << ", " << settings.heuristics[1]);
+  Holder h = build(table_scene(), settings);
   Pr2Arm& d = *h.domain;
   const Lattice& lattice = d.lattice();
   std::mt19937_64 rng(5);
@@ -252,6 +258,31 @@ TEST_CASE("pr2arm: heuristic 0 is admissible and consistent on random edges", "[
     }
   }
   CHECK(edges > 2000);
+}
+
+TEST_CASE("pr2arm: the orientation term sees a wrist turned the wrong way", "[pr2arm]") {
+  if (!have_pr2()) return;
+  Settings settings;
+  settings.heuristics = {"pose_distance", "bfs3d_pose", "tip_distance", "bfs3d"};
+  Holder h = build(table_scene(), settings);
+  Pr2Arm& d = *h.domain;
+  const std::vector<int32_t> g = {-5400, 0, 0, -5400, 0, -2700, 0};
+  std::vector<double> q(7);
+  d.lattice().to_radians(g.data(), q.data());
+  GoalPose goal;
+  goal.pose = d.arm().tip_pose(q.data());
+  d.set_goal(goal);
+  // The wrist roll turned by 90 degrees: the tip's origin stays, its frame turns.
+  std::vector<int32_t> s = g;
+  s[6] = 9000;
+  double hs[4], hg[4];
+  d.heuristics(s.data(), hs);
+  d.heuristics(g.data(), hg);
+  for (double v : hg) CHECK(v == 0.0);
+  CHECK(hs[2] == 0.0);  // tip_distance: blind to it
+  CHECK(hs[0] == Approx(kPi / 2 - goal.orientation_tolerance).margin(1e-9));
+  CHECK(hs[1] == Approx(hs[3] + kPi / 2 - goal.orientation_tolerance).margin(1e-9));
+  CHECK_FALSE(d.satisfies_goal(s.data()));
 }
 
 TEST_CASE("workspace Dijkstra equals a brute-force relaxation on a small scene", "[pr2arm]") {
