@@ -36,6 +36,7 @@ domain:
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
     heuristics: [pose_distance, bfs3d_pose]
+    orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     workspace: {voxel_size: 0.02, inflation: 0.04}
     goal_tolerance: {position: 0.015, orientation: 0.05}
     snap: {distance: 0.3}

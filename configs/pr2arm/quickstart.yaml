@@ -23,6 +23,7 @@ domain:
                                     # between the samples of a motion can be missed
     resolutions: [3, 9, 27]
     heuristics: [pose_distance, bfs3d_pose]
+    orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
 
 problems:
   kind: random

@@ -281,7 +281,9 @@ TEST_CASE("pr2arm: the orientation term sees a wrist turned the wrong way", "[pr
   for (double v : hg) CHECK(v == 0.0);
   CHECK(hs[2] == 0.0);  // tip_distance: blind to it
   CHECK(hs[0] == Approx(kPi / 2 - goal.orientation_tolerance).margin(1e-9));
-  CHECK(hs[1] == Approx(hs[3] + kPi / 2 - goal.orientation_tolerance).margin(1e-9));
+  CHECK(hs[1] ==
+        Approx(hs[3] + d.settings().orientation_weight * (kPi / 2 - goal.orientation_tolerance))
+            .margin(1e-9));
   CHECK_FALSE(d.satisfies_goal(s.data()));
 }
 

@@ -112,6 +112,8 @@ Settings settings_from(const Config& c) {
           .fail("expected 1 to " + std::to_string(known.size()) + " of " +
                 Pr2Arm::known_heuristics_text());
   }
+  s.orientation_weight = c.get_double("orientation_weight", s.orientation_weight);
+  if (!(s.orientation_weight >= 0)) c.get("orientation_weight").fail("must be >= 0");
   const Config w = c.get("workspace");
   w.reject_unknown_keys({"voxel_size", "inflation", "min", "max"});
   s.voxel_size = positive(w, "voxel_size", s.voxel_size);
@@ -157,8 +159,8 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   if (!config.is_mapping()) config.fail("expected a mapping with 'urdf' and 'scene'");
   config.reject_unknown_keys({"urdf", "packages", "base_link", "chain_root", "tip_link",
                               "fixed_joints", "scene", "collision", "resolutions", "motion_step",
-                              "heuristics", "workspace", "goal_tolerance", "snap", "smoothing",
-                              "picture_size"});
+                              "heuristics", "orientation_weight", "workspace", "goal_tolerance",
+                              "snap", "smoothing", "picture_size"});
   const RobotSpec robot = robot_spec(config);
   const Config scene_key = config.require("scene");
   const std::string scene_path = existing_file(scene_key);

@@ -159,7 +159,7 @@ void Pr2Arm::heuristics_at(const Eigen::Isometry3d& pose, double* h) const {
         h[k] = std::max(tip_distance_heuristic(tip), orientation_heuristic(pose));
         break;
       case HeuristicKind::bfs3d_pose:
-        h[k] = bfs_heuristic(tip) + orientation_heuristic(pose);
+        h[k] = bfs_heuristic(tip) + settings_.orientation_weight * orientation_heuristic(pose);
         break;
     }
   }

@@ -45,6 +45,9 @@ struct Settings {
   // "tip_distance", "bfs3d", "pose_distance" (max of tip_distance and the orientation term,
   // admissible) and "bfs3d_pose" (bfs3d plus the orientation term).
   std::vector<std::string> heuristics{"tip_distance", "bfs3d"};
+  // bfs3d_pose = bfs3d + orientation_weight x the orientation term (0.5: of 0.25, 0.5, 1 and 2
+  // on 10 problems per scene, the fastest with every problem solved; docs/pr2arm.md).
+  double orientation_weight = 0.5;
   // Workspace Dijkstra.
   double voxel_size = 0.02;
   double inflation = 0.04;
