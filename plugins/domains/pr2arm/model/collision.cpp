@@ -642,8 +642,20 @@ void BulletChecker::place(const double* q) {
   arm_.frames(q, f);
   for (std::size_t k = 0; k <= arm_.dof(); ++k) frames_bt_[k] = to_bullet(f[k]);
   for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
-    arm_world_[a] = frames_bt_[arm_elems_[a].frame] * arm_elems_[a].local;
-    world_aabb(arm_elems_[a], arm_world_[a], arm_lo_[a], arm_hi_[a]);
+    const Element& e = arm_elems_[a];
+    const btTransform& frame = frames_bt_[e.frame];
+    if (e.form == Element::Form::sphere) {
+      // A sphere needs its centre only: any rotation places it (its own-frame box is a cube about
+      // the centre), so it takes its frame's, and its world box is the centre +- that cube.
+      const btVector3 centre = frame(e.local.getOrigin());
+      arm_world_[a].setBasis(frame.getBasis());
+      arm_world_[a].setOrigin(centre);
+      arm_lo_[a] = centre - e.half;
+      arm_hi_[a] = centre + e.half;
+      continue;
+    }
+    arm_world_[a] = frame * e.local;
+    world_aabb(e, arm_world_[a], arm_lo_[a], arm_hi_[a]);
   }
 }
 
