@@ -430,6 +430,43 @@ TEST_CASE("pr2arm: the snap successor reaches the goal pose within tolerance", "
   CHECK_FALSE(d.snap(zero.data(), out.data()));
 }
 
+TEST_CASE("pr2arm: a state whose snap failed is not snapped again for the same goal", "[pr2arm]") {
+  if (!have_pr2()) return;
+  Holder h = build(table_scene());
+  Pr2Arm& d = *h.domain;
+  const Lattice& lattice = d.lattice();
+  std::mt19937_64 rng(4);
+  std::vector<double> q(7);
+  std::vector<int32_t> out(7);
+  double stats[8];
+  int failures = 0;
+  for (int trial = 0; trial < 200 && failures < 5; ++trial) {
+    const std::vector<int32_t> s = random_lattice_state(lattice, 0, rng);
+    lattice.to_radians(s.data(), q.data());
+    if (!d.checker().state_free(q.data())) continue;
+    // The goal at the state's tip, the gripper turned half round: often no snap.
+    GoalPose goal;
+    goal.pose = d.arm().tip_pose(q.data());
+    goal.pose.linear() = goal.pose.linear() * Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX());
+    d.set_goal(goal);
+    d.trial_stats(stats);
+    const double attempts_before = stats[2];
+    if (d.snap(s.data(), out.data())) continue;
+    ++failures;
+    d.trial_stats(stats);
+    CHECK(stats[2] == attempts_before + 1);
+    CHECK_FALSE(d.snap(s.data(), out.data()));
+    d.trial_stats(stats);
+    CHECK(stats[2] == attempts_before + 1);  // not tried again
+    // A new goal forgets: the same state is tried again.
+    d.set_goal(goal);
+    CHECK_FALSE(d.snap(s.data(), out.data()));
+    d.trial_stats(stats);
+    CHECK(stats[2] == attempts_before + 2);
+  }
+  CHECK(failures == 5);
+}
+
 TEST_CASE(
     "shortcut smoothing keeps only valid, cheaper segments, and a fixed seed gives the same result",
     "[pr2arm]") {

@@ -79,6 +79,9 @@ void Pr2Arm::finish_setup() {
   from_.assign(dof, 0.0);
   to_.assign(dof, 0.0);
   next_.assign(dof, 0);
+  snap_failed_states_.assign(kSnapCacheSlots * dof, 0);
+  snap_failed_generation_.assign(kSnapCacheSlots, 0u);
+  snap_generation_ = 0;
   h_.assign(heuristic_kinds_.size(), 0.0);
 
   Eigen::AlignedBox3d bounds = settings_.bounds;
@@ -213,12 +216,24 @@ bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
   lattice_.to_radians(state, qa_.data());
   const Eigen::Vector3d tip = arm_->tip_pose(qa_.data()).translation();
   if ((tip - goal_.pose.translation()).norm() > settings_.snap_distance) return false;
+  // MRA* expands a state once in every queue whose space holds it, and the snap does not depend
+  // on the resolution: a state that failed to snap for this goal fails again, without IK.
+  const uint64_t hash = hash_state(state, n);
+  const std::size_t slot = hash & (kSnapCacheSlots - 1);
+  int32_t* cached = snap_failed_states_.data() + slot * n;
+  if (snap_failed_generation_[slot] == snap_generation_ && std::equal(state, state + n, cached))
+    return false;
+  auto failed = [&] {
+    std::copy(state, state + n, cached);
+    snap_failed_generation_[slot] = snap_generation_;
+    return false;
+  };
   ++snaps_tried_;
   // Every attempt starts at the state (the first exactly, the others a little off it), never at
   // a configuration drawn over the whole joint range: the snap is one straight joint motion, and
   // an IK solution far from the state is a motion through the scene that is nearly always
   // blocked. Seeded by the state and the problem, so the same state always snaps the same way.
-  std::mt19937_64 rng(hash_state(state, n) ^ problem_seed_);
+  std::mt19937_64 rng(hash ^ problem_seed_);
   std::normal_distribution<double> jitter(0.0, settings_.snap_jitter);
   ArmModel::IkOptions options = settings_.snap_ik;
   options.restarts = 0;
@@ -241,7 +256,7 @@ bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
     return true;
   }
   ++(!solved ? snap_no_ik_ : !reached ? snap_not_goal_ : snap_blocked_);
-  return false;
+  return failed();
 }
 
 void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const {
@@ -265,6 +280,11 @@ void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_bat
 void Pr2Arm::set_goal(const GoalPose& goal) {
   goal_ = goal;
   has_goal_ = true;
+  // A new goal: the snap failures of the last one say nothing.
+  if (++snap_generation_ == 0) {
+    std::fill(snap_failed_generation_.begin(), snap_failed_generation_.end(), 0u);
+    snap_generation_ = 1;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   workspace_->set_goal(goal.pose.translation(),
                        std::max(goal.position_tolerance, settings_.inflation));

@@ -169,6 +169,13 @@ class Pr2Arm {
   mutable uint64_t snap_no_ik_ = 0, snap_not_goal_ = 0, snap_blocked_ = 0;
   mutable double closest_goal_ = 0;  // the least tip-to-goal distance of an evaluated state
 
+  // The states whose snap failed for the current goal, direct-mapped by their hash (a slot is
+  // valid when its generation is the goal's): a state expanded again is not snapped again.
+  static constexpr std::size_t kSnapCacheSlots = std::size_t{1} << 15;
+  mutable std::vector<int32_t> snap_failed_states_;
+  mutable std::vector<uint32_t> snap_failed_generation_;
+  uint32_t snap_generation_ = 0;
+
   // Scratch for the hot path, sized once: expand and evaluate allocate nothing.
   mutable std::vector<double> qa_, qb_, qc_, from_, to_;
   mutable std::vector<int32_t> next_;
