@@ -267,6 +267,22 @@ TEST_CASE("pr2arm bad input: one error line naming the file or key, exit 2", "[p
                                                   "[2.5, 0, 1.0]}}]}\n"));
     CHECK_THAT(err, Catch::Contains("problems[0].goal") && Catch::Contains("unreachable"));
   }
+  SECTION("negative orientation weight") {
+    const std::string err =
+        fails("e.yaml", experiment(kScene + "    orientation_weight: -1\n", kRandom));
+    CHECK_THAT(err, Catch::Contains("orientation_weight") && Catch::Contains("must be >= 0"));
+  }
+  SECTION("negative snap jitter") {
+    const std::string err =
+        fails("e.yaml", experiment(kScene + "    snap: {jitter: -0.1}\n", kRandom));
+    CHECK_THAT(err, Catch::Contains("snap.jitter") && Catch::Contains("must be >= 0"));
+  }
+  SECTION("unknown heuristic") {
+    const std::string err =
+        fails("e.yaml", experiment(kScene + "    heuristics: [tip_distance, bfs4d]\n", kRandom));
+    CHECK_THAT(err, Catch::Contains("heuristics[1]") && Catch::Contains("bfs4d") &&
+                        Catch::Contains("bfs3d_pose"));
+  }
   SECTION("unknown domain key") {
     const std::string err = fails("e.yaml", experiment(kScene + "    resolution: [3]\n", kRandom));
     CHECK_THAT(err, Catch::Contains("unknown key 'resolution'"));

@@ -135,7 +135,9 @@ Settings settings_from(const Config& c) {
   s.position_tolerance = positive(goal, "position", s.position_tolerance);
   s.orientation_tolerance = positive(goal, "orientation", s.orientation_tolerance);
   const Config snap = c.get("snap");
-  snap.reject_unknown_keys({"distance", "ik_restarts", "ik_iterations"});
+  snap.reject_unknown_keys({"distance", "ik_restarts", "ik_iterations", "jitter"});
+  s.snap_jitter = snap.get_double("jitter", s.snap_jitter);
+  if (!(s.snap_jitter >= 0)) snap.get("jitter").fail("must be >= 0");
   s.snap_distance = snap.get_double("distance", s.snap_distance);
   if (s.snap_distance < 0) snap.get("distance").fail("must be >= 0");
   s.snap_ik.restarts = static_cast<int>(snap.get_int("ik_restarts", s.snap_ik.restarts));

@@ -234,13 +234,15 @@ bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
   // an IK solution far from the state is a motion through the scene that is nearly always
   // blocked. Seeded by the state and the problem, so the same state always snaps the same way.
   std::mt19937_64 rng(hash ^ problem_seed_);
-  std::normal_distribution<double> jitter(0.0, settings_.snap_jitter);
+  const bool jittered = settings_.snap_jitter > 0;
+  std::normal_distribution<double> jitter(0.0, jittered ? settings_.snap_jitter : 1.0);
   ArmModel::IkOptions options = settings_.snap_ik;
   options.restarts = 0;
   bool solved = false, reached = false;
-  for (int attempt = 0; attempt <= settings_.snap_ik.restarts; ++attempt) {
+  for (int attempt = 0; attempt <= settings_.snap_ik.restarts && (attempt == 0 || jittered);
+       ++attempt) {
     for (std::size_t j = 0; j < n; ++j)
-      qc_[j] = to_radians(state[j]) + (attempt ? jitter(rng) : 0.0);
+      qc_[j] = to_radians(state[j]) + (attempt && jittered ? jitter(rng) : 0.0);
     if (!arm_->ik(goal_.pose, qc_.data(), options, rng, qb_.data())) continue;
     solved = true;
     lattice_.from_radians(qb_.data(), out);
