@@ -1,7 +1,8 @@
 // The pr2arm domain: a 7-DoF arm on the paper's multi-resolution joint lattice (27, 9 and 3
 // degree primitives by default), a 6-DoF end-effector goal pose with tolerances, an adaptive IK
-// "snap" successor near the goal, two heuristics (a joint-space admissible one and a workspace
-// Dijkstra), seeded random problems, shortcut smoothing and pictures.
+// "snap" successor near the goal, heuristics (joint-space admissible ones and a workspace
+// Dijkstra, each with or without an orientation term), seeded random problems, shortcut
+// smoothing and pictures.
 //
 // The robot (kinematics, collision, scenes) is model/arm_model.hpp; this class sees it through
 // that contract only. The (Config, Host) constructor loads it from the experiment's keys
