@@ -27,7 +27,8 @@ domain:
                                     # between the samples of a motion can be missed
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
-    heuristics: [tip_distance, bfs3d]
+    heuristics: [pose_distance, bfs3d_pose]
+    orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     workspace: {voxel_size: 0.02, inflation: 0.04}
     goal_tolerance: {position: 0.015, orientation: 0.05}
     snap: {distance: 0.3}
@@ -39,9 +40,9 @@ problems:
   min_distance: 0.3                 # metres between the start's and the goal's tip
 
 planners:
-  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: dts}
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: dts}
   - {label: WA-AD, algorithm: wa_ad, weight: 25, track_weight: 2, tunnel: 3, region_radius: 5, track_search_weight: 25, track_heuristic: low}
-  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d}
+  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose}
   - {label: RRT-C, algorithm: rrt_connect}
   - {label: RRT*, algorithm: rrt_star}
 

@@ -1,14 +1,17 @@
 # The paper's 7D experiment (Du, Islam & Likhachev, AAAI 2020, "7D Space Planning Results",
-# Table 2) in our narrow_passage scene: a wall with one 0.36 x 0.30 m slot; goals behind it
+# Table 2) in our narrow_passage scene: a wall 0.55 m ahead with one 0.44 x 0.40 m slot; goals behind it
 # (scenes/narrow_passage.yaml; docs/pr2arm.md says how it was built). The PR2's right arm, 7 joints,
 # on the 3/9/27-degree joint lattice with the IK snap; MRA* with w1 = 20, w2 = 25 and the DTS
 # scheduler as in the paper, MRA* with round-robin beside it, and WA-MR with w = 25; 70 seeded
 # random problems. Reads the PR2 model from ../shared/data (never copied).
 #
-# Every queue, as in the paper, orders by the workspace Dijkstra heuristic (bfs3d); the anchor
-# orders by heuristic 0, the admissible tip_distance, so the cost bound w2 (25 x the anchor
-# space's optimum) holds. To run the anchor on bfs3d too (the paper's exact setting, with no
-# bound), list heuristics: [bfs3d, tip_distance] in the domain config (docs/pr2arm.md).
+# Every inadmissible queue orders by the workspace Dijkstra heuristic plus the tip's orientation
+# error (bfs3d_pose; the paper's bfs3d guides the position only, and without the orientation
+# term most searches stall with the tip at the goal and the wrist turned wrong, docs/pr2arm.md);
+# the anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
+# anchor space's optimum) holds. To run the anchor on the inadmissible heuristic too (the
+# paper's setting, with no bound), list heuristics: [bfs3d_pose, pose_distance] in the domain
+# config; for the paper's position-only heuristic, [tip_distance, bfs3d] and bfs3d.
 #
 # Run: build/bin/mra run configs/pr2arm/narrow_passage.yaml
 name: pr2arm_narrow_passage
@@ -32,7 +35,8 @@ domain:
                                     # between the samples of a motion can be missed
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
-    heuristics: [tip_distance, bfs3d]
+    heuristics: [pose_distance, bfs3d_pose]
+    orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     workspace: {voxel_size: 0.02, inflation: 0.04}
     goal_tolerance: {position: 0.015, orientation: 0.05}
     snap: {distance: 0.3}
@@ -42,13 +46,13 @@ problems:
   count: 70
   seed: 1
   min_distance: 0.3                 # metres between the start's and the goal's tip
-  start_region: {min: [-1.0, -1.5, 0.55], max: [0.36, 1.0, 1.20]}  # tips in front of the wall, near the slot's height
-  goal_region: {min: [0.48, -0.60, 0.60], max: [0.90, 0.20, 1.10]}  # tips behind it
+  start_region: {min: [-1.0, -1.5, 0.55], max: [0.45, 1.0, 1.20]}  # tips in front of the wall, near the slot's height
+  goal_region: {min: [0.62, -0.60, 0.60], max: [0.95, 0.20, 1.10]}  # tips behind it
 
 planners:
-  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: dts}
-  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d], scheduler: round_robin}
-  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d}
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: dts}
+  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: round_robin}
+  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose}
 
 reference: MRA*
 pictures:

@@ -88,14 +88,21 @@ void post_process(const std::string& output_dir, const std::string& label, uint3
     out.processed_path.clear();
     rec.error = "post-processing failed: " + std::string(ex.what());
   }
-  // A trajectory that cannot be written costs that file only: the record says so, the trial
-  // keeps its result.
   const fs::path folder = fs::path(output_dir) / "trajectories";
-  const fs::path file_name =
+  const fs::path path =
       folder / (safe_file_name(label) + "-problem" + std::to_string(problem) + ".txt");
+  // A trajectory that cannot be written fails the trial (status error, so `mra run` exits
+  // non-zero) with the file and the reason, instead of leaving a solved trial without its file.
+  auto cannot_write = [&](const std::string& why) {
+    rec.status = "error";
+    rec.error = (rec.error.empty() ? "" : rec.error + "; ") + "cannot write the trajectory file " +
+                path.string() + ": " + why;
+  };
   std::error_code ec;
   fs::create_directories(folder, ec);
-  std::ofstream file(file_name);
+  if (ec) return cannot_write(ec.message());
+  std::ofstream file(path);
+  if (!file) return cannot_write(std::strerror(errno));
   file << "# " << label << " problem " << problem << ": raw cost " << rec.cost << " ("
        << out.path.size() << " states)";
   if (rec.processed_cost >= 0)
@@ -104,11 +111,7 @@ void post_process(const std::string& output_dir, const std::string& label, uint3
   for (const std::string& line : out.processed_path.empty() ? out.path : out.processed_path)
     file << line << "\n";
   file.close();
-  if (!file) {
-    const std::string why = ec ? ec.message() : std::string(std::strerror(errno));
-    rec.error += std::string(rec.error.empty() ? "" : "; ") + "cannot write the trajectory " +
-                 file_name.string() + ": " + why;
-  }
+  if (!file) cannot_write(std::strerror(errno));
 }
 
 }  // namespace

@@ -33,7 +33,8 @@ target_compile_definitions(test_baselines_planners PRIVATE
   MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>"
   MRA_GRID3D_PLUGIN="$<TARGET_FILE:grid3d>"
   MRA_FIXTURE_C_DOMAIN="$<TARGET_FILE:loader_fixture_c_domain>"
-  MRA_BAD_DOMAIN_DIR="$<TARGET_FILE_DIR:baselines_bad_lift>")
+  MRA_BAD_DOMAIN_DIR="$<TARGET_FILE_DIR:baselines_bad_lift>"
+  MRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_baselines_planners mra grid2d grid3d round_robin loader_fixture_c_domain)
 foreach(mode IN LISTS MRA_BAD_MODES)
   add_dependencies(test_baselines_planners baselines_bad_${mode})

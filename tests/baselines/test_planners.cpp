@@ -12,6 +12,7 @@
 
 #include "host_run.hpp"
 
+#include <yaml-cpp/yaml.h>
 #include <support/maps.hpp>
 #include <support/temp_dir.hpp>
 
@@ -533,4 +534,26 @@ TEST_CASE("WA-AD ends the trial when a lifted state does not project back",
   CHECK(contains(out.record.error, "mra.projection/1 lift: state ("));
   CHECK(contains(out.record.error, "does not project back onto the low state"));
   CHECK(out.path.empty());
+}
+
+// configs/baselines/pr2arm_<scene>.yaml put every planner of the paper's Table 2 on the problems
+// of configs/pr2arm/<scene>.yaml: the domain and the problems must stay those of the scene's
+// experiment (a copy that drifts compares planners on other problems than the paper tables').
+TEST_CASE("the arm baselines experiments keep their scene experiment's domain and problems",
+          "[baselines][configs]") {
+  const std::string root = MRA_SOURCE_DIR;
+  for (const std::string scene : {"kitchen", "bookshelf", "industrial", "narrow_passage"}) {
+    INFO(scene);
+    YAML::Node own = YAML::LoadFile(root + "/configs/pr2arm/" + scene + ".yaml");
+    YAML::Node copy = YAML::LoadFile(root + "/configs/baselines/pr2arm_" + scene + ".yaml");
+    // The scene file is named relative to each experiment's folder.
+    CHECK(own["domain"]["config"]["scene"].as<std::string>() == "scenes/" + scene + ".yaml");
+    CHECK(copy["domain"]["config"]["scene"].as<std::string>() ==
+          "../pr2arm/scenes/" + scene + ".yaml");
+    own["domain"]["config"].remove("scene");
+    copy["domain"]["config"].remove("scene");
+    CHECK(YAML::Dump(copy["domain"]) == YAML::Dump(own["domain"]));
+    CHECK(YAML::Dump(copy["problems"]) == YAML::Dump(own["problems"]));
+    CHECK(copy["seed"].as<std::string>() == own["seed"].as<std::string>());
+  }
 }

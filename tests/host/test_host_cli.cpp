@@ -1338,7 +1338,7 @@ TEST_CASE("untrusted plugin: a bad processed path or bad counters cost only them
     // The raw path still goes to its trajectory file.
     CHECK(contains(read_text(w.default_output() / "trajectories/MRA-problem1.txt"), "x=50\n"));
   }
-  {  // a trajectory that cannot be written is named in the record; the result stays
+  {  // a trajectory that cannot be written fails its trial, naming the file
     World w;
     use_line_fixture(w, "", "    post_process: ok\n");
     w.write();
@@ -1349,11 +1349,12 @@ TEST_CASE("untrusted plugin: a bad processed path or bad counters cost only them
     REQUIRE_FALSE(r.crashed);
     const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
     REQUIRE(trials.size() == 4);
+    CHECK(r.code == 1);
     const YAML::Node& astar = trials.at("AStar#0").node;
-    CHECK(astar["status"].as<std::string>() == "solved");
+    CHECK(astar["status"].as<std::string>() == "error");
     CHECK(astar["processed_cost"].as<double>() == 40.0);
     const std::string error = astar["error"].as<std::string>();
-    CHECK(contains(error, "cannot write the trajectory "));
+    CHECK(contains(error, "cannot write the trajectory file "));
     CHECK(contains(error, "AStar-problem0.txt"));
   }
 }

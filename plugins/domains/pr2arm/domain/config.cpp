@@ -3,6 +3,7 @@
 // test that brings its own ArmModel links none of the model library.
 #include "pr2arm.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace mra::pr2arm {
@@ -90,18 +91,29 @@ Settings settings_from(const Config& c) {
       s.steps.push_back(static_cast<int32_t>(std::lround(units)));
     }
     if (s.steps.empty()) c.get("resolutions").fail("expected a non-empty list of degrees");
+    try {
+      Lattice({Lattice::Joint()}, s.steps);  // the steps' own rules: ascending, nested
+    } catch (const std::invalid_argument& e) {
+      c.get("resolutions").fail(e.what());
+    }
   }
   s.motion_step = positive(c, "motion_step", 3.0) * kPi / 180;
   if (c.has("heuristics")) {
     s.heuristics = c.get("heuristics").as_string_list();
+    const std::vector<std::string>& known = Pr2Arm::known_heuristics();
     for (std::size_t i = 0; i < s.heuristics.size(); ++i)
-      if (s.heuristics[i] != "tip_distance" && s.heuristics[i] != "bfs3d")
+      if (std::find(known.begin(), known.end(), s.heuristics[i]) == known.end())
         c.get("heuristics")
             .at(i)
-            .fail("expected tip_distance or bfs3d, got '" + s.heuristics[i] + "'");
-    if (s.heuristics.empty() || s.heuristics.size() > 2)
-      c.get("heuristics").fail("expected one or two of tip_distance, bfs3d");
+            .fail("expected one of " + Pr2Arm::known_heuristics_text() + ", got '" +
+                  s.heuristics[i] + "'");
+    if (s.heuristics.empty() || s.heuristics.size() > known.size())
+      c.get("heuristics")
+          .fail("expected 1 to " + std::to_string(known.size()) + " of " +
+                Pr2Arm::known_heuristics_text());
   }
+  s.orientation_weight = c.get_double("orientation_weight", s.orientation_weight);
+  if (!(s.orientation_weight >= 0)) c.get("orientation_weight").fail("must be >= 0");
   const Config w = c.get("workspace");
   w.reject_unknown_keys({"voxel_size", "inflation", "min", "max"});
   s.voxel_size = positive(w, "voxel_size", s.voxel_size);
@@ -123,7 +135,9 @@ Settings settings_from(const Config& c) {
   s.position_tolerance = positive(goal, "position", s.position_tolerance);
   s.orientation_tolerance = positive(goal, "orientation", s.orientation_tolerance);
   const Config snap = c.get("snap");
-  snap.reject_unknown_keys({"distance", "ik_restarts", "ik_iterations"});
+  snap.reject_unknown_keys({"distance", "ik_restarts", "ik_iterations", "jitter"});
+  s.snap_jitter = snap.get_double("jitter", s.snap_jitter);
+  if (!(s.snap_jitter >= 0)) snap.get("jitter").fail("must be >= 0");
   s.snap_distance = snap.get_double("distance", s.snap_distance);
   if (s.snap_distance < 0) snap.get("distance").fail("must be >= 0");
   s.snap_ik.restarts = static_cast<int>(snap.get_int("ik_restarts", s.snap_ik.restarts));
@@ -147,8 +161,8 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   if (!config.is_mapping()) config.fail("expected a mapping with 'urdf' and 'scene'");
   config.reject_unknown_keys({"urdf", "packages", "base_link", "chain_root", "tip_link",
                               "fixed_joints", "scene", "collision", "resolutions", "motion_step",
-                              "heuristics", "workspace", "goal_tolerance", "snap", "smoothing",
-                              "picture_size"});
+                              "heuristics", "orientation_weight", "workspace", "goal_tolerance",
+                              "snap", "smoothing", "picture_size"});
   const RobotSpec robot = robot_spec(config);
   const Config scene_key = config.require("scene");
   const std::string scene_path = existing_file(scene_key);
@@ -157,9 +171,15 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   try {
     arm_ = ArmModel::load(robot);
   } catch (const ModelError& e) {
+    // The model names the RobotSpec field at fault ("chain_root", "fixed_joints.JOINT") or a
+    // file; only a field name, exactly, is blamed on that key, so a path that merely contains
+    // "tip_link" is not.
     const std::string& where = e.where();
-    for (const char* key : {"fixed_joints", "chain_root", "tip_link", "base_link", "packages"})
-      if (where.find(key) != std::string::npos && config.has(key)) model_failed(e, config.get(key));
+    for (const char* key : {"fixed_joints", "chain_root", "tip_link", "base_link", "packages"}) {
+      const std::string k = key;
+      const bool names_key = where == k || where.compare(0, k.size() + 1, k + ".") == 0;
+      if (names_key && config.has(key)) model_failed(e, config.get(key));
+    }
     model_failed(e, config.get("urdf"));
   }
   try {
@@ -181,10 +201,10 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
                     " m is below max_tip_lever * motion_step / 2 = " + std::to_string(cover) +
                     " m: motions are checked at their samples only, not in between");
   } catch (const std::invalid_argument& e) {
-    const char* key =
-        std::string(e.what()).find("heuristic") != std::string::npos ? "heuristics" : "resolutions";
-    throw mra::sdk::Error(std::string("key '") + key + "': " + e.what(),
-                          config.get(key).nearest_node());
+    // settings_from has checked every key finish_setup looks at (heuristics, resolutions,
+    // motion_step, workspace), so what is left is the robot model's (its max_tip_lever).
+    throw mra::sdk::Error(std::string("key 'urdf': ") + e.what(),
+                          config.get("urdf").nearest_node());
   }
 }
 

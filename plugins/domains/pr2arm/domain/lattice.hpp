@@ -4,6 +4,9 @@
 // step: 2 * dof primitives per resolution.
 #pragma once
 
+#include "arm_model.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -29,11 +32,7 @@ inline int32_t wrap_units(int32_t v) {
   if (v >= kHalfTurn) v -= kFullTurn;
   return v;
 }
-inline double wrap_radians(double v) {
-  v = std::fmod(v + kPi, 2 * kPi);
-  if (v < 0) v += 2 * kPi;
-  return v - kPi;
-}
+inline double wrap_radians(double v) { return wrap_angle(v); }
 
 class Lattice {
  public:
@@ -108,6 +107,11 @@ class Lattice {
 
   void to_radians(const int32_t* s, double* q) const {
     for (std::size_t j = 0; j < joints_.size(); ++j) q[j] = pr2arm::to_radians(s[j]);
+  }
+  // Moves every non-wrapping joint of `s` into its limits.
+  void clamp(int32_t* s) const {
+    for (std::size_t j = 0; j < joints_.size(); ++j)
+      if (!joints_[j].wraps) s[j] = std::min(std::max(s[j], joints_[j].lower), joints_[j].upper);
   }
   // Nearest state; false when it lies outside the joint limits.
   bool from_radians(const double* q, int32_t* s) const {

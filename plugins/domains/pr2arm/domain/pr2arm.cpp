@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 namespace mra::pr2arm {
@@ -57,16 +58,15 @@ void Pr2Arm::finish_setup() {
   for (int32_t step : settings_.steps) resolution_names_.push_back(degrees_name(step));
   heuristic_kinds_.clear();
   for (const std::string& name : settings_.heuristics) {
-    if (name == "tip_distance")
-      heuristic_kinds_.push_back(HeuristicKind::tip_distance);
-    else if (name == "bfs3d")
-      heuristic_kinds_.push_back(HeuristicKind::bfs3d);
-    else
-      throw std::invalid_argument("unknown heuristic '" + name +
-                                  "' (expected tip_distance or bfs3d)");
+    const auto& names = known_heuristics();
+    const auto found = std::find(names.begin(), names.end(), name);
+    if (found == names.end())
+      throw std::invalid_argument("unknown heuristic '" + name + "' (expected " +
+                                  known_heuristics_text() + ")");
+    heuristic_kinds_.push_back(static_cast<HeuristicKind>(found - names.begin()));
   }
   if (heuristic_kinds_.empty() || heuristic_kinds_.size() > MRA_MAX_HEURISTICS)
-    throw std::invalid_argument("give one or two heuristics");
+    throw std::invalid_argument("give 1 to " + std::to_string(MRA_MAX_HEURISTICS) + " heuristics");
   if (!(settings_.motion_step > 0)) throw std::invalid_argument("the motion step must be positive");
   lever_ = arm_->max_tip_lever();
   if (!(lever_ > 0) || !std::isfinite(lever_))
@@ -76,7 +76,12 @@ void Pr2Arm::finish_setup() {
   qa_.assign(dof, 0.0);
   qb_.assign(dof, 0.0);
   qc_.assign(dof, 0.0);
+  from_.assign(dof, 0.0);
+  to_.assign(dof, 0.0);
   next_.assign(dof, 0);
+  snap_failed_states_.assign(kSnapCacheSlots * dof, 0);
+  snap_failed_generation_.assign(kSnapCacheSlots, 0u);
+  snap_generation_ = 0;
   h_.assign(heuristic_kinds_.size(), 0.0);
 
   Eigen::AlignedBox3d bounds = settings_.bounds;
@@ -114,16 +119,15 @@ bool Pr2Arm::motion_valid(const int32_t* a, const int32_t* b) const {
   // padding of half that makes the sampled check cover the whole motion (docs/pr2arm.md).
   const int steps = std::max(
       1, static_cast<int>(std::ceil(manhattan * kRadiansPerUnit / settings_.motion_step - 1e-9)));
+  lattice_.to_radians(a, from_.data());
+  lattice_.to_radians(b, to_.data());
   // The end first: a blocked successor is found with one check more often than not.
   for (int i = steps; i >= 1; --i) {
     if (i == steps) {
       lattice_.to_radians(b, qc_.data());  // exactly b, no rounding drift
     } else {
-      const double t = static_cast<double>(i) / steps;
-      for (std::size_t j = 0; j < n; ++j) {
-        const double v = to_radians(a[j]) + t * to_radians(lattice_.difference(a, b, j));
-        qc_[j] = lattice_.joint(j).wraps ? wrap_radians(v) : v;
-      }
+      interpolate_joints(arm_->joints(), from_.data(), to_.data(), static_cast<double>(i) / steps,
+                         qc_.data());
     }
     if (!checker_->state_free(qc_.data())) return false;
   }
@@ -140,44 +144,122 @@ double Pr2Arm::bfs_heuristic(const Eigen::Vector3d& tip) const {
   return d > 0 ? d / lever_ : 0.0;
 }
 
+double Pr2Arm::orientation_error(const Eigen::Isometry3d& pose) const {
+  return std::abs(Eigen::AngleAxisd(goal_.pose.linear().transpose() * pose.linear()).angle());
+}
+
+double Pr2Arm::orientation_heuristic(const Eigen::Isometry3d& pose) const {
+  const double d = orientation_error(pose) - goal_.orientation_tolerance;
+  return d > 0 ? d : 0.0;
+}
+
+void Pr2Arm::heuristics_at(const Eigen::Isometry3d& pose, double* h) const {
+  const Eigen::Vector3d tip = pose.translation();
+  for (std::size_t k = 0; k < heuristic_kinds_.size(); ++k) {
+    switch (heuristic_kinds_[k]) {
+      case HeuristicKind::tip_distance: h[k] = tip_distance_heuristic(tip); break;
+      case HeuristicKind::bfs3d: h[k] = bfs_heuristic(tip); break;
+      case HeuristicKind::pose_distance:
+        h[k] = std::max(tip_distance_heuristic(tip), orientation_heuristic(pose));
+        break;
+      case HeuristicKind::bfs3d_pose:
+        h[k] = bfs_heuristic(tip) + settings_.orientation_weight * orientation_heuristic(pose);
+        break;
+    }
+  }
+}
+
+const std::vector<std::string>& Pr2Arm::known_heuristics() {
+  // In HeuristicKind's order.
+  static const std::vector<std::string> names{"tip_distance", "bfs3d", "pose_distance",
+                                              "bfs3d_pose"};
+  return names;
+}
+
+std::string Pr2Arm::known_heuristics_text() {
+  std::string text;
+  for (const std::string& name : known_heuristics()) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+bool Pr2Arm::pose_satisfies_goal(const Eigen::Isometry3d& pose) const {
+  if (!has_goal_) return false;
+  if ((pose.translation() - goal_.pose.translation()).norm() > goal_.position_tolerance)
+    return false;
+  return orientation_error(pose) <= goal_.orientation_tolerance;
+}
+
 void Pr2Arm::heuristics(const int32_t* state, double* h) const {
   lattice_.to_radians(state, qb_.data());
-  const Eigen::Vector3d tip = arm_->tip_pose(qb_.data()).translation();
-  for (std::size_t k = 0; k < heuristic_kinds_.size(); ++k)
-    h[k] = heuristic_kinds_[k] == HeuristicKind::tip_distance ? tip_distance_heuristic(tip)
-                                                              : bfs_heuristic(tip);
+  heuristics_at(arm_->tip_pose(qb_.data()), h);
 }
 
 bool Pr2Arm::satisfies_goal(const int32_t* state) const {
-  if (!has_goal_) return false;
   lattice_.to_radians(state, qb_.data());
-  const Eigen::Isometry3d pose = arm_->tip_pose(qb_.data());
-  if ((pose.translation() - goal_.pose.translation()).norm() > goal_.position_tolerance)
-    return false;
-  const Eigen::AngleAxisd error(goal_.pose.linear().transpose() * pose.linear());
-  return std::abs(error.angle()) <= goal_.orientation_tolerance;
+  return pose_satisfies_goal(arm_->tip_pose(qb_.data()));
 }
 
 void Pr2Arm::evaluate(const int32_t* state, double* h, uint32_t* space_mask,
                       uint32_t* flags) const {
-  heuristics(state, h);
+  // One forward kinematics for the heuristics and the goal test.
+  lattice_.to_radians(state, qb_.data());
+  const Eigen::Isometry3d pose = arm_->tip_pose(qb_.data());
+  heuristics_at(pose, h);
   *space_mask = lattice_.space_mask(state);
-  *flags = satisfies_goal(state) ? MRA_STATE_FLAG_GOAL : 0u;
+  *flags = pose_satisfies_goal(pose) ? MRA_STATE_FLAG_GOAL : 0u;
+  if (has_goal_)
+    closest_goal_ = std::min(closest_goal_, (pose.translation() - goal_.pose.translation()).norm());
 }
 
 bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
   if (!has_goal_) return false;
+  const std::size_t n = lattice_.dof();
   lattice_.to_radians(state, qa_.data());
   const Eigen::Vector3d tip = arm_->tip_pose(qa_.data()).translation();
   if ((tip - goal_.pose.translation()).norm() > settings_.snap_distance) return false;
+  // MRA* expands a state once in every queue whose space holds it, and the snap does not depend
+  // on the resolution: a state that failed to snap for this goal fails again, without IK.
+  const uint64_t hash = hash_state(state, n);
+  const std::size_t slot = hash & (kSnapCacheSlots - 1);
+  int32_t* cached = snap_failed_states_.data() + slot * n;
+  if (snap_failed_generation_[slot] == snap_generation_ && std::equal(state, state + n, cached))
+    return false;
+  auto failed = [&] {
+    std::copy(state, state + n, cached);
+    snap_failed_generation_[slot] = snap_generation_;
+    return false;
+  };
   ++snaps_tried_;
-  std::mt19937_64 rng(hash_state(state, lattice_.dof()) ^ problem_seed_);
-  if (!arm_->ik(goal_.pose, qa_.data(), settings_.snap_ik, rng, qb_.data())) return false;
-  if (!lattice_.from_radians(qb_.data(), out)) return false;
-  if (std::equal(state, state + lattice_.dof(), out)) return false;
-  if (!satisfies_goal(out) || !motion_valid(state, out)) return false;
-  ++snaps_made_;
-  return true;
+  // Every attempt starts at the state (the first exactly, the others a little off it), never at
+  // a configuration drawn over the whole joint range: the snap is one straight joint motion, and
+  // an IK solution far from the state is a motion through the scene that is nearly always
+  // blocked. Seeded by the state and the problem, so the same state always snaps the same way.
+  std::mt19937_64 rng(hash ^ problem_seed_);
+  const bool jittered = settings_.snap_jitter > 0;
+  std::normal_distribution<double> jitter(0.0, jittered ? settings_.snap_jitter : 1.0);
+  ArmModel::IkOptions options = settings_.snap_ik;
+  options.restarts = 0;
+  bool solved = false, reached = false;
+  for (int attempt = 0; attempt <= settings_.snap_ik.restarts && (attempt == 0 || jittered);
+       ++attempt) {
+    for (std::size_t j = 0; j < n; ++j)
+      qc_[j] = to_radians(state[j]) + (attempt && jittered ? jitter(rng) : 0.0);
+    if (!arm_->ik(goal_.pose, qc_.data(), options, rng, qb_.data())) continue;
+    solved = true;
+    lattice_.from_radians(qb_.data(), out);
+    // IK may stop on a joint limit, which rounding to units can push past the lattice's limit
+    // (rounded inwards): clamp, the goal test below decides.
+    lattice_.clamp(out);
+    if (std::equal(state, state + n, out) || !satisfies_goal(out)) continue;
+    reached = true;
+    // A blocked motion ends the snap: the other seeds lie near the first and converge to
+    // solutions near its one, so their motions are blocked too, and IK is the snap's cost.
+    if (!motion_valid(state, out)) break;
+    ++snaps_made_;
+    return true;
+  }
+  ++(!solved ? snap_no_ik_ : !reached ? snap_not_goal_ : snap_blocked_);
+  return failed();
 }
 
 void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const {
@@ -202,6 +284,11 @@ void Pr2Arm::set_goal(const GoalPose& goal) {
   goal_ = goal;
   has_goal_ = true;
   goal_point_ready_ = false;
+  // A new goal: the snap failures of the last one say nothing.
+  if (++snap_generation_ == 0) {
+    std::fill(snap_failed_generation_.begin(), snap_failed_generation_.end(), 0u);
+    snap_generation_ = 1;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   workspace_->set_goal(goal.pose.translation(),
                        std::max(goal.position_tolerance, settings_.inflation));
@@ -220,17 +307,17 @@ void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
   problem_seed_ = mix(0x7072326172ull ^ problem.index);
   set_goal(problem_goals_[problem.index].goal);
   checks_at_set_ = checker_->state_checks();
-  snaps_tried_ = snaps_made_ = 0;
+  snaps_tried_ = snaps_made_ = snap_no_ik_ = snap_not_goal_ = snap_blocked_ = 0;
+  closest_goal_ = std::numeric_limits<double>::infinity();
 }
 
 std::string Pr2Arm::goal_text(const GoalPose& goal) const {
   const Eigen::Vector3d p = goal.pose.translation();
-  // Fixed axes X, Y, Z (the scene files' rpy) are Euler Z, Y', X'' read backwards.
-  const Eigen::Vector3d ypr = goal.pose.linear().eulerAngles(2, 1, 0);
+  const Eigen::Vector3d rpy = rpy_from_rotation(goal.pose.linear());
   char text[160];
   std::snprintf(text, sizeof text,
                 "tip (%.4f, %.4f, %.4f) rpy (%.4f, %.4f, %.4f) +/- %.4g m, %.4g rad", p.x(), p.y(),
-                p.z(), ypr[2], ypr[1], ypr[0], goal.position_tolerance, goal.orientation_tolerance);
+                p.z(), rpy[0], rpy[1], rpy[2], goal.position_tolerance, goal.orientation_tolerance);
   return text;
 }
 
@@ -270,8 +357,9 @@ void Pr2Arm::post_process(mra_post_process_request& request) const {
 }
 
 const std::vector<const char*>& Pr2Arm::trial_stat_names() {
-  static const std::vector<const char*> names{"collision_checks", "heuristic_setup_s",
-                                              "snap_attempts", "snaps"};
+  static const std::vector<const char*> names{
+      "collision_checks", "heuristic_setup_s", "snap_attempts", "snaps",
+      "snap_no_ik",       "snap_not_goal",     "snap_blocked",  "closest_goal_m"};
   return names;
 }
 
@@ -280,6 +368,10 @@ void Pr2Arm::trial_stats(double* values) const {
   values[1] = setup_seconds_;
   values[2] = static_cast<double>(snaps_tried_);
   values[3] = static_cast<double>(snaps_made_);
+  values[4] = static_cast<double>(snap_no_ik_);
+  values[5] = static_cast<double>(snap_not_goal_);
+  values[6] = static_cast<double>(snap_blocked_);
+  values[7] = std::isfinite(closest_goal_) ? closest_goal_ : -1.0;
 }
 
 }  // namespace mra::pr2arm

@@ -32,7 +32,6 @@ namespace mra::pr2arm {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Samples for the disabled pairs, and the share of them a pair must collide in to count as
 // always colliding (MoveIt's setup assistant uses 95 %).
 constexpr int kPairSamples = 2000;
@@ -54,6 +53,11 @@ btTransform to_bullet(const Eigen::Isometry3d& t) {
 // margin); `inflate` is the margin plus any padding, so two elements collide when their cores
 // are closer than the sum of their inflations.
 struct Element {
+  // sphere: a point core at the origin of `local` (the SMPL model is all spheres); box: a box of
+  // half extents `half` about that origin, no margin. Pairs of these have exact closed-form tests.
+  enum class Form { convex, sphere, box };
+  Form form = Form::convex;
+  btVector3 box_half{0, 0, 0};  // box: the core's half extents (without any padding)
   const btConvexShape* shape = nullptr;
   btTransform local;  // arm: in its chain frame; static: in the base frame
   btScalar inflate = 0;
@@ -177,6 +181,22 @@ bool penetrates(const Element& a, const btTransform& ta, const Element& b, const
   return penetrates_by_distance(a, ta, b, tb);
 }
 
+// The sphere-sphere and sphere-box pairs (every pair the sphere model makes against a scene of
+// boxes, spheres and itself) in closed form, exactly: 1 or 0, and -1 for a pair that needs GJK.
+// `a` is the arm's element.
+inline int penetrates_exactly(const Element& a, const btTransform& ta, const Element& b,
+                              const btTransform& tb) {
+  if (a.form != Element::Form::sphere || b.form == Element::Form::convex) return -1;
+  const btScalar reach = a.inflate + b.inflate;
+  const btVector3& centre = ta.getOrigin();
+  if (b.form == Element::Form::sphere) return (tb.getOrigin() - centre).length2() < reach * reach;
+  const btVector3 local = tb.invXform(centre);
+  const btVector3 outside(std::max(std::abs(local.x()) - b.box_half.x(), btScalar(0)),
+                          std::max(std::abs(local.y()) - b.box_half.y(), btScalar(0)),
+                          std::max(std::abs(local.z()) - b.box_half.z(), btScalar(0)));
+  return outside.length2() < reach * reach;
+}
+
 void world_aabb(const Element& e, const btTransform& t, btVector3& lo, btVector3& hi) {
   const btVector3 c = t(e.center);
   const btVector3 h = t.getBasis().absolute() * e.half;
@@ -222,12 +242,6 @@ bool overlap(const btVector3& alo, const btVector3& ahi, const btVector3& blo,
              const btVector3& bhi) {
   return alo.x() <= bhi.x() && blo.x() <= ahi.x() && alo.y() <= bhi.y() && blo.y() <= ahi.y() &&
          alo.z() <= bhi.z() && blo.z() <= ahi.z();
-}
-
-double wrap(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
 }
 
 // One sphere of the SMPL model, in its link's frame.
@@ -382,6 +396,8 @@ void BulletChecker::add_element(const Shape& g, const Eigen::Isometry3d& pose, i
                                          static_cast<btScalar>(g.size.z() / 2)));
       s->setMargin(0);
       e.shape = own(s);
+      e.form = Element::Form::box;
+      e.box_half = s->getHalfExtentsWithoutMargin();
       break;
     }
     case Shape::Kind::cylinder: {
@@ -394,6 +410,7 @@ void BulletChecker::add_element(const Shape& g, const Eigen::Isometry3d& pose, i
     }
     case Shape::Kind::sphere:
       e.shape = own(new btSphereShape(static_cast<btScalar>(g.radius)));
+      e.form = Element::Form::sphere;
       break;
     case Shape::Kind::mesh: e.shape = hull_of(g.mesh_path, g.mesh_scale, link_name); break;
   }
@@ -625,8 +642,20 @@ void BulletChecker::place(const double* q) {
   arm_.frames(q, f);
   for (std::size_t k = 0; k <= arm_.dof(); ++k) frames_bt_[k] = to_bullet(f[k]);
   for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
-    arm_world_[a] = frames_bt_[arm_elems_[a].frame] * arm_elems_[a].local;
-    world_aabb(arm_elems_[a], arm_world_[a], arm_lo_[a], arm_hi_[a]);
+    const Element& e = arm_elems_[a];
+    const btTransform& frame = frames_bt_[e.frame];
+    if (e.form == Element::Form::sphere) {
+      // A sphere needs its centre only: any rotation places it (its own-frame box is a cube about
+      // the centre), so it takes its frame's, and its world box is the centre +- that cube.
+      const btVector3 centre = frame(e.local.getOrigin());
+      arm_world_[a].setBasis(frame.getBasis());
+      arm_world_[a].setOrigin(centre);
+      arm_lo_[a] = centre - e.half;
+      arm_hi_[a] = centre + e.half;
+      continue;
+    }
+    arm_world_[a] = frame * e.local;
+    world_aabb(e, arm_world_[a], arm_lo_[a], arm_hi_[a]);
   }
 }
 
@@ -648,6 +677,11 @@ bool BulletChecker::arm_hits_world(std::size_t a) {
     const std::size_t index = reinterpret_cast<std::size_t>(node->data);
     const Element& s = static_elems_[index];
     if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
+    const int exact = penetrates_exactly(e, arm_world_[a], s, s.local);
+    if (exact >= 0) {
+      if (exact) return true;
+      continue;
+    }
     if (boxes_overlap(e, arm_world_[a], s, s.local) &&
         penetrates(e, arm_world_[a], s, s.local,
                    world_axis_.empty() ? nullptr : &world_axis_[a * static_elems_.size() + index]))
@@ -664,8 +698,14 @@ bool BulletChecker::state_free(const double* q) {
     if (arm_hits_world(a)) return false;
   for (std::size_t p = 0; p < self_pairs_.size(); ++p) {
     const auto [a, b] = self_pairs_[p];
-    if (overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b]) &&
-        boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
+    if (!overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b])) continue;
+    const int exact =
+        penetrates_exactly(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]);
+    if (exact >= 0) {
+      if (exact) return false;
+      continue;
+    }
+    if (boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
         penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b], &self_axis_[p]))
       return false;
   }
@@ -677,18 +717,14 @@ bool BulletChecker::motion_free(const double* a, const double* b, double max_ste
   const std::size_t n = arm_.dof();
   double longest = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double d = arm_.joints()[i].wraps ? wrap(b[i] - a[i]) : b[i] - a[i];
+    const double d = arm_.joints()[i].wraps ? wrap_angle(b[i] - a[i]) : b[i] - a[i];
     longest = std::max(longest, std::abs(d));
   }
   const long steps = std::max(1L, static_cast<long>(std::ceil(longest / max_step)));
   if (!state_free(a) || !state_free(b)) return false;
   for (long s = 1; s < steps; ++s) {
     const double t = static_cast<double>(s) / static_cast<double>(steps);
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool wraps = arm_.joints()[i].wraps;
-      const double d = wraps ? wrap(b[i] - a[i]) : b[i] - a[i];
-      motion_q_[i] = wraps ? wrap(a[i] + t * d) : a[i] + t * d;
-    }
+    interpolate_joints(arm_.joints(), a, b, t, motion_q_.data());
     if (!state_free(motion_q_.data())) return false;
   }
   return true;
