@@ -204,40 +204,47 @@ void parse_engine_planner(const Reader& r, PlannerConfig& p, const std::string& 
   p.variant = r.string("variant", "alg1");
   search::MraVariant variant;
   if (!search::mra_variant_of(p.variant, variant))
-    r.fail(r.get("variant"),
-           r.key_path("variant") + ": must be alg1 or shared_actions, got '" + p.variant + "'");
+    r.fail(r.get("variant"), r.key_path("variant") +
+                                 ": must be alg1, shared_actions or optimistic, got '" + p.variant +
+                                 "'");
   p.scheduler.plugin = r.string("scheduler", "round_robin");
   p.scheduler.location = r.has("scheduler") ? r.location(r.get("scheduler")) : r.location();
   p.scheduler.config = config_of(r, r.get("scheduler_config"), r.key_path("scheduler_config"),
                                  base_dir, p.scheduler.location);
 }
 
-PlannerKind engine_kind(const char* algorithm, const char* display, std::vector<std::string> keys,
-                        std::vector<std::string> grid_keys) {
-  PlannerKind k;
-  k.algorithm = algorithm;
-  k.display = display;
-  k.keys = std::move(keys);
-  k.grid_keys = std::move(grid_keys);
-  k.parse = parse_engine_planner;
-  k.create = [](const PlannerConfig& config, const PlannerEnv& env) -> std::unique_ptr<Planner> {
-    return std::make_unique<EnginePlanner>(config, env);
-  };
-  return k;
+std::unique_ptr<Planner> create_engine_planner(const PlannerConfig& config, const PlannerEnv& env) {
+  return std::make_unique<EnginePlanner>(config, env);
 }
 
 }  // namespace
 
 std::vector<PlannerKind> engine_planner_kinds() {
-  return {
-      engine_kind("mra", "MRA*",
-                  {"w1", "w2", "resolutions", "heuristic", "heuristics", "queues", "scheduler",
-                   "scheduler_config", "variant"},
-                  {"w1", "w2"}),
-      engine_kind("wa", "WA*", {"weight", "resolutions", "heuristic", "heuristics"}, {"weight"}),
-      engine_kind("wa_mr", "WA-MR", {"weight", "resolutions", "heuristic", "heuristics"},
-                  {"weight"}),
-      engine_kind("astar", "A*", {"resolutions", "heuristic", "heuristics"}, {})};
+  return {{"mra",
+           "MRA*",
+           {"w1", "w2", "resolutions", "heuristic", "heuristics", "queues", "scheduler",
+            "scheduler_config", "variant"},
+           {"w1", "w2"},
+           parse_engine_planner,
+           create_engine_planner},
+          {"wa",
+           "WA*",
+           {"weight", "resolutions", "heuristic", "heuristics"},
+           {"weight"},
+           parse_engine_planner,
+           create_engine_planner},
+          {"wa_mr",
+           "WA-MR",
+           {"weight", "resolutions", "heuristic", "heuristics"},
+           {"weight"},
+           parse_engine_planner,
+           create_engine_planner},
+          {"astar",
+           "A*",
+           {"resolutions", "heuristic", "heuristics"},
+           {},
+           parse_engine_planner,
+           create_engine_planner}};
 }
 
 }  // namespace mra::host

@@ -448,24 +448,21 @@ std::unique_ptr<Planner> create_sampling_planner(const PlannerConfig& config,
 #endif
 }
 
-PlannerKind sampling_kind(const char* algorithm, const char* display, std::vector<std::string> keys,
-                          std::vector<std::string> grid_keys) {
-  PlannerKind k;
-  k.algorithm = algorithm;
-  k.display = display;
-  k.keys = std::move(keys);
-  k.grid_keys = std::move(grid_keys);
-  k.parse = parse_sampling_planner;
-  k.create = create_sampling_planner;
-  return k;
-}
-
 }  // namespace
 
 std::vector<PlannerKind> ompl_planner_kinds() {
-  return {
-      sampling_kind("rrt_connect", "RRT-Connect", {"range"}, {"range"}),
-      sampling_kind("rrt_star", "RRT*", {"range", "goal_bias", "refine"}, {"range", "goal_bias"})};
+  return {{"rrt_connect",
+           "RRT-Connect",
+           {"range"},
+           {"range"},
+           parse_sampling_planner,
+           create_sampling_planner},
+          {"rrt_star",
+           "RRT*",
+           {"range", "goal_bias", "refine"},
+           {"range", "goal_bias"},
+           parse_sampling_planner,
+           create_sampling_planner}};
 }
 
 }  // namespace mra::host

@@ -314,14 +314,7 @@ std::unique_ptr<Planner> create_qdtree(const PlannerConfig& config, const Planne
 }  // namespace
 
 std::vector<PlannerKind> qdtree_planner_kinds() {
-  PlannerKind k;
-  k.algorithm = "qdtree";
-  k.display = "QDTree";
-  k.keys = {"weight"};
-  k.grid_keys = {"weight"};
-  k.parse = parse_qdtree;
-  k.create = create_qdtree;
-  return {k};
+  return {{"qdtree", "QDTree", {"weight"}, {"weight"}, parse_qdtree, create_qdtree}};
 }
 
 }  // namespace mra::host

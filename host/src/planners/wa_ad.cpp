@@ -598,15 +598,13 @@ std::unique_ptr<Planner> create_wa_ad(const PlannerConfig& config, const Planner
 }  // namespace
 
 std::vector<PlannerKind> wa_ad_planner_kinds() {
-  PlannerKind k;
-  k.algorithm = "wa_ad";
-  k.display = "WA-AD";
-  k.keys = {"weight",        "track_weight",        "tunnel",
-            "region_radius", "track_search_weight", "track_heuristic"};
-  k.grid_keys = {"weight", "track_weight", "tunnel", "region_radius", "track_search_weight"};
-  k.parse = parse_wa_ad;
-  k.create = create_wa_ad;
-  return {k};
+  return {{"wa_ad",
+           "WA-AD",
+           {"weight", "track_weight", "tunnel", "region_radius", "track_search_weight",
+            "track_heuristic"},
+           {"weight", "track_weight", "tunnel", "region_radius", "track_search_weight"},
+           parse_wa_ad,
+           create_wa_ad}};
 }
 
 }  // namespace mra::host
