@@ -114,18 +114,25 @@ TEST_CASE("pr2arm end to end: the quick start solves, every trajectory re-checks
   const fs::path out = dir.path() / "out";
   // Trial records carry the raw and the processed cost and the domain's counters.
   std::ifstream trials(out / "trials.jsonl");
-  int solved = 0, records = 0;
+  int solved = 0, records = 0, counted = 0;
   for (std::string line; std::getline(trials, line); ++records) {
     const YAML::Node n = YAML::Load(line);
-    REQUIRE(n["domain_stats"]["collision_checks"]);
-    CHECK(n["domain_stats"]["collision_checks"].as<double>() > 0);
-    CHECK(n["domain_stats"]["heuristic_setup_s"].as<double>() > 0);
+    // A worker the host killed past the time limit (the goal's workspace Dijkstra under a
+    // sanitizer can outlast it) returned no counters; every other record has them.
+    const bool killed = n["error"] && n["error"].as<std::string>().rfind("killed after ", 0) == 0;
+    if (!killed) {
+      REQUIRE(n["domain_stats"]["collision_checks"]);
+      CHECK(n["domain_stats"]["collision_checks"].as<double>() > 0);
+      CHECK(n["domain_stats"]["heuristic_setup_s"].as<double>() > 0);
+      ++counted;
+    }
     if (n["status"].as<std::string>() != "solved") continue;
     ++solved;
     CHECK(n["processed_cost"].as<double>() <= n["cost"].as<double>() + 1e-9);
     CHECK(n["processed_cost"].as<double>() > 0);
   }
   CHECK(records == 8);
+  CHECK(counted >= 1);
   // The quick start runs on the clock (5 s per trial), so how many solve depends on the machine;
   // the budgeted run below is the load-independent one.
   CHECK(solved >= 1);
