@@ -189,9 +189,10 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
     } else if (const ContinuousSpace* space = r.planners[planner]->continuous_space()) {
       // A continuous path (rrt_*, qdtree) through the extension's process_points, when offered;
       // the processed path must pass the same check as the raw one.
-      if (can_process_points(*space))
+      if (r.domain->can_process_points())
         post_process(output_dir, p.label, problem, out, [&] {
-          const ProcessedPoints processed = process_points(*space, result.points, seed);
+          const loader::AbiDomain::ProcessedPoints processed =
+              r.domain->process_points(result.points, space->dimension(), seed);
           const std::string wrong =
               check_continuous_path(*space, processed.points, start.data(), processed.cost);
           if (!wrong.empty()) throw std::runtime_error("the processed path: " + wrong);

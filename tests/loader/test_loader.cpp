@@ -834,6 +834,63 @@ TEST_CASE("post_process: a good processed path is kept, every bad one refused by
   }
 }
 
+TEST_CASE(
+    "process_points: a continuous path's count and cost are checked by name, an older "
+    "struct is not read past its size",
+    "[loader][refuse][runtime][post_process]") {
+  const std::vector<double> points = {3.0, 4.5, 6.0, 8.0};  // four 1D points
+  {
+    auto plain = line("{length: 30}", "{start: [3], goal: [8]}");
+    CHECK_FALSE(plain->can_process_points());
+    CHECK_THROWS_WITH(plain->process_points(points, 1, 1),
+                      Contains("cannot post-process continuous paths"));
+  }
+  {
+    // process_points lies past this struct's size: the loader neither offers nor calls it.
+    auto older = line("{length: 30, post_process: lattice_only}", "{start: [3], goal: [8]}");
+    older->set_problem(0);
+    CHECK(older->can_post_process());
+    CHECK_FALSE(older->can_process_points());
+    CHECK_THROWS_WITH(older->process_points(points, 1, 1),
+                      Contains("no process_points in mra.post_process/1"));
+  }
+  {
+    auto domain = line("{length: 30, post_process: ok}", "{start: [3], goal: [8]}");
+    domain->set_problem(0);
+    REQUIRE(domain->can_process_points());
+    const AbiDomain::ProcessedPoints processed = domain->process_points(points, 1, 1);
+    CHECK(processed.count == 2u);
+    CHECK(processed.points == std::vector<double>{3.0, 8.0});
+    CHECK(processed.cost == 5.0);
+    CHECK_THROWS_WITH(domain->process_points(points, 3, 1),
+                      Contains("process_points: the path has 4 values, not a whole number of "
+                               "3-dimensional points"));
+    CHECK_THROWS_WITH(domain->process_points({}, 1, 1), Contains("process_points: the path has 0"));
+  }
+  const std::pair<const char*, const char*> cases[] = {
+      {"count_zero", "process_points: returned 0 states for a path of 4"},
+      {"count_past", "process_points: returned 5 states for a path of 4"},
+      {"nan_cost", "process_points: returned a cost that is not finite and >= 0"},
+      {"negative_cost", "process_points: returned a cost that is not finite and >= 0"},
+      {"fail", "process_points: fixture: process_points fails on purpose"},
+  };
+  for (const auto& [kind, message] : cases) {
+    INFO(kind);
+    auto domain =
+        line(std::string("{length: 30, post_process: ") + kind + "}", "{start: [3], goal: [8]}");
+    domain->set_problem(0);
+    CHECK_THROWS_WITH(domain->process_points(points, 1, 1),
+                      Contains(named(MRA_TEST_C_DOMAIN)) && Contains(message));
+  }
+  {
+    // The path itself is the caller's to check against the continuous space (the host's
+    // continuous path check): a wrong first point passes here.
+    auto domain = line("{length: 30, post_process: wrong_start}", "{start: [3], goal: [8]}");
+    domain->set_problem(0);
+    CHECK(domain->process_points(points, 1, 1).points.front() == 4.0);
+  }
+}
+
 TEST_CASE("trial_stats: counters come by name, malformed ones are refused by name",
           "[loader][refuse][runtime][trial_stats]") {
   {

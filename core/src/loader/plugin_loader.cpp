@@ -778,37 +778,52 @@ void AbiDomain::render_png(const mra_render_request& request) const {
   if (status != MRA_OK) fail("render", status);
 }
 
-bool AbiDomain::can_post_process() const {
-  if (!domain_->get_extension) return false;
+const mra_post_process_extension* AbiDomain::post_process_extension() const {
+  if (!domain_->get_extension) return nullptr;
   auto* ext = static_cast<const mra_post_process_extension*>(
       domain_->get_extension(domain_, MRA_EXTENSION_POST_PROCESS));
   return ext && ext->struct_size >= offsetof(mra_post_process_extension, process) + sizeof(void*) &&
-         ext->process;
+                 ext->process
+             ? ext
+             : nullptr;
+}
+
+bool AbiDomain::can_post_process() const { return post_process_extension() != nullptr; }
+
+bool AbiDomain::can_process_points() const {
+  // process_points was appended: an older plugin's shorter struct ends before it.
+  const mra_post_process_extension* ext = post_process_extension();
+  return ext &&
+         ext->struct_size >= offsetof(mra_post_process_extension, process_points) + sizeof(void*) &&
+         ext->process_points;
+}
+
+void AbiDomain::check_processed(const char* call, uint32_t returned, uint32_t given,
+                                double cost) const {
+  if (returned == 0 || returned > given)
+    throw PluginError(name() + ": " + call + ": returned " + std::to_string(returned) +
+                      " states for a path of " + std::to_string(given));
+  if (!std::isfinite(cost) || cost < 0)
+    throw PluginError(name() + ": " + call + ": returned a cost that is not finite and >= 0");
 }
 
 AbiDomain::Processed AbiDomain::post_process(const std::vector<int32_t>& path, uint32_t path_count,
                                              uint64_t seed) const {
-  if (!can_post_process())
+  const mra_post_process_extension* ext = post_process_extension();
+  if (!ext)
     throw PluginError(name() + " cannot post-process paths (no " + MRA_EXTENSION_POST_PROCESS +
                       ")");
   const size_t words = info_.state_words;
   if (path_count == 0 || path.size() != size_t(path_count) * words)
     throw PluginError(name() + ": post_process: the path has " + std::to_string(path.size()) +
                       " words, not " + std::to_string(path_count) + " states");
-  auto* ext = static_cast<const mra_post_process_extension*>(
-      domain_->get_extension(domain_, MRA_EXTENSION_POST_PROCESS));
   Processed out;
   out.states.assign(size_t(path_count) * info_.state_words, 0);
   mra_post_process_request request{
       sizeof(mra_post_process_request), path.data(), path_count, seed, out.states.data(), 0, -1.0};
   const mra_status status = ext->process(domain_, &request);
   if (status != MRA_OK) fail("post_process", status);
-  if (request.processed_count == 0 || request.processed_count > path_count)
-    throw PluginError(name() + ": post_process: returned " +
-                      std::to_string(request.processed_count) + " states for a path of " +
-                      std::to_string(path_count));
-  if (!std::isfinite(request.processed_cost) || request.processed_cost < 0)
-    throw PluginError(name() + ": post_process: returned a cost that is not finite and >= 0");
+  check_processed("post_process", request.processed_count, path_count, request.processed_cost);
   out.count = request.processed_count;
   out.cost = request.processed_cost;
   out.states.resize(size_t(out.count) * words);
@@ -820,6 +835,29 @@ AbiDomain::Processed AbiDomain::post_process(const std::vector<int32_t>& path, u
   evaluate(out.states.data() + (out.count - 1) * words, h.data(), &mask, &flags);
   if (!(flags & MRA_STATE_FLAG_GOAL))
     throw PluginError(name() + ": post_process: the processed path does not end at a goal");
+  return out;
+}
+
+AbiDomain::ProcessedPoints AbiDomain::process_points(const std::vector<double>& points,
+                                                     uint32_t dimension, uint64_t seed) const {
+  if (!can_process_points())
+    throw PluginError(name() + " cannot post-process continuous paths (no process_points in " +
+                      MRA_EXTENSION_POST_PROCESS + ")");
+  if (dimension == 0 || points.empty() || points.size() % dimension != 0)
+    throw PluginError(name() + ": process_points: the path has " + std::to_string(points.size()) +
+                      " values, not a whole number of " + std::to_string(dimension) +
+                      "-dimensional points");
+  const uint32_t count = uint32_t(points.size() / dimension);
+  ProcessedPoints out;
+  out.points.assign(points.size(), 0.0);
+  mra_post_process_points_request request{
+      sizeof(request), points.data(), count, dimension, seed, out.points.data(), 0, -1.0};
+  const mra_status status = post_process_extension()->process_points(domain_, &request);
+  if (status != MRA_OK) fail("process_points", status);
+  check_processed("process_points", request.processed_count, count, request.processed_cost);
+  out.count = request.processed_count;
+  out.cost = request.processed_cost;
+  out.points.resize(size_t(out.count) * dimension);
   return out;
 }
 

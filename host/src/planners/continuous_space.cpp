@@ -2,8 +2,6 @@
 
 #include "text.hpp"
 
-#include <mra/abi/ext/post_process.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -254,56 +252,6 @@ void fill_continuous_result(PlannerResult& out, const ContinuousSpace& space) {
   for (size_t i = 0; i + 1 < out.path_length; ++i)
     out.cost += space.motion_cost(out.points.data() + i * n, out.points.data() + (i + 1) * n);
   out.status = "solved";
-}
-
-// ---- Post-processing a continuous path ------------------------------------------------------
-
-namespace {
-
-const mra_post_process_extension* points_processor(const loader::AbiDomain& domain) {
-  const mra_domain* raw = domain.raw();
-  if (!raw->get_extension) return nullptr;
-  auto* ext = static_cast<const mra_post_process_extension*>(
-      raw->get_extension(raw, MRA_EXTENSION_POST_PROCESS));
-  if (!ext || !covers(ext->struct_size, offsetof(mra_post_process_extension, process_points),
-                      sizeof(ext->process_points)))
-    return nullptr;
-  return ext->process_points ? ext : nullptr;
-}
-
-}  // namespace
-
-bool can_process_points(const ContinuousSpace& space) {
-  return points_processor(space.domain()) != nullptr;
-}
-
-ProcessedPoints process_points(const ContinuousSpace& space, const std::vector<double>& points,
-                               uint64_t seed) {
-  const loader::AbiDomain& domain = space.domain();
-  const mra_post_process_extension* ext = points_processor(domain);
-  const uint32_t n = space.dimension();
-  if (!ext) throw loader::PluginError(domain.name() + " cannot post-process continuous paths");
-  if (points.empty() || points.size() % n != 0)
-    throw loader::PluginError("post_process_points: the path is empty or malformed");
-  const uint32_t count = uint32_t(points.size() / n);
-  ProcessedPoints out;
-  out.points.assign(points.size(), 0.0);
-  mra_post_process_points_request request{
-      sizeof(request), points.data(), count, n, seed, out.points.data(), 0, -1.0};
-  const mra_status status = ext->process_points(domain.raw(), &request);
-  if (status != MRA_OK)
-    throw loader::PluginError(
-        extension_failure(domain, MRA_EXTENSION_POST_PROCESS, "process_points", status));
-  if (request.processed_count == 0 || request.processed_count > count)
-    throw loader::PluginError(domain.name() + ": post_process_points: returned " +
-                              std::to_string(request.processed_count) + " points for a path of " +
-                              std::to_string(count));
-  if (!std::isfinite(request.processed_cost) || request.processed_cost < 0)
-    throw loader::PluginError(domain.name() +
-                              ": post_process_points: returned a cost that is not finite and >= 0");
-  out.points.resize(size_t(request.processed_count) * n);
-  out.cost = request.processed_cost;
-  return out;
 }
 
 // ---- The continuous path check --------------------------------------------------------------

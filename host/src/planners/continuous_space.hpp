@@ -117,17 +117,6 @@ auto require_extension(const PlannerConfig& config, const loader::AbiDomain& dom
 // the sum of the domain's motion costs, status solved.
 void fill_continuous_result(PlannerResult& out, const ContinuousSpace& space);
 
-// mra.post_process/1's process_points: whether the domain offers it, and the processed form of
-// a continuous path (`points`: count * dimension values) with its cost. Checks the count and
-// the cost; the caller checks the path (check_continuous_path).
-bool can_process_points(const ContinuousSpace& space);
-struct ProcessedPoints {
-  std::vector<double> points;
-  double cost = -1.0;
-};
-ProcessedPoints process_points(const ContinuousSpace& space, const std::vector<double>& points,
-                               uint64_t seed);
-
 // Independent check of a continuous path (`points`: count * dimension values): it begins at the
 // start state's point, every point is valid, every motion between consecutive points is valid
 // by the domain's own motion check, it ends in the goal, and the costs of its motions (in the

@@ -154,6 +154,17 @@ class AbiDomain {
   };
   Processed post_process(const std::vector<int32_t>& path, uint32_t path_count,
                          uint64_t seed) const;
+  // The same for a continuous path (`points`: count * dimension values of the domain's
+  // mra.continuous_space/1) through the extension's appended process_points. Checks the count
+  // and the cost; the caller checks the path itself against the continuous space.
+  bool can_process_points() const;
+  struct ProcessedPoints {
+    std::vector<double> points;
+    uint32_t count = 0;
+    double cost = -1.0;
+  };
+  ProcessedPoints process_points(const std::vector<double>& points, uint32_t dimension,
+                                 uint64_t seed) const;
   // mra.trial_stats/1: the domain's named counters of the current problem; empty when it does
   // not offer them.
   std::vector<std::pair<std::string, double>> trial_stats() const;
@@ -172,6 +183,10 @@ class AbiDomain {
   [[noreturn]] void bad_expand(const int32_t* state, uint32_t resolution,
                                const std::string& what) const;
   std::string last_error_text(const mra_config_node* tree, const mra_config_node** node) const;
+  // The domain's mra.post_process/1, or null when it offers none or one too short for `process`.
+  const mra_post_process_extension* post_process_extension() const;
+  // What both post-processing calls return: 1..given states and a finite cost >= 0.
+  void check_processed(const char* call, uint32_t returned, uint32_t given, double cost) const;
   std::string words_text(const int32_t* state) const;
   Plugin plugin_;
   mra_domain* domain_ = nullptr;
