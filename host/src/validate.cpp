@@ -192,6 +192,10 @@ int validate_plugin(const ValidateOptions& options, std::ostream& out) {
     }
     for (const auto& [name, check] : sampled)
       report.line(name, skipped.empty() ? run(c, true, check) : warn(skipped));
+    // Without problems the structure is still checked (the sampled part then warns).
+    report.line("extensions", create.data.count("created") && (skipped.empty() || !c.experiment)
+                                  ? run(c, true, check_extensions)
+                                  : warn(skipped.empty() ? "skipped" : skipped));
   } else {
     choose_scheduler_config(c, entry.data["id"]);
     Verdict create = run(c, true, check_scheduler_create);

@@ -855,6 +855,12 @@ TEST_CASE(
                       Contains("no process_points in mra.post_process/1"));
   }
   {
+    // A struct too short for `process` is not read at all: the host offers no post-processing.
+    auto broken = line("{length: 30, post_process: short_struct}", "{start: [3], goal: [8]}");
+    CHECK_FALSE(broken->can_post_process());
+    CHECK_FALSE(broken->can_process_points());
+  }
+  {
     auto domain = line("{length: 30, post_process: ok}", "{start: [3], goal: [8]}");
     domain->set_problem(0);
     REQUIRE(domain->can_process_points());

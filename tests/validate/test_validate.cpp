@@ -106,10 +106,10 @@ Result validate(const std::vector<std::string>& args) {
   return r;
 }
 
-const std::vector<std::string> kDomainChecks = {"entry",       "exports",        "unknown-ids",
-                                                "create",      "problems",       "buffer-bounds",
-                                                "determinism", "positive-costs", "heuristic-values",
-                                                "space-mask",  "goal-heuristic", "consistency"};
+const std::vector<std::string> kDomainChecks = {
+    "entry",          "exports",     "unknown-ids",    "create",           "problems",
+    "buffer-bounds",  "determinism", "positive-costs", "heuristic-values", "space-mask",
+    "goal-heuristic", "consistency", "extensions"};
 const std::vector<std::string> kSchedulerChecks = {
     "entry",   "exports", "unknown-ids", "create", "scheduler-choice", "scheduler-determinism",
     "feedback"};
@@ -289,6 +289,87 @@ TEST_CASE("validate: a region goal reached by a snap successor of space mask 0 p
              Catch::Contains("goal successor(s) with space mask 0 (reached, never expanded)"));
 }
 
+// ---- The optional extensions -------------------------------------------------------------------
+
+TEST_CASE("validate: the bundled grid2d's extensions hold on every sampled state and edge") {
+  Result r =
+      validate({MRA_GRID2D_PLUGIN, "--experiment", MRA_SOURCE_DIR "/configs/quickstart.yaml"});
+  INFO(r.describe());
+  const std::string detail = r.at("extensions").detail;
+  CHECK_THAT(detail, Catch::Contains("mra.dense_index/1") &&
+                         Catch::Contains("mra.continuous_space/1 (2-D)") &&
+                         Catch::Contains("inside the dense box") &&
+                         Catch::Contains("lattice edges valid motions"));
+}
+
+// The loader's line fixture with one extension configured per case: a good or a broken one.
+Result validate_line_extensions(const std::string& domain_config) {
+  static int counter = 0;
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("mra_validate_ext_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "experiment.yaml";
+  std::ofstream(yaml) << "domain:\n  plugin: mra.test.c_domain\n  config: " << domain_config
+                      << "\nproblems: {start: [2, 15], goal: [30, 35]}\n"
+                         "planners:\n  - {label: MRA*, algorithm: mra, resolutions: [\"1\", "
+                         "\"2\"]}\n";
+  Result r = validate({MRA_LOADER_LINE_PLUGIN, "--experiment", yaml.string(), "--samples", "60"});
+  fs::remove_all(dir);
+  require_well_formed(r, kDomainChecks);
+  return r;
+}
+
+TEST_CASE("validate: extensions: good ones pass, naming what they offer") {
+  {
+    Result r = validate_line_extensions("{length: 40}");
+    INFO(r.describe());
+    CHECK(r.at("extensions").status == "PASS");
+    CHECK(r.at("extensions").detail == "no optional extension offered");
+  }
+  {
+    Result r =
+        validate_line_extensions("{length: 40, dense_box: 40, post_process: ok, trial_stats: ok}");
+    INFO(r.describe());
+    CHECK(r.at("extensions").status == "PASS");
+    CHECK_THAT(r.at("extensions").detail,
+               Catch::Contains("mra.dense_index/1, mra.post_process/1 (lattice and continuous "
+                               "paths), mra.trial_stats/1") &&
+                   Catch::Contains("inside the dense box") &&
+                   Catch::Contains("2 counters read by name"));
+    CHECK(r.code == 0);
+  }
+  {
+    Result r = validate_line_extensions("{length: 40, post_process: lattice_only}");
+    INFO(r.describe());
+    CHECK(r.at("extensions").status == "PASS");
+    CHECK_THAT(r.at("extensions").detail, Catch::Contains("mra.post_process/1 (lattice paths)"));
+  }
+}
+
+TEST_CASE("validate: extensions: each broken one fails extensions only, naming what is wrong") {
+  const std::pair<const char*, const char*> cases[] = {
+      // The box [0, 10) of a line of 40 cells: states leave it.
+      {"{length: 40, dense_box: 10}",
+       "mra.dense_index/1: state x=15 has word 0 = 15, outside the "
+       "box [0, 10) (problem 1)"},
+      {"{length: 40, post_process: short_struct}",
+       "mra.post_process/1: 'process' lies past struct_size 8 (the host cannot read it)"},
+      {"{length: 40, trial_stats: bad_name}",
+       "trial_stats: stat 1 has no valid name (lowercase letters, digits, '_')"},
+      {"{length: 40, trial_stats: nan_value}", "trial_stats: 'problem' is not finite"},
+      {"{length: 40, trial_stats: count_65}", "mra.trial_stats/1 is malformed"},
+  };
+  for (const auto& [config, message] : cases) {
+    Result r = validate_line_extensions(config);
+    INFO(r.describe());
+    for (const std::string& name : kDomainChecks)
+      CHECK(r.at(name).status == (name == "extensions" ? "FAIL" : "PASS"));
+    CHECK_THAT(r.at("extensions").detail, Catch::Contains(message));
+    CHECK(r.code == 1);
+  }
+}
+
 TEST_CASE("validate: a second exported symbol fails exports") {
   require_only_failure("extra_export", "exports",
                        "exports 2 symbol(s) besides mra_entry: line_debug_calls, line_debug_reset");
@@ -352,7 +433,7 @@ TEST_CASE("validate: a crashing expand fails the checks that expand, and the val
     }
   }
   CHECK(r.code == 1);
-  CHECK(r.summary == "5 passed, 0 warned, 7 failed");
+  CHECK(r.summary == "6 passed, 0 warned, 7 failed");
 }
 
 TEST_CASE("validate: an expand that hangs times out, killed after --timeout") {
@@ -413,7 +494,8 @@ TEST_CASE("validate: without --experiment the sampling checks are skipped with a
                                           Catch::EndsWith("; pass --experiment"));
     for (const char* name : {"problems", "buffer-bounds", "consistency"})
       CHECK(r.at(name).detail == "skipped (no domain instance)");
-    CHECK(r.summary == "3 passed, 9 warned, 0 failed");
+    CHECK(r.at("extensions").detail == "skipped (no domain instance)");
+    CHECK(r.summary == "3 passed, 10 warned, 0 failed");
     CHECK(r.code == 0);
   }
 }

@@ -46,6 +46,9 @@ Verdict check_heuristic_values(const Context& c, const loader::Plugin* plugin);
 Verdict check_space_mask(const Context& c, const loader::Plugin* plugin);
 Verdict check_goal_heuristic(const Context& c, const loader::Plugin* plugin);
 Verdict check_consistency(const Context& c, const loader::Plugin* plugin);
+// The optional extensions offered: each struct whole; sampled states in the dense box, points in
+// the continuous bounds, lattice edges valid motions; counters by name. Runs without problems.
+Verdict check_extensions(const Context& c, const loader::Plugin* plugin);
 
 // Schedulers.
 Verdict check_scheduler_create(const Context& c, const loader::Plugin* plugin);

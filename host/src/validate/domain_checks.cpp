@@ -1,11 +1,18 @@
 // The domain checks of `mra validate`: the instance, its problems, and what sampled expansions
-// return (bounds, determinism, costs, heuristics, space masks, goals, consistency).
+// return (bounds, determinism, costs, heuristics, space masks, goals, consistency), and the
+// optional extensions the domain offers.
 //
 // The sampled checks call the vtable directly instead of through AbiDomain::expand: AbiDomain
 // refuses a bad value at the first one, while a check wants to see the value and say which rule
 // it breaks.
+#include "planners/continuous_space.hpp"
 #include "text.hpp"
 #include "validate/checks.hpp"
+
+#include <mra/abi/ext/dense_index.h>
+#include <mra/abi/ext/post_process.h>
+#include <mra/abi/ext/projection.h>
+#include <mra/abi/ext/render_png.h>
 
 #include <algorithm>
 #include <cmath>
@@ -710,5 +717,185 @@ Verdict check_consistency(const Context& c, const Plugin* plugin) {
   return pass("h0(s) <= c(s, s') + h0(s') on " + std::to_string(edges) + " edges of " +
               walker.summary() + " (heuristic 0, the anchor's; the others may be inadmissible)");
 }
+
+// ---- The optional extensions ------------------------------------------------------------------
+
+namespace {
+
+// The functions of one offered extension the host reads, each wholly inside struct_size and not
+// NULL; else what is wrong. A pointer is read only once struct_size is known to cover it.
+#define MRA_VALIDATE_FUNCTION(type, ext, fn, wrong)                                       \
+  if (!covers((ext)->struct_size, offsetof(type, fn), sizeof((ext)->fn)))                 \
+    (wrong).push_back(std::string("'" #fn "' lies past struct_size ") +                   \
+                      std::to_string((ext)->struct_size) + " (the host cannot read it)"); \
+  else if (!(ext)->fn)                                                                    \
+    (wrong).push_back("'" #fn "' is NULL");
+
+const void* extension_of(const AbiDomain& d, const char* id) {
+  if (!d.raw()->get_extension) return nullptr;
+  Crumb crumb(std::string("get_extension(\"") + id + "\")");
+  return d.raw()->get_extension(d.raw(), id);
+}
+
+// What a sampled state must satisfy of the dense index's box: every word inside it.
+std::string outside_box(const AbiDomain& d, const int32_t* state, const std::vector<int32_t>& lower,
+                        const std::vector<uint32_t>& extent) {
+  for (uint32_t w = 0; w < d.state_words(); ++w)
+    if (int64_t(state[w]) < lower[w] || int64_t(state[w]) >= int64_t(lower[w]) + extent[w])
+      return "state " + state_text(d, state) + " has word " + std::to_string(w) + " = " +
+             std::to_string(state[w]) + ", outside the box [" + std::to_string(lower[w]) + ", " +
+             std::to_string(int64_t(lower[w]) + extent[w]) + ")";
+  return "";
+}
+
+}  // namespace
+
+Verdict check_extensions(const Context& c, const Plugin* plugin) {
+  DomainPtr d = make_domain(c, *plugin);
+  std::vector<std::string> offered, wrong;
+  auto structure = [&](const char* id, const std::vector<std::string>& problems) {
+    for (const std::string& p : problems) wrong.push_back(std::string(id) + ": " + p);
+  };
+
+  // Structure first: every function the host reads, of every extension offered.
+  const auto* dense =
+      static_cast<const mra_dense_index_extension*>(extension_of(*d, MRA_EXTENSION_DENSE_INDEX));
+  if (dense) {
+    std::vector<std::string> problems;
+    MRA_VALIDATE_FUNCTION(mra_dense_index_extension, dense, get_box, problems)
+    structure(MRA_EXTENSION_DENSE_INDEX, problems);
+    if (!problems.empty()) dense = nullptr;
+    offered.push_back(MRA_EXTENSION_DENSE_INDEX);
+  }
+  if (const auto* pp = static_cast<const mra_post_process_extension*>(
+          extension_of(*d, MRA_EXTENSION_POST_PROCESS))) {
+    std::vector<std::string> problems;
+    MRA_VALIDATE_FUNCTION(mra_post_process_extension, pp, process, problems)
+    structure(MRA_EXTENSION_POST_PROCESS, problems);
+    // process_points is optional: an older, shorter struct or NULL means lattice paths only.
+    offered.push_back(
+        std::string(MRA_EXTENSION_POST_PROCESS) +
+        (d->can_process_points() ? " (lattice and continuous paths)" : " (lattice paths)"));
+  }
+  if (const auto* proj = static_cast<const mra_projection_extension*>(
+          extension_of(*d, MRA_EXTENSION_PROJECTION))) {
+    std::vector<std::string> problems;
+    MRA_VALIDATE_FUNCTION(mra_projection_extension, proj, get_info, problems)
+    MRA_VALIDATE_FUNCTION(mra_projection_extension, proj, project, problems)
+    MRA_VALIDATE_FUNCTION(mra_projection_extension, proj, lift, problems)
+    MRA_VALIDATE_FUNCTION(mra_projection_extension, proj, expand_low, problems)
+    MRA_VALIDATE_FUNCTION(mra_projection_extension, proj, low_heuristic, problems)
+    MRA_VALIDATE_FUNCTION(mra_projection_extension, proj, low_distance, problems)
+    MRA_VALIDATE_FUNCTION(mra_projection_extension, proj, goal_projection, problems)
+    structure(MRA_EXTENSION_PROJECTION, problems);
+    offered.push_back(MRA_EXTENSION_PROJECTION);
+  }
+  if (const auto* render = static_cast<const mra_render_png_extension*>(
+          extension_of(*d, MRA_EXTENSION_RENDER_PNG))) {
+    std::vector<std::string> problems;
+    MRA_VALIDATE_FUNCTION(mra_render_png_extension, render, render, problems)
+    structure(MRA_EXTENSION_RENDER_PNG, problems);
+    offered.push_back(MRA_EXTENSION_RENDER_PNG);
+  }
+  // The host's own wrappers check these two (struct, functions, get_info's values).
+  std::unique_ptr<ContinuousSpace> space;
+  try {
+    Crumb crumb(std::string("get_info of ") + MRA_EXTENSION_CONTINUOUS_SPACE);
+    space = ContinuousSpace::find(*d);
+    if (space)
+      offered.push_back(std::string(MRA_EXTENSION_CONTINUOUS_SPACE) + " (" +
+                        std::to_string(space->dimension()) + "-D)");
+  } catch (const PluginError& e) {
+    wrong.push_back(e.what());
+  }
+  try {
+    Crumb crumb(std::string("get_info of ") + MRA_EXTENSION_GRID_OCCUPANCY);
+    if (std::unique_ptr<GridOccupancy> grid = GridOccupancy::find(*d))
+      offered.push_back(std::string(MRA_EXTENSION_GRID_OCCUPANCY) + " (" +
+                        std::to_string(grid->width()) + "x" + std::to_string(grid->height()) + ")");
+  } catch (const PluginError& e) {
+    wrong.push_back(e.what());
+  }
+  if (extension_of(*d, MRA_EXTENSION_TRIAL_STATS)) offered.push_back(MRA_EXTENSION_TRIAL_STATS);
+  if (!wrong.empty()) return fail(list_text(wrong));
+  if (offered.empty()) return pass("no optional extension offered");
+
+  // Then what the sampled states must satisfy.
+  const bool sampling = c.experiment.has_value();
+  std::vector<int32_t> lower(d->state_words());
+  std::vector<uint32_t> extent(d->state_words());
+  uint32_t box_problem = UINT32_MAX;
+  uint64_t states = 0, motions = 0;
+  std::string motion_warning;
+  uint64_t invalid_motions = 0, dearer_motions = 0;
+  std::string counters;
+  std::optional<Verdict> failure;
+  try {
+    if (sampling) {
+      Walker walker(c, *d);
+      failure = walker.walk([&](const Sample& s, const Batch& batch) -> Stop {
+        if (dense && box_problem != s.problem) {
+          Crumb crumb("get_box of problem " + std::to_string(s.problem));
+          if (!d->dense_box(lower.data(), extent.data())) dense = nullptr;
+          box_problem = s.problem;
+        }
+        std::vector<double> from;
+        if (space) from = space->point_of(s.state);
+        for (uint32_t i = 0; i <= batch.readable(); ++i) {
+          const int32_t* state = i == 0 ? s.state : batch.state(i - 1);
+          ++states;
+          if (dense) {
+            const std::string out = outside_box(*d, state, lower, extent);
+            if (!out.empty())
+              return fail(std::string(MRA_EXTENSION_DENSE_INDEX) + ": " + out + " (problem " +
+                          std::to_string(s.problem) + ")");
+          }
+          if (!space || i == 0) continue;
+          // Each lattice edge should be a valid motion of the continuous space costing no more
+          // than the edge: else continuous planners and the lattice disagree about one world.
+          const std::vector<double> to = space->point_of(state);
+          ++motions;
+          const bool valid = space->motion_valid(from.data(), to.data());
+          const double cost = space->motion_cost(from.data(), to.data());
+          const bool dearer = cost > batch.cost(i - 1) * (1 + 1e-9) + 1e-12;
+          invalid_motions += !valid;
+          dearer_motions += dearer;
+          if ((!valid || dearer) && motion_warning.empty())
+            motion_warning = expansion_text(*d, s) + ": the edge to " + state_text(*d, state) +
+                             (valid ? "" : " is not a valid motion") +
+                             (dearer ? (valid ? "" : " and") + std::string(" costs ") +
+                                           num(batch.cost(i - 1)) + " but its motion " + num(cost)
+                                     : "");
+        }
+        return std::nullopt;
+      });
+    }
+    // Counters are per problem: read after the walk, with its last problem current.
+    if (sampling && !failure && extension_of(*d, MRA_EXTENSION_TRIAL_STATS)) {
+      Crumb crumb("trial_stats read");
+      counters = std::to_string(d->trial_stats().size()) + " counters read by name";
+    }
+  } catch (const PluginError& e) {
+    return fail(e.what());
+  }
+  if (failure) return *failure;
+  std::string detail = "offers " + list_text(offered);
+  if (!sampling) return warn(detail + "; the sampled checks need --experiment");
+  detail += "; " + std::to_string(states) + " sampled states";
+  if (dense) detail += " inside the dense box";
+  if (space) detail += ", each a point inside the continuous bounds";
+  if (!counters.empty()) detail += "; " + counters;
+  if (!motion_warning.empty())
+    return warn(detail + "; of " + std::to_string(motions) + " lattice edges " +
+                std::to_string(invalid_motions) + " are not valid motions and " +
+                std::to_string(dearer_motions) +
+                " cost less than their motion, first: " + motion_warning);
+  if (space)
+    detail += "; all " + std::to_string(motions) +
+              " lattice edges valid motions costing no more than the edge";
+  return pass(detail);
+}
+
+#undef MRA_VALIDATE_FUNCTION
 
 }  // namespace mra::host::validate
