@@ -16,6 +16,8 @@
 #include <support/maps.hpp>
 #include <support/temp_dir.hpp>
 
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
@@ -518,6 +520,38 @@ TEST_CASE("bad values from a domain's extensions end the trial as an error namin
                  "(struct_size " +
                      std::to_string(offsetof(mra_continuous_space_extension, state_to_point)) +
                      ")"));
+}
+
+TEST_CASE("mra validate: broken continuous extensions fail the extensions check by name",
+          "[baselines][errors][bad][validate]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  const std::string problems =
+      "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n";
+  const std::string planners = "planners:\n  - {label: QDT, algorithm: qdtree}\n";
+  const std::pair<const char*, const char*> cases[] = {
+      {"points",
+       "process_points returned a path that fails the continuous path check: motion 0 "
+       "is not valid"},
+      {"short_struct", "mra.continuous_space/1: function 'state_to_point' is missing"},
+      {"nan_cost", "mra.continuous_space/1 motion_cost: the cost from (5.5, 5.5)"},
+  };
+  for (const auto& [mode, says] : cases) {
+    INFO(mode);
+    const std::string yaml = write_experiment(dir, bad_domain(mode, map), problems, planners);
+    const std::string plugin = std::string(MRA_BAD_DOMAIN_DIR) + "/baselines_bad_" + mode + ".so";
+    const std::string command = std::string(MRA_BIN) + " validate " + plugin + " --experiment " +
+                                yaml + " > " + dir.file("stdout") + " 2> " + dir.file("stderr");
+    const int status = std::system(command.c_str());
+    const std::string out = read_text(dir.file("stdout"));
+    INFO(out);
+    CHECK(WEXITSTATUS(status) == 1);
+    std::string line;
+    for (const std::string& l : lines_of(out))
+      if (l.rfind("FAIL  extensions: ", 0) == 0) line = l;
+    CHECK(contains(line, says));
+    CHECK(contains(out, "PASS  consistency"));  // the lattice itself is sound
+  }
 }
 
 TEST_CASE("WA-AD ends the trial when a lifted state does not project back",

@@ -336,7 +336,8 @@ TEST_CASE("validate: extensions: good ones pass, naming what they offer") {
                Catch::Contains("mra.dense_index/1, mra.post_process/1 (lattice and continuous "
                                "paths), mra.trial_stats/1") &&
                    Catch::Contains("inside the dense box") &&
-                   Catch::Contains("2 counters read by name"));
+                   Catch::Contains("2 counters read by name") &&
+                   Catch::Contains("post-processed 2 lattice and 0 continuous greedy path(s)"));
     CHECK(r.code == 0);
   }
   {
@@ -355,6 +356,12 @@ TEST_CASE("validate: extensions: each broken one fails extensions only, naming w
        "box [0, 10) (problem 1)"},
       {"{length: 40, post_process: short_struct}",
        "mra.post_process/1: 'process' lies past struct_size 8 (the host cannot read it)"},
+      {"{length: 40, post_process: not_goal}", "problem 0: domain 'mra.test.c_domain' ("},
+      {"{length: 40, post_process: not_goal}",
+       "post_process: the processed path does not end at a goal"},
+      {"{length: 40, post_process: count_past}",
+       "post_process: returned 16 states for a path of 15"},
+      {"{length: 40, post_process: fail}", "post_process: fixture: post_process fails on purpose"},
       {"{length: 40, trial_stats: bad_name}",
        "trial_stats: stat 1 has no valid name (lowercase letters, digits, '_')"},
       {"{length: 40, trial_stats: nan_value}", "trial_stats: 'problem' is not finite"},

@@ -597,12 +597,81 @@ Verdict check_space_mask(const Context& c, const Plugin* plugin) {
 // Heuristic 0 is the anchor's: h0 = 0 at every goal state. Goals are the domain's own (a state,
 // a region, a pose with a tolerance), so goal states are found by their flag: a greedy search on
 // h0 from each problem's start, until a successor carries MRA_STATE_FLAG_GOAL.
+namespace {
+
+// A goal reached from a problem's start: the path to it (start first, state words flattened),
+// its h0 in the batch that produced it, and how it was reached.
+struct ReachedGoal {
+  std::vector<int32_t> path;
+  uint32_t path_count = 0;
+  double h_batch = 0.0;
+  std::string how;
+};
+
+// Greedy best-first on h0 from the current problem's `start`, ties in generation order, until a
+// successor is flagged MRA_STATE_FLAG_GOAL, within `budget` expansions. A failed expand throws
+// PluginError naming the state and resolution. The start itself is not tested for GOAL.
+std::optional<ReachedGoal> greedy_to_goal(const AbiDomain& d, const std::vector<int32_t>& start,
+                                          const Evaluation& at_start, uint64_t budget,
+                                          Batch& batch) {
+  const uint32_t words = d.state_words(), limit = mask_limit(d);
+  std::map<std::vector<int32_t>, uint32_t> seen;
+  std::vector<std::vector<int32_t>> states = {start};
+  std::vector<uint32_t> masks = {at_start.mask & limit}, parents = {UINT32_MAX};
+  using Entry = std::pair<double, uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  seen.emplace(start, 0);
+  open.push({at_start.h[0], 0});
+  for (uint64_t expansions = 0; !open.empty() && expansions < budget;) {
+    const uint32_t id = open.top().second;
+    open.pop();
+    const std::vector<int32_t> state = states[id];
+    for (uint32_t r = 0; r < d.resolution_count(); ++r) {
+      if (!((masks[id] >> r) & 1u)) continue;
+      const mra_status status = expand(d, state.data(), r, batch);
+      ++expansions;
+      if (status != MRA_OK)
+        throw PluginError("expand of " + state_text(d, state.data()) + " at " +
+                          resolution_text(d, r) + " failed: " + failure_text(d, status));
+      for (uint32_t i = 0; i < batch.readable(); ++i) {
+        if (batch.flags(i) & MRA_STATE_FLAG_GOAL) {
+          ReachedGoal goal;
+          goal.h_batch = batch.h(i, 0);
+          goal.how = "reached from " + state_text(d, state.data()) + " at " + resolution_text(d, r);
+          std::vector<uint32_t> chain;
+          for (uint32_t s = id; s != UINT32_MAX; s = parents[s]) chain.push_back(s);
+          for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+            goal.path.insert(goal.path.end(), states[*it].begin(), states[*it].end());
+          goal.path.insert(goal.path.end(), batch.state(i), batch.state(i) + words);
+          goal.path_count = static_cast<uint32_t>(chain.size() + 1);
+          return goal;
+        }
+        std::vector<int32_t> next(batch.state(i), batch.state(i) + words);
+        if (!(batch.mask(i) & limit) || seen.count(next)) continue;
+        const uint32_t next_id = static_cast<uint32_t>(states.size());
+        seen.emplace(next, next_id);
+        states.push_back(std::move(next));
+        masks.push_back(batch.mask(i) & limit);
+        parents.push_back(id);
+        const double h = batch.h(i, 0);
+        open.push({std::isnan(h) ? kInf : h, next_id});
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+uint64_t greedy_budget(const Context& c) {
+  return std::max<uint64_t>(20000, uint64_t{c.options.samples} * 100);
+}
+
+}  // namespace
+
 Verdict check_goal_heuristic(const Context& c, const Plugin* plugin) {
   DomainPtr d = make_domain(c, *plugin);
   std::vector<AbiDomain::Problem> problems = load_problems(c, *d);
   if (problems.empty()) return warn("the experiment's problems gave no problems");
-  const uint32_t words = d->state_words(), limit = mask_limit(*d);
-  const uint64_t budget = std::max<uint64_t>(20000, uint64_t{c.options.samples} * 100);
+  const uint64_t budget = greedy_budget(c);
   Batch batch = make_batch(*d, d->max_successors());
   std::vector<std::string> unreached;
   uint32_t checked = 0, unexpandable = 0;
@@ -611,22 +680,6 @@ Verdict check_goal_heuristic(const Context& c, const Plugin* plugin) {
     const std::string at = "problem " + std::to_string(p) + " (goal " + problems[p].goal_text + ")";
     const std::vector<int32_t>& start = problems[p].start;
     const Evaluation e0 = evaluate(*d, start.data());
-    auto check_goal = [&](const int32_t* goal, double h_batch, bool from_batch,
-                          const std::string& how) -> Stop {
-      if (from_batch && h_batch != 0.0)
-        return fail(at + ": the goal state " + state_text(*d, goal) + " (" + how +
-                    ") has h0 = " + num(h_batch) + " in the successor batch, expected 0");
-      const Evaluation e = evaluate(*d, goal);
-      if (!(e.flags & MRA_STATE_FLAG_GOAL))
-        return fail(at + ": " + state_text(*d, goal) + " (" + how +
-                    ") is flagged GOAL in the successor batch but not by evaluate");
-      if (e.h[0] != 0.0)
-        return fail(at + ": evaluate of the goal state " + state_text(*d, goal) + " (" + how +
-                    ") gives h0 = " + num(e.h[0]) + ", expected 0");
-      if (e.mask == 0) ++unexpandable;
-      ++checked;
-      return std::nullopt;
-    };
     if (e0.flags & MRA_STATE_FLAG_GOAL) {
       if (e0.h[0] != 0.0)
         return fail(at + ": the start " + state_text(*d, start.data()) +
@@ -634,47 +687,29 @@ Verdict check_goal_heuristic(const Context& c, const Plugin* plugin) {
       ++checked;
       continue;
     }
-    // Greedy best-first on h0, ties in generation order.
-    std::map<std::vector<int32_t>, uint32_t> seen;
-    std::vector<std::vector<int32_t>> states = {start};
-    std::vector<uint32_t> masks = {e0.mask & limit};
-    using Entry = std::pair<double, uint32_t>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-    seen.emplace(start, 0);
-    open.push({e0.h[0], 0});
-    bool found = false;
-    for (uint64_t expansions = 0; !open.empty() && !found && expansions < budget;) {
-      const uint32_t id = open.top().second;
-      open.pop();
-      const std::vector<int32_t> state = states[id];
-      for (uint32_t r = 0; r < d->resolution_count() && !found; ++r) {
-        if (!((masks[id] >> r) & 1u)) continue;
-        const mra_status status = expand(*d, state.data(), r, batch);
-        ++expansions;
-        if (status != MRA_OK)
-          return fail(at + ": expand of " + state_text(*d, state.data()) + " at " +
-                      resolution_text(*d, r) + " failed: " + failure_text(*d, status));
-        for (uint32_t i = 0; i < batch.readable(); ++i) {
-          if (batch.flags(i) & MRA_STATE_FLAG_GOAL) {
-            if (Stop f = check_goal(batch.state(i), batch.h(i, 0), true,
-                                    "reached from " + state_text(*d, state.data()) + " at " +
-                                        resolution_text(*d, r)))
-              return *f;
-            found = true;
-            break;
-          }
-          std::vector<int32_t> next(batch.state(i), batch.state(i) + words);
-          if (!(batch.mask(i) & limit) || seen.count(next)) continue;
-          const uint32_t next_id = static_cast<uint32_t>(states.size());
-          seen.emplace(next, next_id);
-          states.push_back(std::move(next));
-          masks.push_back(batch.mask(i) & limit);
-          const double h = batch.h(i, 0);
-          open.push({std::isnan(h) ? kInf : h, next_id});
-        }
-      }
+    std::optional<ReachedGoal> reached;
+    try {
+      reached = greedy_to_goal(*d, start, e0, budget, batch);
+    } catch (const PluginError& e) {
+      return fail(at + ": " + e.what());
     }
-    if (!found) unreached.push_back(std::to_string(p));
+    if (!reached) {
+      unreached.push_back(std::to_string(p));
+      continue;
+    }
+    const int32_t* goal = reached->path.data() + (reached->path_count - 1) * d->state_words();
+    if (reached->h_batch != 0.0)
+      return fail(at + ": the goal state " + state_text(*d, goal) + " (" + reached->how +
+                  ") has h0 = " + num(reached->h_batch) + " in the successor batch, expected 0");
+    const Evaluation e = evaluate(*d, goal);
+    if (!(e.flags & MRA_STATE_FLAG_GOAL))
+      return fail(at + ": " + state_text(*d, goal) + " (" + reached->how +
+                  ") is flagged GOAL in the successor batch but not by evaluate");
+    if (e.h[0] != 0.0)
+      return fail(at + ": evaluate of the goal state " + state_text(*d, goal) + " (" +
+                  reached->how + ") gives h0 = " + num(e.h[0]) + ", expected 0");
+    if (e.mask == 0) ++unexpandable;
+    ++checked;
   }
   if (checked == 0)
     return warn("no goal state reached from any problem's start within " + std::to_string(budget) +
@@ -746,6 +781,69 @@ std::string outside_box(const AbiDomain& d, const int32_t* state, const std::vec
              std::to_string(state[w]) + ", outside the box [" + std::to_string(lower[w]) + ", " +
              std::to_string(int64_t(lower[w]) + extent[w]) + ")";
   return "";
+}
+
+// Post-processing of real paths: a greedy path to the goal of each problem (at most three),
+// through process (AbiDomain checks count, cost, start and goal) and, when offered,
+// process_points on the same path as points (then held to the continuous path check). A FAIL
+// verdict, or nullopt with `summary` saying what ran.
+std::optional<Verdict> check_post_processing(const Context& c, const Plugin& plugin,
+                                             std::string& summary) {
+  DomainPtr d = make_domain(c, plugin);
+  const std::vector<AbiDomain::Problem> problems = load_problems(c, *d);
+  std::unique_ptr<ContinuousSpace> space = ContinuousSpace::find(*d);
+  Batch batch = make_batch(*d, d->max_successors());
+  const uint32_t words = d->state_words();
+  uint32_t lattice = 0, continuous = 0;
+  std::vector<std::string> unreached;
+  for (uint32_t p = 0; p < problems.size() && lattice + continuous < 6; ++p) {
+    set_problem(*d, p);
+    const std::string at = "problem " + std::to_string(p) + ": ";
+    const std::vector<int32_t>& start = problems[p].start;
+    std::optional<ReachedGoal> reached;
+    try {
+      const Evaluation e0 = evaluate(*d, start.data());
+      reached = (e0.flags & MRA_STATE_FLAG_GOAL)
+                    ? ReachedGoal{start, 1, 0.0, "the start"}
+                    : greedy_to_goal(*d, start, e0, greedy_budget(c), batch);
+      if (!reached) {
+        unreached.push_back(std::to_string(p));
+        continue;
+      }
+      if (d->can_post_process()) {
+        Crumb crumb("post_process of a path of " + std::to_string(reached->path_count) +
+                    " states for problem " + std::to_string(p));
+        d->post_process(reached->path, reached->path_count, 1);
+        ++lattice;
+      }
+      if (space && d->can_process_points()) {
+        std::vector<double> points;
+        for (uint32_t i = 0; i < reached->path_count; ++i) {
+          const std::vector<double> point = space->point_of(reached->path.data() + i * words);
+          points.insert(points.end(), point.begin(), point.end());
+        }
+        Crumb crumb("process_points of a path of " + std::to_string(reached->path_count) +
+                    " points for problem " + std::to_string(p));
+        const AbiDomain::ProcessedPoints out = d->process_points(points, space->dimension(), 1);
+        const std::string wrong = check_continuous_path(*space, out.points, start.data(), out.cost);
+        if (!wrong.empty())
+          return fail(
+              at + "process_points returned a path that fails the continuous path check: " + wrong);
+        ++continuous;
+      }
+    } catch (const PluginError& e) {
+      return fail(at + e.what());
+    }
+  }
+  if (lattice + continuous == 0) {
+    summary = "post-processing not exercised: no goal reached greedily within " +
+              std::to_string(greedy_budget(c)) + " expansions";
+    return std::nullopt;
+  }
+  summary = "post-processed " + std::to_string(lattice) + " lattice and " +
+            std::to_string(continuous) + " continuous greedy path(s) to the goal, each result " +
+            "checked";
+  return std::nullopt;
 }
 
 }  // namespace
@@ -879,12 +977,17 @@ Verdict check_extensions(const Context& c, const Plugin* plugin) {
     return fail(e.what());
   }
   if (failure) return *failure;
+  std::string processed;
+  if (sampling && (d->can_post_process() || d->can_process_points())) {
+    if (std::optional<Verdict> f = check_post_processing(c, *plugin, processed)) return *f;
+  }
   std::string detail = "offers " + list_text(offered);
   if (!sampling) return warn(detail + "; the sampled checks need --experiment");
   detail += "; " + std::to_string(states) + " sampled states";
   if (dense) detail += " inside the dense box";
   if (space) detail += ", each a point inside the continuous bounds";
   if (!counters.empty()) detail += "; " + counters;
+  if (!processed.empty()) detail += "; " + processed;
   if (!motion_warning.empty())
     return warn(detail + "; of " + std::to_string(motions) + " lattice edges " +
                 std::to_string(invalid_motions) + " are not valid motions and " +
