@@ -783,7 +783,7 @@ std::string outside_box(const AbiDomain& d, const int32_t* state, const std::vec
   return "";
 }
 
-// Post-processing of real paths: a greedy path to the goal of each problem (at most three),
+// Post-processing of real paths: a greedy path to the goal of each problem, until six are done,
 // through process (AbiDomain checks count, cost, start and goal) and, when offered,
 // process_points on the same path as points (then held to the continuous path check). A FAIL
 // verdict, or nullopt with `summary` saying what ran.
