@@ -225,7 +225,19 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
                                uint32_t(result.expanded_queues.size()),
                                result.queue_count,
                                result.path.data(),
-                               result.path_length};
+                               result.path_length,
+                               nullptr,
+                               0,
+                               0};
+    // A continuous planner's path is drawn from its points: it has no lattice states (its
+    // path_length counts the points).
+    if (const ContinuousSpace* space = r.planners[planner]->continuous_space()) {
+      request.path_states = nullptr;
+      request.path_count = 0;
+      request.path_points = result.points.empty() ? nullptr : result.points.data();
+      request.point_dimension = space->dimension();
+      request.point_count = uint32_t(result.points.size() / space->dimension());
+    }
     try {
       r.domain->render_png(request);
     } catch (const std::exception& ex) {

@@ -150,6 +150,11 @@ MRA_CHECK_OFFSET(mra_render_request, expanded_count, 32);
 MRA_CHECK_OFFSET(mra_render_request, queue_count, 36);
 MRA_CHECK_OFFSET(mra_render_request, path_states, 40);
 MRA_CHECK_OFFSET(mra_render_request, path_count, 48);
+/* Appended to mra.render_png/1's request (a compatible change of the extension: a plugin reads
+ * them only when struct_size covers them). */
+MRA_CHECK_OFFSET(mra_render_request, path_points, 56);
+MRA_CHECK_OFFSET(mra_render_request, point_count, 64);
+MRA_CHECK_OFFSET(mra_render_request, point_dimension, 68);
 
 MRA_CHECK_OFFSET(mra_render_png_extension, render, 8);
 
@@ -237,7 +242,7 @@ MRA_CHECK(sizeof(mra_domain_info) == 40, "ABI 2.0 size");
 MRA_CHECK(sizeof(mra_successor_batch) == 56, "ABI 2.0 size");
 MRA_CHECK(sizeof(mra_problem) == 40, "ABI 2.0 size");
 MRA_CHECK(sizeof(mra_domain_factory) == 16, "ABI 2.0 size");
-MRA_CHECK(sizeof(mra_render_request) == 56, "ABI 2.0 size");
+MRA_CHECK(sizeof(mra_render_request) == 72, "mra.render_png/1 with the continuous path");
 MRA_CHECK(sizeof(mra_render_png_extension) == 16, "ABI 2.0 size");
 MRA_CHECK(sizeof(mra_queue_stats) == 56, "ABI 2.0 size");
 MRA_CHECK(sizeof(mra_scheduler_factory) == 16, "ABI 2.0 size");

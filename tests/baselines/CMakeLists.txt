@@ -26,7 +26,7 @@ foreach(mode IN LISTS MRA_BAD_MODES)
 endforeach()
 
 add_executable(test_baselines_planners test_planners.cpp)
-target_link_libraries(test_baselines_planners PRIVATE mra_host mra_test_support
+target_link_libraries(test_baselines_planners PRIVATE mra_host mra_test_support PNG::PNG
                       Catch2::Catch2WithMain)
 target_compile_definitions(test_baselines_planners PRIVATE
   MRA_BIN="$<TARGET_FILE:mra>"

@@ -16,6 +16,7 @@
 #include <support/maps.hpp>
 #include <support/temp_dir.hpp>
 
+#include <png.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -520,6 +521,52 @@ TEST_CASE("bad values from a domain's extensions end the trial as an error namin
                  "(struct_size " +
                      std::to_string(offsetof(mra_continuous_space_extension, state_to_point)) +
                      ")"));
+}
+
+namespace {
+
+// The pixels of a PNG (RGB) equal to `rgb`, or -1 when it cannot be read.
+long count_pixels(const std::string& file, const uint8_t (&rgb)[3]) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, file.c_str())) return -1;
+  image.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(image));
+  const bool ok = png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr) != 0;
+  png_image_free(&image);
+  if (!ok) return -1;
+  long count = 0;
+  for (size_t i = 0; i + 2 < pixels.size(); i += 3)
+    count += pixels[i] == rgb[0] && pixels[i + 1] == rgb[1] && pixels[i + 2] == rgb[2];
+  return count;
+}
+
+}  // namespace
+
+TEST_CASE("pictures of continuous planners draw their path from its points",
+          "[baselines][pictures][ompl]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  const std::string yaml = write_experiment(
+      dir, grid2d_domain(map),
+      "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n",
+      std::string(kPlanners2d) + "pictures: {planners: [MRA, RRTC, QDT], problems: [0]}\n");
+  const std::string command = std::string(MRA_BIN) + " run " + yaml + " --quiet > " +
+                              dir.file("stdout") + " 2> " + dir.file("stderr");
+  const int status = std::system(command.c_str());
+  const std::string err = read_text(dir.file("stderr"));
+  INFO(err);
+  REQUIRE(status == 0);
+  CHECK_FALSE(contains(err, "warning: picture"));
+  // grid_common's path colour: the lattice path of MRA* and the point paths of RRT-Connect and
+  // QDTree all show, each a line across the winding map.
+  const uint8_t path_colour[3] = {20, 60, 230};
+  for (const char* label : {"MRA", "RRTC", "QDT"}) {
+    INFO(label);
+    const long drawn =
+        count_pixels(dir.file(std::string("out/pictures/") + label + "-problem0.png"), path_colour);
+    CHECK(drawn > 100);
+  }
 }
 
 TEST_CASE("mra validate: broken continuous extensions fail the extensions check by name",

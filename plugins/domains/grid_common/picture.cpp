@@ -5,6 +5,7 @@
 #include <png.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace mra::grid_common {
 
@@ -28,9 +29,10 @@ int64_t fit(int64_t side, int64_t longest, int64_t max_side) {
 }
 
 const mra_render_request& checked(const mra_render_request& request) {
-  if (request.struct_size < sizeof(mra_render_request))
+  // A host older than the appended continuous path sends the shorter request.
+  if (request.struct_size < mra::sdk::kRenderRequestBaseSize)
     throw Error("render_png: request struct_size " + std::to_string(request.struct_size) +
-                " is smaller than " + std::to_string(sizeof(mra_render_request)));
+                " is smaller than " + std::to_string(mra::sdk::kRenderRequestBaseSize));
   if (!request.path || !*request.path) throw Error("render_png: no output path");
   const std::string path = request.path;
   if (request.expanded_count > 0 && (!request.expanded_states || !request.expanded_queue))
@@ -107,6 +109,19 @@ void Picture::draw_search(uint32_t state_words, const int32_t* start, const int3
   if (request.path_count == 1)
     canvas_.disc(pixel_x(request.path_states[0]), pixel_y(request.path_states[1]), path_radius,
                  kPath);
+  // A continuous path: its points are in cell units (a cell's centre at x + 0.5).
+  const mra::sdk::RenderPoints points = mra::sdk::render_points(request);
+  if (points.dimension >= 2) {
+    auto cell = [](double v, int64_t side) {
+      return static_cast<int32_t>(std::clamp<double>(std::floor(v), 0.0, double(side - 1)));
+    };
+    for (uint32_t i = 0; i < points.count; ++i) {
+      const double* a = points.points + size_t{points.dimension} * i;
+      const double* b = i + 1 < points.count ? a + points.dimension : a;
+      canvas_.line(pixel_x(cell(a[0], grid_w_)), pixel_y(cell(a[1], grid_h_)),
+                   pixel_x(cell(b[0], grid_w_)), pixel_y(cell(b[1], grid_h_)), path_radius, kPath);
+    }
+  }
   if (start && goal) {
     const int64_t half = std::max<int64_t>(2, image_longest / 120);
     canvas_.square(pixel_x(start[0]), pixel_y(start[1]), half, kStart);

@@ -5,6 +5,7 @@
 
 #include <mra/abi/ext/render_png.h>
 #include <mra/sdk/config.hpp>
+#include <mra/sdk/ext/render_png.hpp>
 
 #include <cstddef>
 #include <cstdint>

@@ -4,6 +4,8 @@
 // (start) to red (goal), the end-effector's trace along the path and the goal position.
 #include "pr2arm.hpp"
 
+#include <mra/sdk/ext/render_png.hpp>
+
 #include <cairo.h>
 
 #include <algorithm>
@@ -87,8 +89,24 @@ void queue_colour(cairo_t* cr, uint32_t queue, double alpha) {
 }  // namespace
 
 void Pr2Arm::render_png(const mra_render_request& request) const {
+  if (request.struct_size < mra::sdk::kRenderRequestBaseSize)
+    throw mra::sdk::Error("render: request struct_size " + std::to_string(request.struct_size) +
+                          " is too small");
   if (!request.path) throw mra::sdk::Error("render: no file name");
   const std::size_t n = lattice_.dof();
+  // The path in radians: the lattice states, or a continuous planner's points (joint angles).
+  const mra::sdk::RenderPoints points = mra::sdk::render_points(request);
+  std::vector<double> path_q;
+  uint32_t path_count = 0;
+  if (points.count > 0 && points.dimension == n) {
+    path_q.assign(points.points, points.points + std::size_t{points.count} * n);
+    path_count = points.count;
+  } else if (request.path_count > 0 && request.path_states) {
+    path_q.resize(std::size_t{request.path_count} * n);
+    for (uint32_t i = 0; i < request.path_count; ++i)
+      lattice_.to_radians(request.path_states + i * n, path_q.data() + i * n);
+    path_count = request.path_count;
+  }
   const int side = settings_.picture_size, margin = 24, label = 22;
   const VoxelGrid& grid = workspace_->grid();
   const Eigen::Vector3d lo = grid.origin(),
@@ -127,22 +145,21 @@ void Pr2Arm::render_png(const mra_render_request& request) const {
     expanded_tips.push_back(arm_->tip_pose(q.data()).translation());
   }
   std::vector<Eigen::Vector3d> trace;
-  for (uint32_t i = 0; i < request.path_count; ++i) {
-    const int32_t* a = request.path_states + i * n;
-    const int32_t* b = i + 1 < request.path_count ? a + n : a;
-    const int samples = i + 1 < request.path_count ? 8 : 1;
+  for (uint32_t i = 0; i < path_count; ++i) {
+    const double* a = path_q.data() + i * n;
+    const double* b = i + 1 < path_count ? a + n : a;
+    const int samples = i + 1 < path_count ? 8 : 1;
     for (int k = 0; k < samples; ++k) {
-      const double t = static_cast<double>(k) / samples;
-      for (std::size_t j = 0; j < n; ++j)
-        q[j] = to_radians(a[j]) + t * to_radians(lattice_.difference(a, b, j));
+      // The short way round a wrapping joint, as the motion check moves.
+      interpolate_joints(arm_->joints(), a, b, static_cast<double>(k) / samples, q.data());
       trace.push_back(arm_->tip_pose(q.data()).translation());
     }
   }
   std::vector<std::vector<Eigen::Vector3d>> arms;
-  const uint32_t poses = std::min<uint32_t>(request.path_count, 5);
+  const uint32_t poses = std::min<uint32_t>(path_count, 5);
   for (uint32_t k = 0; k < poses; ++k) {
-    const uint32_t i = poses == 1 ? 0 : k * (request.path_count - 1) / (poses - 1);
-    lattice_.to_radians(request.path_states + i * n, q.data());
+    const uint32_t i = poses == 1 ? 0 : k * (path_count - 1) / (poses - 1);
+    std::copy(path_q.begin() + i * n, path_q.begin() + (i + 1) * n, q.begin());
     std::vector<Eigen::Vector3d> origins;
     arm_->link_origins(q.data(), origins);
     origins.push_back(arm_->tip_pose(q.data()).translation());

@@ -26,6 +26,14 @@ typedef struct mra_render_request {
   uint32_t queue_count;
   const int32_t* path_states; /* path_count * state_words words, start first; may be empty */
   uint32_t path_count;
+  /* Appended: a plugin reads these only when struct_size covers them (an older host's request
+   * ends at path_count). A continuous planner's path (RRT-Connect, RRT*, QDTree): point_count
+   * points of point_dimension values each, in the coordinates of the domain's
+   * mra.continuous_space/1, start first. NULL and 0 for a lattice path, which comes in
+   * path_states. */
+  const double* path_points;
+  uint32_t point_count;
+  uint32_t point_dimension;
 } mra_render_request;
 
 typedef struct mra_render_png_extension {

@@ -4,9 +4,31 @@
 
 #include <mra/abi/ext/render_png.h>
 
+#include <cstddef>
 #include <cstring>
 #include <type_traits>
 #include <utility>
+
+namespace mra::sdk {
+
+// A request's continuous path (the appended path_points), or none: a lattice path, or a request
+// from a host older than those fields.
+struct RenderPoints {
+  const double* points = nullptr;
+  uint32_t count = 0;
+  uint32_t dimension = 0;
+};
+inline RenderPoints render_points(const mra_render_request& request) {
+  if (request.struct_size < offsetof(mra_render_request, point_dimension) + sizeof(uint32_t) ||
+      !request.path_points || request.point_count == 0 || request.point_dimension == 0)
+    return {};
+  return {request.path_points, request.point_count, request.point_dimension};
+}
+
+// The size of the request before the appended fields: what a plugin may require of any host.
+constexpr uint32_t kRenderRequestBaseSize = offsetof(mra_render_request, path_points);
+
+}  // namespace mra::sdk
 
 namespace mra::sdk::ext {
 
