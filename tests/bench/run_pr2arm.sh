@@ -4,7 +4,11 @@
 # mean raw and processed cost, expansions per second and collision checks per expansion, beside
 # the paper's numbers. Results go to results/bench/pr2arm_<scene>/ (each run starts afresh).
 #
-#   tests/bench/run_pr2arm.sh [--problems N] [--time-limit S] [--jobs J] [--baselines] [SCENE...]
+#   tests/bench/run_pr2arm.sh [--problems N] [--time-limit S] [--jobs J] [--baselines]
+#                             [--planners LABEL,...] [--tag TAG] [SCENE...]
+#
+# --planners runs only the planners with these labels (e.g. MRA* alone, to save time); --tag
+# TAG writes to results/bench/pr2arm_<scene>-TAG, so an earlier run is kept for a comparison.
 #
 # --baselines runs configs/baselines/pr2arm_<scene>.yaml instead: the same scenes and problems
 # with every planner of the paper's Table 2 (MRA*, WA-AD, WA-MR, RRT-Connect, RRT*).
@@ -12,12 +16,14 @@
 # the default scenes are kitchen, bookshelf, industrial and narrow_passage. Needs ../shared/data.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-problems="" time_limit="" jobs=1 scenes=() configs="configs/pr2arm" prefix=""
+problems="" time_limit="" jobs=1 scenes=() configs="configs/pr2arm" prefix="" planners="" tag=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --problems) problems="$2"; shift 2 ;;
     --time-limit) time_limit="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
+    --planners) planners="$2"; shift 2 ;;
+    --tag) tag="$2"; shift 2 ;;
     --baselines) configs="configs/baselines" prefix="pr2arm_"; shift ;;
     -*) echo "run_pr2arm.sh: unknown option $1" >&2; exit 2 ;;
     *) scenes+=("$1"); shift ;;
@@ -34,17 +40,31 @@ for scene in "${scenes[@]}"; do
   [[ -f "$config" ]] || { echo "run_pr2arm.sh: no such scene config: $config" >&2; exit 2; }
   # A copy beside the original, so its relative paths still resolve, with the overrides applied.
   copy="$root/$configs/.bench_$scene.yaml"
-  python3 - "$config" "$copy" "$problems" "$time_limit" <<'PY'
+  python3 - "$config" "$copy" "$problems" "$time_limit" "$planners" <<'PY'
 import re, sys
-src, dst, problems, limit = sys.argv[1:]
+src, dst, problems, limit, planners = sys.argv[1:]
 text = open(src).read()
+if planners:
+    wanted = set(planners.split(","))
+    lines, kept = text.split("\n"), []
+    for line in lines:
+        m = re.match(r"^  - \{label: ([^,]+),", line)
+        if m and m.group(1) not in wanted:
+            continue
+        kept.append(line)
+    text = "\n".join(kept)
+    found = set(re.findall(r"(?m)^  - \{label: ([^,]+),", text))
+    if found != wanted:
+        sys.exit("run_pr2arm.sh: --planners: no planner labelled " + ", ".join(sorted(wanted - found)))
+    text = re.sub(r"(?m)^reference: .*$", "reference: " + sorted(wanted)[0], text)
+    text = re.sub(r"(?ms)^pictures:\n(  .*\n)*", "", text)
 if problems:
     text = re.sub(r"(?m)^  count: \d+", "  count: " + problems, text, count=1)
 if limit:
     text = re.sub(r"(?m)^time_limit: \S+", "time_limit: " + limit, text, count=1)
 open(dst, "w").write(text)
 PY
-  out="$root/results/bench/pr2arm_${prefix:+baselines_}$scene"
+  out="$root/results/bench/pr2arm_${prefix:+baselines_}$scene${tag:+-$tag}"
   rm -rf "$out"
   echo "== $scene ==" >&2
   status=0

@@ -109,12 +109,24 @@ struct Holder {
   std::unique_ptr<Pr2Arm> domain;
 };
 
-Holder build(Scene scene, Settings settings = Settings()) {
+// PointChecker, and every configuration with the shoulder pan within 0.1 rad of -0.8 is blocked:
+// the free space falls apart into two pieces no motion joins (pan below -0.9, pan above -0.7).
+class BandChecker : public PointChecker {
+ public:
+  using PointChecker::PointChecker;
+  bool state_free(const double* q) override {
+    return std::abs(q[0] + 0.8) >= 0.1 && PointChecker::state_free(q);
+  }
+};
+
+Holder build(Scene scene, Settings settings = Settings(), bool band = false) {
   Holder h;
   h.scene = std::make_unique<Scene>(std::move(scene));
   auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
   const ArmModel& arm_ref = *arm;
-  auto checker = std::make_unique<PointChecker>(arm_ref, *h.scene);
+  std::unique_ptr<CollisionChecker> checker =
+      band ? std::make_unique<BandChecker>(arm_ref, *h.scene)
+           : std::make_unique<PointChecker>(arm_ref, *h.scene);
   h.domain = std::make_unique<Pr2Arm>(std::move(arm), *h.scene, std::move(checker), settings);
   return h;
 }
@@ -432,13 +444,15 @@ TEST_CASE("pr2arm: the snap successor reaches the goal pose within tolerance", "
 
 TEST_CASE("pr2arm: a state whose snap failed is not snapped again for the same goal", "[pr2arm]") {
   if (!have_pr2()) return;
-  Holder h = build(table_scene());
+  Settings settings;
+  settings.snap_goal_candidates = 0;  // IK from the state only, which fails here often
+  Holder h = build(table_scene(), settings);
   Pr2Arm& d = *h.domain;
   const Lattice& lattice = d.lattice();
   std::mt19937_64 rng(4);
   std::vector<double> q(7);
   std::vector<int32_t> out(7);
-  double stats[8];
+  double stats[9];
   int failures = 0;
   for (int trial = 0; trial < 200 && failures < 5; ++trial) {
     const std::vector<int32_t> s = random_lattice_state(lattice, 0, rng);
@@ -465,6 +479,45 @@ TEST_CASE("pr2arm: a state whose snap failed is not snapped again for the same g
     CHECK(stats[2] == attempts_before + 2);
   }
   CHECK(failures == 5);
+}
+
+TEST_CASE(
+    "pr2arm: the snap to the goal's IK solutions reaches the goal where IK from the state "
+    "does not",
+    "[pr2arm]") {
+  if (!have_pr2()) return;
+  Settings local, with_set;
+  local.snap_goal_candidates = 0;
+  Holder a = build(table_scene(), local), b = build(table_scene(), with_set);
+  std::mt19937_64 rng(4);
+  std::vector<double> q(7), p(7);
+  std::vector<int32_t> out(7);
+  double stats[9];
+  int tried = 0, local_snaps = 0, set_snaps = 0;
+  for (int trial = 0; trial < 300 && tried < 20; ++trial) {
+    const std::vector<int32_t> s = random_lattice_state(a.domain->lattice(), 0, rng);
+    a.domain->lattice().to_radians(s.data(), q.data());
+    if (!a.domain->checker().state_free(q.data())) continue;
+    // The goal at the state's tip, the gripper turned half round (as above).
+    GoalPose goal;
+    goal.pose = a.domain->arm().tip_pose(q.data());
+    goal.pose.linear() = goal.pose.linear() * Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX());
+    a.domain->set_goal(goal);
+    b.domain->set_goal(goal);
+    ++tried;
+    if (a.domain->snap(s.data(), out.data())) ++local_snaps;
+    if (!b.domain->snap(s.data(), out.data())) continue;
+    ++set_snaps;
+    // Whatever found it, the snap reaches the goal by a valid motion.
+    CHECK(b.domain->satisfies_goal(out.data()));
+    CHECK(b.domain->motion_valid(s.data(), out.data()));
+    b.domain->lattice().to_radians(out.data(), p.data());
+    CHECK(b.domain->checker().state_free(p.data()));
+  }
+  REQUIRE(tried == 20);
+  CHECK(set_snaps > local_snaps);
+  b.domain->trial_stats(stats);
+  CHECK(stats[8] > 0);  // snaps_to_goal_set counts them
 }
 
 TEST_CASE(
@@ -503,6 +556,57 @@ TEST_CASE(
             .size() == 21);
 }
 
+TEST_CASE("partial shortcuts straighten one joint at a time and keep every segment valid",
+          "[pr2arm]") {
+  // Two joints on a 3-degree lattice: joint 0 climbs, joint 1 zig-zags. A whole-waypoint
+  // shortcut cannot help where the straight segment is blocked; straightening joint 1 alone can.
+  Lattice lattice({Lattice::Joint{-18000, 18000, false}, Lattice::Joint{-18000, 18000, false}},
+                  {300});
+  std::vector<int32_t> path;
+  for (int i = 0; i <= 8; ++i) path.insert(path.end(), {i * 600, (i % 2) ? 900 : 0});
+  auto cost = [&](const std::vector<int32_t>& p) {
+    double sum = 0;
+    for (std::size_t i = 2; i < p.size(); i += 2) sum += lattice.distance(&p[i - 2], &p[i]);
+    return sum;
+  };
+  // Blocked: joint 0 in (1500, 2100) with joint 1 below 300 (a hole the zig-zag steps over).
+  auto free_at = [](double a, double b) { return !(a > 1500 && a < 2100 && b < 300); };
+  auto valid = [&](const int32_t* a, const int32_t* b) {
+    for (int k = 0; k <= 200; ++k)
+      if (!free_at(a[0] + (b[0] - a[0]) * k / 200.0, a[1] + (b[1] - a[1]) * k / 200.0))
+        return false;
+    return true;
+  };
+  for (std::size_t i = 2; i < path.size(); i += 2) REQUIRE(valid(&path[i - 2], &path[i]));
+  const double before = cost(path);
+
+  const std::vector<int32_t> dense = densify(lattice, path, 30, valid);
+  CHECK(dense.size() / 2 <= 30);
+  CHECK(dense.size() > path.size());
+  CHECK(std::equal(path.begin(), path.begin() + 2, dense.begin()));
+  CHECK(std::equal(path.end() - 2, path.end(), dense.end() - 2));
+  CHECK(cost(dense) == Approx(before));             // the same segments, cut into pieces
+  CHECK(densify(lattice, path, 3, valid) == path);  // no room: unchanged
+
+  std::vector<int32_t> a = dense, b = dense;
+  std::mt19937_64 rng1(7), rng2(7);
+  partial_shortcut(lattice, a, valid, 500, rng1);
+  partial_shortcut(lattice, b, valid, 500, rng2);
+  CHECK(a == b);  // seeded
+  CHECK(a.size() == dense.size());
+  CHECK(std::equal(path.begin(), path.begin() + 2, a.begin()));
+  CHECK(std::equal(path.end() - 2, path.end(), a.end() - 2));
+  for (std::size_t i = 2; i < a.size(); i += 2) CHECK(valid(&a[i - 2], &a[i]));
+  CHECK(cost(a) < 0.7 * before);
+  // Joint 0 never moved back, and joint 1 still climbs over the hole.
+  for (std::size_t i = 2; i < a.size(); i += 2) CHECK(a[i] >= a[i - 2]);
+  // Nothing is valid: nothing changes.
+  std::vector<int32_t> c = dense;
+  partial_shortcut(
+      lattice, c, [](const int32_t*, const int32_t*) { return false; }, 500, rng1);
+  CHECK(c == dense);
+}
+
 TEST_CASE("pr2arm: random problems are seeded, free, on the coarsest lattice", "[pr2arm]") {
   if (!have_pr2()) return;
   Holder h = build(table_scene());
@@ -532,6 +636,47 @@ TEST_CASE("pr2arm: random problems are seeded, free, on the coarsest lattice", "
   CHECK_THROWS_WITH(load("{kind: maze, count: 2}"), Catch::Contains("kind"));
   CHECK_THROWS_WITH(load("{kind: random, count: 2, colour: red}"),
                     Catch::Contains("unknown key 'colour'"));
+}
+
+TEST_CASE("pr2arm: random problems whose start RRT-Connect cannot join to the goal are refused",
+          "[pr2arm]") {
+  if (!have_pr2()) return;
+  Holder free_world = build(Scene());
+  Holder band_world = build(Scene(), Settings(), true);
+  // Across the band no motion exists; on one side of it one does.
+  std::vector<double> start{-1.5, 0.3, -1.0, -1.0, 0.5, -1.0, 0.0};
+  std::vector<double> across{0.0, 0.3, -1.0, -1.0, 0.5, -1.0, 0.0};
+  std::vector<double> same_side{-1.9, 0.0, -0.5, -0.6, 0.0, -0.5, 1.0};
+  CHECK(band_world.domain->connect(start.data(), across, 3000, 1) == -1);
+  CHECK(band_world.domain->connect(start.data(), same_side, 3000, 1) > 0);
+  CHECK(free_world.domain->connect(start.data(), across, 3000, 1) > 0);
+  // Several goal configurations: joined when one of them is reachable.
+  std::vector<double> both = across;
+  both.insert(both.end(), same_side.begin(), same_side.end());
+  CHECK(band_world.domain->connect(start.data(), both, 3000, 1) > 0);
+
+  auto load = [](Pr2Arm& d, const std::string& yaml) {
+    mra::loader::ConfigTree tree("problems.yaml", "");
+    mra::loader::ConfigTree::parse_into(tree, yaml);
+    const mra_config view = tree.view();
+    return d.load_problems(mra::sdk::Config(view));
+  };
+  const std::string problems = "{kind: random, count: 8, seed: 2, min_distance: 0.3";
+  const auto unchecked = load(*band_world.domain, problems + ", connect_samples: 0}");
+  CHECK(band_world.domain->refused_problems() == 0);
+  const auto checked = load(*band_world.domain, problems + ", connect_samples: 2000}");
+  // Some drawn pairs have their start and every goal configuration on opposite sides.
+  CHECK(band_world.domain->refused_problems() > 0);
+  CHECK(checked.size() == 8);
+  CHECK(checked[0].goal_text != unchecked[0].goal_text);
+  // Where the free space is one piece, nothing is refused and the problems are the same.
+  const auto free_checked = load(*free_world.domain, problems + ", connect_samples: 2000}");
+  const auto free_unchecked = load(*free_world.domain, problems + ", connect_samples: 0}");
+  CHECK(free_world.domain->refused_problems() == 0);
+  for (std::size_t i = 0; i < free_checked.size(); ++i)
+    CHECK(free_checked[i].goal_text == free_unchecked[i].goal_text);
+  CHECK_THROWS_WITH(load(*free_world.domain, problems + ", connect_samples: -1}"),
+                    Catch::Contains("connect_samples"));
 }
 
 TEST_CASE("pr2arm: list problems refuse a start in collision and an unreachable goal pose",

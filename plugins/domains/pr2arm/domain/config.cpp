@@ -135,7 +135,14 @@ Settings settings_from(const Config& c) {
   s.position_tolerance = positive(goal, "position", s.position_tolerance);
   s.orientation_tolerance = positive(goal, "orientation", s.orientation_tolerance);
   const Config snap = c.get("snap");
-  snap.reject_unknown_keys({"distance", "ik_restarts", "ik_iterations", "jitter"});
+  snap.reject_unknown_keys(
+      {"distance", "ik_restarts", "ik_iterations", "jitter", "goal_solutions", "goal_candidates"});
+  const long long solutions = snap.get_int("goal_solutions", s.snap_goal_solutions);
+  if (solutions < 0 || solutions > 10000) snap.get("goal_solutions").fail("must be in 0..10000");
+  s.snap_goal_solutions = static_cast<int>(solutions);
+  const long long candidates = snap.get_int("goal_candidates", s.snap_goal_candidates);
+  if (candidates < 0 || candidates > 10000) snap.get("goal_candidates").fail("must be in 0..10000");
+  s.snap_goal_candidates = static_cast<int>(candidates);
   s.snap_jitter = snap.get_double("jitter", s.snap_jitter);
   if (!(s.snap_jitter >= 0)) snap.get("jitter").fail("must be >= 0");
   s.snap_distance = snap.get_double("distance", s.snap_distance);
@@ -145,10 +152,14 @@ Settings settings_from(const Config& c) {
   if (s.snap_ik.restarts < 0) snap.get("ik_restarts").fail("must be >= 0");
   if (s.snap_ik.iterations < 1) snap.get("ik_iterations").fail("must be >= 1");
   const Config smoothing = c.get("smoothing");
-  smoothing.reject_unknown_keys({"attempts"});
+  smoothing.reject_unknown_keys({"attempts", "partial_attempts"});
   const long long attempts = smoothing.get_int("attempts", s.smoothing_attempts);
   if (attempts < 0 || attempts > 1000000) smoothing.get("attempts").fail("must be in 0..1000000");
   s.smoothing_attempts = static_cast<uint32_t>(attempts);
+  const long long partial = smoothing.get_int("partial_attempts", s.smoothing_partial_attempts);
+  if (partial < 0 || partial > 1000000)
+    smoothing.get("partial_attempts").fail("must be in 0..1000000");
+  s.smoothing_partial_attempts = static_cast<uint32_t>(partial);
   const long long size = c.get_int("picture_size", s.picture_size);
   if (size < 64 || size > 4096) c.get("picture_size").fail("must be in 64..4096");
   s.picture_size = static_cast<int>(size);

@@ -79,6 +79,7 @@ void Pr2Arm::finish_setup() {
   from_.assign(dof, 0.0);
   to_.assign(dof, 0.0);
   next_.assign(dof, 0);
+  goal_scratch_.assign(dof, 0);
   snap_failed_states_.assign(kSnapCacheSlots * dof, 0);
   snap_failed_generation_.assign(kSnapCacheSlots, 0u);
   snap_generation_ = 0;
@@ -258,8 +259,48 @@ bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
     ++snaps_made_;
     return true;
   }
+  if (settings_.snap_goal_candidates > 0) {
+    // IK from the state finds the solution of its own branch (elbow, wrist) or none; another
+    // branch's solution may still be a short free motion away.
+    if (!goal_solutions_ready_) find_goal_solutions();
+    const std::size_t count = goal_solutions_.size() / n;
+    nearest_goals_.clear();
+    for (std::size_t i = 0; i < count; ++i)
+      nearest_goals_.push_back({lattice_.distance(state, goal_solutions_.data() + i * n), i});
+    const std::size_t tries =
+        std::min(count, static_cast<std::size_t>(settings_.snap_goal_candidates));
+    std::partial_sort(nearest_goals_.begin(), nearest_goals_.begin() + tries, nearest_goals_.end());
+    for (std::size_t k = 0; k < tries; ++k) {
+      const int32_t* g = goal_solutions_.data() + nearest_goals_[k].second * n;
+      if (nearest_goals_[k].first == 0 || !motion_valid(state, g)) continue;
+      std::copy(g, g + n, out);
+      ++snaps_made_;
+      ++snaps_to_goal_set_;
+      return true;
+    }
+  }
   ++(!solved ? snap_no_ik_ : !reached ? snap_not_goal_ : snap_blocked_);
   return failed();
+}
+
+void Pr2Arm::find_goal_solutions() const {
+  const std::size_t n = lattice_.dof();
+  goal_solutions_.clear();
+  std::mt19937_64 rng(problem_seed_ ^ 0x676f616c736f6cull);
+  ArmModel::IkOptions options = settings_.snap_ik;
+  options.restarts = 0;
+  for (int k = 0; k < settings_.snap_goal_solutions; ++k) {
+    for (std::size_t j = 0; j < n; ++j)
+      qc_[j] =
+          std::uniform_real_distribution<double>(continuous_.lower[j], continuous_.upper[j])(rng);
+    if (!arm_->ik(goal_.pose, qc_.data(), options, rng, qb_.data())) continue;
+    int32_t* s = goal_scratch_.data();
+    lattice_.from_radians(qb_.data(), s);
+    lattice_.clamp(s);
+    if (satisfies_goal(s) && state_free(s)) goal_solutions_.insert(goal_solutions_.end(), s, s + n);
+  }
+  nearest_goals_.reserve(goal_solutions_.size() / n);
+  goal_solutions_ready_ = true;
 }
 
 void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const {
@@ -284,6 +325,7 @@ void Pr2Arm::set_goal(const GoalPose& goal) {
   goal_ = goal;
   has_goal_ = true;
   goal_point_ready_ = false;
+  goal_solutions_ready_ = false;
   // A new goal: the snap failures of the last one say nothing.
   if (++snap_generation_ == 0) {
     std::fill(snap_failed_generation_.begin(), snap_failed_generation_.end(), 0u);
@@ -307,7 +349,8 @@ void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
   problem_seed_ = mix(0x7072326172ull ^ problem.index);
   set_goal(problem_goals_[problem.index].goal);
   checks_at_set_ = checker_->state_checks();
-  snaps_tried_ = snaps_made_ = snap_no_ik_ = snap_not_goal_ = snap_blocked_ = 0;
+  snaps_tried_ = snaps_made_ = snaps_to_goal_set_ = snap_no_ik_ = snap_not_goal_ = snap_blocked_ =
+      0;
   closest_goal_ = std::numeric_limits<double>::infinity();
 }
 
@@ -341,25 +384,50 @@ std::vector<uint32_t> Pr2Arm::smooth(const int32_t* states, uint32_t count, uint
       settings_.smoothing_attempts, rng);
 }
 
+std::vector<int32_t> Pr2Arm::smooth_states(const int32_t* states, uint32_t count,
+                                           uint64_t seed) const {
+  const std::size_t n = lattice_.dof();
+  auto at = [&](uint32_t i) { return states + static_cast<std::size_t>(i) * n; };
+  const std::vector<uint32_t> kept = smooth(states, count, seed);
+  std::vector<int32_t> path;
+  for (uint32_t i : kept) path.insert(path.end(), at(i), at(i) + n);
+  if (settings_.smoothing_partial_attempts == 0 || kept.size() < 2) return path;
+  // The shortcut path's few straight segments cut into waypoints again (no more than the raw
+  // path had), so single joints can be straightened across them, then whole waypoints dropped
+  // where that became cheaper.
+  auto valid = [&](const int32_t* a, const int32_t* b) { return motion_valid(a, b); };
+  std::mt19937_64 rng(mix(seed ^ 0x7061727469616cull));
+  path = densify(lattice_, path, count, valid);
+  partial_shortcut(lattice_, path, valid, settings_.smoothing_partial_attempts, rng);
+  const uint32_t m = static_cast<uint32_t>(path.size() / n);
+  auto pat = [&](uint32_t i) { return path.data() + static_cast<std::size_t>(i) * n; };
+  const std::vector<uint32_t> again = shortcut(
+      m, [&](uint32_t i, uint32_t j) { return lattice_.distance(pat(i), pat(j)); },
+      [&](uint32_t i, uint32_t j) { return motion_valid(pat(i), pat(j)); }, 0, rng);
+  std::vector<int32_t> out;
+  for (uint32_t i : again) out.insert(out.end(), pat(i), pat(i) + n);
+  return out;
+}
+
 void Pr2Arm::post_process(mra_post_process_request& request) const {
   const std::size_t n = lattice_.dof();
-  const std::vector<uint32_t> kept = smooth(request.path_states, request.path_count, request.seed);
+  const std::vector<int32_t> path =
+      smooth_states(request.path_states, request.path_count, request.seed);
   double cost = 0;
-  for (std::size_t i = 0; i < kept.size(); ++i) {
-    std::copy(request.path_states + kept[i] * n, request.path_states + (kept[i] + 1) * n,
-              request.processed_states + i * n);
-    if (i)
-      cost += lattice_.distance(request.path_states + kept[i - 1] * n,
-                                request.path_states + kept[i] * n);
+  const std::size_t count = path.size() / n;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::copy(path.data() + i * n, path.data() + (i + 1) * n, request.processed_states + i * n);
+    if (i) cost += lattice_.distance(path.data() + (i - 1) * n, path.data() + i * n);
   }
-  request.processed_count = static_cast<uint32_t>(kept.size());
+  request.processed_count = static_cast<uint32_t>(count);
   request.processed_cost = cost;
 }
 
 const std::vector<const char*>& Pr2Arm::trial_stat_names() {
   static const std::vector<const char*> names{
       "collision_checks", "heuristic_setup_s", "snap_attempts", "snaps",
-      "snap_no_ik",       "snap_not_goal",     "snap_blocked",  "closest_goal_m"};
+      "snap_no_ik",       "snap_not_goal",     "snap_blocked",  "closest_goal_m",
+      "snaps_to_goal_set"};
   return names;
 }
 
@@ -372,6 +440,7 @@ void Pr2Arm::trial_stats(double* values) const {
   values[5] = static_cast<double>(snap_not_goal_);
   values[6] = static_cast<double>(snap_blocked_);
   values[7] = std::isfinite(closest_goal_) ? closest_goal_ : -1.0;
+  values[8] = static_cast<double>(snaps_to_goal_set_);
 }
 
 }  // namespace mra::pr2arm

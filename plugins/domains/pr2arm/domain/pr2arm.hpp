@@ -61,12 +61,18 @@ struct Settings {
   double snap_distance = 0.15;
   // IK options of the snap; its `restarts` are further attempts from the state jittered by
   // snap_jitter radians (standard deviation per joint), not from random configurations.
-  ArmModel::IkOptions snap_ik{0.002, 0.01, 2, 100};
+  ArmModel::IkOptions snap_ik{0.002, 0.01, 0, 100};
   double snap_jitter = 0.1;
+  // When IK from the state gives no valid snap: straight motions to the snap_goal_candidates
+  // nearest (Manhattan) of snap_goal_solutions collision-free IK solutions of the goal pose from
+  // random seeds, found at the first snap attempt of a goal (in the trial's time).
+  int snap_goal_solutions = 32;
+  int snap_goal_candidates = 2;
   // Goal poses of list problems must have a collision-free IK solution; tries this many seeds.
   int goal_ik_attempts = 40;
-  // Shortcut smoothing.
+  // Shortcut smoothing: random shortcuts of whole waypoints, then partial ones of single joints.
   uint32_t smoothing_attempts = 200;
+  uint32_t smoothing_partial_attempts = 400;
   int picture_size = 640;  // pixels per view
 };
 
@@ -130,6 +136,17 @@ class Pr2Arm {
   bool motion_valid(const int32_t* a, const int32_t* b) const;
   // Indices of the smoothed path's waypoints among `count` states (start and goal kept).
   std::vector<uint32_t> smooth(const int32_t* states, uint32_t count, uint64_t seed) const;
+  // The processed path (post_process): smooth(), then, with smoothing_partial_attempts, partial
+  // shortcuts of single joints over the shortcut path cut into waypoints again (smoothing.hpp)
+  // and a last greedy shortcut pass. At most `count` states, start and goal kept.
+  std::vector<int32_t> smooth_states(const int32_t* states, uint32_t count, uint64_t seed) const;
+  // Whether RRT-Connect joins `start` (radians) to one of the `goals` (radians, dof() each,
+  // concatenated) within `samples` random samples, under the motion check of the continuous
+  // space (continuous.cpp). Seeded. Returns the samples used, or -1 when it did not connect.
+  long connect(const double* start, const std::vector<double>& goals, uint32_t samples,
+               uint64_t seed) const;
+  // How many drawn problems the last load_problems refused (connect failed).
+  long long refused_problems() const { return refused_problems_; }
   double setup_seconds() const { return setup_seconds_; }
 
   // ---- mra.continuous_space/1 (continuous.cpp): the joint space, the lattice's checks -------
@@ -187,12 +204,13 @@ class Pr2Arm {
   double lever_ = 1.0;
 
   std::vector<ProblemGoal> problem_goals_;
+  long long refused_problems_ = 0;
   GoalPose goal_;
   bool has_goal_ = false;
   uint64_t problem_seed_ = 0;
   double setup_seconds_ = 0;  // the last set_problem's workspace Dijkstra
   uint64_t checks_at_set_ = 0;
-  mutable uint64_t snaps_tried_ = 0, snaps_made_ = 0;
+  mutable uint64_t snaps_tried_ = 0, snaps_made_ = 0, snaps_to_goal_set_ = 0;
   // Why snaps failed: no IK solution, a solution off the limits or the goal, a blocked motion.
   mutable uint64_t snap_no_ik_ = 0, snap_not_goal_ = 0, snap_blocked_ = 0;
   mutable double closest_goal_ = 0;  // the least tip-to-goal distance of an evaluated state
@@ -203,6 +221,13 @@ class Pr2Arm {
   mutable std::vector<int32_t> snap_failed_states_;
   mutable std::vector<uint32_t> snap_failed_generation_;
   uint32_t snap_generation_ = 0;
+
+  // The goal pose's collision-free IK solutions on units (snap_goal_solutions seeds), found on
+  // the first snap attempt after set_goal.
+  void find_goal_solutions() const;
+  mutable std::vector<int32_t> goal_solutions_, goal_scratch_;
+  mutable bool goal_solutions_ready_ = false;
+  mutable std::vector<std::pair<double, std::size_t>> nearest_goals_;
 
   // Scratch for the hot path, sized once: expand and evaluate allocate nothing.
   mutable std::vector<double> qa_, qb_, qc_, from_, to_;

@@ -47,9 +47,83 @@ double positive(const Config& c, const std::string& key, double fallback) {
   return v;
 }
 
+// b - a along a joint, the short way round when it wraps: in [-pi, pi].
+double joint_difference(double a, double b, bool wraps) {
+  return wraps ? std::remainder(b - a, 2 * kPi) : b - a;
+}
+
+// RRT-Connect's step: the most joint motion (Manhattan, radians) of one extension.
+constexpr double kConnectStep = 1.0;
+// IK solutions of the goal pose, besides the drawn configuration, that the goal tree starts from.
+constexpr int kConnectGoalSeeds = 8;
+
 }  // namespace
 
+long Pr2Arm::connect(const double* start, const std::vector<double>& goals, uint32_t samples,
+                     uint64_t seed) const {
+  const std::size_t n = lattice_.dof();
+  if (goals.empty() || goals.size() % n != 0) return -1;
+  std::mt19937_64 rng(seed);
+  std::vector<double> trees[2];
+  trees[0].assign(start, start + n);
+  trees[1] = goals;
+  std::vector<double> target(n), step(n);
+  auto wraps = [&](std::size_t j) { return continuous_.wraps[j] != 0; };
+  auto nearest = [&](const std::vector<double>& tree, const double* q) {
+    std::size_t best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < tree.size() / n; ++i) {
+      double d = 0;
+      for (std::size_t j = 0; j < n && d < best_d; ++j)
+        d += std::abs(joint_difference(tree[i * n + j], q[j], wraps(j)));
+      if (d < best_d) best_d = d, best = i;
+    }
+    return best;
+  };
+  // One step from node `from` of `tree` towards q; appends the new node. 0: blocked, 1: a step
+  // short of q, 2: reached q.
+  auto extend = [&](std::vector<double>& tree, std::size_t from, const double* q) {
+    double length = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      step[j] = joint_difference(tree[from * n + j], q[j], wraps(j));
+      length += std::abs(step[j]);
+    }
+    const bool reaches = length <= kConnectStep;
+    const double t = reaches ? 1.0 : kConnectStep / length;
+    const std::size_t at = tree.size();
+    for (std::size_t j = 0; j < n; ++j) {
+      const double v = tree[from * n + j] + t * step[j];
+      tree.push_back(wraps(j) ? wrap_radians(v) : v);
+    }
+    if (!motion_valid(tree.data() + from * n, tree.data() + at)) {
+      tree.resize(at);
+      return 0;
+    }
+    return reaches ? 2 : 1;
+  };
+  for (uint32_t sample = 1; sample <= samples; ++sample) {
+    host_.check_stop();
+    std::vector<double>& a = trees[sample & 1u];
+    std::vector<double>& b = trees[(sample & 1u) ^ 1u];
+    for (std::size_t j = 0; j < n; ++j)
+      target[j] =
+          std::uniform_real_distribution<double>(continuous_.lower[j], continuous_.upper[j])(rng);
+    if (extend(a, nearest(a, target.data()), target.data()) == 0) continue;
+    // Connect: the other tree grows towards the new node until it reaches it or is blocked.
+    const std::vector<double> added(a.end() - static_cast<std::ptrdiff_t>(n), a.end());
+    std::size_t from = nearest(b, added.data());
+    for (;;) {
+      const int result = extend(b, from, added.data());
+      if (result == 2) return sample;
+      if (result == 0) break;
+      from = b.size() / n - 1;
+    }
+  }
+  return -1;
+}
+
 std::vector<mra::sdk::Problem> Pr2Arm::load_problems(const Config& problems) {
+  refused_problems_ = 0;
   if (!problems.is_mapping()) problems.fail("expected a mapping with 'kind'");
   const std::string kind = problems.require_string("kind");
   if (kind == "random") return load_random(problems);
@@ -60,7 +134,7 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_problems(const Config& problems) {
 std::vector<mra::sdk::Problem> Pr2Arm::load_random(const Config& problems) {
   problems.reject_unknown_keys({"kind", "count", "seed", "min_distance", "max_attempts",
                                 "position_tolerance", "orientation_tolerance", "start_region",
-                                "goal_region"});
+                                "goal_region", "connect_samples"});
   const Eigen::AlignedBox3d start_region = region(problems.get("start_region"));
   const Eigen::AlignedBox3d goal_region = region(problems.get("goal_region"));
   const long long count = problems.require("count").as_int();
@@ -68,6 +142,9 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_random(const Config& problems) {
   const uint64_t seed = static_cast<uint64_t>(problems.get_int("seed", 1));
   const double min_distance = problems.get_double("min_distance", 0.2);
   const long long max_attempts = problems.get_int("max_attempts", 100000);
+  const long long connect_samples = problems.get_int("connect_samples", 20000);
+  if (connect_samples < 0 || connect_samples > 10000000)
+    problems.get("connect_samples").fail("must be in 0..10000000");
   GoalPose tolerances;
   tolerances.position_tolerance =
       positive(problems, "position_tolerance", settings_.position_tolerance);
@@ -105,9 +182,33 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_random(const Config& problems) {
            state_free(goal_state.data());
   };
 
+  // The goal's configurations for the connection check: the drawn one and the collision-free IK
+  // solutions of its pose from random seeds (another solution may be the one the start reaches).
+  std::vector<double> goal_configurations, seed_q(n), solution(n);
+  std::vector<int32_t> solution_state(n);
+  auto collect_goals = [&](const GoalPose& goal, uint64_t key) {
+    lattice_.to_radians(goal_state.data(), q.data());
+    goal_configurations.assign(q.begin(), q.end());
+    std::mt19937_64 ik_rng(key ^ 0x696b676f616cull);
+    ArmModel::IkOptions options;
+    options.position_tolerance = goal.position_tolerance / 2;
+    options.orientation_tolerance = goal.orientation_tolerance / 2;
+    options.restarts = 0;
+    for (int k = 0; k < kConnectGoalSeeds; ++k) {
+      for (std::size_t j = 0; j < n; ++j)
+        seed_q[j] = std::uniform_real_distribution<double>(continuous_.lower[j],
+                                                           continuous_.upper[j])(ik_rng);
+      if (!arm_->ik(goal.pose, seed_q.data(), options, ik_rng, solution.data())) continue;
+      for (std::size_t j = 0; j < n; ++j)
+        if (continuous_.wraps[j]) solution[j] = wrap_radians(solution[j]);
+      if (point_valid(solution.data()))
+        goal_configurations.insert(goal_configurations.end(), solution.begin(), solution.end());
+    }
+  };
+
   std::vector<mra::sdk::Problem> out;
   problem_goals_.clear();
-  long long attempts = 0;
+  long long attempts = 0, refused = 0;
   auto give_up = [&] {
     problems.get("max_attempts")
         .fail("drew " + std::to_string(attempts) + " configurations and found only " +
@@ -130,12 +231,29 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_random(const Config& problems) {
       const Eigen::Vector3d start_tip = arm_->tip_pose(q.data()).translation();
       found = (start_tip - goal.pose.translation()).norm() >= min_distance;
     }
+    if (connect_samples > 0) {
+      // A pair RRT-Connect cannot join within the samples is very likely unsolvable (a goal
+      // configuration in a pocket of free space the start cannot reach): draw the pair again.
+      const uint64_t key = seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(attempts);
+      collect_goals(goal, key);
+      lattice_.to_radians(start.data(), q.data());
+      if (connect(q.data(), goal_configurations, static_cast<uint32_t>(connect_samples), key) < 0) {
+        ++refused;
+        continue;
+      }
+    }
     mra::sdk::Problem p;
     p.start = start;
     p.goal_text = goal_text(goal);
     out.push_back(std::move(p));
     problem_goals_.push_back({goal});
   }
+  refused_problems_ = refused;
+  if (refused > 0)
+    host_.log(MRA_LOG_INFO, "pr2arm: refused " + std::to_string(refused) +
+                                " drawn problem(s) whose start RRT-Connect could not join to the "
+                                "goal in " +
+                                std::to_string(connect_samples) + " samples");
   return out;
 }
 
