@@ -284,6 +284,16 @@ TEST_CASE("pr2arm bad input: one error line naming the file or key, exit 2", "[p
         fails("e.yaml", experiment(kScene + "    snap: {jitter: -0.1}\n", kRandom));
     CHECK_THAT(err, Catch::Contains("snap.jitter") && Catch::Contains("must be >= 0"));
   }
+  SECTION("negative snap goal candidates") {
+    const std::string err =
+        fails("e.yaml", experiment(kScene + "    snap: {goal_candidates: -1}\n", kRandom));
+    CHECK_THAT(err, Catch::Contains("snap.goal_candidates") && Catch::Contains("must be in"));
+  }
+  SECTION("negative partial shortcut attempts") {
+    const std::string err =
+        fails("e.yaml", experiment(kScene + "    smoothing: {partial_attempts: -5}\n", kRandom));
+    CHECK_THAT(err, Catch::Contains("smoothing.partial_attempts") && Catch::Contains("must be in"));
+  }
   SECTION("unknown heuristic") {
     const std::string err =
         fails("e.yaml", experiment(kScene + "    heuristics: [tip_distance, bfs4d]\n", kRandom));

@@ -80,6 +80,9 @@ void Pr2Arm::finish_setup() {
   to_.assign(dof, 0.0);
   next_.assign(dof, 0);
   goal_scratch_.assign(dof, 0);
+  // Sized once: find_goal_solutions and the snap then allocate nothing.
+  goal_solutions_.reserve(static_cast<std::size_t>(settings_.snap_goal_solutions) * dof);
+  nearest_goals_.reserve(static_cast<std::size_t>(settings_.snap_goal_solutions));
   snap_failed_states_.assign(kSnapCacheSlots * dof, 0);
   snap_failed_generation_.assign(kSnapCacheSlots, 0u);
   snap_generation_ = 0;
@@ -299,7 +302,6 @@ void Pr2Arm::find_goal_solutions() const {
     lattice_.clamp(s);
     if (satisfies_goal(s) && state_free(s)) goal_solutions_.insert(goal_solutions_.end(), s, s + n);
   }
-  nearest_goals_.reserve(goal_solutions_.size() / n);
   goal_solutions_ready_ = true;
 }
 
