@@ -17,6 +17,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <mra/search/zeroed_array.hpp>
+
 namespace mra::search {
 
 class DenseTable {
@@ -90,12 +92,12 @@ class DenseTable {
     uint32_t block = directory_[tile];
     if (block == kNone) block = new_block(tile);
     uint32_t& slot = slots_[size_t(block) * kTileSlots + offset];
-    if (slot != kNone) {
+    if (slot != 0) {
       inserted = false;
-      return slot;
+      return slot - 1;
     }
-    slot = size_;
-    data_.insert(data_.end(), state, state + words_);
+    slot = size_ + 1;
+    data_.append(state, words_);
     inserted = true;
     return size_++;
   }
@@ -104,8 +106,8 @@ class DenseTable {
   void release() {
     for (uint32_t tile : block_tile_) directory_[tile] = kNone;
     size_ = 0;
-    std::vector<int32_t>().swap(data_);
-    std::vector<uint32_t>().swap(slots_);
+    data_.release();
+    slots_.release();
     std::vector<uint32_t>().swap(block_tile_);
   }
 
@@ -123,7 +125,7 @@ class DenseTable {
   uint32_t new_block(size_t tile) {
     const uint32_t block = uint32_t(block_tile_.size());
     block_tile_.push_back(uint32_t(tile));
-    slots_.resize(slots_.size() + kTileSlots, kNone);
+    slots_.grow_to(slots_.size() + kTileSlots);
     directory_[tile] = block;
     return block;
   }
@@ -133,10 +135,11 @@ class DenseTable {
   std::array<int32_t, kMaxWords> lower_{};
   std::array<uint32_t, kMaxWords> extent_{}, bits_{}, mask_{}, shift_{};
   std::array<size_t, kMaxWords> tile_stride_{};
-  std::vector<uint32_t> directory_;   // per tile: its block in slots_, or kNone
-  std::vector<uint32_t> slots_;       // kTileSlots per block: the state's index, or kNone
+  std::vector<uint32_t> directory_;  // per tile: its block in slots_, or kNone
+  // kTileSlots per block: the state's index + 1, or 0 (fresh pages need no fill).
+  ZeroedArray<uint32_t> slots_;
   std::vector<uint32_t> block_tile_;  // per block: its tile, to reset the directory
-  std::vector<int32_t> data_;         // words of each state, by index
+  ZeroedArray<int32_t> data_;         // words of each state, by index
 };
 
 }  // namespace mra::search

@@ -1,14 +1,16 @@
 // A binary min-heap of state indices with decrease-key, as each MRA* OPEN list needs.
 //
 // Positions are kept in an array indexed by state index, so membership and decrease-key are
-// O(1) lookups plus a sift. Ties on key go to the smaller tie value (the engine passes h), which
-// prefers deeper states and avoids re-expanding whole f-plateaus on grids.
+// O(1) lookups plus a sift. The array stores position + 1, so that 0 (the value of fresh pages of
+// a ZeroedArray) means absent and growing it writes nothing. Ties on key go to the smaller tie
+// value (the engine passes h), which prefers deeper states and avoids re-expanding whole f-plateaus
+// on grids.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <vector>
+#include <mra/search/zeroed_array.hpp>
 
 namespace mra::search {
 
@@ -24,22 +26,22 @@ class IndexedHeap {
   uint32_t top() const { return nodes_[0].id; }
   // The tie value of the top (the engine's h of the top in this queue's heuristic).
   double top_tie() const { return nodes_[0].tie; }
-  bool contains(uint32_t id) const { return id < position_.size() && position_[id] != kAbsent; }
+  bool contains(uint32_t id) const { return id < position_.size() && position_[id] != 0; }
 
   void clear() {
-    for (const Node& n : nodes_) position_[n.id] = kAbsent;
+    for (size_t i = 0; i < nodes_.size(); ++i) position_[nodes_[i].id] = 0;
     nodes_.clear();
   }
 
   // Inserts `id`, or lowers its key if present. Keys never rise in A*-family searches (g only
   // improves), so a larger key for a present id is ignored.
   void push_or_decrease(uint32_t id, double key, double tie) {
-    if (id >= position_.size()) position_.resize(grown_size(id), kAbsent);
-    uint32_t at = position_[id];
+    if (id >= position_.size()) position_.grow_to(grown_size(id));
+    uint32_t at = position_[id] - 1;
     if (at == kAbsent) {
       at = uint32_t(nodes_.size());
       nodes_.push_back(Node{key, tie, id});
-      position_[id] = at;
+      position_[id] = at + 1;
     } else {
       if (!less(Node{key, tie, id}, nodes_[at])) return;
       nodes_[at].key = key;
@@ -50,12 +52,12 @@ class IndexedHeap {
 
   uint32_t pop() {
     uint32_t id = nodes_[0].id;
-    position_[id] = kAbsent;
+    position_[id] = 0;
     Node last = nodes_.back();
     nodes_.pop_back();
     if (!nodes_.empty()) {
       nodes_[0] = last;
-      position_[last.id] = 0;
+      position_[last.id] = 1;
       sift_down(0);
     }
     return id;
@@ -81,7 +83,7 @@ class IndexedHeap {
   }
   void place(uint32_t at, const Node& n) {
     nodes_[at] = n;
-    position_[n.id] = at;
+    position_[n.id] = at + 1;
   }
   void sift_up(uint32_t at) {
     Node moving = nodes_[at];
@@ -107,8 +109,8 @@ class IndexedHeap {
     place(at, moving);
   }
 
-  std::vector<Node> nodes_;
-  std::vector<uint32_t> position_;
+  ZeroedArray<Node> nodes_;
+  ZeroedArray<uint32_t> position_;  // per state index: position in nodes_ + 1, or 0
 };
 
 }  // namespace mra::search

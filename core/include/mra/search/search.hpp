@@ -26,6 +26,7 @@
 #include <mra/search/indexed_heap.hpp>
 #include <mra/search/planner.hpp>
 #include <mra/search/state_table.hpp>
+#include <mra/search/zeroed_array.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -170,13 +171,13 @@ class MultiResolutionSearch {
   void release() {
     table_.release();
     dense_table_.release();
-    free_vector(g_);
-    free_vector(h_);
-    free_vector(parent_);
-    free_vector(parent_edge_cost_);
-    free_vector(space_);
-    free_vector(closed_);
-    free_vector(applied_);
+    g_.release();
+    h_.release();
+    parent_.release();
+    parent_edge_cost_.release();
+    space_.release();
+    closed_.release();
+    applied_.release();
     free_vector(open_);
     free_vector(log_states_);
     free_vector(log_queues_);
@@ -228,7 +229,7 @@ class MultiResolutionSearch {
     }
     if (inserted) {
       g_.push_back(std::numeric_limits<double>::infinity());
-      h_.insert(h_.end(), h, h + heuristics_);
+      h_.append(h, heuristics_);
       parent_.push_back(kNoParent);
       parent_edge_cost_.push_back(0.0);
       space_.push_back(space);
@@ -465,17 +466,17 @@ class MultiResolutionSearch {
   DenseTable dense_table_;
   bool use_dense_index_ = true;
   bool dense_ = false;  // this search numbers states by dense_table_
-  std::vector<double> g_;
-  std::vector<double> h_;  // heuristics_ values per state, state-major
+  ZeroedArray<double> g_;
+  ZeroedArray<double> h_;  // heuristics_ values per state, state-major
   std::vector<double> start_h_;
   // The cost of each state's back-pointer edge. g of a closed state can still drop (a weighted
   // queue may reach it again more cheaply), leaving g(goal) an upper bound on the cost of the
   // back-pointer path; summing these edges gives the path's true cost.
-  std::vector<double> parent_edge_cost_;
-  std::vector<uint32_t> parent_, space_, closed_;
+  ZeroedArray<double> parent_edge_cost_;
+  ZeroedArray<uint32_t> parent_, space_, closed_;
   // Per state: the resolutions whose actions were applied to it at its current g (cleared when g
   // improves).
-  std::vector<uint32_t> applied_;
+  ZeroedArray<uint32_t> applied_;
   bool skip_repeat_actions_ = true;
   std::vector<IndexedHeap> open_;
   std::vector<mra_queue_stats> stats_;

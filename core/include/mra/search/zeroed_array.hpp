@@ -1,0 +1,125 @@
+// A growable array of trivially copyable values whose new elements start as all-zero bytes,
+// for the engine's per-state tables and heaps.
+//
+// Why not std::vector: a search grows its tables from small to millions of entries, and every
+// doubling of a vector copies the whole table into fresh memory (memmove) and zero-fills or
+// writes the new part, page-faulting on every new page twice over (the profile of MRA* on the
+// 10000x10000 paper problems: 10% memmove, 10% page faults). Here the memory is anonymous pages
+// (mmap), which the kernel hands out already zeroed, and growth is mremap, which moves page-table
+// entries instead of bytes. A table whose "absent" value is zero (positions stored plus one)
+// needs no fill at all. Releasing returns the pages, so a search pays only for what it touches.
+#pragma once
+
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <new>
+#include <type_traits>
+#include <utility>
+
+namespace mra::search {
+
+template <class T>
+class ZeroedArray {
+  static_assert(std::is_trivially_copyable<T>::value, "ZeroedArray holds plain values");
+
+ public:
+  ZeroedArray() = default;
+  ZeroedArray(const ZeroedArray& other) { *this = other; }
+  ZeroedArray(ZeroedArray&& other) noexcept { swap(other); }
+  ZeroedArray& operator=(const ZeroedArray& other) {
+    if (this == &other) return *this;
+    release();
+    if (other.size_ > 0) {
+      reserve(other.size_);
+      std::memcpy(static_cast<void*>(data_), other.data_, other.size_ * sizeof(T));
+      size_ = other.size_;
+    }
+    return *this;
+  }
+  ZeroedArray& operator=(ZeroedArray&& other) noexcept {
+    if (this != &other) {
+      release();
+      swap(other);
+    }
+    return *this;
+  }
+  ~ZeroedArray() { release(); }
+
+  void swap(ZeroedArray& other) noexcept {
+    std::swap(data_, other.data_);
+    std::swap(size_, other.size_);
+    std::swap(capacity_, other.capacity_);
+    std::swap(mapped_bytes_, other.mapped_bytes_);
+  }
+
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  size_t capacity() const { return capacity_; }
+  T* data() { return data_; }
+  const T* data() const { return data_; }
+  T& operator[](size_t i) { return data_[i]; }
+  const T& operator[](size_t i) const { return data_[i]; }
+  T& back() { return data_[size_ - 1]; }
+
+  void push_back(const T& value) {
+    if (size_ == capacity_) reserve(size_ + 1);
+    data_[size_++] = value;
+  }
+  // Appends `count` values.
+  void append(const T* values, size_t count) {
+    if (size_ + count > capacity_) reserve(size_ + count);
+    std::memcpy(static_cast<void*>(data_ + size_), values, count * sizeof(T));
+    size_ += count;
+  }
+  void pop_back() { --size_; }
+  // Grows to `count` elements; the new ones are zero only if never written before (the array
+  // has not shrunk over them since its last release).
+  void grow_to(size_t count) {
+    if (count > capacity_) reserve(count);
+    if (count > size_) size_ = count;
+  }
+  // Forgets the elements but keeps the pages (and their contents: see grow_to).
+  void clear() { size_ = 0; }
+
+  // Returns the pages to the kernel.
+  void release() {
+    if (data_ != nullptr) munmap(static_cast<void*>(data_), mapped_bytes_);
+    data_ = nullptr;
+    size_ = capacity_ = mapped_bytes_ = 0;
+  }
+
+ private:
+  static constexpr size_t kPage = 4096;
+  static constexpr size_t kHugeFrom = size_t{8} << 20;
+
+  // Geometric growth, whole pages: the capacity counted in memory_bytes is what is mapped.
+  void reserve(size_t count) {
+    size_t bytes = mapped_bytes_ * 2;
+    if (bytes < kPage) bytes = kPage;
+    while (bytes < count * sizeof(T)) bytes *= 2;
+    bytes = (bytes + kPage - 1) / kPage * kPage;
+    void* p;
+    if (data_ == nullptr)
+      p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    else
+      p = mremap(static_cast<void*>(data_), mapped_bytes_, bytes, MREMAP_MAYMOVE);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    // Large tables ask for transparent huge pages: one fault per 2 MiB instead of per 4 KiB
+    // (first-touch faults were a tenth of MRA*'s time on the 10000x10000 paper problems). Small
+    // ones do not, so a small search is not charged for zeroing 2 MiB pages it barely uses.
+    if (bytes >= kHugeFrom) madvise(p, bytes, MADV_HUGEPAGE);
+    data_ = static_cast<T*>(p);
+    mapped_bytes_ = bytes;
+    capacity_ = bytes / sizeof(T);
+  }
+
+  T* data_ = nullptr;
+  size_t size_ = 0;
+  size_t capacity_ = 0;
+  size_t mapped_bytes_ = 0;
+};
+
+}  // namespace mra::search
