@@ -234,6 +234,7 @@ struct Row {
   double all_seconds = 0, all_expansions = 0;  // every trial
   std::vector<int> solved;                     // problem indices
   std::map<int, double> time_of;
+  std::map<int, double> cost_of;  // solved trials: the returned path's cost
   size_t peak_bytes = 0;
   double all_bytes = 0, all_generated = 0;  // engine memory and generated states, every trial
   // Thread CPU seconds, every trial: not inflated by preemption on a loaded machine.
@@ -243,22 +244,28 @@ struct Row {
 
 void print_rows(const std::vector<std::string>& labels, std::map<std::string, Row>& rows,
                 const std::string& reference) {
-  std::printf("%-18s %8s %10s %10s %12s %9s %9s %9s %7s %10s\n", "planner", "success", "mean t[s]",
-              "median t", "mean exp", "us/exp", "cpu us/e", "peak MiB", "B/gen", "speed-up");
-  std::printf("  (last column: %s mean time / planner mean time, on problems both solved)\n",
-              reference.c_str());
+  std::printf("%-18s %8s %10s %10s %12s %9s %9s %9s %7s %10s %10s %7s\n", "planner", "success",
+              "mean t[s]", "median t", "mean exp", "us/exp", "cpu us/e", "peak MiB", "B/gen",
+              "speed-up", "mean cost", "cost/r");
+  std::printf(
+      "  (speed-up: %s mean time / planner mean time; cost/r: planner mean cost / %s mean cost;"
+      " both on problems both solved)\n",
+      reference.c_str(), reference.c_str());
   for (const std::string& label : labels) {
     Row& r = rows[label];
     double total_t = 0, total_e = 0;
     for (size_t i = 0; i < r.seconds.size(); ++i)
       total_t += r.seconds[i], total_e += r.expansions[i];
-    std::vector<double> mine, theirs;
+    std::vector<double> mine, theirs, my_costs, their_costs, costs;
     for (const auto& [problem, t] : r.time_of) {
       auto it = rows[reference].time_of.find(problem);
       if (it == rows[reference].time_of.end()) continue;
       mine.push_back(t);
       theirs.push_back(it->second);
+      my_costs.push_back(r.cost_of[problem]);
+      their_costs.push_back(rows[reference].cost_of[problem]);
     }
+    for (const auto& [problem, c] : r.cost_of) costs.push_back(c);
     // The monolithic A* has no engine tables (its calloc'd arrays are backed only where touched).
     char peak[32] = "-", per_state[32] = "-";
     if (label != "monolithic A*") {
@@ -266,12 +273,13 @@ void print_rows(const std::vector<std::string>& labels, std::map<std::string, Ro
       if (r.all_generated > 0)
         std::snprintf(per_state, sizeof per_state, "%.0f", r.all_bytes / r.all_generated);
     }
-    std::printf("%-18s %7.0f%% %10.4f %10.4f %12.0f %9.3f %9.3f %9s %7s %9.2fx\n", label.c_str(),
-                r.trials ? 100.0 * double(r.seconds.size()) / double(r.trials) : 0.0,
+    std::printf("%-18s %7.0f%% %10.4f %10.4f %12.0f %9.3f %9.3f %9s %7s %9.2fx %10.1f %7.3f\n",
+                label.c_str(), r.trials ? 100.0 * double(r.seconds.size()) / double(r.trials) : 0.0,
                 mean(r.seconds), median(r.seconds), mean(r.expansions),
                 total_e > 0 ? 1e6 * total_t / total_e : 0.0,
                 r.all_expansions > 0 ? 1e6 * r.all_cpu / r.all_expansions : 0.0, peak, per_state,
-                mean(mine) > 0 ? mean(theirs) / mean(mine) : 0.0);
+                mean(mine) > 0 ? mean(theirs) / mean(mine) : 0.0, mean(costs),
+                mean(their_costs) > 0 ? mean(my_costs) / mean(their_costs) : 0.0);
   }
 }
 
@@ -354,6 +362,7 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
           row.seconds.push_back(r.seconds);
           row.expansions.push_back(double(r.expansions));
           row.time_of[int(i)] = r.seconds;
+          row.cost_of[int(i)] = r.cost;
         }
         continue;
       }
@@ -390,6 +399,7 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
         row.seconds.push_back(r.seconds);
         row.expansions.push_back(double(r.total_expansions));
         row.time_of[int(i)] = r.seconds;
+        row.cost_of[int(i)] = r.cost;
       }
     }
     std::fprintf(stderr, "\r%s %s: problem %u/%u   ", name.c_str(), size.c_str(), i + 1, count);
@@ -404,9 +414,14 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   std::printf("process peak resident so far: %.0f MiB\n", double(usage.ru_maxrss) / 1024.0);
 }
 
-// How many anchor expansions any w2-bounded search that certifies with OPEN_0.MinKey needs: its
-// anchor is an A* and may stop only once g(goal) <= w2 * OPEN_0.MinKey, so it expands at least
-// every state with f < g(goal) / w2 (the count of a plain A* stopped there, up to ties).
+// How many anchor expansions a w2-bounded search that certifies with OPEN_0.MinKey needs. Its
+// anchor is an A* (consistent h) and a solution of cost c may be returned only once
+// c <= w2 * OPEN_0.MinKey, so the anchor has expanded every state with f < c / w2 (the count of a
+// plain A* stopped there, up to ties). With c = MRA*'s own cost that bounds only searches
+// certifying that solution; every solution costs c >= C* (the A* optimum), so the floor at
+// C* / w2 bounds any anchor-certified search, whatever it returns. C* comes from the monolithic
+// A* capped at --astar-cap expansions ("-" when the cap is reached: then C* is unknown and the
+// floor at MRA*'s cost stands as the only count).
 void section_floor(const Options& o, const Plugins& p, const std::string& name) {
   const auto config = tree_of(domain_yaml(o, name, o.size));
   AbiDomain domain(p.grid, *config, host_services());
@@ -416,10 +431,14 @@ void section_floor(const Options& o, const Plugins& p, const std::string& name) 
   auto native_problems = native.load_problems(mra::sdk::Config(problem_config->view()));
   MultiResolutionSearch<AbiDomain> engine(domain);
   MonolithicAStar mono;
-  std::printf("%-8s %9s %9s %7s %12s %12s %12s %12s\n", "problem", "h(start)", "MRA* cost", "ratio",
-              "MRA* anchor", "floor", "MRA* total", "WA-High");
-  double sum_floor = 0, sum_high = 0, sum_mra = 0;
+  std::printf("%-8s %9s %9s %9s %7s %7s %12s %12s %12s %12s %12s\n", "problem", "h(start)", "C*",
+              "MRA* cost", "ratio", "C*/h", "MRA* anchor", "floor@cost", "floor@C*", "MRA* total",
+              "WA-High");
+  double sum_floor = 0, sum_floor_star = 0, sum_high = 0, sum_mra = 0;
   for (uint32_t i = 0; i < count; ++i) {
+    if (!o.only_problems.empty() &&
+        std::find(o.only_problems.begin(), o.only_problems.end(), int(i)) == o.only_problems.end())
+      continue;
     const auto problem = domain.problem(i);
     domain.set_problem(i);
     native.set_problem(native_problems[i]);
@@ -429,19 +448,33 @@ void section_floor(const Options& o, const Plugins& p, const std::string& name) 
     SearchResult high =
         engine.solve(PlannerSpec::weighted_a(0, 3.0), problem.start.data(), nullptr);
     if (mra.status != SearchStatus::kSolved || high.status != SearchStatus::kSolved) continue;
-    const auto floor = mono.solve(native, native_problems[i].start.data(),
-                                  native_problems[i].goal.data(), ~0ull, mra.goal_g / 3.0);
-    const double h0 = native.heuristic(native_problems[i].start[0], native_problems[i].start[1]);
-    std::printf("%-8u %9.1f %9.1f %7.2f %12llu %12llu %12llu %12llu\n", i, h0, mra.cost,
-                mra.cost / h0, (unsigned long long)mra.expansions[0],
-                (unsigned long long)floor.expansions, (unsigned long long)mra.total_expansions,
+    const int32_t* start = native_problems[i].start.data();
+    const int32_t* goal = native_problems[i].goal.data();
+    const auto floor = mono.solve(native, start, goal, ~0ull, mra.goal_g / 3.0);
+    const auto optimum = mono.solve(native, start, goal, o.astar_cap);
+    uint64_t floor_star = floor.expansions;
+    char c_star[32] = "-", ratio_star[32] = "-";
+    if (optimum.solved) {
+      floor_star = mono.solve(native, start, goal, ~0ull, optimum.cost / 3.0).expansions;
+      std::snprintf(c_star, sizeof c_star, "%.1f", optimum.cost);
+    }
+    const double h0 = native.heuristic(start[0], start[1]);
+    if (optimum.solved) std::snprintf(ratio_star, sizeof ratio_star, "%.2f", optimum.cost / h0);
+    std::printf("%-8u %9.1f %9s %9.1f %7.2f %7s %12llu %12llu %12llu %12llu %12llu\n", i, h0,
+                c_star, mra.cost, mra.cost / h0, ratio_star, (unsigned long long)mra.expansions[0],
+                (unsigned long long)floor.expansions, (unsigned long long)floor_star,
+                (unsigned long long)mra.total_expansions,
                 (unsigned long long)high.total_expansions);
     sum_floor += double(floor.expansions);
+    sum_floor_star += double(floor_star);
     sum_high += double(high.total_expansions);
     sum_mra += double(mra.total_expansions);
   }
-  std::printf("sum: floor %.0f, MRA* %.0f, WA-High %.0f expansions; WA-High / floor %.2fx\n",
-              sum_floor, sum_mra, sum_high, sum_floor > 0 ? sum_high / sum_floor : 0.0);
+  std::printf(
+      "sum: floor@cost %.0f, floor@C* %.0f, MRA* %.0f, WA-High %.0f expansions; WA-High / "
+      "floor@C* %.2fx\n",
+      sum_floor, sum_floor_star, sum_mra, sum_high,
+      sum_floor_star > 0 ? sum_high / sum_floor_star : 0.0);
 }
 
 void section_independence(const Options& o, const Plugins& p, const std::string& name) {

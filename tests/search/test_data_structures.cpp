@@ -1,5 +1,6 @@
 #include <mra/search/indexed_heap.hpp>
 #include <mra/search/state_table.hpp>
+#include <mra/search/zeroed_array.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -9,6 +10,7 @@
 
 using mra::search::IndexedHeap;
 using mra::search::StateTable;
+using mra::search::ZeroedArray;
 
 TEST_CASE("IndexedHeap agrees with an ordered set under random pushes, decreases and pops") {
   std::mt19937_64 rng(42);
@@ -79,4 +81,40 @@ TEST_CASE("StateTable gives dense first-seen indices and finds every state again
   table.clear();
   REQUIRE(table.size() == 0);
   REQUIRE(table.find(reference.begin()->first.data()) == StateTable::kNone);
+}
+
+TEST_CASE(
+    "ZeroedArray keeps its values across growth, starts new elements at zero, copies and moves") {
+  ZeroedArray<uint64_t> values;
+  REQUIRE(values.empty());
+  REQUIRE(values.capacity() == 0);
+  // Past several doublings and past the huge-page threshold (8 MiB): mremap must keep the data.
+  const size_t count = (size_t{9} << 20) / sizeof(uint64_t);
+  for (size_t i = 0; i < count; ++i) values.push_back(i * 2654435761u);
+  REQUIRE(values.size() == count);
+  REQUIRE(values.capacity() >= count);
+  bool kept = true;
+  for (size_t i = 0; i < count; ++i) kept = kept && values[i] == i * 2654435761u;
+  REQUIRE(kept);
+  values.grow_to(count + 100000);
+  bool zero = true;
+  for (size_t i = count; i < count + 100000; ++i) zero = zero && values[i] == 0;
+  REQUIRE(zero);
+  const uint64_t more[3] = {7, 8, 9};
+  values.append(more, 3);
+  REQUIRE(values.back() == 9);
+
+  ZeroedArray<uint64_t> copy(values);
+  REQUIRE(copy.size() == values.size());
+  REQUIRE(copy[12345] == values[12345]);
+  copy[12345] = 1;
+  REQUIRE(values[12345] == 12345 * uint64_t{2654435761u});  // a deep copy
+  ZeroedArray<uint64_t> moved(std::move(copy));
+  REQUIRE(moved[12345] == 1);
+  REQUIRE(copy.empty());
+  values.release();
+  REQUIRE(values.size() == 0);
+  REQUIRE(values.capacity() == 0);
+  values.push_back(5);
+  REQUIRE(values[0] == 5);
 }

@@ -28,6 +28,11 @@ class IndexedHeap {
   double top_tie() const { return nodes_[0].tie; }
   bool contains(uint32_t id) const { return id < position_.size() && position_[id] != 0; }
 
+  // Asks the cache for what push_or_decrease(id, ...) will read first.
+  void prefetch(uint32_t id) const {
+    if (id < position_.size()) __builtin_prefetch(&position_[id]);
+  }
+
   void clear() {
     for (size_t i = 0; i < nodes_.size(); ++i) position_[nodes_[i].id] = 0;
     nodes_.clear();

@@ -100,6 +100,7 @@ class MultiResolutionSearch {
     batch_h_.resize(size_t(capacity) * heuristics_);
     batch_masks_.resize(capacity);
     batch_flags_.resize(capacity);
+    batch_ids_.resize(capacity);
     batch_ = mra_successor_batch{sizeof(mra_successor_batch),
                                  capacity,
                                  0,
@@ -267,11 +268,23 @@ class MultiResolutionSearch {
       batch_.count = 0;
       domain_.expand(words_of(id), r, batch_);
       const double g_parent = g_[id];  // g of a closed state cannot change during its expansion
+      // Numbers the whole batch first and prefetches what relaxing it reads: each successor's
+      // g, space, closed bits and heap positions lie in tables indexed by its number, far apart
+      // on a large search, and their cache misses, taken one after another, were a fifth of an
+      // expansion. Numbering does not depend on relaxing, so the search is the same.
       for (uint32_t i = 0; i < batch_.count; ++i) {
         bool inserted;
-        uint32_t succ =
+        const uint32_t succ =
             add_state(batch_states_.data() + size_t(i) * words_,
                       batch_h_.data() + size_t(i) * heuristics_, batch_masks_[i], inserted);
+        batch_ids_[i] = succ;
+        __builtin_prefetch(&g_[succ]);
+        __builtin_prefetch(&closed_[succ]);
+        __builtin_prefetch(&space_[succ]);
+        for (const IndexedHeap& open : open_) open.prefetch(succ);
+      }
+      for (uint32_t i = 0; i < batch_.count; ++i) {
+        const uint32_t succ = batch_ids_[i];
         double g_new = g_parent + batch_costs_[i];
         if (!(g_new < g_[succ])) continue;
         g_[succ] = g_new;
@@ -486,6 +499,7 @@ class MultiResolutionSearch {
   std::vector<int32_t> batch_states_;
   std::vector<double> batch_costs_, batch_h_;
   std::vector<uint32_t> batch_masks_, batch_flags_;
+  std::vector<uint32_t> batch_ids_;  // the engine's number of each successor in the batch
   mra_successor_batch batch_{};
 
   bool record_expansions_ = false;
