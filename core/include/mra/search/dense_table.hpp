@@ -102,12 +102,13 @@ class DenseTable {
     return size_++;
   }
 
-  // Forgets every state and returns their memory; keeps the box and its directory.
+  // Forgets every state; keeps the box and its directory, and the pages of the slots and words
+  // (zeroed where written: ZeroedArray::reset), whose reported size starts again from nothing.
   void release() {
     for (uint32_t tile : block_tile_) directory_[tile] = kNone;
     size_ = 0;
-    data_.release();
-    slots_.release();
+    data_.reset();
+    slots_.reset();
     std::vector<uint32_t>().swap(block_tile_);
   }
 

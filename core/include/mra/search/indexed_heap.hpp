@@ -33,6 +33,13 @@ class IndexedHeap {
     if (id < position_.size()) __builtin_prefetch(&position_[id]);
   }
 
+  // Empties the heap for a new search: its memory is kept (and zeroed where written), its
+  // reported size starts again from nothing (ZeroedArray::reset).
+  void reset() {
+    nodes_.reset();
+    position_.reset();
+  }
+
   void clear() {
     for (size_t i = 0; i < nodes_.size(); ++i) position_[nodes_[i].id] = 0;
     nodes_.clear();

@@ -15,10 +15,11 @@
 // error. SearchLimits::should_stop is polled with the clock.
 //
 // The engine object is reusable, and a trial does not depend on the trials before it: solve()
-// releases the previous search's tables before its clock starts, and each search grows its own
-// geometrically from a small size. A trial's time and memory_bytes are then proportional to what
-// it touches, whatever ran before (clearing tables sized to an earlier, larger search cost a
-// small search up to 15x its own time).
+// resets the previous search's tables before its clock starts (zeroing only what that search
+// wrote, and keeping the pages: ZeroedArray), and each search grows its own geometrically from a
+// small size. A trial's results and memory_bytes are then the same whatever ran before, and its
+// time proportional to what it touches (clearing tables sized to an earlier, larger search inside
+// the clock cost a small search up to 15x its own time).
 #pragma once
 
 #include <mra/search/dense_table.hpp>
@@ -166,20 +167,20 @@ class MultiResolutionSearch {
   }
 
  private:
-  // Frees every per-state table: the next search starts from the same small tables whatever
-  // the last one reached.
+  // Empties every per-state table: the next search starts from the same small reported tables
+  // whatever the last one reached (the pages are kept, zeroed where written).
   // (`v = {}` would not do: it assigns an empty initializer list and keeps the capacity.)
   void release() {
     table_.release();
     dense_table_.release();
-    g_.release();
-    h_.release();
-    parent_.release();
-    parent_edge_cost_.release();
-    space_.release();
-    closed_.release();
-    applied_.release();
-    free_vector(open_);
+    g_.reset();
+    h_.reset();
+    parent_.reset();
+    parent_edge_cost_.reset();
+    space_.reset();
+    closed_.reset();
+    applied_.reset();
+    for (IndexedHeap& open : open_) open.reset();
     free_vector(log_states_);
     free_vector(log_queues_);
   }
@@ -189,7 +190,9 @@ class MultiResolutionSearch {
   }
 
   void reset(const PlannerSpec& spec) {
-    open_.resize(spec.queues.size());
+    // Never shrinks: a heap destroyed here would return its pages, and the next search with more
+    // queues would fault them in again. Heaps past the spec's queues stay empty.
+    if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
   }
@@ -281,7 +284,7 @@ class MultiResolutionSearch {
         __builtin_prefetch(&g_[succ]);
         __builtin_prefetch(&closed_[succ]);
         __builtin_prefetch(&space_[succ]);
-        for (const IndexedHeap& open : open_) open.prefetch(succ);
+        for (uint32_t k = 0; k < spec.queues.size(); ++k) open_[k].prefetch(succ);
       }
       for (uint32_t i = 0; i < batch_.count; ++i) {
         const uint32_t succ = batch_ids_[i];

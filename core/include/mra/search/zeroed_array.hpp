@@ -7,7 +7,15 @@
 // 10000x10000 paper problems: 10% memmove, 10% page faults). Here the memory is anonymous pages
 // (mmap), which the kernel hands out already zeroed, and growth is mremap, which moves page-table
 // entries instead of bytes. A table whose "absent" value is zero (positions stored plus one)
-// needs no fill at all. Releasing returns the pages, so a search pays only for what it touches.
+// needs no fill at all.
+//
+// Fresh pages are not free either: on this machine (a paravirtualised VM) a first-touch fault
+// costs microseconds, and a small search that faulted in every page of its tables ran 10-100x
+// slower than one reusing warm memory. reset() therefore keeps the pages and zeroes only the
+// part the last search wrote, while the capacity that memory_bytes reports starts again from
+// one page and grows as before: a search's reported memory and its results are the same
+// whatever ran before (its time gains from warm pages, as with malloc's reuse). release()
+// returns the pages.
 #pragma once
 
 #include <sys/mman.h>
@@ -35,7 +43,7 @@ class ZeroedArray {
     if (other.size_ > 0) {
       reserve(other.size_);
       std::memcpy(static_cast<void*>(data_), other.data_, other.size_ * sizeof(T));
-      size_ = other.size_;
+      size_ = written_ = other.size_;
     }
     return *this;
   }
@@ -53,6 +61,7 @@ class ZeroedArray {
     std::swap(size_, other.size_);
     std::swap(capacity_, other.capacity_);
     std::swap(mapped_bytes_, other.mapped_bytes_);
+    std::swap(written_, other.written_);
   }
 
   size_t size() const { return size_; }
@@ -67,12 +76,14 @@ class ZeroedArray {
   void push_back(const T& value) {
     if (size_ == capacity_) reserve(size_ + 1);
     data_[size_++] = value;
+    if (size_ > written_) written_ = size_;
   }
   // Appends `count` values.
   void append(const T* values, size_t count) {
     if (size_ + count > capacity_) reserve(size_ + count);
     std::memcpy(static_cast<void*>(data_ + size_), values, count * sizeof(T));
     size_ += count;
+    if (size_ > written_) written_ = size_;
   }
   void pop_back() { --size_; }
   // Grows to `count` elements; the new ones are zero only if never written before (the array
@@ -80,39 +91,49 @@ class ZeroedArray {
   void grow_to(size_t count) {
     if (count > capacity_) reserve(count);
     if (count > size_) size_ = count;
+    if (size_ > written_) written_ = size_;
   }
   // Forgets the elements but keeps the pages (and their contents: see grow_to).
   void clear() { size_ = 0; }
+
+  // Forgets the elements and zeroes what was written since the last reset (time proportional to
+  // that, not to the mapping), keeping the pages; the reported capacity starts again from zero.
+  void reset() {
+    if (written_ > 0) std::memset(static_cast<void*>(data_), 0, written_ * sizeof(T));
+    size_ = capacity_ = written_ = 0;
+  }
 
   // Returns the pages to the kernel.
   void release() {
     if (data_ != nullptr) munmap(static_cast<void*>(data_), mapped_bytes_);
     data_ = nullptr;
-    size_ = capacity_ = mapped_bytes_ = 0;
+    size_ = capacity_ = mapped_bytes_ = written_ = 0;
   }
 
  private:
   static constexpr size_t kPage = 4096;
   static constexpr size_t kHugeFrom = size_t{8} << 20;
 
-  // Geometric growth, whole pages: the capacity counted in memory_bytes is what is mapped.
+  // Geometric growth, whole pages, from one page after every reset: the capacity counted in
+  // memory_bytes is this search's; the mapping grows only past the largest one so far.
   void reserve(size_t count) {
-    size_t bytes = mapped_bytes_ * 2;
+    size_t bytes = capacity_ * sizeof(T) * 2;
     if (bytes < kPage) bytes = kPage;
     while (bytes < count * sizeof(T)) bytes *= 2;
     bytes = (bytes + kPage - 1) / kPage * kPage;
-    void* p;
-    if (data_ == nullptr)
-      p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    else
-      p = mremap(static_cast<void*>(data_), mapped_bytes_, bytes, MREMAP_MAYMOVE);
-    if (p == MAP_FAILED) throw std::bad_alloc();
-    // Large tables ask for transparent huge pages: one fault per 2 MiB instead of per 4 KiB
-    // (first-touch faults were a tenth of MRA*'s time on the 10000x10000 paper problems). Small
-    // ones do not, so a small search is not charged for zeroing 2 MiB pages it barely uses.
-    if (bytes >= kHugeFrom) madvise(p, bytes, MADV_HUGEPAGE);
-    data_ = static_cast<T*>(p);
-    mapped_bytes_ = bytes;
+    if (bytes > mapped_bytes_) {
+      void* p;
+      if (data_ == nullptr)
+        p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      else
+        p = mremap(static_cast<void*>(data_), mapped_bytes_, bytes, MREMAP_MAYMOVE);
+      if (p == MAP_FAILED) throw std::bad_alloc();
+      // Large tables ask for transparent huge pages: one fault per 2 MiB instead of per 4 KiB.
+      // Small ones do not, so a small search is not charged for zeroing 2 MiB pages.
+      if (bytes >= kHugeFrom) madvise(p, bytes, MADV_HUGEPAGE);
+      data_ = static_cast<T*>(p);
+      mapped_bytes_ = bytes;
+    }
     capacity_ = bytes / sizeof(T);
   }
 
@@ -120,6 +141,7 @@ class ZeroedArray {
   size_t size_ = 0;
   size_t capacity_ = 0;
   size_t mapped_bytes_ = 0;
+  size_t written_ = 0;  // elements written since the last reset: what reset() zeroes
 };
 
 }  // namespace mra::search
