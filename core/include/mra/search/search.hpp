@@ -15,10 +15,11 @@
 // error. SearchLimits::should_stop is polled with the clock.
 //
 // The engine object is reusable, and a trial does not depend on the trials before it: solve()
-// releases the previous search's tables before its clock starts, and each search grows its own
-// geometrically from a small size. A trial's time and memory_bytes are then proportional to what
-// it touches, whatever ran before (clearing tables sized to an earlier, larger search cost a
-// small search up to 15x its own time).
+// resets the previous search's tables before its clock starts (zeroing only what that search
+// wrote, and keeping the pages: ZeroedArray), and each search grows its own geometrically from a
+// small size. A trial's results and memory_bytes are then the same whatever ran before, and its
+// time proportional to what it touches (clearing tables sized to an earlier, larger search inside
+// the clock cost a small search up to 15x its own time).
 #pragma once
 
 #include <mra/search/dense_table.hpp>
@@ -26,6 +27,7 @@
 #include <mra/search/indexed_heap.hpp>
 #include <mra/search/planner.hpp>
 #include <mra/search/state_table.hpp>
+#include <mra/search/zeroed_array.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -99,6 +101,7 @@ class MultiResolutionSearch {
     batch_h_.resize(size_t(capacity) * heuristics_);
     batch_masks_.resize(capacity);
     batch_flags_.resize(capacity);
+    batch_ids_.resize(capacity);
     batch_ = mra_successor_batch{sizeof(mra_successor_batch),
                                  capacity,
                                  0,
@@ -164,20 +167,20 @@ class MultiResolutionSearch {
   }
 
  private:
-  // Frees every per-state table: the next search starts from the same small tables whatever
-  // the last one reached.
+  // Empties every per-state table: the next search starts from the same small reported tables
+  // whatever the last one reached (the pages are kept, zeroed where written).
   // (`v = {}` would not do: it assigns an empty initializer list and keeps the capacity.)
   void release() {
     table_.release();
     dense_table_.release();
-    free_vector(g_);
-    free_vector(h_);
-    free_vector(parent_);
-    free_vector(parent_edge_cost_);
-    free_vector(space_);
-    free_vector(closed_);
-    free_vector(applied_);
-    free_vector(open_);
+    g_.reset();
+    h_.reset();
+    parent_.reset();
+    parent_edge_cost_.reset();
+    space_.reset();
+    closed_.reset();
+    applied_.reset();
+    for (IndexedHeap& open : open_) open.reset();
     free_vector(log_states_);
     free_vector(log_queues_);
   }
@@ -187,7 +190,9 @@ class MultiResolutionSearch {
   }
 
   void reset(const PlannerSpec& spec) {
-    open_.resize(spec.queues.size());
+    // Never shrinks: a heap destroyed here would return its pages, and the next search with more
+    // queues would fault them in again. Heaps past the spec's queues stay empty.
+    if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
   }
@@ -228,7 +233,7 @@ class MultiResolutionSearch {
     }
     if (inserted) {
       g_.push_back(std::numeric_limits<double>::infinity());
-      h_.insert(h_.end(), h, h + heuristics_);
+      h_.append(h, heuristics_);
       parent_.push_back(kNoParent);
       parent_edge_cost_.push_back(0.0);
       space_.push_back(space);
@@ -266,11 +271,23 @@ class MultiResolutionSearch {
       batch_.count = 0;
       domain_.expand(words_of(id), r, batch_);
       const double g_parent = g_[id];  // g of a closed state cannot change during its expansion
+      // Numbers the whole batch first and prefetches what relaxing it reads: each successor's
+      // g, space, closed bits and heap positions lie in tables indexed by its number, far apart
+      // on a large search, and their cache misses, taken one after another, were a fifth of an
+      // expansion. Numbering does not depend on relaxing, so the search is the same.
       for (uint32_t i = 0; i < batch_.count; ++i) {
         bool inserted;
-        uint32_t succ =
+        const uint32_t succ =
             add_state(batch_states_.data() + size_t(i) * words_,
                       batch_h_.data() + size_t(i) * heuristics_, batch_masks_[i], inserted);
+        batch_ids_[i] = succ;
+        __builtin_prefetch(&g_[succ]);
+        __builtin_prefetch(&closed_[succ]);
+        __builtin_prefetch(&space_[succ]);
+        for (uint32_t k = 0; k < spec.queues.size(); ++k) open_[k].prefetch(succ);
+      }
+      for (uint32_t i = 0; i < batch_.count; ++i) {
+        const uint32_t succ = batch_ids_[i];
         double g_new = g_parent + batch_costs_[i];
         if (!(g_new < g_[succ])) continue;
         g_[succ] = g_new;
@@ -465,17 +482,17 @@ class MultiResolutionSearch {
   DenseTable dense_table_;
   bool use_dense_index_ = true;
   bool dense_ = false;  // this search numbers states by dense_table_
-  std::vector<double> g_;
-  std::vector<double> h_;  // heuristics_ values per state, state-major
+  ZeroedArray<double> g_;
+  ZeroedArray<double> h_;  // heuristics_ values per state, state-major
   std::vector<double> start_h_;
   // The cost of each state's back-pointer edge. g of a closed state can still drop (a weighted
   // queue may reach it again more cheaply), leaving g(goal) an upper bound on the cost of the
   // back-pointer path; summing these edges gives the path's true cost.
-  std::vector<double> parent_edge_cost_;
-  std::vector<uint32_t> parent_, space_, closed_;
+  ZeroedArray<double> parent_edge_cost_;
+  ZeroedArray<uint32_t> parent_, space_, closed_;
   // Per state: the resolutions whose actions were applied to it at its current g (cleared when g
   // improves).
-  std::vector<uint32_t> applied_;
+  ZeroedArray<uint32_t> applied_;
   bool skip_repeat_actions_ = true;
   std::vector<IndexedHeap> open_;
   std::vector<mra_queue_stats> stats_;
@@ -485,6 +502,7 @@ class MultiResolutionSearch {
   std::vector<int32_t> batch_states_;
   std::vector<double> batch_costs_, batch_h_;
   std::vector<uint32_t> batch_masks_, batch_flags_;
+  std::vector<uint32_t> batch_ids_;  // the engine's number of each successor in the batch
   mra_successor_batch batch_{};
 
   bool record_expansions_ = false;
