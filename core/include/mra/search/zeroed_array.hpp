@@ -98,7 +98,11 @@ class ZeroedArray {
 
   // Forgets the elements and zeroes what was written since the last reset (time proportional to
   // that, not to the mapping), keeping the pages; the reported capacity starts again from zero.
+  // A mapping past kKeptBytes (a large search's) goes back to the kernel instead: a worker that
+  // ran one huge trial must not hold its memory, against its address-space limit, through every
+  // later trial. Small searches, whose first-touch faults would dominate them, keep theirs.
   void reset() {
+    if (mapped_bytes_ > kKeptBytes) return release();
     if (written_ > 0) std::memset(static_cast<void*>(data_), 0, written_ * sizeof(T));
     size_ = capacity_ = written_ = 0;
   }
@@ -113,6 +117,7 @@ class ZeroedArray {
  private:
   static constexpr size_t kPage = 4096;
   static constexpr size_t kHugeFrom = size_t{8} << 20;
+  static constexpr size_t kKeptBytes = size_t{64} << 20;
 
   // Geometric growth, whole pages, from one page after every reset: the capacity counted in
   // memory_bytes is this search's; the mapping grows only past the largest one so far.
