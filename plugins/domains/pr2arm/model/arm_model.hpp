@@ -179,6 +179,16 @@ class CollisionChecker {
   virtual bool motion_free(const double* a, const double* b, double max_step) = 0;
   // The link pairs that sampling excluded (or that the spec gave), for caching in config.
   virtual std::vector<std::pair<std::string, std::string>> disabled_pairs() const = 0;
+  // Per chain joint, a bound on how far any point of the arm's collision geometry (the moving
+  // links' hulls, primitives or spheres, without padding) moves per radian of that joint, over
+  // every configuration: along a straight motion no point moves more than
+  // sum_j radius_j |dq_j| <= max_j radius_j * sum_j |dq_j|. Unlike max_tip_lever (the tip frame's
+  // origin only) it covers the fingertips, so it is what a padding that covers the motion between
+  // samples must be measured against.
+  virtual const std::vector<double>& joint_sweep_radii() const = 0;
+  // Element pairs (arm-body and arm-arm) that state_free skips because they were proven at
+  // construction to stay apart (with padding) over the whole joint range.
+  virtual std::size_t separated_pairs() const = 0;
   // Full-state checks done so far (for the per-trial count).
   virtual std::uint64_t state_checks() const = 0;
   // Every checked pair in collision at q, for diagnostics (slow: no early exit): (arm link,

@@ -22,9 +22,11 @@
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpa2.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -36,6 +38,8 @@ namespace {
 // always colliding (MoveIt's setup assistant uses 95 %).
 constexpr int kPairSamples = 2000;
 constexpr double kAlwaysFraction = 0.95;
+// Samples that spare the separation proofs the pairs that collide, when the pairs were given.
+constexpr int kTouchSamples = 300;
 
 btTransform to_bullet(const Eigen::Isometry3d& t) {
   const Eigen::Matrix3d& r = t.linear();
@@ -204,6 +208,28 @@ void world_aabb(const Element& e, const btTransform& t, btVector3& lo, btVector3
   hi = c + h;
 }
 
+// Points whose convex hull is the element's core (for a cylinder, its bounding box's corners,
+// which contain it), in the element's frame (`local` applied).
+std::vector<btVector3> core_points(const Element& e) {
+  std::vector<btVector3> out;
+  if (const auto* hull = dynamic_cast<const btConvexHullShape*>(e.shape)) {
+    for (int i = 0; i < hull->getNumPoints(); ++i) out.push_back(hull->getUnscaledPoints()[i]);
+  } else if (e.form == Element::Form::sphere) {
+    out.emplace_back(0, 0, 0);
+  } else if (const auto* tri = dynamic_cast<const btTriangleShape*>(e.shape)) {
+    for (int i = 0; i < 3; ++i) out.push_back(tri->m_vertices1[i]);
+  } else {
+    btTransform id;
+    id.setIdentity();
+    btVector3 lo, hi;
+    e.shape->getAabb(id, lo, hi);  // box, cylinder: margin 0, so their own extents
+    for (int k = 0; k < 8; ++k)
+      out.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+  }
+  for (btVector3& p : out) p = e.local(p);
+  return out;
+}
+
 // Separating axis test of the two elements' oriented boxes (their own-frame AABBs placed by
 // their transforms; Gottschalk's 15 axes). Far cheaper than GJK and much tighter than world
 // AABBs for long links at an angle, so it screens pairs before GJK.
@@ -289,13 +315,18 @@ std::map<std::string, std::vector<Sphere>> read_spheres(const std::string& path,
 class BulletChecker : public CollisionChecker {
  public:
   BulletChecker(const UrdfArm& arm, const Scene& scene, const CollisionSpec& spec);
-  ~BulletChecker() override { world_tree_.clear(); }
+  ~BulletChecker() override {
+    world_tree_.clear();
+    body_tree_.clear();
+  }
 
   bool state_free(const double* q) override;
   bool motion_free(const double* a, const double* b, double max_step) override;
   std::vector<std::pair<std::string, std::string>> disabled_pairs() const override;
   std::uint64_t state_checks() const override { return checks_; }
   std::vector<std::pair<std::string, std::string>> contacts(const double* q) override;
+  const std::vector<double>& joint_sweep_radii() const override { return sweep_radii_; }
+  std::size_t separated_pairs() const override { return separated_; }
 
  private:
   // A link that has collision elements: arm links move, body links are static.
@@ -318,6 +349,8 @@ class BulletChecker : public CollisionChecker {
   void finish_elements();
   void place(const double* q);
   bool arm_hits_world(std::size_t e);
+  bool hits_static(std::size_t a, std::size_t index);
+  bool hits_tree(std::size_t a, const btDbvt& tree, bool body);
   // Every colliding link pair of q (no early exit), for sampling the disabled pairs; `hits` has a
   // slot per arm x (arm + body) link pair.
   void colliding_pairs(const double* q, std::vector<char>& hits);
@@ -327,6 +360,21 @@ class BulletChecker : public CollisionChecker {
     return arm_link * (n_arm_ + n_body_) + (other_arm ? other : n_arm_ + other);
   }
   void build_pair_tables();
+  // Per arm element and chain joint, point_lever's bound over the element's core points.
+  void compute_levers();
+  // Whether the inflated elements can touch for some joints within limits (b is an arm element;
+  // a is one too when a_arm, else a static one).
+  bool may_touch(const Element& a, bool a_arm, std::size_t b);
+  // Drops the self pairs and the arm-body pairs that may_touch rules out from the state check.
+  void prove_separated_pairs();
+  // What prove_separated_pairs found, which depends on the robot, its collision model, the padding
+  // and the disabled pairs, not on the scene: checkers of one robot share it (key: all of those).
+  struct Separation {
+    std::vector<std::pair<int, int>> self_pairs;
+    std::vector<std::vector<int>> body_checks;
+    std::size_t separated = 0;
+  };
+  std::string separation_key(const CollisionSpec& spec) const;
 
   const UrdfArm& arm_;
   std::vector<std::string> object_names_;
@@ -336,7 +384,8 @@ class BulletChecker : public CollisionChecker {
   std::vector<int> arm_parent_frame_;
   int n_arm_ = 0, n_body_ = 0;
   std::vector<Element> arm_elems_, static_elems_;
-  btDbvt world_tree_;
+  btDbvt world_tree_;  // the scene's elements
+  btDbvt body_tree_;   // the robot's static elements
   std::set<std::pair<std::string, std::string>> disabled_;
   std::vector<char> pair_enabled_;                 // pair_slot -> checked
   std::vector<std::pair<int, int>> self_pairs_;    // arm element pairs of enabled link pairs
@@ -344,9 +393,19 @@ class BulletChecker : public CollisionChecker {
   // Per-check scratch, sized once.
   std::vector<btTransform> frames_bt_, arm_world_;
   std::vector<btVector3> arm_lo_, arm_hi_;
+  std::vector<btVector3> static_lo_, static_hi_;  // world AABBs of the static elements
   std::vector<const btDbvtNode*> stack_;
   std::vector<double> motion_q_;
   std::uint64_t checks_ = 0;
+  std::vector<double> levers_;  // arm element * dof + joint
+  std::vector<double> sweep_radii_;
+  std::vector<std::vector<int>> body_checks_;  // per arm element: static body elements to check
+  // The same as a table (arm element * static element), and per arm element whether its list is
+  // long enough to take the body tree instead (the sphere model's).
+  std::vector<char> body_checked_, body_by_tree_;
+  std::size_t separated_ = 0;
+  // pair_slot -> collided in a sampled configuration (so may_touch need not be asked).
+  std::vector<char> sampled_hit_;
 };
 
 const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen::Vector3d& scale,
@@ -471,12 +530,19 @@ void BulletChecker::add_triangles(const Shape& s, int object, int link, const st
 }
 
 void BulletChecker::finish_elements() {
+  // The robot's own static links are checked from per-element lists (prove_separated_pairs); the
+  // tree holds the scene.
+  static_lo_.resize(static_elems_.size());
+  static_hi_.resize(static_elems_.size());
   for (std::size_t i = 0; i < static_elems_.size(); ++i) {
-    btVector3 lo, hi;
+    btVector3& lo = static_lo_[i];
+    btVector3& hi = static_hi_[i];
     world_aabb(static_elems_[i], static_elems_[i].local, lo, hi);
-    world_tree_.insert(btDbvtVolume::FromMM(lo, hi), reinterpret_cast<void*>(i));
+    (static_elems_[i].link >= 0 ? body_tree_ : world_tree_)
+        .insert(btDbvtVolume::FromMM(lo, hi), reinterpret_cast<void*>(i));
   }
   world_tree_.optimizeTopDown();
+  body_tree_.optimizeTopDown();
   frames_bt_.resize(arm_.dof() + 1);
   arm_world_.resize(arm_elems_.size());
   arm_lo_.resize(arm_elems_.size());
@@ -547,6 +613,182 @@ BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const Colli
     }
     build_pair_tables();
   }
+  compute_levers();
+  // Proofs of a mesh model take about a second; a process makes many checkers of one robot.
+  static std::mutex cache_mutex;
+  static std::map<std::string, Separation> cache;
+  const std::string key = separation_key(spec);
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    const auto found = cache.find(key);
+    if (found != cache.end()) {
+      self_pairs_ = found->second.self_pairs;
+      self_axis_.assign(self_pairs_.size(), btVector3(0, 0, 0));
+      body_checks_ = found->second.body_checks;
+      separated_ = found->second.separated;
+    }
+  }
+  if (body_checks_.empty()) {
+    prove_separated_pairs();
+    std::lock_guard<std::mutex> lock(cache_mutex);
+    cache[key] = Separation{self_pairs_, body_checks_, separated_};
+  }
+  constexpr std::size_t kLongList = 6;
+  body_checked_.assign(arm_elems_.size() * static_elems_.size(), 0);
+  body_by_tree_.assign(arm_elems_.size(), 0);
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
+    for (const int index : body_checks_[a]) body_checked_[a * static_elems_.size() + index] = 1;
+    body_by_tree_[a] = body_checks_[a].size() > kLongList;
+  }
+}
+
+std::string BulletChecker::separation_key(const CollisionSpec& spec) const {
+  const RobotSpec& robot = arm_.spec();
+  std::ostringstream key;
+  key.precision(17);
+  key << robot.urdf_path << '\n'
+      << robot.base_link << '\n'
+      << robot.chain_root << '\n'
+      << robot.tip_link << '\n';
+  for (const auto& [package, folder] : robot.packages) key << package << '=' << folder << '\n';
+  for (const auto& [joint, value] : robot.fixed_joints) key << joint << '=' << value << '\n';
+  key << (spec.robot_model == CollisionSpec::RobotModel::meshes ? "meshes" : spec.spheres_path)
+      << '\n'
+      << spec.padding << '\n';
+  for (const auto& [a, b] : disabled_) key << a << ' ' << b << '\n';
+  return key.str();
+}
+
+void BulletChecker::compute_levers() {
+  const std::size_t dof = arm_.dof();
+  levers_.assign(arm_elems_.size() * dof, 0.0);
+  sweep_radii_.assign(dof, 0.0);
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
+    const Element& e = arm_elems_[a];
+    const std::vector<btVector3> points = core_points(e);
+    for (std::size_t j = 0; j < static_cast<std::size_t>(e.frame); ++j) {
+      double lever = 0;
+      for (const btVector3& p : points)
+        lever = std::max(lever, arm_.point_lever(j, e.frame, Eigen::Vector3d(p.x(), p.y(), p.z())));
+      levers_[a * dof + j] = lever;
+      // A sphere's surface (its margin) is geometry; the padding is not.
+      sweep_radii_[j] =
+          std::max(sweep_radii_[j], lever + static_cast<double>(e.shape->getMargin()));
+    }
+  }
+}
+
+bool BulletChecker::may_touch(const Element& a, bool a_arm, std::size_t b_index) {
+  // Branch and bound over the joints that move b against a (those between their frames): at a
+  // cell's centre the cores' GJK distance minus the inflations is the clearance, and no point of b
+  // moves more than sum_j lever_j * half-width_j inside the cell, so a clearance above that (and a
+  // slack for float GJK) clears the whole cell; otherwise the cell is halved along its widest
+  // joint, lowest bound first. A centre in contact, or the budget spent, means "may touch".
+  constexpr int kBudget = 3000;
+  constexpr double kSlack = 1e-3;
+  const Element& b = arm_elems_[b_index];
+  const std::size_t dof = arm_.dof();
+  const std::size_t first = a_arm ? static_cast<std::size_t>(a.frame) : 0;
+  const std::size_t last = static_cast<std::size_t>(b.frame);  // joints first..last-1
+  if (first >= last) return true;
+  std::vector<double> q(dof, 0.0);
+  arm_.project(q.data());
+  struct Cell {
+    double bound;
+    std::array<double, kMaxDof> lo, hi;
+  };
+  Eigen::Isometry3d f[kMaxDof + 1];
+  const double inflation = static_cast<double>(a.inflate + b.inflate);
+  const auto evaluate = [&](Cell& c) {  // false: in contact at the centre
+    double spread = 0;
+    for (std::size_t j = first; j < last; ++j) {
+      q[j] = (c.lo[j] + c.hi[j]) / 2;
+      spread += levers_[b_index * dof + j] * (c.hi[j] - c.lo[j]) / 2;
+    }
+    arm_.frames(q.data(), f);
+    const btTransform ta = a_arm ? to_bullet(f[a.frame]) * a.local : a.local;
+    const btTransform tb = to_bullet(f[b.frame]) * b.local;
+    btGjkEpaSolver2::sResults r;
+    if (!btGjkEpaSolver2::Distance(a.shape, ta, b.shape, tb, tb.getOrigin() - ta.getOrigin(), r))
+      return false;
+    const double clearance = static_cast<double>(r.distance) - inflation;
+    if (clearance <= 0) return false;
+    c.bound = clearance - spread;
+    return true;
+  };
+  const auto later = [](const Cell& x, const Cell& y) { return x.bound > y.bound; };
+  std::vector<Cell> heap(1);
+  for (std::size_t j = first; j < last; ++j) {
+    heap[0].lo[j] = arm_.joints()[j].lower;
+    heap[0].hi[j] = arm_.joints()[j].upper;
+  }
+  if (!evaluate(heap[0])) return true;
+  for (int spent = 1; spent < kBudget;) {
+    if (heap.front().bound > kSlack) return false;  // the lowest bound clears: every cell does
+    std::pop_heap(heap.begin(), heap.end(), later);
+    Cell cell = heap.back();
+    heap.pop_back();
+    std::size_t widest = first;
+    for (std::size_t j = first; j < last; ++j)
+      if (levers_[b_index * dof + j] * (cell.hi[j] - cell.lo[j]) >
+          levers_[b_index * dof + widest] * (cell.hi[widest] - cell.lo[widest]))
+        widest = j;
+    const double mid = (cell.lo[widest] + cell.hi[widest]) / 2;
+    Cell low = cell, high = cell;
+    low.hi[widest] = mid;
+    high.lo[widest] = mid;
+    for (Cell* half : {&low, &high}) {
+      ++spent;
+      if (!evaluate(*half)) return true;
+      heap.push_back(*half);
+      std::push_heap(heap.begin(), heap.end(), later);
+    }
+  }
+  return true;
+}
+
+void BulletChecker::prove_separated_pairs() {
+  separated_ = 0;
+  if (sampled_hit_.size() != pair_enabled_.size()) {
+    // The pairs were given: a shorter sampling, only to spare may_touch the pairs that collide.
+    sampled_hit_.assign(pair_enabled_.size(), 0);
+    std::vector<char> hits(pair_enabled_.size());
+    std::vector<double> q(arm_.dof());
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int n = 0; n < kTouchSamples; ++n) {
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        const JointInfo& j = arm_.joints()[i];
+        q[i] = j.lower + unit(rng) * (j.upper - j.lower);
+      }
+      colliding_pairs(q.data(), hits);
+      for (std::size_t s = 0; s < hits.size(); ++s) sampled_hit_[s] |= hits[s];
+    }
+  }
+  std::vector<std::pair<int, int>> kept;
+  for (std::size_t p = 0; p < self_pairs_.size(); ++p) {
+    const auto [a, b] = self_pairs_[p];
+    // Chain order: b's frame is a's or further out.
+    if (sampled_hit_[pair_slot(arm_elems_[a].link, true, arm_elems_[b].link)] ||
+        may_touch(arm_elems_[a], true, static_cast<std::size_t>(b)))
+      kept.push_back(self_pairs_[p]);
+    else
+      ++separated_;
+  }
+  self_pairs_ = kept;
+  self_axis_.assign(self_pairs_.size(), btVector3(0, 0, 0));
+  body_checks_.assign(arm_elems_.size(), {});
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a)
+    for (std::size_t s = 0; s < static_elems_.size(); ++s) {
+      const Element& body = static_elems_[s];
+      if (body.link < 0 || !pair_enabled_[pair_slot(arm_elems_[a].link, false, body.link)])
+        continue;
+      if (sampled_hit_[pair_slot(arm_elems_[a].link, false, body.link)] ||
+          may_touch(body, false, a))
+        body_checks_[a].push_back(static_cast<int>(s));
+      else
+        ++separated_;
+    }
 }
 
 void BulletChecker::disable(const std::string& a, const std::string& b) {
@@ -598,6 +840,8 @@ void BulletChecker::compute_disabled_pairs(std::uint64_t seed) {
     colliding_pairs(q.data(), hits);
     for (std::size_t s = 0; s < slots; ++s) count[s] += hits[s];
   }
+  sampled_hit_.assign(slots, 0);
+  for (std::size_t s = 0; s < slots; ++s) sampled_hit_[s] = count[s] > 0;
   for (int i = 0; i < n_arm_; ++i) {
     for (int j = 0; j < n_arm_ + n_body_; ++j) {
       const bool other_arm = j < n_arm_;
@@ -659,12 +903,22 @@ void BulletChecker::place(const double* q) {
   }
 }
 
-bool BulletChecker::arm_hits_world(std::size_t a) {
+bool BulletChecker::hits_static(std::size_t a, std::size_t index) {
   const Element& e = arm_elems_[a];
-  if (!world_tree_.m_root) return false;
+  const Element& s = static_elems_[index];
+  const int exact = penetrates_exactly(e, arm_world_[a], s, s.local);
+  if (exact >= 0) return exact != 0;
+  return boxes_overlap(e, arm_world_[a], s, s.local) &&
+         penetrates(e, arm_world_[a], s, s.local,
+                    world_axis_.empty() ? nullptr : &world_axis_[a * static_elems_.size() + index]);
+}
+
+bool BulletChecker::hits_tree(std::size_t a, const btDbvt& tree, bool body) {
+  if (!tree.m_root) return false;
   const btDbvtVolume volume = btDbvtVolume::FromMM(arm_lo_[a], arm_hi_[a]);
+  const std::size_t row = a * static_elems_.size();
   stack_.clear();
-  stack_.push_back(world_tree_.m_root);
+  stack_.push_back(tree.m_root);
   while (!stack_.empty()) {
     const btDbvtNode* node = stack_.back();
     stack_.pop_back();
@@ -675,19 +929,22 @@ bool BulletChecker::arm_hits_world(std::size_t a) {
       continue;
     }
     const std::size_t index = reinterpret_cast<std::size_t>(node->data);
-    const Element& s = static_elems_[index];
-    if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
-    const int exact = penetrates_exactly(e, arm_world_[a], s, s.local);
-    if (exact >= 0) {
-      if (exact) return true;
-      continue;
-    }
-    if (boxes_overlap(e, arm_world_[a], s, s.local) &&
-        penetrates(e, arm_world_[a], s, s.local,
-                   world_axis_.empty() ? nullptr : &world_axis_[a * static_elems_.size() + index]))
-      return true;
+    if (body && !body_checked_[row + index]) continue;
+    if (hits_static(a, index)) return true;
   }
   return false;
+}
+
+bool BulletChecker::arm_hits_world(std::size_t a) {
+  if (body_by_tree_[a]) {
+    if (hits_tree(a, body_tree_, true)) return true;
+  } else {
+    for (const int index : body_checks_[a])
+      if (overlap(arm_lo_[a], arm_hi_[a], static_lo_[index], static_hi_[index]) &&
+          hits_static(a, index))
+        return true;
+  }
+  return hits_tree(a, world_tree_, false);
 }
 
 bool BulletChecker::state_free(const double* q) {

@@ -311,6 +311,28 @@ void UrdfArm::link_origins(const double* q, std::vector<Eigen::Vector3d>& out) c
   if (!tip_is_last_frame_) out.back() = (f[chain_.size()] * last_to_tip_).translation();
 }
 
+double UrdfArm::point_lever(std::size_t joint, std::size_t frame, const Eigen::Vector3d& p) const {
+  if (chain_[joint].motion == Motion::prismatic) return 1.0;
+  // Frame joint+1 is the joint's frame turned about its axis, so there the axis is `axis` through
+  // the origin.
+  const Eigen::Vector3d& axis = chain_[joint].axis;
+  const auto off_axis = [&](const Eigen::Vector3d& v) { return (v - v.dot(axis) * axis).norm(); };
+  if (frame == joint + 1) return off_axis(p);
+  // The offset to frame joint+2 is fixed in frame joint+1 (unless that joint slides); every later
+  // offset, and p, may point anywhere.
+  double rest = p.norm();
+  for (std::size_t k = joint + 2; k < frame; ++k) {
+    rest += chain_[k].origin.translation().norm();
+    if (chain_[k].motion == Motion::prismatic)
+      rest += std::max(std::abs(joints_[k].lower), std::abs(joints_[k].upper));
+  }
+  const ChainJoint& next = chain_[joint + 1];
+  if (next.motion == Motion::prismatic)
+    return next.origin.translation().norm() +
+           std::max(std::abs(joints_[joint + 1].lower), std::abs(joints_[joint + 1].upper)) + rest;
+  return off_axis(next.origin.translation()) + rest;
+}
+
 void UrdfArm::project(double* q) const {
   for (std::size_t i = 0; i < joints_.size(); ++i)
     q[i] =

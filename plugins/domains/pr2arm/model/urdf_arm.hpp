@@ -47,6 +47,13 @@ class UrdfArm : public ArmModel {
   // Wraps continuous joints into [-pi, pi) and clamps the others into their limits.
   void project(double* q) const;
   bool within_limits(const double* q) const;
+  // A bound, over every q, on how fast the point p (fixed in chain frame `frame`, coordinates in
+  // that frame) moves per unit of chain joint `joint` (0-based; it moves frames joint+1 and up,
+  // so frame > joint): its distance from the joint's axis for a revolute joint, 1 for a
+  // prismatic one. Along a straight joint motion p then moves at most
+  // sum_j point_lever(j, frame, p) |dq_j|. Exact for the joint's own child frame; further out,
+  // the triangle inequality over the chain's fixed offsets (as max_tip_lever).
+  double point_lever(std::size_t joint, std::size_t frame, const Eigen::Vector3d& p) const;
 
  private:
   enum class Motion { revolute, prismatic };
