@@ -192,6 +192,93 @@ TEST_CASE("collision: the sphere model's closed-form tests agree with Bullet's G
   CHECK(blocked > 300);
 }
 
+TEST_CASE("collision: state_free agrees with plain GJK on every pair, both models",
+          "[pr2arm_model]") {
+  // state_free screens pairs (trees, boxes, separating axes, closed forms, a boolean GJK with
+  // cached axes) and skips the pairs proven apart over the joint range; contacts() runs Bullet's
+  // GJK distance on every enabled pair with none of that. On random states and on states within
+  // micrometres of contact (bisected between a free and a colliding one) they must agree, except
+  // that at the contact threshold itself float rounding may tip either way: a disagreement must
+  // vanish when the reference's padding moves 0.1 mm the fast path's way.
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  Scene scene = load_scene(kFixtures + "/shelf.yaml");
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> x(0.2, 0.8), y(-0.8, 0.3), z(0.3, 1.3), r(0.03, 0.12);
+  for (int i = 0; i < 4; ++i) {
+    Shape s = box("box" + std::to_string(i), Eigen::Vector3d(x(rng), y(rng), z(rng)), r(rng));
+    s.pose.linear() =
+        Eigen::AngleAxisd(x(rng) * 4, Eigen::Vector3d(x(rng), y(rng), z(rng)).normalized())
+            .toRotationMatrix();
+    scene.shapes.push_back(s);
+    Shape post;
+    post.name = "post" + std::to_string(i);
+    post.kind = Shape::Kind::cylinder;
+    post.radius = r(rng) / 2;
+    post.length = 0.4;
+    post.pose.translation() = Eigen::Vector3d(x(rng), y(rng), z(rng));
+    scene.shapes.push_back(post);
+  }
+  const double kPadding = 0.01, kTolerance = 1e-4;
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    CollisionSpec spec = model_spec(model);
+    spec.padding = kPadding;
+    auto fast = CollisionChecker::create(*arm, scene, spec);
+    CHECK(fast->separated_pairs() > 0);  // the skipped pairs are part of what is compared
+    spec.disabled_pairs = fast->disabled_pairs();
+    spec.padding = kPadding - kTolerance;
+    auto thinner = CollisionChecker::create(*arm, scene, spec);
+    spec.padding = kPadding + kTolerance;
+    auto thicker = CollisionChecker::create(*arm, scene, spec);
+    int compared = 0, agreed = 0, free = 0;
+    const auto compare = [&](const std::vector<double>& q) {
+      const bool is_free = fast->state_free(q.data());
+      const bool reference = fast->contacts(q.data()).empty();
+      ++compared;
+      free += is_free;
+      if (is_free == reference) {
+        ++agreed;
+        return;
+      }
+      if (is_free)
+        CHECK(thinner->contacts(q.data()).empty());
+      else
+        CHECK_FALSE(thicker->contacts(q.data()).empty());
+    };
+    const auto random_state = [&] {
+      std::vector<double> q;
+      for (const JointInfo& j : arm->joints())
+        q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+      return q;
+    };
+    for (int n = 0; n < 400; ++n) compare(random_state());
+    CHECK(agreed == compared);  // random states are not at a threshold
+    const int random_free = free;
+    CHECK(random_free > 40);
+    CHECK(random_free < 360);
+    int near = 0;
+    std::vector<double> q(arm->dof());
+    while (near < 100) {
+      std::vector<double> open = random_state(), blocked = random_state();
+      if (!fast->state_free(open.data()) || fast->state_free(blocked.data())) continue;
+      for (int step = 0; step < 24; ++step) {
+        interpolate_joints(arm->joints(), open.data(), blocked.data(), 0.5, q.data());
+        (fast->state_free(q.data()) ? open : blocked) = q;
+      }
+      // Within micrometres of each other, so both within the tolerance of contact.
+      CHECK(thinner->contacts(open.data()).empty());
+      CHECK_FALSE(thicker->contacts(blocked.data()).empty());
+      compare(open);
+      compare(blocked);
+      ++near;
+    }
+    // Near contact, exact agreement is up to float rounding (about half here); what must hold is
+    // checked above.
+    UNSCOPED_INFO(name_of(model) << ": " << agreed << " of " << compared << " agree exactly");
+  }
+}
+
 TEST_CASE("collision: motion_free catches an obstacle between two free ends", "[pr2arm_model]") {
   if (!have_pr2()) return;
   auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
