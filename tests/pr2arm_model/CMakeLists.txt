@@ -6,13 +6,14 @@ find_package(urdfdom REQUIRED)
 find_library(MRA_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
 
 add_executable(test_pr2arm_model test_kinematics.cpp test_scene.cpp
-               test_collision.cpp)
-target_link_libraries(test_pr2arm_model PRIVATE mra_pr2arm_model mra_test_support
+               test_collision.cpp test_workspace.cpp workspace_reference.hpp)
+target_link_libraries(test_pr2arm_model PRIVATE mra_pr2arm_model mra_pr2arm_domain mra_test_support
                       ${MRA_KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
                       Catch2::Catch2WithMain)
 target_include_directories(test_pr2arm_model SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS}
                            ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(test_pr2arm_model PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
-  MRA_PR2ARM_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+  MRA_PR2ARM_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  MRA_PR2ARM_SCENES="${CMAKE_SOURCE_DIR}/configs/pr2arm/scenes")
 catch_discover_tests(test_pr2arm_model PROPERTIES LABELS "pr2arm_model")

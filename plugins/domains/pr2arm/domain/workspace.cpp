@@ -120,46 +120,89 @@ void WorkspaceDistance::set_goal(const Eigen::Vector3d& goal, double clear_radiu
   int gx, gy, gz;
   if (!grid_.cell_of(goal, gx, gy, gz)) return;
   const double voxel = grid_.voxel_size();
+  const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
+  // The search runs on a copy of the grid with a blocked border of one cell, so a neighbour is an
+  // index plus one of 26 fixed offsets, with no bounds test.
+  const int px = nx + 2, py = ny + 2, pz = nz + 2;
+  const std::size_t plane = static_cast<std::size_t>(px) * py;
+  const auto padded = [&](int x, int y, int z) {
+    return (static_cast<std::size_t>(z) + 1) * plane + (static_cast<std::size_t>(y) + 1) * px +
+           static_cast<std::size_t>(x) + 1;
+  };
+  open_.assign(plane * pz, 0);
+  label_.assign(plane * pz, std::numeric_limits<float>::infinity());
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      const std::size_t from = grid_.index(0, y, z), to = padded(0, y, z);
+      for (int x = 0; x < nx; ++x) open_[to + x] = grid_.blocked(from + x) ? 0 : 1;
+    }
   // A cell whose centre is within the clear radius (plus half a cell diagonal) counts as free.
   const double clear = clear_radius + voxel * std::sqrt(3.0) / 2;
-  auto is_free = [&](int x, int y, int z) {
-    return !grid_.blocked(x, y, z) || (grid_.centre(x, y, z) - goal).norm() <= clear;
-  };
+  int lo[3], hi[3];
+  const int counts[3] = {nx, ny, nz};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] =
+        std::max(0, static_cast<int>(std::floor((goal[a] - clear - grid_.origin()[a]) / voxel)));
+    hi[a] = std::min(counts[a] - 1,
+                     static_cast<int>(std::floor((goal[a] + clear - grid_.origin()[a]) / voxel)));
+  }
+  for (int z = lo[2]; z <= hi[2]; ++z)
+    for (int y = lo[1]; y <= hi[1]; ++y)
+      for (int x = lo[0]; x <= hi[0]; ++x)
+        if ((grid_.centre(x, y, z) - goal).norm() <= clear) open_[padded(x, y, z)] = 1;
+
   const float steps[4] = {0.0f, static_cast<float>(voxel),
                           static_cast<float>(voxel * std::sqrt(2.0)),
                           static_cast<float>(voxel * std::sqrt(3.0))};
-  heap_.clear();
-  const uint32_t start = static_cast<uint32_t>(grid_.index(gx, gy, gz));
-  dist_[start] = 0.0f;
-  heap_.push_back({0.0f, start});
-  const auto later = [](const std::pair<float, uint32_t>& a, const std::pair<float, uint32_t>& b) {
-    return a.first > b.first;
-  };
-  const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), later);
-    const auto [d, i] = heap_.back();
-    heap_.pop_back();
-    if (d > dist_[i]) continue;
-    max_reached_ = std::max(max_reached_, static_cast<double>(d));
-    const int x = static_cast<int>(i % nx), y = static_cast<int>((i / nx) % ny),
-              z = static_cast<int>(i / (static_cast<std::size_t>(nx) * ny));
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int k = std::abs(dx) + std::abs(dy) + std::abs(dz);
-          if (k == 0) continue;
-          const int x2 = x + dx, y2 = y + dy, z2 = z + dz;
-          if (x2 < 0 || y2 < 0 || z2 < 0 || x2 >= nx || y2 >= ny || z2 >= nz) continue;
-          if (!is_free(x2, y2, z2)) continue;
-          const uint32_t j = static_cast<uint32_t>(grid_.index(x2, y2, z2));
-          const float nd = d + steps[k];
-          if (dist_[j] != kUnreached && dist_[j] <= nd) continue;
-          dist_[j] = nd;
-          heap_.push_back({nd, j});
-          std::push_heap(heap_.begin(), heap_.end(), later);
-        }
+  std::ptrdiff_t offset[26];
+  float cost[26];
+  int n = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int k = std::abs(dx) + std::abs(dy) + std::abs(dz);
+        if (k == 0) continue;
+        offset[n] = (static_cast<std::ptrdiff_t>(dz) * py + dy) * px + dx;
+        cost[n++] = steps[k];
+      }
+  // Dial's bucket queue, exact: buckets half a cell wide, and every edge is at least a cell long,
+  // so a cell's relaxations land two or more buckets further on and every cell of the lowest
+  // bucket is final (labels are the same float sums as with a binary heap: each is its final
+  // neighbour's label plus one step, in any processing order). A label lands at most
+  // floor(sqrt(3) * 2) + 1 = 4 buckets ahead, so 8 buckets go round.
+  const float per_bucket = static_cast<float>(2.0 / voxel);
+  const auto bucket_of = [&](float d) { return static_cast<std::size_t>(d * per_bucket); };
+  for (auto& b : buckets_) b.clear();
+  const std::size_t start = padded(gx, gy, gz);
+  label_[start] = 0.0f;
+  buckets_[0].push_back(static_cast<uint32_t>(start));
+  std::size_t queued = 1;
+  for (std::size_t current = 0; queued > 0; ++current) {
+    std::vector<uint32_t>& bucket = buckets_[current % kBuckets];
+    queued -= bucket.size();
+    for (const uint32_t i : bucket) {
+      if (open_[i] == 2) continue;  // settled through an earlier, lower label
+      open_[i] = 2;
+      const float d = label_[i];
+      max_reached_ = std::max(max_reached_, static_cast<double>(d));
+      for (int e = 0; e < 26; ++e) {
+        const std::size_t j = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + offset[e]);
+        if (open_[j] != 1) continue;
+        const float nd = d + cost[e];
+        if (label_[j] <= nd) continue;
+        label_[j] = nd;
+        buckets_[bucket_of(nd) % kBuckets].push_back(static_cast<uint32_t>(j));
+        ++queued;
+      }
+    }
+    bucket.clear();
   }
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      const std::size_t to = grid_.index(0, y, z), from = padded(0, y, z);
+      for (int x = 0; x < nx; ++x)
+        if (open_[from + x] == 2) dist_[to + x] = label_[from + x];
+    }
 }
 
 double WorkspaceDistance::distance(const Eigen::Vector3d& p) const {

@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -75,8 +76,13 @@ class WorkspaceDistance {
 
  private:
   VoxelGrid grid_;
+  static constexpr std::size_t kBuckets = 8;
   std::vector<float> dist_;
-  std::vector<std::pair<float, uint32_t>> heap_;
+  // set_goal's scratch, on the grid with a one-cell border: 0 blocked, 1 open, 2 settled; labels;
+  // the bucket queue's ring. Kept between goals.
+  std::vector<uint8_t> open_;
+  std::vector<float> label_;
+  std::array<std::vector<uint32_t>, kBuckets> buckets_;
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   double max_reached_ = 0;
 };
