@@ -3,10 +3,12 @@
 #include <catch2/catch.hpp>
 
 #include <arm_model.hpp>
+#include <mesh.hpp>
 #include <support/allocations.hpp>
 #include <support/pr2_data.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
+#include <urdf_arm.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -277,6 +279,60 @@ TEST_CASE("collision: state_free agrees with plain GJK on every pair, both model
     // checked above.
     UNSCOPED_INFO(name_of(model) << ": " << agreed << " of " << compared << " agree exactly");
   }
+}
+
+TEST_CASE("collision: joint sweep radii bound how fast the whole geometry moves",
+          "[pr2arm_model]") {
+  // Independently of the checker: every vertex of every moving link's collision mesh, placed by
+  // the chain's frames, moved by a small step of one joint at random configurations. Its speed
+  // never exceeds the joint's sweep radius, and the bound is not loose. The fingertips reach
+  // beyond the tip frame, so the largest radius exceeds max_tip_lever.
+  if (!have_pr2()) return;
+  auto model = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const auto& arm = dynamic_cast<const UrdfArm&>(*model);
+  auto checker = CollisionChecker::create(arm, Scene{}, model_spec(kModels[0]));
+  const std::vector<double>& radii = checker->joint_sweep_radii();
+  REQUIRE(radii.size() == arm.dof());
+  std::vector<std::pair<int, Eigen::Vector3d>> points;  // (chain frame, point in it)
+  for (const RobotLink& link : arm.links()) {
+    if (link.frame == 0) continue;
+    for (const Shape& g : link.collision) {
+      if (g.kind != Shape::Kind::mesh) continue;
+      for (const Eigen::Vector3d& v : read_mesh(g.mesh_path, g.mesh_scale, g.mesh_path).vertices)
+        points.emplace_back(link.frame, link.pose * g.pose * v);
+    }
+  }
+  REQUIRE(points.size() > 1000);
+  std::mt19937_64 rng(4);
+  std::vector<double> fastest(arm.dof(), 0.0);
+  Eigen::Isometry3d before[kMaxDof + 1], after[kMaxDof + 1];
+  const double kStep = 1e-6;
+  for (int n = 0; n < 200; ++n) {
+    std::vector<double> q;
+    for (const JointInfo& j : arm.joints())
+      q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+    arm.frames(q.data(), before);
+    for (std::size_t j = 0; j < arm.dof(); ++j) {
+      std::vector<double> moved = q;
+      moved[j] += kStep;
+      arm.frames(moved.data(), after);
+      for (const auto& [frame, p] : points)
+        fastest[j] = std::max(fastest[j], (after[frame] * p - before[frame] * p).norm() / kStep);
+    }
+  }
+  for (std::size_t j = 0; j < arm.dof(); ++j) {
+    INFO("joint " << j << ": sweep radius " << radii[j] << " m, fastest sampled " << fastest[j]);
+    CHECK(fastest[j] <= radii[j] + 1e-6);
+    CHECK(radii[j] <= 1.05 * fastest[j] + 0.01);
+  }
+  const double largest = *std::max_element(radii.begin(), radii.end());
+  CHECK(largest > arm.max_tip_lever() + 0.1);
+  // The sphere model covers about the same geometry.
+  auto spheres = CollisionChecker::create(arm, Scene{}, model_spec(kModels[1]));
+  const double sphere_largest =
+      *std::max_element(spheres->joint_sweep_radii().begin(), spheres->joint_sweep_radii().end());
+  CHECK(sphere_largest > arm.max_tip_lever() + 0.1);
+  CHECK(std::abs(sphere_largest - largest) < 0.1);
 }
 
 TEST_CASE("collision: motion_free catches an obstacle between two free ends", "[pr2arm_model]") {

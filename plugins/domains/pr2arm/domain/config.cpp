@@ -194,12 +194,17 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   }
   try {
     finish_setup();
-    const double cover = lever_ * settings_.motion_step / 2;
+    // Between two samples no point of the collision geometry moves more than its largest sweep
+    // radius times motion_step (the tip's lever would miss the fingertips, 0.2 m further out).
+    const std::vector<double>& sweep = checker_->joint_sweep_radii();
+    const double radius = sweep.empty() ? lever_ : *std::max_element(sweep.begin(), sweep.end());
+    const double cover = radius * settings_.motion_step / 2;
     if (collision.padding < cover)
-      host_.log(MRA_LOG_INFO,
-                "pr2arm: collision.padding " + std::to_string(collision.padding) +
-                    " m is below max_tip_lever * motion_step / 2 = " + std::to_string(cover) +
-                    " m: motions are checked at their samples only, not in between");
+      host_.log(MRA_LOG_INFO, "pr2arm: collision.padding " + std::to_string(collision.padding) +
+                                  " m is below the collision geometry's sweep radius " +
+                                  std::to_string(radius) +
+                                  " m * motion_step / 2 = " + std::to_string(cover) +
+                                  " m: motions are checked at their samples only, not in between");
   } catch (const std::invalid_argument& e) {
     // settings_from has checked every key finish_setup looks at (heuristics, resolutions,
     // motion_step, workspace), so what is left is the robot model's (its max_tip_lever).

@@ -406,6 +406,9 @@ class BulletChecker : public CollisionChecker {
   std::size_t separated_ = 0;
   // pair_slot -> collided in a sampled configuration (so may_touch need not be asked).
   std::vector<char> sampled_hit_;
+  // Every vertex of a simplified hull's mesh (the hull lies inside their hull), for the sweep
+  // radii.
+  std::map<const btConvexShape*, std::vector<btVector3>> mesh_points_;
 };
 
 const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen::Vector3d& scale,
@@ -438,6 +441,8 @@ const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen
                    : new btConvexHullShape(&full.getUnscaledPoints()->getX(), full.getNumPoints());
   hull->setMargin(0);
   const btConvexShape* out = own(hull);
+  std::vector<btVector3>& points = mesh_points_[out];
+  for (int i = 0; i < full.getNumPoints(); ++i) points.push_back(full.getUnscaledPoints()[i]);
   hulls_[{path, key.str()}] = out;
   return out;
 }
@@ -671,10 +676,20 @@ void BulletChecker::compute_levers() {
       for (const btVector3& p : points)
         lever = std::max(lever, arm_.point_lever(j, e.frame, Eigen::Vector3d(p.x(), p.y(), p.z())));
       levers_[a * dof + j] = lever;
-      // A sphere's surface (its margin) is geometry; the padding is not.
-      sweep_radii_[j] =
-          std::max(sweep_radii_[j], lever + static_cast<double>(e.shape->getMargin()));
     }
+    // The sweep radii cover the whole mesh, not just its simplified hull, and a sphere's surface
+    // (its margin); the padding is not geometry.
+    const auto mesh = mesh_points_.find(e.shape);
+    std::vector<btVector3> geometry = points;
+    if (mesh != mesh_points_.end()) {
+      geometry = mesh->second;
+      for (btVector3& p : geometry) p = e.local(p);
+    }
+    for (std::size_t j = 0; j < static_cast<std::size_t>(e.frame); ++j)
+      for (const btVector3& p : geometry)
+        sweep_radii_[j] = std::max(
+            sweep_radii_[j], arm_.point_lever(j, e.frame, Eigen::Vector3d(p.x(), p.y(), p.z())) +
+                                 static_cast<double>(e.shape->getMargin()));
   }
 }
 
