@@ -1,7 +1,12 @@
 // The pr2arm robot model's speed: forward kinematics, and full-arm state checks with the mesh
-// and the sphere robot models on the shelf fixture, free and colliding configurations apart.
-// Prints a table; not a test. Run: build/bin/bench_pr2arm_model [samples]
+// and the sphere robot models on the shelf fixture, free and colliding configurations apart; then
+// the bfs3d heuristic's setup per goal (the workspace Dijkstra) on the four experiment scenes,
+// against the binary-heap reference it replaced, interleaved. Prints tables; not a test.
+// Run: build/bin/bench_pr2arm_model [samples] [goals per scene]
+#include "workspace_reference.hpp"
+
 #include <arm_model.hpp>
+#include <workspace.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -36,6 +41,7 @@ Stats stats(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   const int samples = argc > 1 ? std::atoi(argv[1]) : 20000;
+  const int goals = argc > 2 ? std::atoi(argv[2]) : 3;
   const std::string data = MRA_SHARED_DATA_DIR;
   if (!std::filesystem::exists(data + "/pr2/pr2_description/urdf/robot.xml")) {
     std::printf("no PR2 description under %s\n", data.c_str());
@@ -117,8 +123,58 @@ int main(int argc, char** argv) {
                 nhs.n, nhs.median, nhs.p95, 1e6 / nhs.median);
     std::printf("| %s random state, all (checks/s) | %zu | | | %.2e |\n", name, total_n,
                 static_cast<double>(total_n) / total_s);
-    std::printf("| %s create (sampling %zu disabled pairs) [ms] | 1 | %.0f | | |\n", name,
-                checker->disabled_pairs().size(), create_ms);
+    std::printf(
+        "| %s create (sampling %zu disabled pairs, %zu pairs proven apart) [ms] | 1 | %.0f "
+        "| | |\n",
+        name, checker->disabled_pairs().size(), checker->separated_pairs(), create_ms);
+    const std::vector<double>& sweep = checker->joint_sweep_radii();
+    std::printf("| %s state checks counted, largest joint sweep radius %.3f m | %llu | | | |\n",
+                name, *std::max_element(sweep.begin(), sweep.end()),
+                static_cast<unsigned long long>(checker->state_checks()));
+  }
+
+  // The workspace Dijkstra per goal: goals at the tips of random configurations, on the domain's
+  // default grid (2 cm cells in a cube of half-side max_tip_lever + 2 cells about the shoulder,
+  // 4 cm inflation, the clear radius max(position tolerance, inflation) = 4 cm).
+  std::printf(
+      "\n| scene | cells | grid + inflation [ms] | goals | reference heap Dijkstra [ms] "
+      "median / max | bucket queue [ms] median / max | ratio of medians | identical "
+      "cells |\n|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> q(arm->dof(), 0.0);
+  std::vector<Eigen::Vector3d> origins;
+  arm->link_origins(q.data(), origins);
+  const double voxel = 0.02, reach = arm->max_tip_lever() + 2 * voxel;
+  const Eigen::AlignedBox3d bounds(origins[1].array() - reach, origins[1].array() + reach);
+  for (const char* scene_name : {"kitchen", "bookshelf", "industrial", "narrow_passage"}) {
+    const Scene scene = load_scene(std::string(MRA_PR2ARM_SCENES) + "/" + scene_name + ".yaml");
+    const auto g0 = Clock::now();
+    WorkspaceDistance fast(VoxelGrid(scene, bounds, voxel, 0.04));
+    const double grid_ms = std::chrono::duration<double, std::milli>(Clock::now() - g0).count();
+    std::vector<double> ref_ms, fast_ms;
+    std::size_t identical = 0, cells = 0;
+    for (int n = 0; n < goals; ++n) {
+      for (std::size_t j = 0; j < q.size(); ++j)
+        q[j] = std::uniform_real_distribution<double>(arm->joints()[j].lower,
+                                                      arm->joints()[j].upper)(rng);
+      const Eigen::Vector3d goal = arm->tip_pose(q.data()).translation();
+      double max_reached = 0;
+      const auto r0 = Clock::now();
+      const std::vector<float> ref =
+          reference::workspace_distances(fast.grid(), goal, 0.04, max_reached);
+      const auto r1 = Clock::now();
+      fast.set_goal(goal, 0.04);
+      const auto r2 = Clock::now();
+      ref_ms.push_back(std::chrono::duration<double, std::milli>(r1 - r0).count());
+      fast_ms.push_back(std::chrono::duration<double, std::milli>(r2 - r1).count());
+      for (std::size_t i = 0; i < ref.size(); ++i) identical += fast.cell_distance(i) == ref[i];
+      cells += ref.size();
+    }
+    const Stats rs = stats(ref_ms), fs = stats(fast_ms);
+    std::printf("| %s | %zu | %.0f | %d | %.0f / %.0f | %.1f / %.1f | %.1f | %zu of %zu |\n",
+                scene_name, fast.grid().cell_count(), grid_ms, goals, rs.median,
+                *std::max_element(ref_ms.begin(), ref_ms.end()), fs.median,
+                *std::max_element(fast_ms.begin(), fast_ms.end()), rs.median / fs.median, identical,
+                cells);
   }
   std::printf("\n(fk checksum %.3f)\n", sink);
   return 0;
