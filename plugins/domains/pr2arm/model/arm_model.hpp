@@ -184,11 +184,15 @@ class CollisionChecker {
   // every configuration: along a straight motion no point moves more than
   // sum_j radius_j |dq_j| <= max_j radius_j * sum_j |dq_j|. Unlike max_tip_lever (the tip frame's
   // origin only) it covers the fingertips, so it is what a padding that covers the motion between
-  // samples must be measured against.
-  virtual const std::vector<double>& joint_sweep_radii() const = 0;
+  // samples must be measured against. Empty when a checker does not know (then the domain falls
+  // back on max_tip_lever).
+  virtual const std::vector<double>& joint_sweep_radii() const {
+    static const std::vector<double> unknown;
+    return unknown;
+  }
   // Element pairs (arm-body and arm-arm) that state_free skips because they were proven at
   // construction to stay apart (with padding) over the whole joint range.
-  virtual std::size_t separated_pairs() const = 0;
+  virtual std::size_t separated_pairs() const { return 0; }
   // Full-state checks done so far (for the per-trial count).
   virtual std::uint64_t state_checks() const = 0;
   // Every checked pair in collision at q, for diagnostics (slow: no early exit): (arm link,

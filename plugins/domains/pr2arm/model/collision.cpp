@@ -355,6 +355,8 @@ class BulletChecker : public CollisionChecker {
   // slot per arm x (arm + body) link pair.
   void colliding_pairs(const double* q, std::vector<char>& hits);
   void compute_disabled_pairs(std::uint64_t seed);
+  // Adds to count[pair_slot] the colliding link pairs of `samples` uniform random configurations.
+  void count_sampled_hits(std::uint64_t seed, int samples, std::vector<int>& count);
   void disable(const std::string& a, const std::string& b);
   int pair_slot(int arm_link, bool other_arm, int other) const {
     return arm_link * (n_arm_ + n_body_) + (other_arm ? other : n_arm_ + other);
@@ -766,19 +768,10 @@ void BulletChecker::prove_separated_pairs() {
   separated_ = 0;
   if (sampled_hit_.size() != pair_enabled_.size()) {
     // The pairs were given: a shorter sampling, only to spare may_touch the pairs that collide.
-    sampled_hit_.assign(pair_enabled_.size(), 0);
-    std::vector<char> hits(pair_enabled_.size());
-    std::vector<double> q(arm_.dof());
-    std::mt19937_64 rng(1);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int n = 0; n < kTouchSamples; ++n) {
-      for (std::size_t i = 0; i < q.size(); ++i) {
-        const JointInfo& j = arm_.joints()[i];
-        q[i] = j.lower + unit(rng) * (j.upper - j.lower);
-      }
-      colliding_pairs(q.data(), hits);
-      for (std::size_t s = 0; s < hits.size(); ++s) sampled_hit_[s] |= hits[s];
-    }
+    std::vector<int> count(pair_enabled_.size(), 0);
+    count_sampled_hits(1, kTouchSamples, count);
+    sampled_hit_.assign(count.size(), 0);
+    for (std::size_t s = 0; s < count.size(); ++s) sampled_hit_[s] = count[s] > 0;
   }
   std::vector<std::pair<int, int>> kept;
   for (std::size_t p = 0; p < self_pairs_.size(); ++p) {
@@ -845,16 +838,7 @@ void BulletChecker::compute_disabled_pairs(std::uint64_t seed) {
   colliding_pairs(q.data(), hits);
   std::vector<int> count(slots, 0);
   for (std::size_t s = 0; s < slots; ++s) count[s] = hits[s] ? kPairSamples : 0;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int n = 0; n < kPairSamples; ++n) {
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      const JointInfo& j = arm_.joints()[i];
-      q[i] = j.lower + unit(rng) * (j.upper - j.lower);
-    }
-    colliding_pairs(q.data(), hits);
-    for (std::size_t s = 0; s < slots; ++s) count[s] += hits[s];
-  }
+  count_sampled_hits(seed, kPairSamples, count);
   sampled_hit_.assign(slots, 0);
   for (std::size_t s = 0; s < slots; ++s) sampled_hit_[s] = count[s] > 0;
   for (int i = 0; i < n_arm_; ++i) {
@@ -866,6 +850,21 @@ void BulletChecker::compute_disabled_pairs(std::uint64_t seed) {
     }
   }
   build_pair_tables();
+}
+
+void BulletChecker::count_sampled_hits(std::uint64_t seed, int samples, std::vector<int>& count) {
+  std::vector<char> hits(count.size());
+  std::vector<double> q(arm_.dof());
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int n = 0; n < samples; ++n) {
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const JointInfo& j = arm_.joints()[i];
+      q[i] = j.lower + unit(rng) * (j.upper - j.lower);
+    }
+    colliding_pairs(q.data(), hits);
+    for (std::size_t s = 0; s < count.size(); ++s) count[s] += hits[s];
+  }
 }
 
 void BulletChecker::colliding_pairs(const double* q, std::vector<char>& hits) {
