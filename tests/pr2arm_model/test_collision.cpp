@@ -45,6 +45,20 @@ Shape box(const std::string& name, const Eigen::Vector3d& center, double side) {
   return s;
 }
 
+// Where random scene objects go: x, y, z of a point, r of a size.
+struct Draws {
+  std::uniform_real_distribution<double> x, y, z, r;
+};
+
+// A cube of random side at a random point, turned about a random axis.
+Shape turned_box(const std::string& name, Draws& d, std::mt19937_64& rng) {
+  Shape s = box(name, Eigen::Vector3d(d.x(rng), d.y(rng), d.z(rng)), d.r(rng));
+  s.pose.linear() =
+      Eigen::AngleAxisd(d.x(rng) * 4, Eigen::Vector3d(d.x(rng), d.y(rng), d.z(rng)).normalized())
+          .toRotationMatrix();
+  return s;
+}
+
 // The arm straight ahead, level with board_mid's top: the gripper rests in the board.
 const std::vector<double> kIntoBoard = {-0.3, 0, 0, -0.15, 0, -0.1, 0};
 // Raised 0.1 rad: the gripper between board_mid and board_high.
@@ -162,18 +176,15 @@ TEST_CASE("collision: the sphere model's closed-form tests agree with Bullet's G
   auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
   Scene scene;
   std::mt19937_64 rng(9);
-  std::uniform_real_distribution<double> x(0.1, 0.8), y(-0.8, 0.4), z(0.3, 1.3), r(0.03, 0.15);
+  using U = std::uniform_real_distribution<double>;
+  Draws d{U(0.1, 0.8), U(-0.8, 0.4), U(0.3, 1.3), U(0.03, 0.15)};
   for (int i = 0; i < 12; ++i) {
-    Shape s = box("box" + std::to_string(i), Eigen::Vector3d(x(rng), y(rng), z(rng)), r(rng));
-    s.pose.linear() =
-        Eigen::AngleAxisd(x(rng) * 4, Eigen::Vector3d(x(rng), y(rng), z(rng)).normalized())
-            .toRotationMatrix();
-    scene.shapes.push_back(s);
+    scene.shapes.push_back(turned_box("box" + std::to_string(i), d, rng));
     Shape ball;
     ball.name = "ball" + std::to_string(i);
     ball.kind = Shape::Kind::sphere;
-    ball.radius = r(rng);
-    ball.pose.translation() = Eigen::Vector3d(x(rng), y(rng), z(rng));
+    ball.radius = d.r(rng);
+    ball.pose.translation() = Eigen::Vector3d(d.x(rng), d.y(rng), d.z(rng));
     scene.shapes.push_back(ball);
   }
   CollisionSpec spec = model_spec(CollisionSpec::RobotModel::spheres);
@@ -206,19 +217,16 @@ TEST_CASE("collision: state_free agrees with plain GJK on every pair, both model
   auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
   Scene scene = load_scene(kFixtures + "/shelf.yaml");
   std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> x(0.2, 0.8), y(-0.8, 0.3), z(0.3, 1.3), r(0.03, 0.12);
+  using U = std::uniform_real_distribution<double>;
+  Draws d{U(0.2, 0.8), U(-0.8, 0.3), U(0.3, 1.3), U(0.03, 0.12)};
   for (int i = 0; i < 4; ++i) {
-    Shape s = box("box" + std::to_string(i), Eigen::Vector3d(x(rng), y(rng), z(rng)), r(rng));
-    s.pose.linear() =
-        Eigen::AngleAxisd(x(rng) * 4, Eigen::Vector3d(x(rng), y(rng), z(rng)).normalized())
-            .toRotationMatrix();
-    scene.shapes.push_back(s);
+    scene.shapes.push_back(turned_box("box" + std::to_string(i), d, rng));
     Shape post;
     post.name = "post" + std::to_string(i);
     post.kind = Shape::Kind::cylinder;
-    post.radius = r(rng) / 2;
+    post.radius = d.r(rng) / 2;
     post.length = 0.4;
-    post.pose.translation() = Eigen::Vector3d(x(rng), y(rng), z(rng));
+    post.pose.translation() = Eigen::Vector3d(d.x(rng), d.y(rng), d.z(rng));
     scene.shapes.push_back(post);
   }
   const double kPadding = 0.01, kTolerance = 1e-4;
