@@ -3,10 +3,12 @@
 #include <catch2/catch.hpp>
 
 #include <arm_model.hpp>
+#include <mesh.hpp>
 #include <support/allocations.hpp>
 #include <support/pr2_data.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
+#include <urdf_arm.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -40,6 +42,20 @@ Shape box(const std::string& name, const Eigen::Vector3d& center, double side) {
   s.kind = Shape::Kind::box;
   s.size = Eigen::Vector3d::Constant(side);
   s.pose.translation() = center;
+  return s;
+}
+
+// Where random scene objects go: x, y, z of a point, r of a size.
+struct Draws {
+  std::uniform_real_distribution<double> x, y, z, r;
+};
+
+// A cube of random side at a random point, turned about a random axis.
+Shape turned_box(const std::string& name, Draws& d, std::mt19937_64& rng) {
+  Shape s = box(name, Eigen::Vector3d(d.x(rng), d.y(rng), d.z(rng)), d.r(rng));
+  s.pose.linear() =
+      Eigen::AngleAxisd(d.x(rng) * 4, Eigen::Vector3d(d.x(rng), d.y(rng), d.z(rng)).normalized())
+          .toRotationMatrix();
   return s;
 }
 
@@ -160,18 +176,15 @@ TEST_CASE("collision: the sphere model's closed-form tests agree with Bullet's G
   auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
   Scene scene;
   std::mt19937_64 rng(9);
-  std::uniform_real_distribution<double> x(0.1, 0.8), y(-0.8, 0.4), z(0.3, 1.3), r(0.03, 0.15);
+  using U = std::uniform_real_distribution<double>;
+  Draws d{U(0.1, 0.8), U(-0.8, 0.4), U(0.3, 1.3), U(0.03, 0.15)};
   for (int i = 0; i < 12; ++i) {
-    Shape s = box("box" + std::to_string(i), Eigen::Vector3d(x(rng), y(rng), z(rng)), r(rng));
-    s.pose.linear() =
-        Eigen::AngleAxisd(x(rng) * 4, Eigen::Vector3d(x(rng), y(rng), z(rng)).normalized())
-            .toRotationMatrix();
-    scene.shapes.push_back(s);
+    scene.shapes.push_back(turned_box("box" + std::to_string(i), d, rng));
     Shape ball;
     ball.name = "ball" + std::to_string(i);
     ball.kind = Shape::Kind::sphere;
-    ball.radius = r(rng);
-    ball.pose.translation() = Eigen::Vector3d(x(rng), y(rng), z(rng));
+    ball.radius = d.r(rng);
+    ball.pose.translation() = Eigen::Vector3d(d.x(rng), d.y(rng), d.z(rng));
     scene.shapes.push_back(ball);
   }
   CollisionSpec spec = model_spec(CollisionSpec::RobotModel::spheres);
@@ -190,6 +203,144 @@ TEST_CASE("collision: the sphere model's closed-form tests agree with Bullet's G
   // Both outcomes occur often, so the agreement says something.
   CHECK(free > 50);
   CHECK(blocked > 300);
+}
+
+TEST_CASE("collision: state_free agrees with plain GJK on every pair, both models",
+          "[pr2arm_model]") {
+  // state_free screens pairs (trees, boxes, separating axes, closed forms, a boolean GJK with
+  // cached axes) and skips the pairs proven apart over the joint range; contacts() runs Bullet's
+  // GJK distance on every enabled pair with none of that. On random states and on states within
+  // micrometres of contact (bisected between a free and a colliding one) they must agree, except
+  // that at the contact threshold itself float rounding may tip either way: a disagreement must
+  // vanish when the reference's padding moves 0.1 mm the fast path's way.
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  Scene scene = load_scene(kFixtures + "/shelf.yaml");
+  std::mt19937_64 rng(17);
+  using U = std::uniform_real_distribution<double>;
+  Draws d{U(0.2, 0.8), U(-0.8, 0.3), U(0.3, 1.3), U(0.03, 0.12)};
+  for (int i = 0; i < 4; ++i) {
+    scene.shapes.push_back(turned_box("box" + std::to_string(i), d, rng));
+    Shape post;
+    post.name = "post" + std::to_string(i);
+    post.kind = Shape::Kind::cylinder;
+    post.radius = d.r(rng) / 2;
+    post.length = 0.4;
+    post.pose.translation() = Eigen::Vector3d(d.x(rng), d.y(rng), d.z(rng));
+    scene.shapes.push_back(post);
+  }
+  const double kPadding = 0.01, kTolerance = 1e-4;
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    CollisionSpec spec = model_spec(model);
+    spec.padding = kPadding;
+    auto fast = CollisionChecker::create(*arm, scene, spec);
+    CHECK(fast->separated_pairs() > 0);  // the skipped pairs are part of what is compared
+    spec.disabled_pairs = fast->disabled_pairs();
+    spec.padding = kPadding - kTolerance;
+    auto thinner = CollisionChecker::create(*arm, scene, spec);
+    spec.padding = kPadding + kTolerance;
+    auto thicker = CollisionChecker::create(*arm, scene, spec);
+    int compared = 0, agreed = 0, free = 0;
+    const auto compare = [&](const std::vector<double>& q) {
+      const bool is_free = fast->state_free(q.data());
+      const bool reference = fast->contacts(q.data()).empty();
+      ++compared;
+      free += is_free;
+      if (is_free == reference) {
+        ++agreed;
+        return;
+      }
+      if (is_free)
+        CHECK(thinner->contacts(q.data()).empty());
+      else
+        CHECK_FALSE(thicker->contacts(q.data()).empty());
+    };
+    const auto random_state = [&] {
+      std::vector<double> q;
+      for (const JointInfo& j : arm->joints())
+        q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+      return q;
+    };
+    for (int n = 0; n < 400; ++n) compare(random_state());
+    CHECK(agreed == compared);  // random states are not at a threshold
+    const int random_free = free;
+    CHECK(random_free > 40);
+    CHECK(random_free < 360);
+    int near = 0;
+    std::vector<double> q(arm->dof());
+    while (near < 100) {
+      std::vector<double> open = random_state(), blocked = random_state();
+      if (!fast->state_free(open.data()) || fast->state_free(blocked.data())) continue;
+      for (int step = 0; step < 24; ++step) {
+        interpolate_joints(arm->joints(), open.data(), blocked.data(), 0.5, q.data());
+        (fast->state_free(q.data()) ? open : blocked) = q;
+      }
+      // Within micrometres of each other, so both within the tolerance of contact.
+      CHECK(thinner->contacts(open.data()).empty());
+      CHECK_FALSE(thicker->contacts(blocked.data()).empty());
+      compare(open);
+      compare(blocked);
+      ++near;
+    }
+    // Near contact, exact agreement is up to float rounding (about half here); what must hold is
+    // checked above.
+    UNSCOPED_INFO(name_of(model) << ": " << agreed << " of " << compared << " agree exactly");
+  }
+}
+
+TEST_CASE("collision: joint sweep radii bound how fast the whole geometry moves",
+          "[pr2arm_model]") {
+  // Independently of the checker: every vertex of every moving link's collision mesh, placed by
+  // the chain's frames, moved by a small step of one joint at random configurations. Its speed
+  // never exceeds the joint's sweep radius, and the bound is not loose. The fingertips reach
+  // beyond the tip frame, so the largest radius exceeds max_tip_lever.
+  if (!have_pr2()) return;
+  auto model = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const auto& arm = dynamic_cast<const UrdfArm&>(*model);
+  auto checker = CollisionChecker::create(arm, Scene{}, model_spec(kModels[0]));
+  const std::vector<double>& radii = checker->joint_sweep_radii();
+  REQUIRE(radii.size() == arm.dof());
+  std::vector<std::pair<int, Eigen::Vector3d>> points;  // (chain frame, point in it)
+  for (const RobotLink& link : arm.links()) {
+    if (link.frame == 0) continue;
+    for (const Shape& g : link.collision) {
+      if (g.kind != Shape::Kind::mesh) continue;
+      for (const Eigen::Vector3d& v : read_mesh(g.mesh_path, g.mesh_scale, g.mesh_path).vertices)
+        points.emplace_back(link.frame, link.pose * g.pose * v);
+    }
+  }
+  REQUIRE(points.size() > 1000);
+  std::mt19937_64 rng(4);
+  std::vector<double> fastest(arm.dof(), 0.0);
+  Eigen::Isometry3d before[kMaxDof + 1], after[kMaxDof + 1];
+  const double kStep = 1e-6;
+  for (int n = 0; n < 200; ++n) {
+    std::vector<double> q;
+    for (const JointInfo& j : arm.joints())
+      q.push_back(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+    arm.frames(q.data(), before);
+    for (std::size_t j = 0; j < arm.dof(); ++j) {
+      std::vector<double> moved = q;
+      moved[j] += kStep;
+      arm.frames(moved.data(), after);
+      for (const auto& [frame, p] : points)
+        fastest[j] = std::max(fastest[j], (after[frame] * p - before[frame] * p).norm() / kStep);
+    }
+  }
+  for (std::size_t j = 0; j < arm.dof(); ++j) {
+    INFO("joint " << j << ": sweep radius " << radii[j] << " m, fastest sampled " << fastest[j]);
+    CHECK(fastest[j] <= radii[j] + 1e-6);
+    CHECK(radii[j] <= 1.05 * fastest[j] + 0.01);
+  }
+  const double largest = *std::max_element(radii.begin(), radii.end());
+  CHECK(largest > arm.max_tip_lever() + 0.1);
+  // The sphere model covers about the same geometry.
+  auto spheres = CollisionChecker::create(arm, Scene{}, model_spec(kModels[1]));
+  const double sphere_largest =
+      *std::max_element(spheres->joint_sweep_radii().begin(), spheres->joint_sweep_radii().end());
+  CHECK(sphere_largest > arm.max_tip_lever() + 0.1);
+  CHECK(std::abs(sphere_largest - largest) < 0.1);
 }
 
 TEST_CASE("collision: motion_free catches an obstacle between two free ends", "[pr2arm_model]") {
