@@ -23,8 +23,9 @@ domain:
     collision:
       robot_model: spheres
       spheres: ../../../shared/data/pr2/sbpl_collision_models/smpl_collision_model_pr2.yaml
-      padding: 0.022                # >= max_tip_lever (0.821 m) x motion_step / 2: no collision
-                                    # between the samples of a motion can be missed
+      padding: 0.028                # >= the largest sweep radius (1.045 m, the spheres' surfaces)
+                                    # x motion_step / 2: no collision between the samples of a
+                                    # motion can be missed
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
     heuristics: [pose_distance, bfs3d_pose]

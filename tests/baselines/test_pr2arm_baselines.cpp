@@ -44,7 +44,7 @@ std::string arm_domain(const mra::test::TempDir& dir,
          data + "/pr2/pr2_description/urdf/robot.xml\n" +
          "    packages: {moveit_resources_pr2_description: " + data + "/pr2/pr2_description}\n" +
          "    fixed_joints: pr2_default\n    scene: " + scene +
-         "\n    collision: {robot_model: spheres, padding: 0.022, spheres: " + data +
+         "\n    collision: {robot_model: spheres, padding: 0.028, spheres: " + data +
          "/pr2/sbpl_collision_models/smpl_collision_model_pr2.yaml}\n" + extra;
 }
 

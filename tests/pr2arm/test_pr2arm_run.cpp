@@ -68,7 +68,7 @@ std::string experiment(const std::string& domain_extra, const std::string& probl
          "\n"
          "    packages: {moveit_resources_pr2_description: " +
          kData + "/pr2/pr2_description}\n" + domain_extra +
-         "    collision: {robot_model: spheres, padding: 0.022, spheres: " + kSpheres + "}\n" +
+         "    collision: {robot_model: spheres, padding: 0.028, spheres: " + kSpheres + "}\n" +
          "problems:\n" + problems + "planners:\n" + planners;
 }
 
