@@ -270,7 +270,7 @@ TEST_CASE("pr2arm bad input: one error line naming the file or key, exit 2", "[p
   }
   SECTION("unreachable goal pose") {
     const std::string err = fails(
-        "e.yaml", experiment(kScene, list_start + "[-54, 0, 0, -54, 0, -27, 0], goal: {position: "
+        "e.yaml", experiment(kScene, list_start + "[-54, 0, 0, -81, 0, -27, 0], goal: {position: "
                                                   "[2.5, 0, 1.0]}}]}\n"));
     CHECK_THAT(err, Catch::Contains("problems[0].goal") && Catch::Contains("unreachable"));
   }
