@@ -13,11 +13,6 @@
 namespace mra::pr2arm {
 namespace {
 
-// b - a along a joint, the short way round when it wraps: in [-pi, pi].
-double joint_difference(double a, double b, bool wraps) {
-  return wraps ? std::remainder(b - a, 2 * kPi) : b - a;
-}
-
 // How many IK draws the goal's representative point may take before the problem is refused.
 constexpr uint64_t kGoalPointDraws = 200;
 

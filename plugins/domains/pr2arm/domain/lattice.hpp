@@ -33,6 +33,10 @@ inline int32_t wrap_units(int32_t v) {
   return v;
 }
 inline double wrap_radians(double v) { return wrap_angle(v); }
+// b - a along a joint in radians, the short way round when it wraps: in [-pi, pi].
+inline double joint_difference(double a, double b, bool wraps) {
+  return wraps ? std::remainder(b - a, 2 * kPi) : b - a;
+}
 
 class Lattice {
  public:

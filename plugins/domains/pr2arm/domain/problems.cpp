@@ -47,11 +47,6 @@ double positive(const Config& c, const std::string& key, double fallback) {
   return v;
 }
 
-// b - a along a joint, the short way round when it wraps: in [-pi, pi].
-double joint_difference(double a, double b, bool wraps) {
-  return wraps ? std::remainder(b - a, 2 * kPi) : b - a;
-}
-
 // RRT-Connect's step: the most joint motion (Manhattan, radians) of one extension.
 constexpr double kConnectStep = 1.0;
 // IK solutions of the goal pose, besides the drawn configuration, that the goal tree starts from.
@@ -73,9 +68,7 @@ long Pr2Arm::connect(const double* start, const std::vector<double>& goals, uint
     std::size_t best = 0;
     double best_d = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < tree.size() / n; ++i) {
-      double d = 0;
-      for (std::size_t j = 0; j < n && d < best_d; ++j)
-        d += std::abs(joint_difference(tree[i * n + j], q[j], wraps(j)));
+      const double d = motion_cost(tree.data() + i * n, q);
       if (d < best_d) best_d = d, best = i;
     }
     return best;
