@@ -65,6 +65,10 @@ struct Options {
   bool runs(const std::string& section) const {
     return std::find(sections.begin(), sections.end(), section) != sections.end();
   }
+  bool runs_problem(uint32_t i) const {
+    return only_problems.empty() ||
+           std::find(only_problems.begin(), only_problems.end(), int(i)) != only_problems.end();
+  }
 };
 
 std::vector<std::string> split(const std::string& value) {
@@ -340,9 +344,7 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   SearchLimits limits;
   limits.time_limit_seconds = o.time_limit;
   for (uint32_t i = 0; i < count; ++i) {
-    if (!o.only_problems.empty() &&
-        std::find(o.only_problems.begin(), o.only_problems.end(), int(i)) == o.only_problems.end())
-      continue;
+    if (!o.runs_problem(i)) continue;
     const auto problem = domain.problem(i);
     domain.set_problem(i);
     native.set_problem(native_problems[i]);
@@ -436,9 +438,7 @@ void section_floor(const Options& o, const Plugins& p, const std::string& name) 
               "WA-High");
   double sum_floor = 0, sum_floor_star = 0, sum_high = 0, sum_mra = 0;
   for (uint32_t i = 0; i < count; ++i) {
-    if (!o.only_problems.empty() &&
-        std::find(o.only_problems.begin(), o.only_problems.end(), int(i)) == o.only_problems.end())
-      continue;
+    if (!o.runs_problem(i)) continue;
     const auto problem = domain.problem(i);
     domain.set_problem(i);
     native.set_problem(native_problems[i]);
