@@ -343,6 +343,70 @@ TEST_CASE("collision: joint sweep radii bound how fast the whole geometry moves"
   CHECK(std::abs(sphere_largest - largest) < 0.1);
 }
 
+TEST_CASE("collision: the mesh model is conservative against the scene", "[pr2arm_model]") {
+  // Independently of the checker: every vertex of every moving link's collision mesh, placed by
+  // the chain's frames, tested against each scene box in the box's own frame. A state the mesh
+  // model calls free (with no padding) has no vertex inside a box. The simplified hulls alone lie
+  // up to 37 mm inside the meshes; the shortfall inflation must make up for it. States within
+  // micrometres of contact (bisected) are where a shortfall would show.
+  if (!have_pr2()) return;
+  auto model = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const auto& arm = dynamic_cast<const UrdfArm&>(*model);
+  std::vector<std::pair<int, Eigen::Vector3d>> points;  // (chain frame, point in it)
+  for (const RobotLink& link : arm.links()) {
+    if (link.frame == 0) continue;
+    for (const Shape& g : link.collision) {
+      if (g.kind != Shape::Kind::mesh) continue;
+      for (const Eigen::Vector3d& v : read_mesh(g.mesh_path, g.mesh_scale, g.mesh_path).vertices)
+        points.emplace_back(link.frame, link.pose * g.pose * v);
+    }
+  }
+  REQUIRE(points.size() > 1000);
+  std::mt19937_64 rng(23);
+  using U = std::uniform_real_distribution<double>;
+  Draws d{U(0.3, 0.8), U(-0.9, 0.2), U(0.4, 1.3), U(0.08, 0.2)};
+  Scene scene;
+  for (int i = 0; i < 8; ++i) scene.shapes.push_back(turned_box("box" + std::to_string(i), d, rng));
+  CollisionSpec spec = model_spec(CollisionSpec::RobotModel::meshes);
+  spec.padding = 0;
+  auto checker = CollisionChecker::create(arm, scene, spec);
+  // How deep the mesh's deepest vertex lies inside any box at q (0 when none is inside).
+  const auto deepest_vertex = [&](const std::vector<double>& q) {
+    Eigen::Isometry3d frames[kMaxDof + 1];
+    arm.frames(q.data(), frames);
+    double depth = 0;
+    for (const auto& [frame, p] : points) {
+      const Eigen::Vector3d world = frames[frame] * p;
+      for (const Shape& b : scene.shapes) {
+        const Eigen::Vector3d local = b.pose.inverse() * world;
+        const Eigen::Vector3d inside = b.size / 2 - local.cwiseAbs();
+        depth = std::max(depth, inside.minCoeff());
+      }
+    }
+    return depth;
+  };
+  const auto random_state = [&] {
+    std::vector<double> q;
+    for (const JointInfo& j : arm.joints()) q.push_back(U(j.lower, j.upper)(rng));
+    return q;
+  };
+  int near = 0;
+  double worst = 0;
+  std::vector<double> q(arm.dof());
+  while (near < 150) {
+    std::vector<double> open = random_state(), blocked = random_state();
+    if (!checker->state_free(open.data()) || checker->state_free(blocked.data())) continue;
+    for (int step = 0; step < 24; ++step) {
+      interpolate_joints(arm.joints(), open.data(), blocked.data(), 0.5, q.data());
+      (checker->state_free(q.data()) ? open : blocked) = q;
+    }
+    worst = std::max(worst, deepest_vertex(open));
+    ++near;
+  }
+  INFO("deepest vertex inside a box in a state called free: " << worst << " m");
+  CHECK(worst < 1e-4);
+}
+
 TEST_CASE("collision: motion_free catches an obstacle between two free ends", "[pr2arm_model]") {
   if (!have_pr2()) return;
   auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));

@@ -65,6 +65,9 @@ struct Element {
   const btConvexShape* shape = nullptr;
   btTransform local;  // arm: in its chain frame; static: in the base frame
   btScalar inflate = 0;
+  // Arm meshes: how far the mesh reaches outside the simplified hull, added to `inflate` against
+  // the scene (see hull_of); `half` includes it.
+  btScalar scene_extra = 0;
   btVector3 center, half;  // AABB of the inflated element in its own frame
   int link = -1;           // arm elements: arm link; static: body link, -1 for the scene
   int object = -1;         // scene elements: index of the scene object
@@ -411,7 +414,27 @@ class BulletChecker : public CollisionChecker {
   // Every vertex of a simplified hull's mesh (the hull lies inside their hull), for the sweep
   // radii.
   std::map<const btConvexShape*, std::vector<btVector3>> mesh_points_;
+  std::map<const btConvexShape*, btScalar> hull_shortfall_;
+  // arm_elems_ with scene_extra added to inflate: what is checked against the scene.
+  std::vector<Element> arm_scene_elems_;
 };
+
+// The largest distance from a point of `points` to `hull` (0 for points inside it): the hull
+// inflated by it contains them all, as the distance to a convex set is convex along segments.
+btScalar farthest_outside(const btConvexShape& hull, const std::vector<btVector3>& points) {
+  btSphereShape point(0);  // a sphere of radius 0 has no margin either
+  btTransform at, identity;
+  identity.setIdentity();
+  at.setIdentity();
+  btScalar farthest = 0;
+  for (const btVector3& p : points) {
+    at.setOrigin(p);
+    btGjkEpaSolver2::sResults r;
+    if (btGjkEpaSolver2::Distance(&point, at, &hull, identity, p, r))
+      farthest = std::max(farthest, r.distance);
+  }
+  return farthest;
+}
 
 const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen::Vector3d& scale,
                                             const std::string& link) {
@@ -435,7 +458,7 @@ const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen
   // btShapeHull keeps the mesh's support points in 42 directions, so the hull lies inside the
   // mesh's own convex hull (PR2: up to 37 mm short for upper_arm.stl, 2 to 11 mm for the rest).
   // Its 256-direction set is within 2.6 mm but made a check 2 to 2.6 times slower; see
-  // docs/pr2arm-model.md. `padding` makes up the difference where that matters.
+  // docs/pr2arm-model.md. Against the scene the shortfall is added back (hull_shortfall_).
   btShapeHull simple(&full);
   // A flat or degenerate mesh can defeat the simplification; the full point set is still a hull.
   auto* hull = simple.buildHull(0) && simple.numVertices() > 0
@@ -445,6 +468,7 @@ const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen
   const btConvexShape* out = own(hull);
   std::vector<btVector3>& points = mesh_points_[out];
   for (int i = 0; i < full.getNumPoints(); ++i) points.push_back(full.getUnscaledPoints()[i]);
+  hull_shortfall_[out] = farthest_outside(*hull, points);
   hulls_[{path, key.str()}] = out;
   return out;
 }
@@ -481,12 +505,13 @@ void BulletChecker::add_element(const Shape& g, const Eigen::Isometry3d& pose, i
     case Shape::Kind::mesh: e.shape = hull_of(g.mesh_path, g.mesh_scale, link_name); break;
   }
   e.inflate = e.shape->getMargin() + static_cast<btScalar>(arm ? padding : 0.0);
+  if (arm && g.kind == Shape::Kind::mesh) e.scene_extra = hull_shortfall_.at(e.shape);
   btTransform id;
   id.setIdentity();
   btVector3 lo, hi;
   e.shape->getAabb(id, lo, hi);  // includes the margin
-  const btVector3 pad(e.inflate - e.shape->getMargin(), e.inflate - e.shape->getMargin(),
-                      e.inflate - e.shape->getMargin());
+  const btScalar grow = e.inflate + e.scene_extra - e.shape->getMargin();
+  const btVector3 pad(grow, grow, grow);
   e.center = (lo + hi) * btScalar(0.5);
   e.half = (hi - lo) * btScalar(0.5) + pad;
   (arm ? arm_elems_ : static_elems_).push_back(e);
@@ -560,6 +585,8 @@ void BulletChecker::finish_elements() {
   if (arm_elems_.size() * static_elems_.size() <= (std::size_t{1} << 22))
     world_axis_.assign(arm_elems_.size() * static_elems_.size(), btVector3(0, 0, 0));
   motion_q_.resize(arm_.dof());
+  arm_scene_elems_ = arm_elems_;
+  for (Element& e : arm_scene_elems_) e.inflate += e.scene_extra;
 }
 
 BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const CollisionSpec& spec)
@@ -918,8 +945,8 @@ void BulletChecker::place(const double* q) {
 }
 
 bool BulletChecker::hits_static(std::size_t a, std::size_t index) {
-  const Element& e = arm_elems_[a];
   const Element& s = static_elems_[index];
+  const Element& e = s.link < 0 ? arm_scene_elems_[a] : arm_elems_[a];
   const int exact = penetrates_exactly(e, arm_world_[a], s, s.local);
   if (exact >= 0) return exact != 0;
   return boxes_overlap(e, arm_world_[a], s, s.local) &&
@@ -1008,7 +1035,7 @@ std::vector<std::pair<std::string, std::string>> BulletChecker::contacts(const d
     const Element& e = arm_elems_[a];
     for (const Element& s : static_elems_) {
       if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
-      if (penetrates_by_distance(e, arm_world_[a], s, s.local))
+      if (penetrates_by_distance(s.link < 0 ? arm_scene_elems_[a] : e, arm_world_[a], s, s.local))
         out.emplace(arm_names_[e.link],
                     s.link >= 0 ? body_names_[s.link] : "scene:" + object_names_[s.object]);
     }
