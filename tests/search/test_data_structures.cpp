@@ -118,3 +118,27 @@ TEST_CASE(
   values.push_back(5);
   REQUIRE(values[0] == 5);
 }
+
+#if defined(__SANITIZE_ADDRESS__)
+TEST_CASE("ZeroedArray under ASan: the bytes past size() are poisoned, its elements are not") {
+  // AddressSanitizer does not track mmap'd memory by itself; the array tells it (sanitize build).
+  const auto poisoned = [](const void* p) { return __asan_address_is_poisoned(p) != 0; };
+  ZeroedArray<uint32_t> values;
+  for (uint32_t i = 0; i < 5000; ++i) values.push_back(i);
+  CHECK_FALSE(poisoned(&values[4999]));
+  CHECK(poisoned(values.data() + 5000));  // spare capacity
+  values.pop_back();
+  CHECK(poisoned(values.data() + 4999));
+  values.grow_to(6000);
+  CHECK_FALSE(poisoned(&values[5999]));
+  CHECK(values[5999] == 0);
+  values.reset();  // pages kept, nothing addressable
+  CHECK(poisoned(values.data()));
+  values.push_back(1);
+  CHECK_FALSE(poisoned(values.data()));
+  CHECK(poisoned(values.data() + 1));
+  ZeroedArray<uint32_t> copy(values);
+  CHECK_FALSE(poisoned(copy.data()));
+  CHECK(poisoned(copy.data() + 1));
+}
+#endif

@@ -16,9 +16,18 @@
 // one page and grows as before: a search's reported memory and its results are the same
 // whatever ran before (its time gains from warm pages, as with malloc's reuse). release()
 // returns the pages.
+//
+// AddressSanitizer does not track mmap'd memory, so under it (scripts/sanitize.sh) the mapping's
+// bytes past size() are poisoned: an access past the end is reported, spare capacity included
+// (std::vector's spare capacity is not checked by libstdc++ without annotations).
 #pragma once
 
 #include <sys/mman.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/asan_interface.h>
+#define MRA_ZEROED_ARRAY_POISON 1
+#endif
 
 #include <cstddef>
 #include <cstdint>
@@ -42,6 +51,7 @@ class ZeroedArray {
     release();
     if (other.size_ > 0) {
       reserve(other.size_);
+      resized(0, other.size_);
       std::memcpy(static_cast<void*>(data_), other.data_, other.size_ * sizeof(T));
       size_ = written_ = other.size_;
     }
@@ -75,26 +85,37 @@ class ZeroedArray {
 
   void push_back(const T& value) {
     if (size_ == capacity_) reserve(size_ + 1);
+    resized(size_, size_ + 1);
     data_[size_++] = value;
     if (size_ > written_) written_ = size_;
   }
   // Appends `count` values.
   void append(const T* values, size_t count) {
     if (size_ + count > capacity_) reserve(size_ + count);
+    resized(size_, size_ + count);
     std::memcpy(static_cast<void*>(data_ + size_), values, count * sizeof(T));
     size_ += count;
     if (size_ > written_) written_ = size_;
   }
-  void pop_back() { --size_; }
+  void pop_back() {
+    resized(size_, size_ - 1);
+    --size_;
+  }
   // Grows to `count` elements; the new ones are zero only if never written before (the array
   // has not shrunk over them since its last release).
   void grow_to(size_t count) {
     if (count > capacity_) reserve(count);
-    if (count > size_) size_ = count;
+    if (count > size_) {
+      resized(size_, count);
+      size_ = count;
+    }
     if (size_ > written_) written_ = size_;
   }
   // Forgets the elements but keeps the pages (and their contents: see grow_to).
-  void clear() { size_ = 0; }
+  void clear() {
+    resized(size_, 0);
+    size_ = 0;
+  }
 
   // Forgets the elements and zeroes what was written since the last reset (time proportional to
   // that, not to the mapping), keeping the pages; the reported capacity starts again from zero.
@@ -103,12 +124,15 @@ class ZeroedArray {
   // later trial. Small searches, whose first-touch faults would dominate them, keep theirs.
   void reset() {
     if (mapped_bytes_ > kKeptBytes) return release();
+    resized(size_, written_);
     if (written_ > 0) std::memset(static_cast<void*>(data_), 0, written_ * sizeof(T));
+    resized(written_, 0);
     size_ = capacity_ = written_ = 0;
   }
 
   // Returns the pages to the kernel.
   void release() {
+    unpoison_mapping();
     if (data_ != nullptr) munmap(static_cast<void*>(data_), mapped_bytes_);
     data_ = nullptr;
     size_ = capacity_ = mapped_bytes_ = written_ = 0;
@@ -128,6 +152,7 @@ class ZeroedArray {
     bytes = (bytes + kPage - 1) / kPage * kPage;
     if (bytes > mapped_bytes_) {
       void* p;
+      unpoison_mapping();  // the old addresses may be mapped again by anyone
       if (data_ == nullptr)
         p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
       else
@@ -138,8 +163,30 @@ class ZeroedArray {
       if (bytes >= kHugeFrom) madvise(p, bytes, MADV_HUGEPAGE);
       data_ = static_cast<T*>(p);
       mapped_bytes_ = bytes;
+#ifdef MRA_ZEROED_ARRAY_POISON
+      ASAN_UNPOISON_MEMORY_REGION(data_, size_ * sizeof(T));
+      ASAN_POISON_MEMORY_REGION(reinterpret_cast<char*>(data_) + size_ * sizeof(T),
+                                mapped_bytes_ - size_ * sizeof(T));
+#endif
     }
     capacity_ = bytes / sizeof(T);
+  }
+
+  // The size goes from `before` to `after` elements: under ASan their bytes become addressable
+  // or poisoned. Nothing otherwise.
+  void resized([[maybe_unused]] size_t before, [[maybe_unused]] size_t after) {
+#ifdef MRA_ZEROED_ARRAY_POISON
+    char* base = reinterpret_cast<char*>(data_);
+    if (after > before)
+      ASAN_UNPOISON_MEMORY_REGION(base + before * sizeof(T), (after - before) * sizeof(T));
+    else if (before > after)
+      ASAN_POISON_MEMORY_REGION(base + after * sizeof(T), (before - after) * sizeof(T));
+#endif
+  }
+  void unpoison_mapping() {
+#ifdef MRA_ZEROED_ARRAY_POISON
+    if (data_ != nullptr) ASAN_UNPOISON_MEMORY_REGION(data_, mapped_bytes_);
+#endif
   }
 
   T* data_ = nullptr;
