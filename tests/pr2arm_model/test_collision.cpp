@@ -59,6 +59,21 @@ Shape turned_box(const std::string& name, Draws& d, std::mt19937_64& rng) {
   return s;
 }
 
+// Every vertex of every moving link's collision mesh, as (chain frame, point in that frame): the
+// arm's real geometry, read independently of the checker's hulls.
+std::vector<std::pair<int, Eigen::Vector3d>> moving_mesh_vertices(const UrdfArm& arm) {
+  std::vector<std::pair<int, Eigen::Vector3d>> points;
+  for (const RobotLink& link : arm.links()) {
+    if (link.frame == 0) continue;
+    for (const Shape& g : link.collision) {
+      if (g.kind != Shape::Kind::mesh) continue;
+      for (const Eigen::Vector3d& v : read_mesh(g.mesh_path, g.mesh_scale, g.mesh_path).vertices)
+        points.emplace_back(link.frame, link.pose * g.pose * v);
+    }
+  }
+  return points;
+}
+
 // The arm straight ahead, level with board_mid's top: the gripper rests in the board.
 const std::vector<double> kIntoBoard = {-0.3, 0, 0, -0.15, 0, -0.1, 0};
 // Raised 0.1 rad: the gripper between board_mid and board_high.
@@ -301,15 +316,7 @@ TEST_CASE("collision: joint sweep radii bound how fast the whole geometry moves"
   auto checker = CollisionChecker::create(arm, Scene{}, model_spec(kModels[0]));
   const std::vector<double>& radii = checker->joint_sweep_radii();
   REQUIRE(radii.size() == arm.dof());
-  std::vector<std::pair<int, Eigen::Vector3d>> points;  // (chain frame, point in it)
-  for (const RobotLink& link : arm.links()) {
-    if (link.frame == 0) continue;
-    for (const Shape& g : link.collision) {
-      if (g.kind != Shape::Kind::mesh) continue;
-      for (const Eigen::Vector3d& v : read_mesh(g.mesh_path, g.mesh_scale, g.mesh_path).vertices)
-        points.emplace_back(link.frame, link.pose * g.pose * v);
-    }
-  }
+  const std::vector<std::pair<int, Eigen::Vector3d>> points = moving_mesh_vertices(arm);
   REQUIRE(points.size() > 1000);
   std::mt19937_64 rng(4);
   std::vector<double> fastest(arm.dof(), 0.0);
@@ -352,15 +359,7 @@ TEST_CASE("collision: the mesh model is conservative against the scene", "[pr2ar
   if (!have_pr2()) return;
   auto model = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
   const auto& arm = dynamic_cast<const UrdfArm&>(*model);
-  std::vector<std::pair<int, Eigen::Vector3d>> points;  // (chain frame, point in it)
-  for (const RobotLink& link : arm.links()) {
-    if (link.frame == 0) continue;
-    for (const Shape& g : link.collision) {
-      if (g.kind != Shape::Kind::mesh) continue;
-      for (const Eigen::Vector3d& v : read_mesh(g.mesh_path, g.mesh_scale, g.mesh_path).vertices)
-        points.emplace_back(link.frame, link.pose * g.pose * v);
-    }
-  }
+  const std::vector<std::pair<int, Eigen::Vector3d>> points = moving_mesh_vertices(arm);
   REQUIRE(points.size() > 1000);
   std::mt19937_64 rng(23);
   using U = std::uniform_real_distribution<double>;
