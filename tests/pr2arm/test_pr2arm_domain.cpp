@@ -299,6 +299,92 @@ TEST_CASE("pr2arm: the orientation term sees a wrist turned the wrong way", "[pr
   CHECK_FALSE(d.satisfies_goal(s.data()));
 }
 
+TEST_CASE("pr2arm: goal_joints is the weighted distance to the nearest free goal solution",
+          "[pr2arm]") {
+  if (!have_pr2()) return;
+  Settings settings;
+  settings.heuristics = {"pose_distance", "goal_joints", "bfs3d_pose", "bfs3d_pose_joints"};
+  settings.goal_joints_weight = 0.5;
+  Holder h = build(table_scene(), settings);
+  Holder twin = build(table_scene(), settings);
+  Pr2Arm& d = *h.domain;
+  const Lattice& lattice = d.lattice();
+  std::mt19937_64 rng(17);
+  std::vector<double> q(7);
+  int goals = 0;
+  std::size_t edges = 0;
+  for (int trial = 0; trial < 40 && goals < 4; ++trial) {
+    const std::vector<int32_t> g = random_lattice_state(lattice, 0, rng);
+    lattice.to_radians(g.data(), q.data());
+    if (!d.checker().state_free(q.data())) continue;
+    GoalPose goal;
+    goal.pose = d.arm().tip_pose(q.data());
+    d.set_goal(goal);
+    twin.domain->set_goal(goal);
+    double hg[4];
+    d.heuristics(g.data(), hg);  // finds the goal's solutions, in the evaluation
+    const std::vector<int32_t>& solutions = d.goal_solutions();
+    const std::size_t count = solutions.size() / 7;
+    if (count == 0) continue;
+    ++goals;
+    // Every solution satisfies the goal and is free; the heuristic is 0 there.
+    for (std::size_t i = 0; i < count; ++i) {
+      const int32_t* sol = solutions.data() + i * 7;
+      CHECK(d.satisfies_goal(sol));
+      lattice.to_radians(sol, q.data());
+      CHECK(d.checker().state_free(q.data()));
+      double hs[4];
+      d.heuristics(sol, hs);
+      CHECK(hs[1] == 0.0);
+      CHECK(hs[3] == hs[2]);
+    }
+    // The same goal, the same solutions (seeded); the same values.
+    CHECK(twin.domain->goal_solutions() == solutions);
+    for (int e = 0; e < 200; ++e) {
+      const std::size_t r = static_cast<std::size_t>(rng() % 3);
+      const std::vector<int32_t> s = random_lattice_state(lattice, r, rng);
+      std::vector<int32_t> t(7);
+      if (!lattice.apply(s.data(), r, static_cast<uint32_t>(rng() % 14), t.data())) continue;
+      double hs[4], ht[4], hw[4];
+      d.heuristics(s.data(), hs);
+      d.heuristics(t.data(), ht);
+      twin.domain->heuristics(s.data(), hw);
+      // The nearest solution, by the sum of the joints' differences the short way round.
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < count; ++i) {
+        double sum = 0;
+        for (std::size_t j = 0; j < 7; ++j) {
+          double diff = to_radians(s[j]) - to_radians(solutions[i * 7 + j]);
+          if (lattice.joint(j).wraps) diff = wrap_radians(diff);
+          sum += std::abs(diff);
+        }
+        nearest = std::min(nearest, sum);
+      }
+      CHECK(hs[1] == Approx(0.5 * nearest).margin(1e-9));
+      CHECK(hs[3] == Approx(hs[2] + 0.5 * nearest).margin(1e-9));
+      CHECK(hw[1] == hs[1]);
+      CHECK(hw[3] == hs[3]);
+      // Consistent for the Manhattan edge cost, though not admissible.
+      const double c = lattice.distance(s.data(), t.data());
+      CHECK(std::abs(hs[1] - ht[1]) <= 0.5 * c + 1e-9);
+      ++edges;
+    }
+  }
+  CHECK(goals >= 3);
+  CHECK(edges > 400);
+  // A pose out of reach has no solution: goal_joints falls back on bfs3d_pose.
+  GoalPose far;
+  far.pose = Eigen::Isometry3d(Eigen::Translation3d(2.5, -0.2, 0.9));
+  d.set_goal(far);
+  const std::vector<int32_t> zero(7, 0);
+  double hz[4];
+  d.heuristics(zero.data(), hz);
+  CHECK(d.goal_solutions().empty());
+  CHECK(hz[1] == hz[2]);
+  CHECK(hz[3] == hz[2]);
+  CHECK(hz[1] > 0);
+}
+
 TEST_CASE("workspace Dijkstra equals a brute-force relaxation on a small scene", "[pr2arm]") {
   Scene scene;
   scene.shapes.push_back(box("wall", {0.05, 0.8, 0.6}, {0.5, 0.3, 0.3}));

@@ -65,6 +65,9 @@ void Pr2Arm::finish_setup() {
                                   known_heuristics_text() + ")");
     heuristic_kinds_.push_back(static_cast<HeuristicKind>(found - names.begin()));
   }
+  uses_goal_joints_ = std::any_of(heuristic_kinds_.begin(), heuristic_kinds_.end(), [](auto k) {
+    return k == HeuristicKind::goal_joints || k == HeuristicKind::bfs3d_pose_joints;
+  });
   if (heuristic_kinds_.empty() || heuristic_kinds_.size() > MRA_MAX_HEURISTICS)
     throw std::invalid_argument("give 1 to " + std::to_string(MRA_MAX_HEURISTICS) + " heuristics");
   if (!(settings_.motion_step > 0)) throw std::invalid_argument("the motion step must be positive");
@@ -157,7 +160,24 @@ double Pr2Arm::orientation_heuristic(const Eigen::Isometry3d& pose) const {
   return d > 0 ? d : 0.0;
 }
 
-void Pr2Arm::heuristics_at(const Eigen::Isometry3d& pose, double* h) const {
+double Pr2Arm::goal_joints_heuristic(const int32_t* state, const Eigen::Isometry3d& pose) const {
+  const std::size_t n = lattice_.dof();
+  const std::size_t count = goal_solutions_.size() / n;
+  if (count == 0)
+    return bfs_heuristic(pose.translation()) +
+           settings_.orientation_weight * orientation_heuristic(pose);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < count; ++i)
+    best = std::min(best, lattice_.distance(state, goal_solutions_.data() + i * n));
+  return settings_.goal_joints_weight * best;
+}
+
+const std::vector<int32_t>& Pr2Arm::goal_solutions() const {
+  if (!goal_solutions_ready_) find_goal_solutions();
+  return goal_solutions_;
+}
+
+void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, double* h) const {
   const Eigen::Vector3d tip = pose.translation();
   for (std::size_t k = 0; k < heuristic_kinds_.size(); ++k) {
     switch (heuristic_kinds_[k]) {
@@ -169,6 +189,11 @@ void Pr2Arm::heuristics_at(const Eigen::Isometry3d& pose, double* h) const {
       case HeuristicKind::bfs3d_pose:
         h[k] = bfs_heuristic(tip) + settings_.orientation_weight * orientation_heuristic(pose);
         break;
+      case HeuristicKind::goal_joints: h[k] = goal_joints_heuristic(state, pose); break;
+      case HeuristicKind::bfs3d_pose_joints:
+        h[k] = bfs_heuristic(tip) + settings_.orientation_weight * orientation_heuristic(pose) +
+               (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
+        break;
     }
   }
 }
@@ -176,7 +201,7 @@ void Pr2Arm::heuristics_at(const Eigen::Isometry3d& pose, double* h) const {
 const std::vector<std::string>& Pr2Arm::known_heuristics() {
   // In HeuristicKind's order.
   static const std::vector<std::string> names{"tip_distance", "bfs3d", "pose_distance",
-                                              "bfs3d_pose"};
+                                              "bfs3d_pose", "goal_joints", "bfs3d_pose_joints"};
   return names;
 }
 
@@ -194,8 +219,9 @@ bool Pr2Arm::pose_satisfies_goal(const Eigen::Isometry3d& pose) const {
 }
 
 void Pr2Arm::heuristics(const int32_t* state, double* h) const {
+  if (uses_goal_joints_ && has_goal_ && !goal_solutions_ready_) find_goal_solutions();
   lattice_.to_radians(state, qb_.data());
-  heuristics_at(arm_->tip_pose(qb_.data()), h);
+  heuristics_at(state, arm_->tip_pose(qb_.data()), h);
 }
 
 bool Pr2Arm::satisfies_goal(const int32_t* state) const {
@@ -205,10 +231,12 @@ bool Pr2Arm::satisfies_goal(const int32_t* state) const {
 
 void Pr2Arm::evaluate(const int32_t* state, double* h, uint32_t* space_mask,
                       uint32_t* flags) const {
+  // The goal's IK solutions first (they use the scratch below), at the first evaluation of a goal.
+  if (uses_goal_joints_ && has_goal_ && !goal_solutions_ready_) find_goal_solutions();
   // One forward kinematics for the heuristics and the goal test.
   lattice_.to_radians(state, qb_.data());
   const Eigen::Isometry3d pose = arm_->tip_pose(qb_.data());
-  heuristics_at(pose, h);
+  heuristics_at(state, pose, h);
   *space_mask = lattice_.space_mask(state);
   *flags = pose_satisfies_goal(pose) ? MRA_STATE_FLAG_GOAL : 0u;
   if (has_goal_)
@@ -429,7 +457,7 @@ const std::vector<const char*>& Pr2Arm::trial_stat_names() {
   static const std::vector<const char*> names{
       "collision_checks", "heuristic_setup_s", "snap_attempts", "snaps",
       "snap_no_ik",       "snap_not_goal",     "snap_blocked",  "closest_goal_m",
-      "snaps_to_goal_set"};
+      "snaps_to_goal_set", "goal_solutions"};
   return names;
 }
 
@@ -443,6 +471,8 @@ void Pr2Arm::trial_stats(double* values) const {
   values[6] = static_cast<double>(snap_blocked_);
   values[7] = std::isfinite(closest_goal_) ? closest_goal_ : -1.0;
   values[8] = static_cast<double>(snaps_to_goal_set_);
+  values[9] = goal_solutions_ready_ ? static_cast<double>(goal_solutions_.size() / lattice_.dof())
+                                    : -1.0;
 }
 
 }  // namespace mra::pr2arm

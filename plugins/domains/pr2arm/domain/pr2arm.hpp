@@ -44,11 +44,15 @@ struct Settings {
   double motion_step = 3 * kPi / 180;  // radians between collision-checked configurations
   // The domain's heuristics in order (index 0 is the anchor's), of Pr2Arm::known_heuristics():
   // "tip_distance", "bfs3d", "pose_distance" (max of tip_distance and the orientation term,
-  // admissible) and "bfs3d_pose" (bfs3d plus the orientation term).
+  // admissible), "bfs3d_pose" (bfs3d plus the orientation term) and "goal_joints" (the Manhattan
+  // joint distance to the nearest collision-free IK solution of the goal pose, times
+  // goal_joints_weight, inadmissible) and "bfs3d_pose_joints" (bfs3d_pose plus goal_joints).
   std::vector<std::string> heuristics{"tip_distance", "bfs3d"};
   // bfs3d_pose = bfs3d + orientation_weight x the orientation term (0.5: of 0.25, 0.5, 1 and 2
   // on 10 problems per scene, the fastest with every problem solved; docs/pr2arm.md).
   double orientation_weight = 0.5;
+  // goal_joints = goal_joints_weight x the Manhattan distance to the nearest goal solution.
+  double goal_joints_weight = 1.0;
   // Workspace Dijkstra.
   double voxel_size = 0.02;
   double inflation = 0.04;
@@ -125,6 +129,15 @@ class Pr2Arm {
   // needs joint motion of at least a (each revolute joint turns the tip frame by its own motion,
   // and the rotation angle is a metric), so it is admissible and consistent for the Manhattan cost.
   double orientation_heuristic(const Eigen::Isometry3d& tip_pose) const;
+  // goal_joints: the Manhattan joint distance (radians, the edge cost's metric) from `state` to
+  // the nearest of the goal pose's collision-free IK solutions (goal_solutions()), so it guides
+  // the whole arm into a posture that reaches the goal, not only the tip. Not admissible (the
+  // solutions are a sample of the goal's configurations) but consistent: a minimum of Manhattan
+  // distances changes by at most an edge's cost along the edge. Without any solution, bfs3d_pose.
+  double goal_joints_heuristic(const int32_t* state, const Eigen::Isometry3d& tip_pose) const;
+  // The goal pose's collision-free IK solutions on units (dof() words each, concatenated), found
+  // on first use after set_goal (the first goal_joints evaluation or snap), in the trial's time.
+  const std::vector<int32_t>& goal_solutions() const;
   // The heuristic names a config may list, and them as "a, b, c" for error messages.
   static const std::vector<std::string>& known_heuristics();
   static std::string known_heuristics_text();
@@ -171,7 +184,14 @@ class Pr2Arm {
 
  private:
   // In known_heuristics()' order.
-  enum class HeuristicKind { tip_distance, bfs3d, pose_distance, bfs3d_pose };
+  enum class HeuristicKind {
+    tip_distance,
+    bfs3d,
+    pose_distance,
+    bfs3d_pose,
+    goal_joints,
+    bfs3d_pose_joints
+  };
   struct ProblemGoal {
     GoalPose goal;
   };
@@ -181,7 +201,7 @@ class Pr2Arm {
   std::vector<mra::sdk::Problem> load_list(const mra::sdk::Config& problems);
   std::string goal_text(const GoalPose& goal) const;
   bool state_free(const int32_t* s) const;
-  void heuristics_at(const Eigen::Isometry3d& tip_pose, double* h) const;
+  void heuristics_at(const int32_t* state, const Eigen::Isometry3d& tip_pose, double* h) const;
   double orientation_error(const Eigen::Isometry3d& tip_pose) const;  // radians to the goal's
   bool pose_satisfies_goal(const Eigen::Isometry3d& pose) const;
   void setup_continuous();  // continuous.cpp, from finish_setup
@@ -200,6 +220,7 @@ class Pr2Arm {
   Lattice lattice_;
   std::vector<std::string> resolution_names_;
   std::vector<HeuristicKind> heuristic_kinds_;
+  bool uses_goal_joints_ = false;
   std::unique_ptr<WorkspaceDistance> workspace_;
   double lever_ = 1.0;
 
