@@ -28,7 +28,9 @@ domain:
                                     # motion can be missed
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
-    heuristics: [pose_distance, bfs3d_pose]
+    heuristics: [pose_distance, bfs3d_pose_joints, bfs3d_pose]
+    goal_joints_weight: 0.1         # bfs3d_pose_joints = bfs3d_pose + 0.1 x the joint distance to
+                                    # the nearest free IK solution of the goal pose
     orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     workspace: {voxel_size: 0.02, inflation: 0.04}
     goal_tolerance: {position: 0.015, orientation: 0.05}

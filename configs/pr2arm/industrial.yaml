@@ -6,8 +6,12 @@
 # random problems. Reads the PR2 model from ../shared/data (never copied).
 #
 # Every inadmissible queue orders by the workspace Dijkstra heuristic plus the tip's orientation
-# error (bfs3d_pose; the paper's bfs3d guides the position only, and without the orientation
-# term most searches stall with the tip at the goal and the wrist turned wrong, docs/pr2arm.md);
+# error plus 0.1 x the Manhattan joint distance to the nearest collision-free IK solution of the
+# goal pose (bfs3d_pose_joints; the paper's bfs3d guides the position only, without the
+# orientation term most searches stall with the tip at the goal and the wrist turned wrong, and
+# without the joint term with the tip at the goal and the arm where no straight motion gets in,
+# docs/pr2arm.md; the planners' heuristic: bfs3d_pose is the setting before 2026-12-15's third
+# session);
 # the anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
 # anchor space's optimum) holds. To run the anchor on the inadmissible heuristic too (the
 # paper's setting, with no bound), list heuristics: [bfs3d_pose, pose_distance] in the domain
@@ -36,7 +40,9 @@ domain:
                                     # motion can be missed
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
-    heuristics: [pose_distance, bfs3d_pose]
+    heuristics: [pose_distance, bfs3d_pose_joints, bfs3d_pose]
+    goal_joints_weight: 0.1         # bfs3d_pose_joints = bfs3d_pose + 0.1 x the joint distance to
+                                    # the nearest free IK solution of the goal pose
     orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     workspace: {voxel_size: 0.02, inflation: 0.04}
     goal_tolerance: {position: 0.015, orientation: 0.05}
@@ -49,9 +55,9 @@ problems:
   min_distance: 0.3                 # metres between the start's and the goal's tip
 
 planners:
-  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: dts}
-  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: round_robin}
-  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose}
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose_joints], scheduler: dts}
+  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose_joints], scheduler: round_robin}
+  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose_joints}
 
 reference: MRA*
 pictures:
