@@ -5,13 +5,15 @@
 # scheduler as in the paper, MRA* with round-robin beside it, and WA-MR with w = 25; 70 seeded
 # random problems. Reads the PR2 model from ../shared/data (never copied).
 #
-# Every inadmissible queue orders by the workspace Dijkstra heuristic plus the tip's orientation
-# error plus 0.1 x the Manhattan joint distance to the nearest collision-free IK solution of the
-# goal pose (bfs3d_pose_joints; the paper's bfs3d guides the position only, without the
-# orientation term most searches stall with the tip at the goal and the wrist turned wrong, and
-# without the joint term with the tip at the goal and the arm where no straight motion gets in,
-# docs/pr2arm.md; the planners' heuristic: bfs3d_pose is the setting before 2026-12-15's third
-# session);
+# MRA*'s inadmissible queues, one per resolution and heuristic (MHA*-style), order by the
+# workspace Dijkstra heuristic plus the tip's orientation error (bfs3d_pose) and by that plus
+# 0.1 x the Manhattan joint distance to the nearest collision-free IK solution of the goal pose
+# (bfs3d_pose_joints). The paper's bfs3d guides the position only: without the orientation term
+# most searches stall with the tip at the goal and the wrist turned wrong, without the joint term
+# many with the tip at the goal and the arm where no straight snap gets in; the joint term alone
+# misleads some easy problems, so both run (docs/pr2arm.md, "Issue 9, third session"). WA-MR's
+# single queue takes bfs3d_pose_joints. Before 2026-12-15's third session every planner had
+# heuristic(s): [bfs3d_pose];
 # the anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
 # anchor space's optimum) holds. To run the anchor on the inadmissible heuristic too (the
 # paper's setting, with no bound), list heuristics: [bfs3d_pose, pose_distance] in the domain
@@ -55,8 +57,8 @@ problems:
   min_distance: 0.3                 # metres between the start's and the goal's tip
 
 planners:
-  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose_joints], scheduler: dts}
-  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose_joints], scheduler: round_robin}
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose, bfs3d_pose_joints], scheduler: dts}
+  - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose, bfs3d_pose_joints], scheduler: round_robin}
   - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose_joints}
 
 reference: MRA*
