@@ -11,7 +11,7 @@
 # (bfs3d_pose_joints). The paper's bfs3d guides the position only: without the orientation term
 # most searches stall with the tip at the goal and the wrist turned wrong, without the joint term
 # many with the tip at the goal and the arm where no straight snap gets in; the joint term alone
-# misleads some easy problems, so both run (docs/pr2arm.md, "Issue 9, third session"). WA-MR's
+# misleads some easy problems, so both run (docs/pr2arm.md, "Issue 9, third session"). WA-MR
 # single queue takes bfs3d_pose_joints. Before 2026-12-15's third session every planner had
 # heuristic(s): [bfs3d_pose];
 # the anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
@@ -61,7 +61,7 @@ problems:
 planners:
   - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose, bfs3d_pose_joints], scheduler: dts}
   - {label: MRA*-RR, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose, bfs3d_pose_joints], scheduler: round_robin}
-  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose_joints}
+  - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose}
 
 reference: MRA*
 pictures:
