@@ -12,8 +12,8 @@
 # most searches stall with the tip at the goal and the wrist turned wrong, without the joint term
 # many with the tip at the goal and the arm where no straight snap gets in; the joint term alone
 # misleads some easy problems, so both run (docs/pr2arm.md, "Issue 9, third session"). WA-MR
-# single queue takes bfs3d_pose_joints. Before 2026-12-15's third session every planner had
-# heuristic(s): [bfs3d_pose];
+# stays on bfs3d_pose (not measured with the joint term). Before 2026-12-15's third session
+# MRA* had heuristics: [bfs3d_pose];
 # the anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
 # anchor space's optimum) holds. To run the anchor on the inadmissible heuristic too (the
 # paper's setting, with no bound), list heuristics: [bfs3d_pose, pose_distance] in the domain
