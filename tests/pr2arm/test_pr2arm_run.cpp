@@ -177,12 +177,19 @@ TEST_CASE("pr2arm end to end: the quick start solves, every trajectory re-checks
 TEST_CASE("pr2arm end to end: a fixed seed gives the same paths twice", "[pr2arm]") {
   if (!have_pr2()) return;
   mra::test::TempDir dir("pr2arm_det_");
-  // An expansion budget, not a clock, ends a search here: the same work whatever the load.
+  // An expansion budget, not a clock, ends a search here: the same work whatever the load. Also
+  // with the experiments' queues on bfs3d_pose and bfs3d_pose_joints (the goal's IK solutions).
+  const bool joints = GENERATE(false, true);
   const std::string config = dir.write(
-      "e.yaml", experiment(kScene, kRandom,
-                           "  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: [\"3\", "
-                           "\"9\", \"27\"], heuristics: [bfs3d], scheduler: dts, max_expansions: "
-                           "6000}\n"));
+      "e.yaml",
+      experiment(kScene + (joints ? "    heuristics: [pose_distance, bfs3d_pose_joints, "
+                                    "bfs3d_pose]\n    goal_joints_weight: 0.1\n"
+                                  : ""),
+                 kRandom,
+                 std::string("  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: "
+                             "[\"3\", \"9\", \"27\"], heuristics: ") +
+                     (joints ? "[bfs3d_pose, bfs3d_pose_joints]" : "[bfs3d]") +
+                     ", scheduler: dts, max_expansions: 6000}\n"));
   std::vector<std::string> lines[2];
   for (int k = 0; k < 2; ++k) {
     const fs::path out = dir.path() / ("out" + std::to_string(k));
@@ -278,6 +285,11 @@ TEST_CASE("pr2arm bad input: one error line naming the file or key, exit 2", "[p
     const std::string err =
         fails("e.yaml", experiment(kScene + "    orientation_weight: -1\n", kRandom));
     CHECK_THAT(err, Catch::Contains("orientation_weight") && Catch::Contains("must be >= 0"));
+  }
+  SECTION("zero goal joints weight") {
+    const std::string err =
+        fails("e.yaml", experiment(kScene + "    goal_joints_weight: 0\n", kRandom));
+    CHECK_THAT(err, Catch::Contains("goal_joints_weight") && Catch::Contains("must be a finite"));
   }
   SECTION("negative snap jitter") {
     const std::string err =
