@@ -176,8 +176,8 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   if (!config.is_mapping()) config.fail("expected a mapping with 'urdf' and 'scene'");
   config.reject_unknown_keys({"urdf", "packages", "base_link", "chain_root", "tip_link",
                               "fixed_joints", "scene", "collision", "resolutions", "motion_step",
-                              "heuristics", "orientation_weight", "goal_joints_weight", "workspace", "goal_tolerance",
-                              "snap", "smoothing", "picture_size"});
+                              "heuristics", "orientation_weight", "goal_joints_weight", "workspace",
+                              "goal_tolerance", "snap", "smoothing", "picture_size"});
   const RobotSpec robot = robot_spec(config);
   const Config scene_key = config.require("scene");
   const std::string scene_path = existing_file(scene_key);

@@ -200,8 +200,8 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
 
 const std::vector<std::string>& Pr2Arm::known_heuristics() {
   // In HeuristicKind's order.
-  static const std::vector<std::string> names{"tip_distance", "bfs3d", "pose_distance",
-                                              "bfs3d_pose", "goal_joints", "bfs3d_pose_joints"};
+  static const std::vector<std::string> names{"tip_distance", "bfs3d",       "pose_distance",
+                                              "bfs3d_pose",   "goal_joints", "bfs3d_pose_joints"};
   return names;
 }
 
@@ -455,8 +455,8 @@ void Pr2Arm::post_process(mra_post_process_request& request) const {
 
 const std::vector<const char*>& Pr2Arm::trial_stat_names() {
   static const std::vector<const char*> names{
-      "collision_checks", "heuristic_setup_s", "snap_attempts", "snaps",
-      "snap_no_ik",       "snap_not_goal",     "snap_blocked",  "closest_goal_m",
+      "collision_checks",  "heuristic_setup_s", "snap_attempts", "snaps",
+      "snap_no_ik",        "snap_not_goal",     "snap_blocked",  "closest_goal_m",
       "snaps_to_goal_set", "goal_solutions"};
   return names;
 }
@@ -471,8 +471,8 @@ void Pr2Arm::trial_stats(double* values) const {
   values[6] = static_cast<double>(snap_blocked_);
   values[7] = std::isfinite(closest_goal_) ? closest_goal_ : -1.0;
   values[8] = static_cast<double>(snaps_to_goal_set_);
-  values[9] = goal_solutions_ready_ ? static_cast<double>(goal_solutions_.size() / lattice_.dof())
-                                    : -1.0;
+  values[9] =
+      goal_solutions_ready_ ? static_cast<double>(goal_solutions_.size() / lattice_.dof()) : -1.0;
 }
 
 }  // namespace mra::pr2arm
