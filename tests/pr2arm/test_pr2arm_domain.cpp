@@ -538,7 +538,7 @@ TEST_CASE("pr2arm: a state whose snap failed is not snapped again for the same g
   std::mt19937_64 rng(4);
   std::vector<double> q(7);
   std::vector<int32_t> out(7);
-  double stats[9];
+  std::vector<double> stats(Pr2Arm::trial_stat_names().size());
   int failures = 0;
   for (int trial = 0; trial < 200 && failures < 5; ++trial) {
     const std::vector<int32_t> s = random_lattice_state(lattice, 0, rng);
@@ -549,19 +549,19 @@ TEST_CASE("pr2arm: a state whose snap failed is not snapped again for the same g
     goal.pose = d.arm().tip_pose(q.data());
     goal.pose.linear() = goal.pose.linear() * Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX());
     d.set_goal(goal);
-    d.trial_stats(stats);
+    d.trial_stats(stats.data());
     const double attempts_before = stats[2];
     if (d.snap(s.data(), out.data())) continue;
     ++failures;
-    d.trial_stats(stats);
+    d.trial_stats(stats.data());
     CHECK(stats[2] == attempts_before + 1);
     CHECK_FALSE(d.snap(s.data(), out.data()));
-    d.trial_stats(stats);
+    d.trial_stats(stats.data());
     CHECK(stats[2] == attempts_before + 1);  // not tried again
     // A new goal forgets: the same state is tried again.
     d.set_goal(goal);
     CHECK_FALSE(d.snap(s.data(), out.data()));
-    d.trial_stats(stats);
+    d.trial_stats(stats.data());
     CHECK(stats[2] == attempts_before + 2);
   }
   CHECK(failures == 5);
@@ -578,7 +578,7 @@ TEST_CASE(
   std::mt19937_64 rng(4);
   std::vector<double> q(7), p(7);
   std::vector<int32_t> out(7);
-  double stats[9];
+  std::vector<double> stats(Pr2Arm::trial_stat_names().size());
   int tried = 0, local_snaps = 0, set_snaps = 0;
   for (int trial = 0; trial < 300 && tried < 20; ++trial) {
     const std::vector<int32_t> s = random_lattice_state(a.domain->lattice(), 0, rng);
@@ -602,8 +602,13 @@ TEST_CASE(
   }
   REQUIRE(tried == 20);
   CHECK(set_snaps > local_snaps);
-  b.domain->trial_stats(stats);
+  b.domain->trial_stats(stats.data());
   CHECK(stats[8] > 0);  // snaps_to_goal_set counts them
+  // goal_solutions counts the current goal's set, -1 until it is needed.
+  const double found = static_cast<double>(b.domain->goal_solutions().size() / 7);
+  CHECK((stats[9] == -1.0 || stats[9] == found));
+  b.domain->trial_stats(stats.data());
+  CHECK(stats[9] == found);
 }
 
 TEST_CASE(
