@@ -40,10 +40,11 @@ Grid2D make_grid(const std::string& map) {
 }
 
 SearchResult solve_on(Grid2D& grid, const mra::sdk::Problem& problem, const PlannerSpec& spec,
-                      bool skip_repeats) {
+                      bool skip_repeats, bool monotone_anchor = true) {
   grid.set_problem(problem);
   MultiResolutionSearch<Grid2D> engine(grid);
   engine.set_skip_repeat_actions(skip_repeats);
+  engine.set_monotone_anchor(monotone_anchor);
   auto rr = round_robin();
   return engine.solve(spec, problem.start.data(), rr.get());
 }
@@ -168,4 +169,30 @@ TEST_CASE("optimistic expands the anchor only once a goal is reached") {
   });
   REQUIRE(anchor_loose < anchor_alg1);
   REQUIRE(anchor_tight > anchor_loose);
+}
+
+TEST_CASE("the anchor's radix heap leaves Alg. 1's search as with the binary heap") {
+  uint64_t side_pushes = 0, expansions = 0;
+  for_each_problem(6, 31, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {
+    for (const Weights& w : std::vector<Weights>{{3, 3}, {10, 2}}) {
+      INFO("w1=" << w.w1 << " w2=" << w.w2);
+      const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, w.w1, w.w2);
+      SearchResult radix = solve_on(grid, problem, spec, true, true);
+      SearchResult binary = solve_on(grid, problem, spec, true, false);
+      REQUIRE(radix.status == SearchStatus::kSolved);
+      REQUIRE(binary.status == SearchStatus::kSolved);
+      REQUIRE(radix.expansions == binary.expansions);
+      REQUIRE(radix.cost == binary.cost);
+      REQUIRE(radix.goal_g == binary.goal_g);
+      REQUIRE(radix.generated == binary.generated);
+      REQUIRE(binary.anchor_side_pushes == 0);
+      side_pushes += radix.anchor_side_pushes;
+      expansions += radix.expansions[0];
+    }
+  });
+  // grid2d's octile h is consistent: only rounding of g + h can put a key below the last one.
+  REQUIRE(expansions > 0);
+  INFO("anchor keys beside the buckets: " << side_pushes << " for " << expansions
+                                          << " anchor expansions");
+  REQUIRE(side_pushes * 10 <= expansions);
 }
