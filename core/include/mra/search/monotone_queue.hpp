@@ -141,7 +141,9 @@ class MonotoneQueue {
   // Centred on keys whose low bits are zero (integers, halves, ...): their roundings one ulp
   // below stay in the band too. Adding a constant keeps the order (no carry out of bit 63 for
   // a non-negative double).
-  static uint64_t band_of(uint64_t bits) { return (bits + (uint64_t{1} << (kShift - 1))) >> kShift; }
+  static uint64_t band_of(uint64_t bits) {
+    return (bits + (uint64_t{1} << (kShift - 1))) >> kShift;
+  }
   static double value_of(uint64_t bits) {
     double v;
     std::memcpy(&v, &bits, sizeof v);
