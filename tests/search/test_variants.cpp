@@ -49,6 +49,17 @@ SearchResult solve_on(Grid2D& grid, const mra::sdk::Problem& problem, const Plan
   return engine.solve(spec, problem.start.data(), rr.get());
 }
 
+// Both solved, and the same search: expansions per queue, path, cost, g(goal), states generated.
+void require_same_search(const SearchResult& a, const SearchResult& b) {
+  REQUIRE(a.status == SearchStatus::kSolved);
+  REQUIRE(b.status == SearchStatus::kSolved);
+  REQUIRE(a.expansions == b.expansions);
+  REQUIRE(a.path == b.path);
+  REQUIRE(a.cost == b.cost);
+  REQUIRE(a.goal_g == b.goal_g);
+  REQUIRE(a.generated == b.generated);
+}
+
 // Calls check(grid, problem, index) for `count` random problems (from `seed`) on each test map.
 template <class Check>
 void for_each_problem(int count, int seed, Check&& check) {
@@ -95,12 +106,7 @@ TEST_CASE("skipping actions applied at the same g leaves Alg. 1's search unchang
     const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, 3.0, 3.0);
     SearchResult skipping = solve_on(grid, problem, spec, true);
     SearchResult full = solve_on(grid, problem, spec, false);
-    REQUIRE(skipping.status == SearchStatus::kSolved);
-    REQUIRE(skipping.expansions == full.expansions);
-    REQUIRE(skipping.path == full.path);
-    REQUIRE(skipping.cost == full.cost);
-    REQUIRE(skipping.goal_g == full.goal_g);
-    REQUIRE(skipping.generated == full.generated);
+    require_same_search(skipping, full);
     REQUIRE(full.repeat_expansions == 0);
     repeats += skipping.repeat_expansions;
   });
@@ -179,12 +185,7 @@ TEST_CASE("the anchor's radix heap leaves Alg. 1's search as with the binary hea
       const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, w.w1, w.w2);
       SearchResult radix = solve_on(grid, problem, spec, true, true);
       SearchResult binary = solve_on(grid, problem, spec, true, false);
-      REQUIRE(radix.status == SearchStatus::kSolved);
-      REQUIRE(binary.status == SearchStatus::kSolved);
-      REQUIRE(radix.expansions == binary.expansions);
-      REQUIRE(radix.cost == binary.cost);
-      REQUIRE(radix.goal_g == binary.goal_g);
-      REQUIRE(radix.generated == binary.generated);
+      require_same_search(radix, binary);
       REQUIRE(binary.anchor_side_pushes == 0);
       side_pushes += radix.anchor_side_pushes;
       expansions += radix.expansions[0];
