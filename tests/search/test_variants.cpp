@@ -40,24 +40,12 @@ Grid2D make_grid(const std::string& map) {
 }
 
 SearchResult solve_on(Grid2D& grid, const mra::sdk::Problem& problem, const PlannerSpec& spec,
-                      bool skip_repeats, bool monotone_anchor = true) {
+                      bool skip_repeats) {
   grid.set_problem(problem);
   MultiResolutionSearch<Grid2D> engine(grid);
   engine.set_skip_repeat_actions(skip_repeats);
-  engine.set_monotone_anchor(monotone_anchor);
   auto rr = round_robin();
   return engine.solve(spec, problem.start.data(), rr.get());
-}
-
-// Both solved, and the same search: expansions per queue, path, cost, g(goal), states generated.
-void require_same_search(const SearchResult& a, const SearchResult& b) {
-  REQUIRE(a.status == SearchStatus::kSolved);
-  REQUIRE(b.status == SearchStatus::kSolved);
-  REQUIRE(a.expansions == b.expansions);
-  REQUIRE(a.path == b.path);
-  REQUIRE(a.cost == b.cost);
-  REQUIRE(a.goal_g == b.goal_g);
-  REQUIRE(a.generated == b.generated);
 }
 
 // Calls check(grid, problem, index) for `count` random problems (from `seed`) on each test map.
@@ -106,7 +94,12 @@ TEST_CASE("skipping actions applied at the same g leaves Alg. 1's search unchang
     const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, 3.0, 3.0);
     SearchResult skipping = solve_on(grid, problem, spec, true);
     SearchResult full = solve_on(grid, problem, spec, false);
-    require_same_search(skipping, full);
+    REQUIRE(skipping.status == SearchStatus::kSolved);
+    REQUIRE(skipping.expansions == full.expansions);
+    REQUIRE(skipping.path == full.path);
+    REQUIRE(skipping.cost == full.cost);
+    REQUIRE(skipping.goal_g == full.goal_g);
+    REQUIRE(skipping.generated == full.generated);
     REQUIRE(full.repeat_expansions == 0);
     repeats += skipping.repeat_expansions;
   });
@@ -175,25 +168,4 @@ TEST_CASE("optimistic expands the anchor only once a goal is reached") {
   });
   REQUIRE(anchor_loose < anchor_alg1);
   REQUIRE(anchor_tight > anchor_loose);
-}
-
-TEST_CASE("the anchor's radix heap leaves Alg. 1's search as with the binary heap") {
-  uint64_t side_pushes = 0, expansions = 0;
-  for_each_problem(6, 31, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {
-    for (const Weights& w : std::vector<Weights>{{3, 3}, {10, 2}}) {
-      INFO("w1=" << w.w1 << " w2=" << w.w2);
-      const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, w.w1, w.w2);
-      SearchResult radix = solve_on(grid, problem, spec, true, true);
-      SearchResult binary = solve_on(grid, problem, spec, true, false);
-      require_same_search(radix, binary);
-      REQUIRE(binary.anchor_side_pushes == 0);
-      side_pushes += radix.anchor_side_pushes;
-      expansions += radix.expansions[0];
-    }
-  });
-  // grid2d's octile h is consistent: only rounding of g + h can put a key below the last one.
-  REQUIRE(expansions > 0);
-  INFO("anchor keys beside the buckets: " << side_pushes << " for " << expansions
-                                          << " anchor expansions");
-  REQUIRE(side_pushes * 10 <= expansions);
 }

@@ -24,7 +24,7 @@
 
 #include <mra/search/dense_table.hpp>
 #include <mra/search/domain_concept.hpp>
-#include <mra/search/open_list.hpp>
+#include <mra/search/indexed_heap.hpp>
 #include <mra/search/planner.hpp>
 #include <mra/search/state_table.hpp>
 #include <mra/search/zeroed_array.hpp>
@@ -77,9 +77,6 @@ struct SearchResult {
   // (MraVariant::kSharedActions only; not counted as expansions).
   uint64_t dropped = 0;
   uint64_t generated = 0;  // distinct states generated
-  // Anchor keys below the radix heap's last minimum (a heuristic not consistent, or rounding):
-  // each went to the binary heap beside its buckets (MonotoneQueue).
-  uint64_t anchor_side_pushes = 0;
   double seconds = 0.0;
   size_t memory_bytes = 0;  // engine tables at the end of the search
   std::string error;
@@ -132,9 +129,6 @@ class MultiResolutionSearch {
   // default; such a re-expansion improves no g, so the search is the same either way; off lets
   // a test show that).
   void set_skip_repeat_actions(bool on) { skip_repeat_actions_ = on; }
-  // Whether MRA*'s anchor uses the radix heap (MonotoneQueue; on by default) or the binary heap
-  // of the other queues. Both pop in (key, h) order; off lets a test and a benchmark compare.
-  void set_monotone_anchor(bool on) { monotone_anchor_ = on; }
 
   SearchResult solve(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
                      const SearchLimits& limits = {}) {
@@ -158,7 +152,6 @@ class MultiResolutionSearch {
     }
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     result.generated = dense_ ? dense_table_.size() : table_.size();
-    if (!open_.empty()) result.anchor_side_pushes = open_[0].side_pushes();
     result.memory_bytes = memory_bytes();
     return result;
   }
@@ -169,7 +162,7 @@ class MultiResolutionSearch {
         (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
         (parent_.capacity() + space_.capacity() + closed_.capacity() + applied_.capacity()) *
             sizeof(uint32_t);
-    for (const OpenList& q : open_) bytes += q.memory_bytes();
+    for (const IndexedHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
   }
 
@@ -187,7 +180,7 @@ class MultiResolutionSearch {
     space_.reset();
     closed_.reset();
     applied_.reset();
-    for (OpenList& open : open_) open.reset();
+    for (IndexedHeap& open : open_) open.reset();
     free_vector(log_states_);
     free_vector(log_queues_);
   }
@@ -200,11 +193,6 @@ class MultiResolutionSearch {
     // Never shrinks: a heap destroyed here would return its pages, and the next search with more
     // queues would fault them in again. Heaps past the spec's queues stay empty.
     if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
-    // The anchor's keys g + h do not fall from a parent to its successors when h is consistent
-    // (the grid domains' are), so a radix heap serves it; MonotoneQueue stays correct when they
-    // do fall. The inadmissible queues' g + w h fall along every path towards the goal.
-    for (uint32_t q = 0; q < open_.size(); ++q)
-      open_[q].set_monotone(q == 0 && spec.anchored && monotone_anchor_);
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
   }
@@ -321,7 +309,7 @@ class MultiResolutionSearch {
   // puts it back. Returns how many were dropped.
   uint64_t drop_applied_tops(const PlannerSpec& spec, uint32_t q) {
     uint64_t dropped = 0;
-    OpenList& open = open_[q];
+    IndexedHeap& open = open_[q];
     while (!open.empty()) {
       const uint32_t id = open.top();
       if ((spec.queues[q].action_mask & space_[id] & ~applied_[id]) != 0) break;
@@ -336,7 +324,7 @@ class MultiResolutionSearch {
         open_[0].empty() ? std::numeric_limits<double>::infinity() : spec.w2 * open_[0].min_key();
     for (uint32_t q = 1; q < spec.queues.size(); ++q) {
       mra_queue_stats& s = stats_[q - 1];
-      const OpenList& open = open_[q];
+      const IndexedHeap& open = open_[q];
       s.struct_size = sizeof(mra_queue_stats);
       s.resolution = spec.queues[q].resolution;
       s.size = open.size();
@@ -506,8 +494,7 @@ class MultiResolutionSearch {
   // improves).
   ZeroedArray<uint32_t> applied_;
   bool skip_repeat_actions_ = true;
-  std::vector<OpenList> open_;
-  bool monotone_anchor_ = true;
+  std::vector<IndexedHeap> open_;
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;
   double goal_g_ = std::numeric_limits<double>::infinity();
