@@ -214,6 +214,20 @@ TEST_CASE("lattice: continuous joints wrap and move the short way round", "[pr2a
   REQUIRE(lattice.apply(s.data(), 1, 3, out.data()));  // +9 degrees: 186 -> -174
   CHECK(out[1] == -17400);
   CHECK(lattice.distance(s.data(), out.data()) == Approx(900 * kRadiansPerUnit));
+  // 360 is not a multiple of 27: across the seam a 27-degree state moves to the next state of the
+  // 27-degree lattice (162 -> -162, 36 degrees), so it stays in that lattice's space.
+  const std::vector<int32_t> seam{0, 16200};
+  REQUIRE(lattice.apply(seam.data(), 2, 3, out.data()));
+  CHECK(out[1] == -16200);
+  CHECK((lattice.space_mask(out.data()) & 0b100u) != 0);
+  CHECK(lattice.distance(seam.data(), out.data()) == Approx(3600 * kRadiansPerUnit));
+  const std::vector<int32_t> back{0, -16200};
+  REQUIRE(lattice.apply(back.data(), 2, 2, out.data()));  // joint 1, -27 degrees
+  CHECK(out[1] == 16200);
+  // 9 divides 360: the seam step is an ordinary one (171 -> -180).
+  const std::vector<int32_t> nine{0, 17100};
+  REQUIRE(lattice.apply(nine.data(), 1, 3, out.data()));
+  CHECK(out[1] == -18000);
   CHECK(wrap_units(36000 + 100) == 100);
   CHECK(wrap_units(-18001) == 17999);
   CHECK(wrap_radians(kPi + 0.1) == Approx(-kPi + 0.1));

@@ -448,6 +448,31 @@ TEST_CASE("validate: an expand that hangs times out, killed after --timeout") {
                        "timed out after 1 s in expand of state {", {"--timeout", "1"});
 }
 
+TEST_CASE(
+    "validate: a slow plugin's searches stop at half of --timeout and pass what they covered") {
+  // Every expand takes 1 ms and each problem's greedy walk to its goal needs about 900 of them,
+  // so the searching checks (goal-heuristic, and post-processing in extensions) cannot try every
+  // problem within half of a 4 s timeout. They stop starting work there and pass with what they
+  // checked, rather than being killed at the timeout as a hang.
+  const fs::path dir =
+      fs::temp_directory_path() / ("mra_validate_slow_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "slow.yaml";
+  std::ofstream(yaml) << "domain:\n  plugin: mra.test.validate.line\n  config: {length: 600}\n"
+                         "problems: {kind: fixed, start: [0, 1, 2, 3, 4, 5], goal: [599, 598, "
+                         "597, 596, 595, 594]}\n"
+                         "planners:\n  - {label: MRA*, algorithm: mra, resolutions: [\"1\", "
+                         "\"2\"]}\n";
+  Result r = validate(
+      {fixture("slow_expand"), "--experiment", yaml.string(), "--timeout", "4", "--samples", "60"});
+  fs::remove_all(dir);
+  require_all_pass(r, kDomainChecks);
+  // Some goal was checked, and the problems left are named.
+  CHECK_THAT(r.at("goal-heuristic").detail,
+             Catch::StartsWith("h0 = 0 at the goal state reached from each of") &&
+                 Catch::Contains("to 5 not checked: half of --timeout (2 s) was spent"));
+}
+
 // ---- Each broken scheduler fails exactly its check ---------------------------------------------
 
 TEST_CASE("validate: broken schedulers fail exactly their check") {

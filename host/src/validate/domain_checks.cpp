@@ -15,6 +15,7 @@
 #include <mra/abi/ext/render_png.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -608,12 +609,34 @@ struct ReachedGoal {
   std::string how;
 };
 
+using Clock = std::chrono::steady_clock;
+
+// The checks that search from every problem's start stop starting new work at half of --timeout:
+// a slow but working plugin (a 7-DoF arm with collision checks, 70 problems) is then reported
+// with what was covered, and only a call that hangs meets the timeout itself.
+struct TimeBudget {
+  Clock::time_point deadline;
+  double seconds = 0;
+  explicit TimeBudget(const Context& c)
+      : deadline(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(c.options.timeout_seconds / 2))),
+        seconds(c.options.timeout_seconds / 2) {}
+  bool spent() const { return Clock::now() > deadline; }
+  // "; problem(s) 40 to 69 not checked: ...", or "" when every problem was.
+  std::string unchecked(uint32_t first, uint32_t count) const {
+    if (first >= count) return "";
+    return "; problem(s) " + std::to_string(first) + " to " + std::to_string(count - 1) +
+           " not checked: half of --timeout (" + num(seconds) + " s) was spent";
+  }
+};
+
 // Greedy best-first on h0 from the current problem's `start`, ties in generation order, until a
-// successor is flagged MRA_STATE_FLAG_GOAL, within `budget` expansions. A failed expand throws
-// PluginError naming the state and resolution. The start itself is not tested for GOAL.
+// successor is flagged MRA_STATE_FLAG_GOAL, within `budget` expansions and the time budget (when
+// it runs out, `out_of_time` is set). A failed expand throws PluginError naming the state and
+// resolution. The start itself is not tested for GOAL.
 std::optional<ReachedGoal> greedy_to_goal(const AbiDomain& d, const std::vector<int32_t>& start,
                                           const Evaluation& at_start, uint64_t budget,
-                                          Batch& batch) {
+                                          const TimeBudget& time, bool& out_of_time, Batch& batch) {
   const uint32_t words = d.state_words(), limit = mask_limit(d);
   std::map<std::vector<int32_t>, uint32_t> seen;
   std::vector<std::vector<int32_t>> states = {start};
@@ -623,6 +646,10 @@ std::optional<ReachedGoal> greedy_to_goal(const AbiDomain& d, const std::vector<
   seen.emplace(start, 0);
   open.push({at_start.h[0], 0});
   for (uint64_t expansions = 0; !open.empty() && expansions < budget;) {
+    if (time.spent()) {
+      out_of_time = true;
+      return std::nullopt;
+    }
     const uint32_t id = open.top().second;
     open.pop();
     const std::vector<int32_t> state = states[id];
@@ -668,14 +695,17 @@ uint64_t greedy_budget(const Context& c) {
 }  // namespace
 
 Verdict check_goal_heuristic(const Context& c, const Plugin* plugin) {
+  const TimeBudget time(c);
   DomainPtr d = make_domain(c, *plugin);
   std::vector<AbiDomain::Problem> problems = load_problems(c, *d);
   if (problems.empty()) return warn("the experiment's problems gave no problems");
   const uint64_t budget = greedy_budget(c);
   Batch batch = make_batch(*d, d->max_successors());
   std::vector<std::string> unreached;
-  uint32_t checked = 0, unexpandable = 0;
-  for (uint32_t p = 0; p < problems.size(); ++p) {
+  uint32_t checked = 0, unexpandable = 0, covered = 0;
+  const uint32_t count = static_cast<uint32_t>(problems.size());
+  bool out_of_time = false;
+  for (uint32_t p = 0; p < count && !time.spent(); covered = ++p) {
     set_problem(*d, p);
     const std::string at = "problem " + std::to_string(p) + " (goal " + problems[p].goal_text + ")";
     const std::vector<int32_t>& start = problems[p].start;
@@ -689,10 +719,11 @@ Verdict check_goal_heuristic(const Context& c, const Plugin* plugin) {
     }
     std::optional<ReachedGoal> reached;
     try {
-      reached = greedy_to_goal(*d, start, e0, budget, batch);
+      reached = greedy_to_goal(*d, start, e0, budget, time, out_of_time, batch);
     } catch (const PluginError& e) {
       return fail(at + ": " + e.what());
     }
+    if (out_of_time) break;  // problem p is not checked
     if (!reached) {
       unreached.push_back(std::to_string(p));
       continue;
@@ -713,14 +744,15 @@ Verdict check_goal_heuristic(const Context& c, const Plugin* plugin) {
   }
   if (checked == 0)
     return warn("no goal state reached from any problem's start within " + std::to_string(budget) +
-                " expansions each, so h0(goal) = 0 is not checked");
+                " expansions each, so h0(goal) = 0 is not checked" +
+                time.unchecked(covered, count));
   std::string detail = "h0 = 0 at the goal state reached from each of " + std::to_string(checked) +
                        " problem(s), flagged GOAL by the successor batch and by evaluate";
   if (unexpandable) detail += " (" + std::to_string(unexpandable) + " with space mask 0)";
   if (!unreached.empty())
     detail += "; no goal reached within " + std::to_string(budget) +
               " expansions from problem(s) " + list_text(unreached);
-  return pass(detail);
+  return pass(detail + time.unchecked(covered, count));
 }
 
 Verdict check_consistency(const Context& c, const Plugin* plugin) {
@@ -789,6 +821,7 @@ std::string outside_box(const AbiDomain& d, const int32_t* state, const std::vec
 // verdict, or nullopt with `summary` saying what ran.
 std::optional<Verdict> check_post_processing(const Context& c, const Plugin& plugin,
                                              std::string& summary) {
+  const TimeBudget time(c);
   DomainPtr d = make_domain(c, plugin);
   const std::vector<AbiDomain::Problem> problems = load_problems(c, *d);
   std::unique_ptr<ContinuousSpace> space = ContinuousSpace::find(*d);
@@ -796,7 +829,8 @@ std::optional<Verdict> check_post_processing(const Context& c, const Plugin& plu
   const uint32_t words = d->state_words();
   uint32_t lattice = 0, continuous = 0;
   std::vector<std::string> unreached;
-  for (uint32_t p = 0; p < problems.size() && lattice + continuous < 6; ++p) {
+  bool out_of_time = false;
+  for (uint32_t p = 0; p < problems.size() && lattice + continuous < 6 && !out_of_time; ++p) {
     set_problem(*d, p);
     const std::string at = "problem " + std::to_string(p) + ": ";
     const std::vector<int32_t>& start = problems[p].start;
@@ -805,7 +839,8 @@ std::optional<Verdict> check_post_processing(const Context& c, const Plugin& plu
       const Evaluation e0 = evaluate(*d, start.data());
       reached = (e0.flags & MRA_STATE_FLAG_GOAL)
                     ? ReachedGoal{start, 1, 0.0, "the start"}
-                    : greedy_to_goal(*d, start, e0, greedy_budget(c), batch);
+                    : greedy_to_goal(*d, start, e0, greedy_budget(c), time, out_of_time, batch);
+      if (out_of_time) break;
       if (!reached) {
         unreached.push_back(std::to_string(p));
         continue;
@@ -837,7 +872,8 @@ std::optional<Verdict> check_post_processing(const Context& c, const Plugin& plu
   }
   if (lattice + continuous == 0) {
     summary = "post-processing not exercised: no goal reached greedily within " +
-              std::to_string(greedy_budget(c)) + " expansions";
+              std::to_string(greedy_budget(c)) + " expansions" +
+              (out_of_time ? " or within half of --timeout" : "");
     return std::nullopt;
   }
   summary = "post-processed " + std::to_string(lattice) + " lattice and " +

@@ -66,7 +66,17 @@ class Lattice {
     const int32_t delta = (k & 1u) ? steps_[r] : -steps_[r];
     const Joint& joint = joints_[j];
     if (joint.wraps) {
-      out[j] = wrap_units(s[j] + delta);
+      int32_t v = s[j] + delta;
+      const int32_t step = steps_[r];
+      // Across the seam at +-180 degrees a state of this lattice moves to its neighbour on the
+      // same lattice: 360 need not be a multiple of the step (27 is not), and a plain wrap would
+      // land off the lattice (162 + 27 -> -171), outside the space of the queue that expanded it.
+      // The seam step is then longer (162 -> -162 is 36 degrees) and costs what it moves.
+      if (s[j] % step == 0) {
+        if (v >= kHalfTurn) v = -(kHalfTurn / step) * step;
+        if (v < -kHalfTurn) v = ((kHalfTurn - 1) / step) * step;
+      }
+      out[j] = wrap_units(v);
       return true;
     }
     const int32_t v = s[j] + delta;
