@@ -69,7 +69,7 @@ target_compile_definitions(test_validate PRIVATE
 get_property(fixtures GLOBAL PROPERTY MRA_VALIDATE_FIXTURES)
 add_dependencies(test_validate mra grid2d round_robin loader_fixture_c_domain ${fixtures})
 # Other bundled plugins, when this tree has them.
-foreach(bundled dts)
+foreach(bundled dts pr2arm)
   if(TARGET ${bundled})
     string(TOUPPER ${bundled} upper)
     target_compile_definitions(test_validate PRIVATE MRA_${upper}_PLUGIN="$<TARGET_FILE:${bundled}>")

@@ -194,6 +194,18 @@ TEST_CASE("validate: dts passes every scheduler check") {
 }
 #endif
 
+#ifdef MRA_PR2ARM_PLUGIN
+TEST_CASE("validate: pr2arm with its quickstart experiment passes every check") {
+  // The experiment reads the PR2 model from ../shared/data beside the checkout.
+  if (!fs::exists(MRA_SOURCE_DIR "/../shared/data/pr2")) return;
+  Result r = validate(
+      {MRA_PR2ARM_PLUGIN, "--experiment", MRA_SOURCE_DIR "/configs/pr2arm/quickstart.yaml"});
+  require_all_pass(r, kDomainChecks);
+  CHECK_THAT(r.at("create").detail, Catch::Contains("3 resolution(s) (3, 9, 27)"));
+  CHECK_THAT(r.at("space-mask").detail, Catch::Contains("27: "));
+}
+#endif
+
 TEST_CASE("validate: the plain-C template domain passes every check") {
   Result r = validate({fixture("template_room"), "--experiment", kData + "/room.yaml"});
   require_all_pass(r, kDomainChecks);
