@@ -2,6 +2,8 @@
 // expansion rate and the memory of a 10000x10000 run. Prints tables; asserts nothing.
 //
 //   bench_grid2d [--problems N] [--maps A,B] [--size S] [--time-limit T] [--abi-problems K]
+#include "bench_options.hpp"
+
 #include <grid2d.hpp>
 #include <mra/loader/plugin_loader.hpp>
 #include <mra/search/search.hpp>
@@ -250,32 +252,35 @@ void section_rate(const Options& o, const Plugin& grid_plugin) {
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    std::string key = argv[i], value = argv[i + 1];
-    if (key == "--problems")
-      o.problems = std::stoi(value);
-    else if (key == "--abi-problems")
-      o.abi_problems = std::stoi(value);
-    else if (key == "--rate-problems")
-      o.rate_problems = std::stoi(value);
-    else if (key == "--size")
-      o.size = value;
-    else if (key == "--time-limit")
-      o.time_limit = std::stod(value);
-    else if (key == "--data")
-      o.data = value;
-    else if (key == "--maps") {
-      o.maps.clear();
-      for (size_t begin = 0; begin <= value.size();) {
-        const size_t comma = std::min(value.find(',', begin), value.size());
-        if (comma > begin) o.maps.push_back(value.substr(begin, comma - begin));
-        begin = comma + 1;
-      }
-    } else {
-      std::fprintf(stderr, "bench_grid2d: unknown option %s\n", key.c_str());
-      return 2;
-    }
-  }
+  mra::bench::parse_options(
+      argc, argv, "bench_grid2d",
+      "[--problems N] [--maps A,B] [--size S] [--time-limit T] [--abi-problems K] "
+      "[--rate-problems R] [--data DIR]",
+      [&](const std::string& key, const std::string& value) {
+        if (key == "--problems")
+          o.problems = std::stoi(value);
+        else if (key == "--abi-problems")
+          o.abi_problems = std::stoi(value);
+        else if (key == "--rate-problems")
+          o.rate_problems = std::stoi(value);
+        else if (key == "--size")
+          o.size = value;
+        else if (key == "--time-limit")
+          o.time_limit = std::stod(value);
+        else if (key == "--data")
+          o.data = value;
+        else if (key == "--maps") {
+          o.maps.clear();
+          for (size_t begin = 0; begin <= value.size();) {
+            const size_t comma = std::min(value.find(',', begin), value.size());
+            if (comma > begin) o.maps.push_back(value.substr(begin, comma - begin));
+            begin = comma + 1;
+          }
+        } else {
+          return false;
+        }
+        return true;
+      });
   try {
     Plugin grid_plugin = Plugin::load(MRA_GRID2D_PLUGIN);
     Plugin rr_plugin = Plugin::load(MRA_ROUND_ROBIN_PLUGIN);

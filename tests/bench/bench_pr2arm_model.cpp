@@ -2,7 +2,8 @@
 // and the sphere robot models on the shelf fixture, free and colliding configurations apart; then
 // the bfs3d heuristic's setup per goal (the workspace Dijkstra) on the four experiment scenes,
 // against the binary-heap reference it replaced, interleaved. Prints tables; not a test.
-// Run: build/bin/bench_pr2arm_model [samples] [goals per scene]
+// Run: build/bin/bench_pr2arm_model [--samples N] [--goals G]
+#include "bench_options.hpp"
 #include "workspace_reference.hpp"
 
 #include <arm_model.hpp>
@@ -40,8 +41,18 @@ Stats stats(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int samples = argc > 1 ? std::atoi(argv[1]) : 20000;
-  const int goals = argc > 2 ? std::atoi(argv[2]) : 3;
+  int samples = 20000, goals = 3;  // random configurations; goals per scene for the Dijkstra
+  mra::bench::parse_options(argc, argv, "bench_pr2arm_model", "[--samples N] [--goals G]",
+                            [&](const std::string& key, const std::string& value) {
+                              if (key == "--samples")
+                                samples = std::stoi(value);
+                              else if (key == "--goals")
+                                goals = std::stoi(value);
+                              else
+                                return false;
+                              if (samples <= 0 || goals <= 0) throw std::out_of_range(key);
+                              return true;
+                            });
   const std::string data = MRA_SHARED_DATA_DIR;
   if (!std::filesystem::exists(data + "/pr2/pr2_description/urdf/robot.xml")) {
     std::printf("no PR2 description under %s\n", data.c_str());

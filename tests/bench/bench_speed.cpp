@@ -14,6 +14,8 @@
 //    ending in " hash" is the same planner on an engine that ignores the domain's dense index
 //    (mra.dense_index/1) and numbers states by its hash table: old and new in one run.
 // 3. Growth: A* and MRA* microseconds per expansion at several map sides.
+#include "bench_options.hpp"
+
 #include <grid2d.hpp>
 #include <mra/loader/plugin_loader.hpp>
 #include <mra/search/search.hpp>
@@ -524,41 +526,45 @@ void section_independence(const Options& o, const Plugins& p, const std::string&
 int main(int argc, char** argv) {
   Options o;
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // tables appear as they are made, also in a pipe
-  for (int i = 1; i + 1 < argc; i += 2) {
-    std::string key = argv[i], value = argv[i + 1];
-    if (key == "--problems")
-      o.problems = std::stoi(value);
-    else if (key == "--paper-problems")
-      o.paper_problems = std::stoi(value);
-    else if (key == "--growth-problems")
-      o.growth_problems = std::stoi(value);
-    else if (key == "--astar-cap")
-      o.astar_cap = std::stoull(value);
-    else if (key == "--size")
-      o.size = value;
-    else if (key == "--min-distance")
-      o.min_distance = std::stod(value);
-    else if (key == "--time-limit")
-      o.time_limit = std::stod(value);
-    else if (key == "--data")
-      o.data = value;
-    else if (key == "--maps")
-      o.maps = split(value);
-    else if (key == "--sections")
-      o.sections = split(value);
-    else if (key == "--planners")
-      o.planners = split(value);
-    else if (key == "--only-problems") {
-      for (const std::string& index : split(value)) o.only_problems.push_back(std::stoi(index));
-    } else if (key == "--per-problem")
-      o.per_problem = value != "0";
-    else if (key == "--growth-sizes")
-      o.growth_sizes = split(value);
-    else {
-      std::fprintf(stderr, "bench_speed: unknown option %s\n", key.c_str());
-      return 2;
-    }
-  }
+  mra::bench::parse_options(
+      argc, argv, "bench_speed",
+      "[--problems N] [--maps A,B] [--size S] [--min-distance D] [--time-limit T] "
+      "[--growth-sizes 1024,3000,10000] [--growth-problems K] [--paper-problems P] "
+      "[--astar-cap E] [--sections 1,2a,2b,3,floor] [--planners \"A*,WA-High hash\"] "
+      "[--only-problems 3,7] [--per-problem 1] [--data DIR]",
+      [&](const std::string& key, const std::string& value) {
+        if (key == "--problems")
+          o.problems = std::stoi(value);
+        else if (key == "--paper-problems")
+          o.paper_problems = std::stoi(value);
+        else if (key == "--growth-problems")
+          o.growth_problems = std::stoi(value);
+        else if (key == "--astar-cap")
+          o.astar_cap = std::stoull(value);
+        else if (key == "--size")
+          o.size = value;
+        else if (key == "--min-distance")
+          o.min_distance = std::stod(value);
+        else if (key == "--time-limit")
+          o.time_limit = std::stod(value);
+        else if (key == "--data")
+          o.data = value;
+        else if (key == "--maps")
+          o.maps = split(value);
+        else if (key == "--sections")
+          o.sections = split(value);
+        else if (key == "--planners")
+          o.planners = split(value);
+        else if (key == "--only-problems") {
+          for (const std::string& index : split(value)) o.only_problems.push_back(std::stoi(index));
+        } else if (key == "--per-problem")
+          o.per_problem = value != "0";
+        else if (key == "--growth-sizes")
+          o.growth_sizes = split(value);
+        else
+          return false;
+        return true;
+      });
   try {
     Plugins p{Plugin::load(MRA_GRID2D_PLUGIN), Plugin::load(MRA_ROUND_ROBIN_PLUGIN),
               Plugin::load(MRA_PASSING_ROUND_ROBIN_PLUGIN)};
