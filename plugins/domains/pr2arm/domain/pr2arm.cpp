@@ -160,12 +160,15 @@ double Pr2Arm::orientation_heuristic(const Eigen::Isometry3d& pose) const {
   return d > 0 ? d : 0.0;
 }
 
+double Pr2Arm::bfs_pose_heuristic(const Eigen::Isometry3d& pose) const {
+  return bfs_heuristic(pose.translation()) +
+         settings_.orientation_weight * orientation_heuristic(pose);
+}
+
 double Pr2Arm::goal_joints_heuristic(const int32_t* state, const Eigen::Isometry3d& pose) const {
   const std::size_t n = lattice_.dof();
   const std::size_t count = goal_solutions_.size() / n;
-  if (count == 0)
-    return bfs_heuristic(pose.translation()) +
-           settings_.orientation_weight * orientation_heuristic(pose);
+  if (count == 0) return bfs_pose_heuristic(pose);
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < count; ++i)
     best = std::min(best, lattice_.distance(state, goal_solutions_.data() + i * n));
@@ -186,12 +189,10 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
       case HeuristicKind::pose_distance:
         h[k] = std::max(tip_distance_heuristic(tip), orientation_heuristic(pose));
         break;
-      case HeuristicKind::bfs3d_pose:
-        h[k] = bfs_heuristic(tip) + settings_.orientation_weight * orientation_heuristic(pose);
-        break;
+      case HeuristicKind::bfs3d_pose: h[k] = bfs_pose_heuristic(pose); break;
       case HeuristicKind::goal_joints: h[k] = goal_joints_heuristic(state, pose); break;
       case HeuristicKind::bfs3d_pose_joints:
-        h[k] = bfs_heuristic(tip) + settings_.orientation_weight * orientation_heuristic(pose) +
+        h[k] = bfs_pose_heuristic(pose) +
                (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
         break;
     }

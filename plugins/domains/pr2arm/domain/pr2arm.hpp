@@ -129,6 +129,8 @@ class Pr2Arm {
   // needs joint motion of at least a (each revolute joint turns the tip frame by its own motion,
   // and the rotation angle is a metric), so it is admissible and consistent for the Manhattan cost.
   double orientation_heuristic(const Eigen::Isometry3d& tip_pose) const;
+  // bfs3d_pose: bfs3d plus orientation_weight x orientation_heuristic.
+  double bfs_pose_heuristic(const Eigen::Isometry3d& tip_pose) const;
   // goal_joints: the Manhattan joint distance (radians, the edge cost's metric) from `state` to
   // the nearest of the goal pose's collision-free IK solutions (goal_solutions()), so it guides
   // the whole arm into a posture that reaches the goal, not only the tip. Not admissible (the
