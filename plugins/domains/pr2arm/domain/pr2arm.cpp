@@ -220,7 +220,7 @@ bool Pr2Arm::pose_satisfies_goal(const Eigen::Isometry3d& pose) const {
 }
 
 void Pr2Arm::heuristics(const int32_t* state, double* h) const {
-  if (uses_goal_joints_ && has_goal_ && !goal_solutions_ready_) find_goal_solutions();
+  if (uses_goal_joints_ && has_goal_) goal_solutions();
   lattice_.to_radians(state, qb_.data());
   heuristics_at(state, arm_->tip_pose(qb_.data()), h);
 }
@@ -233,7 +233,7 @@ bool Pr2Arm::satisfies_goal(const int32_t* state) const {
 void Pr2Arm::evaluate(const int32_t* state, double* h, uint32_t* space_mask,
                       uint32_t* flags) const {
   // The goal's IK solutions first (they use the scratch below), at the first evaluation of a goal.
-  if (uses_goal_joints_ && has_goal_ && !goal_solutions_ready_) find_goal_solutions();
+  if (uses_goal_joints_ && has_goal_) goal_solutions();
   // One forward kinematics for the heuristics and the goal test.
   lattice_.to_radians(state, qb_.data());
   const Eigen::Isometry3d pose = arm_->tip_pose(qb_.data());
@@ -294,8 +294,7 @@ bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
   if (settings_.snap_goal_candidates > 0) {
     // IK from the state finds the solution of its own branch (elbow, wrist) or none; another
     // branch's solution may still be a short free motion away.
-    if (!goal_solutions_ready_) find_goal_solutions();
-    const std::size_t count = goal_solutions_.size() / n;
+    const std::size_t count = goal_solutions().size() / n;
     nearest_goals_.clear();
     for (std::size_t i = 0; i < count; ++i)
       nearest_goals_.push_back({lattice_.distance(state, goal_solutions_.data() + i * n), i});

@@ -353,6 +353,11 @@ class BulletChecker : public CollisionChecker {
   void place(const double* q);
   bool arm_hits_world(std::size_t e);
   bool hits_static(std::size_t a, std::size_t index);
+  // Arm element a as it is checked against static element s: against the scene with its hull's
+  // shortfall added (arm_scene_elems_), against the robot's body as it is.
+  const Element& arm_against(std::size_t a, const Element& s) const {
+    return s.link < 0 ? arm_scene_elems_[a] : arm_elems_[a];
+  }
   bool hits_tree(std::size_t a, const btDbvt& tree, bool body);
   // Every colliding link pair of q (no early exit), for sampling the disabled pairs; `hits` has a
   // slot per arm x (arm + body) link pair.
@@ -414,7 +419,7 @@ class BulletChecker : public CollisionChecker {
   // Every vertex of a simplified hull's mesh (the hull lies inside their hull), for the sweep
   // radii.
   std::map<const btConvexShape*, std::vector<btVector3>> mesh_points_;
-  std::map<const btConvexShape*, btScalar> hull_shortfall_;
+  std::map<const btConvexShape*, btScalar> hull_shortfall_;  // arm meshes' only, computed once
   // arm_elems_ with scene_extra added to inflate: what is checked against the scene.
   std::vector<Element> arm_scene_elems_;
 };
@@ -468,7 +473,6 @@ const btConvexShape* BulletChecker::hull_of(const std::string& path, const Eigen
   const btConvexShape* out = own(hull);
   std::vector<btVector3>& points = mesh_points_[out];
   for (int i = 0; i < full.getNumPoints(); ++i) points.push_back(full.getUnscaledPoints()[i]);
-  hull_shortfall_[out] = farthest_outside(*hull, points);
   hulls_[{path, key.str()}] = out;
   return out;
 }
@@ -505,7 +509,15 @@ void BulletChecker::add_element(const Shape& g, const Eigen::Isometry3d& pose, i
     case Shape::Kind::mesh: e.shape = hull_of(g.mesh_path, g.mesh_scale, link_name); break;
   }
   e.inflate = e.shape->getMargin() + static_cast<btScalar>(arm ? padding : 0.0);
-  if (arm && g.kind == Shape::Kind::mesh) e.scene_extra = hull_shortfall_.at(e.shape);
+  if (arm && g.kind == Shape::Kind::mesh) {
+    // Only arm elements are inflated against the scene, so only their hulls are measured.
+    auto shortfall = hull_shortfall_.find(e.shape);
+    if (shortfall == hull_shortfall_.end())
+      shortfall =
+          hull_shortfall_.emplace(e.shape, farthest_outside(*e.shape, mesh_points_.at(e.shape)))
+              .first;
+    e.scene_extra = shortfall->second;
+  }
   btTransform id;
   id.setIdentity();
   btVector3 lo, hi;
@@ -946,7 +958,7 @@ void BulletChecker::place(const double* q) {
 
 bool BulletChecker::hits_static(std::size_t a, std::size_t index) {
   const Element& s = static_elems_[index];
-  const Element& e = s.link < 0 ? arm_scene_elems_[a] : arm_elems_[a];
+  const Element& e = arm_against(a, s);
   const int exact = penetrates_exactly(e, arm_world_[a], s, s.local);
   if (exact >= 0) return exact != 0;
   return boxes_overlap(e, arm_world_[a], s, s.local) &&
@@ -1035,7 +1047,7 @@ std::vector<std::pair<std::string, std::string>> BulletChecker::contacts(const d
     const Element& e = arm_elems_[a];
     for (const Element& s : static_elems_) {
       if (s.link >= 0 && !pair_enabled_[pair_slot(e.link, false, s.link)]) continue;
-      if (penetrates_by_distance(s.link < 0 ? arm_scene_elems_[a] : e, arm_world_[a], s, s.local))
+      if (penetrates_by_distance(arm_against(a, s), arm_world_[a], s, s.local))
         out.emplace(arm_names_[e.link],
                     s.link >= 0 ? body_names_[s.link] : "scene:" + object_names_[s.object]);
     }
