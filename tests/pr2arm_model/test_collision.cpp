@@ -572,3 +572,35 @@ TEST_CASE("collision: state, motion, FK and IK calls allocate nothing once warm"
     CHECK(std::isfinite(x));
   }
 }
+
+TEST_CASE("collision: body outlines are the robot's static body, not the scene", "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  Scene far;
+  far.shapes = {box("far", Eigen::Vector3d(3, 3, 0.5), 0.5)};
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    const auto outlines = CollisionChecker::create(*arm, far, model_spec(model))->body_outlines();
+    REQUIRE_FALSE(outlines.empty());
+    double lowest = 10, highest = -10;
+    std::size_t hulls = 0;
+    for (const CollisionChecker::Outline& outline : outlines) {
+      REQUIRE_FALSE(outline.points.empty());
+      // Hulls and boxes have no radius; the sphere model is spheres only. (The mesh model keeps
+      // the URDF's few sphere primitives, so it is not hulls only.)
+      hulls += outline.radius == 0;
+      if (model == CollisionSpec::RobotModel::spheres) CHECK(outline.radius > 0);
+      for (const Eigen::Vector3d& p : outline.points) {
+        // The PR2's base is 0.67 m square; nothing of it reaches the far box at (3, 3).
+        CHECK(std::abs(p.x()) < 0.8);
+        CHECK(std::abs(p.y()) < 0.8);
+        lowest = std::min(lowest, p.z());
+        highest = std::max(highest, p.z());
+      }
+    }
+    if (model == CollisionSpec::RobotModel::meshes) CHECK(hulls * 4 > outlines.size() * 3);
+    // From the base near the floor to the head (the torso all the way down: about 1.2 m).
+    CHECK(lowest < 0.2);
+    CHECK(highest > 1.0);
+  }
+}

@@ -1,7 +1,8 @@
 // Pictures of a pr2arm search (mra.render_png/1) with cairo: two orthographic views side by side,
-// top (x right, y up) and side (x right, z up), of the scene's shapes, the expanded states' tip
-// positions in their queue's colour, the arm (its link origins) at a few waypoints from blue
-// (start) to red (goal), the end-effector's trace along the path and the goal position.
+// top (x right, y up) and side (x right, z up), of the scene's shapes, the robot's static body
+// (base, torso, head, the other arm) in grey, the expanded states' tip positions in their queue's
+// colour, the arm (its link origins) at a few waypoints from blue (start) to red (goal), the
+// end-effector's trace along the path, the goal position and a scale bar.
 #include "pr2arm.hpp"
 
 #include <mra/sdk/ext/render_png.hpp>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 namespace mra::pr2arm {
@@ -73,6 +75,33 @@ std::vector<Eigen::Vector3d> outline_points(const Shape& shape) {
                                                  (c & 4 ? 0.5 : -0.5) * shape.size.z()));
   }
   return pts;
+}
+
+// The outline of a set of projected points, each grown by `radius` pixels (a sphere's disc).
+std::vector<Eigen::Vector2d> grown_hull(const std::vector<Eigen::Vector2d>& pts, double radius) {
+  if (radius <= 0) return hull(pts);
+  std::vector<Eigen::Vector2d> grown;
+  for (const Eigen::Vector2d& p : pts)
+    for (int i = 0; i < 16; ++i) {
+      const double t = 2 * kPi * i / 16;
+      grown.push_back(p + radius * Eigen::Vector2d(std::cos(t), std::sin(t)));
+    }
+  return hull(grown);
+}
+
+void fill_outline(cairo_t* cr, const std::vector<Eigen::Vector2d>& outline) {
+  if (outline.empty()) return;
+  cairo_move_to(cr, outline[0].x(), outline[0].y());
+  for (const Eigen::Vector2d& p : outline) cairo_line_to(cr, p.x(), p.y());
+  cairo_close_path(cr);
+}
+
+// The longest of 1, 2 and 5 times a power of ten metres that fits in `most` metres.
+double scale_bar_length(double most) {
+  const double decade = std::pow(10.0, std::floor(std::log10(most)));
+  for (const double step : {5.0, 2.0, 1.0})
+    if (step * decade <= most) return step * decade;
+  return decade;
 }
 
 void queue_colour(cairo_t* cr, uint32_t queue, double alpha) {
@@ -166,6 +195,8 @@ void Pr2Arm::render_png(const mra_render_request& request) const {
     arms.push_back(std::move(origins));
   }
 
+  const std::vector<CollisionChecker::Outline> body = checker_->body_outlines();
+
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, 14);
   for (int v = 0; v < 2; ++v) {
@@ -184,14 +215,20 @@ void Pr2Arm::render_png(const mra_render_request& request) const {
         pts.push_back(view.to_px(p));
       const std::vector<Eigen::Vector2d> outline = hull(pts);
       if (outline.empty()) continue;
-      cairo_move_to(cr, outline[0].x(), outline[0].y());
-      for (const Eigen::Vector2d& p : outline) cairo_line_to(cr, p.x(), p.y());
-      cairo_close_path(cr);
+      fill_outline(cr, outline);
       cairo_set_source_rgba(cr, 0.45, 0.35, 0.25, 0.35);
       cairo_fill_preserve(cr);
       cairo_set_source_rgba(cr, 0.35, 0.25, 0.15, 0.9);
       cairo_set_line_width(cr, 1);
       cairo_stroke(cr);
+    }
+    // Element by element, so the body's concave parts (the other arm's bend) stay open.
+    cairo_set_source_rgba(cr, 0.45, 0.45, 0.5, 0.45);
+    for (const CollisionChecker::Outline& element : body) {
+      std::vector<Eigen::Vector2d> pts;
+      for (const Eigen::Vector3d& p : element.points) pts.push_back(view.to_px(p));
+      fill_outline(cr, grown_hull(pts, element.radius * view.scale));
+      cairo_fill(cr);
     }
     for (uint32_t i = 0; i < expanded_tips.size(); ++i) {
       const Eigen::Vector2d p = view.to_px(expanded_tips[i]);
@@ -233,6 +270,20 @@ void Pr2Arm::render_png(const mra_render_request& request) const {
       cairo_line_to(cr, g.x() - 7, g.y() + 7);
       cairo_stroke(cr);
     }
+    // A scale bar in the lower left corner, at most a quarter of the view wide.
+    const double bar = scale_bar_length(0.25 * side / view.scale);
+    const double bar_x = view.left + 12, bar_y = view.top + view.height - 12;
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 2);
+    cairo_move_to(cr, bar_x, bar_y - 4);
+    cairo_line_to(cr, bar_x, bar_y);
+    cairo_line_to(cr, bar_x + bar * view.scale, bar_y);
+    cairo_line_to(cr, bar_x + bar * view.scale, bar_y - 4);
+    cairo_stroke(cr);
+    char bar_text[32];
+    std::snprintf(bar_text, sizeof bar_text, "%g m", bar);
+    cairo_move_to(cr, bar_x + 4, bar_y - 6);
+    cairo_show_text(cr, bar_text);
     cairo_restore(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_move_to(cr, view.left, margin + 14);

@@ -195,6 +195,14 @@ class CollisionChecker {
   virtual std::size_t separated_pairs() const { return 0; }
   // Full-state checks done so far (for the per-trial count).
   virtual std::uint64_t state_checks() const = 0;
+  // The robot's static body (every collision element of a link off the chain), for pictures:
+  // per element, points in the base frame whose convex hull is its core, and the radius that its
+  // form adds around them (a sphere's; 0 for hulls and boxes). Padding is left out.
+  struct Outline {
+    std::vector<Eigen::Vector3d> points;
+    double radius = 0;
+  };
+  virtual std::vector<Outline> body_outlines() const { return {}; }
   // Every checked pair in collision at q, for diagnostics (slow: no early exit): (arm link,
   // other link) or (arm link, "scene:OBJECT"). Joint limits are not looked at.
   virtual std::vector<std::pair<std::string, std::string>> contacts(const double* q) = 0;

@@ -330,6 +330,7 @@ class BulletChecker : public CollisionChecker {
   std::vector<std::pair<std::string, std::string>> contacts(const double* q) override;
   const std::vector<double>& joint_sweep_radii() const override { return sweep_radii_; }
   std::size_t separated_pairs() const override { return separated_; }
+  std::vector<Outline> body_outlines() const override;
 
  private:
   // A link that has collision elements: arm links move, body links are static.
@@ -1057,6 +1058,19 @@ std::vector<std::pair<std::string, std::string>> BulletChecker::contacts(const d
         out.emplace(arm_names_[e.link], arm_names_[arm_elems_[b].link]);
   }
   return {out.begin(), out.end()};
+}
+
+std::vector<CollisionChecker::Outline> BulletChecker::body_outlines() const {
+  std::vector<Outline> out;
+  for (const Element& e : static_elems_) {
+    if (e.link < 0) continue;  // the scene's, which the picture draws from the scene itself
+    Outline outline;
+    for (const btVector3& p : core_points(e)) outline.points.emplace_back(p.x(), p.y(), p.z());
+    // Static elements carry no padding, so a sphere's inflation is its radius.
+    outline.radius = e.form == Element::Form::sphere ? double(e.inflate) : 0.0;
+    out.push_back(std::move(outline));
+  }
+  return out;
 }
 
 std::vector<std::pair<std::string, std::string>> BulletChecker::disabled_pairs() const {
