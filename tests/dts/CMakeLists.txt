@@ -7,7 +7,7 @@ target_compile_definitions(test_dts PRIVATE
   MRA_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs"
   MRA_DTS_PLUGIN="$<TARGET_FILE:dts>"
   MRA_BIN="$<TARGET_FILE:mra>")
-add_dependencies(test_dts dts mra grid2d)
+add_dependencies(test_dts dts mra grid2d mra_maps)  # mra_maps: the generated maps it reads
 catch_discover_tests(test_dts TEST_PREFIX "dts/" PROPERTIES LABELS "dts")
 
 # Like every bundled plugin, dts.so exports `mra_entry` and nothing else.

@@ -29,7 +29,7 @@ target_compile_definitions(test_host_cli PRIVATE
   MRA_EXPECTED_VERSION="${PROJECT_VERSION}"
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
 add_dependencies(test_host_cli mra grid2d round_robin loader_fixture_c_domain
-                 loader_fixture_aborting)
+                 loader_fixture_aborting mra_maps)
 foreach(fixture ${mra_host_fixtures})
   add_dependencies(test_host_cli mra_host_fixture_${fixture})
 endforeach()

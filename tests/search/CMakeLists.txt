@@ -11,7 +11,8 @@ target_compile_definitions(test_search PRIVATE
   MRA_PASSING_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:passing_round_robin>"
   MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>"
   MRA_LINE_DOMAIN_PLUGIN="$<TARGET_FILE:loader_fixture_c_domain>")
-add_dependencies(test_search round_robin passing_round_robin grid2d loader_fixture_c_domain)
+# mra_maps: the generated configs/maps/ it reads, which a build of this target alone would lack.
+add_dependencies(test_search round_robin passing_round_robin grid2d loader_fixture_c_domain mra_maps)
 catch_discover_tests(test_search)
 
 # Several heuristics and goals that are not states, on a domain defined in the test itself.
