@@ -233,3 +233,89 @@ double WorkspaceDistance::distance(const Eigen::Vector3d& p) const {
 }
 
 }  // namespace mra::pr2arm
+
+namespace mra::pr2arm {
+namespace {
+
+// min over t in [0, |b - a|] of |p - z(t)| + |z(t) - g|, z(t) on the segment a -> b: unfolding g
+// about the segment's line into p's half-plane makes the optimum on the line the point where the
+// straight line from p to the unfolded g meets it; the function is convex in t, so clamping that
+// point to the segment gives the minimum over the segment.
+double via_segment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p,
+                   const Eigen::Vector3d& g) {
+  const Eigen::Vector3d ab = b - a;
+  const double length = ab.norm();
+  if (length == 0) return (p - a).norm() + (g - a).norm();
+  const Eigen::Vector3d d = ab / length;
+  const double ap = (p - a).dot(d), ag = (g - a).dot(d);
+  const double rp = (p - a - ap * d).norm(), rg = (g - a - ag * d).norm();
+  double t = rp + rg > 0 ? ap + (ag - ap) * rp / (rp + rg) : ap;
+  t = std::clamp(t, 0.0, length);
+  return std::hypot(t - ap, rp) + std::hypot(t - ag, rg);
+}
+
+}  // namespace
+
+DetourBound::DetourBound(const Scene& scene, double clearance) {
+  // The cross-section grown by clearance / sqrt 2 along both in-plane axes lies within
+  // `clearance` of the cross-section (its corners are exactly that far), so P never crosses it.
+  const double grow = clearance / std::sqrt(2.0);
+  for (const Shape& shape : scene.shapes) {
+    if (shape.kind != Shape::Kind::box) continue;
+    const Eigen::Matrix3d r = shape.pose.linear();
+    const Eigen::Vector3d half = shape.size / 2;
+    for (int k = 0; k < 3; ++k) {
+      Plane plane;
+      plane.normal = r.col(k);
+      plane.centre = shape.pose.translation();
+      plane.u = r.col((k + 1) % 3);
+      plane.w = r.col((k + 2) % 3);
+      plane.half_u = half[(k + 1) % 3] + grow;
+      plane.half_w = half[(k + 2) % 3] + grow;
+      const Eigen::Vector3d u = plane.half_u * plane.u, w = plane.half_w * plane.w;
+      plane.corners[0] = plane.centre + u + w;
+      plane.corners[1] = plane.centre - u + w;
+      plane.corners[2] = plane.centre - u - w;
+      plane.corners[3] = plane.centre + u - w;
+      planes_.push_back(plane);
+    }
+  }
+  active_.reserve(planes_.size());
+}
+
+void DetourBound::set_goal(const Eigen::Vector3d& goal, double goal_radius) {
+  goal_ = goal;
+  goal_radius_ = goal_radius;
+  active_.clear();
+  for (const Plane& plane : planes_) {
+    const double side = (goal - plane.centre).dot(plane.normal);
+    // A plane through the goal ball separates p from only part of it: no bound.
+    if (std::abs(side) <= goal_radius) continue;
+    active_.push_back({&plane, side > 0 ? 1.0 : -1.0});
+  }
+}
+
+double DetourBound::distance(const Eigen::Vector3d& p) const {
+  double best = (p - goal_).norm();
+  for (const Active& a : active_) {
+    const Plane& plane = *a.plane;
+    const double sp = (p - plane.centre).dot(plane.normal);
+    if (sp * a.goal_side >= 0) continue;  // p on the goal's side: nothing to cross
+    // Where the straight line to the goal crosses the plane; outside the grown cross-section the
+    // straight line itself is the bound.
+    const double sg = (goal_ - plane.centre).dot(plane.normal);
+    const Eigen::Vector3d x = p + (goal_ - p) * (sp / (sp - sg)) - plane.centre;
+    if (std::abs(x.dot(plane.u)) >= plane.half_u || std::abs(x.dot(plane.w)) >= plane.half_w)
+      continue;
+    // Inside it: the least path crosses the plane on the cross-section's boundary (the sum of
+    // distances is convex over the plane, with its minimum inside the rectangle).
+    double around = std::numeric_limits<double>::infinity();
+    for (int e = 0; e < 4; ++e)
+      around =
+          std::min(around, via_segment(plane.corners[e], plane.corners[(e + 1) % 4], p, goal_));
+    best = std::max(best, around);
+  }
+  return std::max(0.0, best - goal_radius_);
+}
+
+}  // namespace mra::pr2arm
