@@ -134,16 +134,6 @@ Settings settings_from(const Config& c) {
     if (!(hi[0] > lo[0] && hi[1] > lo[1] && hi[2] > lo[2])) w.get("max").fail("must exceed min");
     s.has_bounds = true;
   }
-  const Config detour = c.get("detour");
-  detour.reject_unknown_keys({"point", "clearance"});
-  if (detour.has("point")) {
-    const std::vector<double> v = detour.get("point").as_double_list();
-    if (v.size() != 3) detour.get("point").fail("expected [x, y, z] in the tip frame (metres)");
-    s.detour_point = Eigen::Vector3d(v[0], v[1], v[2]);
-  }
-  s.detour_clearance = detour.get_double("clearance", s.detour_clearance);
-  if (!(s.detour_clearance >= 0) || !std::isfinite(s.detour_clearance))
-    detour.get("clearance").fail("must be a finite number >= 0");
   const Config goal = c.get("goal_tolerance");
   goal.reject_unknown_keys({"position", "orientation"});
   s.position_tolerance = positive(goal, "position", s.position_tolerance);
@@ -187,7 +177,7 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   config.reject_unknown_keys({"urdf", "packages", "base_link", "chain_root", "tip_link",
                               "fixed_joints", "scene", "collision", "resolutions", "motion_step",
                               "heuristics", "orientation_weight", "goal_joints_weight", "workspace",
-                              "detour", "goal_tolerance", "snap", "smoothing", "picture_size"});
+                              "goal_tolerance", "snap", "smoothing", "picture_size"});
   const RobotSpec robot = robot_spec(config);
   const Config scene_key = config.require("scene");
   const std::string scene_path = existing_file(scene_key);

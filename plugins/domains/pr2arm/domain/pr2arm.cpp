@@ -108,10 +108,6 @@ void Pr2Arm::finish_setup() {
   host_.check_budget(bytes, "the workspace voxel grid", mra::sdk::Config());
   workspace_ = std::make_unique<WorkspaceDistance>(
       VoxelGrid(scene_, bounds, settings_.voxel_size, settings_.inflation));
-  if (!(settings_.detour_clearance >= 0))
-    throw std::invalid_argument("the detour clearance must be >= 0");
-  detour_ = DetourBound(scene_, settings_.detour_clearance);
-  detour_lever_ = lever_ + settings_.detour_point.norm();
   setup_continuous();
 }
 
@@ -164,11 +160,6 @@ double Pr2Arm::orientation_heuristic(const Eigen::Isometry3d& pose) const {
   return d > 0 ? d : 0.0;
 }
 
-double Pr2Arm::detour_heuristic(const Eigen::Isometry3d& pose) const {
-  return std::max(tip_distance_heuristic(pose.translation()),
-                  detour_.distance(pose * settings_.detour_point) / detour_lever_);
-}
-
 double Pr2Arm::bfs_pose_heuristic(const Eigen::Isometry3d& pose) const {
   return bfs_heuristic(pose.translation()) +
          settings_.orientation_weight * orientation_heuristic(pose);
@@ -204,10 +195,6 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
         h[k] = bfs_pose_heuristic(pose) +
                (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
         break;
-      case HeuristicKind::detour: h[k] = detour_heuristic(pose); break;
-      case HeuristicKind::pose_detour:
-        h[k] = std::max(detour_heuristic(pose), orientation_heuristic(pose));
-        break;
     }
   }
 }
@@ -215,8 +202,7 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
 const std::vector<std::string>& Pr2Arm::known_heuristics() {
   // In HeuristicKind's order.
   static const std::vector<std::string> names{"tip_distance", "bfs3d",       "pose_distance",
-                                              "bfs3d_pose",   "goal_joints", "bfs3d_pose_joints",
-                                              "detour",       "pose_detour"};
+                                              "bfs3d_pose",   "goal_joints", "bfs3d_pose_joints"};
   return names;
 }
 
@@ -378,17 +364,7 @@ void Pr2Arm::set_goal(const GoalPose& goal) {
   const auto t0 = std::chrono::steady_clock::now();
   workspace_->set_goal(goal.pose.translation(),
                        std::max(goal.position_tolerance, settings_.inflation));
-  const auto t1 = std::chrono::steady_clock::now();
-  setup_seconds_ = std::chrono::duration<double>(t1 - t0).count();
-  // The detour point's goal ball: the tip within the position tolerance and the tip frame within
-  // the orientation tolerance put it within the position tolerance + 2 sin(tolerance / 2) x its
-  // offset of where the goal pose puts it.
-  const Eigen::Vector3d& point = settings_.detour_point;
-  detour_.set_goal(
-      goal.pose * point,
-      goal.position_tolerance + 2 * std::sin(goal.orientation_tolerance / 2) * point.norm());
-  detour_setup_seconds_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
@@ -481,7 +457,7 @@ const std::vector<const char*>& Pr2Arm::trial_stat_names() {
   static const std::vector<const char*> names{
       "collision_checks",  "heuristic_setup_s", "snap_attempts", "snaps",
       "snap_no_ik",        "snap_not_goal",     "snap_blocked",  "closest_goal_m",
-      "snaps_to_goal_set", "goal_solutions",    "detour_setup_s"};
+      "snaps_to_goal_set", "goal_solutions"};
   return names;
 }
 
@@ -497,7 +473,6 @@ void Pr2Arm::trial_stats(double* values) const {
   values[8] = static_cast<double>(snaps_to_goal_set_);
   values[9] =
       goal_solutions_ready_ ? static_cast<double>(goal_solutions_.size() / lattice_.dof()) : -1.0;
-  values[10] = detour_setup_seconds_;
 }
 
 }  // namespace mra::pr2arm

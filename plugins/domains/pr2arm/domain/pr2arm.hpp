@@ -46,17 +46,8 @@ struct Settings {
   // "tip_distance", "bfs3d", "pose_distance" (max of tip_distance and the orientation term,
   // admissible), "bfs3d_pose" (bfs3d plus the orientation term) and "goal_joints" (the Manhattan
   // joint distance to the nearest collision-free IK solution of the goal pose, times
-  // goal_joints_weight, inadmissible) and "bfs3d_pose_joints" (bfs3d_pose plus goal_joints),
-  // "detour" (max of tip_distance and the detour bound of detour_point, admissible and
-  // consistent) and "pose_detour" (max of detour and the orientation term).
+  // goal_joints_weight, inadmissible) and "bfs3d_pose_joints" (bfs3d_pose plus goal_joints).
   std::vector<std::string> heuristics{"tip_distance", "bfs3d"};
-  // The detour bound's point, in the tip frame, and how far from every scene shape it stays at
-  // every configuration of every motion the domain accepts (a ball of that radius about it lies
-  // inside the robot's unpadded collision geometry; docs/pr2arm.md, "The detour bound"). With
-  // clearance 0 the point must at least lie inside the geometry. The default is the tip frame's
-  // origin with clearance 0.
-  Eigen::Vector3d detour_point = Eigen::Vector3d::Zero();
-  double detour_clearance = 0.0;
   // bfs3d_pose = bfs3d + orientation_weight x the orientation term (0.5: of 0.25, 0.5, 1 and 2
   // on 10 problems per scene, the fastest with every problem solved; docs/pr2arm.md).
   double orientation_weight = 0.5;
@@ -138,10 +129,6 @@ class Pr2Arm {
   // needs joint motion of at least a (each revolute joint turns the tip frame by its own motion,
   // and the rotation angle is a metric), so it is admissible and consistent for the Manhattan cost.
   double orientation_heuristic(const Eigen::Isometry3d& tip_pose) const;
-  // The detour heuristic's position term: max(tip_distance, detour bound of the detour point /
-  // its lever), admissible and consistent (docs/pr2arm.md, "The detour bound").
-  double detour_heuristic(const Eigen::Isometry3d& tip_pose) const;
-  const DetourBound& detour() const { return detour_; }
   // bfs3d_pose: bfs3d plus orientation_weight x orientation_heuristic.
   double bfs_pose_heuristic(const Eigen::Isometry3d& tip_pose) const;
   // goal_joints: the Manhattan joint distance (radians, the edge cost's metric) from `state` to
@@ -205,9 +192,7 @@ class Pr2Arm {
     pose_distance,
     bfs3d_pose,
     goal_joints,
-    bfs3d_pose_joints,
-    detour,
-    pose_detour
+    bfs3d_pose_joints
   };
   struct ProblemGoal {
     GoalPose goal;
@@ -240,11 +225,6 @@ class Pr2Arm {
   bool uses_goal_joints_ = false;
   std::unique_ptr<WorkspaceDistance> workspace_;
   double lever_ = 1.0;
-  // The detour bound of the detour point, its lever (max_tip_lever + its distance from the tip
-  // frame's origin: it is no further than that from any joint axis) and the time of its set_goal.
-  DetourBound detour_;
-  double detour_lever_ = 1.0;
-  double detour_setup_seconds_ = 0;
 
   std::vector<ProblemGoal> problem_goals_;
   long long refused_problems_ = 0;

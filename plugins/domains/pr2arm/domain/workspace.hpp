@@ -87,42 +87,4 @@ class WorkspaceDistance {
   double max_reached_ = 0;
 };
 
-// The detour heuristic's bound (docs/pr2arm.md, "The detour bound"): an exact lower bound on the
-// length of any path of a point P that stays `clearance` metres clear of the scene's boxes, from
-// p to a goal ball (centre g, radius r). For every box and each of its three mid-planes (the
-// plane through its centre normal to one of its axes) that separates p from the whole goal ball,
-// P must cross that plane outside the box's cross-section grown by clearance / sqrt 2 (a
-// rectangle inside the cross-section's clearance neighbourhood), so its path is at least
-// min over crossing points z of |p - z| + |z - g|, minus r. distance(p) is the largest such bound
-// (at least |p - g|) minus r, clamped at 0: a maximum of functions that are 1-Lipschitz along any
-// path P can take, so a heuristic made of it is consistent. Cylinders, spheres and meshes are
-// left out (a lower bound may ignore obstacles). Allocates only in set_goal.
-class DetourBound {
- public:
-  DetourBound() = default;
-  DetourBound(const Scene& scene, double clearance);
-  void set_goal(const Eigen::Vector3d& goal, double goal_radius);
-  double distance(const Eigen::Vector3d& p) const;
-  // Mid-planes of the scene's boxes, and how many separate the current goal ball from nothing
-  // (i.e. are kept for it: the goal ball lies wholly on one side).
-  std::size_t plane_count() const { return planes_.size(); }
-  std::size_t active_planes() const { return active_.size(); }
-
- private:
-  struct Plane {
-    Eigen::Vector3d normal, centre;  // unit normal; the box's centre lies on the plane
-    Eigen::Vector3d u, w;            // in-plane unit axes
-    double half_u = 0, half_w = 0;   // the grown cross-section's half extents
-    Eigen::Vector3d corners[4];      // the grown cross-section's corners, in order round it
-  };
-  struct Active {
-    const Plane* plane;
-    double goal_side;  // the sign of (g - centre) . normal
-  };
-  std::vector<Plane> planes_;
-  std::vector<Active> active_;
-  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
-  double goal_radius_ = 0;
-};
-
 }  // namespace mra::pr2arm
