@@ -841,3 +841,59 @@ TEST_CASE("pr2arm: list problems refuse a start in collision and an unreachable 
                          std::string(reachable_goal) + "}]}"),
                     Catch::Contains("expected 7 joint angles"));
 }
+
+TEST_CASE("pr2arm: motion_valid checks each sample of a motion once and agrees with a plain walk",
+          "[pr2arm]") {
+  if (!have_pr2()) return;
+  Holder h = build(table_scene());
+  Pr2Arm& d = *h.domain;
+  const Lattice& lattice = d.lattice();
+  const std::vector<JointInfo>& joints = d.arm().joints();
+  std::mt19937_64 rng(21);
+  std::vector<double> qa(7), qb(7), q(7);
+  int free_motions = 0, blocked_motions = 0, long_motions = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const std::vector<int32_t> a = random_lattice_state(lattice, 0, rng);
+    lattice.to_radians(a.data(), qa.data());
+    if (!d.checker().state_free(qa.data())) continue;
+    // b: up to 30 degrees per joint away (short edges to long, snap-like motions), in limits.
+    std::vector<int32_t> b = a;
+    for (std::size_t j = 0; j < 7; ++j) {
+      b[j] += 300 * std::uniform_int_distribution<int32_t>(-10, 10)(rng);
+      b[j] = lattice.joint(j).wraps
+                 ? wrap_units(b[j])
+                 : std::clamp(b[j], lattice.joint(j).lower, lattice.joint(j).upper);
+    }
+    if (!lattice.within_limits(b.data())) continue;
+    lattice.to_radians(b.data(), qb.data());
+    // The samples the domain documents: steps = ceil(Manhattan / motion_step), b exactly last.
+    double manhattan = 0;
+    for (std::size_t j = 0; j < 7; ++j)
+      manhattan += std::abs(lattice.difference(a.data(), b.data(), j)) * kRadiansPerUnit;
+    const int steps =
+        std::max(1, static_cast<int>(std::ceil(manhattan / d.settings().motion_step - 1e-9)));
+    bool expected = d.checker().state_free(qb.data());
+    for (int i = 1; i < steps && expected; ++i) {
+      interpolate_joints(joints, qa.data(), qb.data(), static_cast<double>(i) / steps, q.data());
+      expected = d.checker().state_free(q.data());
+    }
+    const std::uint64_t before = d.checker().state_checks();
+    const bool valid = d.motion_valid(a.data(), b.data());
+    const std::uint64_t checks = d.checker().state_checks() - before;
+    INFO("trial " << trial << ", " << steps << " samples");
+    CHECK(valid == expected);
+    if (manhattan == 0) continue;
+    CHECK(checks >= 1);
+    CHECK(checks <= static_cast<std::uint64_t>(steps));
+    if (valid) {
+      CHECK(checks == static_cast<std::uint64_t>(steps));  // every sample, none twice
+      ++free_motions;
+    } else {
+      ++blocked_motions;
+    }
+    if (steps >= 8) ++long_motions;
+  }
+  CHECK(free_motions > 30);
+  CHECK(blocked_motions > 30);
+  CHECK(long_motions > 30);
+}

@@ -129,15 +129,20 @@ bool Pr2Arm::motion_valid(const int32_t* a, const int32_t* b) const {
   lattice_.to_radians(a, from_.data());
   lattice_.to_radians(b, to_.data());
   // The end first: a blocked successor is found with one check more often than not.
-  for (int i = steps; i >= 1; --i) {
-    if (i == steps) {
-      lattice_.to_radians(b, qc_.data());  // exactly b, no rounding drift
-    } else {
+  lattice_.to_radians(b, qc_.data());  // exactly b, no rounding drift
+  if (!checker_->state_free(qc_.data())) return false;
+  // Then the samples between in bisection order (the middle, then the quarters, ...: sample i
+  // in the round of its lowest set bit), so an obstacle across the middle of a long motion (a
+  // snap to a free goal configuration) is met after a few checks rather than after the walk from
+  // one end. The same samples as any order: the result is the same.
+  int stride = 1;
+  while (stride * 2 < steps) stride *= 2;
+  for (; stride >= 1; stride /= 2)
+    for (int i = stride; i < steps; i += 2 * stride) {
       interpolate_joints(arm_->joints(), from_.data(), to_.data(), static_cast<double>(i) / steps,
                          qc_.data());
+      if (!checker_->state_free(qc_.data())) return false;
     }
-    if (!checker_->state_free(qc_.data())) return false;
-  }
   return true;
 }
 
