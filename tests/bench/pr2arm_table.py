@@ -1,7 +1,8 @@
 """Prints the pr2arm benchmark table from mra output folders: run_pr2arm.sh's last step.
 
 Arguments: SCENE=OUTPUT_DIR ...; each folder's trials.jsonl is read. Times and costs are over
-the solved trials; expansions per second over every trial's search time; collision checks per
+the solved trials (as the paper's), except "t all[s]": the mean over every trial, a failed one
+counting the time it ran (about the time limit), so a failure cannot make a mean look better; expansions per second over every trial's search time; collision checks per
 expansion from the domain's counter (domain_stats.collision_checks, mra.trial_stats/1).
 """
 import json
@@ -44,6 +45,7 @@ def rows(scene, folder):
         paper = PAPER.get(scene, {}).get(planner.split("-RR")[0] if planner == "MRA*" else planner)
         yield (scene, planner, len(trials), 100.0 * len(solved) / len(trials),
                statistics.mean(times) if times else float("nan"),
+               statistics.mean(t["time_s"] for t in trials),
                statistics.median(times) if times else float("nan"),
                statistics.mean(t["cost"] for t in solved) if solved else float("nan"),
                statistics.mean(processed) if processed else float("nan"),
@@ -52,15 +54,15 @@ def rows(scene, folder):
 
 
 def main():
-    header = ("scene", "planner", "trials", "success%", "mean t[s]", "median t", "raw cost",
-              "proc cost", "exp/s", "checks/exp", "paper: success% / mean t / cost / proc")
-    print("%-15s %-8s %6s %8s %9s %9s %8s %9s %8s %10s  %s" % header)
+    header = ("scene", "planner", "trials", "success%", "mean t[s]", "t all[s]", "median t",
+              "raw cost", "proc cost", "exp/s", "checks/exp", "paper: success% / mean t / cost / proc")
+    print("%-15s %-8s %6s %8s %9s %9s %9s %8s %9s %8s %10s  %s" % header)
     for arg in sys.argv[1:]:
         scene, folder = arg.split("=", 1)
         for r in rows(scene, folder):
-            paper = "%.1f / %.3g / %.2f / %.2f" % r[10] if r[10] else "-"
-            print("%-15s %-8s %6d %8.1f %9.3f %9.3f %8.2f %9.2f %8.0f %10.1f  %s"
-                  % (r[:10] + (paper,)))
+            paper = "%.1f / %.3g / %.2f / %.2f" % r[11] if r[11] else "-"
+            print("%-15s %-8s %6d %8.1f %9.3f %9.3f %9.3f %8.2f %9.2f %8.0f %10.1f  %s"
+                  % (r[:11] + (paper,)))
 
 
 if __name__ == "__main__":
