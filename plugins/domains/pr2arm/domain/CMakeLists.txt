@@ -11,6 +11,7 @@ add_library(mra_pr2arm_domain STATIC
   lattice.cpp lattice.hpp
   workspace.cpp workspace.hpp
   smoothing.cpp smoothing.hpp
+  bisection.hpp
   pr2arm.cpp pr2arm.hpp
   continuous.cpp
   projection.cpp

@@ -5,6 +5,7 @@
 // goal is the pose with its tolerances, a region sampled by IK.
 #include "pr2arm.hpp"
 
+#include "bisection.hpp"
 #include "smoothing.hpp"
 
 #include <algorithm>
@@ -57,16 +58,16 @@ bool Pr2Arm::motion_valid(const double* from, const double* to) const {
   if (!point_valid(to)) return false;
   const int steps =
       std::max(1, static_cast<int>(std::ceil(manhattan / settings_.motion_step - 1e-9)));
-  for (int i = steps - 1; i >= 1; --i) {
+  const bool inner_free = inner_samples_free(steps, [&](int i) {
     const double t = static_cast<double>(i) / steps;
     for (std::size_t j = 0; j < n; ++j) {
       const bool wraps = continuous_.wraps[j] != 0;
       const double v = from[j] + t * joint_difference(from[j], to[j], wraps);
       cq_[j] = wraps ? wrap_radians(v) : v;
     }
-    if (!checker_->state_free(cq_.data())) return false;
-  }
-  return point_valid(from);
+    return checker_->state_free(cq_.data());
+  });
+  return inner_free && point_valid(from);
 }
 
 double Pr2Arm::motion_cost(const double* from, const double* to) const {

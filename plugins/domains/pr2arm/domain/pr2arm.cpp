@@ -1,5 +1,6 @@
 #include "pr2arm.hpp"
 
+#include "bisection.hpp"
 #include "smoothing.hpp"
 
 #include <algorithm>
@@ -131,19 +132,11 @@ bool Pr2Arm::motion_valid(const int32_t* a, const int32_t* b) const {
   // The end first: a blocked successor is found with one check more often than not.
   lattice_.to_radians(b, qc_.data());  // exactly b, no rounding drift
   if (!checker_->state_free(qc_.data())) return false;
-  // Then the samples between in bisection order (the middle, then the quarters, ...: sample i
-  // in the round of its lowest set bit), so an obstacle across the middle of a long motion (a
-  // snap to a free goal configuration) is met after a few checks rather than after the walk from
-  // one end. The same samples as any order: the result is the same.
-  int stride = 1;
-  while (stride * 2 < steps) stride *= 2;
-  for (; stride >= 1; stride /= 2)
-    for (int i = stride; i < steps; i += 2 * stride) {
-      interpolate_joints(arm_->joints(), from_.data(), to_.data(), static_cast<double>(i) / steps,
-                         qc_.data());
-      if (!checker_->state_free(qc_.data())) return false;
-    }
-  return true;
+  return inner_samples_free(steps, [&](int i) {
+    interpolate_joints(arm_->joints(), from_.data(), to_.data(), static_cast<double>(i) / steps,
+                       qc_.data());
+    return checker_->state_free(qc_.data());
+  });
 }
 
 double Pr2Arm::tip_distance_heuristic(const Eigen::Vector3d& tip) const {
