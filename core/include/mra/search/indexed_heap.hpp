@@ -5,6 +5,12 @@
 // a ZeroedArray) means absent and growing it writes nothing. Ties on key go to the smaller tie
 // value (the engine passes h), which prefers deeper states and avoids re-expanding whole f-plateaus
 // on grids.
+//
+// Where the positions live is a policy. A heap on its own keeps one array (OwnedPositions). The
+// engine's queues share one array with the positions of every queue side by side per state
+// (LanePositions: queue q's position of state s at s * stride + q): a successor offered to up to
+// four MRA* queues then reads and prefetches one cache line, where one array per queue cost a
+// line each, far apart on a large search.
 #pragma once
 
 #include <cstddef>
@@ -14,7 +20,57 @@
 
 namespace mra::search {
 
-class IndexedHeap {
+// One position array of the heap's own, grown on push.
+class OwnedPositions {
+ public:
+  bool has(uint32_t id) const { return id < array_.size() && array_[id] != 0; }
+  uint32_t& at(uint32_t id) { return array_[id]; }
+  void ensure(uint32_t id) {
+    if (id < array_.size()) return;
+    size_t n = array_.size() < 1024 ? 1024 : array_.size();
+    while (n <= id) n *= 2;
+    array_.grow_to(n);
+  }
+  void prefetch(uint32_t id) const {
+    if (id < array_.size()) __builtin_prefetch(&array_[id]);
+  }
+  void reset() { array_.reset(); }
+  size_t memory_bytes() const { return array_.capacity() * sizeof(uint32_t); }
+
+ private:
+  ZeroedArray<uint32_t> array_;  // per state index: position in the heap + 1, or 0
+};
+
+// This heap's lane of an array shared by several heaps, with 2^shift lanes per state; the owner
+// of the array grows it for every state it numbers (ensure does nothing), resets it and counts its
+// memory.
+class LanePositions {
+ public:
+  void bind(ZeroedArray<uint32_t>* array, uint32_t shift, uint32_t lane) {
+    array_ = array;
+    shift_ = shift;
+    lane_ = lane;
+  }
+  bool has(uint32_t id) const {
+    const size_t i = index(id);
+    return i < array_->size() && (*array_)[i] != 0;
+  }
+  uint32_t& at(uint32_t id) { return (*array_)[index(id)]; }
+  void ensure(uint32_t) {}
+  void prefetch(uint32_t id) const {
+    if (index(id) < array_->size()) __builtin_prefetch(&(*array_)[index(id)]);
+  }
+  void reset() {}
+  size_t memory_bytes() const { return 0; }
+
+ private:
+  size_t index(uint32_t id) const { return (size_t(id) << shift_) | lane_; }
+  ZeroedArray<uint32_t>* array_ = nullptr;
+  uint32_t shift_ = 0, lane_ = 0;
+};
+
+template <class Positions>
+class BasicIndexedHeap {
  public:
   static constexpr uint32_t kAbsent = 0xffffffffu;
 
@@ -26,12 +82,11 @@ class IndexedHeap {
   uint32_t top() const { return nodes_[0].id; }
   // The tie value of the top (the engine's h of the top in this queue's heuristic).
   double top_tie() const { return nodes_[0].tie; }
-  bool contains(uint32_t id) const { return id < position_.size() && position_[id] != 0; }
+  bool contains(uint32_t id) const { return position_.has(id); }
+  Positions& positions() { return position_; }
 
   // Asks the cache for what push_or_decrease(id, ...) will read first.
-  void prefetch(uint32_t id) const {
-    if (id < position_.size()) __builtin_prefetch(&position_[id]);
-  }
+  void prefetch(uint32_t id) const { position_.prefetch(id); }
 
   // Empties the heap for a new search: its memory is kept (and zeroed where written), its
   // reported size starts again from nothing (ZeroedArray::reset).
@@ -41,19 +96,19 @@ class IndexedHeap {
   }
 
   void clear() {
-    for (size_t i = 0; i < nodes_.size(); ++i) position_[nodes_[i].id] = 0;
+    for (size_t i = 0; i < nodes_.size(); ++i) position_.at(nodes_[i].id) = 0;
     nodes_.clear();
   }
 
   // Inserts `id`, or lowers its key if present. Keys never rise in A*-family searches (g only
   // improves), so a larger key for a present id is ignored.
   void push_or_decrease(uint32_t id, double key, double tie) {
-    if (id >= position_.size()) position_.grow_to(grown_size(id));
-    uint32_t at = position_[id] - 1;
+    position_.ensure(id);
+    uint32_t at = position_.at(id) - 1;
     if (at == kAbsent) {
       at = uint32_t(nodes_.size());
       nodes_.push_back(Node{key, tie, id});
-      position_[id] = at + 1;
+      position_.at(id) = at + 1;
     } else {
       if (!less(Node{key, tie, id}, nodes_[at])) return;
       nodes_[at].key = key;
@@ -64,19 +119,19 @@ class IndexedHeap {
 
   uint32_t pop() {
     uint32_t id = nodes_[0].id;
-    position_[id] = 0;
+    position_.at(id) = 0;
     Node last = nodes_.back();
     nodes_.pop_back();
     if (!nodes_.empty()) {
       nodes_[0] = last;
-      position_[last.id] = 1;
+      position_.at(last.id) = 1;
       sift_down(0);
     }
     return id;
   }
 
   size_t memory_bytes() const {
-    return nodes_.capacity() * sizeof(Node) + position_.capacity() * sizeof(uint32_t);
+    return nodes_.capacity() * sizeof(Node) + position_.memory_bytes();
   }
 
  private:
@@ -88,14 +143,9 @@ class IndexedHeap {
   static bool less(const Node& a, const Node& b) {
     return a.key < b.key || (a.key == b.key && a.tie < b.tie);
   }
-  size_t grown_size(uint32_t id) const {
-    size_t n = position_.size() < 1024 ? 1024 : position_.size();
-    while (n <= id) n *= 2;
-    return n;
-  }
   void place(uint32_t at, const Node& n) {
     nodes_[at] = n;
-    position_[n.id] = at + 1;
+    position_.at(n.id) = at + 1;
   }
   void sift_up(uint32_t at) {
     Node moving = nodes_[at];
@@ -122,7 +172,9 @@ class IndexedHeap {
   }
 
   ZeroedArray<Node> nodes_;
-  ZeroedArray<uint32_t> position_;  // per state index: position in nodes_ + 1, or 0
+  Positions position_;  // per state index: position in nodes_ + 1, or 0
 };
+
+using IndexedHeap = BasicIndexedHeap<OwnedPositions>;
 
 }  // namespace mra::search

@@ -157,12 +157,13 @@ class MultiResolutionSearch {
   }
 
   size_t memory_bytes() const {
-    size_t bytes =
-        table_.memory_bytes() + dense_table_.memory_bytes() + g_.capacity() * sizeof(double) +
-        (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
-        (parent_.capacity() + space_.capacity() + closed_.capacity() + applied_.capacity()) *
-            sizeof(uint32_t);
-    for (const IndexedHeap& q : open_) bytes += q.memory_bytes();
+    size_t bytes = table_.memory_bytes() + dense_table_.memory_bytes() +
+                   g_.capacity() * sizeof(double) +
+                   (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
+                   (parent_.capacity() + space_.capacity() + closed_.capacity() +
+                    applied_.capacity() + positions_.capacity()) *
+                       sizeof(uint32_t);
+    for (const QueueHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
   }
 
@@ -180,7 +181,8 @@ class MultiResolutionSearch {
     space_.reset();
     closed_.reset();
     applied_.reset();
-    for (IndexedHeap& open : open_) open.reset();
+    positions_.reset();
+    for (QueueHeap& open : open_) open.reset();
     free_vector(log_states_);
     free_vector(log_queues_);
   }
@@ -193,6 +195,12 @@ class MultiResolutionSearch {
     // Never shrinks: a heap destroyed here would return its pages, and the next search with more
     // queues would fault them in again. Heaps past the spec's queues stay empty.
     if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
+    // Lanes per state in positions_: the queue count rounded up to a power of two, so a state's
+    // lanes never straddle a cache line.
+    lane_shift_ = 0;
+    while ((size_t{1} << lane_shift_) < spec.queues.size()) ++lane_shift_;
+    for (uint32_t q = 0; q < open_.size(); ++q)
+      open_[q].positions().bind(&positions_, lane_shift_, q < spec.queues.size() ? q : 0);
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
   }
@@ -239,6 +247,7 @@ class MultiResolutionSearch {
       space_.push_back(space);
       closed_.push_back(0);
       applied_.push_back(0);
+      positions_.grow_to((size_t(id) + 1) << lane_shift_);
     }
     return id;
   }
@@ -284,7 +293,7 @@ class MultiResolutionSearch {
         __builtin_prefetch(&g_[succ]);
         __builtin_prefetch(&closed_[succ]);
         __builtin_prefetch(&space_[succ]);
-        for (uint32_t k = 0; k < spec.queues.size(); ++k) open_[k].prefetch(succ);
+        __builtin_prefetch(&positions_[size_t(succ) << lane_shift_]);
       }
       for (uint32_t i = 0; i < batch_.count; ++i) {
         const uint32_t succ = batch_ids_[i];
@@ -309,7 +318,7 @@ class MultiResolutionSearch {
   // puts it back. Returns how many were dropped.
   uint64_t drop_applied_tops(const PlannerSpec& spec, uint32_t q) {
     uint64_t dropped = 0;
-    IndexedHeap& open = open_[q];
+    QueueHeap& open = open_[q];
     while (!open.empty()) {
       const uint32_t id = open.top();
       if ((spec.queues[q].action_mask & space_[id] & ~applied_[id]) != 0) break;
@@ -324,7 +333,7 @@ class MultiResolutionSearch {
         open_[0].empty() ? std::numeric_limits<double>::infinity() : spec.w2 * open_[0].min_key();
     for (uint32_t q = 1; q < spec.queues.size(); ++q) {
       mra_queue_stats& s = stats_[q - 1];
-      const IndexedHeap& open = open_[q];
+      const QueueHeap& open = open_[q];
       s.struct_size = sizeof(mra_queue_stats);
       s.resolution = spec.queues[q].resolution;
       s.size = open.size();
@@ -494,7 +503,11 @@ class MultiResolutionSearch {
   // improves).
   ZeroedArray<uint32_t> applied_;
   bool skip_repeat_actions_ = true;
-  std::vector<IndexedHeap> open_;
+  // One heap per queue; their positions side by side per state in positions_ (LanePositions).
+  using QueueHeap = BasicIndexedHeap<LanePositions>;
+  std::vector<QueueHeap> open_;
+  ZeroedArray<uint32_t> positions_;
+  uint32_t lane_shift_ = 0;
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;
   double goal_g_ = std::numeric_limits<double>::infinity();
