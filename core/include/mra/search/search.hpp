@@ -328,20 +328,26 @@ class MultiResolutionSearch {
     return dropped;
   }
 
+  // The fields that stay fixed through a search, once at its start (fill_stats writes the rest).
+  void init_stats(const PlannerSpec& spec) {
+    for (uint32_t q = 1; q < spec.queues.size(); ++q) {
+      mra_queue_stats& s = stats_[q - 1];
+      s.struct_size = sizeof(mra_queue_stats);
+      s.resolution = spec.queues[q].resolution;
+      s.heuristic = spec.queues[q].heuristic;
+    }
+  }
   void fill_stats(const PlannerSpec& spec, const std::vector<uint64_t>& expansions) {
     const double anchor_bound =
         open_[0].empty() ? std::numeric_limits<double>::infinity() : spec.w2 * open_[0].min_key();
     for (uint32_t q = 1; q < spec.queues.size(); ++q) {
       mra_queue_stats& s = stats_[q - 1];
       const QueueHeap& open = open_[q];
-      s.struct_size = sizeof(mra_queue_stats);
-      s.resolution = spec.queues[q].resolution;
       s.size = open.size();
       s.expansions = expansions[q];
       s.min_key = open.min_key();
       // The heap entry carries h (its tie value): no per-iteration load from the state's h.
       s.min_h = open.empty() ? std::numeric_limits<double>::infinity() : open.top_tie();
-      s.heuristic = spec.queues[q].heuristic;
       s.anchor_bound = anchor_bound;
     }
   }
@@ -361,7 +367,11 @@ class MultiResolutionSearch {
     const bool optimistic = spec.variant == MraVariant::kOptimistic && inadmissible > 0;
     result.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible, mra_queue_stats{});
+    init_stats(spec);
     if (inadmissible > 0) scheduler->reset(inadmissible);
+    // Asked once: whether a scheduler learns is a property of the scheduler, not of the iteration
+    // (a virtual call per expansion otherwise, for round-robin always false).
+    const bool feedback = inadmissible > 0 && scheduler->wants_feedback();
 
     uint32_t space, flags;
     domain_.evaluate(start, start_h_.data(), &space, &flags);
@@ -397,9 +407,11 @@ class MultiResolutionSearch {
       }
       if (spec.variant == MraVariant::kSharedActions)
         for (uint32_t q = 0; q < queue_count; ++q) result.dropped += drop_applied_tops(spec, q);
-      bool any_open = false;
-      for (uint32_t q = 0; q < queue_count; ++q) any_open = any_open || !open_[q].empty();
-      if (!any_open) {
+      // One scan of the inadmissible queues serves both tests below.
+      bool any_inadmissible = false;
+      for (uint32_t q = 1; q < queue_count; ++q)
+        any_inadmissible = any_inadmissible || !open_[q].empty();
+      if (!any_inadmissible && open_[0].empty()) {
         // The search fails only when every queue is empty (Alg. 1, line 8). A goal reached but
         // never proven within the bound still counts: every queue is exhausted, so g(goal) is
         // the best this union space offers.
@@ -414,9 +426,6 @@ class MultiResolutionSearch {
         // The only stop: an anchor-certified goal (an empty anchor with a goal: every anchor
         // state was expanded, so g(goal) is within the anchor-space optimum).
         if (goal_ != StateTable::kNone && goal_g_ <= spec.w2 * open_[0].min_key()) break;
-        bool any_inadmissible = false;
-        for (uint32_t q = 1; q < queue_count; ++q)
-          any_inadmissible = any_inadmissible || !open_[q].empty();
         // The scheduler's queue expands while it may still improve on the goal reached (its
         // MinKey below g(goal); always before a goal is reached); otherwise the anchor raises
         // OPEN_0.MinKey towards the certificate.
@@ -429,9 +438,6 @@ class MultiResolutionSearch {
           if (open_[picked + 1].min_key() < goal_g_ || open_[0].empty()) chosen = picked + 1;
         }
       } else if (inadmissible > 0) {
-        bool any_inadmissible = false;
-        for (uint32_t q = 1; q < queue_count; ++q)
-          any_inadmissible = any_inadmissible || !open_[q].empty();
         if (any_inadmissible) {
           fill_stats(spec, result.expansions);
           uint32_t pick = scheduler->choose(stats_.data(), inadmissible);
@@ -459,7 +465,7 @@ class MultiResolutionSearch {
       // Feedback follows every choice, also when the anchor expanded in the chosen queue's place:
       // a learning scheduler that heard only of its successful picks would keep picking a queue
       // that fails the w2 test, starving the others (seen with DTS on grid2d).
-      if (picked != kNoPick && scheduler->wants_feedback()) {
+      if (picked != kNoPick && feedback) {
         fill_stats(spec, result.expansions);
         scheduler->feedback(picked, stats_.data(), inadmissible);
       }
