@@ -158,11 +158,8 @@ class MultiResolutionSearch {
 
   size_t memory_bytes() const {
     size_t bytes = table_.memory_bytes() + dense_table_.memory_bytes() +
-                   g_.capacity() * sizeof(double) +
-                   (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
-                   (parent_.capacity() + space_.capacity() + closed_.capacity() +
-                    applied_.capacity() + positions_.capacity()) *
-                       sizeof(uint32_t);
+                   states_.capacity() * sizeof(StateRecord) + h_.capacity() * sizeof(double) +
+                   positions_.capacity() * sizeof(uint32_t);
     for (const QueueHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
   }
@@ -174,13 +171,8 @@ class MultiResolutionSearch {
   void release() {
     table_.release();
     dense_table_.release();
-    g_.reset();
+    states_.reset();
     h_.reset();
-    parent_.reset();
-    parent_edge_cost_.reset();
-    space_.reset();
-    closed_.reset();
-    applied_.reset();
     positions_.reset();
     for (QueueHeap& open : open_) open.reset();
     free_vector(log_states_);
@@ -240,13 +232,9 @@ class MultiResolutionSearch {
       id = table_.find_or_insert(words, inserted);
     }
     if (inserted) {
-      g_.push_back(std::numeric_limits<double>::infinity());
+      states_.push_back(
+          StateRecord{std::numeric_limits<double>::infinity(), 0.0, kNoParent, space, 0, 0});
       h_.append(h, heuristics_);
-      parent_.push_back(kNoParent);
-      parent_edge_cost_.push_back(0.0);
-      space_.push_back(space);
-      closed_.push_back(0);
-      applied_.push_back(0);
       positions_.grow_to((size_t(id) + 1) << lane_shift_);
     }
     return id;
@@ -256,30 +244,31 @@ class MultiResolutionSearch {
   void offer(const PlannerSpec& spec, uint32_t id) {
     for (uint32_t q = 0; q < spec.queues.size(); ++q) {
       const QueueSpec& queue = spec.queues[q];
-      if ((space_[id] & queue.space_mask) == 0 || (closed_[id] >> q) & 1u) continue;
+      if ((states_[id].space & queue.space_mask) == 0 || (states_[id].closed >> q) & 1u) continue;
       const double h = h_[size_t(id) * heuristics_ + queue.heuristic];
-      open_[q].push_or_decrease(id, g_[id] + queue.weight * h, h);
+      open_[q].push_or_decrease(id, states_[id].g + queue.weight * h, h);
     }
   }
 
   // Returns false when every action was already applied at the state's current g (nothing to do).
   bool expand(const PlannerSpec& spec, uint32_t q, uint32_t id) {
-    closed_[id] |= 1u << q;
+    states_[id].closed |= 1u << q;
     if (record_expansions_) {
       log_states_.push_back(id);
       log_queues_.push_back(q);
     }
     // Actions applied at the current g (by this or another queue with the same resolution) left
     // every successor with g <= g(id) + c: applying them again would improve nothing.
-    const uint32_t actions =
-        spec.queues[q].action_mask & space_[id] & (skip_repeat_actions_ ? ~applied_[id] : ~0u);
+    const uint32_t actions = spec.queues[q].action_mask & states_[id].space &
+                             (skip_repeat_actions_ ? ~states_[id].applied : ~0u);
     if (actions == 0) return false;
-    applied_[id] |= actions;
+    states_[id].applied |= actions;
     for (uint32_t r = 0; r < 32; ++r) {
       if (!((actions >> r) & 1u)) continue;
       batch_.count = 0;
       domain_.expand(words_of(id), r, batch_);
-      const double g_parent = g_[id];  // g of a closed state cannot change during its expansion
+      const double g_parent =
+          states_[id].g;  // g of a closed state cannot change during its expansion
       // Numbers the whole batch first and prefetches what relaxing it reads: each successor's
       // g, space, closed bits and heap positions lie in tables indexed by its number, far apart
       // on a large search, and their cache misses, taken one after another, were a fifth of an
@@ -290,19 +279,18 @@ class MultiResolutionSearch {
             add_state(batch_states_.data() + size_t(i) * words_,
                       batch_h_.data() + size_t(i) * heuristics_, batch_masks_[i], inserted);
         batch_ids_[i] = succ;
-        __builtin_prefetch(&g_[succ]);
-        __builtin_prefetch(&closed_[succ]);
-        __builtin_prefetch(&space_[succ]);
+        __builtin_prefetch(&states_[succ]);
         __builtin_prefetch(&positions_[size_t(succ) << lane_shift_]);
       }
       for (uint32_t i = 0; i < batch_.count; ++i) {
         const uint32_t succ = batch_ids_[i];
         double g_new = g_parent + batch_costs_[i];
-        if (!(g_new < g_[succ])) continue;
-        g_[succ] = g_new;
-        applied_[succ] = 0;  // a lower g makes every action worth applying again
-        parent_[succ] = id;
-        parent_edge_cost_[succ] = batch_costs_[i];
+        StateRecord& record = states_[succ];
+        if (!(g_new < record.g)) continue;
+        record.g = g_new;
+        record.applied = 0;  // a lower g makes every action worth applying again
+        record.parent = id;
+        record.parent_edge_cost = batch_costs_[i];
         if ((batch_flags_[i] & MRA_STATE_FLAG_GOAL) && g_new < goal_g_) {
           goal_g_ = g_new;
           goal_ = succ;
@@ -321,7 +309,7 @@ class MultiResolutionSearch {
     QueueHeap& open = open_[q];
     while (!open.empty()) {
       const uint32_t id = open.top();
-      if ((spec.queues[q].action_mask & space_[id] & ~applied_[id]) != 0) break;
+      if ((spec.queues[q].action_mask & states_[id].space & ~states_[id].applied) != 0) break;
       open.pop();
       ++dropped;
     }
@@ -377,7 +365,7 @@ class MultiResolutionSearch {
     domain_.evaluate(start, start_h_.data(), &space, &flags);
     bool inserted;
     uint32_t start_id = add_state(start, start_h_.data(), space, inserted);
-    g_[start_id] = 0.0;
+    states_[start_id].g = 0.0;
     if (flags & MRA_STATE_FLAG_GOAL) {
       goal_ = start_id;
       goal_g_ = 0.0;
@@ -480,9 +468,9 @@ class MultiResolutionSearch {
     result.goal_g = goal_g_;
     result.cost = 0.0;
     std::vector<uint32_t> reversed;
-    for (uint32_t s = goal_; s != kNoParent; s = parent_[s]) {
+    for (uint32_t s = goal_; s != kNoParent; s = states_[s].parent) {
       reversed.push_back(s);
-      result.cost += parent_edge_cost_[s];
+      result.cost += states_[s].parent_edge_cost;
     }
     result.path_length = uint32_t(reversed.size());
     result.path.reserve(reversed.size() * words_);
@@ -496,18 +484,27 @@ class MultiResolutionSearch {
   StateTable table_;
   DenseTable dense_table_;
   bool use_dense_index_ = true;
-  bool dense_ = false;  // this search numbers states by dense_table_
-  ZeroedArray<double> g_;
+  bool dense_ = false;     // this search numbers states by dense_table_
   ZeroedArray<double> h_;  // heuristics_ values per state, state-major
   std::vector<double> start_h_;
-  // The cost of each state's back-pointer edge. g of a closed state can still drop (a weighted
-  // queue may reach it again more cheaply), leaving g(goal) an upper bound on the cost of the
-  // back-pointer path; summing these edges gives the path's true cost.
-  ZeroedArray<double> parent_edge_cost_;
-  ZeroedArray<uint32_t> parent_, space_, closed_;
-  // Per state: the resolutions whose actions were applied to it at its current g (cleared when g
-  // improves).
-  ZeroedArray<uint32_t> applied_;
+  // What relaxing and offering a successor read and write, in one record of 32 bytes (one cache
+  // line, as the mapping is page-aligned): six parallel arrays cost up to six misses per successor
+  // on a large search.
+  struct StateRecord {
+    double g;
+    // The cost of the back-pointer edge. g of a closed state can still drop (a weighted queue
+    // may reach it again more cheaply), leaving g(goal) an upper bound on the cost of the
+    // back-pointer path; summing these edges gives the path's true cost.
+    double parent_edge_cost;
+    uint32_t parent;
+    uint32_t space;
+    uint32_t closed;  // a bit per queue
+    // The resolutions whose actions were applied to the state at its current g (cleared when g
+    // improves).
+    uint32_t applied;
+  };
+  static_assert(sizeof(StateRecord) == 32, "a state record fills half a cache line");
+  ZeroedArray<StateRecord> states_;
   bool skip_repeat_actions_ = true;
   // One heap per queue; their positions side by side per state in positions_ (LanePositions).
   using QueueHeap = BasicIndexedHeap<LanePositions>;
