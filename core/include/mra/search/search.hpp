@@ -446,6 +446,15 @@ class MultiResolutionSearch {
         // non-empty inadmissible queue passes the test above.
         if (goal_g_ <= spec.w2 * open_[0].min_key()) break;
       }
+      // The state to expand is known before the pop's sift-down: its record and words are asked
+      // for first, so their misses overlap the sift. An anchor pops states generated long
+      // before (its OPEN is a wide band of the map), whose lines are no longer cached, where a
+      // weighted A* mostly pops the states it has just generated.
+      {
+        const uint32_t top = open_[chosen].top();
+        __builtin_prefetch(&states_[top]);
+        __builtin_prefetch(words_of(top));
+      }
       uint32_t id = open_[chosen].pop();
       if (!expand(spec, chosen, id)) ++result.repeat_expansions;
       ++result.expansions[chosen];
