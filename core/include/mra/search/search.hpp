@@ -267,12 +267,12 @@ class MultiResolutionSearch {
       if (!((actions >> r) & 1u)) continue;
       batch_.count = 0;
       domain_.expand(words_of(id), r, batch_);
-      const double g_parent =
-          states_[id].g;  // g of a closed state cannot change during its expansion
+      // g of a closed state cannot change during its expansion.
+      const double g_parent = states_[id].g;
       // Numbers the whole batch first and prefetches what relaxing it reads: each successor's
-      // g, space, closed bits and heap positions lie in tables indexed by its number, far apart
-      // on a large search, and their cache misses, taken one after another, were a fifth of an
-      // expansion. Numbering does not depend on relaxing, so the search is the same.
+      // record and heap positions lie in tables indexed by its number, far apart on a large
+      // search, and their cache misses, taken one after another, were a fifth of an expansion.
+      // Numbering does not depend on relaxing, so the search is the same.
       for (uint32_t i = 0; i < batch_.count; ++i) {
         bool inserted;
         const uint32_t succ =
