@@ -157,12 +157,10 @@ class MultiResolutionSearch {
   }
 
   size_t memory_bytes() const {
-    size_t bytes =
-        table_.memory_bytes() + dense_table_.memory_bytes() + g_.capacity() * sizeof(double) +
-        (h_.capacity() + parent_edge_cost_.capacity()) * sizeof(double) +
-        (parent_.capacity() + space_.capacity() + closed_.capacity() + applied_.capacity()) *
-            sizeof(uint32_t);
-    for (const IndexedHeap& q : open_) bytes += q.memory_bytes();
+    size_t bytes = table_.memory_bytes() + dense_table_.memory_bytes() +
+                   states_.capacity() * sizeof(StateRecord) + h_.capacity() * sizeof(double) +
+                   positions_.capacity() * sizeof(uint32_t);
+    for (const QueueHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
   }
 
@@ -173,14 +171,10 @@ class MultiResolutionSearch {
   void release() {
     table_.release();
     dense_table_.release();
-    g_.reset();
+    states_.reset();
     h_.reset();
-    parent_.reset();
-    parent_edge_cost_.reset();
-    space_.reset();
-    closed_.reset();
-    applied_.reset();
-    for (IndexedHeap& open : open_) open.reset();
+    positions_.reset();
+    for (QueueHeap& open : open_) open.reset();
     free_vector(log_states_);
     free_vector(log_queues_);
   }
@@ -193,6 +187,12 @@ class MultiResolutionSearch {
     // Never shrinks: a heap destroyed here would return its pages, and the next search with more
     // queues would fault them in again. Heaps past the spec's queues stay empty.
     if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
+    // Lanes per state in positions_: the queue count rounded up to a power of two, so a state's
+    // lanes never straddle a cache line.
+    lane_shift_ = 0;
+    while ((size_t{1} << lane_shift_) < spec.queues.size()) ++lane_shift_;
+    for (uint32_t q = 0; q < open_.size(); ++q)
+      open_[q].positions().bind(&positions_, lane_shift_, q < spec.queues.size() ? q : 0);
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
   }
@@ -232,13 +232,10 @@ class MultiResolutionSearch {
       id = table_.find_or_insert(words, inserted);
     }
     if (inserted) {
-      g_.push_back(std::numeric_limits<double>::infinity());
+      states_.push_back(
+          StateRecord{std::numeric_limits<double>::infinity(), 0.0, kNoParent, space, 0, 0});
       h_.append(h, heuristics_);
-      parent_.push_back(kNoParent);
-      parent_edge_cost_.push_back(0.0);
-      space_.push_back(space);
-      closed_.push_back(0);
-      applied_.push_back(0);
+      positions_.grow_to((size_t(id) + 1) << lane_shift_);
     }
     return id;
   }
@@ -247,53 +244,53 @@ class MultiResolutionSearch {
   void offer(const PlannerSpec& spec, uint32_t id) {
     for (uint32_t q = 0; q < spec.queues.size(); ++q) {
       const QueueSpec& queue = spec.queues[q];
-      if ((space_[id] & queue.space_mask) == 0 || (closed_[id] >> q) & 1u) continue;
+      if ((states_[id].space & queue.space_mask) == 0 || (states_[id].closed >> q) & 1u) continue;
       const double h = h_[size_t(id) * heuristics_ + queue.heuristic];
-      open_[q].push_or_decrease(id, g_[id] + queue.weight * h, h);
+      open_[q].push_or_decrease(id, states_[id].g + queue.weight * h, h);
     }
   }
 
   // Returns false when every action was already applied at the state's current g (nothing to do).
   bool expand(const PlannerSpec& spec, uint32_t q, uint32_t id) {
-    closed_[id] |= 1u << q;
+    states_[id].closed |= 1u << q;
     if (record_expansions_) {
       log_states_.push_back(id);
       log_queues_.push_back(q);
     }
     // Actions applied at the current g (by this or another queue with the same resolution) left
     // every successor with g <= g(id) + c: applying them again would improve nothing.
-    const uint32_t actions =
-        spec.queues[q].action_mask & space_[id] & (skip_repeat_actions_ ? ~applied_[id] : ~0u);
+    const uint32_t actions = spec.queues[q].action_mask & states_[id].space &
+                             (skip_repeat_actions_ ? ~states_[id].applied : ~0u);
     if (actions == 0) return false;
-    applied_[id] |= actions;
+    states_[id].applied |= actions;
     for (uint32_t r = 0; r < 32; ++r) {
       if (!((actions >> r) & 1u)) continue;
       batch_.count = 0;
       domain_.expand(words_of(id), r, batch_);
-      const double g_parent = g_[id];  // g of a closed state cannot change during its expansion
+      // g of a closed state cannot change during its expansion.
+      const double g_parent = states_[id].g;
       // Numbers the whole batch first and prefetches what relaxing it reads: each successor's
-      // g, space, closed bits and heap positions lie in tables indexed by its number, far apart
-      // on a large search, and their cache misses, taken one after another, were a fifth of an
-      // expansion. Numbering does not depend on relaxing, so the search is the same.
+      // record and heap positions lie in tables indexed by its number, far apart on a large
+      // search, and their cache misses, taken one after another, were a fifth of an expansion.
+      // Numbering does not depend on relaxing, so the search is the same.
       for (uint32_t i = 0; i < batch_.count; ++i) {
         bool inserted;
         const uint32_t succ =
             add_state(batch_states_.data() + size_t(i) * words_,
                       batch_h_.data() + size_t(i) * heuristics_, batch_masks_[i], inserted);
         batch_ids_[i] = succ;
-        __builtin_prefetch(&g_[succ]);
-        __builtin_prefetch(&closed_[succ]);
-        __builtin_prefetch(&space_[succ]);
-        for (uint32_t k = 0; k < spec.queues.size(); ++k) open_[k].prefetch(succ);
+        __builtin_prefetch(&states_[succ]);
+        __builtin_prefetch(&positions_[size_t(succ) << lane_shift_]);
       }
       for (uint32_t i = 0; i < batch_.count; ++i) {
         const uint32_t succ = batch_ids_[i];
         double g_new = g_parent + batch_costs_[i];
-        if (!(g_new < g_[succ])) continue;
-        g_[succ] = g_new;
-        applied_[succ] = 0;  // a lower g makes every action worth applying again
-        parent_[succ] = id;
-        parent_edge_cost_[succ] = batch_costs_[i];
+        StateRecord& record = states_[succ];
+        if (!(g_new < record.g)) continue;
+        record.g = g_new;
+        record.applied = 0;  // a lower g makes every action worth applying again
+        record.parent = id;
+        record.parent_edge_cost = batch_costs_[i];
         if ((batch_flags_[i] & MRA_STATE_FLAG_GOAL) && g_new < goal_g_) {
           goal_g_ = g_new;
           goal_ = succ;
@@ -309,30 +306,36 @@ class MultiResolutionSearch {
   // puts it back. Returns how many were dropped.
   uint64_t drop_applied_tops(const PlannerSpec& spec, uint32_t q) {
     uint64_t dropped = 0;
-    IndexedHeap& open = open_[q];
+    QueueHeap& open = open_[q];
     while (!open.empty()) {
       const uint32_t id = open.top();
-      if ((spec.queues[q].action_mask & space_[id] & ~applied_[id]) != 0) break;
+      if ((spec.queues[q].action_mask & states_[id].space & ~states_[id].applied) != 0) break;
       open.pop();
       ++dropped;
     }
     return dropped;
   }
 
+  // The fields that stay fixed through a search, once at its start (fill_stats writes the rest).
+  void init_stats(const PlannerSpec& spec) {
+    for (uint32_t q = 1; q < spec.queues.size(); ++q) {
+      mra_queue_stats& s = stats_[q - 1];
+      s.struct_size = sizeof(mra_queue_stats);
+      s.resolution = spec.queues[q].resolution;
+      s.heuristic = spec.queues[q].heuristic;
+    }
+  }
   void fill_stats(const PlannerSpec& spec, const std::vector<uint64_t>& expansions) {
     const double anchor_bound =
         open_[0].empty() ? std::numeric_limits<double>::infinity() : spec.w2 * open_[0].min_key();
     for (uint32_t q = 1; q < spec.queues.size(); ++q) {
       mra_queue_stats& s = stats_[q - 1];
-      const IndexedHeap& open = open_[q];
-      s.struct_size = sizeof(mra_queue_stats);
-      s.resolution = spec.queues[q].resolution;
+      const QueueHeap& open = open_[q];
       s.size = open.size();
       s.expansions = expansions[q];
       s.min_key = open.min_key();
       // The heap entry carries h (its tie value): no per-iteration load from the state's h.
       s.min_h = open.empty() ? std::numeric_limits<double>::infinity() : open.top_tie();
-      s.heuristic = spec.queues[q].heuristic;
       s.anchor_bound = anchor_bound;
     }
   }
@@ -352,13 +355,17 @@ class MultiResolutionSearch {
     const bool optimistic = spec.variant == MraVariant::kOptimistic && inadmissible > 0;
     result.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible, mra_queue_stats{});
+    init_stats(spec);
     if (inadmissible > 0) scheduler->reset(inadmissible);
+    // Asked once: whether a scheduler learns is a property of the scheduler, not of the iteration
+    // (a virtual call per expansion otherwise, for round-robin always false).
+    const bool feedback = inadmissible > 0 && scheduler->wants_feedback();
 
     uint32_t space, flags;
     domain_.evaluate(start, start_h_.data(), &space, &flags);
     bool inserted;
     uint32_t start_id = add_state(start, start_h_.data(), space, inserted);
-    g_[start_id] = 0.0;
+    states_[start_id].g = 0.0;
     if (flags & MRA_STATE_FLAG_GOAL) {
       goal_ = start_id;
       goal_g_ = 0.0;
@@ -388,9 +395,11 @@ class MultiResolutionSearch {
       }
       if (spec.variant == MraVariant::kSharedActions)
         for (uint32_t q = 0; q < queue_count; ++q) result.dropped += drop_applied_tops(spec, q);
-      bool any_open = false;
-      for (uint32_t q = 0; q < queue_count; ++q) any_open = any_open || !open_[q].empty();
-      if (!any_open) {
+      // One scan of the inadmissible queues serves both tests below.
+      bool any_inadmissible = false;
+      for (uint32_t q = 1; q < queue_count; ++q)
+        any_inadmissible = any_inadmissible || !open_[q].empty();
+      if (!any_inadmissible && open_[0].empty()) {
         // The search fails only when every queue is empty (Alg. 1, line 8). A goal reached but
         // never proven within the bound still counts: every queue is exhausted, so g(goal) is
         // the best this union space offers.
@@ -405,9 +414,6 @@ class MultiResolutionSearch {
         // The only stop: an anchor-certified goal (an empty anchor with a goal: every anchor
         // state was expanded, so g(goal) is within the anchor-space optimum).
         if (goal_ != StateTable::kNone && goal_g_ <= spec.w2 * open_[0].min_key()) break;
-        bool any_inadmissible = false;
-        for (uint32_t q = 1; q < queue_count; ++q)
-          any_inadmissible = any_inadmissible || !open_[q].empty();
         // The scheduler's queue expands while it may still improve on the goal reached (its
         // MinKey below g(goal); always before a goal is reached); otherwise the anchor raises
         // OPEN_0.MinKey towards the certificate.
@@ -420,9 +426,6 @@ class MultiResolutionSearch {
           if (open_[picked + 1].min_key() < goal_g_ || open_[0].empty()) chosen = picked + 1;
         }
       } else if (inadmissible > 0) {
-        bool any_inadmissible = false;
-        for (uint32_t q = 1; q < queue_count; ++q)
-          any_inadmissible = any_inadmissible || !open_[q].empty();
         if (any_inadmissible) {
           fill_stats(spec, result.expansions);
           uint32_t pick = scheduler->choose(stats_.data(), inadmissible);
@@ -443,6 +446,15 @@ class MultiResolutionSearch {
         // non-empty inadmissible queue passes the test above.
         if (goal_g_ <= spec.w2 * open_[0].min_key()) break;
       }
+      // The state to expand is known before the pop's sift-down: its record and words are asked
+      // for first, so their misses overlap the sift. An anchor pops states generated long
+      // before (its OPEN is a wide band of the map), whose lines are no longer cached, where a
+      // weighted A* mostly pops the states it has just generated.
+      {
+        const uint32_t top = open_[chosen].top();
+        __builtin_prefetch(&states_[top]);
+        __builtin_prefetch(words_of(top));
+      }
       uint32_t id = open_[chosen].pop();
       if (!expand(spec, chosen, id)) ++result.repeat_expansions;
       ++result.expansions[chosen];
@@ -450,7 +462,7 @@ class MultiResolutionSearch {
       // Feedback follows every choice, also when the anchor expanded in the chosen queue's place:
       // a learning scheduler that heard only of its successful picks would keep picking a queue
       // that fails the w2 test, starving the others (seen with DTS on grid2d).
-      if (picked != kNoPick && scheduler->wants_feedback()) {
+      if (picked != kNoPick && feedback) {
         fill_stats(spec, result.expansions);
         scheduler->feedback(picked, stats_.data(), inadmissible);
       }
@@ -465,9 +477,9 @@ class MultiResolutionSearch {
     result.goal_g = goal_g_;
     result.cost = 0.0;
     std::vector<uint32_t> reversed;
-    for (uint32_t s = goal_; s != kNoParent; s = parent_[s]) {
+    for (uint32_t s = goal_; s != kNoParent; s = states_[s].parent) {
       reversed.push_back(s);
-      result.cost += parent_edge_cost_[s];
+      result.cost += states_[s].parent_edge_cost;
     }
     result.path_length = uint32_t(reversed.size());
     result.path.reserve(reversed.size() * words_);
@@ -481,20 +493,33 @@ class MultiResolutionSearch {
   StateTable table_;
   DenseTable dense_table_;
   bool use_dense_index_ = true;
-  bool dense_ = false;  // this search numbers states by dense_table_
-  ZeroedArray<double> g_;
+  bool dense_ = false;     // this search numbers states by dense_table_
   ZeroedArray<double> h_;  // heuristics_ values per state, state-major
   std::vector<double> start_h_;
-  // The cost of each state's back-pointer edge. g of a closed state can still drop (a weighted
-  // queue may reach it again more cheaply), leaving g(goal) an upper bound on the cost of the
-  // back-pointer path; summing these edges gives the path's true cost.
-  ZeroedArray<double> parent_edge_cost_;
-  ZeroedArray<uint32_t> parent_, space_, closed_;
-  // Per state: the resolutions whose actions were applied to it at its current g (cleared when g
-  // improves).
-  ZeroedArray<uint32_t> applied_;
+  // What relaxing and offering a successor read and write, in one record of 32 bytes (one cache
+  // line, as the mapping is page-aligned): six parallel arrays cost up to six misses per successor
+  // on a large search.
+  struct StateRecord {
+    double g;
+    // The cost of the back-pointer edge. g of a closed state can still drop (a weighted queue
+    // may reach it again more cheaply), leaving g(goal) an upper bound on the cost of the
+    // back-pointer path; summing these edges gives the path's true cost.
+    double parent_edge_cost;
+    uint32_t parent;
+    uint32_t space;
+    uint32_t closed;  // a bit per queue
+    // The resolutions whose actions were applied to the state at its current g (cleared when g
+    // improves).
+    uint32_t applied;
+  };
+  static_assert(sizeof(StateRecord) == 32, "a state record fills half a cache line");
+  ZeroedArray<StateRecord> states_;
   bool skip_repeat_actions_ = true;
-  std::vector<IndexedHeap> open_;
+  // One heap per queue; their positions side by side per state in positions_ (LanePositions).
+  using QueueHeap = BasicIndexedHeap<LanePositions>;
+  std::vector<QueueHeap> open_;
+  ZeroedArray<uint32_t> positions_;
+  uint32_t lane_shift_ = 0;
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;
   double goal_g_ = std::numeric_limits<double>::infinity();
