@@ -5,7 +5,7 @@
 # The domain and the problems are those of configs/pr2arm/narrow_passage.yaml.
 #
 # Run: build/bin/mra run configs/baselines/pr2arm_narrow_passage.yaml
-# (tests/bench/run_pr2arm_baselines.sh runs the four scenes and prints the table.)
+# (tests/bench/run_pr2arm.sh --baselines runs the four scenes and prints the table.)
 name: pr2arm_baselines_narrow_passage
 seed: 1
 time_limit: 60
@@ -45,7 +45,7 @@ problems:
   goal_region: {min: [0.62, -0.60, 0.60], max: [0.95, 0.20, 1.10]}  # tips behind it
 
 planners:
-  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose], scheduler: dts}
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose, bfs3d_pose_joints], scheduler: dts}
   - {label: WA-AD, algorithm: wa_ad, weight: 25, track_weight: 2, tunnel: 3, region_radius: 5, track_search_weight: 25, track_heuristic: low}
   - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose}
   - {label: RRT-C, algorithm: rrt_connect}

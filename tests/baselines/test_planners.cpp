@@ -618,9 +618,9 @@ TEST_CASE("WA-AD ends the trial when a lifted state does not project back",
 }
 
 // configs/baselines/pr2arm_<scene>.yaml put every planner of the paper's Table 2 on the problems
-// of configs/pr2arm/<scene>.yaml: the domain and the problems must stay those of the scene's
+// of configs/pr2arm/<scene>.yaml: the domain, the problems and MRA* must stay those of the scene's
 // experiment (a copy that drifts compares planners on other problems than the paper tables').
-TEST_CASE("the arm baselines experiments keep their scene experiment's domain and problems",
+TEST_CASE("the arm baselines experiments keep their scene experiment's domain, problems and MRA*",
           "[baselines][configs]") {
   const std::string root = MRA_SOURCE_DIR;
   for (const std::string scene : {"kitchen", "bookshelf", "industrial", "narrow_passage"}) {
@@ -636,5 +636,12 @@ TEST_CASE("the arm baselines experiments keep their scene experiment's domain an
     CHECK(YAML::Dump(copy["domain"]) == YAML::Dump(own["domain"]));
     CHECK(YAML::Dump(copy["problems"]) == YAML::Dump(own["problems"]));
     CHECK(copy["seed"].as<std::string>() == own["seed"].as<std::string>());
+    // The MRA* beside the baselines is the scene experiment's (its heuristics drifted once).
+    auto labelled = [](const YAML::Node& planners, const std::string& label) {
+      for (const YAML::Node& p : planners)
+        if (p["label"].as<std::string>() == label) return YAML::Dump(p);
+      return std::string("no planner labelled ") + label;
+    };
+    CHECK(labelled(copy["planners"], "MRA*") == labelled(own["planners"], "MRA*"));
   }
 }
