@@ -477,6 +477,126 @@ TEST_CASE("workspace Dijkstra equals a brute-force relaxation on a small scene",
   CHECK(dist.distance(behind) >= (behind - goal).norm());
 }
 
+TEST_CASE("workspace Dijkstra from several seeds gives each cell its nearest seed's distance",
+          "[pr2arm]") {
+  Scene scene;
+  scene.shapes.push_back(box("wall", {0.05, 0.8, 0.6}, {0.5, 0.3, 0.3}));
+  const Eigen::AlignedBox3d bounds(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0.6));
+  const VoxelGrid grid(scene, bounds, 0.05, 0.03);
+  // Seeds at free cell centres on both sides of the wall: with clear radius 0 a seed frees only
+  // its own cell, so the several-seed search sees the same graph as each one-seed search.
+  const std::vector<Eigen::Vector3d> seeds{grid.centre(16, 4, 2), grid.centre(2, 3, 8),
+                                           grid.centre(12, 18, 5)};
+  std::vector<WorkspaceDistance> single;
+  for (const Eigen::Vector3d& seed : seeds) {
+    int x, y, z;
+    REQUIRE(grid.cell_of(seed, x, y, z));
+    REQUIRE_FALSE(grid.blocked(x, y, z));
+    single.emplace_back(grid);
+    single.back().set_goal(seed, 0.0);
+  }
+  WorkspaceDistance multi(grid);
+  multi.set_goals(seeds, 0.0);
+  std::size_t reached = 0, nearer_than_first = 0;
+  for (std::size_t i = 0; i < grid.cell_count(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const WorkspaceDistance& d : single)
+      if (d.cell_distance(i) != WorkspaceDistance::kUnreached)
+        best = std::min(best, static_cast<double>(d.cell_distance(i)));
+    if (!std::isfinite(best)) {
+      CHECK(multi.cell_distance(i) == WorkspaceDistance::kUnreached);
+      continue;
+    }
+    ++reached;
+    CHECK(multi.cell_distance(i) == Approx(best).epsilon(1e-5));
+    nearer_than_first += best < single[0].cell_distance(i) - 1e-6;
+  }
+  CHECK(reached > grid.cell_count() / 2);
+  CHECK(nearer_than_first > reached / 4);  // the other seeds matter
+  // 0 at every seed; elsewhere at least the straight distance to the nearest seed.
+  for (const Eigen::Vector3d& seed : seeds) CHECK(multi.distance(seed) == 0.0);
+  const Eigen::Vector3d p(0.9, 0.9, 0.55);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& seed : seeds) nearest = std::min(nearest, (p - seed).norm());
+  CHECK(multi.distance(p) >= nearest);
+  CHECK(multi.distance(p) < single[0].distance(p));
+}
+
+TEST_CASE("pr2arm: bfs3d_pose_elbow adds the elbow's distance to the goal solutions' elbows",
+          "[pr2arm]") {
+  if (!have_pr2()) return;
+  Settings settings;
+  settings.heuristics = {"pose_distance", "bfs3d_pose", "bfs3d_pose_elbow"};
+  settings.elbow_weight = 2.0;
+  Holder h = build(table_scene(), settings);
+  Pr2Arm& d = *h.domain;
+  const Lattice& lattice = d.lattice();
+  REQUIRE(d.elbow_workspace() != nullptr);
+  const double lever = d.arm().max_tip_lever();
+  std::mt19937_64 rng(23);
+  std::vector<double> q(7), stats(Pr2Arm::trial_stat_names().size());
+  int goals = 0, free_states = 0;
+  for (int trial = 0; trial < 40 && goals < 3; ++trial) {
+    const std::vector<int32_t> g = random_lattice_state(lattice, 0, rng);
+    lattice.to_radians(g.data(), q.data());
+    if (!d.checker().state_free(q.data())) continue;
+    GoalPose goal;
+    goal.pose = d.arm().tip_pose(q.data());
+    d.set_goal(goal);
+    double hg[3];
+    d.heuristics(g.data(), hg);  // finds the goal's solutions and runs the elbow Dijkstra
+    const std::vector<int32_t>& solutions = d.goal_solutions();
+    const std::size_t count = solutions.size() / 7;
+    if (count == 0) continue;
+    ++goals;
+    d.trial_stats(stats.data());
+    CHECK(stats[10] > 0);  // elbow_setup_s: the elbow Dijkstra ran, and took time
+    for (std::size_t i = 0; i < count; ++i) {
+      const int32_t* sol = solutions.data() + i * 7;
+      CHECK(d.elbow_heuristic(sol) == 0.0);
+      double hs[3];
+      d.heuristics(sol, hs);
+      CHECK(hs[2] == hs[1]);
+      // The elbow (the elbow-flex link's origin) moves with the shoulder joints only: the wrist
+      // and forearm turned, the tip elsewhere, the elbow term is still 0.
+      std::vector<int32_t> bent(sol, sol + 7);
+      for (std::size_t j = 3; j < 7; ++j) bent[j] = lattice.joint(j).wraps ? bent[j] + 2700 : 0;
+      lattice.clamp(bent.data());
+      CHECK(d.elbow_heuristic(bent.data()) == 0.0);
+    }
+    // Free states: finite, the sum of the two terms, and at least the elbow's straight distance
+    // to the nearest goal elbow (it grows as the elbow leaves them).
+    for (int e = 0; e < 300; ++e) {
+      const std::vector<int32_t> s = random_lattice_state(lattice, 0, rng);
+      lattice.to_radians(s.data(), q.data());
+      if (!d.checker().state_free(q.data())) continue;
+      ++free_states;
+      double hs[3];
+      d.heuristics(s.data(), hs);
+      const double elbow = d.elbow_heuristic(s.data());
+      CHECK(std::isfinite(hs[2]));
+      CHECK(hs[2] == Approx(hs[1] + 2.0 * elbow).margin(1e-12));
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < count; ++i)
+        nearest = std::min(
+            nearest,
+            (d.elbow_position(s.data()) - d.elbow_position(solutions.data() + i * 7)).norm());
+      CHECK(elbow >= nearest / lever - 1e-9);
+    }
+  }
+  CHECK(goals >= 2);
+  CHECK(free_states > 100);
+  // A pose out of reach has no solution: bfs3d_pose_elbow is bfs3d_pose.
+  GoalPose far;
+  far.pose = Eigen::Isometry3d(Eigen::Translation3d(2.5, -0.2, 0.9));
+  d.set_goal(far);
+  const std::vector<int32_t> zero(7, 0);
+  double hz[3];
+  d.heuristics(zero.data(), hz);
+  CHECK(d.goal_solutions().empty());
+  CHECK(hz[2] == hz[1]);
+}
+
 TEST_CASE("pr2arm: the snap successor reaches the goal pose within tolerance", "[pr2arm]") {
   if (!have_pr2()) return;
   Holder h = build(table_scene());

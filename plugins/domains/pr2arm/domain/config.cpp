@@ -118,6 +118,9 @@ Settings settings_from(const Config& c) {
   s.goal_joints_weight = c.get_double("goal_joints_weight", s.goal_joints_weight);
   if (!(s.goal_joints_weight > 0) || !std::isfinite(s.goal_joints_weight))
     c.get("goal_joints_weight").fail("must be a finite number > 0");
+  s.elbow_weight = c.get_double("elbow_weight", s.elbow_weight);
+  if (!(s.elbow_weight > 0) || !std::isfinite(s.elbow_weight))
+    c.get("elbow_weight").fail("must be a finite number > 0");
   const Config w = c.get("workspace");
   w.reject_unknown_keys({"voxel_size", "inflation", "min", "max"});
   s.voxel_size = positive(w, "voxel_size", s.voxel_size);
@@ -176,8 +179,9 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   if (!config.is_mapping()) config.fail("expected a mapping with 'urdf' and 'scene'");
   config.reject_unknown_keys({"urdf", "packages", "base_link", "chain_root", "tip_link",
                               "fixed_joints", "scene", "collision", "resolutions", "motion_step",
-                              "heuristics", "orientation_weight", "goal_joints_weight", "workspace",
-                              "goal_tolerance", "snap", "smoothing", "picture_size"});
+                              "heuristics", "orientation_weight", "goal_joints_weight",
+                              "elbow_weight", "workspace", "goal_tolerance", "snap", "smoothing",
+                              "picture_size"});
   const RobotSpec robot = robot_spec(config);
   const Config scene_key = config.require("scene");
   const std::string scene_path = existing_file(scene_key);

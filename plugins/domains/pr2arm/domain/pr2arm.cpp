@@ -66,9 +66,12 @@ void Pr2Arm::finish_setup() {
                                   known_heuristics_text() + ")");
     heuristic_kinds_.push_back(static_cast<HeuristicKind>(found - names.begin()));
   }
-  uses_goal_joints_ = std::any_of(heuristic_kinds_.begin(), heuristic_kinds_.end(), [](auto k) {
-    return k == HeuristicKind::goal_joints || k == HeuristicKind::bfs3d_pose_joints;
-  });
+  uses_elbow_ = std::find(heuristic_kinds_.begin(), heuristic_kinds_.end(),
+                          HeuristicKind::bfs3d_pose_elbow) != heuristic_kinds_.end();
+  uses_goal_joints_ =
+      uses_elbow_ || std::any_of(heuristic_kinds_.begin(), heuristic_kinds_.end(), [](auto k) {
+        return k == HeuristicKind::goal_joints || k == HeuristicKind::bfs3d_pose_joints;
+      });
   if (heuristic_kinds_.empty() || heuristic_kinds_.size() > MRA_MAX_HEURISTICS)
     throw std::invalid_argument("give 1 to " + std::to_string(MRA_MAX_HEURISTICS) + " heuristics");
   if (!(settings_.motion_step > 0)) throw std::invalid_argument("the motion step must be positive");
@@ -80,6 +83,7 @@ void Pr2Arm::finish_setup() {
   qa_.assign(dof, 0.0);
   qb_.assign(dof, 0.0);
   qc_.assign(dof, 0.0);
+  qe_.assign(dof, 0.0);
   from_.assign(dof, 0.0);
   to_.assign(dof, 0.0);
   next_.assign(dof, 0);
@@ -109,6 +113,15 @@ void Pr2Arm::finish_setup() {
   host_.check_budget(bytes, "the workspace voxel grid", mra::sdk::Config());
   workspace_ = std::make_unique<WorkspaceDistance>(
       VoxelGrid(scene_, bounds, settings_.voxel_size, settings_.inflation));
+  elbow_workspace_.reset();
+  if (uses_elbow_) {
+    arm_->link_origins(qa_.data(), origins_);  // sized once: evaluate then allocates nothing
+    if (settings_.elbow_frame < 0 || settings_.elbow_frame >= static_cast<int>(origins_.size()))
+      throw std::invalid_argument("elbow_frame must be 0 to " +
+                                  std::to_string(origins_.size() - 1));
+    elbow_workspace_ = std::make_unique<WorkspaceDistance>(workspace_->grid());
+    elbow_seeds_.reserve(static_cast<std::size_t>(settings_.snap_goal_solutions));
+  }
   setup_continuous();
 }
 
@@ -173,6 +186,17 @@ double Pr2Arm::goal_joints_heuristic(const int32_t* state, const Eigen::Isometry
   return settings_.goal_joints_weight * best;
 }
 
+Eigen::Vector3d Pr2Arm::elbow_position(const int32_t* state) const {
+  lattice_.to_radians(state, qe_.data());
+  arm_->link_origins(qe_.data(), origins_);
+  return origins_[static_cast<std::size_t>(settings_.elbow_frame)];
+}
+
+double Pr2Arm::elbow_heuristic(const int32_t* state) const {
+  if (!uses_elbow_ || goal_solutions_.empty()) return 0.0;
+  return elbow_workspace_->distance(elbow_position(state)) / lever_;
+}
+
 const std::vector<int32_t>& Pr2Arm::goal_solutions() const {
   if (!goal_solutions_ready_) find_goal_solutions();
   return goal_solutions_;
@@ -193,14 +217,18 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
         h[k] = bfs_pose_heuristic(pose) +
                (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
         break;
+      case HeuristicKind::bfs3d_pose_elbow:
+        h[k] = bfs_pose_heuristic(pose) + settings_.elbow_weight * elbow_heuristic(state);
+        break;
     }
   }
 }
 
 const std::vector<std::string>& Pr2Arm::known_heuristics() {
   // In HeuristicKind's order.
-  static const std::vector<std::string> names{"tip_distance", "bfs3d",       "pose_distance",
-                                              "bfs3d_pose",   "goal_joints", "bfs3d_pose_joints"};
+  static const std::vector<std::string> names{"tip_distance",    "bfs3d",       "pose_distance",
+                                              "bfs3d_pose",      "goal_joints", "bfs3d_pose_joints",
+                                              "bfs3d_pose_elbow"};
   return names;
 }
 
@@ -329,6 +357,18 @@ void Pr2Arm::find_goal_solutions() const {
     if (satisfies_goal(s) && state_free(s)) goal_solutions_.insert(goal_solutions_.end(), s, s + n);
   }
   goal_solutions_ready_ = true;
+  if (uses_elbow_) {
+    // SMPL's multi-frame idea: a second Dijkstra, for the elbow, from every goal solution's elbow
+    // at once, so the queue is pulled toward postures whose elbow sits where a goal posture's
+    // does. Runs here, at the goal's first evaluation, in the trial's time.
+    const auto t0 = std::chrono::steady_clock::now();
+    elbow_seeds_.clear();
+    for (std::size_t i = 0; i < goal_solutions_.size() / n; ++i)
+      elbow_seeds_.push_back(elbow_position(goal_solutions_.data() + i * n));
+    elbow_workspace_->set_goals(elbow_seeds_, settings_.inflation);
+    elbow_setup_seconds_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 }
 
 void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const {
@@ -354,6 +394,7 @@ void Pr2Arm::set_goal(const GoalPose& goal) {
   has_goal_ = true;
   goal_point_ready_ = false;
   goal_solutions_ready_ = false;
+  elbow_setup_seconds_ = 0;
   // A new goal: the snap failures of the last one say nothing.
   if (++snap_generation_ == 0) {
     std::fill(snap_failed_generation_.begin(), snap_failed_generation_.end(), 0u);
@@ -455,7 +496,7 @@ const std::vector<const char*>& Pr2Arm::trial_stat_names() {
   static const std::vector<const char*> names{
       "collision_checks",  "heuristic_setup_s", "snap_attempts", "snaps",
       "snap_no_ik",        "snap_not_goal",     "snap_blocked",  "closest_goal_m",
-      "snaps_to_goal_set", "goal_solutions"};
+      "snaps_to_goal_set", "goal_solutions",    "elbow_setup_s"};
   return names;
 }
 
@@ -471,6 +512,7 @@ void Pr2Arm::trial_stats(double* values) const {
   values[8] = static_cast<double>(snaps_to_goal_set_);
   values[9] =
       goal_solutions_ready_ ? static_cast<double>(goal_solutions_.size() / lattice_.dof()) : -1.0;
+  values[10] = elbow_setup_seconds_;
 }
 
 }  // namespace mra::pr2arm

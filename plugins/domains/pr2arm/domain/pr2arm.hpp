@@ -46,13 +46,20 @@ struct Settings {
   // "tip_distance", "bfs3d", "pose_distance" (max of tip_distance and the orientation term,
   // admissible), "bfs3d_pose" (bfs3d plus the orientation term) and "goal_joints" (the Manhattan
   // joint distance to the nearest collision-free IK solution of the goal pose, times
-  // goal_joints_weight, inadmissible) and "bfs3d_pose_joints" (bfs3d_pose plus goal_joints).
+  // goal_joints_weight, inadmissible), "bfs3d_pose_joints" (bfs3d_pose plus goal_joints) and
+  // "bfs3d_pose_elbow" (bfs3d_pose plus elbow_weight x the elbow's workspace Dijkstra distance to
+  // the nearest goal solution's elbow / max_tip_lever, inadmissible).
   std::vector<std::string> heuristics{"tip_distance", "bfs3d"};
   // bfs3d_pose = bfs3d + orientation_weight x the orientation term (0.5: of 0.25, 0.5, 1 and 2
   // on 10 problems per scene, the fastest with every problem solved; docs/pr2arm.md).
   double orientation_weight = 0.5;
   // goal_joints = goal_joints_weight x the Manhattan distance to the nearest goal solution.
   double goal_joints_weight = 1.0;
+  // bfs3d_pose_elbow = bfs3d_pose + elbow_weight x the elbow distance / max_tip_lever; the elbow
+  // is link_origins()[elbow_frame] (4: the child link of the fourth chain joint, the PR2's
+  // r_elbow_flex_link, whose origin is the elbow).
+  double elbow_weight = 1.0;
+  int elbow_frame = 4;
   // Workspace Dijkstra.
   double voxel_size = 0.02;
   double inflation = 0.04;
@@ -116,6 +123,9 @@ class Pr2Arm {
   const Scene& scene() const { return scene_; }
   const Settings& settings() const { return settings_; }
   const WorkspaceDistance& workspace() const { return *workspace_; }
+  // The elbow's workspace Dijkstra, seeded at the goal solutions' elbows (multi-source), set up
+  // with them; null unless a heuristic uses it.
+  const WorkspaceDistance* elbow_workspace() const { return elbow_workspace_.get(); }
   const GoalPose& goal() const { return goal_; }
   // Makes `goal` current directly (tests); runs the workspace Dijkstra.
   void set_goal(const GoalPose& goal);
@@ -137,6 +147,12 @@ class Pr2Arm {
   // solutions are a sample of the goal's configurations) but consistent: a minimum of Manhattan
   // distances changes by at most an edge's cost along the edge. Without any solution, bfs3d_pose.
   double goal_joints_heuristic(const int32_t* state, const Eigen::Isometry3d& tip_pose) const;
+  // The elbow's position (link_origins()[elbow_frame]) at `state`.
+  Eigen::Vector3d elbow_position(const int32_t* state) const;
+  // The elbow term of bfs3d_pose_elbow, before its weight: the elbow's workspace Dijkstra
+  // distance from `state`'s elbow to the nearest goal solution's elbow, divided by
+  // max_tip_lever (the units of bfs3d). 0 without goal solutions or without an elbow heuristic.
+  double elbow_heuristic(const int32_t* state) const;
   // The goal pose's collision-free IK solutions on units (dof() words each, concatenated), found
   // on first use after set_goal (the first goal_joints evaluation or snap), in the trial's time.
   const std::vector<int32_t>& goal_solutions() const;
@@ -192,7 +208,8 @@ class Pr2Arm {
     pose_distance,
     bfs3d_pose,
     goal_joints,
-    bfs3d_pose_joints
+    bfs3d_pose_joints,
+    bfs3d_pose_elbow
   };
   struct ProblemGoal {
     GoalPose goal;
@@ -222,8 +239,13 @@ class Pr2Arm {
   Lattice lattice_;
   std::vector<std::string> resolution_names_;
   std::vector<HeuristicKind> heuristic_kinds_;
-  bool uses_goal_joints_ = false;
+  bool uses_goal_joints_ = false;  // some heuristic needs the goal solutions
+  bool uses_elbow_ = false;
   std::unique_ptr<WorkspaceDistance> workspace_;
+  // A copy of workspace_'s grid, searched from the goal solutions' elbows when they are found.
+  std::unique_ptr<WorkspaceDistance> elbow_workspace_;
+  mutable std::vector<Eigen::Vector3d> origins_, elbow_seeds_;
+  mutable double elbow_setup_seconds_ = 0;  // the current goal's elbow Dijkstra
   double lever_ = 1.0;
 
   std::vector<ProblemGoal> problem_goals_;
@@ -253,7 +275,7 @@ class Pr2Arm {
   mutable std::vector<std::pair<double, std::size_t>> nearest_goals_;
 
   // Scratch for the hot path, sized once: expand and evaluate allocate nothing.
-  mutable std::vector<double> qa_, qb_, qc_, from_, to_;
+  mutable std::vector<double> qa_, qb_, qc_, qe_, from_, to_;
   mutable std::vector<int32_t> next_;
   mutable std::vector<double> h_;
 };

@@ -114,11 +114,13 @@ bool VoxelGrid::cell_of(const Eigen::Vector3d& p, int& x, int& y, int& z) const 
 WorkspaceDistance::WorkspaceDistance(VoxelGrid grid) : grid_(std::move(grid)) {}
 
 void WorkspaceDistance::set_goal(const Eigen::Vector3d& goal, double clear_radius) {
-  goal_ = goal;
+  set_goals(std::vector<Eigen::Vector3d>{goal}, clear_radius);
+}
+
+void WorkspaceDistance::set_goals(const std::vector<Eigen::Vector3d>& goals, double clear_radius) {
+  goals_.assign(goals.begin(), goals.end());
   dist_.assign(grid_.cell_count(), kUnreached);
   max_reached_ = 0;
-  int gx, gy, gz;
-  if (!grid_.cell_of(goal, gx, gy, gz)) return;
   const double voxel = grid_.voxel_size();
   const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
   // The search runs on a copy of the grid with a blocked border of one cell, so a neighbour is an
@@ -129,6 +131,12 @@ void WorkspaceDistance::set_goal(const Eigen::Vector3d& goal, double clear_radiu
     return (static_cast<std::size_t>(z) + 1) * plane + (static_cast<std::size_t>(y) + 1) * px +
            static_cast<std::size_t>(x) + 1;
   };
+  bool any = false;
+  for (const Eigen::Vector3d& g : goals) {
+    int x, y, z;
+    any = any || grid_.cell_of(g, x, y, z);
+  }
+  if (!any) return;
   open_.assign(plane * pz, 0);
   label_.assign(plane * pz, std::numeric_limits<float>::infinity());
   for (int z = 0; z < nz; ++z)
@@ -136,20 +144,23 @@ void WorkspaceDistance::set_goal(const Eigen::Vector3d& goal, double clear_radiu
       const std::size_t from = grid_.index(0, y, z), to = padded(0, y, z);
       for (int x = 0; x < nx; ++x) open_[to + x] = grid_.blocked(from + x) ? 0 : 1;
     }
-  // A cell whose centre is within the clear radius (plus half a cell diagonal) counts as free.
+  // A cell whose centre is within the clear radius (plus half a cell diagonal) of a seed counts
+  // as free.
   const double clear = clear_radius + voxel * std::sqrt(3.0) / 2;
-  int lo[3], hi[3];
   const int counts[3] = {nx, ny, nz};
-  for (int a = 0; a < 3; ++a) {
-    lo[a] =
-        std::max(0, static_cast<int>(std::floor((goal[a] - clear - grid_.origin()[a]) / voxel)));
-    hi[a] = std::min(counts[a] - 1,
-                     static_cast<int>(std::floor((goal[a] + clear - grid_.origin()[a]) / voxel)));
+  for (const Eigen::Vector3d& goal : goals) {
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] =
+          std::max(0, static_cast<int>(std::floor((goal[a] - clear - grid_.origin()[a]) / voxel)));
+      hi[a] = std::min(counts[a] - 1,
+                       static_cast<int>(std::floor((goal[a] + clear - grid_.origin()[a]) / voxel)));
+    }
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int x = lo[0]; x <= hi[0]; ++x)
+          if ((grid_.centre(x, y, z) - goal).norm() <= clear) open_[padded(x, y, z)] = 1;
   }
-  for (int z = lo[2]; z <= hi[2]; ++z)
-    for (int y = lo[1]; y <= hi[1]; ++y)
-      for (int x = lo[0]; x <= hi[0]; ++x)
-        if ((grid_.centre(x, y, z) - goal).norm() <= clear) open_[padded(x, y, z)] = 1;
 
   const float steps[4] = {0.0f, static_cast<float>(voxel),
                           static_cast<float>(voxel * std::sqrt(2.0)),
@@ -173,10 +184,18 @@ void WorkspaceDistance::set_goal(const Eigen::Vector3d& goal, double clear_radiu
   const float per_bucket = static_cast<float>(2.0 / voxel);
   const auto bucket_of = [&](float d) { return static_cast<std::size_t>(d * per_bucket); };
   for (auto& b : buckets_) b.clear();
-  const std::size_t start = padded(gx, gy, gz);
-  label_[start] = 0.0f;
-  buckets_[0].push_back(static_cast<uint32_t>(start));
-  std::size_t queued = 1;
+  // Every seed's cell starts at 0 (a multi-source Dijkstra is one from a virtual source joined
+  // to each seed by a 0-length edge).
+  std::size_t queued = 0;
+  for (const Eigen::Vector3d& goal : goals) {
+    int gx, gy, gz;
+    if (!grid_.cell_of(goal, gx, gy, gz)) continue;
+    const std::size_t start = padded(gx, gy, gz);
+    if (label_[start] == 0.0f) continue;
+    label_[start] = 0.0f;
+    buckets_[0].push_back(static_cast<uint32_t>(start));
+    ++queued;
+  }
   for (std::size_t current = 0; queued > 0; ++current) {
     std::vector<uint32_t>& bucket = buckets_[current % kBuckets];
     queued -= bucket.size();
@@ -205,9 +224,15 @@ void WorkspaceDistance::set_goal(const Eigen::Vector3d& goal, double clear_radiu
     }
 }
 
+double WorkspaceDistance::straight(const Eigen::Vector3d& p) const {
+  double d = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& g : goals_) d = std::min(d, (p - g).norm());
+  return goals_.empty() ? 0.0 : d;
+}
+
 double WorkspaceDistance::distance(const Eigen::Vector3d& p) const {
   int x, y, z;
-  const double straight = (p - goal_).norm();
+  const double straight = this->straight(p);
   if (dist_.empty() || !grid_.cell_of(p, x, y, z)) return max_reached_ + straight;
   double d = dist_[grid_.index(x, y, z)];
   if (d == 0.0) return straight;

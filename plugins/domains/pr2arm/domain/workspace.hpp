@@ -66,10 +66,16 @@ class WorkspaceDistance {
   // the inflation says, so a goal next to an obstacle stays reachable. Allocates only on the
   // first call (the queue and the distances are kept).
   void set_goal(const Eigen::Vector3d& goal, double clear_radius);
-  // Metres along the shortest free 26-connected path from p's cell to the goal's, plus the
-  // straight distances from p to its cell's centre and from the goal's cell centre to the goal.
-  // Outside the grid or in an unreached cell: the largest reached distance plus the straight
-  // distance to the goal, so leaving a blocked region always pays.
+  // Multi-source Dijkstra from every point of `goals` (each seed's cell at distance 0, the clear
+  // radius around each): distance(p) is then the distance to the nearest of them (SMPL's
+  // multi-frame BFS seeds the elbow's grid this way, at the elbows of the goal's IK solutions).
+  // No seed, or none inside the grid: every distance is "outside the grid". Once per goal, not
+  // in the search's loop: the scratch is kept, the seeds are copied.
+  void set_goals(const std::vector<Eigen::Vector3d>& goals, double clear_radius);
+  // Metres along the shortest free 26-connected path from p's cell to the nearest goal's (a
+  // seed's), at least the straight distance from p to the nearest seed. Outside the grid or in
+  // an unreached cell: the largest reached distance plus the straight distance to the nearest
+  // seed, so leaving a blocked region always pays.
   double distance(const Eigen::Vector3d& p) const;
   float cell_distance(std::size_t i) const { return dist_[i]; }
   double max_reached() const { return max_reached_; }
@@ -83,8 +89,10 @@ class WorkspaceDistance {
   std::vector<uint8_t> open_;
   std::vector<float> label_;
   std::array<std::vector<uint32_t>, kBuckets> buckets_;
-  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
+  // The seeds of the last set_goal(s); a straight distance is to the nearest of them.
+  std::vector<Eigen::Vector3d> goals_;
   double max_reached_ = 0;
+  double straight(const Eigen::Vector3d& p) const;
 };
 
 }  // namespace mra::pr2arm
