@@ -528,6 +528,7 @@ TEST_CASE("pr2arm: bfs3d_pose_elbow adds the elbow's distance to the goal soluti
   Settings settings;
   settings.heuristics = {"pose_distance", "bfs3d_pose", "bfs3d_pose_elbow"};
   settings.elbow_weight = 2.0;
+  settings.elbow_radius = 0.5;
   Holder h = build(table_scene(), settings);
   Pr2Arm& d = *h.domain;
   const Lattice& lattice = d.lattice();
@@ -535,7 +536,7 @@ TEST_CASE("pr2arm: bfs3d_pose_elbow adds the elbow's distance to the goal soluti
   const double lever = d.arm().max_tip_lever();
   std::mt19937_64 rng(23);
   std::vector<double> q(7), stats(Pr2Arm::trial_stat_names().size());
-  int goals = 0, free_states = 0;
+  int goals = 0, free_states = 0, near_states = 0;
   for (int trial = 0; trial < 40 && goals < 3; ++trial) {
     const std::vector<int32_t> g = random_lattice_state(lattice, 0, rng);
     lattice.to_radians(g.data(), q.data());
@@ -575,7 +576,13 @@ TEST_CASE("pr2arm: bfs3d_pose_elbow adds the elbow's distance to the goal soluti
       d.heuristics(s.data(), hs);
       const double elbow = d.elbow_heuristic(s.data());
       CHECK(std::isfinite(hs[2]));
-      CHECK(hs[2] == Approx(hs[1] + 2.0 * elbow).margin(1e-12));
+      // Within elbow_radius of the goal the capped elbow term, beyond it the cap.
+      const double cap = d.settings().elbow_cap / lever;
+      const bool near =
+          (d.arm().tip_pose(q.data()).translation() - goal.pose.translation()).norm() <=
+          d.settings().elbow_radius;
+      near_states += near;
+      CHECK(hs[2] == Approx(hs[1] + 2.0 * (near ? std::min(cap, elbow) : cap)).margin(1e-12));
       double nearest = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < count; ++i)
         nearest = std::min(
@@ -586,6 +593,7 @@ TEST_CASE("pr2arm: bfs3d_pose_elbow adds the elbow's distance to the goal soluti
   }
   CHECK(goals >= 2);
   CHECK(free_states > 100);
+  CHECK(near_states > 5);
   // A pose out of reach has no solution: bfs3d_pose_elbow is bfs3d_pose.
   GoalPose far;
   far.pose = Eigen::Isometry3d(Eigen::Translation3d(2.5, -0.2, 0.9));

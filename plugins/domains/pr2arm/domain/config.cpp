@@ -121,6 +121,11 @@ Settings settings_from(const Config& c) {
   s.elbow_weight = c.get_double("elbow_weight", s.elbow_weight);
   if (!(s.elbow_weight > 0) || !std::isfinite(s.elbow_weight))
     c.get("elbow_weight").fail("must be a finite number > 0");
+  s.elbow_radius = c.get_double("elbow_radius", s.elbow_radius);
+  if (!(s.elbow_radius >= 0)) c.get("elbow_radius").fail("must be >= 0");
+  s.elbow_cap = c.get_double("elbow_cap", s.elbow_cap);
+  if (!(s.elbow_cap > 0) || !std::isfinite(s.elbow_cap))
+    c.get("elbow_cap").fail("must be a finite number > 0");
   const Config w = c.get("workspace");
   w.reject_unknown_keys({"voxel_size", "inflation", "min", "max"});
   s.voxel_size = positive(w, "voxel_size", s.voxel_size);
@@ -177,10 +182,26 @@ Settings settings_from(const Config& c) {
 
 Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   if (!config.is_mapping()) config.fail("expected a mapping with 'urdf' and 'scene'");
-  config.reject_unknown_keys({"urdf", "packages", "base_link", "chain_root", "tip_link",
-                              "fixed_joints", "scene", "collision", "resolutions", "motion_step",
-                              "heuristics", "orientation_weight", "goal_joints_weight",
-                              "elbow_weight", "workspace", "goal_tolerance", "snap", "smoothing",
+  config.reject_unknown_keys({"urdf",
+                              "packages",
+                              "base_link",
+                              "chain_root",
+                              "tip_link",
+                              "fixed_joints",
+                              "scene",
+                              "collision",
+                              "resolutions",
+                              "motion_step",
+                              "heuristics",
+                              "orientation_weight",
+                              "goal_joints_weight",
+                              "elbow_weight",
+                              "elbow_radius",
+                              "elbow_cap",
+                              "workspace",
+                              "goal_tolerance",
+                              "snap",
+                              "smoothing",
                               "picture_size"});
   const RobotSpec robot = robot_spec(config);
   const Config scene_key = config.require("scene");

@@ -66,8 +66,9 @@ void Pr2Arm::finish_setup() {
                                   known_heuristics_text() + ")");
     heuristic_kinds_.push_back(static_cast<HeuristicKind>(found - names.begin()));
   }
-  uses_elbow_ = std::find(heuristic_kinds_.begin(), heuristic_kinds_.end(),
-                          HeuristicKind::bfs3d_pose_elbow) != heuristic_kinds_.end();
+  uses_elbow_ = std::any_of(heuristic_kinds_.begin(), heuristic_kinds_.end(), [](auto k) {
+    return k == HeuristicKind::bfs3d_pose_elbow || k == HeuristicKind::bfs3d_pose_joints_elbow;
+  });
   uses_goal_joints_ =
       uses_elbow_ || std::any_of(heuristic_kinds_.begin(), heuristic_kinds_.end(), [](auto k) {
         return k == HeuristicKind::goal_joints || k == HeuristicKind::bfs3d_pose_joints;
@@ -197,6 +198,16 @@ double Pr2Arm::elbow_heuristic(const int32_t* state) const {
   return elbow_workspace_->distance(elbow_position(state)) / lever_;
 }
 
+double Pr2Arm::elbow_term(const Eigen::Vector3d& tip, const int32_t* state) const {
+  // Far from the goal the elbow's pull misleads as the joint term's does (the tip must first get
+  // round the obstacles): there the term is its cap, a constant, so bfs3d_pose alone orders the
+  // states, and no state inside the radius looks worse than one outside it.
+  if (!uses_elbow_ || goal_solutions_.empty()) return 0.0;  // bfs3d_pose, as without solutions
+  const double cap = settings_.elbow_cap / lever_;
+  if ((tip - goal_.pose.translation()).norm() > settings_.elbow_radius) return cap;
+  return std::min(cap, elbow_heuristic(state));
+}
+
 const std::vector<int32_t>& Pr2Arm::goal_solutions() const {
   if (!goal_solutions_ready_) find_goal_solutions();
   return goal_solutions_;
@@ -218,7 +229,12 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
                (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
         break;
       case HeuristicKind::bfs3d_pose_elbow:
-        h[k] = bfs_pose_heuristic(pose) + settings_.elbow_weight * elbow_heuristic(state);
+        h[k] = bfs_pose_heuristic(pose) + settings_.elbow_weight * elbow_term(tip, state);
+        break;
+      case HeuristicKind::bfs3d_pose_joints_elbow:
+        h[k] = bfs_pose_heuristic(pose) +
+               (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose)) +
+               settings_.elbow_weight * elbow_term(tip, state);
         break;
     }
   }
@@ -226,9 +242,10 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
 
 const std::vector<std::string>& Pr2Arm::known_heuristics() {
   // In HeuristicKind's order.
-  static const std::vector<std::string> names{"tip_distance",    "bfs3d",       "pose_distance",
-                                              "bfs3d_pose",      "goal_joints", "bfs3d_pose_joints",
-                                              "bfs3d_pose_elbow"};
+  static const std::vector<std::string> names{"tip_distance",     "bfs3d",
+                                              "pose_distance",    "bfs3d_pose",
+                                              "goal_joints",      "bfs3d_pose_joints",
+                                              "bfs3d_pose_elbow", "bfs3d_pose_joints_elbow"};
   return names;
 }
 

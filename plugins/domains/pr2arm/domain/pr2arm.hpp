@@ -59,6 +59,8 @@ struct Settings {
   // is link_origins()[elbow_frame] (4: the child link of the fourth chain joint, the PR2's
   // r_elbow_flex_link, whose origin is the elbow).
   double elbow_weight = 1.0;
+  double elbow_radius = 0.3;  // metres of the tip from the goal position
+  double elbow_cap = 1.0;     // metres
   int elbow_frame = 4;
   // Workspace Dijkstra.
   double voxel_size = 0.02;
@@ -153,6 +155,10 @@ class Pr2Arm {
   // distance from `state`'s elbow to the nearest goal solution's elbow, divided by
   // max_tip_lever (the units of bfs3d). 0 without goal solutions or without an elbow heuristic.
   double elbow_heuristic(const int32_t* state) const;
+  // What bfs3d_pose_elbow adds, before elbow_weight: elbow_heuristic capped at elbow_cap / L, and
+  // that cap wherever the tip is further than elbow_radius from the goal position; 0 without
+  // goal solutions (bfs3d_pose_elbow is then bfs3d_pose).
+  double elbow_term(const Eigen::Vector3d& tip, const int32_t* state) const;
   // The goal pose's collision-free IK solutions on units (dof() words each, concatenated), found
   // on first use after set_goal (the first goal_joints evaluation or snap), in the trial's time.
   const std::vector<int32_t>& goal_solutions() const;
@@ -209,7 +215,8 @@ class Pr2Arm {
     bfs3d_pose,
     goal_joints,
     bfs3d_pose_joints,
-    bfs3d_pose_elbow
+    bfs3d_pose_elbow,
+    bfs3d_pose_joints_elbow
   };
   struct ProblemGoal {
     GoalPose goal;
