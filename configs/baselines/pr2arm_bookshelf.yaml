@@ -28,9 +28,12 @@ domain:
                                     # motion can be missed
     resolutions: [3, 9, 27]         # degrees; the paper's M_high, M_middle, M_low
     motion_step: 3                  # degrees between collision checks along an edge
-    heuristics: [pose_distance, bfs3d_pose_joints, bfs3d_pose]
+    heuristics: [pose_distance, bfs3d_pose_joints, bfs3d_pose, bfs3d_pose_elbow]
     goal_joints_weight: 0.1         # bfs3d_pose_joints = bfs3d_pose + 0.1 x the joint distance to
                                     # the nearest free IK solution of the goal pose
+    elbow_weight: 1                 # bfs3d_pose_elbow = bfs3d_pose + 1 x the elbow's workspace
+                                    # distance to the nearest goal solution's elbow / 0.821 m,
+                                    # with the tip within elbow_radius (0.3 m) of the goal
     orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     workspace: {voxel_size: 0.02, inflation: 0.04}
     goal_tolerance: {position: 0.015, orientation: 0.05}
@@ -45,7 +48,7 @@ problems:
   goal_region: {min: [0.47, -0.88, 0.0], max: [0.80, 0.28, 1.42]}   # tips inside the shelf
 
 planners:
-  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose, bfs3d_pose_joints], scheduler: dts}
+  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose, bfs3d_pose_joints, bfs3d_pose_elbow], scheduler: dts}
   - {label: WA-AD, algorithm: wa_ad, weight: 25, track_weight: 2, tunnel: 3, region_radius: 5, track_search_weight: 25, track_heuristic: low}
   - {label: WA-MR, algorithm: wa_mr, weight: 25, resolutions: ["3", "9", "27"], heuristic: bfs3d_pose}
   - {label: RRT-C, algorithm: rrt_connect}

@@ -13,7 +13,10 @@
 # many with the tip at the goal and the arm where no straight snap gets in; the joint term alone
 # misleads some easy problems, so both run (docs/pr2arm.md, "Issue 9, third session"). WA-MR
 # stays on bfs3d_pose (not measured with the joint term). Before 2026-12-15's third session
-# MRA* had heuristics: [bfs3d_pose];
+# MRA* had heuristics: [bfs3d_pose]. Since 2026-12-22 a third, bfs3d_pose_elbow, adds (with the
+# tip within 0.3 m of the goal) the elbow's workspace distance to the goal solutions' elbows:
+# 100% success in all four scenes, the bookshelf and narrow passage faster, the kitchen and the
+# industrial scene slower (docs/pr2arm.md, "Issue 9, fourth session: adopted");
 # the anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
 # anchor space's optimum) holds. To run the anchor on the inadmissible heuristic too (the
 # paper's setting, with no bound), list heuristics: [bfs3d_pose, pose_distance] in the domain
@@ -45,8 +48,8 @@ domain:
     heuristics: [pose_distance, bfs3d_pose_joints, bfs3d_pose, bfs3d_pose_elbow]
     goal_joints_weight: 0.1         # bfs3d_pose_joints = bfs3d_pose + 0.1 x the joint distance to
                                     # the nearest free IK solution of the goal pose
-    elbow_weight: 1                 # bfs3d_pose_elbow = bfs3d_pose + 1 x the elbow\'s workspace
-                                    # distance to the nearest goal solution\'s elbow / 0.821 m,
+    elbow_weight: 1                 # bfs3d_pose_elbow = bfs3d_pose + 1 x the elbow's workspace
+                                    # distance to the nearest goal solution's elbow / 0.821 m,
                                     # with the tip within elbow_radius (0.3 m) of the goal
     orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     workspace: {voxel_size: 0.02, inflation: 0.04}
