@@ -146,6 +146,28 @@ std::vector<int32_t> random_lattice_state(const Lattice& lattice, std::size_t r,
   return s;
 }
 
+// When the lattice state g is collision-free, sets the goal to its tip pose (written to `goal`)
+// and returns true.
+bool set_goal_at_free_state(Pr2Arm& d, const std::vector<int32_t>& g, GoalPose& goal) {
+  std::vector<double> q(7);
+  d.lattice().to_radians(g.data(), q.data());
+  if (!d.checker().state_free(q.data())) return false;
+  goal.pose = d.arm().tip_pose(q.data());
+  d.set_goal(goal);
+  return true;
+}
+
+// Sets a goal pose out of the arm's reach (IK finds no solution for it) and writes the domain's
+// heuristics at the all-zero state to h.
+void heuristics_with_goal_out_of_reach(Pr2Arm& d, double* h) {
+  GoalPose far;
+  far.pose = Eigen::Isometry3d(Eigen::Translation3d(2.5, -0.2, 0.9));
+  d.set_goal(far);
+  const std::vector<int32_t> zero(7, 0);
+  d.heuristics(zero.data(), h);
+  CHECK(d.goal_solutions().empty());
+}
+
 }  // namespace
 
 TEST_CASE("lattice: 14 primitives per resolution, one joint by one step each", "[pr2arm]") {
@@ -329,11 +351,8 @@ TEST_CASE("pr2arm: goal_joints is the weighted distance to the nearest free goal
   std::size_t edges = 0;
   for (int trial = 0; trial < 40 && goals < 4; ++trial) {
     const std::vector<int32_t> g = random_lattice_state(lattice, 0, rng);
-    lattice.to_radians(g.data(), q.data());
-    if (!d.checker().state_free(q.data())) continue;
     GoalPose goal;
-    goal.pose = d.arm().tip_pose(q.data());
-    d.set_goal(goal);
+    if (!set_goal_at_free_state(d, g, goal)) continue;
     twin.domain->set_goal(goal);
     double hg[4];
     d.heuristics(g.data(), hg);  // finds the goal's solutions, in the evaluation
@@ -387,13 +406,8 @@ TEST_CASE("pr2arm: goal_joints is the weighted distance to the nearest free goal
   CHECK(goals >= 3);
   CHECK(edges > 400);
   // A pose out of reach has no solution: goal_joints falls back on bfs3d_pose.
-  GoalPose far;
-  far.pose = Eigen::Isometry3d(Eigen::Translation3d(2.5, -0.2, 0.9));
-  d.set_goal(far);
-  const std::vector<int32_t> zero(7, 0);
   double hz[4];
-  d.heuristics(zero.data(), hz);
-  CHECK(d.goal_solutions().empty());
+  heuristics_with_goal_out_of_reach(d, hz);
   CHECK(hz[1] == hz[2]);
   CHECK(hz[3] == hz[2]);
   CHECK(hz[1] > 0);
@@ -539,11 +553,8 @@ TEST_CASE("pr2arm: bfs3d_pose_elbow adds the elbow's distance to the goal soluti
   int goals = 0, free_states = 0, near_states = 0;
   for (int trial = 0; trial < 40 && goals < 3; ++trial) {
     const std::vector<int32_t> g = random_lattice_state(lattice, 0, rng);
-    lattice.to_radians(g.data(), q.data());
-    if (!d.checker().state_free(q.data())) continue;
     GoalPose goal;
-    goal.pose = d.arm().tip_pose(q.data());
-    d.set_goal(goal);
+    if (!set_goal_at_free_state(d, g, goal)) continue;
     double hg[3];
     d.heuristics(g.data(), hg);  // finds the goal's solutions and runs the elbow Dijkstra
     const std::vector<int32_t>& solutions = d.goal_solutions();
@@ -595,13 +606,8 @@ TEST_CASE("pr2arm: bfs3d_pose_elbow adds the elbow's distance to the goal soluti
   CHECK(free_states > 100);
   CHECK(near_states > 5);
   // A pose out of reach has no solution: bfs3d_pose_elbow is bfs3d_pose.
-  GoalPose far;
-  far.pose = Eigen::Isometry3d(Eigen::Translation3d(2.5, -0.2, 0.9));
-  d.set_goal(far);
-  const std::vector<int32_t> zero(7, 0);
   double hz[3];
-  d.heuristics(zero.data(), hz);
-  CHECK(d.goal_solutions().empty());
+  heuristics_with_goal_out_of_reach(d, hz);
   CHECK(hz[2] == hz[1]);
 }
 
