@@ -510,7 +510,7 @@ TEST_CASE("workspace Dijkstra from several seeds gives each cell its nearest see
     single.back().set_goal(seed, 0.0);
   }
   WorkspaceDistance multi(grid);
-  multi.set_goals(seeds, 0.0);
+  multi.set_goals(seeds.data(), seeds.size(), 0.0);
   std::size_t reached = 0, nearer_than_first = 0;
   for (std::size_t i = 0; i < grid.cell_count(); ++i) {
     double best = std::numeric_limits<double>::infinity();

@@ -117,9 +117,11 @@ void Pr2Arm::finish_setup() {
   elbow_workspace_.reset();
   if (uses_elbow_) {
     arm_->link_origins(qa_.data(), origins_);  // sized once: evaluate then allocates nothing
+    // elbow_frame is no YAML key: the PR2's elbow is frame 4, which a shorter chain lacks.
     if (settings_.elbow_frame < 0 || settings_.elbow_frame >= static_cast<int>(origins_.size()))
-      throw std::invalid_argument("elbow_frame must be 0 to " +
-                                  std::to_string(origins_.size() - 1));
+      throw std::invalid_argument(
+          "the elbow heuristics need the chain's frame " + std::to_string(settings_.elbow_frame) +
+          " (the elbow), but it has " + std::to_string(origins_.size()) + " frames");
     elbow_workspace_ = std::make_unique<WorkspaceDistance>(workspace_->grid());
     elbow_seeds_.reserve(static_cast<std::size_t>(settings_.snap_goal_solutions));
   }
@@ -187,6 +189,12 @@ double Pr2Arm::goal_joints_heuristic(const int32_t* state, const Eigen::Isometry
   return settings_.goal_joints_weight * best;
 }
 
+double Pr2Arm::bfs_pose_joints_heuristic(const int32_t* state,
+                                         const Eigen::Isometry3d& pose) const {
+  return bfs_pose_heuristic(pose) +
+         (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
+}
+
 Eigen::Vector3d Pr2Arm::elbow_position(const int32_t* state) const {
   lattice_.to_radians(state, qe_.data());
   arm_->link_origins(qe_.data(), origins_);
@@ -224,16 +232,12 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
         break;
       case HeuristicKind::bfs3d_pose: h[k] = bfs_pose_heuristic(pose); break;
       case HeuristicKind::goal_joints: h[k] = goal_joints_heuristic(state, pose); break;
-      case HeuristicKind::bfs3d_pose_joints:
-        h[k] = bfs_pose_heuristic(pose) +
-               (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
-        break;
+      case HeuristicKind::bfs3d_pose_joints: h[k] = bfs_pose_joints_heuristic(state, pose); break;
       case HeuristicKind::bfs3d_pose_elbow:
         h[k] = bfs_pose_heuristic(pose) + settings_.elbow_weight * elbow_term(tip, state);
         break;
       case HeuristicKind::bfs3d_pose_joints_elbow:
-        h[k] = bfs_pose_heuristic(pose) +
-               (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose)) +
+        h[k] = bfs_pose_joints_heuristic(state, pose) +
                settings_.elbow_weight * elbow_term(tip, state);
         break;
     }
@@ -382,7 +386,7 @@ void Pr2Arm::find_goal_solutions() const {
     elbow_seeds_.clear();
     for (std::size_t i = 0; i < goal_solutions_.size() / n; ++i)
       elbow_seeds_.push_back(elbow_position(goal_solutions_.data() + i * n));
-    elbow_workspace_->set_goals(elbow_seeds_, settings_.inflation);
+    elbow_workspace_->set_goals(elbow_seeds_.data(), elbow_seeds_.size(), settings_.inflation);
     elbow_setup_seconds_ =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }

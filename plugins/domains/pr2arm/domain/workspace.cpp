@@ -114,11 +114,13 @@ bool VoxelGrid::cell_of(const Eigen::Vector3d& p, int& x, int& y, int& z) const 
 WorkspaceDistance::WorkspaceDistance(VoxelGrid grid) : grid_(std::move(grid)) {}
 
 void WorkspaceDistance::set_goal(const Eigen::Vector3d& goal, double clear_radius) {
-  set_goals(std::vector<Eigen::Vector3d>{goal}, clear_radius);
+  set_goals(&goal, 1, clear_radius);
 }
 
-void WorkspaceDistance::set_goals(const std::vector<Eigen::Vector3d>& goals, double clear_radius) {
-  goals_.assign(goals.begin(), goals.end());
+void WorkspaceDistance::set_goals(const Eigen::Vector3d* seeds, std::size_t count,
+                                  double clear_radius) {
+  goals_.assign(seeds, seeds + count);
+  const std::vector<Eigen::Vector3d>& goals = goals_;
   dist_.assign(grid_.cell_count(), kUnreached);
   max_reached_ = 0;
   const double voxel = grid_.voxel_size();

@@ -66,12 +66,12 @@ class WorkspaceDistance {
   // the inflation says, so a goal next to an obstacle stays reachable. Allocates only on the
   // first call (the queue and the distances are kept).
   void set_goal(const Eigen::Vector3d& goal, double clear_radius);
-  // Multi-source Dijkstra from every point of `goals` (each seed's cell at distance 0, the clear
-  // radius around each): distance(p) is then the distance to the nearest of them (SMPL's
+  // Multi-source Dijkstra from the `count` points at `goals` (each seed's cell at distance 0, the
+  // clear radius around each): distance(p) is then the distance to the nearest of them (SMPL's
   // multi-frame BFS seeds the elbow's grid this way, at the elbows of the goal's IK solutions).
   // No seed, or none inside the grid: every distance is "outside the grid". Once per goal, not
   // in the search's loop: the scratch is kept, the seeds are copied.
-  void set_goals(const std::vector<Eigen::Vector3d>& goals, double clear_radius);
+  void set_goals(const Eigen::Vector3d* goals, std::size_t count, double clear_radius);
   // Metres along the shortest free 26-connected path from p's cell to the nearest goal's (a
   // seed's), at least the straight distance from p to the nearest seed. Outside the grid or in
   // an unreached cell: the largest reached distance plus the straight distance to the nearest
