@@ -97,6 +97,72 @@ TEST_CASE("pr2 forward kinematics matches KDL on 200 random configurations", "[p
   CHECK(worst < 1e-9);
 }
 
+// frames() turns about a coordinate axis with two column updates and skips the rotation of an
+// origin that has none; this chain has each kind of joint the general path still serves (a
+// tilted axis, a negative coordinate axis, rotated origins, a slider), checked against KDL.
+TEST_CASE("forward kinematics matches KDL on a chain of every joint kind", "[pr2arm_model]") {
+  mra::test::TempDir dir("pr2arm_fk_");
+  const std::string joint =
+      "<joint name='%N' type='%T'><parent link='%P'/><child link='%C'/>"
+      "<origin xyz='%X' rpy='%R'/><axis xyz='%A'/>"
+      "<limit lower='-2' upper='2' effort='1' velocity='1'/></joint>";
+  const auto make = [&](std::string n, std::string type, std::string parent, std::string child,
+                        std::string xyz, std::string rpy, std::string axis) {
+    std::string s = joint;
+    for (auto [key, value] : {std::pair{"%N", n},
+                              {"%T", type},
+                              {"%P", parent},
+                              {"%C", child},
+                              {"%X", xyz},
+                              {"%R", rpy},
+                              {"%A", axis}})
+      s.replace(s.find(key), std::string(key).size(), value);
+    return s;
+  };
+  std::string urdf = "<robot name='r'>";
+  for (const char* l :
+       {"base_footprint", "torso_lift_link", "l1", "l2", "l3", "l4", "r_wrist_roll_link"})
+    urdf += std::string("<link name='") + l + "'/>";
+  urdf +=
+      "<joint name='j0' type='fixed'><parent link='base_footprint'/>"
+      "<child link='torso_lift_link'/><origin xyz='0.1 0 0.8' rpy='0 0 0.3'/></joint>";
+  urdf += make("a", "revolute", "torso_lift_link", "l1", "0 0.2 0", "0 0 0", "0 0 1");
+  urdf += make("b", "revolute", "l1", "l2", "0.1 0 0", "0.4 -0.2 0.1", "0 -1 0");
+  urdf += make("c", "revolute", "l2", "l3", "0.3 0.05 0", "0 0 0", "0.6 0 0.8");
+  urdf += make("d", "prismatic", "l3", "l4", "0 0 0.1", "0.2 0 0", "1 0 0");
+  urdf += make("e", "revolute", "l4", "r_wrist_roll_link", "0.2 0 0", "0 0.5 0", "-1 0 0");
+  urdf += "</robot>";
+  RobotSpec spec;
+  spec.urdf_path = dir.write("kinds.urdf", urdf);
+  auto arm = ArmModel::load(spec);
+  REQUIRE(arm->dof() == 5);
+
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(spec.urdf_path);
+  REQUIRE(model);
+  KDL::Tree tree;
+  REQUIRE(kdl_parser::treeFromUrdfModel(*model, tree));
+  KDL::Chain chain;
+  REQUIRE(tree.getChain("base_footprint", "r_wrist_roll_link", chain));
+  REQUIRE(chain.getNrOfJoints() == 5);
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  std::mt19937_64 rng(3);
+  double worst = 0;
+  for (int n = 0; n < 200; ++n) {
+    std::vector<double> q = random_config(*arm, rng);
+    KDL::JntArray kq(5);
+    for (int i = 0; i < 5; ++i) kq(i) = q[i];
+    KDL::Frame frame;
+    REQUIRE(fk.JntToCart(kq, frame) >= 0);
+    const Eigen::Isometry3d ours = arm->tip_pose(q.data());
+    for (int r = 0; r < 3; ++r) {
+      worst = std::max(worst, std::abs(ours.translation()[r] - frame.p[r]));
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(ours.linear()(r, c) - frame.M(r, c)));
+    }
+  }
+  CHECK(worst < 1e-9);
+}
+
 TEST_CASE("max_tip_lever bounds the tip's motion per radian", "[pr2arm_model]") {
   if (!have_pr2()) return;
   auto arm = ArmModel::load(pr2());

@@ -152,6 +152,12 @@ UrdfArm::UrdfArm(const RobotSpec& spec) : spec_(spec) {
       if (c.axis.norm() < 1e-12) throw ModelError(path, "joint '" + j->name + "' has a zero axis");
       c.axis.normalize();
       c.motion = j->type == urdf::Joint::PRISMATIC ? Motion::prismatic : Motion::revolute;
+      for (int a = 0; a < 3; ++a)
+        if (std::abs(c.axis[a]) == 1.0) {
+          c.principal = a;
+          c.sign = c.axis[a];
+        }
+      c.pure_offset = c.origin.linear() == Eigen::Matrix3d::Identity();
       chain_.push_back(c);
       acc.setIdentity();
       JointInfo info;
@@ -289,11 +295,26 @@ void UrdfArm::frames(const double* q, Eigen::Isometry3d* f) const {
   f[0] = base_to_root_;
   for (std::size_t i = 0; i < chain_.size(); ++i) {
     const ChainJoint& c = chain_[i];
-    f[i + 1] = f[i] * c.origin;
-    if (c.motion == Motion::revolute)
-      f[i + 1].linear() = f[i + 1].linear() * Eigen::AngleAxisd(q[i], c.axis).toRotationMatrix();
-    else
-      f[i + 1].translation() += f[i + 1].linear() * (q[i] * c.axis);
+    Eigen::Isometry3d& next = f[i + 1];
+    if (c.pure_offset) {
+      next.linear() = f[i].linear();
+      next.translation() = f[i].translation() + f[i].linear() * c.origin.translation();
+    } else {
+      next = f[i] * c.origin;
+    }
+    if (c.motion == Motion::prismatic) {
+      next.translation() += next.linear() * (q[i] * c.axis);
+    } else if (c.principal >= 0) {
+      // A turn about coordinate axis k mixes only the other two columns (k+1, k+2 cyclic), with
+      // the same products a general rotation matrix would multiply by its nonzero entries.
+      const double s = c.sign * std::sin(q[i]), cq = std::cos(q[i]);
+      const int u = (c.principal + 1) % 3, v = (c.principal + 2) % 3;
+      const Eigen::Vector3d cu = next.linear().col(u), cv = next.linear().col(v);
+      next.linear().col(u) = cu * cq + cv * s;
+      next.linear().col(v) = cv * cq - cu * s;
+    } else {
+      next.linear() = next.linear() * Eigen::AngleAxisd(q[i], c.axis).toRotationMatrix();
+    }
   }
 }
 

@@ -61,6 +61,13 @@ class UrdfArm : public ArmModel {
     Eigen::Isometry3d origin;  // previous chain frame -> this joint's frame at q = 0
     Eigen::Vector3d axis;      // unit, in the joint frame
     Motion motion = Motion::revolute;
+    // Set up once so frames() can skip work (most URDF joints, and all of the PR2 arm's, turn
+    // about a coordinate axis of a joint frame that is only translated from its parent):
+    // principal is 0, 1 or 2 when the axis is +-x, +-y or +-z (sign: the axis' sign), else -1;
+    // pure_offset when origin has no rotation.
+    int principal = -1;
+    double sign = 1;
+    bool pure_offset = false;
   };
   // Tip pose and the Jacobian (rows: linear, angular) in the base frame.
   void jacobian(const double* q, Eigen::Isometry3d& tip,
