@@ -351,15 +351,25 @@ class BulletChecker : public CollisionChecker {
   void add_scene(const Scene& scene);
   void add_triangles(const Shape& s, int object, int link, const std::string& owner);
   void finish_elements();
+  // Places every arm element for q (what the pair sampling and contacts need).
   void place(const double* q);
-  bool arm_hits_world(std::size_t e);
+  // The chain frames for q and each group's box; no element is placed yet.
+  void place_frames(const double* q);
+  void place_group(std::size_t g);
+  // Whether group g's elements hit the scene or the robot's body, placing them only if the
+  // group's box touches a static element's.
+  bool group_hits_world(std::size_t g);
   bool hits_static(std::size_t a, std::size_t index);
   // Arm element a as it is checked against static element s: against the scene with its hull's
   // shortfall added (arm_scene_elems_), against the robot's body as it is.
   const Element& arm_against(std::size_t a, const Element& s) const {
     return s.link < 0 ? arm_scene_elems_[a] : arm_elems_[a];
   }
-  bool hits_tree(std::size_t a, const btDbvt& tree, bool body);
+  // Whether hit(index) holds for a static element of `tree` whose box overlaps lo..hi.
+  template <class Hit>
+  bool any_near(const btDbvt& tree, const btVector3& lo, const btVector3& hi, Hit hit);
+  // Orders self_pairs_ by the groups of their elements and fills group_pairs_.
+  void group_self_pairs();
   // Every colliding link pair of q (no early exit), for sampling the disabled pairs; `hits` has a
   // slot per arm x (arm + body) link pair.
   void colliding_pairs(const double* q, std::vector<char>& hits);
@@ -414,6 +424,28 @@ class BulletChecker : public CollisionChecker {
   // The same as a table (arm element * static element), and per arm element whether its list is
   // long enough to take the body tree instead (the sphere model's).
   std::vector<char> body_checked_, body_by_tree_;
+  // The arm elements of one chain frame (a range: arm_elems_ is sorted by frame) and a ball in
+  // that frame that holds their inflated boxes. A state check tests the ball's world box against
+  // the static trees once per group and places and tests the elements only where it touches
+  // something: the SMPL model has 23 arm spheres in 4 frames, most of them far from everything.
+  struct Group {
+    int frame = 0;
+    std::size_t begin = 0, end = 0;
+    btVector3 centre{0, 0, 0};
+    btScalar radius = 0;
+    bool body_by_tree = false;  // some element's list of body elements is long (see state_free)
+  };
+  std::vector<Group> groups_;
+  std::vector<btVector3> group_lo_, group_hi_;
+  std::vector<char> group_placed_;
+  std::vector<int> group_of_;  // per arm element
+  // self_pairs_[begin, end) are the pairs between the elements of groups a and b: when those two
+  // groups' boxes are apart, none of the pairs is tested.
+  struct GroupPair {
+    int a = 0, b = 0;
+    std::size_t begin = 0, end = 0;
+  };
+  std::vector<GroupPair> group_pairs_;
   std::size_t separated_ = 0;
   // pair_slot -> collided in a sampled configuration (so may_touch need not be asked).
   std::vector<char> sampled_hit_;
@@ -600,6 +632,55 @@ void BulletChecker::finish_elements() {
   motion_q_.resize(arm_.dof());
   arm_scene_elems_ = arm_elems_;
   for (Element& e : arm_scene_elems_) e.inflate += e.scene_extra;
+  group_of_.assign(arm_elems_.size(), 0);
+  for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
+    if (groups_.empty() || groups_.back().frame != arm_elems_[a].frame) {
+      groups_.emplace_back();
+      groups_.back().frame = arm_elems_[a].frame;
+      groups_.back().begin = a;
+    }
+    groups_.back().end = a + 1;
+    group_of_[a] = static_cast<int>(groups_.size() - 1);
+  }
+  for (Group& g : groups_) {
+    // The ball's centre: the middle of the elements' box centres; its radius reaches every
+    // corner of every element's own-frame box (`half` includes the hull shortfall), or for a
+    // sphere its centre plus its inflation.
+    btVector3 sum(0, 0, 0);
+    for (std::size_t a = g.begin; a < g.end; ++a) sum += arm_elems_[a].local(arm_elems_[a].center);
+    g.centre = sum / btScalar(g.end - g.begin);
+    for (std::size_t a = g.begin; a < g.end; ++a) {
+      const Element& e = arm_elems_[a];
+      if (e.form == Element::Form::sphere) {
+        g.radius = std::max(g.radius, (e.local(e.center) - g.centre).length() + e.half.x());
+        continue;
+      }
+      for (int k = 0; k < 8; ++k) {
+        const btVector3 corner(k & 1 ? e.half.x() : -e.half.x(), k & 2 ? e.half.y() : -e.half.y(),
+                               k & 4 ? e.half.z() : -e.half.z());
+        g.radius = std::max(g.radius, (e.local(e.center + corner) - g.centre).length());
+      }
+    }
+  }
+  group_lo_.resize(groups_.size());
+  group_hi_.resize(groups_.size());
+  group_placed_.assign(groups_.size(), 0);
+}
+
+void BulletChecker::group_self_pairs() {
+  std::stable_sort(self_pairs_.begin(), self_pairs_.end(),
+                   [&](const std::pair<int, int>& x, const std::pair<int, int>& y) {
+                     return std::pair(group_of_[x.first], group_of_[x.second]) <
+                            std::pair(group_of_[y.first], group_of_[y.second]);
+                   });
+  self_axis_.assign(self_pairs_.size(), btVector3(0, 0, 0));
+  group_pairs_.clear();
+  for (std::size_t p = 0; p < self_pairs_.size(); ++p) {
+    const int a = group_of_[self_pairs_[p].first], b = group_of_[self_pairs_[p].second];
+    if (group_pairs_.empty() || group_pairs_.back().a != a || group_pairs_.back().b != b)
+      group_pairs_.push_back(GroupPair{a, b, p, p});
+    group_pairs_.back().end = p + 1;
+  }
 }
 
 BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const CollisionSpec& spec)
@@ -680,13 +761,17 @@ BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const Colli
     std::lock_guard<std::mutex> lock(cache_mutex);
     cache[key] = Separation{self_pairs_, body_checks_, separated_};
   }
+  // An element checks the robot's body from its list of body elements, or from the body tree
+  // when the list is long (the sphere model's).
   constexpr std::size_t kLongList = 6;
   body_checked_.assign(arm_elems_.size() * static_elems_.size(), 0);
   body_by_tree_.assign(arm_elems_.size(), 0);
   for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
     for (const int index : body_checks_[a]) body_checked_[a * static_elems_.size() + index] = 1;
     body_by_tree_[a] = body_checks_[a].size() > kLongList;
+    groups_[group_of_[a]].body_by_tree = groups_[group_of_[a]].body_by_tree || body_by_tree_[a];
   }
+  group_self_pairs();
 }
 
 std::string BulletChecker::separation_key(const CollisionSpec& spec) const {
@@ -935,13 +1020,31 @@ void BulletChecker::colliding_pairs(const double* q, std::vector<char>& hits) {
   }
 }
 
-void BulletChecker::place(const double* q) {
+void BulletChecker::place_frames(const double* q) {
   Eigen::Isometry3d f[kMaxDof + 1];
   arm_.frames(q, f);
   for (std::size_t k = 0; k <= arm_.dof(); ++k) frames_bt_[k] = to_bullet(f[k]);
-  for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    if (groups_[g].end - groups_[g].begin == 1) {
+      // One element: its own box is tighter than the ball's, and placing it costs no more.
+      place_group(g);
+      group_lo_[g] = arm_lo_[groups_[g].begin];
+      group_hi_[g] = arm_hi_[groups_[g].begin];
+      continue;
+    }
+    const btVector3 centre = frames_bt_[groups_[g].frame](groups_[g].centre);
+    const btVector3 reach(groups_[g].radius, groups_[g].radius, groups_[g].radius);
+    group_lo_[g] = centre - reach;
+    group_hi_[g] = centre + reach;
+    group_placed_[g] = 0;
+  }
+}
+
+void BulletChecker::place_group(std::size_t g) {
+  group_placed_[g] = 1;
+  const btTransform& frame = frames_bt_[groups_[g].frame];
+  for (std::size_t a = groups_[g].begin; a < groups_[g].end; ++a) {
     const Element& e = arm_elems_[a];
-    const btTransform& frame = frames_bt_[e.frame];
     if (e.form == Element::Form::sphere) {
       // A sphere needs its centre only: any rotation places it (its own-frame box is a cube about
       // the centre), so it takes its frame's, and its world box is the centre +- that cube.
@@ -957,6 +1060,11 @@ void BulletChecker::place(const double* q) {
   }
 }
 
+void BulletChecker::place(const double* q) {
+  place_frames(q);
+  for (std::size_t g = 0; g < groups_.size(); ++g) place_group(g);
+}
+
 bool BulletChecker::hits_static(std::size_t a, std::size_t index) {
   const Element& s = static_elems_[index];
   const Element& e = arm_against(a, s);
@@ -967,10 +1075,11 @@ bool BulletChecker::hits_static(std::size_t a, std::size_t index) {
                     world_axis_.empty() ? nullptr : &world_axis_[a * static_elems_.size() + index]);
 }
 
-bool BulletChecker::hits_tree(std::size_t a, const btDbvt& tree, bool body) {
+template <class Hit>
+bool BulletChecker::any_near(const btDbvt& tree, const btVector3& lo, const btVector3& hi,
+                             Hit hit) {
   if (!tree.m_root) return false;
-  const btDbvtVolume volume = btDbvtVolume::FromMM(arm_lo_[a], arm_hi_[a]);
-  const std::size_t row = a * static_elems_.size();
+  const btDbvtVolume volume = btDbvtVolume::FromMM(lo, hi);
   stack_.clear();
   stack_.push_back(tree.m_root);
   while (!stack_.empty()) {
@@ -982,43 +1091,68 @@ bool BulletChecker::hits_tree(std::size_t a, const btDbvt& tree, bool body) {
       stack_.push_back(node->childs[1]);
       continue;
     }
-    const std::size_t index = reinterpret_cast<std::size_t>(node->data);
-    if (body && !body_checked_[row + index]) continue;
-    if (hits_static(a, index)) return true;
+    if (hit(static_cast<int>(reinterpret_cast<std::size_t>(node->data)))) return true;
   }
   return false;
 }
 
-bool BulletChecker::arm_hits_world(std::size_t a) {
-  if (body_by_tree_[a]) {
-    if (hits_tree(a, body_tree_, true)) return true;
+bool BulletChecker::group_hits_world(std::size_t g) {
+  // Every element's world box lies in the group's (the ball holds the element), so a static
+  // element whose box misses the group's touches none of its elements, and the group is placed
+  // only when one does not.
+  const Group& group = groups_[g];
+  const auto element_hits = [&](std::size_t a, int index) {
+    return overlap(arm_lo_[a], arm_hi_[a], static_lo_[index], static_hi_[index]) &&
+           hits_static(a, index);
+  };
+  const auto body_hit = [&](int index) {
+    if (!group_placed_[g]) place_group(g);
+    for (std::size_t a = group.begin; a < group.end; ++a)
+      // Body pairs that are disabled or proven apart are not checked (prove_separated_pairs).
+      if (body_checked_[a * static_elems_.size() + index] && element_hits(a, index)) return true;
+    return false;
+  };
+  if (group.body_by_tree) {
+    if (any_near(body_tree_, group_lo_[g], group_hi_[g], body_hit)) return true;
   } else {
-    for (const int index : body_checks_[a])
-      if (overlap(arm_lo_[a], arm_hi_[a], static_lo_[index], static_hi_[index]) &&
-          hits_static(a, index))
-        return true;
+    for (std::size_t a = group.begin; a < group.end; ++a)
+      for (const int index : body_checks_[a]) {
+        if (!overlap(group_lo_[g], group_hi_[g], static_lo_[index], static_hi_[index])) continue;
+        if (!group_placed_[g]) place_group(g);
+        if (element_hits(a, index)) return true;
+      }
   }
-  return hits_tree(a, world_tree_, false);
+  return any_near(world_tree_, group_lo_[g], group_hi_[g], [&](int index) {
+    if (!group_placed_[g]) place_group(g);
+    for (std::size_t a = group.begin; a < group.end; ++a)
+      if (element_hits(a, index)) return true;
+    return false;
+  });
 }
 
 bool BulletChecker::state_free(const double* q) {
   ++checks_;
   if (!arm_.within_limits(q)) return false;
-  place(q);
-  for (std::size_t a = 0; a < arm_elems_.size(); ++a)
-    if (arm_hits_world(a)) return false;
-  for (std::size_t p = 0; p < self_pairs_.size(); ++p) {
-    const auto [a, b] = self_pairs_[p];
-    if (!overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b])) continue;
-    const int exact =
-        penetrates_exactly(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]);
-    if (exact >= 0) {
-      if (exact) return false;
-      continue;
+  place_frames(q);
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    if (group_hits_world(g)) return false;
+  for (const GroupPair& gp : group_pairs_) {
+    if (!overlap(group_lo_[gp.a], group_hi_[gp.a], group_lo_[gp.b], group_hi_[gp.b])) continue;
+    if (!group_placed_[gp.a]) place_group(gp.a);
+    if (!group_placed_[gp.b]) place_group(gp.b);
+    for (std::size_t p = gp.begin; p < gp.end; ++p) {
+      const auto [a, b] = self_pairs_[p];
+      if (!overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b])) continue;
+      const int exact =
+          penetrates_exactly(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]);
+      if (exact >= 0) {
+        if (exact) return false;
+        continue;
+      }
+      if (boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
+          penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b], &self_axis_[p]))
+        return false;
     }
-    if (boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
-        penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b], &self_axis_[p]))
-      return false;
   }
   return true;
 }
