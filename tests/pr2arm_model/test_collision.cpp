@@ -10,6 +10,7 @@
 #include <support/temp_dir.hpp>
 #include <urdf_arm.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -404,6 +405,40 @@ TEST_CASE("collision: the mesh model is conservative against the scene", "[pr2ar
   }
   INFO("deepest vertex inside a box in a state called free: " << worst << " m");
   CHECK(worst < 1e-4);
+}
+
+TEST_CASE("collision: a check that keeps the last state's frames agrees with one from scratch",
+          "[pr2arm_model]") {
+  // state_free recomputes the chain frames from the first joint that changed since the last
+  // check and keeps the elements placed on the frames before it. A walk that turns one joint at
+  // a time (as lattice motions do) must get the answers of checks that each start afresh (a
+  // state with the first joint changed in between moves every frame).
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const Scene scene = load_scene(kFixtures + "/shelf.yaml");
+  for (auto model : kModels) {
+    INFO(name_of(model));
+    auto walker = CollisionChecker::create(*arm, scene, model_spec(model));
+    auto fresh = CollisionChecker::create(*arm, scene, model_spec(model));
+    std::mt19937_64 rng(23);
+    std::vector<double> q = kSide, other(arm->dof());
+    int free = 0, blocked = 0;
+    for (int n = 0; n < 3000; ++n) {
+      const std::size_t j = std::uniform_int_distribution<std::size_t>(0, arm->dof() - 1)(rng);
+      const JointInfo& joint = arm->joints()[j];
+      q[j] = std::clamp(q[j] + std::uniform_real_distribution<double>(-0.5, 0.5)(rng), joint.lower,
+                        joint.upper);
+      const bool walked = walker->state_free(q.data());
+      other = q;
+      other[0] += 0.5;
+      fresh->state_free(other.data());
+      INFO("step " << n << ", joint " << j);
+      REQUIRE(walked == fresh->state_free(q.data()));
+      ++(walked ? free : blocked);
+    }
+    CHECK(free > 300);
+    CHECK(blocked > 300);
+  }
 }
 
 TEST_CASE("collision: motion_free catches an obstacle between two free ends", "[pr2arm_model]") {

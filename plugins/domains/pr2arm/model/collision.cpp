@@ -413,6 +413,12 @@ class BulletChecker : public CollisionChecker {
   std::vector<btVector3> self_axis_, world_axis_;  // last separating directions
   // Per-check scratch, sized once.
   std::vector<btTransform> frames_bt_, arm_world_;
+  // The chain frames of the last placed state and its joints: a lattice motion turns one joint,
+  // so its samples and its neighbours' share the frames before that joint, and the groups on
+  // them stay placed (place_frames).
+  Eigen::Isometry3d frames_[kMaxDof + 1];
+  std::vector<double> frames_q_;
+  bool frames_valid_ = false;
   std::vector<btVector3> arm_lo_, arm_hi_;
   std::vector<btVector3> static_lo_, static_hi_;  // world AABBs of the static elements
   std::vector<const btDbvtNode*> stack_;
@@ -621,6 +627,7 @@ void BulletChecker::finish_elements() {
   world_tree_.optimizeTopDown();
   body_tree_.optimizeTopDown();
   frames_bt_.resize(arm_.dof() + 1);
+  frames_q_.resize(arm_.dof());
   arm_world_.resize(arm_elems_.size());
   arm_lo_.resize(arm_elems_.size());
   arm_hi_.resize(arm_elems_.size());
@@ -1021,10 +1028,25 @@ void BulletChecker::colliding_pairs(const double* q, std::vector<char>& hits) {
 }
 
 void BulletChecker::place_frames(const double* q) {
-  Eigen::Isometry3d f[kMaxDof + 1];
-  arm_.frames(q, f);
-  for (std::size_t k = 0; k <= arm_.dof(); ++k) frames_bt_[k] = to_bullet(f[k]);
+  const std::size_t dof = arm_.dof();
+  // Frames 0..first are those of the last state: joint `first` is the first that changed.
+  std::size_t first = 0;
+  const bool kept = frames_valid_;
+  if (kept)
+    while (first < dof && frames_q_[first] == q[first]) ++first;
+  if (first == dof) return;  // the same state: everything placed stays placed
+  if (kept) {
+    arm_.frames_from(q, frames_, first);
+  } else {
+    arm_.frames(q, frames_);
+    frames_bt_[0] = to_bullet(frames_[0]);
+  }
+  frames_valid_ = true;
+  std::copy(q + first, q + dof, frames_q_.begin() + static_cast<std::ptrdiff_t>(first));
+  for (std::size_t k = kept ? first + 1 : 1; k <= dof; ++k) frames_bt_[k] = to_bullet(frames_[k]);
   for (std::size_t g = 0; g < groups_.size(); ++g) {
+    // A group on a frame that did not move keeps its box, and its elements if placed.
+    if (kept && static_cast<std::size_t>(groups_[g].frame) <= first) continue;
     if (groups_[g].end - groups_[g].begin == 1) {
       // One element: its own box is tighter than the ball's, and placing it costs no more.
       place_group(g);

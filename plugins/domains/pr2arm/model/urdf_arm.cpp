@@ -293,7 +293,11 @@ UrdfArm::UrdfArm(const RobotSpec& spec) : spec_(spec) {
 
 void UrdfArm::frames(const double* q, Eigen::Isometry3d* f) const {
   f[0] = base_to_root_;
-  for (std::size_t i = 0; i < chain_.size(); ++i) {
+  frames_from(q, f, 0);
+}
+
+void UrdfArm::frames_from(const double* q, Eigen::Isometry3d* f, std::size_t first) const {
+  for (std::size_t i = first; i < chain_.size(); ++i) {
     const ChainJoint& c = chain_[i];
     Eigen::Isometry3d& next = f[i + 1];
     if (c.pure_offset) {

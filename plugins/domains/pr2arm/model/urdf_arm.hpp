@@ -42,6 +42,9 @@ class UrdfArm : public ArmModel {
   // Frames 0..dof in the base frame: frames[0] is chain_root, frames[k] the child link of chain
   // joint k. Allocation-free.
   void frames(const double* q, Eigen::Isometry3d* frames) const;
+  // The same for frames first+1..dof only, frames 0..first taken as they are: after joints
+  // 0..first-1 kept their values, this is frames(q) at the cost of the joints that changed.
+  void frames_from(const double* q, Eigen::Isometry3d* frames, std::size_t first) const;
   const std::vector<RobotLink>& links() const { return links_; }
   const RobotSpec& spec() const { return spec_; }
   // Wraps continuous joints into [-pi, pi) and clamps the others into their limits.
