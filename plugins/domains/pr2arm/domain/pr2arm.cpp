@@ -43,6 +43,7 @@ Pr2Arm::~Pr2Arm() = default;
 
 void Pr2Arm::finish_setup() {
   if (!arm_ || !checker_) throw std::invalid_argument("pr2arm needs an arm model and a checker");
+  evaluate_frames_.emplace(*arm_);
   std::vector<Lattice::Joint> joints;
   for (const JointInfo& info : arm_->joints()) {
     Lattice::Joint j;
@@ -283,7 +284,8 @@ void Pr2Arm::evaluate(const int32_t* state, double* h, uint32_t* space_mask,
   if (uses_goal_joints_ && has_goal_) goal_solutions();
   // One forward kinematics for the heuristics and the goal test.
   lattice_.to_radians(state, qb_.data());
-  const Eigen::Isometry3d pose = arm_->tip_pose(qb_.data());
+  evaluate_frames_->update(qb_.data());
+  const Eigen::Isometry3d pose = evaluate_frames_->tip();
   heuristics_at(state, pose, h);
   *space_mask = lattice_.space_mask(state);
   *flags = pose_satisfies_goal(pose) ? MRA_STATE_FLAG_GOAL : 0u;

@@ -25,6 +25,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -287,6 +288,9 @@ class Pr2Arm {
   mutable std::vector<double> qa_, qb_, qc_, qe_, from_, to_;
   mutable std::vector<int32_t> next_;
   mutable std::vector<double> h_;
+  // evaluate's forward kinematics: the successors of one state differ from it (and from each
+  // other) in one joint, so each recomputes the frames from that joint on.
+  mutable std::optional<FrameCache> evaluate_frames_;
 };
 
 }  // namespace mra::pr2arm

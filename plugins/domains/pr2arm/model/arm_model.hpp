@@ -93,6 +93,9 @@ RobotSpec pr2_default_spec(const std::string& data_dir);
 // (grippers, casters) at 0.
 std::map<std::string, double> pr2_default_fixed_joints();
 
+// The most chain joints the fixed-size kinematics buffers hold.
+constexpr std::size_t kMaxDof = 16;
+
 class ArmModel {
  public:
   virtual ~ArmModel() = default;
@@ -121,6 +124,44 @@ class ArmModel {
   };
   virtual bool ik(const Eigen::Isometry3d& target, const double* seed, const IkOptions& options,
                   std::mt19937_64& rng, double* out) const = 0;
+  // Frames 0..dof() in the base frame: frames[0] is chain_root, frames[k] the child link of chain
+  // joint k. frames_from recomputes frames first+1..dof() only, taking frames 0..first as they
+  // are (right when joints 0..first-1 are unchanged); tip_of is tip_link's pose from the frames.
+  virtual void frames(const double* q, Eigen::Isometry3d* frames) const = 0;
+  virtual void frames_from(const double* q, Eigen::Isometry3d* frames, std::size_t first) const = 0;
+  virtual Eigen::Isometry3d tip_of(const Eigen::Isometry3d* frames) const = 0;
+};
+
+// The chain frames of the last configuration it was given, recomputed from the first joint that
+// changed: a lattice motion turns one joint, so the samples of one motion, and the successors of
+// one state, share the frames before it. One per user (it is scratch, not thread-safe).
+class FrameCache {
+ public:
+  explicit FrameCache(const ArmModel& arm) : arm_(&arm), q_(arm.dof()) {}
+  // Makes the frames q's. Returns the first joint whose value changed (frames 0..that joint are
+  // the last call's): dof() for the same configuration, and 0 on the first call.
+  std::size_t update(const double* q) {
+    const std::size_t dof = q_.size();
+    std::size_t first = 0;
+    if (valid_)
+      while (first < dof && q_[first] == q[first]) ++first;
+    if (first == dof) return first;
+    if (valid_)
+      arm_->frames_from(q, frames_, first);
+    else
+      arm_->frames(q, frames_);
+    valid_ = true;
+    std::copy(q + first, q + dof, q_.begin() + static_cast<std::ptrdiff_t>(first));
+    return first;
+  }
+  const Eigen::Isometry3d& frame(std::size_t k) const { return frames_[k]; }
+  Eigen::Isometry3d tip() const { return arm_->tip_of(frames_); }
+
+ private:
+  const ArmModel* arm_;
+  std::vector<double> q_;
+  bool valid_ = false;
+  Eigen::Isometry3d frames_[kMaxDof + 1];
 };
 
 // A world made of primitives and meshes, in the base frame.

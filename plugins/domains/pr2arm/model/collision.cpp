@@ -413,12 +413,10 @@ class BulletChecker : public CollisionChecker {
   std::vector<btVector3> self_axis_, world_axis_;  // last separating directions
   // Per-check scratch, sized once.
   std::vector<btTransform> frames_bt_, arm_world_;
-  // The chain frames of the last placed state and its joints: a lattice motion turns one joint,
-  // so its samples and its neighbours' share the frames before that joint, and the groups on
-  // them stay placed (place_frames).
-  Eigen::Isometry3d frames_[kMaxDof + 1];
-  std::vector<double> frames_q_;
-  bool frames_valid_ = false;
+  // The chain frames of the last placed state: the groups on the frames before the first joint
+  // that changed stay placed (place_frames).
+  FrameCache fk_;
+  bool frames_placed_ = false;
   std::vector<btVector3> arm_lo_, arm_hi_;
   std::vector<btVector3> static_lo_, static_hi_;  // world AABBs of the static elements
   std::vector<const btDbvtNode*> stack_;
@@ -627,7 +625,6 @@ void BulletChecker::finish_elements() {
   world_tree_.optimizeTopDown();
   body_tree_.optimizeTopDown();
   frames_bt_.resize(arm_.dof() + 1);
-  frames_q_.resize(arm_.dof());
   arm_world_.resize(arm_elems_.size());
   arm_lo_.resize(arm_elems_.size());
   arm_hi_.resize(arm_elems_.size());
@@ -691,7 +688,7 @@ void BulletChecker::group_self_pairs() {
 }
 
 BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const CollisionSpec& spec)
-    : arm_(arm) {
+    : arm_(arm), fk_(arm) {
   if (!(spec.padding >= 0)) throw ModelError("padding", "must be 0 or more");
   std::map<std::string, std::vector<Sphere>> spheres;
   if (spec.robot_model == CollisionSpec::RobotModel::spheres)
@@ -1029,21 +1026,12 @@ void BulletChecker::colliding_pairs(const double* q, std::vector<char>& hits) {
 
 void BulletChecker::place_frames(const double* q) {
   const std::size_t dof = arm_.dof();
+  const bool kept = frames_placed_;
   // Frames 0..first are those of the last state: joint `first` is the first that changed.
-  std::size_t first = 0;
-  const bool kept = frames_valid_;
-  if (kept)
-    while (first < dof && frames_q_[first] == q[first]) ++first;
-  if (first == dof) return;  // the same state: everything placed stays placed
-  if (kept) {
-    arm_.frames_from(q, frames_, first);
-  } else {
-    arm_.frames(q, frames_);
-    frames_bt_[0] = to_bullet(frames_[0]);
-  }
-  frames_valid_ = true;
-  std::copy(q + first, q + dof, frames_q_.begin() + static_cast<std::ptrdiff_t>(first));
-  for (std::size_t k = kept ? first + 1 : 1; k <= dof; ++k) frames_bt_[k] = to_bullet(frames_[k]);
+  const std::size_t first = fk_.update(q);
+  if (kept && first == dof) return;  // the same state: everything placed stays placed
+  frames_placed_ = true;
+  for (std::size_t k = kept ? first + 1 : 0; k <= dof; ++k) frames_bt_[k] = to_bullet(fk_.frame(k));
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     // A group on a frame that did not move keeps its box, and its elements if placed.
     if (kept && static_cast<std::size_t>(groups_[g].frame) <= first) continue;

@@ -322,10 +322,14 @@ void UrdfArm::frames_from(const double* q, Eigen::Isometry3d* f, std::size_t fir
   }
 }
 
+Eigen::Isometry3d UrdfArm::tip_of(const Eigen::Isometry3d* f) const {
+  return tip_is_last_frame_ ? f[chain_.size()] : f[chain_.size()] * last_to_tip_;
+}
+
 Eigen::Isometry3d UrdfArm::tip_pose(const double* q) const {
   Eigen::Isometry3d f[kMaxDof + 1];
   frames(q, f);
-  return tip_is_last_frame_ ? f[chain_.size()] : f[chain_.size()] * last_to_tip_;
+  return tip_of(f);
 }
 
 void UrdfArm::link_origins(const double* q, std::vector<Eigen::Vector3d>& out) const {
@@ -376,7 +380,7 @@ void UrdfArm::jacobian(const double* q, Eigen::Isometry3d& tip,
                        Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxDof>& jac) const {
   Eigen::Isometry3d f[kMaxDof + 1];
   frames(q, f);
-  tip = tip_is_last_frame_ ? f[chain_.size()] : f[chain_.size()] * last_to_tip_;
+  tip = tip_of(f);
   jac.resize(6, chain_.size());
   for (std::size_t i = 0; i < chain_.size(); ++i) {
     // The joint's axis does not move with its own value: frame i+1's rotation is the joint

@@ -11,9 +11,6 @@
 
 namespace mra::pr2arm {
 
-// The most chain joints the fixed-size kinematics buffers hold.
-constexpr std::size_t kMaxDof = 16;
-
 // One URDF link as the collision checker sees it. A link whose `frame` is 0 is static: `pose` is
 // its pose in the base frame with every non-chain joint at its fixed value. A link with frame
 // k >= 1 rides on chain frame k (the child of chain joint k) and `pose` is relative to it.
@@ -39,12 +36,9 @@ class UrdfArm : public ArmModel {
   bool ik(const Eigen::Isometry3d& target, const double* seed, const IkOptions& options,
           std::mt19937_64& rng, double* out) const override;
 
-  // Frames 0..dof in the base frame: frames[0] is chain_root, frames[k] the child link of chain
-  // joint k. Allocation-free.
-  void frames(const double* q, Eigen::Isometry3d* frames) const;
-  // The same for frames first+1..dof only, frames 0..first taken as they are: after joints
-  // 0..first-1 kept their values, this is frames(q) at the cost of the joints that changed.
-  void frames_from(const double* q, Eigen::Isometry3d* frames, std::size_t first) const;
+  void frames(const double* q, Eigen::Isometry3d* frames) const override;
+  void frames_from(const double* q, Eigen::Isometry3d* frames, std::size_t first) const override;
+  Eigen::Isometry3d tip_of(const Eigen::Isometry3d* frames) const override;
   const std::vector<RobotLink>& links() const { return links_; }
   const RobotSpec& spec() const { return spec_; }
   // Wraps continuous joints into [-pi, pi) and clamps the others into their limits.
