@@ -190,12 +190,6 @@ double Pr2Arm::goal_joints_heuristic(const int32_t* state, const Eigen::Isometry
   return settings_.goal_joints_weight * best;
 }
 
-double Pr2Arm::bfs_pose_joints_heuristic(const int32_t* state,
-                                         const Eigen::Isometry3d& pose) const {
-  return bfs_pose_heuristic(pose) +
-         (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
-}
-
 Eigen::Vector3d Pr2Arm::elbow_position(const int32_t* state) const {
   lattice_.to_radians(state, qe_.data());
   arm_->link_origins(qe_.data(), origins_);
@@ -224,22 +218,40 @@ const std::vector<int32_t>& Pr2Arm::goal_solutions() const {
 
 void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, double* h) const {
   const Eigen::Vector3d tip = pose.translation();
+  // Most heuristics add bfs3d_pose, and pose_distance takes the orientation term: each piece is
+  // computed once per state, not once per heuristic that uses it (the same sums, so the same
+  // values).
+  double orientation = -1, bfs_pose = -1;
+  const auto orientation_h = [&] {
+    if (orientation < 0) orientation = orientation_heuristic(pose);
+    return orientation;
+  };
+  const auto bfs_pose_h = [&] {
+    if (bfs_pose < 0)
+      bfs_pose = bfs_heuristic(tip) + settings_.orientation_weight * orientation_h();
+    return bfs_pose;
+  };
+  // bfs3d_pose_joints: bfs3d_pose plus goal_joints (bfs3d_pose alone without goal solutions).
+  const auto bfs_pose_joints_h = [&] {
+    return bfs_pose_h() + (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
+  };
   for (std::size_t k = 0; k < heuristic_kinds_.size(); ++k) {
     switch (heuristic_kinds_[k]) {
       case HeuristicKind::tip_distance: h[k] = tip_distance_heuristic(tip); break;
       case HeuristicKind::bfs3d: h[k] = bfs_heuristic(tip); break;
       case HeuristicKind::pose_distance:
-        h[k] = std::max(tip_distance_heuristic(tip), orientation_heuristic(pose));
+        h[k] = std::max(tip_distance_heuristic(tip), orientation_h());
         break;
-      case HeuristicKind::bfs3d_pose: h[k] = bfs_pose_heuristic(pose); break;
-      case HeuristicKind::goal_joints: h[k] = goal_joints_heuristic(state, pose); break;
-      case HeuristicKind::bfs3d_pose_joints: h[k] = bfs_pose_joints_heuristic(state, pose); break;
+      case HeuristicKind::bfs3d_pose: h[k] = bfs_pose_h(); break;
+      case HeuristicKind::goal_joints:
+        h[k] = goal_solutions_.empty() ? bfs_pose_h() : goal_joints_heuristic(state, pose);
+        break;
+      case HeuristicKind::bfs3d_pose_joints: h[k] = bfs_pose_joints_h(); break;
       case HeuristicKind::bfs3d_pose_elbow:
-        h[k] = bfs_pose_heuristic(pose) + settings_.elbow_weight * elbow_term(tip, state);
+        h[k] = bfs_pose_h() + settings_.elbow_weight * elbow_term(tip, state);
         break;
       case HeuristicKind::bfs3d_pose_joints_elbow:
-        h[k] = bfs_pose_joints_heuristic(state, pose) +
-               settings_.elbow_weight * elbow_term(tip, state);
+        h[k] = bfs_pose_joints_h() + settings_.elbow_weight * elbow_term(tip, state);
         break;
     }
   }

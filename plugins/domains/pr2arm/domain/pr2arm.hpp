@@ -150,8 +150,6 @@ class Pr2Arm {
   // solutions are a sample of the goal's configurations) but consistent: a minimum of Manhattan
   // distances changes by at most an edge's cost along the edge. Without any solution, bfs3d_pose.
   double goal_joints_heuristic(const int32_t* state, const Eigen::Isometry3d& tip_pose) const;
-  // bfs3d_pose_joints: bfs3d_pose plus goal_joints (bfs3d_pose alone without goal solutions).
-  double bfs_pose_joints_heuristic(const int32_t* state, const Eigen::Isometry3d& pose) const;
   // The elbow's position (link_origins()[elbow_frame]) at `state`.
   Eigen::Vector3d elbow_position(const int32_t* state) const;
   // The elbow term of bfs3d_pose_elbow, before its weight: the elbow's workspace Dijkstra
