@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -222,6 +223,29 @@ TEST_CASE("lattice: states of the coarse lattices are the same words on the fine
   CHECK(lattice.space_mask(c.data()) == 0b111u);
   // Misnested resolutions are refused.
   CHECK_THROWS_AS(Lattice(joints, {300, 800}), std::invalid_argument);
+}
+
+TEST_CASE("lattice: joint_difference is exactly std::remainder(b - a, 2 pi) when it wraps",
+          "[pr2arm]") {
+  // Its fast path replaces glibc's remainder for differences within +-2 pi; the doubles must be
+  // the same, so every search is.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), wide(-20.0, 20.0);
+  const auto same = [](double a, double b) {
+    const double ours = joint_difference(a, b, true), reference = std::remainder(b - a, 2 * kPi);
+    return std::memcmp(&ours, &reference, sizeof ours) == 0;
+  };
+  int checked = 0;
+  for (int n = 0; n < 200000; ++n) checked += same(angle(rng), angle(rng));
+  for (int n = 0; n < 20000; ++n) checked += same(wide(rng), wide(rng));
+  // The edges: differences of exactly +-pi and +-2 pi, and their neighbours.
+  for (double d : {kPi, -kPi, 2 * kPi, -2 * kPi})
+    for (double e : {d, std::nextafter(d, 0.0), std::nextafter(d, 2 * d)}) {
+      checked += same(0.0, e);
+      checked += same(-e, 0.0);
+    }
+  CHECK(checked == 220000 + 24);
+  CHECK(joint_difference(3.0, -3.0, false) == -6.0);
 }
 
 TEST_CASE("lattice: continuous joints wrap and move the short way round", "[pr2arm]") {
