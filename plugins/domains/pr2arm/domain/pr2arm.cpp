@@ -192,8 +192,11 @@ double Pr2Arm::goal_joints_heuristic(const int32_t* state, const Eigen::Isometry
 
 Eigen::Vector3d Pr2Arm::elbow_position(const int32_t* state) const {
   lattice_.to_radians(state, qe_.data());
-  arm_->link_origins(qe_.data(), origins_);
-  return origins_[static_cast<std::size_t>(settings_.elbow_frame)];
+  // In evaluate the cache already holds this state's frames: no second forward kinematics.
+  evaluate_frames_->update(qe_.data());
+  const auto frame = static_cast<std::size_t>(settings_.elbow_frame);  // < link_origins' size
+  if (frame <= lattice_.dof()) return evaluate_frames_->frame(frame).translation();
+  return evaluate_frames_->tip().translation();
 }
 
 double Pr2Arm::elbow_heuristic(const int32_t* state) const {
@@ -282,7 +285,8 @@ bool Pr2Arm::pose_satisfies_goal(const Eigen::Isometry3d& pose) const {
 void Pr2Arm::heuristics(const int32_t* state, double* h) const {
   if (uses_goal_joints_ && has_goal_) goal_solutions();
   lattice_.to_radians(state, qb_.data());
-  heuristics_at(state, arm_->tip_pose(qb_.data()), h);
+  evaluate_frames_->update(qb_.data());
+  heuristics_at(state, evaluate_frames_->tip(), h);
 }
 
 bool Pr2Arm::satisfies_goal(const int32_t* state) const {

@@ -286,8 +286,9 @@ class Pr2Arm {
   mutable std::vector<double> qa_, qb_, qc_, qe_, from_, to_;
   mutable std::vector<int32_t> next_;
   mutable std::vector<double> h_;
-  // evaluate's forward kinematics: the successors of one state differ from it (and from each
-  // other) in one joint, so each recomputes the frames from that joint on.
+  // The forward kinematics of evaluate, heuristics and the elbow term (which reads the frames
+  // evaluate computed): the successors of one state differ from it (and from each other) in one
+  // joint, so each recomputes the frames from that joint on.
   mutable std::optional<FrameCache> evaluate_frames_;
 };
 
