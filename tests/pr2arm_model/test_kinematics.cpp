@@ -42,6 +42,39 @@ std::pair<std::string, std::string> model_error(F f) {
   return {};
 }
 
+// The largest difference, over 200 random configurations, between the arm's tip pose and KDL's
+// forward kinematics of the URDF's chain from base_footprint to r_wrist_roll_link, whose joints
+// are `leading` (fixed values KDL's chain holds ahead of the arm's) and then the arm's.
+double worst_fk_error_against_kdl(const ArmModel& arm, const std::string& urdf_path,
+                                  const std::vector<double>& leading, uint64_t seed) {
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdf_path);
+  REQUIRE(model);
+  KDL::Tree tree;
+  REQUIRE(kdl_parser::treeFromUrdfModel(*model, tree));
+  KDL::Chain chain;
+  REQUIRE(tree.getChain("base_footprint", "r_wrist_roll_link", chain));
+  const std::size_t joints = leading.size() + arm.dof();
+  REQUIRE(chain.getNrOfJoints() == joints);
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  std::mt19937_64 rng(seed);
+  double worst = 0;
+  for (int n = 0; n < 200; ++n) {
+    std::vector<double> q = random_config(arm, rng);
+    KDL::JntArray kq(static_cast<unsigned>(joints));
+    for (std::size_t i = 0; i < joints; ++i)
+      kq(static_cast<unsigned>(i)) = i < leading.size() ? leading[i] : q[i - leading.size()];
+    KDL::Frame frame;
+    REQUIRE(fk.JntToCart(kq, frame) >= 0);
+    const Eigen::Isometry3d ours = arm.tip_pose(q.data());
+    for (int r = 0; r < 3; ++r) {
+      worst = std::max(worst, std::abs(ours.translation()[r] - frame.p[r]));
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(ours.linear()(r, c) - frame.M(r, c)));
+    }
+  }
+  return worst;
+}
+
 }  // namespace
 
 TEST_CASE("pr2 right arm chain: seven joints, continuous ones wrap, soft limits",
@@ -67,34 +100,8 @@ TEST_CASE("pr2 forward kinematics matches KDL on 200 random configurations", "[p
   RobotSpec spec = pr2();
   spec.fixed_joints["torso_lift_joint"] = 0.17;  // a lifted torso is part of the comparison
   auto arm = ArmModel::load(spec);
-
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(spec.urdf_path);
-  REQUIRE(model);
-  KDL::Tree tree;
-  REQUIRE(kdl_parser::treeFromUrdfModel(*model, tree));
-  KDL::Chain chain;
-  REQUIRE(tree.getChain("base_footprint", "r_wrist_roll_link", chain));
-  KDL::ChainFkSolverPos_recursive fk(chain);
   // KDL's chain from the base also holds torso_lift_joint, ahead of the arm's joints.
-  REQUIRE(chain.getNrOfJoints() == 8);
-
-  std::mt19937_64 rng(7);
-  double worst = 0;
-  for (int n = 0; n < 200; ++n) {
-    std::vector<double> q = random_config(*arm, rng);
-    KDL::JntArray kq(8);
-    kq(0) = 0.17;
-    for (int i = 0; i < 7; ++i) kq(i + 1) = q[i];
-    KDL::Frame frame;
-    REQUIRE(fk.JntToCart(kq, frame) >= 0);
-    const Eigen::Isometry3d ours = arm->tip_pose(q.data());
-    for (int r = 0; r < 3; ++r) {
-      worst = std::max(worst, std::abs(ours.translation()[r] - frame.p[r]));
-      for (int c = 0; c < 3; ++c)
-        worst = std::max(worst, std::abs(ours.linear()(r, c) - frame.M(r, c)));
-    }
-  }
-  CHECK(worst < 1e-9);
+  CHECK(worst_fk_error_against_kdl(*arm, spec.urdf_path, {0.17}, 7) < 1e-9);
 }
 
 // frames() turns about a coordinate axis with two column updates and skips the rotation of an
@@ -136,31 +143,7 @@ TEST_CASE("forward kinematics matches KDL on a chain of every joint kind", "[pr2
   spec.urdf_path = dir.write("kinds.urdf", urdf);
   auto arm = ArmModel::load(spec);
   REQUIRE(arm->dof() == 5);
-
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(spec.urdf_path);
-  REQUIRE(model);
-  KDL::Tree tree;
-  REQUIRE(kdl_parser::treeFromUrdfModel(*model, tree));
-  KDL::Chain chain;
-  REQUIRE(tree.getChain("base_footprint", "r_wrist_roll_link", chain));
-  REQUIRE(chain.getNrOfJoints() == 5);
-  KDL::ChainFkSolverPos_recursive fk(chain);
-  std::mt19937_64 rng(3);
-  double worst = 0;
-  for (int n = 0; n < 200; ++n) {
-    std::vector<double> q = random_config(*arm, rng);
-    KDL::JntArray kq(5);
-    for (int i = 0; i < 5; ++i) kq(i) = q[i];
-    KDL::Frame frame;
-    REQUIRE(fk.JntToCart(kq, frame) >= 0);
-    const Eigen::Isometry3d ours = arm->tip_pose(q.data());
-    for (int r = 0; r < 3; ++r) {
-      worst = std::max(worst, std::abs(ours.translation()[r] - frame.p[r]));
-      for (int c = 0; c < 3; ++c)
-        worst = std::max(worst, std::abs(ours.linear()(r, c) - frame.M(r, c)));
-    }
-  }
-  CHECK(worst < 1e-9);
+  CHECK(worst_fk_error_against_kdl(*arm, spec.urdf_path, {}, 3) < 1e-9);
 }
 
 TEST_CASE("max_tip_lever bounds the tip's motion per radian", "[pr2arm_model]") {
