@@ -1000,6 +1000,62 @@ TEST_CASE("pr2arm: list problems refuse a start in collision and an unreachable 
                     Catch::Contains("expected 7 joint angles"));
 }
 
+TEST_CASE("pr2arm: lattice motions' samples are checked at lattice points, once per problem",
+          "[pr2arm]") {
+  // A primitive turns one joint by a multiple of the motion step, so its samples are points of
+  // the finest lattice: motion_valid checks each there and remembers it until the next problem.
+  if (!have_pr2()) return;
+  Holder h = build(table_scene());
+  Pr2Arm& d = *h.domain;
+  const Lattice& lattice = d.lattice();
+  mra::loader::ConfigTree tree("problems.yaml", "");
+  mra::loader::ConfigTree::parse_into(tree, "{kind: random, count: 2, seed: 4, min_distance: 0.3}");
+  const mra_config view = tree.view();
+  const auto problems = d.load_problems(mra::sdk::Config(view));
+  d.set_problem(problems[0]);
+  std::mt19937_64 rng(31);
+  std::vector<double> q(7), stats(Pr2Arm::trial_stat_names().size());
+  std::vector<int32_t> b(7), sample(7);
+  int free_motions = 0, blocked_motions = 0, remembered = 0;
+  std::vector<std::pair<std::vector<int32_t>, std::vector<int32_t>>> motions;
+  for (int trial = 0; trial < 400; ++trial) {
+    const std::vector<int32_t> a = random_lattice_state(lattice, 2, rng);
+    const uint32_t k = std::uniform_int_distribution<uint32_t>(0, 13)(rng);
+    if (!lattice.apply(a.data(), 2, k, b.data())) continue;  // 27 degrees: 9 samples
+    // The plain walk over the lattice points, with the checker itself.
+    const std::size_t j = k / 2;
+    const int32_t step = lattice.difference(a.data(), b.data(), j) / 9;
+    bool expected = true;
+    for (int i = 1; i <= 9 && expected; ++i) {
+      sample = a;
+      sample[j] = lattice.along(a.data(), j, step * i);
+      lattice.to_radians(sample.data(), q.data());
+      expected = d.checker().state_free(q.data());
+    }
+    INFO("trial " << trial);
+    const std::uint64_t before = d.checker().state_checks();
+    CHECK(d.motion_valid(a.data(), b.data()) == expected);
+    ++(expected ? free_motions : blocked_motions);
+    // Asked again, every sample it checked is remembered: no check at all.
+    const std::uint64_t first = d.checker().state_checks() - before;
+    CHECK(d.motion_valid(a.data(), b.data()) == expected);
+    CHECK(d.checker().state_checks() - before == first);
+    remembered += first > 0;
+    motions.emplace_back(a, b);
+  }
+  CHECK(free_motions > 30);
+  CHECK(blocked_motions > 30);
+  d.trial_stats(stats.data());
+  CHECK(stats[11] >= remembered);  // check_cache_hits
+  // A new problem forgets: the same motions are checked again.
+  d.set_problem(problems[1]);
+  const std::uint64_t before = d.checker().state_checks();
+  for (const auto& [a, m] : motions) d.motion_valid(a.data(), m.data());
+  CHECK(d.checker().state_checks() - before >= motions.size());
+  d.trial_stats(stats.data());
+  CHECK(stats[11] < static_cast<double>(remembered));
+}
+
 TEST_CASE("pr2arm: motion_valid checks each sample of a motion once and agrees with a plain walk",
           "[pr2arm]") {
   if (!have_pr2()) return;

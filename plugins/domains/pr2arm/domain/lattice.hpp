@@ -120,6 +120,10 @@ class Lattice {
     const int32_t d = b[j] - a[j];
     return joints_[j].wraps ? wrap_units(d) : d;
   }
+  // Joint j's value `offset` units from a[j], wrapped when the joint wraps.
+  int32_t along(const int32_t* a, std::size_t j, int32_t offset) const {
+    return joints_[j].wraps ? wrap_units(a[j] + offset) : a[j] + offset;
+  }
   // Manhattan distance in joint angles, radians (the edge cost).
   double distance(const int32_t* a, const int32_t* b) const {
     int64_t sum = 0;

@@ -96,6 +96,12 @@ void Pr2Arm::finish_setup() {
   snap_failed_states_.assign(kSnapCacheSlots * dof, 0);
   snap_failed_generation_.assign(kSnapCacheSlots, 0u);
   snap_generation_ = 0;
+  host_.check_budget(kPointCacheSlots * (dof + 1) * sizeof(int32_t), "the collision-check cache",
+                     mra::sdk::Config());
+  point_cache_states_.assign(kPointCacheSlots * dof, 0);
+  point_cache_tags_.assign(kPointCacheSlots, 0u);
+  point_generation_ = 1;  // a tag of 0 (generation 0) is never valid
+  sample_.assign(dof, 0);
   h_.assign(heuristic_kinds_.size(), 0.0);
 
   Eigen::AlignedBox3d bounds = settings_.bounds;
@@ -134,21 +140,51 @@ bool Pr2Arm::state_free(const int32_t* s) const {
   return checker_->state_free(qc_.data());
 }
 
+bool Pr2Arm::lattice_point_free(const int32_t* units) const {
+  const std::size_t n = lattice_.dof();
+  const std::size_t slot = hash_state(units, n) & (kPointCacheSlots - 1);
+  int32_t* cached = point_cache_states_.data() + slot * n;
+  const uint32_t tag = point_cache_tags_[slot];
+  if ((tag >> 1) == point_generation_ && std::equal(units, units + n, cached)) {
+    ++point_cache_hits_;
+    return (tag & 1u) != 0;
+  }
+  lattice_.to_radians(units, qc_.data());
+  const bool free = checker_->state_free(qc_.data());
+  std::copy(units, units + n, cached);
+  point_cache_tags_[slot] = point_generation_ << 1 | (free ? 1u : 0u);
+  return free;
+}
+
 bool Pr2Arm::motion_valid(const int32_t* a, const int32_t* b) const {
   const std::size_t n = lattice_.dof();
   int64_t manhattan = 0;
-  for (std::size_t j = 0; j < n; ++j) manhattan += std::abs(lattice_.difference(a, b, j));
+  std::size_t moving = n, moved = 0;  // the joint that moves, when only one does
+  for (std::size_t j = 0; j < n; ++j) {
+    const int32_t d = lattice_.difference(a, b, j);
+    manhattan += std::abs(d);
+    if (d != 0) moving = j, ++moved;
+  }
   if (manhattan == 0) return true;
   // Samples at most motion_step apart in the sum of the joints' motions: no point of the arm
   // then moves more than max_tip_lever * motion_step between two samples, so a collision
   // padding of half that makes the sampled check cover the whole motion (docs/pr2arm.md).
   const int steps = std::max(
       1, static_cast<int>(std::ceil(manhattan * kRadiansPerUnit / settings_.motion_step - 1e-9)));
+  // The end first: a blocked successor is found with one check more often than not.
+  if (!lattice_point_free(b)) return false;
+  const int32_t d = moved == 1 ? lattice_.difference(a, b, moving) : 0;
+  if (moved == 1 && d % steps == 0) {
+    // One joint by a multiple of the step: every sample is a lattice point, checked exactly there
+    // and remembered (lattice motions; the snap's go to an IK solution, usually in all joints).
+    std::copy(a, a + n, sample_.data());
+    return inner_samples_free(steps, [&](int i) {
+      sample_[moving] = lattice_.along(a, moving, d / steps * i);
+      return lattice_point_free(sample_.data());
+    });
+  }
   lattice_.to_radians(a, from_.data());
   lattice_.to_radians(b, to_.data());
-  // The end first: a blocked successor is found with one check more often than not.
-  lattice_.to_radians(b, qc_.data());  // exactly b, no rounding drift
-  if (!checker_->state_free(qc_.data())) return false;
   return inner_samples_free(steps, [&](int i) {
     interpolate_joints(arm_->joints(), from_.data(), to_.data(), static_cast<double>(i) / steps,
                        qc_.data());
@@ -459,6 +495,13 @@ void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
   checks_at_set_ = checker_->state_checks();
   snaps_tried_ = snaps_made_ = snaps_to_goal_set_ = snap_no_ik_ = snap_not_goal_ = snap_blocked_ =
       0;
+  // Each trial starts with an empty collision-check cache: its time must not depend on the
+  // trials before it.
+  if (++point_generation_ == (1u << 31)) {
+    std::fill(point_cache_tags_.begin(), point_cache_tags_.end(), 0u);
+    point_generation_ = 1;
+  }
+  point_cache_hits_ = 0;
   closest_goal_ = std::numeric_limits<double>::infinity();
 }
 
@@ -535,7 +578,7 @@ const std::vector<const char*>& Pr2Arm::trial_stat_names() {
   static const std::vector<const char*> names{
       "collision_checks",  "heuristic_setup_s", "snap_attempts", "snaps",
       "snap_no_ik",        "snap_not_goal",     "snap_blocked",  "closest_goal_m",
-      "snaps_to_goal_set", "goal_solutions",    "elbow_setup_s"};
+      "snaps_to_goal_set", "goal_solutions",    "elbow_setup_s", "check_cache_hits"};
   return names;
 }
 
@@ -552,6 +595,7 @@ void Pr2Arm::trial_stats(double* values) const {
   values[9] =
       goal_solutions_ready_ ? static_cast<double>(goal_solutions_.size() / lattice_.dof()) : -1.0;
   values[10] = elbow_setup_seconds_;
+  values[11] = static_cast<double>(point_cache_hits_);
 }
 
 }  // namespace mra::pr2arm

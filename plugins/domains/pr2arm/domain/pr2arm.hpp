@@ -275,6 +275,21 @@ class Pr2Arm {
   mutable std::vector<uint32_t> snap_failed_generation_;
   uint32_t snap_generation_ = 0;
 
+  // Whether the configuration `units` is free, remembered for the current problem. Every sample
+  // of a lattice motion (one joint by a multiple of the motion step) is a point of the finest
+  // lattice, and the same points come back as the ends and inner samples of many motions (a
+  // state's neighbours all check it; a 27-degree motion passes eight 3-degree points). The cache
+  // is direct-mapped by the configuration's hash, so its memory is fixed (2^16 slots, 2 MiB: as
+  // fast as 2^20, 32 MiB, which remembered a quarter more); a slot holds the configuration and
+  // generation << 1 | free, valid when the generation is the problem's.
+  bool lattice_point_free(const int32_t* units) const;
+  static constexpr std::size_t kPointCacheSlots = std::size_t{1} << 16;
+  mutable std::vector<int32_t> point_cache_states_;
+  mutable std::vector<uint32_t> point_cache_tags_;
+  uint32_t point_generation_ = 0;
+  mutable uint64_t point_cache_hits_ = 0;
+  mutable std::vector<int32_t> sample_;
+
   // The goal pose's collision-free IK solutions on units (snap_goal_solutions seeds), found on
   // the first snap attempt after set_goal.
   void find_goal_solutions() const;
