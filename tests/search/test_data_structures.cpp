@@ -38,7 +38,8 @@ TEST_CASE("IndexedHeap agrees with an ordered set under random pushes, decreases
       auto best = *reference.begin();
       REQUIRE(heap.min_key() == std::get<0>(best));
       uint32_t popped = heap.pop();
-      // Equal (key, tie) pairs may come out in either order; the popped one must be minimal.
+      // The order is total: equal (key, tie) pairs come out by state index, as in the set.
+      REQUIRE(popped == std::get<2>(best));
       auto it = keys.find(popped);
       REQUIRE(it != keys.end());
       REQUIRE(it->second == std::make_pair(std::get<0>(best), std::get<1>(best)));

@@ -4,7 +4,9 @@
 // O(1) lookups plus a sift. The array stores position + 1, so that 0 (the value of fresh pages of
 // a ZeroedArray) means absent and growing it writes nothing. Ties on key go to the smaller tie
 // value (the engine passes h), which prefers deeper states and avoids re-expanding whole f-plateaus
-// on grids.
+// on grids; ties on both go to the smaller state index. The order is then total: which state pops
+// is a function of the entries alone, not of the heap's shape (push order, sift paths), so a heap
+// of another shape pops the same states and a search is a property of the algorithm.
 //
 // Where the positions live is a policy. A heap on its own keeps one array (OwnedPositions). The
 // engine's queues share one array with the positions of every queue side by side per state
@@ -141,7 +143,9 @@ class BasicIndexedHeap {
     uint32_t id;
   };
   static bool less(const Node& a, const Node& b) {
-    return a.key < b.key || (a.key == b.key && a.tie < b.tie);
+    if (a.key != b.key) return a.key < b.key;
+    if (a.tie != b.tie) return a.tie < b.tie;
+    return a.id < b.id;
   }
   void place(uint32_t at, const Node& n) {
     nodes_[at] = n;
