@@ -2,10 +2,11 @@
 //
 // Positions are kept in an array indexed by state index, so membership and decrease-key are
 // O(1) lookups plus a sift. The array stores position + 1, so that 0 (the value of fresh pages of
-// a ZeroedArray) means absent and growing it writes nothing. The order is total: (key, tie, state
-// index), heap_entry.hpp. The engine's queues use LazyHeap (lazy_heap.hpp), the same order without
-// positions; this heap serves where a key may also be offered higher than the present one (it is
-// then ignored), as in wa_ad.
+// a ZeroedArray) means absent and growing it writes nothing. Ties on key go to the smaller tie
+// value (the engine passes h), which prefers deeper states and avoids re-expanding whole f-plateaus
+// on grids; ties on both go to the smaller state index. The order is then total: which state pops
+// is a function of the entries alone, not of the heap's shape (push order, sift paths), so a heap
+// of another shape pops the same states and a search is a property of the algorithm.
 //
 // Where the positions live is a policy. A heap on its own keeps one array (OwnedPositions). The
 // engine's queues share one array with the positions of every queue side by side per state
@@ -17,7 +18,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <mra/search/heap_entry.hpp>
 #include <mra/search/zeroed_array.hpp>
 
 namespace mra::search {
@@ -137,8 +137,16 @@ class BasicIndexedHeap {
   }
 
  private:
-  using Node = HeapEntry;
-  static bool less(const Node& a, const Node& b) { return entry_less(a, b); }
+  struct Node {
+    double key;
+    double tie;
+    uint32_t id;
+  };
+  static bool less(const Node& a, const Node& b) {
+    if (a.key != b.key) return a.key < b.key;
+    if (a.tie != b.tie) return a.tie < b.tie;
+    return a.id < b.id;
+  }
   void place(uint32_t at, const Node& n) {
     nodes_[at] = n;
     position_.at(n.id) = at + 1;

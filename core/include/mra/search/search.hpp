@@ -24,7 +24,7 @@
 
 #include <mra/search/dense_table.hpp>
 #include <mra/search/domain_concept.hpp>
-#include <mra/search/lazy_heap.hpp>
+#include <mra/search/indexed_heap.hpp>
 #include <mra/search/planner.hpp>
 #include <mra/search/state_table.hpp>
 #include <mra/search/zeroed_array.hpp>
@@ -159,7 +159,7 @@ class MultiResolutionSearch {
   size_t memory_bytes() const {
     size_t bytes = table_.memory_bytes() + dense_table_.memory_bytes() +
                    states_.capacity() * sizeof(StateRecord) + h_.capacity() * sizeof(double) +
-                   present_.capacity() * sizeof(uint8_t);
+                   positions_.capacity() * sizeof(uint32_t);
     for (const QueueHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
   }
@@ -173,7 +173,7 @@ class MultiResolutionSearch {
     dense_table_.release();
     states_.reset();
     h_.reset();
-    present_.reset();
+    positions_.reset();
     for (QueueHeap& open : open_) open.reset();
     free_vector(log_states_);
     free_vector(log_queues_);
@@ -187,12 +187,12 @@ class MultiResolutionSearch {
     // Never shrinks: a heap destroyed here would return its pages, and the next search with more
     // queues would fault them in again. Heaps past the spec's queues stay empty.
     if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
-    // Lanes per state in present_: the queue count rounded up to a power of two, so a state's
+    // Lanes per state in positions_: the queue count rounded up to a power of two, so a state's
     // lanes never straddle a cache line.
     lane_shift_ = 0;
     while ((size_t{1} << lane_shift_) < spec.queues.size()) ++lane_shift_;
     for (uint32_t q = 0; q < open_.size(); ++q)
-      open_[q].bind(&present_, lane_shift_, q < spec.queues.size() ? q : 0);
+      open_[q].positions().bind(&positions_, lane_shift_, q < spec.queues.size() ? q : 0);
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
   }
@@ -235,14 +235,12 @@ class MultiResolutionSearch {
       states_.push_back(
           StateRecord{std::numeric_limits<double>::infinity(), 0.0, kNoParent, space, 0, 0});
       h_.append(h, heuristics_);
-      present_.grow_to((size_t(id) + 1) << lane_shift_);
+      positions_.grow_to((size_t(id) + 1) << lane_shift_);
     }
     return id;
   }
 
   // Alg. 2, lines 10-12: offer s' to every queue whose space holds it and that has not closed it.
-  // Called only when g(s') has just been set or lowered, so no key offered is above the state's
-  // present one (what LazyHeap requires).
   void offer(const PlannerSpec& spec, uint32_t id) {
     for (uint32_t q = 0; q < spec.queues.size(); ++q) {
       const QueueSpec& queue = spec.queues[q];
@@ -272,7 +270,7 @@ class MultiResolutionSearch {
       // g of a closed state cannot change during its expansion.
       const double g_parent = states_[id].g;
       // Numbers the whole batch first and prefetches what relaxing it reads: each successor's
-      // record and heap presence flags lie in tables indexed by its number, far apart on a large
+      // record and heap positions lie in tables indexed by its number, far apart on a large
       // search, and their cache misses, taken one after another, were a fifth of an expansion.
       // Numbering does not depend on relaxing, so the search is the same.
       for (uint32_t i = 0; i < batch_.count; ++i) {
@@ -282,7 +280,7 @@ class MultiResolutionSearch {
                       batch_h_.data() + size_t(i) * heuristics_, batch_masks_[i], inserted);
         batch_ids_[i] = succ;
         __builtin_prefetch(&states_[succ]);
-        __builtin_prefetch(&present_[size_t(succ) << lane_shift_]);
+        __builtin_prefetch(&positions_[size_t(succ) << lane_shift_]);
       }
       for (uint32_t i = 0; i < batch_.count; ++i) {
         const uint32_t succ = batch_ids_[i];
@@ -517,11 +515,10 @@ class MultiResolutionSearch {
   static_assert(sizeof(StateRecord) == 32, "a state record fills half a cache line");
   ZeroedArray<StateRecord> states_;
   bool skip_repeat_actions_ = true;
-  // One heap per queue (LazyHeap: no positions, stale entries dropped at the top); their presence
-  // flags side by side per state in present_.
-  using QueueHeap = LazyHeap;
+  // One heap per queue; their positions side by side per state in positions_ (LanePositions).
+  using QueueHeap = BasicIndexedHeap<LanePositions>;
   std::vector<QueueHeap> open_;
-  ZeroedArray<uint8_t> present_;
+  ZeroedArray<uint32_t> positions_;
   uint32_t lane_shift_ = 0;
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;
