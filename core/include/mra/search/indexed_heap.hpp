@@ -1,4 +1,4 @@
-// A binary min-heap of state indices with decrease-key, as each MRA* OPEN list needs.
+// A 4-ary min-heap of state indices with decrease-key, as each MRA* OPEN list needs.
 //
 // Positions are kept in an array indexed by state index, so membership and decrease-key are
 // O(1) lookups plus a sift. The array stores position + 1, so that 0 (the value of fresh pages of
@@ -154,7 +154,7 @@ class BasicIndexedHeap {
   void sift_up(uint32_t at) {
     Node moving = nodes_[at];
     while (at > 0) {
-      uint32_t parent = (at - 1) / 2;
+      uint32_t parent = (at - 1) / kArity;
       if (!less(moving, nodes_[parent])) break;
       place(at, nodes_[parent]);
       at = parent;
@@ -165,9 +165,12 @@ class BasicIndexedHeap {
     Node moving = nodes_[at];
     uint32_t n = uint32_t(nodes_.size());
     while (true) {
-      uint32_t child = 2 * at + 1;
-      if (child >= n) break;
-      if (child + 1 < n && less(nodes_[child + 1], nodes_[child])) ++child;
+      uint32_t first = kArity * at + 1;
+      if (first >= n) break;
+      uint32_t last = first + kArity < n ? first + kArity : n;
+      uint32_t child = first;
+      for (uint32_t c = first + 1; c < last; ++c)
+        if (less(nodes_[c], nodes_[child])) child = c;
       if (!less(nodes_[child], moving)) break;
       place(at, nodes_[child]);
       at = child;
@@ -175,6 +178,10 @@ class BasicIndexedHeap {
     place(at, moving);
   }
 
+  // Children per node. Four halve the levels of a binary heap, and with them the position stores
+  // of every sift (each to the line of a different state); a level's four children lie side by
+  // side.
+  static constexpr uint32_t kArity = 4;
   ZeroedArray<Node> nodes_;
   Positions position_;  // per state index: position in nodes_ + 1, or 0
 };
