@@ -161,7 +161,7 @@ class MultiResolutionSearch {
                    states_.capacity() * sizeof(StateRecord) + h_.capacity() * sizeof(double) +
                    positions_.capacity() * sizeof(uint32_t);
     for (const QueueHeap& q : open_) bytes += q.memory_bytes();
-    return bytes + unpoppable_.capacity() * sizeof(Unpoppable);
+    return bytes;
   }
 
  private:
@@ -175,7 +175,6 @@ class MultiResolutionSearch {
     h_.reset();
     positions_.reset();
     for (QueueHeap& open : open_) open.reset();
-    unpoppable_.reset();
     free_vector(log_states_);
     free_vector(log_queues_);
   }
@@ -196,9 +195,6 @@ class MultiResolutionSearch {
       open_[q].positions().bind(&positions_, lane_shift_, q < spec.queues.size() ? q : 0);
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
-    skip_unpoppable_ = spec.variant != MraVariant::kSharedActions;
-    unpoppable_min_ = std::numeric_limits<double>::infinity();
-    unpoppable_min_id_ = kNoParent;
   }
 
   // Asks the domain for its dense-index box and sets the dense table to it; false when the
@@ -250,55 +246,8 @@ class MultiResolutionSearch {
       const QueueSpec& queue = spec.queues[q];
       if ((states_[id].space & queue.space_mask) == 0 || (states_[id].closed >> q) & 1u) continue;
       const double h = h_[size_t(id) * heuristics_ + queue.heuristic];
-      const double key = states_[id].g + queue.weight * h;
-      if (q == 0 && skip_unpoppable_ && goal_ != StateTable::kNone && goal_g_ <= spec.w2 * key) {
-        unpoppable_.push_back(Unpoppable{key, id});
-        if (key < unpoppable_min_) {
-          unpoppable_min_ = key;
-          unpoppable_min_id_ = id;
-        }
-        continue;
-      }
-      open_[q].push_or_decrease(id, key, h);
+      open_[q].push_or_decrease(id, states_[id].g + queue.weight * h, h);
     }
-  }
-
-  // Queue 0 (the anchor, or a baseline's only queue) pops only when the tests in run() found
-  // g(goal) > w2 * its MinKey, and g(goal) never rises. An entry offered to it when
-  // g(goal) <= w2 * key therefore never pops: any later pop takes an entry whose key is below
-  // g(goal) / w2, so below this one. offer() keeps such an entry out of the heap, in the
-  // unsorted list unpoppable_ (one store, no sift), and MinKey and emptiness are those of the
-  // heap and the list together, so the heap holds (and sifts through) only entries that can
-  // still pop, and the search is the same. After a goal is found, most of what an inadmissible
-  // queue generates is such an entry for the anchor (its f is near g(goal), above g(goal) / w2).
-  // Off for MraVariant::kSharedActions, whose drops read the anchor's true top.
-  //
-  // The list's entries of a state that is still in queue 0 are its key or above it (keys only
-  // fall; a lower key later may go to the heap, where it is then the smaller), so they leave the
-  // minimum as it was. Only when queue 0 pops a state with entries in the list (a lower g brought
-  // it into the heap) do they stand for a state no longer there, and only if the list's minimum is
-  // one of them does that change MinKey: then forget_closed_unpoppable() drops the entries of
-  // every state queue 0 has closed and takes the minimum again (a scan of the list; a stale entry
-  // left behind can become the minimum only through such a scan, which drops it).
-  double anchor_min_key() const {
-    const double heap = open_[0].min_key();
-    return unpoppable_min_ < heap ? unpoppable_min_ : heap;
-  }
-  bool anchor_empty() const { return open_[0].empty() && unpoppable_.empty(); }
-  void forget_closed_unpoppable() {
-    size_t kept = 0;
-    unpoppable_min_ = std::numeric_limits<double>::infinity();
-    unpoppable_min_id_ = kNoParent;
-    for (size_t i = 0; i < unpoppable_.size(); ++i) {
-      const Unpoppable e = unpoppable_[i];
-      if (states_[e.id].closed & 1u) continue;
-      unpoppable_[kept++] = e;
-      if (e.key < unpoppable_min_) {
-        unpoppable_min_ = e.key;
-        unpoppable_min_id_ = e.id;
-      }
-    }
-    while (unpoppable_.size() > kept) unpoppable_.pop_back();
   }
 
   // Returns false when every action was already applied at the state's current g (nothing to do).
@@ -378,7 +327,7 @@ class MultiResolutionSearch {
   }
   void fill_stats(const PlannerSpec& spec, const std::vector<uint64_t>& expansions) {
     const double anchor_bound =
-        anchor_empty() ? std::numeric_limits<double>::infinity() : spec.w2 * anchor_min_key();
+        open_[0].empty() ? std::numeric_limits<double>::infinity() : spec.w2 * open_[0].min_key();
     for (uint32_t q = 1; q < spec.queues.size(); ++q) {
       mra_queue_stats& s = stats_[q - 1];
       const QueueHeap& open = open_[q];
@@ -450,7 +399,7 @@ class MultiResolutionSearch {
       bool any_inadmissible = false;
       for (uint32_t q = 1; q < queue_count; ++q)
         any_inadmissible = any_inadmissible || !open_[q].empty();
-      if (!any_inadmissible && anchor_empty()) {
+      if (!any_inadmissible && open_[0].empty()) {
         // The search fails only when every queue is empty (Alg. 1, line 8). A goal reached but
         // never proven within the bound still counts: every queue is exhausted, so g(goal) is
         // the best this union space offers.
@@ -464,7 +413,7 @@ class MultiResolutionSearch {
       if (optimistic) {
         // The only stop: an anchor-certified goal (an empty anchor with a goal: every anchor
         // state was expanded, so g(goal) is within the anchor-space optimum).
-        if (goal_ != StateTable::kNone && goal_g_ <= spec.w2 * anchor_min_key()) break;
+        if (goal_ != StateTable::kNone && goal_g_ <= spec.w2 * open_[0].min_key()) break;
         // The scheduler's queue expands while it may still improve on the goal reached (its
         // MinKey below g(goal); always before a goal is reached); otherwise the anchor raises
         // OPEN_0.MinKey towards the certificate.
@@ -474,7 +423,7 @@ class MultiResolutionSearch {
           if (picked >= inadmissible || open_[picked + 1].empty())
             throw std::runtime_error("scheduler chose queue " + std::to_string(picked) +
                                      ", which is out of range or empty");
-          if (open_[picked + 1].min_key() < goal_g_ || anchor_empty()) chosen = picked + 1;
+          if (open_[picked + 1].min_key() < goal_g_ || open_[0].empty()) chosen = picked + 1;
         }
       } else if (inadmissible > 0) {
         if (any_inadmissible) {
@@ -485,7 +434,7 @@ class MultiResolutionSearch {
                                      ", which is out of range or empty");
           uint32_t i = pick + 1;
           picked = pick;
-          if (open_[i].min_key() <= spec.w2 * anchor_min_key()) chosen = i;
+          if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
         }
       }
       if (optimistic) {
@@ -495,7 +444,7 @@ class MultiResolutionSearch {
       } else {
         // Reached with a non-empty anchor: an empty anchor makes w2 * MinKey infinite, so any
         // non-empty inadmissible queue passes the test above.
-        if (goal_g_ <= spec.w2 * anchor_min_key()) break;
+        if (goal_g_ <= spec.w2 * open_[0].min_key()) break;
       }
       // The state to expand is known before the pop's sift-down: its record and words are asked
       // for first, so their misses overlap the sift. An anchor pops states generated long
@@ -508,7 +457,6 @@ class MultiResolutionSearch {
       }
       uint32_t id = open_[chosen].pop();
       if (!expand(spec, chosen, id)) ++result.repeat_expansions;
-      if (chosen == 0 && id == unpoppable_min_id_) forget_closed_unpoppable();
       ++result.expansions[chosen];
       ++result.total_expansions;
       // Feedback follows every choice, also when the anchor expanded in the chosen queue's place:
@@ -575,15 +523,6 @@ class MultiResolutionSearch {
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;
   double goal_g_ = std::numeric_limits<double>::infinity();
-  // Queue 0's entries kept out of its heap (anchor_min_key()) and their least key.
-  struct Unpoppable {
-    double key;
-    uint32_t id;
-  };
-  bool skip_unpoppable_ = true;
-  ZeroedArray<Unpoppable> unpoppable_;
-  double unpoppable_min_ = std::numeric_limits<double>::infinity();
-  uint32_t unpoppable_min_id_ = kNoParent;  // the state of that least key's entry
 
   std::vector<int32_t> batch_states_;
   std::vector<double> batch_costs_, batch_h_;
