@@ -40,6 +40,9 @@ class RegionGrid {
   }
   void set_goal(int x0, int x1, int y0, int y1) { gx0_ = x0, gx1_ = x1, gy0_ = y0, gy1_ = y1; }
   void unblock(int x, int y) { blocked_[size_t(y) * n_ + x] = false; }
+  void block(int x, int y) { blocked_[size_t(y) * n_ + x] = true; }
+  // Multiplies both heuristics (a domain may use huge finite values for dead ends).
+  void scale_heuristics(double factor) { h_scale_ = factor; }
 
   uint32_t state_words() const { return 2; }
   uint32_t max_successors() const { return 5; }
@@ -89,7 +92,7 @@ class RegionGrid {
     }
     const int32_t dx = x < gx0_ ? gx0_ - x : x > gx1_ ? x - gx1_ : 0;
     const int32_t dy = y < gy0_ ? gy0_ - y : y > gy1_ ? y - gy1_ : 0;
-    h[0] = dx + dy + kSnapCost;
+    h[0] = (dx + dy + kSnapCost) * h_scale_;
     h[1] = 3.0 * h[0] + noise_[size_t(y) * n_ + x];
   }
   void push(mra_successor_batch& out, int32_t x, int32_t y, double cost) const {
@@ -106,6 +109,7 @@ class RegionGrid {
   std::vector<bool> blocked_;
   std::vector<double> noise_;
   int gx0_ = 0, gx1_ = 0, gy0_ = 0, gy1_ = 0;
+  double h_scale_ = 1.0;
 };
 
 class RoundRobin : public mra::search::Scheduler {
@@ -215,6 +219,28 @@ TEST_CASE("a queue on a heuristic the domain does not offer is an error") {
   SearchResult r = engine.solve(PlannerSpec::weighted_a(0, 2.0, 2), start, nullptr);
   REQUIRE(r.status == SearchStatus::kError);
   REQUIRE(r.error.find("heuristic 2") != std::string::npos);
+}
+
+TEST_CASE("keys that overflow to infinity before any goal is reached do not end the search") {
+  // With no goal yet g(goal) is infinite, and a weighted key of a huge finite heuristic (the ABI
+  // accepts any finite h) is infinite too: infinity <= infinity must not count as a goal within
+  // the bound. The goal region is walled off, so the search must exhaust and fail.
+  RegionGrid grid(12, 0.0, 1);
+  grid.set_goal(9, 10, 9, 10);
+  for (int i = 7; i < 12; ++i) {
+    grid.block(i, 7);
+    grid.block(7, i);
+  }
+  grid.scale_heuristics(1e308);
+  const int32_t start[2] = {1, 1};
+  RoundRobin rr;
+  for (const PlannerSpec& spec :
+       {PlannerSpec::weighted_a(0, 3.0), PlannerSpec::mra({0, 1}, 3.0, 3.0, 1)}) {
+    MultiResolutionSearch<RegionGrid> engine(grid);
+    SearchResult r = engine.solve(spec, start, spec.queues.size() > 1 ? &rr : nullptr);
+    CHECK(r.status == SearchStatus::kNoPath);
+    CHECK(r.total_expansions > 20);
+  }
 }
 
 TEST_CASE("hitting max_expansions has its own status") {

@@ -437,7 +437,9 @@ class MultiResolutionSearch {
           if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
         }
       }
-      if (optimistic) {
+      // Without a goal g(goal) is infinite, and so may a key be (a huge finite h times a
+      // weight): infinity <= infinity is no goal within the bound.
+      if (optimistic || goal_ == StateTable::kNone) {
         // Stopped above or not at all.
       } else if (chosen != 0) {
         if (goal_g_ <= open_[chosen].min_key()) break;
