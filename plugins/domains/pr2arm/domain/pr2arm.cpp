@@ -123,12 +123,13 @@ void Pr2Arm::finish_setup() {
       VoxelGrid(scene_, bounds, settings_.voxel_size, settings_.inflation));
   elbow_workspace_.reset();
   if (uses_elbow_) {
-    arm_->link_origins(qa_.data(), origins_);  // sized once: evaluate then allocates nothing
+    std::vector<Eigen::Vector3d> origins;
+    arm_->link_origins(qa_.data(), origins);
     // elbow_frame is no YAML key: the PR2's elbow is frame 4, which a shorter chain lacks.
-    if (settings_.elbow_frame < 0 || settings_.elbow_frame >= static_cast<int>(origins_.size()))
+    if (settings_.elbow_frame < 0 || settings_.elbow_frame >= static_cast<int>(origins.size()))
       throw std::invalid_argument(
           "the elbow heuristics need the chain's frame " + std::to_string(settings_.elbow_frame) +
-          " (the elbow), but it has " + std::to_string(origins_.size()) + " frames");
+          " (the elbow), but it has " + std::to_string(origins.size()) + " frames");
     elbow_workspace_ = std::make_unique<WorkspaceDistance>(workspace_->grid());
     elbow_seeds_.reserve(static_cast<std::size_t>(settings_.snap_goal_solutions));
   }
@@ -211,15 +212,9 @@ double Pr2Arm::orientation_heuristic(const Eigen::Isometry3d& pose) const {
   return d > 0 ? d : 0.0;
 }
 
-double Pr2Arm::bfs_pose_heuristic(const Eigen::Isometry3d& pose) const {
-  return bfs_heuristic(pose.translation()) +
-         settings_.orientation_weight * orientation_heuristic(pose);
-}
-
-double Pr2Arm::goal_joints_heuristic(const int32_t* state, const Eigen::Isometry3d& pose) const {
+double Pr2Arm::goal_joints_heuristic(const int32_t* state) const {
   const std::size_t n = lattice_.dof();
   const std::size_t count = goal_solutions_.size() / n;
-  if (count == 0) return bfs_pose_heuristic(pose);
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < count; ++i)
     best = std::min(best, lattice_.distance(state, goal_solutions_.data() + i * n));
@@ -257,14 +252,15 @@ const std::vector<int32_t>& Pr2Arm::goal_solutions() const {
 
 void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, double* h) const {
   const Eigen::Vector3d tip = pose.translation();
-  // Most heuristics add bfs3d_pose, and pose_distance takes the orientation term: each piece is
-  // computed once per state, not once per heuristic that uses it (the same sums, so the same
-  // values).
-  double orientation = -1, bfs_pose = -1;
+  // Most heuristics add bfs3d_pose, pose_distance takes the orientation term, and both elbow
+  // heuristics the elbow term: each piece is computed once per state, not once per heuristic
+  // that uses it (the same sums, so the same values).
+  double orientation = -1, bfs_pose = -1, elbow = -1;
   const auto orientation_h = [&] {
     if (orientation < 0) orientation = orientation_heuristic(pose);
     return orientation;
   };
+  // bfs3d_pose: bfs3d plus orientation_weight x orientation_heuristic.
   const auto bfs_pose_h = [&] {
     if (bfs_pose < 0)
       bfs_pose = bfs_heuristic(tip) + settings_.orientation_weight * orientation_h();
@@ -272,7 +268,11 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
   };
   // bfs3d_pose_joints: bfs3d_pose plus goal_joints (bfs3d_pose alone without goal solutions).
   const auto bfs_pose_joints_h = [&] {
-    return bfs_pose_h() + (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state, pose));
+    return bfs_pose_h() + (goal_solutions_.empty() ? 0.0 : goal_joints_heuristic(state));
+  };
+  const auto elbow_h = [&] {
+    if (elbow < 0) elbow = settings_.elbow_weight * elbow_term(tip, state);
+    return elbow;
   };
   for (std::size_t k = 0; k < heuristic_kinds_.size(); ++k) {
     switch (heuristic_kinds_[k]) {
@@ -283,15 +283,12 @@ void Pr2Arm::heuristics_at(const int32_t* state, const Eigen::Isometry3d& pose, 
         break;
       case HeuristicKind::bfs3d_pose: h[k] = bfs_pose_h(); break;
       case HeuristicKind::goal_joints:
-        h[k] = goal_solutions_.empty() ? bfs_pose_h() : goal_joints_heuristic(state, pose);
+        // Without any goal solution, bfs3d_pose.
+        h[k] = goal_solutions_.empty() ? bfs_pose_h() : goal_joints_heuristic(state);
         break;
       case HeuristicKind::bfs3d_pose_joints: h[k] = bfs_pose_joints_h(); break;
-      case HeuristicKind::bfs3d_pose_elbow:
-        h[k] = bfs_pose_h() + settings_.elbow_weight * elbow_term(tip, state);
-        break;
-      case HeuristicKind::bfs3d_pose_joints_elbow:
-        h[k] = bfs_pose_joints_h() + settings_.elbow_weight * elbow_term(tip, state);
-        break;
+      case HeuristicKind::bfs3d_pose_elbow: h[k] = bfs_pose_h() + elbow_h(); break;
+      case HeuristicKind::bfs3d_pose_joints_elbow: h[k] = bfs_pose_joints_h() + elbow_h(); break;
     }
   }
 }

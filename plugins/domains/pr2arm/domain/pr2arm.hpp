@@ -142,14 +142,13 @@ class Pr2Arm {
   // needs joint motion of at least a (each revolute joint turns the tip frame by its own motion,
   // and the rotation angle is a metric), so it is admissible and consistent for the Manhattan cost.
   double orientation_heuristic(const Eigen::Isometry3d& tip_pose) const;
-  // bfs3d_pose: bfs3d plus orientation_weight x orientation_heuristic.
-  double bfs_pose_heuristic(const Eigen::Isometry3d& tip_pose) const;
   // goal_joints: the Manhattan joint distance (radians, the edge cost's metric) from `state` to
   // the nearest of the goal pose's collision-free IK solutions (goal_solutions()), so it guides
   // the whole arm into a posture that reaches the goal, not only the tip. Not admissible (the
   // solutions are a sample of the goal's configurations) but consistent: a minimum of Manhattan
-  // distances changes by at most an edge's cost along the edge. Without any solution, bfs3d_pose.
-  double goal_joints_heuristic(const int32_t* state, const Eigen::Isometry3d& tip_pose) const;
+  // distances changes by at most an edge's cost along the edge. Needs goal solutions
+  // (heuristics_at gives bfs3d_pose without any).
+  double goal_joints_heuristic(const int32_t* state) const;
   // The elbow's position (link_origins()[elbow_frame]) at `state`.
   Eigen::Vector3d elbow_position(const int32_t* state) const;
   // The elbow term of bfs3d_pose_elbow, before its weight: the elbow's workspace Dijkstra
@@ -252,7 +251,7 @@ class Pr2Arm {
   std::unique_ptr<WorkspaceDistance> workspace_;
   // A copy of workspace_'s grid, searched from the goal solutions' elbows when they are found.
   std::unique_ptr<WorkspaceDistance> elbow_workspace_;
-  mutable std::vector<Eigen::Vector3d> origins_, elbow_seeds_;
+  mutable std::vector<Eigen::Vector3d> elbow_seeds_;
   mutable double elbow_setup_seconds_ = 0;  // the current goal's elbow Dijkstra
   double lever_ = 1.0;
 
