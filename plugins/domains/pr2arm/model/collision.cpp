@@ -425,9 +425,9 @@ class BulletChecker : public CollisionChecker {
   std::vector<double> levers_;  // arm element * dof + joint
   std::vector<double> sweep_radii_;
   std::vector<std::vector<int>> body_checks_;  // per arm element: static body elements to check
-  // The same as a table (arm element * static element), and per arm element whether its list is
-  // long enough to take the body tree instead (the sphere model's).
-  std::vector<char> body_checked_, body_by_tree_;
+  // The same as a table (arm element * static element); a group whose elements' lists are long
+  // takes the body tree instead (Group::body_by_tree, the sphere model's).
+  std::vector<char> body_checked_;
   // The arm elements of one chain frame (a range: arm_elems_ is sorted by frame) and a ball in
   // that frame that holds their inflated boxes. A state check tests the ball's world box against
   // the static trees once per group and places and tests the elements only where it touches
@@ -769,11 +769,9 @@ BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const Colli
   // when the list is long (the sphere model's).
   constexpr std::size_t kLongList = 6;
   body_checked_.assign(arm_elems_.size() * static_elems_.size(), 0);
-  body_by_tree_.assign(arm_elems_.size(), 0);
   for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
     for (const int index : body_checks_[a]) body_checked_[a * static_elems_.size() + index] = 1;
-    body_by_tree_[a] = body_checks_[a].size() > kLongList;
-    groups_[group_of_[a]].body_by_tree = groups_[group_of_[a]].body_by_tree || body_by_tree_[a];
+    if (body_checks_[a].size() > kLongList) groups_[group_of_[a]].body_by_tree = true;
   }
   group_self_pairs();
 }
