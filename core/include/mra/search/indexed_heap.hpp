@@ -33,9 +33,6 @@ class OwnedPositions {
     while (n <= id) n *= 2;
     array_.grow_to(n);
   }
-  void prefetch(uint32_t id) const {
-    if (id < array_.size()) __builtin_prefetch(&array_[id]);
-  }
   void reset() { array_.reset(); }
   size_t memory_bytes() const { return array_.capacity() * sizeof(uint32_t); }
 
@@ -59,9 +56,6 @@ class LanePositions {
   }
   uint32_t& at(uint32_t id) { return (*array_)[index(id)]; }
   void ensure(uint32_t) {}
-  void prefetch(uint32_t id) const {
-    if (index(id) < array_->size()) __builtin_prefetch(&(*array_)[index(id)]);
-  }
   void reset() {}
   size_t memory_bytes() const { return 0; }
 
@@ -86,9 +80,6 @@ class BasicIndexedHeap {
   double top_tie() const { return nodes_[0].tie; }
   bool contains(uint32_t id) const { return position_.has(id); }
   Positions& positions() { return position_; }
-
-  // Asks the cache for what push_or_decrease(id, ...) will read first.
-  void prefetch(uint32_t id) const { position_.prefetch(id); }
 
   // Empties the heap for a new search: its memory is kept (and zeroed where written), its
   // reported size starts again from nothing (ZeroedArray::reset).
