@@ -120,6 +120,14 @@ class BandChecker : public PointChecker {
   }
 };
 
+// The domain's problems from a `problems` mapping written as YAML.
+std::vector<mra::sdk::Problem> load_problems(Pr2Arm& d, const std::string& yaml) {
+  mra::loader::ConfigTree tree("problems.yaml", "");
+  mra::loader::ConfigTree::parse_into(tree, yaml);
+  const mra_config view = tree.view();
+  return d.load_problems(mra::sdk::Config(view));
+}
+
 Holder build(Scene scene, Settings settings = Settings(), bool band = false) {
   Holder h;
   h.scene = std::make_unique<Scene>(std::move(scene));
@@ -874,15 +882,9 @@ TEST_CASE("pr2arm: random problems are seeded, free, on the coarsest lattice", "
   if (!have_pr2()) return;
   Holder h = build(table_scene());
   Pr2Arm& d = *h.domain;
-  auto load = [&](const std::string& yaml) {
-    mra::loader::ConfigTree tree("problems.yaml", "");
-    mra::loader::ConfigTree::parse_into(tree, yaml);
-    const mra_config view = tree.view();
-    return d.load_problems(mra::sdk::Config(view));
-  };
-  const auto a = load("{kind: random, count: 6, seed: 4, min_distance: 0.3}");
-  const auto b = load("{kind: random, count: 6, seed: 4, min_distance: 0.3}");
-  const auto c = load("{kind: random, count: 6, seed: 5, min_distance: 0.3}");
+  const auto a = load_problems(d, "{kind: random, count: 6, seed: 4, min_distance: 0.3}");
+  const auto b = load_problems(d, "{kind: random, count: 6, seed: 4, min_distance: 0.3}");
+  const auto c = load_problems(d, "{kind: random, count: 6, seed: 5, min_distance: 0.3}");
   REQUIRE(a.size() == 6);
   std::vector<double> q(7);
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -895,9 +897,9 @@ TEST_CASE("pr2arm: random problems are seeded, free, on the coarsest lattice", "
   }
   CHECK(a[0].start != c[0].start);
   // Errors name the key.
-  CHECK_THROWS_WITH(load("{kind: random}"), Catch::Contains("count"));
-  CHECK_THROWS_WITH(load("{kind: maze, count: 2}"), Catch::Contains("kind"));
-  CHECK_THROWS_WITH(load("{kind: random, count: 2, colour: red}"),
+  CHECK_THROWS_WITH(load_problems(d, "{kind: random}"), Catch::Contains("count"));
+  CHECK_THROWS_WITH(load_problems(d, "{kind: maze, count: 2}"), Catch::Contains("kind"));
+  CHECK_THROWS_WITH(load_problems(d, "{kind: random, count: 2, colour: red}"),
                     Catch::Contains("unknown key 'colour'"));
 }
 
@@ -918,27 +920,22 @@ TEST_CASE("pr2arm: random problems whose start RRT-Connect cannot join to the go
   both.insert(both.end(), same_side.begin(), same_side.end());
   CHECK(band_world.domain->connect(start.data(), both, 3000, 1) > 0);
 
-  auto load = [](Pr2Arm& d, const std::string& yaml) {
-    mra::loader::ConfigTree tree("problems.yaml", "");
-    mra::loader::ConfigTree::parse_into(tree, yaml);
-    const mra_config view = tree.view();
-    return d.load_problems(mra::sdk::Config(view));
-  };
   const std::string problems = "{kind: random, count: 8, seed: 2, min_distance: 0.3";
-  const auto unchecked = load(*band_world.domain, problems + ", connect_samples: 0}");
+  const auto unchecked = load_problems(*band_world.domain, problems + ", connect_samples: 0}");
   CHECK(band_world.domain->refused_problems() == 0);
-  const auto checked = load(*band_world.domain, problems + ", connect_samples: 2000}");
+  const auto checked = load_problems(*band_world.domain, problems + ", connect_samples: 2000}");
   // Some drawn pairs have their start and every goal configuration on opposite sides.
   CHECK(band_world.domain->refused_problems() > 0);
   CHECK(checked.size() == 8);
   CHECK(checked[0].goal_text != unchecked[0].goal_text);
   // Where the free space is one piece, nothing is refused and the problems are the same.
-  const auto free_checked = load(*free_world.domain, problems + ", connect_samples: 2000}");
-  const auto free_unchecked = load(*free_world.domain, problems + ", connect_samples: 0}");
+  const auto free_checked =
+      load_problems(*free_world.domain, problems + ", connect_samples: 2000}");
+  const auto free_unchecked = load_problems(*free_world.domain, problems + ", connect_samples: 0}");
   CHECK(free_world.domain->refused_problems() == 0);
   for (std::size_t i = 0; i < free_checked.size(); ++i)
     CHECK(free_checked[i].goal_text == free_unchecked[i].goal_text);
-  CHECK_THROWS_WITH(load(*free_world.domain, problems + ", connect_samples: -1}"),
+  CHECK_THROWS_WITH(load_problems(*free_world.domain, problems + ", connect_samples: -1}"),
                     Catch::Contains("connect_samples"));
 }
 
@@ -947,12 +944,6 @@ TEST_CASE("pr2arm: list problems refuse a start in collision and an unreachable 
   if (!have_pr2()) return;
   Holder h = build(table_scene());
   Pr2Arm& d = *h.domain;
-  auto load = [&](const std::string& yaml) {
-    mra::loader::ConfigTree tree("problems.yaml", "");
-    mra::loader::ConfigTree::parse_into(tree, yaml);
-    const mra_config view = tree.view();
-    return d.load_problems(mra::sdk::Config(view));
-  };
   // A free start, a start in collision and a reachable goal pose, found with the test's checker.
   std::mt19937_64 rng(2);
   std::vector<double> q(7);
@@ -982,21 +973,22 @@ TEST_CASE("pr2arm: list problems refuse a start in collision and an unreachable 
                 "{position: [%.6f, %.6f, %.6f], rpy: [%.6f, %.6f, %.6f]}", pose.translation().x(),
                 pose.translation().y(), pose.translation().z(), ypr[2], ypr[1], ypr[0]);
   const std::string reachable_goal = goal_text;
-  const auto ok = load("{kind: list, problems: [{start: " + degrees(free_start) +
-                       ", goal: " + reachable_goal + "}]}");
+  const auto ok = load_problems(d, "{kind: list, problems: [{start: " + degrees(free_start) +
+                                       ", goal: " + reachable_goal + "}]}");
   REQUIRE(ok.size() == 1);
   CHECK(ok[0].start == free_start);
-  CHECK_THROWS_WITH(load("{kind: list, problems: [{start: " + degrees(hit_start) +
-                         ", goal: " + reachable_goal + "}]}"),
+  CHECK_THROWS_WITH(load_problems(d, "{kind: list, problems: [{start: " + degrees(hit_start) +
+                                         ", goal: " + reachable_goal + "}]}"),
                     Catch::Contains("problems[0].start") && Catch::Contains("in collision"));
-  CHECK_THROWS_WITH(load("{kind: list, problems: [{start: " + degrees(free_start) +
-                         ", goal: {position: [2.5, 0, 1.0]}}]}"),
+  CHECK_THROWS_WITH(load_problems(d, "{kind: list, problems: [{start: " + degrees(free_start) +
+                                         ", goal: {position: [2.5, 0, 1.0]}}]}"),
                     Catch::Contains("problems[0].goal") && Catch::Contains("unreachable"));
-  CHECK_THROWS_WITH(load("{kind: list, problems: [{start: [1, 0, 0, 0, 0, 0, 0], goal: " +
-                         std::string(reachable_goal) + "}]}"),
-                    Catch::Contains("finest lattice"));
-  CHECK_THROWS_WITH(load("{kind: list, problems: [{start: [0, 0, 0], goal: " +
-                         std::string(reachable_goal) + "}]}"),
+  CHECK_THROWS_WITH(
+      load_problems(d, "{kind: list, problems: [{start: [1, 0, 0, 0, 0, 0, 0], goal: " +
+                           std::string(reachable_goal) + "}]}"),
+      Catch::Contains("finest lattice"));
+  CHECK_THROWS_WITH(load_problems(d, "{kind: list, problems: [{start: [0, 0, 0], goal: " +
+                                         std::string(reachable_goal) + "}]}"),
                     Catch::Contains("expected 7 joint angles"));
 }
 
@@ -1008,10 +1000,7 @@ TEST_CASE("pr2arm: lattice motions' samples are checked at lattice points, once 
   Holder h = build(table_scene());
   Pr2Arm& d = *h.domain;
   const Lattice& lattice = d.lattice();
-  mra::loader::ConfigTree tree("problems.yaml", "");
-  mra::loader::ConfigTree::parse_into(tree, "{kind: random, count: 2, seed: 4, min_distance: 0.3}");
-  const mra_config view = tree.view();
-  const auto problems = d.load_problems(mra::sdk::Config(view));
+  const auto problems = load_problems(d, "{kind: random, count: 2, seed: 4, min_distance: 0.3}");
   d.set_problem(problems[0]);
   std::mt19937_64 rng(31);
   std::vector<double> q(7), stats(Pr2Arm::trial_stat_names().size());
