@@ -13,6 +13,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -36,9 +37,19 @@ double grace_seconds(double time_limit) { return 1.0 + 0.1 * time_limit; }
 // After an interrupt, a running trial gets this long to notice the stop before it is killed.
 constexpr double kStopSeconds = 5.0;
 
-// The signal that interrupted the campaign (parent), 0 while none has.
+// The signal that interrupted the run (parent), 0 while none has; and the host services whose
+// running plugin call it asks to stop.
 volatile sig_atomic_t g_interrupt = 0;
-void on_interrupt(int signal) { g_interrupt = signal; }
+std::atomic<loader::HostServices*> g_watched_host{nullptr};
+void on_interrupt(int signal) {
+  if (g_interrupt) {  // a second signal: the user insists, end now (records are already on disk)
+    ::signal(signal, SIG_DFL);
+    ::raise(signal);
+    return;
+  }
+  g_interrupt = signal;
+  if (loader::HostServices* host = g_watched_host.load()) host->request_stop(true);
+}
 
 // The worker's host services, so its signal handler can ask the running trial to stop.
 loader::HostServices* g_worker_host = nullptr;
@@ -99,6 +110,10 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
     rlimit limit{memory_limit, memory_limit};
     ::setrlimit(RLIMIT_AS, &limit);
   }
+  // A crash writes no core file: dumping a worker near its memory limit takes longer than the
+  // grace the parent gives it, and its trial would read `timeout`.
+  rlimit no_core{0, 0};
+  ::setrlimit(RLIMIT_CORE, &no_core);
   std::unique_ptr<Engine> engine;
   std::string buffer;
   for (;;) {
@@ -120,11 +135,15 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
     try {
       if (!engine) engine = std::make_unique<Engine>(*r.domain);
       outcome = run_trial(r, *engine, planner, problem, output_dir, std::cout);
-    } catch (const std::bad_alloc&) {
+    } catch (const std::bad_alloc& ex) {
+      // An allocation that failed, or a plugin that answered MRA_ERROR_OUT_OF_MEMORY.
+      outcome = TrialOutcome();
       outcome.record = trial_header(r, planner, problem);
-      outcome.record.status = "out_of_memory";
-      outcome.record.error =
-          "out of memory (memory_limit " + std::to_string(memory_limit) + " bytes)";
+      outcome.record.status = TrialStatus::kOutOfMemory;
+      const loader::PluginOutOfMemory* plugin = dynamic_cast<const loader::PluginOutOfMemory*>(&ex);
+      outcome.record.error = (plugin ? std::string(plugin->what()) + ": " : std::string()) +
+                             "out of memory (memory_limit " + std::to_string(memory_limit) +
+                             " bytes)";
     }
     std::cout.flush();
     outcome.record.peak_rss_bytes = read_peak_rss();
@@ -134,7 +153,7 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
       reply += "P " + json_path_line(outcome.record, outcome.path, outcome.processed_path) + "\n";
     reply += "R " + outcome.record.to_json() + "\n";
     if (!process::write_all(out, reply)) ::_exit(0);
-    if (outcome.record.status == "out_of_memory") ::_exit(0);  // a fresh worker, a clean heap
+    if (outcome.record.status == TrialStatus::kOutOfMemory) ::_exit(0);  // a fresh worker, a clean heap
   }
 }
 
@@ -144,6 +163,8 @@ struct Worker {
   process::Clock::time_point started, kill_at;
   std::string received;
   std::string path_line;  // the solved path the worker sent before its record
+  // The largest resident set and address space seen while its trial ran (sampled).
+  uint64_t peak_rss = 0, peak_address_space = 0;
 };
 
 std::string duration_text(double seconds) {
@@ -197,11 +218,25 @@ class Progress {
   process::Clock::time_point start_ = process::Clock::now(), last_ = start_;
 };
 
-bool failed(const std::string& status) {
-  return status == "error" || status == "crashed" || status == "out_of_memory";
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  g_interrupt = 0;
+  set_interrupt_handler(&on_interrupt, &old_int_, &old_term_);
 }
 
-}  // namespace
+InterruptGuard::~InterruptGuard() {
+  g_watched_host.store(nullptr);
+  ::sigaction(SIGINT, &old_int_, nullptr);
+  ::sigaction(SIGTERM, &old_term_, nullptr);
+}
+
+int InterruptGuard::signal() { return g_interrupt; }
+
+void InterruptGuard::watch(loader::HostServices* host) {
+  g_watched_host.store(host);
+  if (host && g_interrupt) host->request_stop(true);
+}
 
 OutputLock::OutputLock(const std::string& dir) {
   const std::string path = (fs::path(dir) / ".lock").string();
@@ -237,7 +272,7 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
   // old one (the summary keeps the last record of each trial).
   std::set<std::pair<std::string, uint32_t>> done;
   for (const TrialRecord& rec : previous)
-    if (!(options.retry_failed && failed(rec.status))) done.insert({rec.planner, rec.problem});
+    if (!(options.retry_failed && is_failure(rec.status))) done.insert({rec.planner, rec.problem});
   std::vector<TrialRecord> records = std::move(previous);
 
   std::vector<std::pair<size_t, uint32_t>> tasks;
@@ -261,10 +296,6 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
   ignore.sa_handler = SIG_IGN;
   struct sigaction old_pipe {};
   ::sigaction(SIGPIPE, &ignore, &old_pipe);
-  struct sigaction old_int {
-  }, old_term{};
-  g_interrupt = 0;
-  set_interrupt_handler(&on_interrupt, &old_int, &old_term);
   bool stopping = false;
 
   Progress progress(tasks.size(), options.quiet);
@@ -274,11 +305,11 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
     if (stopping) return;
     if (!path_line.empty()) paths.append_line(path_line);
     trials.append(rec);
-    if (failed(rec.status)) *any_error = true;
+    if (is_failure(rec.status)) *any_error = true;
     if (!options.quiet) {
       if (::isatty(2) == 1 && ::isatty(1) == 1) process::write_all(2, "\r\033[K");
       log << "  problem " << std::setw(3) << rec.problem << "  " << std::left << std::setw(12)
-          << rec.planner << std::right << " " << std::setw(8) << rec.status << std::fixed
+          << rec.planner << std::right << " " << std::setw(8) << to_string(rec.status) << std::fixed
           << std::setprecision(4) << std::setw(10) << rec.seconds << " s";
       if (rec.cost >= 0) log << std::setprecision(2) << "  cost " << rec.cost;
       log << "  expansions " << rec.total_expansions;
@@ -286,29 +317,42 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
       log << "\n";
       log.flush();
     }
-    progress.trial_done(failed(rec.status));
+    progress.trial_done(is_failure(rec.status));
     records.push_back(std::move(rec));
   };
-  // A worker that died or was killed: its trial is recorded from what the parent knows.
-  auto lost = [&](Worker& w, bool killed) {
-    const process::Exit exit = process::reap(w.child, killed, process::after_seconds(2.0));
+  // A worker that died, was killed or broke the reply protocol: its trial is recorded from what
+  // the parent knows. The worker's process group dies with it (helpers a plugin forked).
+  enum class Loss { kDied, kTimedOut, kBadReply };
+  auto lost = [&](Worker& w, Loss loss, const std::string& reply = "") {
+    const process::Exit exit =
+        process::reap(w.child, loss != Loss::kDied, process::after_seconds(2.0));
     const auto [planner, problem] = tasks[size_t(w.task)];
     TrialRecord rec = trial_header(r, planner, problem);
     rec.seconds = std::chrono::duration<double>(process::Clock::now() - w.started).count();
     rec.jobs = jobs;
-    rec.peak_rss_bytes = exit.max_rss_bytes;
-    if (killed) {
-      rec.status = "timeout";
-      char seconds[32];
-      std::snprintf(seconds, sizeof seconds, "%.3g", rec.seconds);
+    rec.peak_rss_bytes = std::max(exit.max_rss_bytes, w.peak_rss);
+    // Near the limit by either measure: the address space (RLIMIT_AS) is what runs out first.
+    const bool near_limit = memory_limit && (rec.peak_rss_bytes >= memory_limit / 2 ||
+                                             w.peak_address_space >= memory_limit / 10 * 9);
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%.3g", rec.seconds);
+    if (loss == Loss::kBadReply) {
+      rec.status = TrialStatus::kCrashed;
+      rec.error = "the worker's reply is not a trial record (did a plugin write to its file "
+                  "descriptors?): " +
+                  printable(reply, 200);
+    } else if (near_limit && (exit.signaled || loss == Loss::kTimedOut)) {
+      rec.status = TrialStatus::kOutOfMemory;
+      if (exit.signaled && loss == Loss::kDied) rec.signal = process::signal_name(exit.signal);
+      rec.error = loss == Loss::kTimedOut
+                      ? std::string("killed after ") + seconds + " s at its memory_limit"
+                      : "the worker " + exit.describe() + " near its memory_limit";
+    } else if (loss == Loss::kTimedOut) {
+      rec.status = TrialStatus::kTimeout;
       rec.error = std::string("killed after ") + seconds +
                   " s: the plugin did not return within the time limit";
-    } else if (exit.signaled && memory_limit && exit.max_rss_bytes >= memory_limit / 2) {
-      rec.status = "out_of_memory";
-      rec.signal = process::signal_name(exit.signal);
-      rec.error = "the worker " + exit.describe() + " near its memory_limit";
     } else {
-      rec.status = "crashed";
+      rec.status = TrialStatus::kCrashed;
       if (exit.signaled) rec.signal = process::signal_name(exit.signal);
       rec.error = exit.signaled ? "the worker " + exit.describe() + " during the trial"
                                 : "a plugin ended the worker process (exit status " +
@@ -341,14 +385,22 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
       pending.pop_front();
       w.started = process::Clock::now();
       w.kill_at = process::after_seconds(limit);
+      w.peak_rss = w.peak_address_space = 0;
       const auto [planner, problem] = tasks[size_t(w.task)];
       if (!process::write_all(w.child.to_child,
                               std::to_string(planner) + " " + std::to_string(problem) + "\n"))
-        lost(w, false);
+        lost(w, Loss::kDied);
+    }
+    // The memory each running worker holds, sampled for the out_of_memory verdict.
+    for (Worker& w : workers) {
+      if (w.task < 0) continue;
+      const process::Memory memory = process::memory_of(w.child);
+      w.peak_rss = std::max(w.peak_rss, memory.resident_bytes);
+      w.peak_address_space = std::max(w.peak_address_space, memory.address_space_bytes);
     }
     std::vector<pollfd> fds;
     std::vector<Worker*> polled;
-    int wait_ms = 1000;
+    int wait_ms = 200;
     for (Worker& w : workers)
       if (w.task >= 0) {
         fds.push_back(pollfd{w.child.from_child, POLLIN, 0});
@@ -367,7 +419,7 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
         ssize_t got = ::read(w.child.from_child, chunk, sizeof chunk);
         if (got < 0 && errno == EINTR) continue;
         if (got <= 0) {
-          lost(w, false);
+          lost(w, Loss::kDied);
           continue;
         }
         w.received.append(chunk, size_t(got));
@@ -383,17 +435,22 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
             if (line.rfind("R ", 0) != 0) throw std::runtime_error("not a reply");
             rec = TrialRecord::from_json(line.substr(2));
           } catch (const std::exception&) {
-            lost(w, true);  // a plugin wrote into the worker's reply pipe
+            lost(w, Loss::kBadReply, line);  // a plugin wrote into the worker's reply pipe
             break;
           }
           w.task = -1;
-          const bool out_of_memory = rec.status == "out_of_memory";
+          const bool out_of_memory = rec.status == TrialStatus::kOutOfMemory;
           finish(std::move(rec), w.path_line);
           w.path_line.clear();
           if (out_of_memory) process::reap(w.child, false, process::after_seconds(2.0));
         }
-      } else if (process::ms_until(w.kill_at) == 0) {
-        lost(w, true);
+      } else if (w.task >= 0 && process::has_exited(w.child) &&
+                 !process::readable(w.child.from_child)) {
+        // Gone while its pipe stays open (a helper it forked holds it): lost now, not at its
+        // time limit.
+        lost(w, Loss::kDied);
+      } else if (w.task >= 0 && process::ms_until(w.kill_at) == 0) {
+        lost(w, Loss::kTimedOut);
       }
     }
   }
@@ -401,8 +458,6 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
   for (Worker& w : workers)
     if (w.child.pid >= 0) process::reap(w.child, false, process::after_seconds(5.0));
   ::sigaction(SIGPIPE, &old_pipe, nullptr);
-  ::sigaction(SIGINT, &old_int, nullptr);
-  ::sigaction(SIGTERM, &old_term, nullptr);
   *interrupted_by = g_interrupt;
   if (skipped && !options.quiet) log << "resumed: skipped " << skipped << " recorded trials\n";
   return records;

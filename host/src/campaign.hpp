@@ -4,10 +4,13 @@
 #pragma once
 
 #include "experiment.hpp"
+#include "planners/continuous_space.hpp"
 #include "planners/planner.hpp"
 #include "results.hpp"
 
 #include <mra/loader/plugin_loader.hpp>
+
+#include <signal.h>
 
 #include <memory>
 #include <ostream>
@@ -22,6 +25,7 @@ struct RunOptions {
   bool resume = false;
   bool retry_failed = false;  // with resume: run crashed, out_of_memory and error trials again
   bool quiet = false;
+  int32_t log_level = MRA_LOG_WARNING;  // plugin lines shown: --log-level
   unsigned jobs = 1;          // trials at once, each in its own worker process
   uint64_t memory_limit = 0;  // RLIMIT_AS of each worker; 0: none
   // --shard K/N: run only the trials whose shard_of() is K (0 <= K < N); N = 1: all.
@@ -36,6 +40,8 @@ struct ResolvedExperiment {
   loader::Plugin domain_plugin;
   std::unique_ptr<loader::AbiDomain> domain;
   std::vector<std::unique_ptr<Planner>> planners;  // one per experiment->planners entry
+  // The domain's mra.continuous_space/1 (nullptr when none): processed paths are checked in it.
+  std::unique_ptr<ContinuousSpace> continuous_space;
   std::vector<loader::AbiDomain::Problem> problems;
   std::vector<std::string> start_texts;
   bool wants_pictures = false;
@@ -43,8 +49,13 @@ struct ResolvedExperiment {
   std::vector<std::pair<std::string, const loader::Plugin*>> plugins() const;
 };
 
-// Loads and checks everything; bad input throws InputError (naming file, line and key).
-ResolvedExperiment resolve_experiment(const Experiment& experiment, std::ostream& log);
+// Loads and checks everything; bad input throws InputError (naming file, line and key). Plugin
+// lines at or below `log_level` (MRA_LOG_*) go to `log`. With `interruptible`, an
+// InterruptGuard's signal stops the plugin call that is running (the caller unwatches the host
+// before it goes).
+ResolvedExperiment resolve_experiment(const Experiment& experiment, std::ostream& log,
+                                      int32_t log_level = MRA_LOG_WARNING,
+                                      bool interruptible = false);
 
 // One trial, as a worker runs it: the record, and the text form of each state of a solved path.
 struct TrialOutcome {
@@ -66,11 +77,40 @@ uint64_t trial_seed(uint64_t seed, const std::string& label, uint32_t problem);
 // every shard is disjoint and the split does not depend on the order of planners or problems.
 unsigned shard_of(const std::string& label, uint32_t problem, unsigned shards);
 
+// Checks every step of a processed path: in the domain's continuous space, each segment by its
+// motion check; without one, each step as one of the domain's moves (at any resolution) and the
+// cost. Empty when valid; else why not.
+std::string check_processed_path(const loader::AbiDomain& domain, const ContinuousSpace* space,
+                                 const loader::AbiDomain::Processed& processed,
+                                 const int32_t* start);
+
+// A planner's settings by their YAML keys, defaults included, as one JSON object.
+std::string planner_settings_json(const PlannerConfig& planner);
+
 // Re-derives every step of `path` from the domain's own successors under `resolutions` (a mask
 // of domain resolution indices). Empty when the path is valid and costs `cost`; else why not.
 std::string check_path(const loader::AbiDomain& domain, const std::vector<int32_t>& path,
                        uint32_t path_length, const int32_t* start, double cost,
                        uint32_t resolutions);
+
+// SIGINT and SIGTERM for the whole of `mra run`, resolution included: the first asks the running
+// plugin call (through the watched host's should_stop) and then the campaign to stop; a second
+// ends the process at once. The previous handlers come back when the guard goes.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  static int signal();  // the first signal received, 0 while none
+  // The host services whose stop a signal requests (nullptr: none); asked at once when a signal
+  // came before.
+  static void watch(loader::HostServices* host);
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
 
 // The output folder's lock (OUTPUT/.lock, flock, holding the pid): one campaign at a time. The
 // kernel releases it however the process ends; workers never inherit it.

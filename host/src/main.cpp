@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iomanip>
+#include <iterator>
 #include <iostream>
 #include <thread>
 
@@ -27,6 +28,7 @@ const char* kUsage =
     "commands:\n"
     "  run EXPERIMENT.yaml [--output DIR] [--resume [--retry-failed]] [--jobs N|auto] [--quiet]\n"
     "                                                           run an experiment\n"
+    "      [--log-level error|warning|info|debug]               plugin lines shown\n"
     "      [--shard K/N]                                        run one shard of it\n"
     "      [--report]                                           then write its report\n"
     "  merge OUT... --output DIR                                combine shards' output folders\n"
@@ -72,6 +74,8 @@ int run(const std::vector<std::string>& args) {
       "jobs,j", po::value<std::string>(), "trials at once (default 1; auto: one per core)")(
       "shard", po::value<std::string>(), "K/N: run only shard K (0-based) of N")(
       "quiet", "print only the summary")(
+      "log-level", po::value<std::string>(),
+      "plugin lines shown: error, warning (default), info or debug")(
       "report", "when the campaign ends, write its report (as `mra report OUTPUT`)")(
       "experiment", po::value<std::string>(), "");
   po::positional_options_description positional;
@@ -85,6 +89,18 @@ int run(const std::vector<std::string>& args) {
   run_options.resume = vm.count("resume") > 0;
   run_options.quiet = vm.count("quiet") > 0;
   run_options.retry_failed = vm.count("retry-failed") > 0;
+  if (vm.count("log-level")) {
+    const std::string level = vm["log-level"].as<std::string>();
+    const std::pair<const char*, int32_t> kLevels[] = {
+        {"error", MRA_LOG_ERROR}, {"warning", MRA_LOG_WARNING}, {"info", MRA_LOG_INFO},
+        {"debug", MRA_LOG_DEBUG}};
+    const auto* found = std::find_if(std::begin(kLevels), std::end(kLevels),
+                                     [&](const auto& l) { return level == l.first; });
+    if (found == std::end(kLevels))
+      throw po::error("run: --log-level: expected error, warning, info or debug, got '" +
+                      printable(level) + "'");
+    run_options.log_level = found->second;
+  }
   if (run_options.retry_failed && !run_options.resume)
     throw po::error("run: --retry-failed needs --resume");
   // The shard: --shard K/N, else a Slurm job array's task (its id less the array's first id).

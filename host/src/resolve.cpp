@@ -14,7 +14,8 @@ std::vector<std::pair<std::string, const loader::Plugin*>> ResolvedExperiment::p
   return used;
 }
 
-ResolvedExperiment resolve_experiment(const Experiment& e, std::ostream& log) {
+ResolvedExperiment resolve_experiment(const Experiment& e, std::ostream& log, int32_t log_level,
+                                      bool interruptible) {
   ResolvedExperiment r;
   r.experiment = &e;
   r.plugin_dirs = loader::plugin_search_dirs();
@@ -26,8 +27,9 @@ ResolvedExperiment resolve_experiment(const Experiment& e, std::ostream& log) {
                     const loader::PluginError& ex) {
     return InputError(source.where(ex.node()) + ": " + what + ": " + ex.what());
   };
-  r.host = std::make_unique<loader::HostServices>(&log, MRA_LOG_WARNING, e.memory_budget);
+  r.host = std::make_unique<loader::HostServices>(&log, log_level, e.memory_budget);
   r.host->set_trial_seed(e.seed);
+  if (interruptible) InterruptGuard::watch(r.host.get());
   try {
     r.domain_plugin =
         loader::find_plugin(e.domain.plugin, e.base_dir, r.plugin_dirs, MRA_PLUGIN_KIND_DOMAIN);
@@ -38,6 +40,14 @@ ResolvedExperiment resolve_experiment(const Experiment& e, std::ostream& log) {
     r.domain = std::make_unique<loader::AbiDomain>(r.domain_plugin, *e.domain.config.tree, *r.host);
   } catch (const loader::PluginError& ex) {
     throw refused(e.domain.config, "domain.config", ex);
+  }
+
+  if (r.domain->can_post_process()) {
+    try {
+      r.continuous_space = ContinuousSpace::find(*r.domain);
+    } catch (const loader::PluginError& ex) {
+      throw refused(e.domain.config, "domain.config", ex);
+    }
   }
 
   const PlannerEnv env{e, *r.domain, *r.host, r.plugin_dirs};

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iomanip>
@@ -43,13 +44,70 @@ std::string read_all(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+// A JSON object read back as YAML, written again as JSON: plain scalars that JSON reads as
+// numbers, booleans or null stay so, quoted ones (tag "!") stay strings.
+std::string flow_json(const YAML::Node& node) {
+  if (node.IsMap()) {
+    std::string out = "{";
+    for (const auto& kv : node)
+      out += (out.size() > 1 ? "," : "") + quote(kv.first.as<std::string>()) + ":" +
+             flow_json(kv.second);
+    return out + "}";
+  }
+  if (node.IsSequence()) {
+    std::string out = "[";
+    for (const auto& item : node) out += (out.size() > 1 ? "," : "") + flow_json(item);
+    return out + "]";
+  }
+  if (!node.IsScalar()) return "null";
+  const std::string text = node.Scalar();
+  if (node.Tag() != "!") {
+    if (text == "true" || text == "false" || text == "null") return text;
+    char* end = nullptr;
+    std::strtod(text.c_str(), &end);
+    if (!text.empty() && end && *end == '\0') return text;
+  }
+  return quote(text);
+}
+
 }  // namespace
+
+namespace {
+constexpr std::pair<TrialStatus, const char*> kStatusNames[] = {
+    {TrialStatus::kSolved, "solved"},
+    {TrialStatus::kNoPath, "no_path"},
+    {TrialStatus::kTimeout, "timeout"},
+    {TrialStatus::kExpansionLimit, "expansion_limit"},
+    {TrialStatus::kStopped, "stopped"},
+    {TrialStatus::kError, "error"},
+    {TrialStatus::kCrashed, "crashed"},
+    {TrialStatus::kOutOfMemory, "out_of_memory"},
+};
+}  // namespace
+
+const char* to_string(TrialStatus status) {
+  for (const auto& [value, name] : kStatusNames)
+    if (value == status) return name;
+  return "error";
+}
+
+std::optional<TrialStatus> parse_trial_status(const std::string& text) {
+  for (const auto& [value, name] : kStatusNames)
+    if (text == name) return value;
+  return std::nullopt;
+}
+
+bool is_failure(TrialStatus status) {
+  return status == TrialStatus::kError || status == TrialStatus::kCrashed ||
+         status == TrialStatus::kOutOfMemory;
+}
 
 std::string TrialRecord::to_json() const {
   std::ostringstream s;
-  s << "{\"planner\":" << quote(planner) << ",\"algorithm\":" << quote(algorithm)
-    << ",\"problem\":" << problem << ",\"start\":" << quote(start) << ",\"goal\":" << quote(goal)
-    << ",\"status\":" << quote(status) << ",\"time_s\":" << number(seconds)
+  s << "{\"schema\":" << kTrialSchema << ",\"planner\":" << quote(planner)
+    << ",\"algorithm\":" << quote(algorithm) << ",\"problem\":" << problem
+    << ",\"seed\":" << seed << ",\"start\":" << quote(start) << ",\"goal\":" << quote(goal)
+    << ",\"status\":" << quote(to_string(status)) << ",\"time_s\":" << number(seconds)
     << ",\"cost\":" << (cost < 0 ? "null" : number(cost))
     << ",\"reference_cost\":" << (reference_cost < 0 ? "null" : number(reference_cost))
     << ",\"expansions\":[";
@@ -59,8 +117,9 @@ std::string TrialRecord::to_json() const {
   if (!error.empty()) s << ",\"error\":" << quote(error);
   if (!signal.empty()) s << ",\"signal\":" << quote(signal);
   s << ",\"peak_rss_bytes\":" << peak_rss_bytes << ",\"jobs\":" << jobs
-    << ",\"setup_s\":" << number(setup_seconds) << ",\"search_s\":" << number(search_seconds)
+    << ",\"problem_s\":" << number(problem_seconds) << ",\"setup_s\":" << number(setup_seconds) << ",\"search_s\":" << number(search_seconds)
     << ",\"post_s\":" << number(post_seconds);
+  if (!settings_json.empty()) s << ",\"settings\":" << settings_json;
   if (w1) s << ",\"w1\":" << number(*w1);
   if (w2) s << ",\"w2\":" << number(*w2);
   if (processed_cost >= 0)
@@ -87,7 +146,12 @@ TrialRecord TrialRecord::from_json(const std::string& line) {
     r.planner = n["planner"].as<std::string>();
     r.algorithm = n["algorithm"] ? n["algorithm"].as<std::string>() : "";
     r.problem = n["problem"].as<uint32_t>();
-    r.status = n["status"].as<std::string>();
+    const std::string status = n["status"].as<std::string>();
+    const std::optional<TrialStatus> parsed = parse_trial_status(status);
+    if (!parsed || *parsed == TrialStatus::kStopped)
+      throw YAML::Exception(n["status"].Mark(), "unknown status '" + printable(status) + "'");
+    r.status = *parsed;
+    r.seed = n["seed"] ? n["seed"].as<uint64_t>() : 0;
     r.start = n["start"] ? n["start"].as<std::string>() : "";
     r.goal = n["goal"] ? n["goal"].as<std::string>() : "";
     auto opt_number = [&](const char* key, double fallback) {
@@ -106,9 +170,11 @@ TrialRecord TrialRecord::from_json(const std::string& line) {
     r.signal = n["signal"] ? n["signal"].as<std::string>() : "";
     r.peak_rss_bytes = n["peak_rss_bytes"] ? n["peak_rss_bytes"].as<uint64_t>() : 0;
     r.jobs = n["jobs"] ? n["jobs"].as<uint32_t>() : 0;
+    r.problem_seconds = opt_number("problem_s", 0.0);
     r.setup_seconds = opt_number("setup_s", 0.0);
     r.search_seconds = opt_number("search_s", 0.0);
     r.post_seconds = opt_number("post_s", 0.0);
+    if (n["settings"] && n["settings"].IsMap()) r.settings_json = flow_json(n["settings"]);
     if (n["w1"] && !n["w1"].IsNull()) r.w1 = n["w1"].as<double>();
     if (n["w2"] && !n["w2"].IsNull()) r.w2 = n["w2"].as<double>();
     r.processed_cost = opt_number("processed_cost", -1.0);

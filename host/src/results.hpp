@@ -12,13 +12,35 @@
 
 namespace mra::host {
 
+// How a trial ended. kStopped (the campaign was interrupted) is never recorded: such a trial runs
+// again on --resume. The text forms are the records' `status` values.
+enum class TrialStatus {
+  kSolved,
+  kNoPath,
+  kTimeout,
+  kExpansionLimit,
+  kStopped,
+  kError,
+  kCrashed,
+  kOutOfMemory,
+};
+const char* to_string(TrialStatus status);
+// The status whose text is `text`; nullopt for any other text.
+std::optional<TrialStatus> parse_trial_status(const std::string& text);
+// error, crashed and out_of_memory: the trial tells nothing about the planner, and `mra run`
+// exits non-zero.
+bool is_failure(TrialStatus status);
+
+// The version of the records' layout, written into each record as `schema`.
+constexpr int kTrialSchema = 2;
+
 struct TrialRecord {
   std::string planner;
   std::string algorithm;
   uint32_t problem = 0;
   std::string start, goal;  // text forms from the domain
-  // solved, no_path, timeout, expansion_limit, error, crashed, out_of_memory
-  std::string status;
+  TrialStatus status = TrialStatus::kError;
+  uint64_t seed = 0;  // the trial's seed, as handed to its plugins
   double seconds = 0.0;
   double cost = -1.0;                // -1 when not solved
   double reference_cost = -1.0;      // known optimum, -1 when unknown
@@ -32,7 +54,11 @@ struct TrialRecord {
   std::string signal;           // crashed: the signal that ended the worker ("SIGSEGV")
   uint64_t peak_rss_bytes = 0;  // the worker's peak resident set during this trial
   uint32_t jobs = 0;            // how many trials the campaign ran at once
-  double setup_seconds = 0, search_seconds = 0, post_seconds = 0;  // phases of the solve
+  // Phases: the domain's set_problem (problem_s), then the solve's setup, search and post.
+  double problem_seconds = 0, setup_seconds = 0, search_seconds = 0, post_seconds = 0;
+  // The planner's settings by their YAML keys, as one JSON object ("{\"w1\": 3, ...}"),
+  // defaults included; "" in records of older hosts.
+  std::string settings_json;
   // MRA*'s weights, when a record carries them (records merged from other tools may; the
   // report reads them before the experiment file's).
   std::optional<double> w1, w2;

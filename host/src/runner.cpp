@@ -177,7 +177,26 @@ int run_experiment(const Experiment& e, const RunOptions& given, std::ostream& l
   if (!options.memory_limit)
     options.memory_limit = e.memory_limit ? e.memory_limit : default_memory_limit(options.jobs);
 
-  ResolvedExperiment resolved = resolve_experiment(e, log);
+  // From here on a signal ends the run cleanly, during resolution too.
+  InterruptGuard interrupts;
+  auto interrupted = [&](const std::string& what) {
+    const int signal = InterruptGuard::signal();
+    std::cerr << "mra: interrupted by " << process::signal_name(signal) << what << "\n";
+    return 128 + signal;
+  };
+  ResolvedExperiment resolved;
+  try {
+    resolved = resolve_experiment(e, log, options.log_level, true);
+  } catch (const std::exception&) {
+    InterruptGuard::watch(nullptr);
+    if (InterruptGuard::signal())
+      return interrupted(" while resolving the experiment: no trial ran");
+    throw;
+  }
+  struct Unwatch {
+    ~Unwatch() { InterruptGuard::watch(nullptr); }
+  } unwatch;  // before `resolved` goes: its host must not be asked to stop once freed
+  if (InterruptGuard::signal()) return interrupted(" while resolving the experiment: no trial ran");
 
   std::error_code ec;
   fs::create_directories(output, ec);
@@ -229,12 +248,9 @@ int run_experiment(const Experiment& e, const RunOptions& given, std::ostream& l
   log << "\n" << report::format_summary(rows, e.reference);
   report::write_summary_csv((fs::path(output) / "summary.csv").string(), rows, e.reference);
   log << "wrote " << trials_path << " and " << (fs::path(output) / "summary.csv").string() << "\n";
-  if (interrupted_by) {
-    std::cerr << "mra: interrupted by " << process::signal_name(interrupted_by) << ": "
-              << records.size() << " trials recorded in " << trials_path
-              << "; run the same command with --resume to finish the campaign\n";
-    return 128 + interrupted_by;
-  }
+  if (interrupted_by)
+    return interrupted(": " + std::to_string(records.size()) + " trials recorded in " +
+                       trials_path + "; run the same command with --resume to finish the campaign");
   return any_error ? 1 : 0;
 }
 

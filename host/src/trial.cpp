@@ -12,6 +12,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 namespace fs = std::filesystem;
@@ -55,6 +57,65 @@ std::string check_path(const loader::AbiDomain& domain, const std::vector<int32_
          domain.state_to_text(from + domain.state_words()) + ")";
 }
 
+std::string check_processed_path(const loader::AbiDomain& domain, const ContinuousSpace* space,
+                                 const loader::AbiDomain::Processed& processed,
+                                 const int32_t* start) {
+  const uint32_t words = domain.state_words();
+  if (!space)
+    return check_path(domain, processed.states, processed.count, start, processed.cost,
+                      domain.resolution_count() >= 32 ? ~0u
+                                                      : (1u << domain.resolution_count()) - 1);
+  // The domain's own segment check, as the continuous planners' paths get: a smoothed path
+  // joins states no lattice move joins.
+  std::vector<double> from = space->point_of(processed.states.data());
+  for (uint32_t i = 1; i < processed.count; ++i) {
+    const int32_t* state = processed.states.data() + size_t(i) * words;
+    std::vector<double> to = space->point_of(state);
+    if (!space->motion_valid(from.data(), to.data()))
+      return "segment " + std::to_string(i - 1) + " is not valid (" +
+             domain.state_to_text(state - words) + " -> " + domain.state_to_text(state) + ")";
+    from = std::move(to);
+  }
+  return "";
+}
+
+std::string planner_settings_json(const PlannerConfig& p) {
+  std::string out = "{";
+  auto add = [&](const std::string& key, const std::string& value) {
+    out += (out.size() > 1 ? "," : "") + json_string(key) + ":" + value;
+  };
+  auto number = [](double v) {
+    std::ostringstream s;
+    s << std::setprecision(17) << v;
+    return s.str();
+  };
+  auto names = [](const std::vector<std::string>& list) {
+    std::string text = "[";
+    for (size_t i = 0; i < list.size(); ++i) text += (i ? "," : "") + json_string(list[i]);
+    return text + "]";
+  };
+  for (const std::string& key : p.kind ? p.kind->keys : std::vector<std::string>()) {
+    if (key == "w1") add(key, number(p.w1));
+    else if (key == "w2") add(key, number(p.w2));
+    else if (key == "weight") add(key, number(p.weight));
+    else if (key == "resolutions") add(key, names(p.resolutions));
+    else if (key == "heuristics") add(key, names(p.heuristics));
+    else if (key == "variant") add(key, json_string(p.variant));
+    else if (key == "scheduler") add(key, json_string(p.scheduler.plugin));
+    else if (key == "queues") {
+      std::string list = "[";
+      for (size_t i = 0; i < p.queues.size(); ++i)
+        list += std::string(i ? "," : "") + "{\"resolution\":" + json_string(p.queues[i].resolution) +
+                ",\"heuristic\":" + json_string(p.queues[i].heuristic) + "}";
+      add(key, list + "]");
+    } else if (auto it = p.options.find(key); it != p.options.end()) {
+      add(key, number(it->second));
+    }
+  }
+  add("max_expansions", std::to_string(p.max_expansions));
+  return out + "}";
+}
+
 TrialRecord trial_header(const ResolvedExperiment& r, size_t planner, uint32_t problem) {
   const PlannerConfig& p = r.experiment->planners[planner];
   TrialRecord rec;
@@ -64,6 +125,8 @@ TrialRecord trial_header(const ResolvedExperiment& r, size_t planner, uint32_t p
   rec.start = r.start_texts[problem];
   rec.goal = r.problems[problem].goal_text;
   rec.reference_cost = r.problems[problem].reference_cost;
+  rec.seed = trial_seed(r.experiment->seed, p.label, problem);
+  rec.settings_json = planner_settings_json(p);
   return rec;
 }
 
@@ -75,7 +138,8 @@ namespace {
 // failure costs the processed part only.
 template <class Process>
 void post_process(const std::string& output_dir, const std::string& label, uint32_t problem,
-                  TrialOutcome& out, Process&& process) {
+                  const std::string& plugin, std::ostream& log, TrialOutcome& out,
+                  Process&& process) {
   TrialRecord& rec = out.record;
   try {
     const auto t0 = std::chrono::steady_clock::now();
@@ -87,6 +151,8 @@ void post_process(const std::string& output_dir, const std::string& label, uint3
     rec.processed_states = 0;
     out.processed_path.clear();
     rec.error = "post-processing failed: " + std::string(ex.what());
+    log << "warning: " << printable(plugin) << ": " << printable(label) << " problem " << problem
+        << ": the processed path is refused, the raw one kept: " << printable(ex.what()) << "\n";
   }
   const fs::path folder = fs::path(output_dir) / "trajectories";
   const fs::path path =
@@ -94,7 +160,7 @@ void post_process(const std::string& output_dir, const std::string& label, uint3
   // A trajectory that cannot be written fails the trial (status error, so `mra run` exits
   // non-zero) with the file and the reason, instead of leaving a solved trial without its file.
   auto cannot_write = [&](const std::string& why) {
-    rec.status = "error";
+    rec.status = TrialStatus::kError;
     rec.error = (rec.error.empty() ? "" : rec.error + "; ") + "cannot write the trajectory file " +
                 path.string() + ": " + why;
   };
@@ -134,19 +200,33 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
   if (p.max_expansions) termination.max_expansions = p.max_expansions;
   // Set by the worker's SIGINT/SIGTERM handler: the campaign is being interrupted.
   termination.should_stop = [&r] { return r.host->stop_requested(); };
-  const uint64_t seed = trial_seed(e.seed, p.label, problem);
+  const uint64_t seed = rec.seed;
+  // A lattice planner uses what set_problem prepares (heuristic tables): its time counts, and
+  // the time limit covers it. A continuous planner (checks and samples only) is not charged.
+  const bool counts_problem_time = !r.planners[planner]->continuous_space();
   PlannerResult result;
   try {
-    r.domain->set_problem(problem);
+    // The seed first: whatever set_problem draws depends on this trial alone.
     r.host->set_trial_seed(seed);
+    r.host->set_trial_label(p.label + " problem " + std::to_string(problem));
+    const Clock::time_point t0 = Clock::now();
+    r.domain->set_problem(problem);
+    rec.problem_seconds = since(t0);
+    if (counts_problem_time) termination.time_limit_seconds -= rec.problem_seconds;
     TrialContext context{*r.domain, engine, *r.host, seed, picture};
-    result = r.planners[planner]->solve(start.data(), context, termination);
+    if (termination.time_limit_seconds > 0)
+      result = r.planners[planner]->solve(start.data(), context, termination);
+    else
+      result.status = TrialStatus::kTimeout;
+  } catch (const std::bad_alloc&) {
+    throw;  // out_of_memory, recorded by the worker, which is then replaced
   } catch (const std::exception& ex) {
-    result.status = "error";
+    result.status = TrialStatus::kError;
     result.error = ex.what();
   }
   rec.status = result.status;
-  rec.seconds = result.setup_seconds + result.search_seconds + result.post_seconds;
+  rec.seconds = (counts_problem_time ? rec.problem_seconds : 0.0) + result.setup_seconds +
+                result.search_seconds + result.post_seconds;
   rec.setup_seconds = result.setup_seconds;
   rec.search_seconds = result.search_seconds;
   rec.post_seconds = result.post_seconds;
@@ -161,7 +241,7 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
   } catch (const std::exception& ex) {
     log << "warning: " << printable(ex.what()) << "\n";
   }
-  if (result.status == "solved") {
+  if (result.status == TrialStatus::kSolved) {
     rec.cost = result.cost;
     rec.path_states = result.path_length;
     std::string problem_text;
@@ -183,14 +263,14 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
       problem_text = ex.what();
     }
     if (!problem_text.empty()) {
-      rec.status = "error";
+      rec.status = TrialStatus::kError;
       rec.error = "path check failed: " + problem_text;
       out.path.clear();
     } else if (const ContinuousSpace* space = r.planners[planner]->continuous_space()) {
       // A continuous path (rrt_*, qdtree) through the extension's process_points, when offered;
       // the processed path must pass the same check as the raw one.
       if (r.domain->can_process_points())
-        post_process(output_dir, p.label, problem, out, [&] {
+        post_process(output_dir, p.label, problem, r.domain_plugin.id(), log, out, [&] {
           const loader::AbiDomain::ProcessedPoints processed =
               r.domain->process_points(result.points, space->dimension(), seed);
           const std::string wrong =
@@ -202,10 +282,13 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
             out.processed_path.push_back(space->point_text(processed.points.data() + i));
         });
     } else if (r.domain->can_post_process()) {
-      post_process(output_dir, p.label, problem, out, [&] {
+      post_process(output_dir, p.label, problem, r.domain_plugin.id(), log, out, [&] {
         const uint32_t words = r.domain->state_words();
         const loader::AbiDomain::Processed processed =
             r.domain->post_process(result.path, result.path_length, seed);
+        const std::string wrong =
+            check_processed_path(*r.domain, r.continuous_space.get(), processed, start.data());
+        if (!wrong.empty()) throw std::runtime_error("the processed path: " + wrong);
         rec.processed_cost = processed.cost;
         rec.processed_states = processed.count;
         for (uint32_t i = 0; i < processed.count; ++i)

@@ -5,7 +5,7 @@
 add_executable(test_baselines_geometry test_geometry.cpp)
 target_link_libraries(test_baselines_geometry PRIVATE mra_host mra_grid2d_domain
                       mra_grid3d_domain mra_test_support Catch2::Catch2WithMain)
-catch_discover_tests(test_baselines_geometry PROPERTIES LABELS "baselines")
+mra_catch_tests(test_baselines_geometry LABELS "baselines")
 
 # fixtures/bad_domain.cpp once per misbehaviour: grid2d (grid3d for lift) with one extension
 # value wrong. Target and file baselines_bad_<mode>.
@@ -41,9 +41,9 @@ foreach(mode IN LISTS MRA_BAD_MODES)
 endforeach()
 # Without OMPL the sampling kinds refuse to run: only the cases that need no OMPL are run.
 if(MRA_HAVE_OMPL)
-  catch_discover_tests(test_baselines_planners PROPERTIES LABELS "baselines")
+  mra_catch_tests(test_baselines_planners LABELS "baselines")
 else()
-  catch_discover_tests(test_baselines_planners TEST_SPEC "~[ompl]" PROPERTIES LABELS "baselines")
+  mra_catch_tests(test_baselines_planners TEST_SPEC "~[ompl]" LABELS "baselines")
 endif()
 
 # The baselines on the PR2 arm (RRT-Connect, RRT*, WA-AD through the pr2arm plugin); the cases
@@ -57,9 +57,8 @@ if(TARGET pr2arm)
     MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
   add_dependencies(test_pr2arm_baselines pr2arm)
   if(MRA_HAVE_OMPL)
-    catch_discover_tests(test_pr2arm_baselines PROPERTIES LABELS "baselines;pr2arm")
+    mra_catch_tests(test_pr2arm_baselines LABELS "baselines;pr2arm")
   else()
-    catch_discover_tests(test_pr2arm_baselines TEST_SPEC "~[ompl]"
-                         PROPERTIES LABELS "baselines;pr2arm")
+    mra_catch_tests(test_pr2arm_baselines TEST_SPEC "~[ompl]" LABELS "baselines;pr2arm")
   endif()
 endif()

@@ -71,12 +71,12 @@ struct Run {
 // The same path, cost and counts; the other seed gives another path.
 inline void check_seeded_repeat(Run& run, const std::string& label, const std::string& other) {
   const PlannerResult first = run.solve(label, 0, 42);
-  REQUIRE(first.status == "solved");
-  REQUIRE(run.solve(other, 1, 7).status == "solved");
+  REQUIRE(first.status == mra::host::TrialStatus::kSolved);
+  REQUIRE(run.solve(other, 1, 7).status == mra::host::TrialStatus::kSolved);
   const PlannerResult other_seed = run.solve(label, 0, 43);
-  REQUIRE(other_seed.status == "solved");
+  REQUIRE(other_seed.status == mra::host::TrialStatus::kSolved);
   const PlannerResult again = run.solve(label, 0, 42);
-  REQUIRE(again.status == "solved");
+  REQUIRE(again.status == mra::host::TrialStatus::kSolved);
   CHECK(again.points == first.points);
   CHECK(again.cost == first.cost);
   CHECK(again.total_expansions == first.total_expansions);

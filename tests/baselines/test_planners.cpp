@@ -109,7 +109,7 @@ TEST_CASE("RRT-Connect, RRT* and QDTree solve 2D problems and their paths pass t
       INFO(label << " problem " << problem);
       const mra::host::TrialOutcome out = run.trial(label, problem);
       INFO(out.record.error);
-      REQUIRE(out.record.status == "solved");
+      REQUIRE(out.record.status == mra::host::TrialStatus::kSolved);
       REQUIRE(out.path.size() >= 3);  // the walls are in the way: no straight line
       // Lattice paths in the domain's text, continuous ones as points (cell centres).
       const bool lattice = std::string(label) == "MRA";
@@ -138,7 +138,7 @@ TEST_CASE("QDTree's time limit covers its precompute", "[baselines][qdtree]") {
                        "problems: {kind: list, problems: [{start: [5, 5], goal: [1000, 1000]}]}\n",
                        kPlanners2d, 1e-6));
   const mra::host::TrialOutcome out = run.trial("QDT", 0);
-  CHECK(out.record.status == "timeout");
+  CHECK(out.record.status == mra::host::TrialStatus::kTimeout);
   CHECK(out.record.total_expansions == 0);
   CHECK(out.path.empty());
 }
@@ -151,7 +151,7 @@ TEST_CASE("the continuous path check fails tampered paths", "[baselines][check][
                            kPlanners2d));
   for (const char* label : {"RRTC", "QDT"}) {
     const PlannerResult result = run.solve(label, 0, 3);
-    REQUIRE(result.status == "solved");
+    REQUIRE(result.status == mra::host::TrialStatus::kSolved);
     const mra::host::ContinuousSpace& space = run.space(label);
     const int32_t* start = run.resolved.problems[0].start.data();
     REQUIRE(mra::host::check_continuous_path(space, result.points, start, result.cost) == "");
@@ -190,7 +190,7 @@ TEST_CASE("RRT-Connect and RRT* solve a 3D problem through a hole", "[baselines]
     INFO(label);
     const mra::host::TrialOutcome out = run.trial(label, 0);
     INFO(out.record.error);
-    REQUIRE(out.record.status == "solved");
+    REQUIRE(out.record.status == mra::host::TrialStatus::kSolved);
     CHECK(out.path.front() == "(2.5, 2.5, 2.5)");
     CHECK(out.path.back() == "(3.5, 3.5, 13.5)");
     // Through the hole: at least the distance via its nearest point.
@@ -220,8 +220,8 @@ TEST_CASE("RRT* stops at its first solution unless told to refine", "[baselines]
                            "  - {label: Refine, algorithm: rrt_star, refine: true}\n",
                            1.5));
   const mra::host::TrialOutcome first = run.trial("First", 0), refined = run.trial("Refine", 0);
-  REQUIRE(first.record.status == "solved");
-  REQUIRE(refined.record.status == "solved");
+  REQUIRE(first.record.status == mra::host::TrialStatus::kSolved);
+  REQUIRE(refined.record.status == mra::host::TrialStatus::kSolved);
   // Refining keeps extending the trees after the first solution, until the time limit.
   CHECK(refined.record.total_expansions > first.record.total_expansions);
 }
@@ -234,10 +234,10 @@ TEST_CASE("QDTree reports failure when start and goal are disconnected", "[basel
                            "{start: [5, 5], goal: [10, 60]}]}\n",
                            kPlanners2d));
   const mra::host::TrialOutcome cut = run.trial("QDT", 0);
-  CHECK(cut.record.status == "no_path");
+  CHECK(cut.record.status == mra::host::TrialStatus::kNoPath);
   CHECK(cut.record.total_expansions > 0);
   CHECK(cut.path.empty());
-  CHECK(run.trial("QDT", 1).record.status == "solved");
+  CHECK(run.trial("QDT", 1).record.status == mra::host::TrialStatus::kSolved);
 }
 
 TEST_CASE("a domain without the extensions gets an error naming planner and domain",
@@ -390,23 +390,23 @@ TEST_CASE("WA-AD solves 3D problems with valid full-dimensional paths", "[baseli
     // run_trial re-derives every step from grid3d's own 26-connected moves.
     const mra::host::TrialOutcome ad = run.trial("AD", problem);
     INFO(ad.record.error);
-    REQUIRE(ad.record.status == "solved");
+    REQUIRE(ad.record.status == mra::host::TrialStatus::kSolved);
     CHECK(ad.path.front() == "(2, 2, 2)");
     const mra::host::TrialOutcome optimal = run.trial("AStar", problem);
-    REQUIRE(optimal.record.status == "solved");
+    REQUIRE(optimal.record.status == mra::host::TrialStatus::kSolved);
     // The documented bound: weight * track_weight times the optimum.
     CHECK(ad.record.cost >= optimal.record.cost - 1e-9);
     CHECK(ad.record.cost <= 2 * 1.5 * optimal.record.cost + 1e-9);
   }
   // Through the floor the straight low-dimensional plan cannot be tracked: regions were added.
   const PlannerResult through = run.solve("AD", 0, 1);
-  REQUIRE(through.status == "solved");
+  REQUIRE(through.status == mra::host::TrialStatus::kSolved);
   CHECK(through.iterations > 1);  // tracking failed, a region was added or grown
   CHECK(through.expansions.size() == 2);
   CHECK(through.expansions[1] > 0);
   // Beside the floor it tracks at once.
   const PlannerResult beside = run.solve("AD", 1, 1);
-  REQUIRE(beside.status == "solved");
+  REQUIRE(beside.status == mra::host::TrialStatus::kSolved);
   CHECK(beside.iterations == 1);
 }
 
@@ -418,7 +418,7 @@ TEST_CASE("WA-AD fails cleanly on an unreachable goal", "[baselines][wa_ad]") {
                        "problems: {kind: list, problems: [{start: [2, 2, 2], goal: [3, 3, 10]}]}\n",
                        "planners:\n  - {label: AD, algorithm: wa_ad}\n"));
   const mra::host::TrialOutcome out = run.trial("AD", 0);
-  CHECK(out.record.status == "no_path");
+  CHECK(out.record.status == mra::host::TrialStatus::kNoPath);
   CHECK(out.record.error.empty());
   CHECK(out.path.empty());
 }
@@ -489,7 +489,7 @@ TEST_CASE("bad values from a domain's extensions end the trial as an error namin
     Run run(write_experiment(dir, bad_domain(c.mode, map), problems, planners));
     const mra::host::TrialOutcome out = run.trial("QDT", 0);
     INFO(out.record.error);
-    CHECK(out.record.status == "error");
+    CHECK(out.record.status == mra::host::TrialStatus::kError);
     for (const std::string& part : c.says) CHECK(contains(out.record.error, part));
     CHECK(out.path.empty());
   }
@@ -498,7 +498,7 @@ TEST_CASE("bad values from a domain's extensions end the trial as an error namin
   {
     Run run(write_experiment(dir, bad_domain("points", map), problems, planners));
     const mra::host::TrialOutcome out = run.trial("QDT", 0);
-    CHECK(out.record.status == "solved");
+    CHECK(out.record.status == mra::host::TrialStatus::kSolved);
     CHECK(contains(out.record.error,
                    "post-processing failed: the processed path: motion 0 is not valid"));
     CHECK(out.record.processed_cost == -1.0);
@@ -611,7 +611,7 @@ TEST_CASE("WA-AD ends the trial when a lifted state does not project back",
                        "planners:\n  - {label: AD, algorithm: wa_ad}\n"));
   const mra::host::TrialOutcome out = run.trial("AD", 0);
   INFO(out.record.error);
-  CHECK(out.record.status == "error");
+  CHECK(out.record.status == mra::host::TrialStatus::kError);
   CHECK(contains(out.record.error, "mra.projection/1 lift: state ("));
   CHECK(contains(out.record.error, "does not project back onto the low state"));
   CHECK(out.path.empty());

@@ -101,7 +101,7 @@ TEST_CASE(
       const TrialOutcome out = run.trial(label, problem);
       INFO(out.record.error);
       // run_trial has applied check_continuous_path to the raw and the processed path.
-      REQUIRE(out.record.status == "solved");
+      REQUIRE(out.record.status == mra::host::TrialStatus::kSolved);
       CHECK(out.record.error.empty());
       REQUIRE(out.path.size() >= 2);
       // The shortcut smoothing ran: a subsequence of the path, never dearer.
@@ -114,7 +114,7 @@ TEST_CASE(
       // The end satisfies the pose goal: within the tolerances (goal_distance is in their units).
       const PlannerResult again =
           run.solve(label, problem, mra::host::trial_seed(5, label, problem));
-      REQUIRE(again.status == "solved");
+      REQUIRE(again.status == mra::host::TrialStatus::kSolved);
       CHECK(space.goal_distance(again.points.data() + again.points.size() - 7) <= 1.0);
       // The trees' states (OMPL's state struct and 7 doubles each), the path's among them.
       CHECK(again.memory_bytes >= again.points.size() / 7 * (7 * sizeof(double) + sizeof(void*)));
@@ -168,7 +168,7 @@ TEST_CASE("a wrapping joint's motion goes the short way across +-180 degrees",
       for (uint64_t seed = 1; seed <= 4; ++seed) {
         INFO(label << " seed " << seed);
         const PlannerResult out = run.solve(label, 0, seed);
-        REQUIRE(out.status == "solved");
+        REQUIRE(out.status == mra::host::TrialStatus::kSolved);
         CHECK(mra::host::check_continuous_path(
                   space, out.points, run.resolved.problems[0].start.data(), out.cost) == "");
         double raw = 0, wrapped = 0;
@@ -193,7 +193,7 @@ TEST_CASE("a wrapping joint's motion goes the short way across +-180 degrees",
       INFO(label);
       const TrialOutcome out = run.trial(label, 0);
       INFO(out.record.error);
-      REQUIRE(out.record.status == "solved");
+      REQUIRE(out.record.status == mra::host::TrialStatus::kSolved);
       CHECK(out.record.error.empty());
       CHECK(out.record.processed_cost >= 0);
       CHECK(out.record.processed_cost <= out.record.cost + 1e-9);
@@ -223,7 +223,7 @@ TEST_CASE("WA-AD solves easy arm problems with valid full-dimensional paths",
     // run_trial re-derives every step from the domain's finest moves (and its snap).
     const TrialOutcome out = run.trial("AD", problem);
     INFO(out.record.error);
-    REQUIRE(out.record.status == "solved");
+    REQUIRE(out.record.status == mra::host::TrialStatus::kSolved);
     CHECK(out.record.error.empty());
     CHECK(out.path.front() == run.resolved.start_texts[problem]);
     REQUIRE(out.record.processed_cost >= 0);  // smoothed by the lattice post-processing
@@ -231,7 +231,7 @@ TEST_CASE("WA-AD solves easy arm problems with valid full-dimensional paths",
   }
   // The second goal lies beyond the start's region: the path was planned through low states.
   const PlannerResult far = run.solve("AD", 1, 1, 30);
-  REQUIRE(far.status == "solved");
+  REQUIRE(far.status == mra::host::TrialStatus::kSolved);
   CHECK(far.expansions[0] > 0);
 }
 
@@ -252,7 +252,7 @@ TEST_CASE("WA-AD fails cleanly on an unreachable goal", "[baselines][pr2arm][wa_
       "planners:\n  - {label: AD, algorithm: wa_ad}\n", 60));
   const TrialOutcome out = run.trial("AD", 0);
   INFO(out.record.error);
-  CHECK(out.record.status == "no_path");
+  CHECK(out.record.status == mra::host::TrialStatus::kNoPath);
   CHECK(out.record.error.empty());
   CHECK(out.path.empty());
   // The work of the failed search is recorded: the plans' and the trackings' expansions.

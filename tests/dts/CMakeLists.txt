@@ -8,7 +8,7 @@ target_compile_definitions(test_dts PRIVATE
   MRA_DTS_PLUGIN="$<TARGET_FILE:dts>"
   MRA_BIN="$<TARGET_FILE:mra>")
 add_dependencies(test_dts dts mra grid2d mra_maps)  # mra_maps: the generated maps it reads
-catch_discover_tests(test_dts TEST_PREFIX "dts/" PROPERTIES LABELS "dts")
+mra_catch_tests(test_dts TEST_PREFIX "dts/" LABELS "dts")
 
 # Like every bundled plugin, dts.so exports `mra_entry` and nothing else.
 add_test(NAME dts_plugin_exports_only_mra_entry

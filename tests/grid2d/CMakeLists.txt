@@ -10,4 +10,4 @@ target_compile_definitions(test_grid2d_domain PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_GRID2D_PLUGIN_PATH="$<TARGET_FILE:grid2d>")
 add_dependencies(test_grid2d_domain grid2d)
-catch_discover_tests(test_grid2d_domain PROPERTIES LABELS "grid2d")
+mra_catch_tests(test_grid2d_domain LABELS "grid2d")

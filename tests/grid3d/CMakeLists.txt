@@ -12,7 +12,7 @@ target_compile_definitions(test_grid3d_domain PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_GRID3D_PLUGIN_PATH="$<TARGET_FILE:grid3d>")
 add_dependencies(test_grid3d_domain grid3d)
-catch_discover_tests(test_grid3d_domain PROPERTIES LABELS "grid3d")
+mra_catch_tests(test_grid3d_domain LABELS "grid3d")
 
 add_executable(test_grid3d_search test_grid3d_search.cpp)
 target_link_libraries(test_grid3d_search PRIVATE mra::search mra::loader mra_grid3d_domain
@@ -21,4 +21,4 @@ target_compile_definitions(test_grid3d_search PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:round_robin>")
 add_dependencies(test_grid3d_search round_robin)
-catch_discover_tests(test_grid3d_search PROPERTIES LABELS "grid3d")
+mra_catch_tests(test_grid3d_search LABELS "grid3d")

@@ -1311,8 +1311,31 @@ TEST_CASE("untrusted plugin: a bad processed path or bad counters cost only them
     CHECK(astar["domain_stats"]["expansions"].as<double>() >= 40.0);
     const std::string trajectory =
         read_text(w.default_output() / "trajectories/AStar-problem0.txt");
-    CHECK(contains(trajectory, "processed cost 40 (2 states)"));
-    CHECK(contains(trajectory, "\nx=0\nx=40\n"));
+    CHECK(contains(trajectory, "processed cost 40 (21 states)"));
+    CHECK(contains(trajectory, "\nx=0\nx=2\nx=4\n"));
+    CHECK(contains(trajectory, "\nx=38\nx=40\n"));
+  }
+  {  // a processed path with a step no move of the domain makes: refused, the raw path kept
+    World w;
+    use_line_fixture(w, "", "    post_process: shortcut\n");
+    w.write();
+    RunResult r = w.run();
+    INFO(r.describe());
+    REQUIRE(r.code == 0);
+    CHECK(contains(r.err, "warning: mra.test.c_domain: AStar problem 0: the processed path is "
+                          "refused, the raw one kept: the processed path: "));
+    const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
+    REQUIRE(trials.size() == 4);
+    for (const auto& [key, trial] : trials) {
+      INFO(key);
+      CHECK(trial.node["status"].as<std::string>() == "solved");
+      CHECK_FALSE(trial.node["processed_cost"]);
+      CHECK(contains(trial.node["error"].as<std::string>(), "post-processing failed: "));
+    }
+    const std::string trajectory =
+        read_text(w.default_output() / "trajectories/AStar-problem0.txt");
+    CHECK(contains(trajectory, "raw cost 40 (41 states)\n"));
+    CHECK(contains(trajectory, "\nx=0\nx=1\nx=2\n"));
   }
   {  // a processed path that ends off the goal, and duplicate counter names
     World w;
@@ -1940,7 +1963,7 @@ TEST_CASE("isolation: a plugin that crashes, aborts, exits, hangs or hogs memory
   }
 }
 
-TEST_CASE("isolation: --resume skips crashed trials; --retry-failed runs them again",
+TEST_CASE("isolation: --resume skips crashed trials and --retry-failed runs them again",
           "[host][isolation][resume]") {
   World w;
   use_misbehaving_fixture(w);
@@ -2116,7 +2139,7 @@ TEST_CASE("durable: SIGKILL at 10 random moments, then --resume: every trial exa
   CHECK(by_key(trials).size() == total);
 }
 
-TEST_CASE("interrupt: SIGTERM stops a campaign cleanly; --resume finishes it",
+TEST_CASE("interrupt: SIGTERM stops a campaign cleanly and --resume finishes it",
           "[host][resume][interrupt]") {
   World w;
   w.yaml.domain += "    scale: 16\n";  // 1024 x 1024: the campaign outlasts the signal
@@ -2171,7 +2194,7 @@ TEST_CASE("interrupt: SIGTERM stops a campaign cleanly; --resume finishes it",
   CHECK(by_key(all).size() == total);
 }
 
-TEST_CASE("run: progress on stderr off a terminal; --quiet silences it", "[host][run]") {
+TEST_CASE("run: progress on stderr off a terminal and --quiet silences it", "[host][run]") {
   World w;
   w.write();
   RunResult r = w.run();
@@ -2191,7 +2214,7 @@ std::string timeless(const YAML::Node& record) {
   std::map<std::string, std::string> fields;
   for (const auto& item : record) {
     const std::string key = item.first.as<std::string>();
-    if (key == "time_s" || key == "setup_s" || key == "search_s" || key == "post_s" ||
+    if (key == "time_s" || key == "problem_s" || key == "setup_s" || key == "search_s" || key == "post_s" ||
         key == "peak_rss_bytes" || key == "memory_bytes")
       continue;
     YAML::Emitter e;

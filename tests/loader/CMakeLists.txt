@@ -94,7 +94,7 @@ target_compile_definitions(test_loader PRIVATE
   MRA_TEST_ROUND_ROBIN="$<TARGET_FILE:round_robin>"
   MRA_TEST_BUNDLED_DIR="${MRA_PLUGIN_OUTPUT_DIR}")
 add_dependencies(test_loader ${MRA_LOADER_FIXTURES} round_robin)
-catch_discover_tests(test_loader TEST_PREFIX "loader/" PROPERTIES LABELS "loader")
+mra_catch_tests(test_loader TEST_PREFIX "loader/" LABELS "loader")
 
 # ---- exported symbols ------------------------------------------------------------------------
 # Every plugin built with the version script exports exactly one symbol, `mra_entry`; the C

@@ -809,8 +809,8 @@ TEST_CASE("post_process: a good processed path is kept, every bad one refused by
     domain->set_problem(0);
     REQUIRE(domain->can_post_process());
     const AbiDomain::Processed processed = domain->post_process(path, 6, 1);
-    CHECK(processed.count == 2u);
-    CHECK(processed.states == std::vector<int32_t>{3, 8});
+    CHECK(processed.count == 4u);
+    CHECK(processed.states == std::vector<int32_t>{3, 5, 7, 8});
     CHECK(processed.cost == 5.0);
     CHECK_THROWS_WITH(domain->post_process(path, 5, 1),
                       Contains("post_process: the path has 6 words, not 5 states"));
@@ -980,7 +980,14 @@ TEST_CASE("the host a plugin receives: log, should_stop and the trial seed", "[l
     host_log().str("");
     auto config = yaml("log: \"hello from C\\e[0m\"");
     AbiDomain domain(plugin, *config, host());
-    CHECK(host_log().str() == "plugin: warning: hello from C\\x1b[0m\n");
+    // The line names the plugin instance, and the trial while one runs.
+    CHECK(host_log().str() == "plugin mra.test.c_domain: warning: hello from C\\x1b[0m\n");
+    host_log().str("");
+    host().set_trial_label("MRA* problem 3");
+    AbiDomain in_trial(plugin, *config, host());
+    host().set_trial_label("");
+    CHECK(host_log().str() ==
+          "plugin mra.test.c_domain (MRA* problem 3): warning: hello from C\\x1b[0m\n");
     std::ostringstream quiet;
     HostServices errors_only(&quiet, MRA_LOG_ERROR);
     AbiDomain other(plugin, *config, errors_only);

@@ -8,7 +8,7 @@ add_executable(test_pr2arm_domain test_pr2arm_domain.cpp)
 target_link_libraries(test_pr2arm_domain PRIVATE mra_pr2arm_domain mra_pr2arm_model
                       mra::config_tree mra_test_support Catch2::Catch2WithMain)
 target_compile_definitions(test_pr2arm_domain PRIVATE MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
-catch_discover_tests(test_pr2arm_domain PROPERTIES LABELS "pr2arm")
+mra_catch_tests(test_pr2arm_domain LABELS "pr2arm")
 
 if(TARGET pr2arm)
   add_executable(test_pr2arm_run test_pr2arm_run.cpp)
@@ -19,5 +19,5 @@ if(TARGET pr2arm)
     MRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
   add_dependencies(test_pr2arm_run mra pr2arm dts round_robin)
-  catch_discover_tests(test_pr2arm_run PROPERTIES LABELS "pr2arm")
+  mra_catch_tests(test_pr2arm_run LABELS "pr2arm")
 endif()

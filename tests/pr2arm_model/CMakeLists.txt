@@ -16,4 +16,4 @@ target_compile_definitions(test_pr2arm_model PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_PR2ARM_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   MRA_PR2ARM_SCENES="${CMAKE_SOURCE_DIR}/configs/pr2arm/scenes")
-catch_discover_tests(test_pr2arm_model PROPERTIES LABELS "pr2arm_model")
+mra_catch_tests(test_pr2arm_model LABELS "pr2arm_model")

@@ -13,9 +13,9 @@ target_compile_definitions(test_search PRIVATE
   MRA_LINE_DOMAIN_PLUGIN="$<TARGET_FILE:loader_fixture_c_domain>")
 # mra_maps: the generated configs/maps/ it reads, which a build of this target alone would lack.
 add_dependencies(test_search round_robin passing_round_robin grid2d loader_fixture_c_domain mra_maps)
-catch_discover_tests(test_search)
+mra_catch_tests(test_search LABELS "search")
 
 # Several heuristics and goals that are not states, on a domain defined in the test itself.
 add_executable(test_search_heuristics test_heuristics_goals.cpp)
 target_link_libraries(test_search_heuristics PRIVATE mra::search Catch2::Catch2WithMain)
-catch_discover_tests(test_search_heuristics TEST_PREFIX "search/")
+mra_catch_tests(test_search_heuristics TEST_PREFIX "search/" LABELS "search")

@@ -125,7 +125,7 @@ TEST_CASE("shared_actions drops settled states instead of re-expanding them") {
   REQUIRE(dropped > 0);
 }
 
-TEST_CASE("optimistic with w2 = 1 returns the optimum; the anchor certifies the goal") {
+TEST_CASE("optimistic with w2 = 1 returns the optimum and the anchor certifies the goal") {
   int compared = 0, anchored = 0;
   for_each_problem(6, 43, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {
     SearchResult optimal = solve_checked(grid, problem, PlannerSpec::weighted_a(0, 1.0));

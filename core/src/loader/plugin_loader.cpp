@@ -300,43 +300,72 @@ std::string PluginInfo::kind_name() const {
 
 HostServices::HostServices(std::ostream* log, int32_t max_level, uint64_t memory_budget_bytes)
     : log_(log), max_level_(max_level) {
-  host_.struct_size = sizeof(mra_host);
-  host_.host_data = this;
-  host_.name = "mra";
-  host_.version = MRA_HOST_VERSION;
-  host_.memory_budget_bytes = memory_budget_bytes;
-  host_.log = &log_thunk;
-  host_.should_stop = &should_stop_thunk;
-  host_.trial_seed = &seed_thunk;
-  host_.get_extension = &extension_thunk;
+  anonymous_.host.memory_budget_bytes = memory_budget_bytes;
+  fill(anonymous_, "");
 }
 
-void HostServices::log_thunk(const mra_host* host, int32_t level, const char* message) {
+void HostServices::fill(Instance& instance, const std::string& source) const {
+  instance.services = this;
+  instance.source = source;
+  instance.host.struct_size = sizeof(mra_host);
+  instance.host.host_data = &instance;
+  instance.host.name = "mra";
+  instance.host.version = MRA_HOST_VERSION;
+  instance.host.memory_budget_bytes = anonymous_.host.memory_budget_bytes;
+  instance.host.log = &log_thunk;
+  instance.host.should_stop = &should_stop_thunk;
+  instance.host.trial_seed = &seed_thunk;
+  instance.host.get_extension = &extension_thunk;
+}
+
+const mra_host* HostServices::instance(const std::string& source) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_ptr<Instance>& slot = instances_[source];
+  if (!slot) {
+    slot = std::make_unique<Instance>();
+    fill(*slot, source);
+  }
+  return &slot->host;
+}
+
+void HostServices::set_trial_label(const std::string& label) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  trial_label_ = label;
+}
+
+void HostServices::log_thunk(const mra_host* host, int32_t level, const char* message) noexcept {
   if (!host || !host->host_data) return;
-  auto* self = static_cast<HostServices*>(host->host_data);
-  if (!self->log_ || level > self->max_level_) return;
+  const auto* instance = static_cast<const Instance*>(host->host_data);
+  const HostServices* self = instance->services;
+  if (!self->log_ || level > self->max_level_.load()) return;
   static const char* const kLevels[] = {"error", "warning", "info", "debug"};
   const char* name = kLevels[level < MRA_LOG_ERROR   ? MRA_LOG_ERROR
                              : level > MRA_LOG_DEBUG ? MRA_LOG_DEBUG
                                                      : level];
-  std::string line = std::string("plugin: ") + name + ": " + plugin_text(message) + "\n";
-  // [any-thread]: one line at a time.
-  static std::mutex log_mutex;
-  std::lock_guard<std::mutex> lock(log_mutex);
-  *self->log_ << line << std::flush;
+  // [any-thread]: one line at a time. A line that cannot be built or written (no memory, a
+  // failing stream) is dropped: the plugin's call goes on.
+  try {
+    std::lock_guard<std::mutex> lock(self->mutex_);
+    std::string line = "plugin";
+    if (!instance->source.empty()) line += " " + plugin_text(instance->source.c_str(), 64);
+    if (!self->trial_label_.empty()) line += " (" + self->trial_label_ + ")";
+    line += std::string(": ") + name + ": " + plugin_text(message) + "\n";
+    *self->log_ << line << std::flush;
+  } catch (...) {
+  }
 }
 
-int32_t HostServices::should_stop_thunk(const mra_host* host) {
+int32_t HostServices::should_stop_thunk(const mra_host* host) noexcept {
   if (!host || !host->host_data) return 0;
-  return static_cast<const HostServices*>(host->host_data)->stop_.load() ? 1 : 0;
+  return static_cast<const Instance*>(host->host_data)->services->stop_.load() ? 1 : 0;
 }
 
-uint64_t HostServices::seed_thunk(const mra_host* host) {
+uint64_t HostServices::seed_thunk(const mra_host* host) noexcept {
   if (!host || !host->host_data) return 0;
-  return static_cast<const HostServices*>(host->host_data)->seed_;
+  return static_cast<const Instance*>(host->host_data)->services->seed_.load();
 }
 
-const void* HostServices::extension_thunk(const mra_host*, const char*) { return nullptr; }
+const void* HostServices::extension_thunk(const mra_host*, const char*) noexcept { return nullptr; }
 
 // ---- Plugin -------------------------------------------------------------------------------------
 
@@ -520,7 +549,7 @@ AbiDomain::AbiDomain(const Plugin& plugin, const ConfigTree& config, const HostS
   MessageBuffer message;
   mra_error error{sizeof(mra_error), message.view(), nullptr};
   mra_domain* created = nullptr;
-  const mra_status status = factory.create(host.raw(), &view, &created, &error);
+  const mra_status status = factory.create(host.instance(plugin.id()), &view, &created, &error);
   if (status != MRA_OK) {
     // A plugin that returned an instance with a failure keeps it: the contract says *out is NULL,
     // and nothing says destroy is safe on it.
@@ -604,9 +633,10 @@ void AbiDomain::fail(const std::string& call, mra_status status,
                      const mra_config_node* tree) const {
   const mra_config_node* node = nullptr;
   const std::string text = last_error_text(tree, &node);
-  throw PluginError(name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" +
-                        status_text(status) + ")",
-                    node);
+  const std::string message =
+      name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" + status_text(status) + ")";
+  if (status == MRA_ERROR_OUT_OF_MEMORY) throw PluginOutOfMemory(message);
+  throw PluginError(message, node);
 }
 
 void AbiDomain::fail(const char* call, mra_status status) const {
@@ -925,7 +955,8 @@ AbiScheduler::AbiScheduler(const Plugin& plugin, const ConfigTree& config, const
   MessageBuffer message;
   mra_error error{sizeof(mra_error), message.view(), nullptr};
   mra_scheduler* created = nullptr;
-  const mra_status status = factory.create(host.raw(), &view, seed, &created, &error);
+  const mra_status status =
+      factory.create(host.instance(plugin.id()), &view, seed, &created, &error);
   if (status != MRA_OK) {
     const std::string text = message.text();
     throw PluginError(name() + ": create: " + (text.empty() ? status_text(status) : text),
@@ -949,8 +980,10 @@ void AbiScheduler::fail(const char* call, mra_status status) const {
   mra_error error{sizeof(mra_error), message.view(), nullptr};
   scheduler_->last_error(scheduler_, &error);
   const std::string text = message.text();
-  throw PluginError(name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" +
-                    status_text(status) + ")");
+  const std::string what =
+      name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" + status_text(status) + ")";
+  if (status == MRA_ERROR_OUT_OF_MEMORY) throw PluginOutOfMemory(what);
+  throw PluginError(what);
 }
 
 void AbiScheduler::reset(uint32_t queue_count) {

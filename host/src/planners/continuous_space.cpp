@@ -251,7 +251,7 @@ void fill_continuous_result(PlannerResult& out, const ContinuousSpace& space) {
   out.cost = 0;
   for (size_t i = 0; i + 1 < out.path_length; ++i)
     out.cost += space.motion_cost(out.points.data() + i * n, out.points.data() + (i + 1) * n);
-  out.status = "solved";
+  out.status = TrialStatus::kSolved;
 }
 
 // ---- The continuous path check --------------------------------------------------------------

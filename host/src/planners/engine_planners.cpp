@@ -9,6 +9,18 @@
 namespace mra::host {
 namespace {
 
+TrialStatus trial_status(search::SearchStatus status) {
+  switch (status) {
+    case search::SearchStatus::kSolved: return TrialStatus::kSolved;
+    case search::SearchStatus::kNoPath: return TrialStatus::kNoPath;
+    case search::SearchStatus::kTimeout: return TrialStatus::kTimeout;
+    case search::SearchStatus::kExpansionLimit: return TrialStatus::kExpansionLimit;
+    case search::SearchStatus::kStopped: return TrialStatus::kStopped;
+    case search::SearchStatus::kError: return TrialStatus::kError;
+  }
+  return TrialStatus::kError;
+}
+
 // The index of `name` among the domain's `names` (resolutions or heuristics), or an error at
 // `where` listing them.
 uint32_t index_of(const PlannerConfig& p, const SourceLocation& where, const char* what,
@@ -117,12 +129,14 @@ class EnginePlanner : public Planner {
       limits.max_expansions = termination.max_expansions;
       limits.should_stop = termination.should_stop;
       result = context.engine.solve(spec_, start, scheduler.get(), limits);
+    } catch (const std::bad_alloc&) {
+      throw;  // ends the trial as out_of_memory
     } catch (const std::exception& ex) {
       result.status = search::SearchStatus::kError;
       result.error = ex.what();
     }
     const auto t1 = Clock::now();
-    out.status = search::to_string(result.status);
+    out.status = trial_status(result.status);
     out.search_seconds = result.seconds;
     out.expansions = result.expansions;
     out.total_expansions = result.total_expansions;

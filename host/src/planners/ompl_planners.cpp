@@ -17,6 +17,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <new>
 #include <string>
 
 #if MRA_HAVE_OMPL
@@ -408,15 +409,17 @@ class OmplPlanner : public Planner {
                  status == ob::PlannerStatus::INVALID_GOAL ||
                  status == ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE ||
                  status == ob::PlannerStatus::CRASH || status == ob::PlannerStatus::ABORT) {
-        out.status = "error";
+        out.status = TrialStatus::kError;
         const std::string said = console.take();
         out.error = "OMPL: " + status.asString() + (said.empty() ? "" : ": " + said);
       } else {
-        out.status = out_of_checks ? "expansion_limit" : "timeout";
+        out.status = out_of_checks ? TrialStatus::kExpansionLimit : TrialStatus::kTimeout;
       }
       out.post_seconds = since(t2);
+    } catch (const std::bad_alloc&) {
+      throw;  // ends the trial as out_of_memory
     } catch (const std::exception& ex) {
-      out.status = "error";
+      out.status = TrialStatus::kError;
       out.error = ex.what();
       out.points.clear();
     }

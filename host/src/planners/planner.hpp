@@ -5,6 +5,7 @@
 #pragma once
 
 #include "experiment.hpp"
+#include "results.hpp"
 
 #include <mra/loader/plugin_loader.hpp>
 #include <mra/search/search.hpp>
@@ -57,12 +58,12 @@ class Deadline {
   Clock::time_point start_;
 };
 
-// What one solve found. `status` is one of the trial statuses (solved, no_path, timeout,
-// expansion_limit, error); the path is start first, state_words() words per state. A planner
+// What one solve found. `status` is solved, no_path, timeout, expansion_limit, stopped or error;
+// the path is start first, state_words() words per state. A planner
 // whose paths are continuous (Planner::continuous_space) returns them in `points` instead,
 // dimension() values per point, and path_length counts the points.
 struct PlannerResult {
-  std::string status = "error";
+  TrialStatus status = TrialStatus::kError;
   double cost = -1.0;
   std::vector<int32_t> path;
   std::vector<double> points;

@@ -158,10 +158,12 @@ class QdTreePlanner : public Planner {
       out.search_seconds = since(t1);
       out.memory_bytes += tree.memory_bytes();
     } catch (const qdtree::QuadTree::Cancelled&) {
-      out.status = "timeout";
+      out.status = TrialStatus::kTimeout;
       out.setup_seconds = since(t0);
+    } catch (const std::bad_alloc&) {
+      throw;  // ends the trial as out_of_memory
     } catch (const std::exception& ex) {
-      out.status = "error";
+      out.status = TrialStatus::kError;
       out.error = ex.what();
       out.points.clear();
     }
@@ -235,12 +237,12 @@ class QdTreePlanner : public Planner {
       }
       closed[i] = 1;
       if (deadline.over_budget(++expansions)) {
-        out.status = "expansion_limit";
+        out.status = TrialStatus::kExpansionLimit;
         stopped = true;
         break;
       }
       if ((expansions & 1023) == 0 && deadline.expired()) {
-        out.status = "timeout";
+        out.status = TrialStatus::kTimeout;
         stopped = true;
         break;
       }
@@ -262,7 +264,7 @@ class QdTreePlanner : public Planner {
     out.total_expansions = expansions;
     out.expansions = {expansions};
     if (!found) {
-      if (!stopped) out.status = "no_path";  // the start's region is exhausted
+      if (!stopped) out.status = TrialStatus::kNoPath;  // the start's region is exhausted
       return;
     }
     std::vector<uint32_t> chain;

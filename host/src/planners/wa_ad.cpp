@@ -127,7 +127,7 @@ struct Region {
 };
 
 struct Stop {
-  std::string status;
+  TrialStatus status;
 };
 
 class WaAdPlanner : public Planner {
@@ -147,13 +147,15 @@ class WaAdPlanner : public Planner {
       out.status = stop.status;
       out.search_seconds = since(t0);
       out.path.clear();
+    } catch (const std::bad_alloc&) {
+      throw;  // ends the trial as out_of_memory
     } catch (const std::exception& ex) {
-      out.status = "error";
+      out.status = TrialStatus::kError;
       out.error = ex.what();
       out.path.clear();
     }
     // An unsolved search counts its work too (finish() sums it for a solved one).
-    if (out.status != "solved") {
+    if (out.status != TrialStatus::kSolved) {
       out.total_expansions = 0;
       for (uint64_t e : out.expansions) out.total_expansions += e;
     }
@@ -208,7 +210,7 @@ class WaAdPlanner : public Planner {
       regions_.push_back({low, radius});
       for (out_.iterations = 1;; ++out_.iterations) {
         if (!plan(start)) {
-          out_.status = "no_path";
+          out_.status = TrialStatus::kNoPath;
           return;
         }
         uint32_t fail_at = 0;
@@ -223,8 +225,8 @@ class WaAdPlanner : public Planner {
 
     void poll() {
       const uint64_t total = out_.expansions[0] + out_.expansions[1];
-      if (deadline_.over_budget(total)) throw Stop{"expansion_limit"};
-      if ((total & 255) == 0 && deadline_.expired()) throw Stop{"timeout"};
+      if (deadline_.over_budget(total)) throw Stop{TrialStatus::kExpansionLimit};
+      if ((total & 255) == 0 && deadline_.expired()) throw Stop{TrialStatus::kTimeout};
     }
 
     // Membership is cached per low state (regions_ is fixed during a plan; add_region clears
@@ -493,7 +495,7 @@ class WaAdPlanner : public Planner {
     }
 
     void poll_time() {
-      if (deadline_.expired()) throw Stop{"timeout"};
+      if (deadline_.expired()) throw Stop{TrialStatus::kTimeout};
     }
 
     void add_region(uint32_t at) {
@@ -526,7 +528,7 @@ class WaAdPlanner : public Planner {
     }
 
     void finish() {
-      out_.status = "solved";
+      out_.status = TrialStatus::kSolved;
       out_.total_expansions = out_.expansions[0] + out_.expansions[1];
       out_.generated = nodes_.size() + full_.size();
       out_.memory_bytes = nodes_.memory_bytes() + full_.memory_bytes() + tunnel_.memory_bytes();

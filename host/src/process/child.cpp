@@ -1,6 +1,7 @@
 #include "process/child.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -71,6 +72,7 @@ Child spawn(const std::function<void(int in, int out)>& body) {
     throw std::runtime_error(std::string("cannot fork: ") + std::strerror(err));
   }
   if (pid == 0) {
+    ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(1);
     // Another child's pipe ends held here would hide that child's death from the parent, and
@@ -82,6 +84,7 @@ Child spawn(const std::function<void(int in, int out)>& body) {
     body(down[0], up[1]);
     ::_exit(0);
   }
+  ::setpgid(pid, pid);  // as the child does: whichever runs first, the group exists after
   ::close(down[0]);
   ::close(up[1]);
   Child child;
@@ -97,7 +100,7 @@ Exit reap(Child& child, bool kill_first, Clock::time_point deadline) {
   child.to_child = child.from_child = -1;
   Exit exit;
   if (child.pid < 0) return exit;
-  if (kill_first) ::kill(child.pid, SIGKILL);
+  if (kill_first) ::kill(-child.pid, SIGKILL);
   int status = 0;
   rusage usage{};
   for (;;) {
@@ -105,19 +108,49 @@ Exit reap(Child& child, bool kill_first, Clock::time_point deadline) {
     if (w == child.pid) break;
     if (w < 0 && errno != EINTR) break;
     if (ms_until(deadline) == 0) {
-      ::kill(child.pid, SIGKILL);
+      ::kill(-child.pid, SIGKILL);
       while (::wait4(child.pid, &status, 0, &usage) < 0 && errno == EINTR) {
       }
       break;
     }
     ::usleep(1000);
   }
+  ::kill(-child.pid, SIGKILL);  // helpers the child forked (its group outlives it while they live)
   child.pid = -1;
   exit.signaled = WIFSIGNALED(status);
   exit.signal = exit.signaled ? WTERMSIG(status) : 0;
   exit.code = WIFEXITED(status) ? WEXITSTATUS(status) : 0;
   exit.max_rss_bytes = uint64_t(usage.ru_maxrss) * 1024;
   return exit;
+}
+
+bool has_exited(const Child& child) {
+  if (child.pid < 0) return true;
+  siginfo_t info{};
+  if (::waitid(P_PID, id_t(child.pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0) return false;
+  return info.si_pid == child.pid;
+}
+
+bool readable(int fd) {
+  if (fd < 0) return false;
+  pollfd p{fd, POLLIN, 0};
+  return ::poll(&p, 1, 0) > 0 && p.revents != 0;
+}
+
+Memory memory_of(const Child& child) {
+  Memory memory;
+  if (child.pid < 0) return memory;
+  const std::string path = "/proc/" + std::to_string(child.pid) + "/statm";
+  std::FILE* file = std::fopen(path.c_str(), "r");
+  if (!file) return memory;
+  unsigned long long size = 0, resident = 0;
+  if (std::fscanf(file, "%llu %llu", &size, &resident) == 2) {
+    const uint64_t page = uint64_t(::sysconf(_SC_PAGE_SIZE));
+    memory.address_space_bytes = size * page;
+    memory.resident_bytes = resident * page;
+  }
+  std::fclose(file);
+  return memory;
 }
 
 }  // namespace mra::host::process

@@ -40,13 +40,26 @@ struct Child {
   int from_child = -1;  // what the child reports
 };
 
-// Forks; the child closes every descriptor but its two pipe ends, dies with the parent
+// Forks; the child leads a process group of its own (so whatever it forks dies with it in
+// reap), closes every descriptor but its two pipe ends, dies with the parent
 // (PR_SET_PDEATHSIG), runs `body(in, out)` and _exits(0). Throws std::runtime_error when the
 // fork or the pipes fail. The parent flushes stdio first so no buffered text is duplicated.
 Child spawn(const std::function<void(int in, int out)>& body);
 
 // Closes the parent's pipe ends, kills the child when `kill_first` (or when it has not exited
-// by `deadline`) and reaps it.
+// by `deadline`), reaps it, and kills what is left of its process group.
 Exit reap(Child& child, bool kill_first, Clock::time_point deadline);
+
+// Whether the child has ended (it is not reaped: reap still reports how).
+bool has_exited(const Child& child);
+// Whether `fd` has data (or end of file) to read now.
+bool readable(int fd);
+
+// What a running child holds now (0 when it cannot be read).
+struct Memory {
+  uint64_t resident_bytes = 0;
+  uint64_t address_space_bytes = 0;
+};
+Memory memory_of(const Child& child);
 
 }  // namespace mra::host::process

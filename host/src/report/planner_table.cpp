@@ -52,13 +52,13 @@ std::vector<PlannerRow> planner_rows(const std::vector<TrialRecord>& records,
     for (const auto& [problem, r] : by_planner[label]) {
       ++row.trials;
       row.peak_memory = std::max(row.peak_memory, r->memory_bytes);
-      if (r->status != "solved") continue;
+      if (r->status != TrialStatus::kSolved) continue;
       ++row.solved;
       t.push_back(r->seconds);
       c.push_back(r->cost);
       e.push_back(double(r->total_expansions));
       auto other = ref.find(problem);
-      if (other == ref.end() || other->second->status != "solved") continue;
+      if (other == ref.end() || other->second->status != TrialStatus::kSolved) continue;
       ct.push_back(r->seconds);
       ce.push_back(double(r->total_expansions));
       cc.push_back(r->cost);

@@ -285,7 +285,7 @@ std::vector<Improvement> improvements(const Group& g) {
   for (const PlannerInfo& p : g.planners)
     for (auto it = all.begin(); it != all.end();) {
       auto f = by[p.label].find(*it);
-      it = f == by[p.label].end() || f->second->status != "solved" ? all.erase(it) : std::next(it);
+      it = f == by[p.label].end() || f->second->status != TrialStatus::kSolved ? all.erase(it) : std::next(it);
     }
   std::vector<Improvement> out;
   for (const PlannerInfo& p : g.planners) {
@@ -381,7 +381,7 @@ void write_ompl_log(const Group& g, const fs::path& file) {
         << "memory REAL\n";
     out << by[p.label].size() << " runs\n";
     for (const auto& [problem, r] : by[p.label]) {
-      const bool solved = r->status == "solved";
+      const bool solved = r->status == TrialStatus::kSolved;
       out << problem << "; " << r->seconds << "; " << (solved ? 1 : 0) << "; ";
       if (solved) out << r->cost;
       out << "; " << r->total_expansions << "; " << double(r->memory_bytes) / (1024.0 * 1024.0)

@@ -27,6 +27,9 @@ struct Context {
 };
 
 // The host services of the child that runs a check (log to stderr, the context's budget).
+// The trial seed of every check: schedulers are created with it and the host's trial_seed returns
+// it, as the two agree in a trial.
+constexpr uint64_t kValidationSeed = 1;
 const loader::HostServices& host_of(const Context& c);
 
 using Check = Verdict (*)(const Context&, const loader::Plugin*);

@@ -18,8 +18,10 @@
 namespace mra::host::validate {
 
 const loader::HostServices& host_of(const Context& c) {
-  // Built on first use, in the child that runs the check (the parent never needs one).
+  // Built on first use, in the child that runs the check (the parent never needs one). Its
+  // trial seed is the one every scheduler of the checks is created with, as in a trial.
   static loader::HostServices host(&std::cerr, MRA_LOG_WARNING, c.memory_budget);
+  host.set_trial_seed(kValidationSeed);
   return host;
 }
 

@@ -137,7 +137,7 @@ std::string set_text(const std::vector<mra_queue_stats>& stats) {
 Verdict check_scheduler_create(const Context& c, const Plugin* plugin) {
   std::optional<SchedulerInstance> s;
   try {
-    s.emplace(c, *plugin, 1);
+    s.emplace(c, *plugin, kValidationSeed);
   } catch (const PluginError& e) {
     if (!c.experiment)
       return warn(std::string("create with an empty config failed: ") + e.what() +
@@ -152,7 +152,7 @@ Verdict check_scheduler_create(const Context& c, const Plugin* plugin) {
 }
 
 Verdict check_scheduler_choice(const Context& c, const Plugin* plugin) {
-  SchedulerInstance s(c, *plugin, 1);
+  SchedulerInstance s(c, *plugin, kValidationSeed);
   mra_status status = s.reset(kQueues);
   if (status != MRA_OK) return fail("reset(3) failed: " + s.failure(status));
   StatsSequence sequence(7);
@@ -191,7 +191,7 @@ Verdict check_scheduler_choice(const Context& c, const Plugin* plugin) {
 }
 
 Verdict check_scheduler_determinism(const Context& c, const Plugin* plugin) {
-  SchedulerInstance a(c, *plugin, 1), b(c, *plugin, 1);
+  SchedulerInstance a(c, *plugin, kValidationSeed), b(c, *plugin, kValidationSeed);
   if (a.reset(kQueues) != MRA_OK || b.reset(kQueues) != MRA_OK) return fail("reset(3) failed");
   StatsSequence sequence(11);
   // The two instances take turns, so a scheduler that keeps its random state in a global
@@ -217,7 +217,7 @@ Verdict check_scheduler_determinism(const Context& c, const Plugin* plugin) {
 }
 
 Verdict check_feedback(const Context& c, const Plugin* plugin) {
-  SchedulerInstance s(c, *plugin, 1);
+  SchedulerInstance s(c, *plugin, kValidationSeed);
   if (!s.has_feedback()) return pass("not offered (NULL): the scheduler does not learn");
   if (s.reset(kQueues) != MRA_OK) return fail("reset(3) failed");
   StatsSequence sequence(13);

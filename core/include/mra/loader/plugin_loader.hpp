@@ -16,7 +16,10 @@
 #include <mra/search/planner.hpp>
 
 #include <atomic>
+#include <map>
 #include <memory>
+#include <new>
+#include <mutex>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -38,34 +41,65 @@ class PluginError : public std::runtime_error {
   const mra_config_node* node_;
 };
 
+// A plugin call that answered MRA_ERROR_OUT_OF_MEMORY. A std::bad_alloc, not a PluginError, so
+// that it ends the trial as a memory failure however it was caught (a search or a planner that
+// turns other errors into a failed trial rethrows std::bad_alloc).
+class PluginOutOfMemory : public std::bad_alloc {
+ public:
+  explicit PluginOutOfMemory(std::string message) : message_(std::move(message)) {}
+  const char* what() const noexcept override { return message_.c_str(); }
+
+ private:
+  std::string message_;
+};
+
 // The host services every plugin instance receives (mra_host, CLAP-style). One per process;
-// it must outlive every instance created with it.
+// it must outlive every instance created with it. Each plugin gets its own mra_host from
+// instance(), so its log lines name it and the trial that is running; all share the stop flag,
+// the trial seed and the memory budget.
 class HostServices {
  public:
-  // `log` receives "plugin: LEVEL: message" lines at or below `max_level` (MRA_LOG_*).
+  // `log` receives "plugin ID (TRIAL): LEVEL: message" lines at or below `max_level` (MRA_LOG_*).
   explicit HostServices(std::ostream* log = nullptr, int32_t max_level = MRA_LOG_WARNING,
                         uint64_t memory_budget_bytes = 0);
   HostServices(const HostServices&) = delete;
   HostServices& operator=(const HostServices&) = delete;
 
-  const mra_host* raw() const { return &host_; }
+  // The host of an unnamed caller (its lines read "plugin: LEVEL: message").
+  const mra_host* raw() const { return &anonymous_.host; }
+  // The host of the plugin `source` (its id): the same services, its lines named. Valid as long
+  // as this object; one per source, however often asked.
+  const mra_host* instance(const std::string& source) const;
   void set_trial_seed(uint64_t seed) { seed_ = seed; }
+  // Names the running trial in plugin lines ("MRA* problem 3"); "" between trials.
+  void set_trial_label(const std::string& label);
+  void set_log_level(int32_t max_level) { max_level_.store(max_level); }
   // From any thread or a signal handler: asks the current long plugin call to stop.
   void request_stop(bool stop) { stop_.store(stop); }
   bool stop_requested() const { return stop_.load(); }
-  uint64_t memory_budget() const { return host_.memory_budget_bytes; }
+  uint64_t memory_budget() const { return anonymous_.host.memory_budget_bytes; }
 
  private:
-  static void log_thunk(const mra_host* host, int32_t level, const char* message);
-  static int32_t should_stop_thunk(const mra_host* host);
-  static uint64_t seed_thunk(const mra_host* host);
-  static const void* extension_thunk(const mra_host* host, const char* id);
+  struct Instance {
+    mra_host host{};
+    const HostServices* services = nullptr;
+    std::string source;
+  };
+  void fill(Instance& instance, const std::string& source) const;
+  // The callbacks are noexcept: nothing the host does may unwind into a plugin's frames.
+  static void log_thunk(const mra_host* host, int32_t level, const char* message) noexcept;
+  static int32_t should_stop_thunk(const mra_host* host) noexcept;
+  static uint64_t seed_thunk(const mra_host* host) noexcept;
+  static const void* extension_thunk(const mra_host* host, const char* id) noexcept;
 
-  mra_host host_{};
+  Instance anonymous_;
+  mutable std::mutex mutex_;  // the instances, the trial label and the log stream
+  mutable std::map<std::string, std::unique_ptr<Instance>> instances_;
   std::ostream* log_;
-  int32_t max_level_;
+  std::atomic<int32_t> max_level_;
   std::atomic<bool> stop_{false};
-  uint64_t seed_ = 0;
+  std::atomic<uint64_t> seed_{0};
+  std::string trial_label_;
 };
 
 class LoadedLibrary;  // owns the dlopen handle; defined in the .cpp to keep Boost out of headers

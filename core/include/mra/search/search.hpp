@@ -34,6 +34,7 @@
 #include <exception>
 #include <functional>
 #include <limits>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -146,6 +147,8 @@ class MultiResolutionSearch {
     auto t0 = std::chrono::steady_clock::now();
     try {
       run(spec, start, scheduler, limits, t0, result);
+    } catch (const std::bad_alloc&) {
+      throw;  // a memory failure ends the trial as one (out_of_memory), not as a search error
     } catch (const std::exception& e) {
       result.status = SearchStatus::kError;
       result.error = e.what();

@@ -1,0 +1,7 @@
+# Checks of the suite itself: every ctest entry carries a label and every Catch2 entry selects
+# at least one test case (a name that matches nothing would otherwise pass without running).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME meta.every_entry_runs_a_case
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_entries.py
+          ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR})
+set_tests_properties(meta.every_entry_runs_a_case PROPERTIES LABELS "meta" TIMEOUT 300)
