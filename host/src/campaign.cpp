@@ -153,7 +153,8 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
       reply += "P " + json_path_line(outcome.record, outcome.path, outcome.processed_path) + "\n";
     reply += "R " + outcome.record.to_json() + "\n";
     if (!process::write_all(out, reply)) ::_exit(0);
-    if (outcome.record.status == TrialStatus::kOutOfMemory) ::_exit(0);  // a fresh worker, a clean heap
+    if (outcome.record.status == TrialStatus::kOutOfMemory)
+      ::_exit(0);  // a fresh worker, a clean heap
   }
 }
 
@@ -338,9 +339,10 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
     std::snprintf(seconds, sizeof seconds, "%.3g", rec.seconds);
     if (loss == Loss::kBadReply) {
       rec.status = TrialStatus::kCrashed;
-      rec.error = "the worker's reply is not a trial record (did a plugin write to its file "
-                  "descriptors?): " +
-                  printable(reply, 200);
+      rec.error =
+          "the worker's reply is not a trial record (did a plugin write to its file "
+          "descriptors?): " +
+          printable(reply, 200);
     } else if (near_limit && (exit.signaled || loss == Loss::kTimedOut)) {
       rec.status = TrialStatus::kOutOfMemory;
       if (exit.signaled && loss == Loss::kDied) rec.signal = process::signal_name(exit.signal);

@@ -26,8 +26,8 @@ struct RunOptions {
   bool retry_failed = false;  // with resume: run crashed, out_of_memory and error trials again
   bool quiet = false;
   int32_t log_level = MRA_LOG_WARNING;  // plugin lines shown: --log-level
-  unsigned jobs = 1;          // trials at once, each in its own worker process
-  uint64_t memory_limit = 0;  // RLIMIT_AS of each worker; 0: none
+  unsigned jobs = 1;                    // trials at once, each in its own worker process
+  uint64_t memory_limit = 0;            // RLIMIT_AS of each worker; 0: none
   // --shard K/N: run only the trials whose shard_of() is K (0 <= K < N); N = 1: all.
   unsigned shard = 0, shards = 1;
 };

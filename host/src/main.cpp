@@ -14,8 +14,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iomanip>
-#include <iterator>
 #include <iostream>
+#include <iterator>
 #include <thread>
 
 namespace po = boost::program_options;
@@ -91,9 +91,10 @@ int run(const std::vector<std::string>& args) {
   run_options.retry_failed = vm.count("retry-failed") > 0;
   if (vm.count("log-level")) {
     const std::string level = vm["log-level"].as<std::string>();
-    const std::pair<const char*, int32_t> kLevels[] = {
-        {"error", MRA_LOG_ERROR}, {"warning", MRA_LOG_WARNING}, {"info", MRA_LOG_INFO},
-        {"debug", MRA_LOG_DEBUG}};
+    const std::pair<const char*, int32_t> kLevels[] = {{"error", MRA_LOG_ERROR},
+                                                       {"warning", MRA_LOG_WARNING},
+                                                       {"info", MRA_LOG_INFO},
+                                                       {"debug", MRA_LOG_DEBUG}};
     const auto* found = std::find_if(std::begin(kLevels), std::end(kLevels),
                                      [&](const auto& l) { return level == l.first; });
     if (found == std::end(kLevels))

@@ -74,14 +74,10 @@ std::string flow_json(const YAML::Node& node) {
 
 namespace {
 constexpr std::pair<TrialStatus, const char*> kStatusNames[] = {
-    {TrialStatus::kSolved, "solved"},
-    {TrialStatus::kNoPath, "no_path"},
-    {TrialStatus::kTimeout, "timeout"},
-    {TrialStatus::kExpansionLimit, "expansion_limit"},
-    {TrialStatus::kStopped, "stopped"},
-    {TrialStatus::kError, "error"},
-    {TrialStatus::kCrashed, "crashed"},
-    {TrialStatus::kOutOfMemory, "out_of_memory"},
+    {TrialStatus::kSolved, "solved"},   {TrialStatus::kNoPath, "no_path"},
+    {TrialStatus::kTimeout, "timeout"}, {TrialStatus::kExpansionLimit, "expansion_limit"},
+    {TrialStatus::kStopped, "stopped"}, {TrialStatus::kError, "error"},
+    {TrialStatus::kCrashed, "crashed"}, {TrialStatus::kOutOfMemory, "out_of_memory"},
 };
 }  // namespace
 
@@ -105,8 +101,8 @@ bool is_failure(TrialStatus status) {
 std::string TrialRecord::to_json() const {
   std::ostringstream s;
   s << "{\"schema\":" << kTrialSchema << ",\"planner\":" << quote(planner)
-    << ",\"algorithm\":" << quote(algorithm) << ",\"problem\":" << problem
-    << ",\"seed\":" << seed << ",\"start\":" << quote(start) << ",\"goal\":" << quote(goal)
+    << ",\"algorithm\":" << quote(algorithm) << ",\"problem\":" << problem << ",\"seed\":" << seed
+    << ",\"start\":" << quote(start) << ",\"goal\":" << quote(goal)
     << ",\"status\":" << quote(to_string(status)) << ",\"time_s\":" << number(seconds)
     << ",\"cost\":" << (cost < 0 ? "null" : number(cost))
     << ",\"reference_cost\":" << (reference_cost < 0 ? "null" : number(reference_cost))
@@ -117,8 +113,8 @@ std::string TrialRecord::to_json() const {
   if (!error.empty()) s << ",\"error\":" << quote(error);
   if (!signal.empty()) s << ",\"signal\":" << quote(signal);
   s << ",\"peak_rss_bytes\":" << peak_rss_bytes << ",\"jobs\":" << jobs
-    << ",\"problem_s\":" << number(problem_seconds) << ",\"setup_s\":" << number(setup_seconds) << ",\"search_s\":" << number(search_seconds)
-    << ",\"post_s\":" << number(post_seconds);
+    << ",\"problem_s\":" << number(problem_seconds) << ",\"setup_s\":" << number(setup_seconds)
+    << ",\"search_s\":" << number(search_seconds) << ",\"post_s\":" << number(post_seconds);
   if (!settings_json.empty()) s << ",\"settings\":" << settings_json;
   if (w1) s << ",\"w1\":" << number(*w1);
   if (w2) s << ",\"w2\":" << number(*w2);

@@ -62,9 +62,9 @@ std::string check_processed_path(const loader::AbiDomain& domain, const Continuo
                                  const int32_t* start) {
   const uint32_t words = domain.state_words();
   if (!space)
-    return check_path(domain, processed.states, processed.count, start, processed.cost,
-                      domain.resolution_count() >= 32 ? ~0u
-                                                      : (1u << domain.resolution_count()) - 1);
+    return check_path(
+        domain, processed.states, processed.count, start, processed.cost,
+        domain.resolution_count() >= 32 ? ~0u : (1u << domain.resolution_count()) - 1);
   // The domain's own segment check, as the continuous planners' paths get: a smoothed path
   // joins states no lattice move joins.
   std::vector<double> from = space->point_of(processed.states.data());
@@ -95,17 +95,25 @@ std::string planner_settings_json(const PlannerConfig& p) {
     return text + "]";
   };
   for (const std::string& key : p.kind ? p.kind->keys : std::vector<std::string>()) {
-    if (key == "w1") add(key, number(p.w1));
-    else if (key == "w2") add(key, number(p.w2));
-    else if (key == "weight") add(key, number(p.weight));
-    else if (key == "resolutions") add(key, names(p.resolutions));
-    else if (key == "heuristics") add(key, names(p.heuristics));
-    else if (key == "variant") add(key, json_string(p.variant));
-    else if (key == "scheduler") add(key, json_string(p.scheduler.plugin));
+    if (key == "w1")
+      add(key, number(p.w1));
+    else if (key == "w2")
+      add(key, number(p.w2));
+    else if (key == "weight")
+      add(key, number(p.weight));
+    else if (key == "resolutions")
+      add(key, names(p.resolutions));
+    else if (key == "heuristics")
+      add(key, names(p.heuristics));
+    else if (key == "variant")
+      add(key, json_string(p.variant));
+    else if (key == "scheduler")
+      add(key, json_string(p.scheduler.plugin));
     else if (key == "queues") {
       std::string list = "[";
       for (size_t i = 0; i < p.queues.size(); ++i)
-        list += std::string(i ? "," : "") + "{\"resolution\":" + json_string(p.queues[i].resolution) +
+        list += std::string(i ? "," : "") +
+                "{\"resolution\":" + json_string(p.queues[i].resolution) +
                 ",\"heuristic\":" + json_string(p.queues[i].heuristic) + "}";
       add(key, list + "]");
     } else if (auto it = p.options.find(key); it != p.options.end()) {

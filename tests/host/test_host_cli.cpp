@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -1322,8 +1323,9 @@ TEST_CASE("untrusted plugin: a bad processed path or bad counters cost only them
     RunResult r = w.run();
     INFO(r.describe());
     REQUIRE(r.code == 0);
-    CHECK(contains(r.err, "warning: mra.test.c_domain: AStar problem 0: the processed path is "
-                          "refused, the raw one kept: the processed path: "));
+    CHECK(contains(r.err,
+                   "warning: mra.test.c_domain: AStar problem 0: the processed path is "
+                   "refused, the raw one kept: the processed path: "));
     const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
     REQUIRE(trials.size() == 4);
     for (const auto& [key, trial] : trials) {
@@ -1380,6 +1382,91 @@ TEST_CASE("untrusted plugin: a bad processed path or bad counters cost only them
     CHECK(contains(error, "cannot write the trajectory file "));
     CHECK(contains(error, "AStar-problem0.txt"));
   }
+}
+
+TEST_CASE("records: each trial's seed is set before set_problem and recorded with the settings",
+          "[host][records]") {
+  std::map<std::string, double> seen_by_jobs[2];
+  for (const char* jobs : {"1", "2"}) {
+    World w;
+    use_line_fixture(w, "", "    trial_stats: seed\n");
+    w.write();
+    RunResult r = w.run({"--jobs", jobs});
+    INFO(r.describe());
+    REQUIRE(r.code == 0);
+    const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
+    REQUIRE(trials.size() == 4);
+    std::set<uint64_t> seeds;
+    for (const auto& [key, trial] : trials) {
+      INFO(key << ": " << trial.raw);
+      const YAML::Node& n = trial.node;
+      CHECK(n["schema"].as<int>() == 2);
+      const uint64_t seed = n["seed"].as<uint64_t>();
+      seeds.insert(seed);
+      // What set_problem saw is this trial's seed, whatever ran before it in the worker.
+      CHECK(n["domain_stats"]["set_problem_seed"].as<double>() == double(seed & 0xffffffffu));
+      seen_by_jobs[std::string(jobs) == "2"][key] = double(seed);
+      CHECK(n["problem_s"].as<double>() >= 0);
+    }
+    CHECK(seeds.size() == 4);
+    const YAML::Node& mra = trials.at("MRA#0").node["settings"];
+    CHECK(mra["w1"].as<double>() == 2.0);
+    CHECK(mra["w2"].as<double>() == 2.0);
+    CHECK(mra["variant"].as<std::string>() == "alg1");
+    CHECK(mra["scheduler"].IsDefined());
+    CHECK(trials.at("AStar#0").node["settings"].IsMap());
+  }
+  CHECK(seen_by_jobs[0] == seen_by_jobs[1]);
+}
+
+TEST_CASE("records: set_problem's time is the problem_s phase, counted for lattice planners",
+          "[host][records]") {
+  {
+    World w;
+    use_line_fixture(w, "", "    slow_set_problem: 120\n");
+    w.write();
+    RunResult r = w.run();
+    INFO(r.describe());
+    REQUIRE(r.code == 0);
+    for (const Trial& t : read_trials(w.default_output() / "trials.jsonl")) {
+      INFO(t.raw);
+      const double problem_s = t.node["problem_s"].as<double>();
+      CHECK(problem_s >= 0.11);
+      CHECK(t.node["time_s"].as<double>() >= problem_s + t.node["search_s"].as<double>());
+    }
+  }
+  {  // the time limit covers it: a precomputation longer than the limit is a timeout
+    World w;
+    use_line_fixture(w, "", "    slow_set_problem: 400\n");
+    w.yaml.head = "name: host_test\nseed: 1\ntime_limit: 0.2\n";
+    w.write();
+    RunResult r = w.run();
+    INFO(r.describe());
+    REQUIRE(r.code == 0);
+    for (const Trial& t : read_trials(w.default_output() / "trials.jsonl"))
+      CHECK(t.node["status"].as<std::string>() == "timeout");
+  }
+}
+
+TEST_CASE("logging: plugin lines name the plugin and the trial, and --log-level shows more",
+          "[host][log]") {
+  World w;
+  use_line_fixture(w, "", "    log_info: preparing the line\n");
+  w.write();
+  RunResult quiet = w.run({"--output", "a"});
+  INFO(quiet.describe());
+  REQUIRE(quiet.code == 0);
+  CHECK_FALSE(contains(quiet.out + quiet.err, "preparing the line"));
+  RunResult shown = w.run({"--output", "b", "--log-level", "info"});
+  INFO(shown.describe());
+  REQUIRE(shown.code == 0);
+  CHECK(contains(shown.out + shown.err,
+                 "plugin mra.test.c_domain (AStar problem 0): info: preparing the line"));
+  CHECK(contains(shown.out + shown.err,
+                 "plugin mra.test.c_domain (MRA problem 1): info: preparing the line"));
+  RunResult bad = w.run({"--output", "c", "--log-level", "loud"});
+  CHECK(bad.code == 2);
+  CHECK(contains(bad.err, "--log-level: expected error, warning, info or debug, got 'loud'"));
 }
 
 TEST_CASE("untrusted plugin: a NULL function in the vtable is refused before any trial",
@@ -1922,7 +2009,10 @@ TEST_CASE("isolation: a plugin that crashes, aborts, exits, hangs or hogs memory
                         Case{"exit0", "crashed", "", "exit status 0", 1},
                         Case{"exit3", "crashed", "", "exit status 3", 1},
                         Case{"hang", "timeout", "", "did not return", 0},
-                        Case{"hog", "out_of_memory", "", "memory", 1}}) {
+                        Case{"hog", "out_of_memory", "", "memory", 1},
+                        Case{"oom", "out_of_memory", "", "fixture: no memory left", 1},
+                        Case{"scribble", "crashed", "", "is not a trial record", 1},
+                        Case{"forksegv", "crashed", "SIGSEGV", "SIGSEGV", 1}}) {
     World w;
     // Touching a few hundred MiB page by page takes a while on a loaded machine, and so does a
     // sanitizer's report of a crash (it symbolizes the stack before the worker dies): with the
@@ -1931,11 +2021,22 @@ TEST_CASE("isolation: a plugin that crashes, aborts, exits, hangs or hogs memory
     const bool sanitizer_report = kSanitized && std::string(c.status) == "crashed";
     use_misbehaving_fixture(w, hog ? "30" : sanitizer_report ? "20" : "0.5", hog || !kSanitized);
     w.write();
-    RunResult r = w.run({"--jobs", "2"}, misbehaving(c.how));
+    RunEnv env = misbehaving(c.how);
+    const fs::path helper_pid = w.sb.path("helper.pid");
+    env.vars.push_back({"MRA_TEST_HELPER_PID_FILE", helper_pid.string()});
+    RunResult r = w.run({"--jobs", "2"}, env);
     INFO(c.how << "\n" << r.describe());
     REQUIRE_FALSE(r.crashed);
     CHECK(r.code == c.code);
-    CHECK(contains(r.out, "success"));  // the campaign reached its summary
+    CHECK(contains(r.out, "success"));       // the campaign reached its summary
+    if (std::string(c.how) == "forksegv") {  // the helper died with its worker's process group
+      // (A killed process whose new parent has not reaped it yet is a zombie: dead too.)
+      const fs::path stat = "/proc/" + std::to_string(std::stol(read_text(helper_pid))) + "/stat";
+      const std::string state = fs::exists(stat) ? read_text(stat) : "";
+      const size_t paren = state.rfind(')');
+      CHECK(
+          (state.empty() || (paren != std::string::npos && state.compare(paren + 2, 1, "Z") == 0)));
+    }
     const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
     REQUIRE(trials.size() == 4);
     for (const std::string planner : {"AStar", "MRA"}) {
@@ -2146,10 +2247,16 @@ TEST_CASE("interrupt: SIGTERM stops a campaign cleanly and --resume finishes it"
   w.yaml.problems = "problems:\n  kind: random\n  count: 30\n  seed: 7\n";
   w.write();
   const size_t total = 30 * kPlanners.size();
+  // The signal goes once the campaign has recorded a trial (at most 60 s of polling): the run is
+  // then under way, past resolution, whatever the machine's load.
+  const std::string campaign_started = "for i in $(seq 1200); do [ -s " +
+                                       shell_quote((w.default_output() / "trials.jsonl").string()) +
+                                       " ] && break; sleep 0.05; done; ";
   // As a batch system does: SIGTERM to the campaign's process, which passes it to its workers.
   const RunResult stopped =
       w.sb.shell("{ " + shell_quote(MRA_BIN) + " run " + shell_quote(w.exp.string()) +
-                 " --jobs 2 --quiet & pid=$!; sleep 0.7; kill -TERM $pid; "
+                 " --jobs 2 --quiet & pid=$!; " + campaign_started +
+                 "kill -TERM $pid; "
                  "wait $pid; }");
   INFO(stopped.describe());
   REQUIRE(stopped.code == 128 + SIGTERM);
@@ -2172,10 +2279,12 @@ TEST_CASE("interrupt: SIGTERM stops a campaign cleanly and --resume finishes it"
 
   // As Ctrl-C does: the signal to the workers too, at the same moment. A worker must stop its
   // trial, not die (which would be recorded as a crash).
-  const RunResult grouped = w.sb.shell(
-      "{ " + shell_quote(MRA_BIN) + " run " + shell_quote(w.exp.string()) +
-      " --resume --jobs 2 --quiet & pid=$!; sleep 0.7; pkill -TERM -P $pid; kill -TERM $pid; "
-      "wait $pid; }");
+  // Ready when a worker exists (resumed trials are already recorded, so the file says nothing).
+  const RunResult grouped =
+      w.sb.shell("{ " + shell_quote(MRA_BIN) + " run " + shell_quote(w.exp.string()) +
+                 " --resume --jobs 2 --quiet & pid=$!; "
+                 "for i in $(seq 1200); do pgrep -P $pid >/dev/null && break; sleep 0.05; done; "
+                 "pkill -TERM -P $pid; kill -TERM $pid; wait $pid; }");
   INFO(grouped.describe());
   REQUIRE(grouped.code == 128 + SIGTERM);
   CHECK(contains(grouped.err, "interrupted by SIGTERM"));
@@ -2192,6 +2301,29 @@ TEST_CASE("interrupt: SIGTERM stops a campaign cleanly and --resume finishes it"
   const std::vector<Trial> all = read_trials(w.default_output() / "trials.jsonl");
   CHECK(all.size() == total);
   CHECK(by_key(all).size() == total);
+}
+
+TEST_CASE("interrupt: SIGTERM during resolution stops the plugin call and the run cleanly",
+          "[host][interrupt]") {
+  World w;
+  use_line_fixture(w, "");
+  const fs::path ready = w.sb.path("ready");
+  w.yaml.problems =
+      "problems: {start: [0], goal: [40], wait_for_stop: true, ready_file: " + ready.string() +
+      "}\n";
+  w.write();
+  // load_problems polls should_stop (up to 20 s) once it has made the ready file.
+  const RunResult r =
+      w.sb.shell("{ " + shell_quote(MRA_BIN) + " run " + shell_quote(w.exp.string()) +
+                 " --quiet & pid=$!; for i in $(seq 1200); do [ -e " + shell_quote(ready.string()) +
+                 " ] && break; sleep 0.05; done; kill -TERM $pid; wait $pid; }");
+  INFO(r.describe());
+  REQUIRE(fs::exists(ready));
+  CHECK(r.code == 128 + SIGTERM);
+  CHECK(
+      contains(r.err, "mra: interrupted by SIGTERM while resolving the experiment: no trial ran"));
+  CHECK_FALSE(contains(r.err, "never asked to stop"));
+  CHECK_FALSE(fs::exists(w.default_output() / "trials.jsonl"));
 }
 
 TEST_CASE("run: progress on stderr off a terminal and --quiet silences it", "[host][run]") {
@@ -2214,8 +2346,8 @@ std::string timeless(const YAML::Node& record) {
   std::map<std::string, std::string> fields;
   for (const auto& item : record) {
     const std::string key = item.first.as<std::string>();
-    if (key == "time_s" || key == "problem_s" || key == "setup_s" || key == "search_s" || key == "post_s" ||
-        key == "peak_rss_bytes" || key == "memory_bytes")
+    if (key == "time_s" || key == "problem_s" || key == "setup_s" || key == "search_s" ||
+        key == "post_s" || key == "peak_rss_bytes" || key == "memory_bytes")
       continue;
     YAML::Emitter e;
     e << YAML::Flow << item.second;

@@ -633,8 +633,8 @@ void AbiDomain::fail(const std::string& call, mra_status status,
                      const mra_config_node* tree) const {
   const mra_config_node* node = nullptr;
   const std::string text = last_error_text(tree, &node);
-  const std::string message =
-      name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" + status_text(status) + ")";
+  const std::string message = name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" +
+                              status_text(status) + ")";
   if (status == MRA_ERROR_OUT_OF_MEMORY) throw PluginOutOfMemory(message);
   throw PluginError(message, node);
 }
@@ -980,8 +980,8 @@ void AbiScheduler::fail(const char* call, mra_status status) const {
   mra_error error{sizeof(mra_error), message.view(), nullptr};
   scheduler_->last_error(scheduler_, &error);
   const std::string text = message.text();
-  const std::string what =
-      name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" + status_text(status) + ")";
+  const std::string what = name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" +
+                           status_text(status) + ")";
   if (status == MRA_ERROR_OUT_OF_MEMORY) throw PluginOutOfMemory(what);
   throw PluginError(what);
 }

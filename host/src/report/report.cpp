@@ -285,7 +285,8 @@ std::vector<Improvement> improvements(const Group& g) {
   for (const PlannerInfo& p : g.planners)
     for (auto it = all.begin(); it != all.end();) {
       auto f = by[p.label].find(*it);
-      it = f == by[p.label].end() || f->second->status != TrialStatus::kSolved ? all.erase(it) : std::next(it);
+      it = f == by[p.label].end() || f->second->status != TrialStatus::kSolved ? all.erase(it)
+                                                                               : std::next(it);
     }
   std::vector<Improvement> out;
   for (const PlannerInfo& p : g.planners) {

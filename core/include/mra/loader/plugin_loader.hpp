@@ -18,8 +18,8 @@
 #include <atomic>
 #include <map>
 #include <memory>
-#include <new>
 #include <mutex>
+#include <new>
 #include <ostream>
 #include <stdexcept>
 #include <string>
