@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +58,14 @@ std::string check_path(const loader::AbiDomain& domain, const std::vector<int32_
          domain.state_to_text(from + domain.state_words()) + ")";
 }
 
+namespace {
+std::string text_of(double value) {
+  std::ostringstream s;
+  s << std::setprecision(10) << value;
+  return s.str();
+}
+}  // namespace
+
 std::string check_processed_path(const loader::AbiDomain& domain, const ContinuousSpace* space,
                                  const loader::AbiDomain::Processed& processed,
                                  const int32_t* start) {
@@ -68,14 +77,19 @@ std::string check_processed_path(const loader::AbiDomain& domain, const Continuo
   // The domain's own segment check, as the continuous planners' paths get: a smoothed path
   // joins states no lattice move joins.
   std::vector<double> from = space->point_of(processed.states.data());
+  double cost = 0;
   for (uint32_t i = 1; i < processed.count; ++i) {
     const int32_t* state = processed.states.data() + size_t(i) * words;
     std::vector<double> to = space->point_of(state);
     if (!space->motion_valid(from.data(), to.data()))
       return "segment " + std::to_string(i - 1) + " is not valid (" +
              domain.state_to_text(state - words) + " -> " + domain.state_to_text(state) + ")";
+    cost += space->motion_cost(from.data(), to.data());
     from = std::move(to);
   }
+  if (std::abs(cost - processed.cost) > 1e-6 * std::max(1.0, cost))
+    return "its segments cost " + text_of(cost) + ", not the " + text_of(processed.cost) +
+           " it claims";
   return "";
 }
 

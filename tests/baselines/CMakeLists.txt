@@ -10,7 +10,7 @@ mra_catch_tests(test_baselines_geometry LABELS "baselines")
 # fixtures/bad_domain.cpp once per misbehaviour: grid2d (grid3d for lift) with one extension
 # value wrong. Target and file baselines_bad_<mode>.
 set(MRA_BAD_MODES nan_cost negative_cost occupancy goal_dimension bounds short_struct lift
-    points)
+    points through_wall)
 foreach(mode IN LISTS MRA_BAD_MODES)
   mra_add_plugin(baselines_bad_${mode} NO_INSTALL fixtures/bad_domain.cpp)
   # Beside the test, not among the bundled plugins (they share one id).

@@ -464,6 +464,32 @@ std::string bad_domain(const std::string& mode, const std::string& map) {
 
 }  // namespace
 
+TEST_CASE("a processed lattice path is checked segment by segment in the continuous space",
+          "[baselines][errors][bad][post_process]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  const std::string problems =
+      "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n";
+  const std::string planners = "planners:\n  - {label: A, algorithm: astar}\n";
+  // Start and goal alone, straight through the walls, at that line's cost; and the raw path
+  // kept with a cost of 0. Each is refused, the raw path stands.
+  const std::pair<const char*, const char*> cases[] = {
+      {"through_wall", "post-processing failed: the processed path: segment 0 is not valid"},
+      {"points", "post-processing failed: the processed path: its segments cost "},
+  };
+  for (const auto& [mode, says] : cases) {
+    INFO(mode);
+    Run run(write_experiment(dir, bad_domain(mode, map), problems, planners));
+    const mra::host::TrialOutcome out = run.trial("A", 0);
+    INFO(out.record.error);
+    CHECK(out.record.status == mra::host::TrialStatus::kSolved);
+    CHECK(contains(out.record.error, says));
+    CHECK(out.record.processed_cost == -1.0);
+    CHECK(out.processed_path.empty());
+    CHECK(out.path.size() > 2);
+  }
+}
+
 TEST_CASE("bad values from a domain's extensions end the trial as an error naming the call",
           "[baselines][errors][bad]") {
   mra::test::TempDir dir("mra-baselines-");
