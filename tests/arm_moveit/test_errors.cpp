@@ -5,7 +5,9 @@
 #include <moveit_files.hpp>
 #include <support/temp_dir.hpp>
 
+#include <sstream>
 #include <string>
+#include <vector>
 
 using namespace mra::moveit;
 
@@ -458,4 +460,162 @@ TEST_CASE("unreadable files name the file and the reason", "[arm][moveit]") {
                     missing + ": cannot read the file: No such file or directory");
   CHECK_THROWS_WITH(read_scene(dir.path().string()),
                     dir.path().string() + ": cannot read the file: it is a directory");
+}
+
+namespace {
+
+// Parses `text` as a scene (or request); true when it parsed, false on a one-line FileError.
+// Any other exception fails the test.
+bool parses(const mra::test::TempDir& dir, const std::string& text, bool request) {
+  const std::string path = dir.write("mutant.yaml", text);
+  try {
+    if (request)
+      read_request(path);
+    else
+      read_scene(path);
+    return true;
+  } catch (const FileError& e) {
+    const std::string what = e.what();
+    CHECK(what.rfind(path + ":", 0) == 0);
+    CHECK(what.find('\n') == std::string::npos);
+    // Located by a key, unless the file as a whole is wrong.
+    const bool whole_file = e.message().rfind("YAML syntax error: ", 0) == 0 ||
+                            e.message() == "the file is empty" ||
+                            e.message() == "expected a mapping at the top of the file";
+    if (!whole_file) CHECK(!e.key().empty());
+    return false;
+  }
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::string join(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const std::string& l : lines) s += l + "\n";
+  return s;
+}
+
+void mutate_all(const std::string& text, bool request) {
+  mra::test::TempDir dir("mra_moveit_mutants_");
+  REQUIRE(parses(dir, text, request));
+  const std::vector<std::string> lines = lines_of(text);
+  std::size_t refused = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    // Each line dropped; each line's value replaced by something of the wrong kind.
+    std::vector<std::string> dropped = lines;
+    dropped.erase(dropped.begin() + i);
+    INFO("without line " << i + 1 << ": " << lines[i]);
+    refused += !parses(dir, join(dropped), request);
+    for (const char* value : {"", "[]", "{}", "x", "-1", ".nan", "[1, 2]", "{a: 1}"}) {
+      const std::size_t colon = lines[i].find(": ");
+      if (colon == std::string::npos) continue;
+      std::vector<std::string> changed = lines;
+      changed[i] = lines[i].substr(0, colon + 2) + value;
+      INFO("line " << i + 1 << " as: " << changed[i]);
+      refused += !parses(dir, join(changed), request);
+    }
+  }
+  // Each prefix of the file, cut mid-line.
+  for (std::size_t n = 0; n < text.size(); n += 7) {
+    INFO("first " << n << " characters");
+    refused += !parses(dir, text.substr(0, n), request);
+  }
+  CHECK(refused > lines.size());
+}
+
+}  // namespace
+
+TEST_CASE("damaged scenes and requests give a FileError and nothing else", "[arm][moveit]") {
+  mutate_all(R"(name: mutant
+fixed_frame_transforms:
+  - header: {frame_id: root}
+    child_frame_id: world
+    transform: {translation: [0, 0, 0], rotation: [0, 0, 0, 1]}
+  - header: {frame_id: root}
+    child_frame_id: table
+    transform: {translation: [1, 0, 0], rotation: [0, 0, 0, 1]}
+robot_state:
+  joint_state:
+    name: [j1, j2]
+    position: [0, 1]
+  multi_dof_joint_state:
+    joint_names: [virtual_joint]
+    transforms: [{translation: [0, 0, 0], rotation: [0, 0, 0, 1]}]
+world:
+  collision_objects:
+    - id: a
+      header: {frame_id: table}
+      pose: {position: {x: 0, y: 0, z: 0}, orientation: {x: 0, y: 0, z: 0, w: 1}}
+      primitives:
+        - type: box
+          dimensions: [1, 2, 3]
+        - type: 3
+          dimensions: [1, 0.5]
+      primitive_poses:
+        - position: [0, 0, 0]
+          orientation: [0, 0, 0, 1]
+        - position: [0, 0, 1]
+          orientation: [0, 0, 0, 1]
+      meshes:
+        - vertices: [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+          triangles: [{vertex_indices: [0, 1, 2]}]
+      mesh_poses:
+        - position: [0, 0, 0]
+          orientation: [0, 0, 0, 1]
+  octomap:
+    octomap:
+      data: []
+)",
+             false);
+  mutate_all(R"(group_name: arm
+allowed_planning_time: 1
+start_state:
+  joint_state:
+    name: [j1, j2]
+    position: [0, 1]
+goal_constraints:
+  - joint_constraints:
+      - joint_name: j1
+        position: 1
+        tolerance_above: 0.1
+        tolerance_below: 0.1
+    position_constraints:
+      - header: {frame_id: root}
+        link_name: hand
+        target_point_offset: [0, 0, 0]
+        constraint_region:
+          primitives:
+            - type: sphere
+              dimensions: [0.01]
+          primitive_poses:
+            - position: [0, 0, 0]
+              orientation: [0, 0, 0, 1]
+    orientation_constraints:
+      - header: {frame_id: root}
+        link_name: hand
+        orientation: [0, 0, 0, 1]
+        absolute_x_axis_tolerance: 0.1
+        parameterization: 0
+path_constraints:
+  joint_constraints: []
+)",
+             true);
+}
+
+TEST_CASE("optional sections may be given in part", "[arm][moveit]") {
+  mra::test::TempDir dir("mra_moveit_errors_");
+  for (const char* text : {"world: {octomap: {}}\n", "world: {octomap: {octomap: {}}}\n",
+                           "world:\n  collision_objects:\n", "robot_state: {}\nworld: {}\n",
+                           "robot_state: {joint_state: {}, multi_dof_joint_state: {}}\nworld: {}\n",
+                           "fixed_frame_transforms: []\nworld: {collision_objects: []}\n"}) {
+    INFO(text);
+    const Scene s = read_scene(dir.write("scene.yaml", text));
+    CHECK(s.objects.empty());
+    CHECK(s.joint_names.empty());
+  }
 }

@@ -200,7 +200,7 @@ TEST_CASE("object poses compose with primitive poses in ROS's mapping form", "[a
   round_trip(s, kReadScene, kWriteScene, dir);
 }
 
-TEST_CASE("a pose goal reads its region, offset and tolerances", "[arm][moveit]") {
+TEST_CASE("a pose goal reads its region and offset and tolerances", "[arm][moveit]") {
   mra::test::TempDir dir("mra_moveit_rt_");
   const Request r = read_request(dir.write("request.yaml", kPoseRequest));
   CHECK(r.allowed_planning_time == 5.5);

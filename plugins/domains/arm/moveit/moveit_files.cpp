@@ -70,7 +70,7 @@ class Value {
   bool present() const { return node_.IsDefined() && !node_.IsNull(); }
 
   void expect_map() const {
-    if (!node_.IsMap()) fail("expected a mapping");
+    if (!node_.IsMap()) fail(present() ? "expected a mapping" : "missing required key");
     std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string k = kv.first.Scalar();
@@ -78,11 +78,13 @@ class Value {
     }
   }
   void expect_seq() const {
-    if (!node_.IsSequence()) fail("expected a list");
+    if (!node_.IsSequence()) fail(present() ? "expected a list" : "missing required key");
   }
 
-  // The child `k` of a mapping, present or not.
+  // The child `k` of a mapping, present or not; absent too when this value is absent, so that
+  // optional paths such as world.octomap.octomap.data can be followed without checks.
   Value get(const std::string& k) const {
+    if (!present()) return child_value(k, YAML::Node(YAML::NodeType::Undefined));
     expect_map();
     return child_value(k, node_[k]);
   }
@@ -105,7 +107,7 @@ class Value {
   std::size_t optional_size() const { return present() ? size() : 0; }
 
   std::string str() const {
-    if (!node_.IsScalar()) fail("expected a string");
+    if (!node_.IsScalar()) fail(present() ? "expected a string" : "missing required key");
     return node_.Scalar();
   }
   std::string nonempty_str() const {
@@ -114,7 +116,7 @@ class Value {
     return s;
   }
   double number() const {
-    if (!node_.IsScalar()) fail("expected a number");
+    if (!node_.IsScalar()) fail(present() ? "expected a number" : "missing required key");
     double v;
     try {
       v = node_.as<double>();
@@ -142,8 +144,12 @@ class Value {
   }
 
  private:
+  // yaml-cpp's look-up of an absent key gives a node on which every query throws; an undefined
+  // node answers them.
   Value child_value(const std::string& k, const YAML::Node& n) const {
-    return Value(file_, n, key_.empty() ? k : key_ + "." + k, n.IsDefined() ? line_of(n) : line_);
+    const std::string key = key_.empty() ? k : key_ + "." + k;
+    if (!n.IsDefined()) return Value(file_, YAML::Node(YAML::NodeType::Undefined), key, line_);
+    return Value(file_, n, key, line_of(n));
   }
   int line_of(const YAML::Node& n) const {
     if (!n.IsDefined()) return line_;
@@ -410,7 +416,21 @@ const char* kind_name(Shape::Kind kind) {
   return "?";
 }
 
-Scene read_scene(const std::string& path) {
+namespace {
+
+// yaml-cpp throws from a few queries (a conversion, a bad key type); none should get past the
+// checks, but if one does it still becomes one line naming the file.
+template <class F>
+auto guarded(const std::string& path, F read) {
+  try {
+    return read();
+  } catch (const YAML::Exception& e) {
+    throw FileError(path, e.mark.is_null() ? 0 : e.mark.line + 1, "",
+                    "unexpected YAML error: " + e.msg);
+  }
+}
+
+Scene scene_from(const std::string& path) {
   const YAML::Node doc = parse_file(path);
   const Value root = load(path, doc, &path);
   Scene scene;
@@ -467,6 +487,12 @@ Scene read_scene(const std::string& path) {
     if (data.optional_size() > 0) data.fail("octomaps are not supported");
   }
   return scene;
+}
+
+}  // namespace
+
+Scene read_scene(const std::string& path) {
+  return guarded(path, [&] { return scene_from(path); });
 }
 
 namespace {
@@ -541,9 +567,7 @@ void orientation_constraint(const Value& v, PoseGoal& g, bool has_position) {
   }
 }
 
-}  // namespace
-
-Request read_request(const std::string& path) {
+Request request_from(const std::string& path) {
   const YAML::Node doc = parse_file(path);
   const Value root = load(path, doc, &path);
   Request r;
@@ -611,6 +635,12 @@ Request read_request(const std::string& path) {
     if (c.optional_size() > 0) c.fail("trajectory constraints are not supported");
   }
   return r;
+}
+
+}  // namespace
+
+Request read_request(const std::string& path) {
+  return guarded(path, [&] { return request_from(path); });
 }
 
 // --- writing ---------------------------------------------------------------------------------
