@@ -308,3 +308,69 @@ TEST_CASE("a problem folder pairs scenes and requests by number", "[arm][moveit]
                     empty.path().string() + ": no requestNNNN.yaml files");
   CHECK_THROWS_WITH(problem_folder(empty.file("absent")), empty.file("absent") + ": not a folder");
 }
+
+TEST_CASE("a trajectory is written as MoveIt's joint_trajectory and read back", "[arm][moveit]") {
+  mra::test::TempDir dir("mra_moveit_traj_");
+  JointTrajectory t;
+  t.frame = "panda_link0";
+  t.joint_names = {"panda_joint1", "panda_joint2"};
+  t.positions = {{0, -0.785}, {0.1, -0.7}, {1.48904932702624, 2.5e-7}};
+  t.times = {0, 0.5, 1.25};
+  const std::string path = dir.file("trajectory.yaml");
+  write_trajectory(t, path);
+  const JointTrajectory r = read_trajectory(path);
+  CHECK(r.frame == t.frame);
+  CHECK(r.joint_names == t.joint_names);
+  CHECK(r.positions == t.positions);
+  CHECK(r.times == t.times);
+
+  // The file as written, in ROS 2's Duration form.
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  CHECK(text.str() == R"(joint_trajectory:
+  header:
+    frame_id: panda_link0
+  joint_names: [panda_joint1, panda_joint2]
+  points:
+    - positions: [0, -0.785]
+      time_from_start: {sec: 0, nanosec: 0}
+    - positions: [0.1, -0.7]
+      time_from_start: {sec: 0, nanosec: 500000000}
+    - positions: [1.48904932702624, 2.5e-07]
+      time_from_start: {sec: 1, nanosec: 250000000}
+)");
+
+  // Untimed: no time_from_start at all.
+  t.times.clear();
+  write_trajectory(t, path);
+  CHECK(read_trajectory(path).times.empty());
+  CHECK(read_trajectory(path).positions == t.positions);
+
+  // ROS 1's Duration.
+  const JointTrajectory ros1 = read_trajectory(dir.write("ros1.yaml", R"(joint_trajectory:
+  joint_names: [a]
+  points:
+    - {positions: [1], time_from_start: {secs: 2, nsecs: 5}}
+)"));
+  CHECK(ros1.times == std::vector<double>{2.000000005});
+
+  // Not well formed.
+  t.positions[1].push_back(0);
+  CHECK_THROWS_WITH(write_trajectory(t, path),
+                    "write_trajectory: waypoint 1 has 3 positions for 2 joints");
+  t.positions[1].pop_back();
+  t.times = {0, 1, 1};
+  CHECK_THROWS_WITH(write_trajectory(t, path),
+                    "write_trajectory: times must increase (waypoint 2)");
+  const std::string bad = dir.write("bad.yaml", R"(joint_trajectory:
+  joint_names: [a]
+  points:
+    - {positions: [1], time_from_start: {sec: 1, nanosec: 0}}
+    - {positions: [2]}
+)");
+  CHECK_THROWS_WITH(read_trajectory(bad),
+                    bad +
+                        ":5: joint_trajectory.points[1].time_from_start: either every point has "
+                        "a time_from_start or none has");
+}

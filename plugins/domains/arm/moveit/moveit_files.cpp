@@ -846,6 +846,120 @@ void write_request(const Request& request, const std::string& path) {
   write_file(path, s.str());
 }
 
+// --- trajectories ----------------------------------------------------------------------------
+
+namespace {
+
+void check_trajectory(const JointTrajectory& t) {
+  auto bad = [](const std::string& what) {
+    throw std::invalid_argument("write_trajectory: " + what);
+  };
+  if (!t.times.empty() && t.times.size() != t.positions.size())
+    bad(std::to_string(t.times.size()) + " times for " + std::to_string(t.positions.size()) +
+        " waypoints");
+  for (std::size_t i = 0; i < t.positions.size(); ++i) {
+    if (t.positions[i].size() != t.joint_names.size())
+      bad("waypoint " + std::to_string(i) + " has " + std::to_string(t.positions[i].size()) +
+          " positions for " + std::to_string(t.joint_names.size()) + " joints");
+    for (double v : t.positions[i])
+      if (!std::isfinite(v)) bad("waypoint " + std::to_string(i) + " is not finite");
+  }
+  for (std::size_t i = 0; i < t.times.size(); ++i) {
+    if (!std::isfinite(t.times[i]) || t.times[i] < 0)
+      bad("time " + std::to_string(i) + " is not a finite, non-negative number");
+    if (i > 0 && !(t.times[i] > t.times[i - 1]))
+      bad("times must increase (waypoint " + std::to_string(i) + ")");
+  }
+}
+
+// A duration as whole seconds and nanoseconds, rounded to the nearest nanosecond.
+std::pair<long long, long long> split_seconds(double t) {
+  const long long total = std::llround(t * 1e9);
+  return {total / 1000000000, total % 1000000000};
+}
+
+JointTrajectory trajectory_from(const std::string& path) {
+  const YAML::Node doc = parse_file(path);
+  const Value root = load(path, doc, &path);
+  const Value jt = root.require("joint_trajectory");
+  jt.expect_map();
+  JointTrajectory t;
+  if (jt.get("header").has("frame_id")) t.frame = jt.get("header").get("frame_id").str();
+  const Value names = jt.require("joint_names");
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const Value n = names.at(i);
+    t.joint_names.push_back(n.nonempty_str());
+    if (!seen.emplace(t.joint_names.back(), i).second)
+      n.fail("joint '" + t.joint_names.back() + "' is named twice");
+  }
+  const Value points = jt.require("points");
+  bool timed = false;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Value p = points.at(i);
+    p.expect_map();
+    const Value q = p.require("positions");
+    if (q.size() != t.joint_names.size())
+      q.fail(std::to_string(q.size()) + " positions for " + std::to_string(t.joint_names.size()) +
+             " joints");
+    std::vector<double> w;
+    for (std::size_t k = 0; k < q.size(); ++k) w.push_back(q.at(k).number());
+    t.positions.push_back(std::move(w));
+    const Value time = p.get("time_from_start");
+    if (i == 0) timed = time.present();
+    if (time.present() != timed) time.fail("either every point has a time_from_start or none has");
+    if (!timed) continue;
+    time.expect_map();
+    const bool ros1 = time.has("secs");
+    const double sec = time.require(ros1 ? "secs" : "sec").integer();
+    const double nsec = time.require(ros1 ? "nsecs" : "nanosec").integer();
+    if (nsec < 0 || nsec >= 1e9)
+      time.get(ros1 ? "nsecs" : "nanosec").fail("must be in [0, 999999999]");
+    const double seconds = sec + nsec * 1e-9;
+    if (seconds < 0) time.fail("must not be negative");
+    if (!t.times.empty() && !(seconds > t.times.back()))
+      time.fail("times must increase, " + number_text(seconds) + " s follows " +
+                number_text(t.times.back()) + " s");
+    t.times.push_back(seconds);
+  }
+  return t;
+}
+
+}  // namespace
+
+void write_trajectory(const JointTrajectory& t, std::ostream& os) {
+  check_trajectory(t);
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "joint_trajectory" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "header" << YAML::Value << YAML::BeginMap << YAML::Key << "frame_id"
+      << YAML::Value << t.frame << YAML::EndMap;
+  out << YAML::Key << "joint_names" << YAML::Value << YAML::Flow << t.joint_names;
+  out << YAML::Key << "points" << YAML::Value << YAML::BeginSeq;
+  for (std::size_t i = 0; i < t.positions.size(); ++i) {
+    out << YAML::BeginMap << YAML::Key << "positions" << YAML::Value;
+    emit_list(out, t.positions[i].data(), t.positions[i].size());
+    if (!t.times.empty()) {
+      const auto [sec, nsec] = split_seconds(t.times[i]);
+      out << YAML::Key << "time_from_start" << YAML::Value << YAML::Flow << YAML::BeginMap
+          << YAML::Key << "sec" << YAML::Value << sec << YAML::Key << "nanosec" << YAML::Value
+          << nsec << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
+  os << out.c_str() << "\n";
+}
+
+void write_trajectory(const JointTrajectory& t, const std::string& path) {
+  std::ostringstream s;
+  write_trajectory(t, s);
+  write_file(path, s.str());
+}
+
+JointTrajectory read_trajectory(const std::string& path) {
+  return guarded(path, [&] { return trajectory_from(path); });
+}
+
 // --- folders and look-ups --------------------------------------------------------------------
 
 namespace {

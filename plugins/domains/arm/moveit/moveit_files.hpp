@@ -142,6 +142,31 @@ void write_scene(const Scene& scene, const std::string& path);
 void write_request(const Request& request, std::ostream& out);
 void write_request(const Request& request, const std::string& path);
 
+// A solved path in the form a MoveIt user replays: moveit_msgs/RobotTrajectory's
+// joint_trajectory (trajectory_msgs/JointTrajectory), written as
+//   joint_trajectory:
+//     header: {frame_id: ...}
+//     joint_names: [...]
+//     points:
+//       - positions: [...]
+//         time_from_start: {sec: S, nanosec: N}
+// ROS 1's {secs:, nsecs:} is read too.
+struct JointTrajectory {
+  std::string frame;  // header.frame_id
+  std::vector<std::string> joint_names;
+  std::vector<std::vector<double>> positions;  // per waypoint, in joint_names' order
+  // time_from_start of each waypoint in seconds, strictly increasing; empty for a path that is
+  // not timed yet (then no time_from_start is written). Written to the nanosecond.
+  std::vector<double> times;
+};
+
+// Throws std::invalid_argument for a trajectory that is not well formed (a waypoint of the wrong
+// size, a non-finite value, times that do not increase); the path form FileError when the file
+// cannot be written.
+void write_trajectory(const JointTrajectory& trajectory, std::ostream& out);
+void write_trajectory(const JointTrajectory& trajectory, const std::string& path);
+JointTrajectory read_trajectory(const std::string& path);
+
 // A problem: a scene file and a request file. `index` is the NNNN of requestNNNN.yaml.
 struct ProblemFiles {
   std::string scene, request;
