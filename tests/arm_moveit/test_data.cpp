@@ -168,7 +168,7 @@ TEST_CASE("MotionBenchMaker's own MoveIt scenes parse", "[arm][moveit]") {
     CHECK_THROWS_AS(read_scene(e.path().string()), FileError);
     ++refused;
   }
-  CHECK(refused > 30);
+  CHECK(refused == 44);
 
   // The kitchen's meshes are file references; its cans are cylinders.
   const Scene kitchen = read_scene(root + "/kitchen/kitchen.yaml");
