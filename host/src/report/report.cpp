@@ -188,7 +188,7 @@ void read_experiment(Group& g, const fs::path& file) {
         };
         if (!info.w1) info.w1 = scalar("w1");
         if (!info.w2) info.w2 = scalar("w2");
-        info.weight = scalar("weight");
+        if (!info.weight) info.weight = scalar("weight");
         if (info.algorithm == "mra") {  // the documented defaults
           if (!info.w1) info.w1 = 3.0;
           if (!info.w2) info.w2 = 3.0;
@@ -233,12 +233,22 @@ Group load_group(const std::string& dir) {
       g.planners.push_back(info);
     }
   }
-  // w1/w2: a record field first, then the experiment's planner entries, then the label.
+  // w1/w2: the records' settings (or their w1/w2 fields) first, then the experiment's planner
+  // entries, then, for records older than settings, the label.
   for (PlannerInfo& p : g.planners)
     for (const TrialRecord& r : g.records)
       if (r.planner == p.label) {
         if (r.w1) p.w1 = r.w1;
         if (r.w2) p.w2 = r.w2;
+        if (r.settings_json.empty()) continue;
+        const YAML::Node settings = YAML::Load(r.settings_json);
+        auto number = [&](const char* key) -> std::optional<double> {
+          if (!settings[key] || !settings[key].IsScalar()) return std::nullopt;
+          return settings[key].as<double>();
+        };
+        if (!p.w1) p.w1 = number("w1");
+        if (!p.w2) p.w2 = number("w2");
+        if (!p.weight) p.weight = number("weight");
       }
   if (auto file = experiment_file(path)) read_experiment(g, *file);
   for (PlannerInfo& p : g.planners) {
