@@ -201,10 +201,12 @@ def numbers(tmp):
     b = synthetic([("m-a", "mra", 1), ("m-b", "mra", 2), ("m-c", "mra", 3), ("m-d", "mra", 4)],
                   9, 2)
     write_folder(os.path.join(tmp, "exp-b"), b, EXPERIMENT_B)
-    # w1/w2 carried by record fields and by labels
+    # w1/w2 carried by record fields, by the records' settings (before any label) and by labels
     c = synthetic([("MRA* w1=2 w2=3", "mra", 1), ("MRA* w1=10 w2=3", "mra", 2),
-                   ("fielded", "mra", 3)], 5, 3,
-                  lambda label: {"w1": 7.5, "w2": 4} if label == "fielded" else {})
+                   ("fielded", "mra", 3), ("set w1=9", "mra", 4)], 5, 3,
+                  lambda label: {"w1": 7.5, "w2": 4} if label == "fielded" else
+                  {"settings": {"w1": 6, "w2": 2.5, "variant": "alg1"}} if label == "set w1=9"
+                  else {})
     write_folder(os.path.join(tmp, "exp-c"), c)
     out = os.path.join(tmp, "r")
     run([os.path.join(tmp, d) for d in ("exp-a", "exp-b", "exp-c")] + ["--output", out,
@@ -233,7 +235,8 @@ def numbers(tmp):
     check(sweep == {("sweep-b", "m-a"): (1.5, 3), ("sweep-b", "m-b"): (5, 3),
                     ("sweep-b", "m-c"): (3, 10), ("sweep-b", "m-d"): (3, 3),
                     ("exp-c", "MRA* w1=2 w2=3"): (2, 3), ("exp-c", "MRA* w1=10 w2=3"): (10, 3),
-                    ("exp-c", "fielded"): (7.5, 4)}, "sweep weights %r" % sweep)
+                    ("exp-c", "fielded"): (7.5, 4), ("exp-c", "set w1=9"): (6, 2.5)},
+          "sweep weights %r" % sweep)
     scaling = read_csv(os.path.join(out, "scaling.csv"))
     check({r["size"] for r in scaling} == {"3000"}, "scaling sizes %r" % scaling)
     md = open(os.path.join(out, "report.md")).read()
