@@ -16,6 +16,6 @@ add_dependencies(test_search round_robin passing_round_robin grid2d loader_fixtu
 catch_discover_tests(test_search)
 
 # Several heuristics and goals that are not states, on a domain defined in the test itself.
-add_executable(test_search_heuristics test_heuristics_goals.cpp)
+add_executable(test_search_heuristics test_heuristics_goals.cpp test_engine_checks.cpp)
 target_link_libraries(test_search_heuristics PRIVATE mra::search Catch2::Catch2WithMain)
 catch_discover_tests(test_search_heuristics TEST_PREFIX "search/")

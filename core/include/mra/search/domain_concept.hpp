@@ -12,6 +12,12 @@
 //   bool dense_box(int32_t* lower, uint32_t* extent) const;
 //       // the box holding every state of the current problem (abi/ext/dense_index.h), state_words
 //       // values each; false when the domain offers none. The engine then numbers states by it.
+//   std::string state_to_text(const int32_t* state) const;
+//   std::vector<std::string> heuristic_names() const;   // or a const reference to one
+//   std::vector<std::string> resolution_names() const;  // likewise
+//   std::string name() const;  // how messages name the domain: "domain 'grid2d' (/path/grid2d.so)"
+//       // the last four only for messages (the engine's checks of heuristic 0 and space masks);
+//       // without them a state reads as its words and a heuristic by its index.
 //
 // Two kinds of model exist: a domain class compiled in (the same class a plugin binds with the
 // SDK, see mra/sdk/domain.hpp), and mra::loader::AbiDomain, which forwards to a loaded plugin's
@@ -52,6 +58,30 @@ template <class D>
 struct has_dense_box<D, std::void_t<decltype(std::declval<const D&>().dense_box(
                             std::declval<int32_t*>(), std::declval<uint32_t*>()))>>
     : std::true_type {};
+
+template <class D, class = void>
+struct has_state_to_text : std::false_type {};
+template <class D>
+struct has_state_to_text<D, std::void_t<decltype(std::declval<const D&>().state_to_text(
+                                std::declval<const int32_t*>()))>> : std::true_type {};
+
+template <class D, class = void>
+struct has_heuristic_names : std::false_type {};
+template <class D>
+struct has_heuristic_names<D, std::void_t<decltype(std::declval<const D&>().heuristic_names())>>
+    : std::true_type {};
+
+template <class D, class = void>
+struct has_resolution_names : std::false_type {};
+template <class D>
+struct has_resolution_names<D, std::void_t<decltype(std::declval<const D&>().resolution_names())>>
+    : std::true_type {};
+
+template <class D, class = void>
+struct has_domain_name : std::false_type {};
+template <class D>
+struct has_domain_name<D, std::void_t<decltype(std::declval<const D&>().name())>> : std::true_type {
+};
 
 // The number of heuristics a domain offers: its heuristic_count(), or 1.
 template <class D>

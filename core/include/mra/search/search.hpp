@@ -14,6 +14,16 @@
 // large grids. Every state is checked against the box; one outside it ends the search as an
 // error. SearchLimits::should_stop is polled with the clock.
 //
+// Every successor is also checked against what the bounds rest on, at one compare each on
+// values the engine already holds (no domain call): heuristic 0 consistent on the edge
+// (h0(s) <= c(s, s') + h0(s'), to a tolerance of 1e-9 absolute plus 1e-9 relative), h0 = 0 at a
+// goal, and no space mask 0 except at a goal (such a state enters no queue: the search would end
+// in a silent no_path). A violation ends the search as kError, naming the domain, the states and
+// the values. The heuristic-0 checks run when some queue orders by heuristic 0: always for MRA*
+// (its anchor), and for A*, WA* and WA-MR given heuristic 0, whose bound (weight times the
+// optimum, closed states never reopened) needs it consistent. A single-queue planner given
+// another heuristic makes no promise that h0 could void, so h0 is not checked there.
+//
 // The engine object is reusable, and a trial does not depend on the trials before it: solve()
 // resets the previous search's tables before its clock starts (zeroing only what that search
 // wrote, and keeping the pages: ZeroedArray), and each search grows its own geometrically from a
@@ -33,7 +43,10 @@
 #include <cmath>
 #include <exception>
 #include <functional>
+#include <iomanip>
 #include <limits>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -222,6 +235,89 @@ class MultiResolutionSearch {
                              "(mra.dense_index/1)");
   }
 
+  static std::string number_text(double v) {
+    std::ostringstream s;
+    s << std::setprecision(12) << v;
+    return s.str();
+  }
+  std::string domain_text() const {
+    if constexpr (has_domain_name<Domain>::value)
+      return domain_.name();
+    else
+      return "the domain";
+  }
+  std::string state_text(const int32_t* words) const {
+    if constexpr (has_state_to_text<Domain>::value) {
+      try {
+        return domain_.state_to_text(words);
+      } catch (const std::exception&) {
+        // The words serve.
+      }
+    }
+    std::string text = "[";
+    for (uint32_t i = 0; i < words_; ++i) text += (i ? ", " : "") + std::to_string(words[i]);
+    return text + "]";
+  }
+  // "'octile' (0)" where the domain names it, else "0".
+  template <class Names>
+  static std::string named(const Names& names, uint32_t index) {
+    if (index < names.size())
+      return "'" + std::string(names[index]) + "' (" + std::to_string(index) + ")";
+    return std::to_string(index);
+  }
+  std::string heuristic0_text() const {
+    if constexpr (has_heuristic_names<Domain>::value)
+      return "heuristic " + named(domain_.heuristic_names(), 0);
+    else
+      return "heuristic 0";
+  }
+  std::string resolution_text(uint32_t r) const {
+    if constexpr (has_resolution_names<Domain>::value)
+      return "resolution " + named(domain_.resolution_names(), r);
+    else
+      return "resolution " + std::to_string(r);
+  }
+  // What a void heuristic 0 costs the planner, for messages.
+  static std::string bound_text(const PlannerSpec& spec) {
+    if (spec.anchored) return "MRA*'s bound (w2 = " + number_text(spec.w2) + ") does not hold";
+    if (spec.queues[0].weight == 1.0) return "the optimality of the path does not hold";
+    return "the bound (weight " + number_text(spec.queues[0].weight) + ") does not hold";
+  }
+
+  // A state that fails the engine's checks (the top of this file): the start (parent null) or a
+  // successor of `parent` under resolution `r`. Throws the message; the search ends as kError.
+  [[noreturn]] __attribute__((noinline, cold)) void bad_state(const PlannerSpec& spec,
+                                                              const int32_t* state,
+                                                              const int32_t* parent, uint32_t r,
+                                                              double h0, uint32_t space,
+                                                              uint32_t flags) const {
+    const std::string what = state_text(state) + (parent ? " (reached from " + state_text(parent) +
+                                                               " at " + resolution_text(r) + ")"
+                                                         : " (the start)");
+    if (space == 0 && !(flags & MRA_STATE_FLAG_GOAL))
+      throw std::runtime_error(domain_text() + ": the state " + what +
+                               " has space mask 0 and is not a goal: it lies in no resolution's "
+                               "space, so no queue can expand it and the search would end "
+                               "without a path (only goal states may have space mask 0)");
+    throw std::runtime_error(domain_text() + ": " + heuristic0_text() +
+                             " is h0 = " + number_text(h0) + " at the goal state " + what +
+                             ", expected 0 (h0 must be admissible): " + bound_text(spec));
+  }
+  [[noreturn]] __attribute__((noinline, cold)) void bad_successor(const PlannerSpec& spec,
+                                                                  uint32_t id, uint32_t r,
+                                                                  uint32_t i) const {
+    const int32_t* state = batch_states_.data() + size_t(i) * words_;
+    const double h0 = batch_h_[size_t(i) * heuristics_], cost = batch_costs_[i];
+    const double h_parent = h_[size_t(id) * heuristics_];
+    if (check_h0_ && h_parent - kH0Tolerance * (1.0 + h_parent) > cost + h0)
+      throw std::runtime_error(domain_text() + ": " + heuristic0_text() +
+                               " is not consistent on the edge " + state_text(words_of(id)) +
+                               " -> " + state_text(state) + " at " + resolution_text(r) +
+                               ": h0 = " + number_text(h_parent) + " > cost " + number_text(cost) +
+                               " + h0 = " + number_text(h0) + ": " + bound_text(spec));
+    bad_state(spec, state, words_of(id), r, h0, batch_masks_[i], batch_flags_[i]);
+  }
+
   // `h` holds heuristics_ values.
   uint32_t add_state(const int32_t* words, const double* h, uint32_t space, bool& inserted) {
     uint32_t id;
@@ -269,11 +365,25 @@ class MultiResolutionSearch {
       domain_.expand(words_of(id), r, batch_);
       // g of a closed state cannot change during its expansion.
       const double g_parent = states_[id].g;
+      // h0(s) less the tolerance; -infinity when h0 is not checked, so the compare below never
+      // holds. The goal test of h0 likewise reads only the GOAL bit of goal_h0_flag.
+      const double h_parent = h_[size_t(id) * heuristics_];
+      const double h_floor = check_h0_ ? h_parent - kH0Tolerance * (1.0 + h_parent)
+                                       : -std::numeric_limits<double>::infinity();
+      const uint32_t goal_h0_flag = check_h0_ ? uint32_t(MRA_STATE_FLAG_GOAL) : 0u;
       // Numbers the whole batch first and prefetches what relaxing it reads: each successor's
       // record and heap positions lie in tables indexed by its number, far apart on a large
       // search, and their cache misses, taken one after another, were a fifth of an expansion.
       // Numbering does not depend on relaxing, so the search is the same.
       for (uint32_t i = 0; i < batch_.count; ++i) {
+        // The checks of the top of this file, as one rarely taken branch: non-short-circuit
+        // operators, so the common case costs a few compares and no mispredicted jumps.
+        const double h0 = batch_h_[size_t(i) * heuristics_];
+        const uint32_t flags = batch_flags_[i];
+        const bool bad = (h_floor > batch_costs_[i] + h0) |
+                         ((batch_masks_[i] | (flags & MRA_STATE_FLAG_GOAL)) == 0) |
+                         (((flags & goal_h0_flag) != 0) & (h0 != 0.0));
+        if (__builtin_expect(bad, 0)) bad_successor(spec, id, r, i);
         bool inserted;
         const uint32_t succ =
             add_state(batch_states_.data() + size_t(i) * words_,
@@ -361,8 +471,14 @@ class MultiResolutionSearch {
     // (a virtual call per expansion otherwise, for round-robin always false).
     const bool feedback = inadmissible > 0 && scheduler->wants_feedback();
 
+    // One flag for the heuristic-0 checks (see the top of this file).
+    check_h0_ = false;
+    for (const QueueSpec& q : spec.queues) check_h0_ = check_h0_ || q.heuristic == 0;
     uint32_t space, flags;
     domain_.evaluate(start, start_h_.data(), &space, &flags);
+    if ((space == 0 && !(flags & MRA_STATE_FLAG_GOAL)) ||
+        (check_h0_ && (flags & MRA_STATE_FLAG_GOAL) && start_h_[0] != 0.0))
+      bad_state(spec, start, nullptr, 0, start_h_[0], space, flags);
     bool inserted;
     uint32_t start_id = add_state(start, start_h_.data(), space, inserted);
     states_[start_id].g = 0.0;
@@ -517,6 +633,10 @@ class MultiResolutionSearch {
   static_assert(sizeof(StateRecord) == 32, "a state record fills half a cache line");
   ZeroedArray<StateRecord> states_;
   bool skip_repeat_actions_ = true;
+  // The consistency check's slack: rounding in a domain's costs and heuristics, far below any
+  // edge cost.
+  static constexpr double kH0Tolerance = 1e-9;
+  bool check_h0_ = false;  // this search checks heuristic 0 (a queue orders by it)
   // One heap per queue; their positions side by side per state in positions_ (LanePositions).
   using QueueHeap = BasicIndexedHeap<LanePositions>;
   std::vector<QueueHeap> open_;
