@@ -118,7 +118,10 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
     reset_peak_rss();
     TrialOutcome outcome;
     try {
-      if (!engine) engine = std::make_unique<Engine>(*r.domain);
+      if (!engine) {
+        engine = std::make_unique<Engine>(*r.domain);
+        engine->prefault();  // before the first trial: it runs on pages as warm as the next
+      }
       outcome = run_trial(r, *engine, planner, problem, output_dir, std::cout);
     } catch (const std::bad_alloc&) {
       outcome.record = trial_header(r, planner, problem);

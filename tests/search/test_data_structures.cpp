@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
+
 #include <map>
 #include <random>
 #include <set>
@@ -143,3 +145,38 @@ TEST_CASE("ZeroedArray under ASan: the bytes past size() are poisoned, its eleme
   CHECK(poisoned(copy.data() + 1));
 }
 #endif
+
+namespace {
+long minor_faults() {
+  rusage usage{};
+  getrusage(RUSAGE_THREAD, &usage);
+  return usage.ru_minflt;
+}
+// Minor page faults while `count` elements are pushed into `values`.
+template <class T>
+long faults_filling(ZeroedArray<T>& values, size_t count) {
+  const long before = minor_faults();
+  for (size_t i = 0; i < count; ++i) values.push_back(T(i + 1));
+  return minor_faults() - before;
+}
+}  // namespace
+
+TEST_CASE("ZeroedArray prefault touches the pages ahead, changing neither size nor capacity",
+          "[prefault]") {
+  constexpr size_t kCount = 64 * 1024;  // 512 KiB of uint64_t: 128 pages
+  ZeroedArray<uint64_t> fresh;
+  // Faults are counted by the kernel per thread; a fresh mapping faults on its first touch of
+  // each page, which is what the comparison shows.
+  CHECK(faults_filling(fresh, kCount) >= 64);
+
+  ZeroedArray<uint64_t> warm;
+  warm.prefault(kCount);
+  CHECK(warm.size() == 0);
+  CHECK(warm.capacity() == 0);
+  CHECK(faults_filling(warm, kCount) <= 2);
+  for (size_t i = 0; i < kCount; ++i) REQUIRE(warm[i] == i + 1);
+  // The pages stay through a reset (the next search's), zeroed.
+  warm.reset();
+  warm.grow_to(kCount);
+  for (size_t i = 0; i < kCount; ++i) REQUIRE(warm[i] == 0);
+}

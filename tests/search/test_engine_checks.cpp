@@ -190,3 +190,23 @@ TEST_CASE("a successor with space mask 0 that is not a goal ends the search as a
           std::string::npos);
   }
 }
+
+TEST_CASE("a prefaulted engine searches and reports exactly as a fresh one", "[prefault]") {
+  Line line(5000);
+  const int32_t start = 0;
+  FirstNonEmpty scheduler;
+  for (const PlannerSpec& spec :
+       {PlannerSpec::mra({0}, 3.0, 3.0), PlannerSpec::weighted_a(0, 1.0)}) {
+    MultiResolutionSearch<Line> fresh(line), warm(line);
+    warm.prefault();
+    const SearchResult a = fresh.solve(spec, &start, spec.anchored ? &scheduler : nullptr);
+    const SearchResult b = warm.solve(spec, &start, spec.anchored ? &scheduler : nullptr);
+    REQUIRE(a.status == SearchStatus::kSolved);
+    CHECK(b.status == a.status);
+    CHECK(b.cost == a.cost);
+    CHECK(b.expansions == a.expansions);
+    CHECK(b.generated == a.generated);
+    CHECK(b.memory_bytes == a.memory_bytes);
+    CHECK(b.path == a.path);
+  }
+}

@@ -112,6 +112,13 @@ class DenseTable {
     std::vector<uint32_t>().swap(block_tile_);
   }
 
+  // Maps and touches the pages of `states` states of `words` words in `blocks` blocks ahead of
+  // use (ZeroedArray::prefault); the directory is the box's, allocated by set_box.
+  void prefault(size_t states, uint32_t words, size_t blocks) {
+    data_.prefault(states * words);
+    slots_.prefault(blocks * kTileSlots);
+  }
+
   size_t memory_bytes() const {
     return (directory_.capacity() + slots_.capacity() + block_tile_.capacity()) * sizeof(uint32_t) +
            data_.capacity() * sizeof(int32_t);

@@ -88,6 +88,9 @@ class BasicIndexedHeap {
     position_.reset();
   }
 
+  // Maps and touches the pages of `entries` entries ahead of use (ZeroedArray::prefault).
+  void prefault(size_t entries) { nodes_.prefault(entries); }
+
   void clear() {
     for (size_t i = 0; i < nodes_.size(); ++i) position_.at(nodes_[i].id) = 0;
     nodes_.clear();
