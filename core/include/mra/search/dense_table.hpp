@@ -105,11 +105,12 @@ class DenseTable {
   // Forgets every state; keeps the box and its directory, and the pages of the slots and words
   // (zeroed where written: ZeroedArray::reset), whose reported size starts again from nothing.
   void release() {
-    for (uint32_t tile : block_tile_) directory_[tile] = kNone;
+    for (size_t block = 0; block < block_tile_.size(); ++block)
+      directory_[block_tile_[block]] = kNone;
     size_ = 0;
     data_.reset();
     slots_.reset();
-    std::vector<uint32_t>().swap(block_tile_);
+    block_tile_.reset();
   }
 
   // Maps and touches the pages of `states` states of `words` words in `blocks` blocks ahead of
@@ -117,6 +118,7 @@ class DenseTable {
   void prefault(size_t states, uint32_t words, size_t blocks) {
     data_.prefault(states * words);
     slots_.prefault(blocks * kTileSlots);
+    block_tile_.prefault(blocks);
   }
 
   size_t memory_bytes() const {
@@ -146,8 +148,11 @@ class DenseTable {
   std::vector<uint32_t> directory_;  // per tile: its block in slots_, or kNone
   // kTileSlots per block: the state's index + 1, or 0 (fresh pages need no fill).
   ZeroedArray<uint32_t> slots_;
-  std::vector<uint32_t> block_tile_;  // per block: its tile, to reset the directory
-  ZeroedArray<int32_t> data_;         // words of each state, by index
+  // Per block: its tile, to reset the directory. A ZeroedArray, like the slots, so that a search
+  // reuses the pages of the one before (a vector freed and grown again in every search faulted
+  // in fresh heap pages in the first).
+  ZeroedArray<uint32_t> block_tile_;
+  ZeroedArray<int32_t> data_;  // words of each state, by index
 };
 
 }  // namespace mra::search
