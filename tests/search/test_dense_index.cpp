@@ -128,9 +128,9 @@ TEST_CASE("The dense table's memory follows the tiles a search touches, not the 
         const int32_t s[3] = {500 + x, 300 + y, 100 + z};
         table.find_or_insert(s, inserted);
       }
-  // One tile of 64 slots and the states' words, each in one page (the tables are page-granular
-  // mappings), and the tile's directory entry.
-  REQUIRE(table.memory_bytes() - directory <= 2 * 4096 + 64);
+  // One tile of 64 slots, the states' words and the block's tile, each in one page (the tables
+  // are page-granular mappings).
+  REQUIRE(table.memory_bytes() - directory <= 3 * 4096);
 
   const uint32_t too_many[2] = {0x80000000u, 0x80000000u};
   REQUIRE_FALSE(table.set_box(2, lower, too_many));
