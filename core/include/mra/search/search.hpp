@@ -184,7 +184,7 @@ class MultiResolutionSearch {
     positions_.prefault(kStates * 4);
     if (open_.size() < 4) open_.resize(4);
     for (QueueHeap& open : open_) open.prefault(kStates / 2);
-    // Coarse lattices put a state in a tile of its own: one block per state.
+    // Coarse lattices put a state in a tile of its own: blocks for half the states.
     dense_table_.prefault(kStates, words_, kStates / 2);
   }
   static constexpr size_t kPrefaultStates = 8192;
