@@ -154,6 +154,17 @@ std::optional<fs::path> experiment_file(const fs::path& dir) {
   return std::nullopt;
 }
 
+// The weights a planner mapping (or a record's settings) gives, where `info` has none yet.
+void take_weights(PlannerInfo& info, const YAML::Node& keys) {
+  auto number = [&](const char* key) -> std::optional<double> {
+    if (!keys[key] || !keys[key].IsScalar()) return std::nullopt;
+    return keys[key].as<double>();
+  };
+  if (!info.w1) info.w1 = number("w1");
+  if (!info.w2) info.w2 = number("w2");
+  if (!info.weight) info.weight = number("weight");
+}
+
 void read_experiment(Group& g, const fs::path& file) {
   YAML::Node e;
   try {
@@ -182,13 +193,7 @@ void read_experiment(Group& g, const fs::path& file) {
       const std::string label = p["label"].as<std::string>();
       for (PlannerInfo& info : g.planners) {
         if (info.label != label) continue;
-        auto scalar = [&](const char* key) -> std::optional<double> {
-          if (!p[key] || !p[key].IsScalar()) return std::nullopt;
-          return p[key].as<double>();
-        };
-        if (!info.w1) info.w1 = scalar("w1");
-        if (!info.w2) info.w2 = scalar("w2");
-        if (!info.weight) info.weight = scalar("weight");
+        take_weights(info, p);
         if (info.algorithm == "mra") {  // the documented defaults
           if (!info.w1) info.w1 = 3.0;
           if (!info.w2) info.w2 = 3.0;
@@ -241,14 +246,7 @@ Group load_group(const std::string& dir) {
         if (r.w1) p.w1 = r.w1;
         if (r.w2) p.w2 = r.w2;
         if (r.settings_json.empty()) continue;
-        const YAML::Node settings = YAML::Load(r.settings_json);
-        auto number = [&](const char* key) -> std::optional<double> {
-          if (!settings[key] || !settings[key].IsScalar()) return std::nullopt;
-          return settings[key].as<double>();
-        };
-        if (!p.w1) p.w1 = number("w1");
-        if (!p.w2) p.w2 = number("w2");
-        if (!p.weight) p.weight = number("weight");
+        take_weights(p, YAML::Load(r.settings_json));
       }
   if (auto file = experiment_file(path)) read_experiment(g, *file);
   for (PlannerInfo& p : g.planners) {
