@@ -127,6 +127,23 @@ TEST_CASE("RRT-Connect, RRT* and QDTree solve 2D problems and their paths pass t
   CHECK(qdt.total_expansions == qdt.expansions.at(0));
 }
 
+TEST_CASE("a start that is the goal is a one-point path of cost 0 for every planner",
+          "[baselines][grid2d][ompl]") {
+  mra::test::TempDir dir("mra-baselines-");
+  const std::string map = dir.write("w.map", winding_map());
+  Run run(write_experiment(dir, grid2d_domain(map),
+                           "problems: {kind: list, problems: [{start: [5, 5], goal: [5, 5]}]}\n",
+                           kPlanners2d));
+  for (const char* label : {"MRA", "RRTC", "RRTS", "QDT"}) {
+    INFO(label);
+    const mra::host::TrialOutcome out = run.trial(label, 0);
+    INFO(out.record.error);
+    REQUIRE(out.record.status == mra::host::TrialStatus::kSolved);
+    CHECK(out.path.size() == 1);
+    CHECK(out.record.cost == 0.0);
+  }
+}
+
 TEST_CASE("QDTree's time limit covers its precompute", "[baselines][qdtree]") {
   mra::test::TempDir dir("mra-baselines-");
   // An open 1024x1024 map: a few leaves, searched at once, but 64 rows of 1024 cells are read

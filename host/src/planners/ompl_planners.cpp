@@ -354,6 +354,14 @@ class OmplPlanner : public Planner {
       } else {
         pdef->setGoal(std::make_shared<DomainGoalRegion>(si, cs, goal, sub_seed(context.seed, 1)));
       }
+      // A start that is a goal is the one-point path every planner returns; OMPL's trees would
+      // grow out to a sample and back.
+      if (cs.satisfies(goal, start_point.data()) && cs.valid(start_point.data())) {
+        out.setup_seconds = since(t0);
+        out.points = start_point;
+        fill_continuous_result(out, cs);
+        return out;
+      }
       auto objective = std::make_shared<DomainCost>(si, cs);
       const bool refine = config_.options.count("refine") && config_.options.at("refine") != 0;
       // The paper's RRT* stops at its first solution: every cost satisfies an infinite threshold.
