@@ -51,8 +51,9 @@ struct mra_scheduler {
 
   /* Reports the outcome of the last choose, which returned `queue`: a state was expanded from
    * that queue or, when the queue failed the w2 test, from the anchor in its place. `stats` is
-   * the state of all queues after that expansion. Called after every choose. May be NULL.
-   * [instance-thread] */
+   * the state of all queues after that expansion. Called after every choose that led to an
+   * expansion: not after the last one, when the search ends there (the goal proven within the
+   * bound). May be NULL. [instance-thread] */
   mra_status (*feedback)(const mra_scheduler* self, uint32_t queue, const mra_queue_stats* stats,
                          uint32_t queue_count);
 
