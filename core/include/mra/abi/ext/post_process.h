@@ -1,17 +1,15 @@
 /*
- * mra ABI 2.0 domain extensions "mra.post_process/1" and "mra.trial_stats/1".
+ * mra ABI 2.0 domain extension "mra.post_process/1" (and, for the plugins written when both
+ * lived here, "mra.trial_stats/1" through ext/trial_stats.h).
  *
  * post_process: a domain that can improve a solved path after the search (shortcut smoothing of
  * a joint path) returns an mra_post_process_extension from get_extension(self,
  * MRA_EXTENSION_POST_PROCESS). The host calls it on every solved, checked path of any planner
  * and records the processed cost beside the raw one, and the processed path beside the raw one.
  * A processed path need not consist of successors: its steps are the domain's own motions (a
- * straight joint-space segment the domain checked), so the host does not re-derive them.
- *
- * trial_stats: a domain that counts work of its own (collision checks, a heuristic's setup
- * time) returns an mra_trial_stats_extension from get_extension(self, MRA_EXTENSION_TRIAL_STATS).
- * The host reads the counters right after the search, before it checks the path, and records
- * them by name in the trial.
+ * straight joint-space segment). The host checks every step before it keeps the path: with the
+ * domain's mra.continuous_space/1, each segment by motion_valid and the cost as the sum of
+ * motion_cost; without it, each step as one of the domain's moves.
  *
  * Extensions version themselves by their id: an incompatible change takes a new id.
  */
@@ -19,13 +17,13 @@
 #define MRA_ABI_EXT_POST_PROCESS_H
 
 #include "../domain.h"
+#include "trial_stats.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 #define MRA_EXTENSION_POST_PROCESS "mra.post_process/1"
-#define MRA_EXTENSION_TRIAL_STATS "mra.trial_stats/1"
 
 /* One path to process. Caller-owned, arrays included. */
 typedef struct mra_post_process_request {
@@ -66,17 +64,6 @@ typedef struct mra_post_process_extension {
    * continuous path check. [instance-thread] */
   mra_status (*process_points)(const mra_domain* self, mra_post_process_points_request* request);
 } mra_post_process_extension;
-
-typedef struct mra_trial_stats_extension {
-  uint32_t struct_size;
-  uint32_t stat_count; /* 1..64 */
-  /* stat_count names ("collision_checks", "heuristic_setup_s"): lowercase ASCII letters, digits
-   * and '_'. Owned by the plugin, valid until destroy. */
-  const char* const* stat_names;
-  /* Writes stat_count finite values for the current problem, counted since its set_problem,
-   * into the caller's `values`. [instance-thread] */
-  mra_status (*read)(const mra_domain* self, double* values);
-} mra_trial_stats_extension;
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,5 @@
-// The SDK's side of mra.post_process/1 and mra.trial_stats/1 (abi/ext/post_process.h). A class
-// T offers them by having
+// The SDK's side of mra.post_process/1 and mra.trial_stats/1 (abi/ext/post_process.h and
+// abi/ext/trial_stats.h). A class T offers them by having
 //   void post_process(mra_post_process_request& request) const;  // mra.post_process/1
 // with, optionally, the same for continuous paths (the extension's process_points)
 //   void post_process_points(mra_post_process_points_request& request) const;
