@@ -43,21 +43,30 @@ const char* kUsage =
 int list_plugins(bool verbose) {
   const std::vector<std::string> dirs = mra::loader::plugin_search_dirs();
   const std::vector<mra::loader::PluginInfo> plugins = mra::loader::discover_plugins(dirs);
-  std::cout << std::left << std::setw(22) << "id" << std::setw(11) << "kind" << std::setw(10)
-            << "version" << std::setw(6) << "abi"
+  // Columns as wide as their longest entry: reverse-DNS ids run long.
+  size_t id_width = 22, version_width = 10;
+  for (const auto& p : plugins)
+    if (p.ok()) {
+      id_width = std::max(id_width, printable(p.id).size() + 2);
+      version_width = std::max(version_width, printable(p.version).size() + 2);
+    }
+  const int id_w = int(id_width), version_w = int(version_width);
+  std::cout << std::left << std::setw(id_w) << "id" << std::setw(11) << "kind"
+            << std::setw(version_w) << "version" << std::setw(6) << "abi"
             << "path\n";
   size_t broken = 0;
   for (const auto& p : plugins) {
     if (!p.ok()) {
       ++broken;
-      std::cout << std::setw(22) << "(broken)" << std::setw(11) << "-" << std::setw(10) << "-"
-                << std::setw(6) << "-" << printable(p.path) << "\n    " << printable(p.problem)
-                << "\n";
+      std::cout << std::setw(id_w) << "(broken)" << std::setw(11) << "-" << std::setw(version_w)
+                << "-" << std::setw(6) << "-" << printable(p.path) << "\n    "
+                << printable(p.problem) << "\n";
       continue;
     }
     const std::string abi = std::to_string(p.abi_major) + "." + std::to_string(p.abi_minor);
-    std::cout << std::setw(22) << printable(p.id) << std::setw(11) << p.kind_name() << std::setw(10)
-              << printable(p.version) << std::setw(6) << abi << printable(p.path) << "\n";
+    std::cout << std::setw(id_w) << printable(p.id) << std::setw(11) << p.kind_name()
+              << std::setw(version_w) << printable(p.version) << std::setw(6) << abi
+              << printable(p.path) << "\n";
     if (verbose && !p.description.empty()) std::cout << "    " << printable(p.description) << "\n";
   }
   if (verbose)

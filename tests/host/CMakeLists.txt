@@ -26,10 +26,11 @@ target_compile_definitions(test_host_cli PRIVATE
   MRA_FIXTURE_MISBEHAVING="$<TARGET_FILE:mra_host_fixture_misbehaving>"
   MRA_FIXTURE_C_DOMAIN="$<TARGET_FILE:loader_fixture_c_domain>"
   MRA_FIXTURE_ABORTING="$<TARGET_FILE:loader_fixture_aborting>"
+  MRA_FIXTURE_LONG_ID="$<TARGET_FILE:loader_fixture_long_id>"
   MRA_EXPECTED_VERSION="${PROJECT_VERSION}"
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
 add_dependencies(test_host_cli mra grid2d round_robin loader_fixture_c_domain
-                 loader_fixture_aborting mra_maps)
+                 loader_fixture_aborting loader_fixture_long_id mra_maps)
 foreach(fixture ${mra_host_fixtures})
   add_dependencies(test_host_cli mra_host_fixture_${fixture})
 endforeach()

@@ -529,6 +529,32 @@ TEST_CASE("plugins: mra plugins lists the bundled plugins", "[host][plugins]") {
   CHECK(fs::equivalent(rr[4], MRA_ROUND_ROBIN_PLUGIN));
 }
 
+TEST_CASE("plugins: columns hold a long reverse-DNS id", "[host][plugins]") {
+  World w;
+  const fs::path dir = w.sb.path("third party");
+  fs::create_directories(dir);
+  fs::copy_file(MRA_FIXTURE_LONG_ID, dir / "car_lattice.so");
+  RunEnv env;
+  env.plugin_path = dir.string();
+  RunResult r = w.sb.mra({"plugins"}, env);
+  INFO(r.describe());
+  REQUIRE(r.code == 0);
+  // Every row's kind starts in the header's kind column.
+  const std::vector<std::string> lines = split_lines(r.out);
+  REQUIRE_FALSE(lines.empty());
+  const size_t kind_column = lines[0].find("kind");
+  bool listed = false;
+  for (const std::string& line : lines) {
+    if (line.empty() || line[0] == ' ' || starts_with(line, "(broken)")) continue;
+    INFO(line);
+    listed |= starts_with(line, "org.thirdparty.car_lattice_with_trailer ");
+    if (line != lines[0])
+      CHECK((line.compare(kind_column, 6, "domain") == 0 ||
+             line.compare(kind_column, 9, "scheduler") == 0));
+  }
+  CHECK(listed);
+}
+
 TEST_CASE("plugins: MRA_PLUGIN_PATH adds a directory", "[host][plugins]") {
   World w;
   const fs::path dir = w.sb.path("extra plugins");  // a space, to check quoting nowhere breaks

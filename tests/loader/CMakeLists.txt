@@ -72,6 +72,9 @@ mra_loader_fixture(truncated_entry VERSION_SCRIPT DEFINITIONS
 mra_loader_fixture(small_factory VERSION_SCRIPT DEFINITIONS
   FIXTURE_ID="mra.test.small_factory" FIXTURE_SMALL_FACTORY)
 mra_loader_fixture(odd_id VERSION_SCRIPT DEFINITIONS FIXTURE_ODD_ID)
+# A third party's reverse-DNS id, longer than `mra plugins`' default column.
+mra_loader_fixture(long_id VERSION_SCRIPT DEFINITIONS
+  FIXTURE_ID="org.thirdparty.car_lattice_with_trailer")
 mra_loader_fixture(aborting VERSION_SCRIPT DIRECTORY ${MRA_LOADER_CONSTRUCTOR_DIR} DEFINITIONS
   FIXTURE_ID="mra.test.aborting" FIXTURE_CONSTRUCTOR=1)
 mra_loader_fixture(hanging VERSION_SCRIPT DIRECTORY ${MRA_LOADER_CONSTRUCTOR_DIR} DEFINITIONS
