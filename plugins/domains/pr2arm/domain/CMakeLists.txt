@@ -24,7 +24,11 @@ target_link_libraries(mra_pr2arm_domain PUBLIC mra::plugin_api Eigen3::Eigen
 
 # The plugin needs the robot model library; without it (a tree where model/ builds nothing yet)
 # only the domain library and its tests build.
+# Two plugins of the same code: `pr2arm` (the PR2's right arm by default) and `arm` (any URDF
+# chain, SRDF groups, MoveIt problems). One plugin per module, so two modules.
 if(TARGET mra_pr2arm_model)
-  mra_add_plugin(pr2arm plugin.cpp config.cpp)
-  target_link_libraries(pr2arm PRIVATE mra_pr2arm_domain mra_pr2arm_model)
+  foreach(plugin pr2arm arm)
+    mra_add_plugin(${plugin} ${plugin}_plugin.cpp config.cpp moveit.cpp)
+    target_link_libraries(${plugin} PRIVATE mra_pr2arm_domain mra_pr2arm_model mra_moveit_files)
+  endforeach()
 endif()

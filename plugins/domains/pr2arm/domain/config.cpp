@@ -2,10 +2,12 @@
 // lattice, turned into the parts the (parts) constructor takes. Kept apart from pr2arm.cpp so a
 // test that brings its own ArmModel links none of the model library.
 #include "pr2arm.hpp"
+#include "srdf.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 namespace mra::pr2arm {
 namespace {
@@ -32,8 +34,13 @@ std::string existing_file(const Config& key) {
       key.nearest_node());
 }
 
-RobotSpec robot_spec(const Config& c) {
+RobotSpec robot_spec(const Config& c, Pr2Arm::Flavor flavor, const Srdf* srdf) {
   RobotSpec spec;
+  if (flavor == Pr2Arm::Flavor::arm) {
+    spec.base_link.clear();  // the URDF's root
+    spec.chain_root.clear();
+    spec.tip_link.clear();
+  }
   spec.urdf_path = existing_file(c.require("urdf"));
   const Config packages = c.get("packages");
   if (!packages.is_null()) {
@@ -42,24 +49,54 @@ RobotSpec robot_spec(const Config& c) {
       spec.packages[packages.at(i).key()] = packages.at(i).as_path();
   }
   spec.base_link = c.get_string("base_link", spec.base_link);
+  if (c.has("group")) {
+    if (!srdf) c.require("srdf");
+    if (c.has("chain_root") || c.has("tip_link"))
+      c.get("group").fail("give either group or chain_root and tip_link, not both");
+    const std::string name = c.get("group").as_string();
+    const Srdf::Group* group = srdf->group(name);
+    if (!group) {
+      std::string known;
+      for (const Srdf::Group& g : srdf->groups) known += (known.empty() ? "" : ", ") + g.name;
+      c.get("group").fail("no group '" + name + "' in " + srdf->path + " (groups: " + known + ")");
+    }
+    if (group->base_link.empty())
+      c.get("group").fail("group '" + name + "' (" + group->where +
+                          ") has no <chain>: the arm domain plans for one serial chain");
+    spec.chain_root = group->base_link;
+    spec.tip_link = group->tip_link;
+  }
   spec.chain_root = c.get_string("chain_root", spec.chain_root);
   spec.tip_link = c.get_string("tip_link", spec.tip_link);
+  if (spec.chain_root.empty()) c.require("chain_root");
+  if (spec.tip_link.empty()) c.require("tip_link");
+  // Joints off the chain: the SRDF's named states first, then fixed_joints over them.
+  for (const Config& name : c.get("default_states").items()) {
+    if (!srdf) c.require("srdf");
+    const Srdf::State* state = srdf->state(name.as_string());
+    if (!state) name.fail("no group_state '" + name.as_string() + "' in " + srdf->path);
+    for (const auto& [joint, value] : state->joints) spec.fixed_joints[joint] = value;
+  }
   const Config fixed = c.get("fixed_joints");
   if (fixed.is_scalar()) {
     if (fixed.as_string() != "pr2_default")
       fixed.fail("expected a mapping of joint name to radians, or 'pr2_default'");
-    spec.fixed_joints = pr2_default_fixed_joints();
+    for (const auto& [joint, value] : pr2_default_fixed_joints()) spec.fixed_joints[joint] = value;
   } else if (!fixed.is_null()) {
     if (!fixed.is_mapping()) fixed.fail("expected a mapping of joint name to radians");
     for (std::size_t i = 0; i < fixed.size(); ++i)
       spec.fixed_joints[fixed.at(i).key()] = fixed.at(i).as_double();
   }
+  const Config collision = c.get("collision");
+  if (collision.is_mapping() && collision.has("urdf"))
+    spec.collision_urdf = existing_file(collision.get("urdf"));
   return spec;
 }
 
-CollisionSpec collision_spec(const Config& c) {
+CollisionSpec collision_spec(const Config& c, const Srdf* srdf) {
   CollisionSpec spec;
-  c.reject_unknown_keys({"robot_model", "spheres", "padding", "disabled_pairs", "sampling_seed"});
+  c.reject_unknown_keys(
+      {"robot_model", "spheres", "urdf", "padding", "disabled_pairs", "sampling_seed"});
   const std::string model = c.get_string("robot_model", "meshes");
   if (model == "meshes")
     spec.robot_model = CollisionSpec::RobotModel::meshes;
@@ -72,10 +109,23 @@ CollisionSpec collision_spec(const Config& c) {
     c.require("spheres");
   spec.padding = c.get_double("padding", 0.0);
   if (spec.padding < 0) c.get("padding").fail("must be >= 0");
-  for (const Config& pair : c.get("disabled_pairs").items()) {
-    const std::vector<std::string> names = pair.as_string_list();
-    if (names.size() != 2) pair.fail("expected [link_a, link_b]");
-    spec.disabled_pairs.emplace_back(names[0], names[1]);
+  const Config pairs = c.get("disabled_pairs");
+  if (pairs.is_scalar()) {
+    // "srdf": the SRDF's disable_collisions; "sample": found by sampling, as without an SRDF.
+    const std::string how = pairs.as_string();
+    if (how == "srdf") {
+      if (!srdf) pairs.fail("'srdf' needs the domain's srdf key");
+      spec.disabled_pairs = srdf->disabled_pairs;
+    } else if (how != "sample") {
+      pairs.fail("expected 'srdf', 'sample' or a list of [link_a, link_b]");
+    }
+  } else {
+    for (const Config& pair : pairs.items()) {
+      const std::vector<std::string> names = pair.as_string_list();
+      if (names.size() != 2) pair.fail("expected [link_a, link_b]");
+      spec.disabled_pairs.emplace_back(names[0], names[1]);
+    }
+    if (pairs.is_null() && srdf) spec.disabled_pairs = srdf->disabled_pairs;
   }
   spec.sampling_seed = static_cast<std::uint64_t>(c.get_int("sampling_seed", 1));
   return spec;
@@ -147,8 +197,10 @@ Settings settings_from(const Config& c) {
   s.position_tolerance = positive(goal, "position", s.position_tolerance);
   s.orientation_tolerance = positive(goal, "orientation", s.orientation_tolerance);
   const Config snap = c.get("snap");
-  snap.reject_unknown_keys(
-      {"distance", "ik_restarts", "ik_iterations", "jitter", "goal_solutions", "goal_candidates"});
+  snap.reject_unknown_keys({"distance", "joint_distance", "ik_restarts", "ik_iterations", "jitter",
+                            "goal_solutions", "goal_candidates"});
+  s.snap_joint_distance = snap.get_double("joint_distance", s.snap_joint_distance);
+  if (!(s.snap_joint_distance >= 0)) snap.get("joint_distance").fail("must be >= 0");
   const long long solutions = snap.get_int("goal_solutions", s.snap_goal_solutions);
   if (solutions < 0 || solutions > 10000) snap.get("goal_solutions").fail("must be in 0..10000");
   s.snap_goal_solutions = static_cast<int>(solutions);
@@ -180,10 +232,15 @@ Settings settings_from(const Config& c) {
 
 }  // namespace
 
-Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
-  if (!config.is_mapping()) config.fail("expected a mapping with 'urdf' and 'scene'");
+Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host, Flavor flavor) : host_(host) {
+  if (!config.is_mapping())
+    config.fail(flavor == Flavor::arm ? "expected a mapping with 'urdf'"
+                                      : "expected a mapping with 'urdf' and 'scene'");
   config.reject_unknown_keys({"urdf",
                               "packages",
+                              "srdf",
+                              "group",
+                              "default_states",
                               "base_link",
                               "chain_root",
                               "tip_link",
@@ -203,10 +260,22 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
                               "snap",
                               "smoothing",
                               "picture_size"});
-  const RobotSpec robot = robot_spec(config);
-  const Config scene_key = config.require("scene");
-  const std::string scene_path = existing_file(scene_key);
-  const CollisionSpec collision = collision_spec(config.get("collision"));
+  std::optional<Srdf> srdf;
+  if (config.has("srdf")) {
+    try {
+      srdf = read_srdf(existing_file(config.get("srdf")));
+    } catch (const ModelError& e) {
+      model_failed(e, config.get("srdf"));
+    }
+  }
+  const RobotSpec robot = robot_spec(config, flavor, srdf ? &*srdf : nullptr);
+  robot_spec_ = robot;
+  if (config.has("group")) group_name_ = config.get("group").as_string();
+  // The arm plugin may take its scenes from its problems (MoveIt planning scenes) instead.
+  std::string scene_path;
+  const Config scene_key = flavor == Flavor::arm ? config.get("scene") : config.require("scene");
+  if (!scene_key.is_null()) scene_path = existing_file(scene_key);
+  const CollisionSpec collision = collision_spec(config.get("collision"), srdf ? &*srdf : nullptr);
   settings_ = settings_from(config);
   try {
     arm_ = ArmModel::load(robot);
@@ -223,7 +292,7 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
     model_failed(e, config.get("urdf"));
   }
   try {
-    scene_ = load_scene(scene_path, robot.base_link);
+    if (!scene_path.empty()) scene_ = load_scene(scene_path, arm_->base_link());
   } catch (const ModelError& e) {
     model_failed(e, scene_key);
   }
@@ -232,6 +301,12 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
   } catch (const ModelError& e) {
     model_failed(e, config.has("collision") ? config.get("collision") : config.get("urdf"));
   }
+  own_scene_ = scene_;
+  // A problem's own scene (MoveIt problems) gets a checker of the same robot and model.
+  make_checker_ = [this, collision](const Scene& scene) {
+    return CollisionChecker::create(*arm_, scene, collision);
+  };
+  moveit_loader_ = [this](const Config& problems) { return load_moveit(problems); };
   try {
     finish_setup();
     // Between two samples no point of the collision geometry moves more than its largest sweep
@@ -240,7 +315,8 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host) : host_(host) {
     const double radius = sweep.empty() ? lever_ : *std::max_element(sweep.begin(), sweep.end());
     const double cover = radius * settings_.motion_step / 2;
     if (collision.padding < cover)
-      host_.log(MRA_LOG_INFO, "pr2arm: collision.padding " + std::to_string(collision.padding) +
+      host_.log(MRA_LOG_INFO, std::string(flavor == Flavor::arm ? "arm" : "pr2arm") +
+                                  ": collision.padding " + std::to_string(collision.padding) +
                                   " m is below the collision geometry's sweep radius " +
                                   std::to_string(radius) +
                                   " m * motion_step / 2 = " + std::to_string(cover) +

@@ -80,6 +80,15 @@ double Pr2Arm::motion_cost(const double* from, const double* to) const {
 // How far a configuration's tip pose is from the goal, in units of the tolerances: at most 1
 // exactly when both the position and the orientation are within theirs.
 double Pr2Arm::goal_distance(const double* point) const {
+  if (goal_.joint_goal()) {
+    // A joint goal: the largest joint error in units of its tolerance.
+    double worst = 0;
+    for (std::size_t j = 0; j < lattice_.dof(); ++j)
+      worst = std::max(
+          worst, std::abs(joint_difference(goal_.joints[j], point[j], continuous_.wraps[j] != 0)) /
+                     goal_.joint_tolerance[j]);
+    return worst;
+  }
   const Eigen::Isometry3d pose = arm_->tip_pose(point);
   const double position = (pose.translation() - goal_.pose.translation()).norm();
   const Eigen::AngleAxisd error(goal_.pose.linear().transpose() * pose.linear());
@@ -90,6 +99,11 @@ double Pr2Arm::goal_distance(const double* point) const {
 bool Pr2Arm::sample_goal(uint64_t draw, double* point) const {
   if (!has_goal_) throw mra::sdk::Error("sample_goal: no problem is set");
   const std::size_t n = lattice_.dof();
+  if (goal_.joint_goal()) {
+    // The lattice's goal state, so both kinds of planner end at the same configuration.
+    lattice_.to_radians(goal_units_.data(), point);
+    return point_valid(point);
+  }
   // Deterministic per (problem, draw); the IK restarts come from the same generator.
   std::mt19937_64 rng(problem_seed_ ^ (0x9e3779b97f4a7c15ull * (draw + 1)));
   for (std::size_t j = 0; j < n; ++j)
@@ -117,6 +131,13 @@ mra::sdk::ContinuousGoal Pr2Arm::continuous_goal() const {
     goal_point_ready_ = true;
   }
   mra::sdk::ContinuousGoal goal;
+  if (goal_.joint_goal()) {
+    // One configuration, which a path must end at exactly.
+    goal.kind = MRA_CONTINUOUS_GOAL_STATE;
+    goal.point = goal_point_;
+    goal.tolerance = 1.0;
+    return goal;
+  }
   goal.kind = MRA_CONTINUOUS_GOAL_REGION;
   goal.point = goal_point_;
   goal.tolerance = 1.0;  // goal_distance is in units of the pose's tolerances

@@ -114,6 +114,7 @@ void Pr2Arm::finish_setup() {
     bounds = Eigen::AlignedBox3d(centre.array() - reach, centre.array() + reach);
   }
   if (!(settings_.voxel_size > 0)) throw std::invalid_argument("the voxel size must be positive");
+  workspace_bounds_ = bounds;
   const Eigen::Vector3d cells = (bounds.sizes() / settings_.voxel_size).array().ceil();
   const double count = cells.prod();
   // A byte of occupancy, a float of distance and up to one heap entry per cell.
@@ -323,6 +324,7 @@ void Pr2Arm::heuristics(const int32_t* state, double* h) const {
 }
 
 bool Pr2Arm::satisfies_goal(const int32_t* state) const {
+  if (has_goal_ && goal_.joint_goal()) return joint_goal_reached(state);
   lattice_.to_radians(state, qb_.data());
   return pose_satisfies_goal(arm_->tip_pose(qb_.data()));
 }
@@ -337,14 +339,41 @@ void Pr2Arm::evaluate(const int32_t* state, double* h, uint32_t* space_mask,
   const Eigen::Isometry3d pose = evaluate_frames_->tip();
   heuristics_at(state, pose, h);
   *space_mask = lattice_.space_mask(state);
-  *flags = pose_satisfies_goal(pose) ? MRA_STATE_FLAG_GOAL : 0u;
+  // The start enters every queue, on the lattice or not (a MoveIt request's start rarely is).
+  if (!start_units_.empty() && std::equal(state, state + lattice_.dof(), start_units_.begin()))
+    *space_mask = (1u << lattice_.resolution_count()) - 1u;
+  const bool goal = goal_.joint_goal() ? joint_goal_reached(state) : pose_satisfies_goal(pose);
+  *flags = goal ? MRA_STATE_FLAG_GOAL : 0u;
   if (has_goal_)
     closest_goal_ = std::min(closest_goal_, (pose.translation() - goal_.pose.translation()).norm());
+}
+
+bool Pr2Arm::joint_goal_reached(const int32_t* state) const {
+  for (std::size_t j = 0; j < lattice_.dof(); ++j) {
+    const double d = std::abs(
+        joint_difference(goal_.joints[j], pr2arm::to_radians(state[j]), lattice_.joint(j).wraps));
+    if (!(d <= goal_.joint_tolerance[j])) return false;
+  }
+  return true;
 }
 
 bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
   if (!has_goal_) return false;
   const std::size_t n = lattice_.dof();
+  if (goal_.joint_goal()) {
+    // The goal configuration itself, by one straight motion, when it is near (its space mask is
+    // that of its angles, usually 0: it is the end of a path, not a state to expand).
+    const double d = lattice_.distance(state, goal_units_.data());
+    if (d == 0 || d > settings_.snap_joint_distance) return false;
+    ++snaps_tried_;
+    if (!motion_valid(state, goal_units_.data())) {
+      ++snap_blocked_;
+      return false;
+    }
+    std::copy(goal_units_.begin(), goal_units_.end(), out);
+    ++snaps_made_;
+    return true;
+  }
   lattice_.to_radians(state, qa_.data());
   const Eigen::Vector3d tip = arm_->tip_pose(qa_.data()).translation();
   if ((tip - goal_.pose.translation()).norm() > settings_.snap_distance) return false;
@@ -415,6 +444,16 @@ bool Pr2Arm::snap(const int32_t* state, int32_t* out) const {
 void Pr2Arm::find_goal_solutions() const {
   const std::size_t n = lattice_.dof();
   goal_solutions_.clear();
+  if (goal_.joint_goal()) {
+    // The goal configuration is the one solution: goal_joints is the Manhattan distance to it.
+    goal_solutions_ = goal_units_;
+    goal_solutions_ready_ = true;
+    if (uses_elbow_) {
+      elbow_seeds_.assign(1, elbow_position(goal_units_.data()));
+      elbow_workspace_->set_goals(elbow_seeds_.data(), 1, settings_.inflation);
+    }
+    return;
+  }
   std::mt19937_64 rng(problem_seed_ ^ 0x676f616c736f6cull);
   ArmModel::IkOptions options = settings_.snap_ik;
   options.restarts = 0;
@@ -445,10 +484,33 @@ void Pr2Arm::find_goal_solutions() const {
 
 void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const {
   if (resolution >= lattice_.resolution_count()) return;
-  if (!((lattice_.space_mask(state) >> resolution) & 1u)) return;
   mra::sdk::SuccessorSink sink(out, state_words());
   int32_t* next = next_.data();
   uint32_t mask, flags;
+  if (!((lattice_.space_mask(state) >> resolution) & 1u)) {
+    // Only the start lies in a space whose lattice does not hold it: its successors are the
+    // nearest states of that lattice (every joint rounded to the nearest multiple of the step,
+    // then each joint rounded the other way in turn, when that motion is blocked).
+    const std::size_t n = lattice_.dof();
+    if (start_units_.empty() || !std::equal(state, state + n, start_units_.begin())) return;
+    const int32_t step = lattice_.step(resolution);
+    for (std::size_t flip = 0; flip <= n; ++flip) {
+      // A joint already on the lattice is not flipped (that would move it a whole step).
+      if (flip > 0 && state[flip - 1] % step == 0) continue;
+      for (std::size_t j = 0; j < n; ++j) {
+        const double exact = static_cast<double>(state[j]) / step;
+        int32_t k = static_cast<int32_t>(std::lround(exact));
+        if (flip == j + 1) k += exact >= k ? 1 : -1;
+        next[j] = lattice_.joint(j).wraps ? wrap_units(k * step) : k * step;
+      }
+      // Rounded past a limit: another rounding may be inside.
+      if (!lattice_.within_limits(next) || !motion_valid(state, next)) continue;
+      evaluate(next, h_.data(), &mask, &flags);
+      sink.push(next, lattice_.distance(state, next), h_.data(), mask, flags);
+      if (flip == 0) break;
+    }
+    return;
+  }
   for (uint32_t k = 0; k < lattice_.primitive_count(); ++k) {
     if (!lattice_.apply(state, resolution, k, next)) continue;
     if (!motion_valid(state, next)) continue;
@@ -459,6 +521,21 @@ void Pr2Arm::expand(const int32_t* state, uint32_t resolution, mra_successor_bat
     evaluate(next, h_.data(), &mask, &flags);
     sink.push(next, lattice_.distance(state, next), h_.data(), mask, flags);
   }
+}
+
+void Pr2Arm::use_scene(int index) {
+  if (index == current_scene_) return;
+  if (!make_checker_)
+    throw mra::sdk::Error(
+        "pr2arm: a problem with its own scene needs a domain built from a config");
+  const auto t0 = std::chrono::steady_clock::now();
+  scene_ = index < 0 ? own_scene_ : problem_scenes_.at(static_cast<std::size_t>(index));
+  checker_ = make_checker_(scene_);
+  workspace_ = std::make_unique<WorkspaceDistance>(
+      VoxelGrid(scene_, workspace_bounds_, settings_.voxel_size, settings_.inflation));
+  if (uses_elbow_) elbow_workspace_ = std::make_unique<WorkspaceDistance>(workspace_->grid());
+  current_scene_ = index;
+  scene_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void Pr2Arm::set_goal(const GoalPose& goal) {
@@ -481,6 +558,7 @@ void Pr2Arm::set_goal(const GoalPose& goal) {
 void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
   if (problem.index >= problem_goals_.size())
     throw mra::sdk::Error("pr2arm: no problem " + std::to_string(problem.index));
+  use_scene(problem_goals_[problem.index].scene);
   if (problem.start.size() != lattice_.dof() || !lattice_.within_limits(problem.start.data()))
     throw mra::sdk::Error("problem " + std::to_string(problem.index) +
                           ": the start is not a configuration within the joint limits");
@@ -488,7 +566,15 @@ void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
     throw mra::sdk::Error("problem " + std::to_string(problem.index) +
                           ": the start is in collision");
   problem_seed_ = mix(0x7072326172ull ^ problem.index);
-  set_goal(problem_goals_[problem.index].goal);
+  start_units_ = problem.start;
+  const GoalPose& goal = problem_goals_[problem.index].goal;
+  goal_units_.clear();
+  if (goal.joint_goal()) {
+    goal_units_.resize(lattice_.dof());
+    lattice_.from_radians(goal.joints.data(), goal_units_.data());
+    lattice_.clamp(goal_units_.data());
+  }
+  set_goal(goal);
   checks_at_set_ = checker_->state_checks();
   snaps_tried_ = snaps_made_ = snaps_to_goal_set_ = snap_no_ik_ = snap_not_goal_ = snap_blocked_ =
       0;

@@ -24,6 +24,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -33,10 +34,16 @@
 namespace mra::pr2arm {
 
 // What a goal is: the tip link's pose, within a position and an orientation tolerance.
+// A joint-space goal (MoveIt's joint_constraints) also sets `joints`: the goal configuration
+// (radians), each joint within its `joint_tolerance`; `pose` is then that configuration's tip
+// pose, which the workspace heuristics aim at.
 struct GoalPose {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   double position_tolerance = 0.015;    // metres
   double orientation_tolerance = 0.05;  // radians
+  std::vector<double> joints;
+  std::vector<double> joint_tolerance;
+  bool joint_goal() const { return !joints.empty(); }
 };
 
 // Everything the domain's keys set besides the robot and the scene.
@@ -73,6 +80,9 @@ struct Settings {
   double orientation_tolerance = 0.05;
   // Snap: IK toward the goal pose from states whose tip is this close to the goal position.
   double snap_distance = 0.15;
+  // Joint goals: a state within this Manhattan joint distance (radians) of the goal configuration
+  // tries the straight motion to it (the snap successor, which is the goal itself).
+  double snap_joint_distance = 1.0;
   // IK options of the snap; its `restarts` are further attempts from the state jittered by
   // snap_jitter radians (standard deviation per joint), not from random configurations.
   ArmModel::IkOptions snap_ik{0.002, 0.01, 0, 100};
@@ -92,9 +102,12 @@ struct Settings {
 
 class Pr2Arm {
  public:
+  // Which plugin: `pr2arm` (the PR2's right arm by default) or `arm` (any URDF chain; no robot
+  // defaults, the scene may come from the problems).
+  enum class Flavor { pr2, arm };
   // From the experiment's domain keys (config.cpp): loads the URDF and the scene, builds the
   // collision checker. Throws mra::sdk::Error naming the key or file.
-  Pr2Arm(const mra::sdk::Config& config, const mra::sdk::Host& host);
+  Pr2Arm(const mra::sdk::Config& config, const mra::sdk::Host& host, Flavor flavor = Flavor::pr2);
   // From ready parts (tests, tools). The checker must check against `scene`.
   Pr2Arm(std::unique_ptr<ArmModel> arm, Scene scene, std::unique_ptr<CollisionChecker> checker,
          Settings settings, const mra::sdk::Host& host = mra::sdk::Host());
@@ -220,6 +233,7 @@ class Pr2Arm {
   };
   struct ProblemGoal {
     GoalPose goal;
+    int scene = -1;  // index into problem_scenes_, -1: the domain's own scene
   };
 
   void finish_setup();
@@ -256,6 +270,28 @@ class Pr2Arm {
   double lever_ = 1.0;
 
   std::vector<ProblemGoal> problem_goals_;
+  // MoveIt problems (moveit.cpp): their scenes, and which one the checker and the workspace grid
+  // were built for (-1: the domain's own). A new scene builds both again, with collision_spec_.
+  std::vector<mra::sdk::Problem> load_moveit(const mra::sdk::Config& problems);
+  void use_scene(int index);
+  std::function<std::unique_ptr<CollisionChecker>(const Scene&)> make_checker_;
+  // load_moveit, which lives with the plugin (it reads meshes through the model library).
+  std::function<std::vector<mra::sdk::Problem>(const mra::sdk::Config&)> moveit_loader_;
+  Scene own_scene_;
+  std::vector<Scene> problem_scenes_;
+  Eigen::AlignedBox3d workspace_bounds_;
+  double scene_seconds_ = 0;  // the last scene switch's checker and voxel grid
+  // What the config constructor loaded, for MoveIt problems: the SRDF group's name ("" when the
+  // chain was given by links), the robot (rebuilt when a request holds the joints off the chain
+  // elsewhere) and the packages for mesh URIs.
+  std::string group_name_;
+  RobotSpec robot_spec_;
+  int current_scene_ = -1;
+  // The goal configuration on units (joint goals), and the problem's start (whose space mask is
+  // every resolution's, so an off-lattice start enters every queue; expand then moves it onto
+  // the lattice).
+  std::vector<int32_t> goal_units_, start_units_;
+  bool joint_goal_reached(const int32_t* state) const;
   long long refused_problems_ = 0;
   GoalPose goal_;
   bool has_goal_ = false;

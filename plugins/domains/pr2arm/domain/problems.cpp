@@ -121,7 +121,11 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_problems(const Config& problems) {
   const std::string kind = problems.require_string("kind");
   if (kind == "random") return load_random(problems);
   if (kind == "list") return load_list(problems);
-  problems.get("kind").fail("expected 'random' or 'list', got '" + kind + "'");
+  if (kind == "moveit") {
+    if (!moveit_loader_) problems.get("kind").fail("MoveIt problems need the arm or pr2arm plugin");
+    return moveit_loader_(problems);
+  }
+  problems.get("kind").fail("expected 'random', 'list' or 'moveit', got '" + kind + "'");
 }
 
 std::vector<mra::sdk::Problem> Pr2Arm::load_random(const Config& problems) {

@@ -35,11 +35,14 @@ class ModelError : public std::runtime_error {
 struct RobotSpec {
   std::string urdf_path;                        // file; `package://P/...` resolves through packages
   std::map<std::string, std::string> packages;  // package name -> folder
-  std::string base_link = "base_footprint";     // frame of poses and scenes
+  std::string base_link = "base_footprint";     // frame of poses and scenes; "" = the URDF's root
   std::string chain_root = "torso_lift_link";   // first link of the planning chain
   std::string tip_link = "r_wrist_roll_link";   // last link of the chain; links below it ride along
   // Joint values for every non-chain joint (torso height, left arm tucked, head); missing = 0.
   std::map<std::string, double> fixed_joints;
+  // When set, every link's collision elements come from this URDF instead (same link names; a
+  // spherized URDF, whose bodies are <sphere> elements, as VAMP and cuRobo use).
+  std::string collision_urdf;
 };
 
 struct JointInfo {
@@ -130,6 +133,14 @@ class ArmModel {
   virtual void frames(const double* q, Eigen::Isometry3d* frames) const = 0;
   virtual void frames_from(const double* q, Eigen::Isometry3d* frames, std::size_t first) const = 0;
   virtual Eigen::Isometry3d tip_of(const Eigen::Isometry3d* frames) const = 0;
+  // The frame of poses and scenes (RobotSpec::base_link, the URDF's root when that was empty);
+  // "" when the model does not say.
+  virtual std::string base_link() const { return {}; }
+  // The moving joints off the chain, which stand at fixed values (none when the model does not
+  // say).
+  virtual std::vector<JointInfo> other_joints() const { return {}; }
+  // The values they stand at (RobotSpec::fixed_joints; missing = 0).
+  virtual std::map<std::string, double> fixed_joints() const { return {}; }
 };
 
 // The chain frames of the last configuration it was given, recomputed from the first joint that

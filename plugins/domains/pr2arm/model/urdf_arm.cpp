@@ -87,29 +87,76 @@ std::string resolve_robot_path(const std::string& uri,
   return uri;
 }
 
-UrdfArm::UrdfArm(const RobotSpec& spec) : spec_(spec) {
-  const std::string path = resolve_robot_path(spec.urdf_path, spec.packages, "", "urdf_path");
+namespace {
+
+urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path, const std::string& key) {
   std::ifstream in(path);
-  if (path.empty() || !in)
-    throw ModelError(path.empty() ? "urdf_path" : path, "cannot read the URDF file");
+  if (path.empty() || !in) throw ModelError(path.empty() ? key : path, "cannot read the URDF file");
   std::stringstream text;
   text << in.rdbuf();
-  urdf::ModelInterfaceSharedPtr model;
-  {
-    CaptureLog capture;
-    model = urdf::parseURDF(text.str());
-    if (!model)
-      throw ModelError(
-          path, "malformed URDF" + (capture.first_error.empty() ? "" : ": " + capture.first_error));
+  CaptureLog capture;
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  if (!model)
+    throw ModelError(
+        path, "malformed URDF" + (capture.first_error.empty() ? "" : ": " + capture.first_error));
+  return model;
+}
+
+// The link's collision elements as shapes in the link frame, mesh paths resolved.
+std::vector<Shape> collision_shapes(const urdf::Link& link,
+                                    const std::map<std::string, std::string>& packages,
+                                    const std::string& base_dir, const std::string& path) {
+  std::vector<Shape> out;
+  for (const urdf::CollisionSharedPtr& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    Shape s;
+    s.name = link.name;
+    s.pose = to_eigen(c->origin);
+    switch (c->geometry->type) {
+      case urdf::Geometry::BOX: {
+        s.kind = Shape::Kind::box;
+        s.size = to_eigen(static_cast<const urdf::Box&>(*c->geometry).dim);
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& g = static_cast<const urdf::Cylinder&>(*c->geometry);
+        s.kind = Shape::Kind::cylinder;
+        s.radius = g.radius;
+        s.length = g.length;
+        break;
+      }
+      case urdf::Geometry::SPHERE: {
+        s.kind = Shape::Kind::sphere;
+        s.radius = static_cast<const urdf::Sphere&>(*c->geometry).radius;
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        const auto& g = static_cast<const urdf::Mesh&>(*c->geometry);
+        s.kind = Shape::Kind::mesh;
+        s.mesh_path = resolve_robot_path(g.filename, packages, base_dir, path);
+        s.mesh_scale = to_eigen(g.scale);
+        break;
+      }
+    }
+    out.push_back(s);
   }
+  return out;
+}
+
+}  // namespace
+
+UrdfArm::UrdfArm(const RobotSpec& spec) : spec_(spec) {
+  const std::string path = resolve_robot_path(spec.urdf_path, spec.packages, "", "urdf_path");
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_file(path, "urdf_path");
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  if (spec_.base_link.empty()) spec_.base_link = model->getRoot()->name;
 
   auto find_link = [&](const std::string& key, const std::string& name) {
     urdf::LinkConstSharedPtr link = model->getLink(name);
     if (!link) throw ModelError(key, "no link '" + name + "' in " + path);
     return link;
   };
-  urdf::LinkConstSharedPtr base = find_link("base_link", spec.base_link);
+  urdf::LinkConstSharedPtr base = find_link("base_link", spec_.base_link);
   urdf::LinkConstSharedPtr root = find_link("chain_root", spec.chain_root);
   urdf::LinkConstSharedPtr tip = find_link("tip_link", spec.tip_link);
 
@@ -237,7 +284,7 @@ UrdfArm::UrdfArm(const RobotSpec& spec) : spec_(spec) {
         }
       };
   walk(model->getRoot(), Eigen::Isometry3d::Identity());
-  const Eigen::Isometry3d base_inv = from_root[index.at(spec.base_link)].inverse();
+  const Eigen::Isometry3d base_inv = from_root[index.at(spec_.base_link)].inverse();
   base_to_root_ = base_inv * from_root[index.at(spec.chain_root)];
 
   std::map<int, int> path_frame;  // path link index -> chain frame
@@ -254,40 +301,30 @@ UrdfArm::UrdfArm(const RobotSpec& spec) : spec_(spec) {
     r.frame = up >= 0 ? path_frame[up] : 0;
     r.pose = r.frame == 0 ? base_inv * from_root[i]
                           : from_root[frame_link[r.frame]].inverse() * from_root[i];
-    urdf::LinkConstSharedPtr link = model->getLink(r.name);
-    for (const urdf::CollisionSharedPtr& c : link->collision_array) {
-      if (!c || !c->geometry) continue;
-      Shape s;
-      s.name = r.name;
-      s.pose = to_eigen(c->origin);
-      switch (c->geometry->type) {
-        case urdf::Geometry::BOX: {
-          s.kind = Shape::Kind::box;
-          s.size = to_eigen(static_cast<const urdf::Box&>(*c->geometry).dim);
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& g = static_cast<const urdf::Cylinder&>(*c->geometry);
-          s.kind = Shape::Kind::cylinder;
-          s.radius = g.radius;
-          s.length = g.length;
-          break;
-        }
-        case urdf::Geometry::SPHERE: {
-          s.kind = Shape::Kind::sphere;
-          s.radius = static_cast<const urdf::Sphere&>(*c->geometry).radius;
-          break;
-        }
-        case urdf::Geometry::MESH: {
-          const auto& g = static_cast<const urdf::Mesh&>(*c->geometry);
-          s.kind = Shape::Kind::mesh;
-          s.mesh_path = resolve_robot_path(g.filename, spec.packages, base_dir, path);
-          s.mesh_scale = to_eigen(g.scale);
-          break;
-        }
-      }
-      r.collision.push_back(s);
+    r.collision = collision_shapes(*model->getLink(r.name), spec.packages, base_dir, path);
+  }
+  if (!spec.collision_urdf.empty()) {
+    const std::string cpath =
+        resolve_robot_path(spec.collision_urdf, spec.packages, "", "collision_urdf");
+    const urdf::ModelInterfaceSharedPtr collision = parse_urdf_file(cpath, "collision_urdf");
+    const std::string cdir = std::filesystem::path(cpath).parent_path().string();
+    for (RobotLink& r : links_) {
+      urdf::LinkConstSharedPtr link = collision->getLink(r.name);
+      if (!link) throw ModelError(cpath, "no link '" + r.name + "' (a link of " + path + ")");
+      r.collision = collision_shapes(*link, spec.packages, cdir, cpath);
     }
+  }
+  for (const auto& [name, joint] : model->joints_) {
+    if (!moves(*joint)) continue;
+    bool on_chain = false;
+    for (const auto& c : path_joints) on_chain = on_chain || c == joint;
+    if (on_chain) continue;
+    JointInfo info;
+    info.name = name;
+    info.wraps = joint->type == urdf::Joint::CONTINUOUS;
+    info.lower = info.wraps ? -kPi : joint->limits ? joint->limits->lower : 0.0;
+    info.upper = info.wraps ? kPi : joint->limits ? joint->limits->upper : 0.0;
+    other_joints_.push_back(info);
   }
 }
 

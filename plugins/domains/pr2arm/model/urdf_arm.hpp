@@ -41,6 +41,11 @@ class UrdfArm : public ArmModel {
   Eigen::Isometry3d tip_of(const Eigen::Isometry3d* frames) const override;
   const std::vector<RobotLink>& links() const { return links_; }
   const RobotSpec& spec() const { return spec_; }
+  // Every moving URDF joint off the chain (limits from the URDF, without soft limits), so a
+  // problem can name the values they stand at.
+  std::vector<JointInfo> other_joints() const override { return other_joints_; }
+  std::string base_link() const override { return spec_.base_link; }
+  std::map<std::string, double> fixed_joints() const override { return spec_.fixed_joints; }
   // Wraps continuous joints into [-pi, pi) and clamps the others into their limits.
   void project(double* q) const;
   bool within_limits(const double* q) const;
@@ -78,6 +83,7 @@ class UrdfArm : public ArmModel {
   bool tip_is_last_frame_ = true;
   double max_tip_lever_ = 0;
   std::vector<RobotLink> links_;
+  std::vector<JointInfo> other_joints_;
 };
 
 // `package://P/rest` through `packages`, a relative path against `base_dir`, else unchanged.
