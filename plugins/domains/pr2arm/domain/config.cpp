@@ -49,6 +49,13 @@ RobotSpec robot_spec(const Config& c, Pr2Arm::Flavor flavor, const Srdf* srdf) {
       spec.packages[packages.at(i).key()] = packages.at(i).as_path();
   }
   spec.base_link = c.get_string("base_link", spec.base_link);
+  // The arm plugin takes the URDF's <limit>s as they are; pr2arm the PR2's soft limits.
+  spec.soft_limits = flavor == Pr2Arm::Flavor::pr2;
+  const std::string limits = c.get_string("joint_limits", spec.soft_limits ? "soft" : "limit");
+  if (limits != "soft" && limits != "limit")
+    c.get("joint_limits")
+        .fail("expected 'limit' (the URDF's <limit>) or 'soft' (narrowed by safety_controller)");
+  spec.soft_limits = limits == "soft";
   if (c.has("group")) {
     if (!srdf) c.require("srdf");
     if (c.has("chain_root") || c.has("tip_link"))
@@ -242,6 +249,7 @@ Pr2Arm::Pr2Arm(const Config& config, const mra::sdk::Host& host, Flavor flavor) 
                               "group",
                               "default_states",
                               "base_link",
+                              "joint_limits",
                               "chain_root",
                               "tip_link",
                               "fixed_joints",

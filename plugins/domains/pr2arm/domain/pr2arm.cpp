@@ -339,8 +339,10 @@ void Pr2Arm::evaluate(const int32_t* state, double* h, uint32_t* space_mask,
   const Eigen::Isometry3d pose = evaluate_frames_->tip();
   heuristics_at(state, pose, h);
   *space_mask = lattice_.space_mask(state);
-  // The start enters every queue, on the lattice or not (a MoveIt request's start rarely is).
-  if (!start_units_.empty() && std::equal(state, state + lattice_.dof(), start_units_.begin()))
+  // A start on no lattice (a MoveIt request's, as a rule) enters every queue; expand moves it
+  // onto each lattice.
+  if (*space_mask == 0 && !start_units_.empty() &&
+      std::equal(state, state + lattice_.dof(), start_units_.begin()))
     *space_mask = (1u << lattice_.resolution_count()) - 1u;
   const bool goal = goal_.joint_goal() ? joint_goal_reached(state) : pose_satisfies_goal(pose);
   *flags = goal ? MRA_STATE_FLAG_GOAL : 0u;

@@ -43,6 +43,9 @@ struct RobotSpec {
   // When set, every link's collision elements come from this URDF instead (same link names; a
   // spherized URDF, whose bodies are <sphere> elements, as VAMP and cuRobo use).
   std::string collision_urdf;
+  // Whether a joint's safety_controller soft limits narrow its <limit> (the PR2's controllers
+  // keep them; MoveIt benchmarks such as MotionBenchMaker's Panda use <limit> alone).
+  bool soft_limits = true;
 };
 
 struct JointInfo {

@@ -784,7 +784,8 @@ std::string BulletChecker::separation_key(const CollisionSpec& spec) const {
       << robot.base_link << '\n'
       << robot.chain_root << '\n'
       << robot.tip_link << '\n'
-      << robot.collision_urdf << '\n';
+      << robot.collision_urdf << '\n'
+      << robot.soft_limits << '\n';
   for (const auto& [package, folder] : robot.packages) key << package << '=' << folder << '\n';
   for (const auto& [joint, value] : robot.fixed_joints) key << joint << '=' << value << '\n';
   key << (spec.robot_model == CollisionSpec::RobotModel::meshes ? "meshes" : spec.spheres_path)

@@ -219,7 +219,8 @@ UrdfArm::UrdfArm(const RobotSpec& spec) : spec_(spec) {
         info.upper = j->limits->upper;
         // The PR2's controllers hold a joint inside its safety_controller soft limits, so those
         // are the limits a plan must keep.
-        if (j->safety && j->safety->soft_lower_limit < j->safety->soft_upper_limit) {
+        if (spec.soft_limits && j->safety &&
+            j->safety->soft_lower_limit < j->safety->soft_upper_limit) {
           info.lower = std::max(info.lower, j->safety->soft_lower_limit);
           info.upper = std::min(info.upper, j->safety->soft_upper_limit);
         }

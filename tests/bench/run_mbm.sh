@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# MotionBenchMaker's Panda (issue 22): runs configs/mbm/panda_<scenario>.yaml through `mra run`
+# and prints per scenario and planner the success rate, mean and median time, raw and processed
+# cost (joint-space L2 and the lattice's own Manhattan metric), expansions and collision checks
+# per second, and each planner's processed L2 cost over RRT-Connect's on the problems both solve.
+# Results go to results/bench/mbm_<scenario>[-TAG]/.
+#
+#   tests/bench/run_mbm.sh [--problems N] [--time-limit S] [--planners LABEL,...] [--tag TAG]
+#                          [--fresh] [SCENARIO...]
+#
+# --problems N takes the first N problems of each scenario (default all 100); --planners runs only
+# the planners with these labels (MRA*, WA-MR, WA*, RRT-C, RRT*). An existing output folder is
+# never replaced silently: --fresh deletes it first. Timed: run it alone, under
+# `flock -x /tmp/mra-cpu.lock`. Needs ../shared/data.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+problems="" time_limit="" scenarios=() planners="" tag="" fresh=""
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --problems) problems="$2"; shift 2 ;;
+    --time-limit) time_limit="$2"; shift 2 ;;
+    --planners) planners="$2"; shift 2 ;;
+    --tag) tag="$2"; shift 2 ;;
+    --fresh) fresh=1; shift ;;
+    -*) echo "run_mbm.sh: unknown option $1" >&2; exit 2 ;;
+    *) scenarios+=("$1"); shift ;;
+  esac
+done
+[[ ${#scenarios[@]} -gt 0 ]] ||
+  scenarios=(bookshelf_small bookshelf_tall box table_pick table_under_pick)
+output_of() { echo "$root/results/bench/mbm_$1${tag:+-$tag}"; }
+if [[ -z "$fresh" ]]; then
+  for s in "${scenarios[@]}"; do
+    if [[ -e "$(output_of "$s")" ]]; then
+      echo "run_mbm.sh: $(output_of "$s") exists: pass --fresh to replace it, or another --tag" >&2
+      exit 2
+    fi
+  done
+fi
+[[ -x "$root/build/bin/mra" ]] || bash "$root/scripts/build.sh" >/dev/null
+mra="$root/build/bin/mra"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"; rm -f "${copy:-}"' EXIT
+outs=()
+for s in "${scenarios[@]}"; do
+  config="$root/configs/mbm/panda_$s.yaml"
+  [[ -f "$config" ]] || { echo "run_mbm.sh: no such scenario config: $config" >&2; exit 2; }
+  # A copy beside the original, so its relative paths still resolve, with the overrides applied.
+  copy="$root/configs/mbm/.bench_$s${tag:+-$tag}.$$.yaml"
+  python3 - "$config" "$copy" "$problems" "$time_limit" "$planners" <<'PY'
+import re, sys
+src, dst, problems, limit, planners = sys.argv[1:]
+text = open(src).read()
+if planners:
+    wanted = set(planners.split(","))
+    kept = []
+    for line in text.split("\n"):
+        m = re.match(r"^  - \{label: ([^,]+),", line)
+        if m and m.group(1) not in wanted:
+            continue
+        kept.append(line)
+    text = "\n".join(kept)
+    found = set(re.findall(r"(?m)^  - \{label: ([^,]+),", text))
+    if found != wanted:
+        sys.exit("run_mbm.sh: --planners: no planner labelled " + ", ".join(sorted(wanted - found)))
+    ref = "MRA*" if "MRA*" in wanted else sorted(wanted)[0]
+    text = re.sub(r"(?m)^reference: .*$", "reference: " + ref, text)
+if problems:
+    text = re.sub(r"(?m)^(  folder: .*)$", r"\1\n  count: " + problems, text, count=1)
+if limit:
+    text = re.sub(r"(?m)^time_limit: \S+", "time_limit: " + limit, text, count=1)
+open(dst, "w").write(text)
+PY
+  out="$(output_of "$s")"
+  [[ -n "$fresh" ]] && rm -rf "$out"
+  echo "== $s ==" >&2
+  status=0
+  "$mra" run "$copy" --output "$out" --quiet >"$work/$s.log" 2>&1 || status=$?
+  rm -f "$copy"
+  if [[ $status -ne 0 ]]; then cat "$work/$s.log" >&2; exit $status; fi
+  outs+=("$s=$out")
+done
+python3 "$root/tests/bench/mbm_table.py" "${outs[@]}"
