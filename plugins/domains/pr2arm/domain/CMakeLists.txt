@@ -29,6 +29,6 @@ target_link_libraries(mra_pr2arm_domain PUBLIC mra::plugin_api Eigen3::Eigen
 if(TARGET mra_pr2arm_model)
   foreach(plugin pr2arm arm)
     mra_add_plugin(${plugin} ${plugin}_plugin.cpp config.cpp moveit.cpp)
-    target_link_libraries(${plugin} PRIVATE mra_pr2arm_domain mra_pr2arm_model mra_moveit_files)
+    target_link_libraries(${plugin} PRIVATE mra_pr2arm_domain mra_pr2arm_model)
   endforeach()
 endif()

@@ -10,12 +10,12 @@ find_package(assimp REQUIRED)
 set(MRA_BULLET_INCLUDE_DIR ${BULLET_INCLUDE_DIR})
 
 add_library(mra_pr2arm_model STATIC arm_model.hpp urdf_arm.hpp urdf_arm.cpp mesh.hpp mesh.cpp
-            scene.cpp collision.cpp srdf.hpp srdf.cpp)
+            scene.cpp collision.cpp srdf.hpp srdf.cpp moveit_scene.hpp moveit_scene.cpp)
 set_target_properties(mra_pr2arm_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(mra_pr2arm_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(mra_pr2arm_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS}
                            ${MRA_BULLET_INCLUDE_DIR})
 target_link_libraries(mra_pr2arm_model
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen mra_moveit_files
   PRIVATE mra::config_tree mra::plugin_api yaml-cpp ${urdfdom_LIBRARIES} assimp::assimp tinyxml2
           ${BULLET_COLLISION_LIBRARY} ${BULLET_MATH_LIBRARY})

@@ -1,0 +1,283 @@
+// The arm plugin end to end through `mra run` on MotionBenchMaker's Panda: a problem of each
+// scenario solves, every returned trajectory re-checks free at a finer step and ends at the
+// request's goal; and every bad scene, request or key is one error line naming the file and key.
+#include <yaml-cpp/yaml.h>
+#include <catch2/catch.hpp>
+
+#include <arm_model.hpp>
+#include <moveit_scene.hpp>
+#include <srdf.hpp>
+#include <support/shared_data.hpp>
+#include <support/temp_dir.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace mra::pr2arm;
+
+namespace {
+
+const std::string kSource = MRA_SOURCE_DIR;
+const std::string kPanda = mra::test::shared_data_dir() + "/mbm/panda";
+const std::vector<std::string> kScenarios = {"bookshelf_small", "bookshelf_tall", "box",
+                                             "table_pick", "table_under_pick"};
+
+bool have_panda() { return fs::exists(kPanda + "/problems/box/request0001.yaml"); }
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+Run run_mra(const std::vector<std::string>& args, const fs::path& dir) {
+  std::string command = "env -u MRA_PLUGIN_PATH '" MRA_BIN "'";
+  for (const std::string& a : args) command += " '" + a + "'";
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  command += " </dev/null >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read(out);
+  r.err = read(err);
+  return r;
+}
+
+// The Panda domain of configs/mbm with `extra` keys, and `problems`.
+std::string experiment(const std::string& problems, const std::string& extra = "",
+                       const std::string& group = "    group: panda_arm\n") {
+  return "name: arm_test\nseed: 1\ntime_limit: 20\n"
+         "domain:\n  plugin: arm\n  config:\n"
+         "    urdf: " +
+         kPanda + "/panda.urdf\n    packages: {meshes: " + kPanda +
+         "/meshes}\n    srdf: " + kPanda + "/panda.srdf\n" + group +
+         "    collision: {urdf: " + kPanda + "/panda_spherized.urdf}\n" + extra +
+         "    motion_step: 1\n    heuristics: [goal_joints, bfs3d_pose_joints, bfs3d_pose]\n"
+         "    workspace: {voxel_size: 0.04, inflation: 0.04, min: [-1, -1, -1], max: [1, 1, "
+         "1.5]}\n"
+         "problems:\n" +
+         problems +
+         "planners:\n  - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: [\"3\", "
+         "\"9\", \"27\"], heuristics: [bfs3d_pose_joints, bfs3d_pose], scheduler: dts}\n";
+}
+
+std::vector<std::vector<double>> waypoints(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::vector<double>> out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    out.emplace_back();
+    for (double v; words >> v;) out.back().push_back(v);
+  }
+  return out;
+}
+
+const char* kStart =
+    "start_state:\n  joint_state:\n    name: [panda_joint1, panda_joint2, panda_joint3, "
+    "panda_joint4, panda_joint5, panda_joint6, panda_joint7, panda_finger_joint1, "
+    "panda_finger_joint2]\n    position: [0, -0.785, 0, -2.356, 0, 1.571, 0.785, 0.065, 0.065]\n";
+
+std::string request(const std::string& start, const std::vector<double>& goal,
+                    const std::string& group = "panda_arm", std::size_t joints = 7) {
+  std::string text = "group_name: " + group + "\n" + start + "goal_constraints:\n";
+  text += "  - joint_constraints:\n";
+  for (std::size_t j = 0; j < joints; ++j)
+    text += "      - {joint_name: panda_joint" + std::to_string(j + 1) +
+            ", position: " + std::to_string(goal[j]) + "}\n";
+  return text;
+}
+
+const std::vector<double> kGoal = {0.4534, 1.7628, 0.1941, -0.8668, -0.3799, 2.6069, -0.1899};
+
+std::string scene(const std::string& objects) {
+  return "name: test\nworld:\n  collision_objects:\n" + objects;
+}
+
+const std::string kFarBox =
+    "    - id: far\n      primitives: [{type: box, dimensions: [0.1, 0.1, 0.1]}]\n"
+    "      primitive_poses: [{position: [2, 2, 2], orientation: [0, 0, 0, 1]}]\n";
+
+}  // namespace
+
+TEST_CASE("arm end to end: a Panda problem of each MotionBenchMaker scenario solves", "[arm]") {
+  if (!have_panda()) return;
+  mra::test::TempDir dir("arm_run_");
+  std::string folders = "  kind: moveit\n  count: 1\n  folder:\n";
+  for (const std::string& s : kScenarios) folders += "    - " + kPanda + "/problems/" + s + "\n";
+  const std::string config = dir.write("e.yaml", experiment(folders));
+  const fs::path out = dir.path() / "out";
+  const Run r = run_mra({"run", config, "--output", out.string(), "--quiet"}, dir.path());
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  std::ifstream trials(out / "trials.jsonl");
+  int solved = 0;
+  for (std::string line; std::getline(trials, line);) {
+    const YAML::Node n = YAML::Load(line);
+    CHECK(n["algorithm"].as<std::string>() == "mra");
+    solved += n["status"].as<std::string>() == "solved";
+  }
+  REQUIRE(solved == 5);
+
+  // The model's own checker, built apart from the plugin, at a quarter of the planner's step;
+  // the path starts at the request's start and ends at its goal (hundredths of a degree).
+  RobotSpec spec;
+  spec.urdf_path = kPanda + "/panda.urdf";
+  spec.packages["meshes"] = kPanda + "/meshes";
+  spec.base_link.clear();
+  spec.chain_root = "panda_link0";
+  spec.tip_link = "panda_link8";
+  spec.soft_limits = false;
+  spec.collision_urdf = kPanda + "/panda_spherized.urdf";
+  auto arm = ArmModel::load(spec);
+  CollisionSpec collision;
+  collision.disabled_pairs = read_srdf(kPanda + "/panda.srdf").disabled_pairs;
+  constexpr double kUnit = 3.14159265358979323846 / 18000;
+  for (std::size_t i = 0; i < kScenarios.size(); ++i) {
+    INFO(kScenarios[i]);
+    const std::string folder = kPanda + "/problems/" + kScenarios[i];
+    auto checker = CollisionChecker::create(
+        *arm,
+        scene_from_moveit(mra::moveit::read_scene(folder + "/scene0001.yaml"), "panda_link0", {}),
+        collision);
+    const mra::moveit::Request req = mra::moveit::read_request(folder + "/request0001.yaml");
+    const auto path =
+        waypoints(out / "trajectories" / ("MRA_-problem" + std::to_string(i) + ".txt"));
+    REQUIRE(path.size() >= 2);
+    for (std::size_t j = 0; j < 7; ++j) {
+      CHECK(std::abs(path.front()[j] - mra::moveit::start_position(req, arm->joints()[j].name)) <=
+            kUnit / 2 + 1e-6);
+      CHECK(std::abs(path.back()[j] -
+                     mra::moveit::find_joint_goal(req, arm->joints()[j].name)->position) <=
+            kUnit + 1e-6);
+    }
+    for (std::size_t k = 0; k + 1 < path.size(); ++k)
+      CHECK(checker->motion_free(path[k].data(), path[k + 1].data(), 0.25 * kUnit * 100));
+  }
+}
+
+TEST_CASE("arm bad input: one error line naming the file and key, exit 2", "[arm]") {
+  if (!have_panda()) return;
+  mra::test::TempDir dir("arm_bad_");
+  struct Case {
+    const char* what;
+    std::string scene, request;  // the problem's files
+    std::string extra, group;    // domain keys
+    std::vector<std::string> expected;
+  };
+  const std::string good_scene = scene(kFarBox);
+  const std::string good_request = request(kStart, kGoal);
+  std::string missing_start = kStart;
+  missing_start.replace(missing_start.find("panda_joint3, "), 14, "");
+  missing_start.replace(missing_start.find("0, -2.356"), 3, "");
+  std::vector<double> outside = kGoal;
+  outside[0] = 3.5;
+  const std::vector<Case> cases = {
+      {"a start joint missing",
+       good_scene,
+       request(missing_start, kGoal),
+       "",
+       "",
+       {"r.yaml", "start_state.joint_state", "panda_joint3"}},
+      {"a goal outside the limits",
+       good_scene,
+       request(kStart, outside),
+       "",
+       "",
+       {"r.yaml", "joint_constraints", "panda_joint1", "outside its limits"}},
+      {"a goal joint missing",
+       good_scene,
+       request(kStart, kGoal, "panda_arm", 6),
+       "",
+       "",
+       {"r.yaml", "joint_constraints", "panda_joint7"}},
+      {"another group",
+       good_scene,
+       request(kStart, kGoal, "hand"),
+       "",
+       "",
+       {"r.yaml", "group_name", "panda_arm"}},
+      {"a start in collision",
+       scene("    - id: block\n      primitives: [{type: box, dimensions: [0.4, 0.4, 0.4]}]\n"
+             "      primitive_poses: [{position: [0.3, 0, 0.5], orientation: [0, 0, 0, 1]}]\n"),
+       good_request,
+       "",
+       "",
+       {"r.yaml", "start_state", "in collision", "scene:block"}},
+      {"an unknown primitive",
+       scene("    - id: odd\n      primitives: [{type: torus, dimensions: [1]}]\n"
+             "      primitive_poses: [{position: [2, 2, 2], orientation: [0, 0, 0, 1]}]\n"),
+       good_request,
+       "",
+       "",
+       {"s.yaml", "primitives", "torus"}},
+      {"a NaN pose",
+       scene("    - id: nan\n      primitives: [{type: box, dimensions: [1, 1, 1]}]\n"
+             "      primitive_poses: [{position: [.nan, 2, 2], orientation: [0, 0, 0, 1]}]\n"),
+       good_request,
+       "",
+       "",
+       {"s.yaml", "position"}},
+      {"a cone",
+       scene("    - id: cone\n      primitives: [{type: cone, dimensions: [1, 0.1]}]\n"
+             "      primitive_poses: [{position: [2, 2, 2], orientation: [0, 0, 0, 1]}]\n"),
+       good_request,
+       "",
+       "",
+       {"s.yaml", "primitives", "cone"}},
+      {"an unknown group",
+       good_scene,
+       good_request,
+       "",
+       "    group: arm\n",
+       {"e.yaml", "group", "no group 'arm'", "panda_arm"}},
+      {"a group without a chain",
+       good_scene,
+       good_request,
+       "",
+       "    group: hand\n",
+       {"e.yaml", "group", "no <chain>"}},
+      {"an unknown disabled_pairs mode",
+       good_scene,
+       good_request,
+       "    collision: {disabled_pairs: all}\n",
+       "",
+       {"e.yaml", "disabled_pairs", "srdf"}},
+      {"an unknown joint_limits mode",
+       good_scene,
+       good_request,
+       "    joint_limits: hard\n",
+       "",
+       {"e.yaml", "joint_limits", "limit"}},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    const std::string s = dir.write("s.yaml", c.scene), q = dir.write("r.yaml", c.request);
+    std::string text =
+        experiment("  {kind: moveit, pairs: [{scene: " + s + ", request: " + q + "}]}\n", c.extra,
+                   c.group.empty() ? "    group: panda_arm\n" : c.group);
+    if (!c.extra.empty() && c.extra.find("collision:") != std::string::npos) {
+      // The case's collision mapping replaces the default one.
+      const std::size_t at = text.find("    collision: {urdf:");
+      text.erase(at, text.find('\n', at) - at + 1);
+    }
+    const std::string config = dir.write("e.yaml", text);
+    const Run r = run_mra({"run", config, "--output", (dir.path() / "out").string()}, dir.path());
+    INFO(r.out << r.err);
+    CHECK(r.code == 2);
+    // One line.
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    for (const std::string& e : c.expected) CHECK_THAT(r.err, Catch::Contains(e));
+  }
+}
