@@ -23,7 +23,7 @@ domain:
     motion_step: 1                  # degrees between collision checks along a motion
     heuristics: [goal_joints, bfs3d_pose_joints, bfs3d_pose]
     workspace: {voxel_size: 0.04, inflation: 0.04, min: [-1, -1, -1], max: [1, 1, 1.5]}
-    snap: {joint_distance: 1.0}     # radians (Manhattan) to the goal: try the straight motion
+    snap: {joint_distance: 5.0}     # radians (Manhattan) from the goal: try the straight motion
 
 problems:
   kind: moveit
