@@ -28,6 +28,7 @@ domain:
 problems:
   kind: moveit
   folder: ../../../shared/data/mbm/panda/problems/bookshelf_tall
+  in_collision: skip                # leave out (and log) a start or goal the spheres find touching
 
 planners:
   - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose_joints, bfs3d_pose], scheduler: dts}

@@ -34,6 +34,7 @@ problems:
     - ../../../shared/data/mbm/panda/problems/table_pick
     - ../../../shared/data/mbm/panda/problems/table_under_pick
   count: 2                          # per folder: request0001 and request0002
+  in_collision: skip
 
 planners:
   - {label: MRA*, algorithm: mra, w1: 20, w2: 25, resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose_joints, bfs3d_pose], scheduler: dts}

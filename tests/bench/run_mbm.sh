@@ -78,6 +78,7 @@ PY
   "$mra" run "$copy" --output "$out" --quiet >"$work/$s.log" 2>&1 || status=$?
   rm -f "$copy"
   if [[ $status -ne 0 ]]; then cat "$work/$s.log" >&2; exit $status; fi
+  grep -h "left out" "$work/$s.log" >&2 || true
   outs+=("$s=$out")
 done
 python3 "$root/tests/bench/mbm_table.py" "${outs[@]}"

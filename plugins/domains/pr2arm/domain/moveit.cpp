@@ -30,7 +30,12 @@ std::string number(double v) {
 
 std::vector<mra::sdk::Problem> Pr2Arm::load_moveit(const Config& problems) {
   problems.reject_unknown_keys({"kind", "folder", "scene", "pairs", "first", "count",
-                                "position_tolerance", "orientation_tolerance"});
+                                "position_tolerance", "orientation_tolerance", "in_collision"});
+  // A start or goal in collision is an error, or (`in_collision: skip`) a problem left out with a
+  // log line: a benchmark's set may hold a goal that touches the scene under this checker.
+  const std::string in_collision = problems.get_string("in_collision", "error");
+  if (in_collision != "error" && in_collision != "skip")
+    problems.get("in_collision").fail("expected 'error' or 'skip', got '" + in_collision + "'");
   if (!make_checker_) problems.fail("MoveIt problems need a domain built from a config");
   // The problem files: folders of sceneNNNN/requestNNNN pairs (with `scene`: one scene for all
   // of a folder's requests), or explicit pairs.
@@ -241,6 +246,8 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_moveit(const Config& problems) {
   }
 
   // Starts and goals in collision are the files' faults: say so now, with what touches what.
+  std::vector<char> keep(out.size(), 1);
+  std::size_t skipped = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
     const std::unique_ptr<CollisionChecker> checker = make_checker_(scenes[goals[i].scene]);
     const std::string& file = files[i].request;
@@ -250,19 +257,37 @@ std::vector<mra::sdk::Problem> Pr2Arm::load_moveit(const Config& problems) {
         text += (text.empty() ? "" : ", ") + a + " with " + b;
       return text.empty() ? std::string("outside the joint limits") : text;
     };
+    const auto refuse = [&](const std::string& key, const std::string& what) {
+      if (in_collision == "error") file_error(file, key, what);
+      host_.log(MRA_LOG_WARNING, "arm: left out " + file + ": " + key + ": " + what);
+      keep[i] = 0;
+      ++skipped;
+    };
     lattice_.to_radians(out[i].start.data(), qa_.data());
-    if (!checker->state_free(qa_.data()))
-      file_error(file, "start_state.joint_state",
-                 "the start is in collision (" + touching(qa_.data()) + ")");
+    if (!checker->state_free(qa_.data())) {
+      refuse("start_state.joint_state", "the start is in collision (" + touching(qa_.data()) + ")");
+      continue;
+    }
     if (goals[i].goal.joint_goal()) {
       std::vector<int32_t> units(n);
       lattice_.from_radians(goals[i].goal.joints.data(), units.data());
       lattice_.clamp(units.data());
       lattice_.to_radians(units.data(), qa_.data());
       if (!checker->state_free(qa_.data()))
-        file_error(file, "goal_constraints[0].joint_constraints",
-                   "the goal configuration is in collision (" + touching(qa_.data()) + ")");
+        refuse("goal_constraints[0].joint_constraints",
+               "the goal configuration is in collision (" + touching(qa_.data()) + ")");
     }
+  }
+  if (skipped > 0) {
+    std::vector<mra::sdk::Problem> kept_problems;
+    std::vector<ProblemGoal> kept_goals;
+    for (std::size_t i = 0; i < out.size(); ++i)
+      if (keep[i]) kept_problems.push_back(std::move(out[i])), kept_goals.push_back(goals[i]);
+    if (kept_problems.empty()) problems.fail("every problem's start or goal is in collision");
+    out = std::move(kept_problems);
+    goals = std::move(kept_goals);
+    host_.log(MRA_LOG_WARNING, "arm: left out " + std::to_string(skipped) +
+                                   " problem(s) whose start or goal is in collision");
   }
   problem_scenes_ = std::move(scenes);
   problem_goals_ = std::move(goals);
