@@ -2,11 +2,16 @@
 // and the sphere robot models on the shelf fixture, free and colliding configurations apart; then
 // the bfs3d heuristic's setup per goal (the workspace Dijkstra) on the four experiment scenes,
 // against the binary-heap reference it replaced, interleaved. Prints tables; not a test.
+// Last, the arm plugin's Panda (MotionBenchMaker): state checks of the spherized Panda against
+// each scenario's first scene, and lattice edges (one joint by 27 degrees, checked every degree)
+// as one motion check.
 // Run: build/bin/bench_pr2arm_model [--samples N] [--goals G]
 #include "bench_options.hpp"
 #include "workspace_reference.hpp"
 
 #include <arm_model.hpp>
+#include <moveit_scene.hpp>
+#include <srdf.hpp>
 #include <workspace.hpp>
 
 #include <algorithm>
@@ -36,6 +41,66 @@ Stats stats(std::vector<double> v) {
   s.median = v[v.size() / 2];
   s.p95 = v[std::min(v.size() - 1, v.size() * 95 / 100)];
   return s;
+}
+
+// The spherized Panda against MotionBenchMaker's scenes: microseconds per state check (FK and
+// every sphere against the scene and the arm) and per 27-degree lattice edge at 1-degree steps.
+void panda(int samples) {
+  const std::string panda = std::string(MRA_SHARED_DATA_DIR) + "/mbm/panda";
+  if (!std::filesystem::exists(panda + "/panda_spherized.urdf")) return;
+  RobotSpec spec;
+  spec.urdf_path = panda + "/panda.urdf";
+  spec.base_link.clear();
+  spec.chain_root = "panda_link0";
+  spec.tip_link = "panda_link8";
+  spec.soft_limits = false;
+  spec.collision_urdf = panda + "/panda_spherized.urdf";
+  auto arm = ArmModel::load(spec);
+  CollisionSpec collision;
+  collision.disabled_pairs = read_srdf(panda + "/panda.srdf").disabled_pairs;
+  std::printf(
+      "\n| Panda spheres, scene | states | us/state (free) | us/state (colliding) | "
+      "free | us/edge (27 deg at 1 deg) | us/edge config |\n|---|---|---|---|---|---|---|\n");
+  constexpr double kDegree = 3.14159265358979323846 / 180;
+  for (const char* scenario :
+       {"bookshelf_small", "bookshelf_tall", "box", "table_pick", "table_under_pick"}) {
+    const Scene scene = scene_from_moveit(
+        mra::moveit::read_scene(panda + "/problems/" + scenario + "/scene0001.yaml"), "panda_link0",
+        {});
+    auto checker = CollisionChecker::create(*arm, scene, collision);
+    std::mt19937_64 rng(3);
+    std::vector<double> q(7), b(7);
+    std::vector<double> free_t, hit_t, edge_t;
+    double edge_configs = 0, edge_sum = 0;
+    for (int n = 0; n < samples; ++n) {
+      for (std::size_t j = 0; j < 7; ++j)
+        q[j] = std::uniform_real_distribution<double>(arm->joints()[j].lower,
+                                                      arm->joints()[j].upper)(rng);
+      const auto t0 = Clock::now();
+      const bool free = checker->state_free(q.data());
+      const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      (free ? free_t : hit_t).push_back(us);
+      if (!free) continue;
+      // A lattice edge from a free state: one joint by 27 degrees, every degree checked.
+      b = q;
+      const std::size_t joint = static_cast<std::size_t>(n) % 7;
+      b[joint] = std::min(b[joint] + 27 * kDegree, arm->joints()[joint].upper);
+      const auto t1 = Clock::now();
+      const bool edge_free = checker->motion_free(q.data(), b.data(), kDegree);
+      const double edge_us = std::chrono::duration<double, std::micro>(Clock::now() - t1).count();
+      if (!edge_free || b[joint] <= q[joint]) continue;  // a blocked edge stops early
+      edge_t.push_back(edge_us);
+      edge_sum += edge_us;
+      edge_configs += std::ceil((b[joint] - q[joint]) / kDegree - 1e-9) + 1;
+    }
+    const Stats f = stats(free_t), h = stats(hit_t), e = stats(edge_t);
+    std::printf("| %s | %d | %.3f | %.3f | %.0f%% | %.2f | %.3f |\n", scenario, samples, f.median,
+                h.median, 100.0 * f.n / samples, e.median,
+                edge_configs > 0 ? edge_sum / edge_configs : 0.0);
+  }
+  std::printf(
+      "(medians; edges: the free ones, from free random states; us/edge config: their "
+      "total time over the configurations they checked, ends included)\n");
 }
 
 }  // namespace
@@ -188,5 +253,6 @@ int main(int argc, char** argv) {
                 cells);
   }
   std::printf("\n(fk checksum %.3f)\n", sink);
+  panda(samples);
   return 0;
 }

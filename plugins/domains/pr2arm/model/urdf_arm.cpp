@@ -302,7 +302,9 @@ UrdfArm::UrdfArm(const RobotSpec& spec) : spec_(spec) {
     r.frame = up >= 0 ? path_frame[up] : 0;
     r.pose = r.frame == 0 ? base_inv * from_root[i]
                           : from_root[frame_link[r.frame]].inverse() * from_root[i];
-    r.collision = collision_shapes(*model->getLink(r.name), spec.packages, base_dir, path);
+    // With a collision URDF, this one's elements (and their meshes) are not read at all.
+    if (spec.collision_urdf.empty())
+      r.collision = collision_shapes(*model->getLink(r.name), spec.packages, base_dir, path);
   }
   if (!spec.collision_urdf.empty()) {
     const std::string cpath =
