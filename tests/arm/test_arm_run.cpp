@@ -10,6 +10,7 @@
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -165,6 +166,59 @@ TEST_CASE("arm end to end: a Panda problem of each MotionBenchMaker scenario sol
     for (std::size_t k = 0; k + 1 < path.size(); ++k)
       CHECK(checker->motion_free(path[k].data(), path[k + 1].data(), 0.25 * kUnit * 100));
   }
+}
+
+TEST_CASE("arm end to end: a MoveIt pose goal on the Panda's flange solves within its region",
+          "[arm]") {
+  if (!have_panda()) return;
+  mra::test::TempDir dir("arm_pose_");
+  // The flange pose of box request0001's goal configuration, as position and orientation
+  // constraints (a 1 cm ball, 0.05 rad about each axis).
+  RobotSpec spec;
+  spec.urdf_path = kPanda + "/panda.urdf";
+  spec.base_link.clear();
+  spec.chain_root = "panda_link0";
+  spec.tip_link = "panda_link8";
+  spec.soft_limits = false;
+  spec.collision_urdf = kPanda + "/panda_spherized.urdf";
+  auto arm = ArmModel::load(spec);
+  const std::string folder = kPanda + "/problems/box";
+  const mra::moveit::Request goal_request = mra::moveit::read_request(folder + "/request0001.yaml");
+  std::vector<double> q(7);
+  for (std::size_t j = 0; j < 7; ++j)
+    q[j] = mra::moveit::find_joint_goal(goal_request, arm->joints()[j].name)->position;
+  const Eigen::Isometry3d target = arm->tip_pose(q.data());
+  const Eigen::Quaterniond r(target.linear());
+  char text[1024];
+  std::snprintf(text, sizeof text,
+                "goal_constraints:\n  - position_constraints:\n      - link_name: panda_link8\n"
+                "        constraint_region:\n          primitives: [{type: sphere, dimensions: "
+                "[0.01]}]\n          primitive_poses: [{position: [%.17g, %.17g, %.17g], "
+                "orientation: [0, 0, 0, 1]}]\n    orientation_constraints:\n      - link_name: "
+                "panda_link8\n        orientation: [%.17g, %.17g, %.17g, %.17g]\n"
+                "        absolute_x_axis_tolerance: 0.05\n        absolute_y_axis_tolerance: 0.05\n"
+                "        absolute_z_axis_tolerance: 0.05\n",
+                target.translation().x(), target.translation().y(), target.translation().z(), r.x(),
+                r.y(), r.z(), r.w());
+  const std::string request =
+      dir.write("r.yaml", std::string("group_name: panda_arm\n") + kStart + text);
+  std::string config = experiment("  {kind: moveit, pairs: [{scene: " + folder +
+                                  "/scene0001.yaml, request: " + request + "}]}\n");
+  const auto swap = [&](const std::string& from, const std::string& to) {
+    config.replace(config.find(from), from.size(), to);
+  };
+  swap("[goal_joints, bfs3d_pose_joints, bfs3d_pose]", "[pose_distance, bfs3d_pose]");
+  swap("[bfs3d_pose_joints, bfs3d_pose]", "[bfs3d_pose]");
+  const fs::path out = dir.path() / "out";
+  const Run run = run_mra({"run", dir.write("e.yaml", config), "--output", out.string(), "--quiet"},
+                          dir.path());
+  INFO(run.out << run.err);
+  REQUIRE(run.code == 0);
+  const auto path = waypoints(out / "trajectories" / "MRA_-problem0.txt");
+  REQUIRE(path.size() >= 2);
+  const Eigen::Isometry3d reached = arm->tip_pose(path.back().data());
+  CHECK((reached.translation() - target.translation()).norm() <= 0.01);
+  CHECK(Eigen::AngleAxisd(reached.linear().transpose() * target.linear()).angle() <= 0.05);
 }
 
 TEST_CASE("arm bad input: one error line naming the file and key, exit 2", "[arm]") {
