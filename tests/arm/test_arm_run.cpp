@@ -166,6 +166,33 @@ TEST_CASE("arm end to end: a Panda problem of each MotionBenchMaker scenario sol
     for (std::size_t k = 0; k + 1 < path.size(); ++k)
       CHECK(checker->motion_free(path[k].data(), path[k + 1].data(), 0.25 * kUnit * 100));
   }
+
+  // The trajectories as JointTrajectory YAML (tools/joint_trajectory.py): the chain's joint
+  // names and every waypoint, in order, timed from 0.
+  const fs::path text = out / "trajectories" / "MRA_-problem2.txt";
+  const std::string command = "python3 '" + kSource +
+                              "/plugins/domains/pr2arm/tools/joint_trajectory.py' --joints "
+                              "panda_joint1,panda_joint2,panda_joint3,panda_joint4,panda_joint5,"
+                              "panda_joint6,panda_joint7 '" +
+                              text.string() + "' >/dev/null";
+  REQUIRE(std::system(command.c_str()) == 0);
+  const YAML::Node trajectory =
+      YAML::LoadFile((out / "trajectories" / "MRA_-problem2.yaml").string())["joint_trajectory"];
+  REQUIRE(trajectory["joint_names"].size() == 7);
+  CHECK(trajectory["joint_names"][6].as<std::string>() == "panda_joint7");
+  const auto path = waypoints(text);
+  REQUIRE(trajectory["points"].size() == path.size());
+  double last = -1;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const YAML::Node point = trajectory["points"][k];
+    for (std::size_t j = 0; j < 7; ++j)
+      CHECK(point["positions"][j].as<double>() == Approx(path[k][j]).margin(1e-12));
+    const double t = point["time_from_start"]["secs"].as<double>() +
+                     1e-9 * point["time_from_start"]["nsecs"].as<double>();
+    CHECK(t >= last);
+    last = t;
+  }
+  CHECK(trajectory["points"][0]["time_from_start"]["nsecs"].as<int>() == 0);
 }
 
 TEST_CASE("arm end to end: a MoveIt pose goal on the Panda's flange solves within its region",
@@ -315,6 +342,24 @@ TEST_CASE("arm bad input: one error line naming the file and key, exit 2", "[arm
        "",
        {"e.yaml", "joint_limits", "limit"}},
   };
+  {
+    // Left out instead of refused, every problem: then nothing is left to run.
+    const std::string s =
+        dir.write("s.yaml", scene("    - id: block\n      primitives: [{type: box, "
+                                  "dimensions: [0.4, 0.4, 0.4]}]\n      "
+                                  "primitive_poses: [{position: [0.3, 0, 0.5], "
+                                  "orientation: [0, 0, 0, 1]}]\n"));
+    const std::string q = dir.write("r.yaml", good_request);
+    const std::string config =
+        dir.write("e.yaml", experiment("  {kind: moveit, in_collision: skip, pairs: [{scene: " + s +
+                                       ", request: " + q + "}]}\n"));
+    const Run r = run_mra({"run", config, "--output", (dir.path() / "out").string()}, dir.path());
+    INFO(r.out << r.err);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.out + r.err, Catch::Contains("left out") && Catch::Contains("r.yaml"));
+    CHECK_THAT(r.err, Catch::Contains("e.yaml") &&
+                          Catch::Contains("every problem's start or goal is in collision"));
+  }
   for (const Case& c : cases) {
     INFO(c.what);
     const std::string s = dir.write("s.yaml", c.scene), q = dir.write("r.yaml", c.request);
