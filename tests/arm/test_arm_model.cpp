@@ -187,3 +187,42 @@ TEST_CASE(
   CHECK(sphere_only < kSamples / 20);
   CHECK(padded_only < kSamples / 20);
 }
+
+TEST_CASE("arm model: a MoveIt scene written and read again gives the same obstacles", "[arm]") {
+  if (!have_panda()) return;
+  mra::test::TempDir dir("arm_scene_");
+  for (const char* scenario :
+       {"bookshelf_small", "bookshelf_tall", "box", "table_pick", "table_under_pick"}) {
+    INFO(scenario);
+    const mra::moveit::Scene file =
+        mra::moveit::read_scene(kPanda + "/problems/" + scenario + "/scene0001.yaml");
+    const Scene first = scene_from_moveit(file, "panda_link0", {});
+    mra::moveit::write_scene(file, dir.file("again.yaml"));
+    const Scene second =
+        scene_from_moveit(mra::moveit::read_scene(dir.file("again.yaml")), "panda_link0", {});
+    REQUIRE(first.shapes.size() == second.shapes.size());
+    CHECK(first.shapes.size() >= 4);
+    for (std::size_t i = 0; i < first.shapes.size(); ++i) {
+      const Shape& a = first.shapes[i];
+      const Shape& b = second.shapes[i];
+      CHECK(a.name == b.name);
+      CHECK(a.kind == b.kind);
+      CHECK((a.size - b.size).norm() == Approx(0).margin(1e-12));
+      CHECK(a.radius == b.radius);
+      CHECK(a.length == b.length);
+      CHECK(a.pose.isApprox(b.pose, 1e-12));
+    }
+    if (std::string(scenario) != "box") continue;
+    // box/scene0001.yaml's first object, as the file gives it: a cylinder of height 0.14 and
+    // radius 0.03 (SolidPrimitive's order), at its primitive pose.
+    const Shape& can = first.shapes.front();
+    CHECK(can.name == "Can1");
+    CHECK(can.kind == Shape::Kind::cylinder);
+    CHECK(can.length == 0.14);
+    CHECK(can.radius == 0.03);
+    CHECK(can.pose.translation().isApprox(
+        Eigen::Vector3d(0.5408380884576693, 0.3580155146897772, -0.3762264457751537), 1e-12));
+    CHECK(Eigen::Quaterniond(can.pose.linear())
+              .isApprox(Eigen::Quaterniond(0.9972531602635496, 0, 0, 0.07406844364750122), 1e-9));
+  }
+}
