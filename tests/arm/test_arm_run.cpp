@@ -341,6 +341,18 @@ TEST_CASE("arm bad input: one error line naming the file and key, exit 2", "[arm
        "    joint_limits: hard\n",
        "",
        {"e.yaml", "joint_limits", "limit"}},
+      {"an unknown SRDF state",
+       good_scene,
+       good_request,
+       "    default_states: [folded]\n",
+       "",
+       {"e.yaml", "default_states[0]", "no group_state 'folded'"}},
+      {"both a group and a tip link",
+       good_scene,
+       good_request,
+       "    tip_link: panda_link7\n",
+       "",
+       {"e.yaml", "group", "not both"}},
   };
   {
     // Left out instead of refused, every problem: then nothing is left to run.
