@@ -4,7 +4,7 @@ add_executable(test_arm_model test_arm_model.cpp)
 target_link_libraries(test_arm_model PRIVATE mra_pr2arm_model mra_pr2arm_domain mra_test_support
                       Catch2::Catch2WithMain)
 target_compile_definitions(test_arm_model PRIVATE MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
-catch_discover_tests(test_arm_model PROPERTIES LABELS "arm")
+mra_catch_tests(test_arm_model LABELS "arm")
 
 if(TARGET arm)
   add_executable(test_arm_run test_arm_run.cpp)
@@ -15,5 +15,5 @@ if(TARGET arm)
     MRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
   add_dependencies(test_arm_run mra arm dts)
-  catch_discover_tests(test_arm_run PROPERTIES LABELS "arm")
+  mra_catch_tests(test_arm_run LABELS "arm")
 endif()

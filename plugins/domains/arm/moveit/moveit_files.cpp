@@ -70,7 +70,7 @@ class Value {
   bool present() const { return node_.IsDefined() && !node_.IsNull(); }
 
   void expect_map() const {
-    if (!node_.IsMap()) fail("expected a mapping");
+    if (!node_.IsMap()) fail(present() ? "expected a mapping" : "missing required key");
     std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string k = kv.first.Scalar();
@@ -78,11 +78,13 @@ class Value {
     }
   }
   void expect_seq() const {
-    if (!node_.IsSequence()) fail("expected a list");
+    if (!node_.IsSequence()) fail(present() ? "expected a list" : "missing required key");
   }
 
-  // The child `k` of a mapping, present or not.
+  // The child `k` of a mapping, present or not; absent too when this value is absent, so that
+  // optional paths such as world.octomap.octomap.data can be followed without checks.
   Value get(const std::string& k) const {
+    if (!present()) return child_value(k, YAML::Node(YAML::NodeType::Undefined));
     expect_map();
     return child_value(k, node_[k]);
   }
@@ -105,7 +107,7 @@ class Value {
   std::size_t optional_size() const { return present() ? size() : 0; }
 
   std::string str() const {
-    if (!node_.IsScalar()) fail("expected a string");
+    if (!node_.IsScalar()) fail(present() ? "expected a string" : "missing required key");
     return node_.Scalar();
   }
   std::string nonempty_str() const {
@@ -114,7 +116,7 @@ class Value {
     return s;
   }
   double number() const {
-    if (!node_.IsScalar()) fail("expected a number");
+    if (!node_.IsScalar()) fail(present() ? "expected a number" : "missing required key");
     double v;
     try {
       v = node_.as<double>();
@@ -142,8 +144,12 @@ class Value {
   }
 
  private:
+  // yaml-cpp's look-up of an absent key gives a node on which every query throws; an undefined
+  // node answers them.
   Value child_value(const std::string& k, const YAML::Node& n) const {
-    return Value(file_, n, key_.empty() ? k : key_ + "." + k, n.IsDefined() ? line_of(n) : line_);
+    const std::string key = key_.empty() ? k : key_ + "." + k;
+    if (!n.IsDefined()) return Value(file_, YAML::Node(YAML::NodeType::Undefined), key, line_);
+    return Value(file_, n, key, line_of(n));
   }
   int line_of(const YAML::Node& n) const {
     if (!n.IsDefined()) return line_;
@@ -410,7 +416,21 @@ const char* kind_name(Shape::Kind kind) {
   return "?";
 }
 
-Scene read_scene(const std::string& path) {
+namespace {
+
+// yaml-cpp throws from a few queries (a conversion, a bad key type); none should get past the
+// checks, but if one does it still becomes one line naming the file.
+template <class F>
+auto guarded(const std::string& path, F read) {
+  try {
+    return read();
+  } catch (const YAML::Exception& e) {
+    throw FileError(path, e.mark.is_null() ? 0 : e.mark.line + 1, "",
+                    "unexpected YAML error: " + e.msg);
+  }
+}
+
+Scene scene_from(const std::string& path) {
   const YAML::Node doc = parse_file(path);
   const Value root = load(path, doc, &path);
   Scene scene;
@@ -467,6 +487,12 @@ Scene read_scene(const std::string& path) {
     if (data.optional_size() > 0) data.fail("octomaps are not supported");
   }
   return scene;
+}
+
+}  // namespace
+
+Scene read_scene(const std::string& path) {
+  return guarded(path, [&] { return scene_from(path); });
 }
 
 namespace {
@@ -541,9 +567,7 @@ void orientation_constraint(const Value& v, PoseGoal& g, bool has_position) {
   }
 }
 
-}  // namespace
-
-Request read_request(const std::string& path) {
+Request request_from(const std::string& path) {
   const YAML::Node doc = parse_file(path);
   const Value root = load(path, doc, &path);
   Request r;
@@ -611,6 +635,12 @@ Request read_request(const std::string& path) {
     if (c.optional_size() > 0) c.fail("trajectory constraints are not supported");
   }
   return r;
+}
+
+}  // namespace
+
+Request read_request(const std::string& path) {
+  return guarded(path, [&] { return request_from(path); });
 }
 
 // --- writing ---------------------------------------------------------------------------------
@@ -814,6 +844,120 @@ void write_request(const Request& request, const std::string& path) {
   std::ostringstream s;
   write_request(request, s);
   write_file(path, s.str());
+}
+
+// --- trajectories ----------------------------------------------------------------------------
+
+namespace {
+
+void check_trajectory(const JointTrajectory& t) {
+  auto bad = [](const std::string& what) {
+    throw std::invalid_argument("write_trajectory: " + what);
+  };
+  if (!t.times.empty() && t.times.size() != t.positions.size())
+    bad(std::to_string(t.times.size()) + " times for " + std::to_string(t.positions.size()) +
+        " waypoints");
+  for (std::size_t i = 0; i < t.positions.size(); ++i) {
+    if (t.positions[i].size() != t.joint_names.size())
+      bad("waypoint " + std::to_string(i) + " has " + std::to_string(t.positions[i].size()) +
+          " positions for " + std::to_string(t.joint_names.size()) + " joints");
+    for (double v : t.positions[i])
+      if (!std::isfinite(v)) bad("waypoint " + std::to_string(i) + " is not finite");
+  }
+  for (std::size_t i = 0; i < t.times.size(); ++i) {
+    if (!std::isfinite(t.times[i]) || t.times[i] < 0)
+      bad("time " + std::to_string(i) + " is not a finite, non-negative number");
+    if (i > 0 && !(t.times[i] > t.times[i - 1]))
+      bad("times must increase (waypoint " + std::to_string(i) + ")");
+  }
+}
+
+// A duration as whole seconds and nanoseconds, rounded to the nearest nanosecond.
+std::pair<long long, long long> split_seconds(double t) {
+  const long long total = std::llround(t * 1e9);
+  return {total / 1000000000, total % 1000000000};
+}
+
+JointTrajectory trajectory_from(const std::string& path) {
+  const YAML::Node doc = parse_file(path);
+  const Value root = load(path, doc, &path);
+  const Value jt = root.require("joint_trajectory");
+  jt.expect_map();
+  JointTrajectory t;
+  if (jt.get("header").has("frame_id")) t.frame = jt.get("header").get("frame_id").str();
+  const Value names = jt.require("joint_names");
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const Value n = names.at(i);
+    t.joint_names.push_back(n.nonempty_str());
+    if (!seen.emplace(t.joint_names.back(), i).second)
+      n.fail("joint '" + t.joint_names.back() + "' is named twice");
+  }
+  const Value points = jt.require("points");
+  bool timed = false;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Value p = points.at(i);
+    p.expect_map();
+    const Value q = p.require("positions");
+    if (q.size() != t.joint_names.size())
+      q.fail(std::to_string(q.size()) + " positions for " + std::to_string(t.joint_names.size()) +
+             " joints");
+    std::vector<double> w;
+    for (std::size_t k = 0; k < q.size(); ++k) w.push_back(q.at(k).number());
+    t.positions.push_back(std::move(w));
+    const Value time = p.get("time_from_start");
+    if (i == 0) timed = time.present();
+    if (time.present() != timed) time.fail("either every point has a time_from_start or none has");
+    if (!timed) continue;
+    time.expect_map();
+    const bool ros1 = time.has("secs");
+    const double sec = time.require(ros1 ? "secs" : "sec").integer();
+    const double nsec = time.require(ros1 ? "nsecs" : "nanosec").integer();
+    if (nsec < 0 || nsec >= 1e9)
+      time.get(ros1 ? "nsecs" : "nanosec").fail("must be in [0, 999999999]");
+    const double seconds = sec + nsec * 1e-9;
+    if (seconds < 0) time.fail("must not be negative");
+    if (!t.times.empty() && !(seconds > t.times.back()))
+      time.fail("times must increase, " + number_text(seconds) + " s follows " +
+                number_text(t.times.back()) + " s");
+    t.times.push_back(seconds);
+  }
+  return t;
+}
+
+}  // namespace
+
+void write_trajectory(const JointTrajectory& t, std::ostream& os) {
+  check_trajectory(t);
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "joint_trajectory" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "header" << YAML::Value << YAML::BeginMap << YAML::Key << "frame_id"
+      << YAML::Value << t.frame << YAML::EndMap;
+  out << YAML::Key << "joint_names" << YAML::Value << YAML::Flow << t.joint_names;
+  out << YAML::Key << "points" << YAML::Value << YAML::BeginSeq;
+  for (std::size_t i = 0; i < t.positions.size(); ++i) {
+    out << YAML::BeginMap << YAML::Key << "positions" << YAML::Value;
+    emit_list(out, t.positions[i].data(), t.positions[i].size());
+    if (!t.times.empty()) {
+      const auto [sec, nsec] = split_seconds(t.times[i]);
+      out << YAML::Key << "time_from_start" << YAML::Value << YAML::Flow << YAML::BeginMap
+          << YAML::Key << "sec" << YAML::Value << sec << YAML::Key << "nanosec" << YAML::Value
+          << nsec << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
+  os << out.c_str() << "\n";
+}
+
+void write_trajectory(const JointTrajectory& t, const std::string& path) {
+  std::ostringstream s;
+  write_trajectory(t, s);
+  write_file(path, s.str());
+}
+
+JointTrajectory read_trajectory(const std::string& path) {
+  return guarded(path, [&] { return trajectory_from(path); });
 }
 
 // --- folders and look-ups --------------------------------------------------------------------
