@@ -215,6 +215,12 @@ double Pr2Arm::orientation_heuristic(const Eigen::Isometry3d& pose) const {
 
 double Pr2Arm::goal_joints_heuristic(const int32_t* state) const {
   const std::size_t n = lattice_.dof();
+  if (goal_.joint_goal()) {
+    // Every goal state lies within goal_slack_ (the tolerances and the goal's rounding onto
+    // units) of goal_units_, so this stays a lower bound, and is 0 at every goal state.
+    const double d = lattice_.distance(state, goal_units_.data()) - goal_slack_;
+    return settings_.goal_joints_weight * (d > 0 ? d : 0.0);
+  }
   const std::size_t count = goal_solutions_.size() / n;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < count; ++i)
@@ -575,6 +581,11 @@ void Pr2Arm::set_problem(const mra::sdk::Problem& problem) {
     goal_units_.resize(lattice_.dof());
     lattice_.from_radians(goal.joints.data(), goal_units_.data());
     lattice_.clamp(goal_units_.data());
+    goal_slack_ = 0;
+    for (std::size_t j = 0; j < lattice_.dof(); ++j)
+      goal_slack_ += goal.joint_tolerance[j] +
+                     std::abs(joint_difference(goal.joints[j], pr2arm::to_radians(goal_units_[j]),
+                                               lattice_.joint(j).wraps));
   }
   set_goal(goal);
   checks_at_set_ = checker_->state_checks();

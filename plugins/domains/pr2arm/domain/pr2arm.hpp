@@ -291,6 +291,7 @@ class Pr2Arm {
   // every resolution's, so an off-lattice start enters every queue; expand then moves it onto
   // the lattice).
   std::vector<int32_t> goal_units_, start_units_;
+  double goal_slack_ = 0;  // radians: how far (Manhattan) a goal state may lie from goal_units_
   bool joint_goal_reached(const int32_t* state) const;
   long long refused_problems_ = 0;
   GoalPose goal_;
