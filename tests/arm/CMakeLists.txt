@@ -12,8 +12,9 @@ if(TARGET arm)
                         mra_test_support Catch2::Catch2WithMain)
   target_compile_definitions(test_arm_run PRIVATE
     MRA_BIN="$<TARGET_FILE:mra>"
+    MRA_ARM_TRAJECTORY="$<TARGET_FILE:arm_trajectory>"
     MRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
-  add_dependencies(test_arm_run mra arm dts)
+  add_dependencies(test_arm_run mra arm dts arm_trajectory)
   mra_catch_tests(test_arm_run LABELS "arm")
 endif()

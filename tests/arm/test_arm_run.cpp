@@ -167,32 +167,28 @@ TEST_CASE("arm end to end: a Panda problem of each MotionBenchMaker scenario sol
       CHECK(checker->motion_free(path[k].data(), path[k + 1].data(), 0.25 * kUnit * 100));
   }
 
-  // The trajectories as JointTrajectory YAML (tools/joint_trajectory.py): the chain's joint
-  // names and every waypoint, in order, timed from 0.
+  // The trajectory as MoveIt's joint_trajectory (tools/arm_trajectory.cpp), read back by the
+  // MoveIt reader: the chain's joint names and every waypoint, in order, timed from 0.
   const fs::path text = out / "trajectories" / "MRA_-problem2.txt";
-  const std::string command = "python3 '" + kSource +
-                              "/plugins/domains/pr2arm/tools/joint_trajectory.py' --joints "
+  const std::string command = "'" MRA_ARM_TRAJECTORY
+                              "' --joints "
                               "panda_joint1,panda_joint2,panda_joint3,panda_joint4,panda_joint5,"
                               "panda_joint6,panda_joint7 '" +
                               text.string() + "' >/dev/null";
   REQUIRE(std::system(command.c_str()) == 0);
-  const YAML::Node trajectory =
-      YAML::LoadFile((out / "trajectories" / "MRA_-problem2.yaml").string())["joint_trajectory"];
-  REQUIRE(trajectory["joint_names"].size() == 7);
-  CHECK(trajectory["joint_names"][6].as<std::string>() == "panda_joint7");
+  const mra::moveit::JointTrajectory trajectory =
+      mra::moveit::read_trajectory((out / "trajectories" / "MRA_-problem2.yaml").string());
+  REQUIRE(trajectory.joint_names.size() == 7);
+  CHECK(trajectory.joint_names[6] == "panda_joint7");
   const auto path = waypoints(text);
-  REQUIRE(trajectory["points"].size() == path.size());
-  double last = -1;
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    const YAML::Node point = trajectory["points"][k];
+  REQUIRE(trajectory.positions.size() == path.size());
+  REQUIRE(trajectory.times.size() == path.size());
+  for (std::size_t k = 0; k < path.size(); ++k)
     for (std::size_t j = 0; j < 7; ++j)
-      CHECK(point["positions"][j].as<double>() == Approx(path[k][j]).margin(1e-12));
-    const double t = point["time_from_start"]["secs"].as<double>() +
-                     1e-9 * point["time_from_start"]["nsecs"].as<double>();
-    CHECK(t >= last);
-    last = t;
-  }
-  CHECK(trajectory["points"][0]["time_from_start"]["nsecs"].as<int>() == 0);
+      CHECK(trajectory.positions[k][j] == Approx(path[k][j]).margin(1e-12));
+  CHECK(trajectory.times.front() == 0);
+  for (std::size_t k = 1; k < path.size(); ++k)
+    CHECK(trajectory.times[k] > trajectory.times[k - 1]);
 }
 
 TEST_CASE("arm end to end: a MoveIt pose goal on the Panda's flange solves within its region",
