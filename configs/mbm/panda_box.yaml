@@ -22,7 +22,7 @@ domain:
     resolutions: [3, 9, 27]         # degrees
     motion_step: 1                  # degrees between collision checks along a motion
     heuristics: [goal_joints, bfs3d_pose_joints, bfs3d_pose]
-    workspace: {voxel_size: 0.04, inflation: 0.04, min: [-1, -1, -1], max: [1, 1, 1.5]}
+    workspace: {voxel_size: 0.06, inflation: 0.06, min: [-1, -1, -1], max: [1, 1, 1.5]}
     snap: {joint_distance: 5.0}     # radians (Manhattan) from the goal: try the straight motion
 
 problems:
