@@ -160,8 +160,18 @@ std::string manifest_difference(const Fields& before, const Fields& now) {
   for (const auto& [key, value] : before) {
     auto it = b.find(key);
     if (it == b.end()) return key + " was " + printable(value, 200) + ", now it is gone";
-    if (it->second != value)
-      return key + " was " + printable(value, 200) + ", now " + printable(it->second, 200);
+    if (it->second != value) {
+      // Long values (a domain's whole config) are shown from a little before the first
+      // character that differs, so the difference itself is never cut off.
+      size_t same = 0;
+      while (same < value.size() && same < it->second.size() && value[same] == it->second[same])
+        ++same;
+      const size_t from = same > 40 ? same - 40 : 0;
+      auto excerpt = [&](const std::string& text) {
+        return (from ? "..." : "") + printable(text.substr(from), 200);
+      };
+      return key + " was " + excerpt(value) + ", now " + excerpt(it->second);
+    }
   }
   for (const auto& [key, value] : now)
     if (!a.count(key)) return key + " is new (" + printable(value, 200) + ")";

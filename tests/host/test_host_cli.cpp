@@ -1474,6 +1474,18 @@ TEST_CASE("records: set_problem's time is the problem_s phase, counted for latti
   }
 }
 
+TEST_CASE("resume: a long value that changed is shown where it differs", "[host][resume]") {
+  World w;
+  const std::string padding(300, 'a');
+  use_line_fixture(w, "", "    log: " + padding + "1\n");
+  w.write();
+  require_good_run(w.run({"--quiet"}));
+  use_line_fixture(w, "", "    log: " + padding + "2\n");
+  w.write();
+  require_input_error(w.run({"--resume"}),
+                      {"cannot resume", "domain was ...", "aaaa1", ", now ...", "aaaa2"});
+}
+
 TEST_CASE("logging: plugin lines name the plugin and the trial, and --log-level shows more",
           "[host][log]") {
   World w;
