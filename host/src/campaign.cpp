@@ -102,6 +102,13 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
 [[noreturn]] void worker_main(ResolvedExperiment& r, const std::string& output_dir,
                               uint64_t memory_limit, unsigned jobs, int in, int out) {
   ::dup2(STDERR_FILENO, STDOUT_FILENO);
+  // The worker leads a process group of its own, not the terminal's: a plugin that read the
+  // terminal would be stopped (SIGTTIN) until killed as a hang. It reads nothing.
+  const int nothing = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  if (nothing >= 0) {
+    ::dup2(nothing, STDIN_FILENO);
+    ::close(nothing);
+  }
   // Ctrl-C reaches the whole process group: the worker stops its trial and waits for the parent
   // instead of dying (which the parent would record as a crash).
   g_worker_host = r.host.get();
