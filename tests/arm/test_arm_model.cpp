@@ -9,6 +9,8 @@
 #include <support/temp_dir.hpp>
 #include <urdf_arm.hpp>
 
+#include "panda.hpp"
+
 #include <filesystem>
 #include <random>
 #include <string>
@@ -17,21 +19,11 @@ using namespace mra::pr2arm;
 
 namespace {
 
-const std::string kPanda = mra::test::shared_data_dir() + "/mbm/panda";
+const std::string kPanda = mra::test::panda_dir();
 
 bool have_panda() { return std::filesystem::exists(kPanda + "/panda_spherized.urdf"); }
 
-RobotSpec panda_spec(const std::string& collision_urdf = "") {
-  RobotSpec spec;
-  spec.urdf_path = kPanda + "/panda.urdf";
-  spec.packages["meshes"] = kPanda + "/meshes";
-  spec.base_link.clear();
-  spec.chain_root = "panda_link0";
-  spec.tip_link = "panda_link8";
-  spec.soft_limits = false;
-  spec.collision_urdf = collision_urdf;
-  return spec;
-}
+using mra::test::panda_spec;
 
 }  // namespace
 

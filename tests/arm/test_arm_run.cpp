@@ -7,8 +7,11 @@
 #include <arm_model.hpp>
 #include <moveit_scene.hpp>
 #include <srdf.hpp>
+#include <support/command.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
+
+#include "panda.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -24,35 +27,15 @@ using namespace mra::pr2arm;
 namespace {
 
 const std::string kSource = MRA_SOURCE_DIR;
-const std::string kPanda = mra::test::shared_data_dir() + "/mbm/panda";
+const std::string kPanda = mra::test::panda_dir();
 const std::vector<std::string> kScenarios = {"bookshelf_small", "bookshelf_tall", "box",
                                              "table_pick", "table_under_pick"};
 
 bool have_panda() { return fs::exists(kPanda + "/problems/box/request0001.yaml"); }
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
+using Run = mra::test::CommandRun;
 Run run_mra(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string command = "env -u MRA_PLUGIN_PATH '" MRA_BIN "'";
-  for (const std::string& a : args) command += " '" + a + "'";
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  command += " </dev/null >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read(out);
-  r.err = read(err);
-  return r;
+  return mra::test::run_command(MRA_BIN, args, dir);
 }
 
 // The Panda domain of configs/mbm with `extra` keys, and `problems`.
@@ -133,15 +116,7 @@ TEST_CASE("arm end to end: a Panda problem of each MotionBenchMaker scenario sol
 
   // The model's own checker, built apart from the plugin, at a quarter of the planner's step;
   // the path starts at the request's start and ends at its goal (hundredths of a degree).
-  RobotSpec spec;
-  spec.urdf_path = kPanda + "/panda.urdf";
-  spec.packages["meshes"] = kPanda + "/meshes";
-  spec.base_link.clear();
-  spec.chain_root = "panda_link0";
-  spec.tip_link = "panda_link8";
-  spec.soft_limits = false;
-  spec.collision_urdf = kPanda + "/panda_spherized.urdf";
-  auto arm = ArmModel::load(spec);
+  auto arm = ArmModel::load(mra::test::panda_spec(kPanda + "/panda_spherized.urdf"));
   CollisionSpec collision;
   collision.disabled_pairs = read_srdf(kPanda + "/panda.srdf").disabled_pairs;
   constexpr double kUnit = 3.14159265358979323846 / 18000;
@@ -197,14 +172,7 @@ TEST_CASE("arm end to end: a MoveIt pose goal on the Panda's flange solves withi
   mra::test::TempDir dir("arm_pose_");
   // The flange pose of box request0001's goal configuration, as position and orientation
   // constraints (a 1 cm ball, 0.05 rad about each axis).
-  RobotSpec spec;
-  spec.urdf_path = kPanda + "/panda.urdf";
-  spec.base_link.clear();
-  spec.chain_root = "panda_link0";
-  spec.tip_link = "panda_link8";
-  spec.soft_limits = false;
-  spec.collision_urdf = kPanda + "/panda_spherized.urdf";
-  auto arm = ArmModel::load(spec);
+  auto arm = ArmModel::load(mra::test::panda_spec(kPanda + "/panda_spherized.urdf"));
   const std::string folder = kPanda + "/problems/box";
   const mra::moveit::Request goal_request = mra::moveit::read_request(folder + "/request0001.yaml");
   std::vector<double> q(7);

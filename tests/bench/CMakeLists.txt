@@ -20,7 +20,8 @@ add_dependencies(bench_speed grid2d round_robin passing_round_robin)
 # The pr2arm robot model (issue 9): FK and state checks. Run: build/bin/bench_pr2arm_model
 add_executable(bench_pr2arm_model bench_pr2arm_model.cpp)
 target_link_libraries(bench_pr2arm_model PRIVATE mra_pr2arm_model mra_pr2arm_domain)
-target_include_directories(bench_pr2arm_model PRIVATE ${CMAKE_SOURCE_DIR}/tests/pr2arm_model)
+target_include_directories(bench_pr2arm_model PRIVATE ${CMAKE_SOURCE_DIR}/tests/pr2arm_model
+                           ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(bench_pr2arm_model PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_PR2ARM_FIXTURES="${CMAKE_SOURCE_DIR}/tests/pr2arm_model/fixtures"

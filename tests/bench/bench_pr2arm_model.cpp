@@ -6,6 +6,7 @@
 // each scenario's first scene, and lattice edges (one joint by 27 degrees, checked every degree)
 // as one motion check.
 // Run: build/bin/bench_pr2arm_model [--samples N] [--goals G]
+#include "../arm/panda.hpp"
 #include "bench_options.hpp"
 #include "workspace_reference.hpp"
 
@@ -46,16 +47,9 @@ Stats stats(std::vector<double> v) {
 // The spherized Panda against MotionBenchMaker's scenes: microseconds per state check (FK and
 // every sphere against the scene and the arm) and per 27-degree lattice edge at 1-degree steps.
 void panda(int samples) {
-  const std::string panda = std::string(MRA_SHARED_DATA_DIR) + "/mbm/panda";
+  const std::string panda = mra::test::panda_dir();
   if (!std::filesystem::exists(panda + "/panda_spherized.urdf")) return;
-  RobotSpec spec;
-  spec.urdf_path = panda + "/panda.urdf";
-  spec.base_link.clear();
-  spec.chain_root = "panda_link0";
-  spec.tip_link = "panda_link8";
-  spec.soft_limits = false;
-  spec.collision_urdf = panda + "/panda_spherized.urdf";
-  auto arm = ArmModel::load(spec);
+  auto arm = ArmModel::load(mra::test::panda_spec(panda + "/panda_spherized.urdf"));
   CollisionSpec collision;
   collision.disabled_pairs = read_srdf(panda + "/panda.srdf").disabled_pairs;
   std::printf(

@@ -6,6 +6,7 @@
 
 #include <arm_model.hpp>
 #include <lattice.hpp>
+#include <support/command.hpp>
 #include <support/pr2_data.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
@@ -25,30 +26,11 @@ namespace {
 
 using mra::test::have_pr2;
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
+using Run = mra::test::CommandRun;
 Run run_mra(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string command = "env -u MRA_PLUGIN_PATH '" MRA_BIN "'";
-  for (const std::string& a : args) command += " '" + a + "'";
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  command += " </dev/null >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read(out);
-  r.err = read(err);
-  return r;
+  return mra::test::run_command(MRA_BIN, args, dir);
 }
+std::string read(const fs::path& path) { return mra::test::read_file(path); }
 
 const std::string kSource = MRA_SOURCE_DIR;
 const std::string kData = mra::test::shared_data_dir();
