@@ -9,7 +9,6 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
-#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -58,39 +57,23 @@ std::string check_path(const loader::AbiDomain& domain, const std::vector<int32_
          domain.state_to_text(from + domain.state_words()) + ")";
 }
 
-namespace {
-std::string text_of(double value) {
-  std::ostringstream s;
-  s << std::setprecision(10) << value;
-  return s.str();
-}
-}  // namespace
-
 std::string check_processed_path(const loader::AbiDomain& domain, const ContinuousSpace* space,
                                  const loader::AbiDomain::Processed& processed,
                                  const int32_t* start) {
-  const uint32_t words = domain.state_words();
   if (!space)
     return check_path(
         domain, processed.states, processed.count, start, processed.cost,
         domain.resolution_count() >= 32 ? ~0u : (1u << domain.resolution_count()) - 1);
-  // The domain's own segment check, as the continuous planners' paths get: a smoothed path
-  // joins states no lattice move joins.
-  std::vector<double> from = space->point_of(processed.states.data());
-  double cost = 0;
-  for (uint32_t i = 1; i < processed.count; ++i) {
-    const int32_t* state = processed.states.data() + size_t(i) * words;
-    std::vector<double> to = space->point_of(state);
-    if (!space->motion_valid(from.data(), to.data()))
-      return "segment " + std::to_string(i - 1) + " is not valid (" +
-             domain.state_to_text(state - words) + " -> " + domain.state_to_text(state) + ")";
-    cost += space->motion_cost(from.data(), to.data());
-    from = std::move(to);
+  // A smoothed path joins states no lattice move joins: its points get the continuous planners'
+  // check (every segment by the domain's motion check, the cost by its motion costs).
+  std::vector<double> points;
+  points.reserve(size_t(processed.count) * space->dimension());
+  for (uint32_t i = 0; i < processed.count; ++i) {
+    const std::vector<double> point =
+        space->point_of(processed.states.data() + size_t(i) * domain.state_words());
+    points.insert(points.end(), point.begin(), point.end());
   }
-  if (std::abs(cost - processed.cost) > 1e-6 * std::max(1.0, cost))
-    return "its segments cost " + text_of(cost) + ", not the " + text_of(processed.cost) +
-           " it claims";
-  return "";
+  return check_continuous_path(*space, points, start, processed.cost);
 }
 
 std::string planner_settings_json(const PlannerConfig& p) {

@@ -491,8 +491,8 @@ TEST_CASE("a processed lattice path is checked segment by segment in the continu
   // Start and goal alone, straight through the walls, at that line's cost; and the raw path
   // kept with a cost of 0. Each is refused, the raw path stands.
   const std::pair<const char*, const char*> cases[] = {
-      {"through_wall", "post-processing failed: the processed path: segment 0 is not valid"},
-      {"points", "post-processing failed: the processed path: its segments cost "},
+      {"through_wall", "post-processing failed: the processed path: motion 0 is not valid"},
+      {"points", "post-processing failed: the processed path: the motions sum to "},
   };
   for (const auto& [mode, says] : cases) {
     INFO(mode);
