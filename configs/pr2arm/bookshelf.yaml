@@ -11,12 +11,11 @@
 # (bfs3d_pose_joints). The paper's bfs3d guides the position only: without the orientation term
 # most searches stall with the tip at the goal and the wrist turned wrong, without the joint term
 # many with the tip at the goal and the arm where no straight snap gets in; the joint term alone
-# misleads some easy problems, so both run (docs/pr2arm.md, "Issue 9, third session"). WA-MR
-# stays on bfs3d_pose (not measured with the joint term). Before 2026-12-15's third session
-# MRA* had heuristics: [bfs3d_pose]. Since 2026-12-22 a third, bfs3d_pose_elbow, adds (with the
-# tip within 0.3 m of the goal) the elbow's workspace distance to the goal solutions' elbows:
-# 100% success in all four scenes, the bookshelf and narrow passage faster, the kitchen and the
-# industrial scene slower (docs/pr2arm.md, "Issue 9, fourth session: adopted");
+# misleads some easy problems, so both run (docs/pr2arm.md). WA-MR stays on bfs3d_pose (not
+# measured with the joint term). A third, bfs3d_pose_elbow, adds (with the tip within 0.3 m of
+# the goal) the elbow's workspace distance to the goal solutions' elbows: 100% success in all
+# four scenes, the bookshelf and narrow passage faster, the kitchen and the industrial scene
+# slower (docs/pr2arm.md);
 # the anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
 # anchor space's optimum) holds. To run the anchor on the inadmissible heuristic too (the
 # paper's setting, with no bound), list heuristics: [bfs3d_pose, pose_distance] in the domain
@@ -53,9 +52,9 @@ domain:
                                     # with the tip within elbow_radius (0.3 m) of the goal
     orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     # The tip frame's Dijkstra keeps 12 cm from the scene: room for the forearm (its largest
-    # sphere 7.5 cm, plus the padding) along the path it guides the wrist on. Since 2026-12-22;
-    # 4 cm before (docs/pr2arm.md, "Issue 9, fifth session": -49% expansions in the bookshelf,
-    # -23% in the narrow passage; 16 cm closes the bookshelf's compartments).
+    # sphere 7.5 cm, plus the padding) along the path it guides the wrist on. Against 4 cm:
+    # -49% expansions in the bookshelf, -23% in the narrow passage (docs/pr2arm.md); 16 cm
+    # closes the bookshelf's compartments.
     workspace: {voxel_size: 0.02, inflation: 0.12}
     goal_tolerance: {position: 0.015, orientation: 0.05}
     snap: {distance: 0.3}
