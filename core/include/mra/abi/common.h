@@ -1,5 +1,5 @@
 /*
- * mra C plugin ABI 2.0: common definitions.
+ * mra C plugin ABI 3.0: common definitions.
  *
  * This header is the normative specification of the ABI shared by the mra host and its plugins.
  * It is plain C11 with no dependencies beyond <stddef.h> and <stdint.h>, and it compiles as C11
@@ -18,10 +18,16 @@
  *   sizeof() as it knows it. The reader uses only fields that lie wholly inside struct_size.
  * - Identifiers (plugin ids, extension ids) are ASCII strings. Third parties use reverse-DNS ids
  *   ("com.example.my_domain"); the ids bundled with mra are short names ("grid2d").
+ * - Extension and factory ids end in "/N", their own version: "mra.render_png/1". An
+ *   incompatible change takes a new N. A young extension is published as a draft,
+ *   "mra.some_ext/1-draft", with its header under abi/draft/: a draft may change in any minor
+ *   of the ABI, and a reader matches its id exactly, so a plugin and a host built against
+ *   different drafts simply do not see each other's. A draft that settles is republished
+ *   without the suffix under abi/ext/ and is frozen from then on.
  *
- * Versions (docs/abi-versions.md): a plugin built against 2.k declares abi_minor = k and
- * min_host_minor = the oldest 2.x host that can serve it (<= k). A host of 2.j loads it when
- * min_host_minor <= j; everything the plugin adds past 2.j lies beyond the struct sizes that host
+ * Versions (docs/abi-versions.md): a plugin built against 3.k declares abi_minor = k and
+ * min_host_minor = the oldest 3.x host that can serve it (<= k). A host of 3.j loads it when
+ * min_host_minor <= j; everything the plugin adds past 3.j lies beyond the struct sizes that host
  * knows and is ignored. Any other major is refused, naming both versions.
  */
 #ifndef MRA_ABI_COMMON_H
@@ -34,7 +40,7 @@
 extern "C" {
 #endif
 
-#define MRA_ABI_VERSION_MAJOR 2
+#define MRA_ABI_VERSION_MAJOR 3
 #define MRA_ABI_VERSION_MINOR 0
 
 typedef int32_t mra_status;
@@ -95,9 +101,47 @@ typedef struct mra_error {
   const mra_config_node* node;
 } mra_error;
 
+/* ---- Descriptors: what a factory says of each plugin it can create --------------------------
+ * A plugin's configuration keys, so the host can list them (`mra plugins --verbose`), refuse a
+ * key no plugin takes at its line, record every setting with its default, and sweep the keys
+ * that allow it. The plugin still reads and checks its values itself in create. */
+#define MRA_PARAM_NUMBER 1u  /* a real number */
+#define MRA_PARAM_INTEGER 2u /* an integer */
+#define MRA_PARAM_BOOLEAN 3u /* true or false */
+#define MRA_PARAM_STRING 4u  /* one scalar: a name, a path, a choice */
+#define MRA_PARAM_LIST 5u    /* a sequence of scalars */
+#define MRA_PARAM_TREE 6u    /* any node: a mapping or sequence the plugin reads itself */
+
+/* A sequence given for this key sweeps it: the host makes one plugin configuration per value
+ * (`w1: [1.5, 2, 3]`). Only for NUMBER, INTEGER, BOOLEAN and STRING keys. */
+#define MRA_PARAM_FLAG_SWEEP 1u
+
+typedef struct mra_param_info {
+  uint32_t struct_size;
+  uint32_t kind;  /* MRA_PARAM_* */
+  uint32_t flags; /* MRA_PARAM_FLAG_* */
+  uint32_t reserved;
+  const char* key;           /* the configuration key */
+  const char* default_value; /* its default as YAML text; "" when it has none (or is required) */
+  const char* description;   /* one line */
+} mra_param_info;
+
+typedef struct mra_plugin_descriptor {
+  uint32_t struct_size;
+  const char* id;          /* unique id by which experiments name the plugin */
+  const char* name;        /* for people: "MRA*", "Grid 2D" */
+  const char* version;     /* the plugin's own version, "1.2.0" */
+  const char* description; /* one line */
+  uint32_t param_count;
+  /* param_count pointers; NULL when param_count is 0. A plugin that lists no keys takes
+   * whatever it is given (the host passes its mapping through unchecked). */
+  const mra_param_info* const* params;
+} mra_plugin_descriptor;
+
 /* ---- The host, as a plugin sees it (CLAP-style) -----------------------------------------------
- * Passed to every create call. Owned by the host and valid until the instance is destroyed.
- * Every function is [any-thread] and may be NULL-checked by nothing: the host fills them all. */
+ * Passed to every create call, one per instance: its log lines are named after that instance
+ * and the trial that is running. Owned by the host and valid until the instance is destroyed.
+ * Every function is [any-thread], never NULL, and never throws or unwinds into the caller. */
 #define MRA_LOG_ERROR 0
 #define MRA_LOG_WARNING 1
 #define MRA_LOG_INFO 2

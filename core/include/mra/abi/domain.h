@@ -1,5 +1,5 @@
 /*
- * mra C plugin ABI 2.0: domains.
+ * mra C plugin ABI 3.0: domains.
  *
  * A domain is a discretised planning space seen at several resolutions. A state is a fixed
  * number of int32 words expressed at the finest resolution, so states of different resolutions
@@ -32,7 +32,7 @@ extern "C" {
 #endif
 
 /* Factory id passed to mra_plugin_entry.get_factory to obtain an mra_domain_factory. */
-#define MRA_DOMAIN_FACTORY_ID "mra.domain_factory/2"
+#define MRA_DOMAIN_FACTORY_ID "mra.domain_factory/3"
 
 /* Bit set in the flags of a state that satisfies the goal of the current problem. */
 #define MRA_STATE_FLAG_GOAL 1u
@@ -149,16 +149,25 @@ struct mra_domain {
   void (*destroy)(const mra_domain* self);
 };
 
-/* Creates domain instances. Owned by the plugin, static for the plugin's lifetime. */
-typedef struct mra_domain_factory {
+/* Creates domain instances. Owned by the plugin, static for the library's lifetime. */
+typedef struct mra_domain_factory mra_domain_factory;
+struct mra_domain_factory {
   uint32_t struct_size;
-  /* Creates an instance from `config` (the experiment's domain `config` tree). `host` stays
-   * valid until the instance is destroyed. On success *out is a new instance owned by the
-   * caller, to be released with destroy. On failure *out is NULL and *error holds one line and
-   * the node at fault. [any-thread] */
-  mra_status (*create)(const mra_host* host, const mra_config* config, mra_domain** out,
+  /* The number of domain plugins this factory creates. [any-thread] */
+  uint32_t (*count)(const mra_domain_factory* factory);
+  /* The descriptor of plugin `index` (< count), static for the library's lifetime.
+   * [any-thread] */
+  const mra_plugin_descriptor* (*get_descriptor)(const mra_domain_factory* factory,
+                                                 uint32_t index);
+  /* Creates an instance of the plugin `plugin_id` (one of the descriptors' ids) from `config`
+   * (the experiment's domain `config` tree). `host` stays valid until the instance is
+   * destroyed. On success *out is a new instance owned by the caller, to be released with
+   * destroy. On failure *out is NULL and *error holds one line and the node at fault; an
+   * unknown id is MRA_ERROR_NOT_FOUND. [any-thread] */
+  mra_status (*create)(const mra_domain_factory* factory, const mra_host* host,
+                       const char* plugin_id, const mra_config* config, mra_domain** out,
                        mra_error* error);
-} mra_domain_factory;
+};
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,5 @@
 /*
- * mra ABI 2.0 domain extension "mra.continuous_space/1": the domain's space as a continuous one,
+ * mra ABI 3.0 domain extension "mra.continuous_space/1": the domain's space as a continuous one,
  * for planners that sample it (RRT-Connect, RRT*) or cut across it (QDTree's waypoints).
  *
  * A domain that offers it returns an mra_continuous_space_extension from

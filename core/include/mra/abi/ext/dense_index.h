@@ -1,5 +1,5 @@
 /*
- * mra ABI 2.0 domain extension "mra.dense_index/1": every state inside one box of integers.
+ * mra ABI 3.0 domain extension "mra.dense_index/1": every state inside one box of integers.
  *
  * A domain whose states are (or can be read as) points of a box, word i in
  * [lower[i], lower[i] + extent[i]), returns an mra_dense_index_extension from

@@ -1,5 +1,5 @@
 /*
- * mra ABI 2.0 domain extension "mra.grid_occupancy/1": a 2D domain's finest grid as occupancy,
+ * mra ABI 3.0 domain extension "mra.grid_occupancy/1": a 2D domain's finest grid as occupancy,
  * for planners that decompose the map themselves (QDTree's quadtree) instead of expanding
  * lattice states.
  *

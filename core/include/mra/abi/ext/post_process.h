@@ -1,5 +1,5 @@
 /*
- * mra ABI 2.0 domain extension "mra.post_process/1" (and, for the plugins written when both
+ * mra ABI 3.0 domain extension "mra.post_process/1" (and, for the plugins written when both
  * lived here, "mra.trial_stats/1" through ext/trial_stats.h).
  *
  * post_process: a domain that can improve a solved path after the search (shortcut smoothing of

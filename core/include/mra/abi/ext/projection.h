@@ -1,5 +1,5 @@
 /*
- * mra ABI 2.0 domain extension "mra.projection/1": a low-dimensional projection of the domain's
+ * mra ABI 3.0 domain extension "mra.projection/1": a low-dimensional projection of the domain's
  * states, for planning with adaptive dimensionality (WA-AD: Gochev, Safonova & Likhachev, ICAPS
  * 2013), which searches the low-dimensional space except in regions where it needs the full one.
  *

@@ -1,5 +1,5 @@
 /*
- * mra ABI 2.0 domain extension "mra.render_png/1": pictures of a search.
+ * mra ABI 3.0 domain extension "mra.render_png/1": pictures of a search.
  *
  * A domain that can draw its space returns an mra_render_png_extension from
  * get_extension(self, MRA_EXTENSION_RENDER_PNG). Extensions version themselves by their id:

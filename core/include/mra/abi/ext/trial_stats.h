@@ -1,5 +1,5 @@
 /*
- * mra ABI 2.0 domain extension "mra.trial_stats/1".
+ * mra ABI 3.0 domain extension "mra.trial_stats/1".
  *
  * A domain that counts work of its own (collision checks, a heuristic's setup time) returns an
  * mra_trial_stats_extension from get_extension(self, MRA_EXTENSION_TRIAL_STATS). The host reads
