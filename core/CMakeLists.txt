@@ -19,7 +19,7 @@ target_include_directories(mra_config_tree PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 target_link_libraries(mra_config_tree PUBLIC mra::plugin_api PRIVATE yaml-cpp)
 
 # mra::loader: loads plugin shared objects (Boost.DLL) and adapts their vtables.
-add_library(mra_loader STATIC src/loader/plugin_loader.cpp)
+add_library(mra_loader STATIC src/loader/plugin_loader.cpp src/loader/planner_adapter.cpp)
 add_library(mra::loader ALIAS mra_loader)
 target_link_libraries(mra_loader PUBLIC mra::search mra::config_tree PRIVATE Boost::headers ${CMAKE_DL_LIBS})
 target_compile_definitions(mra_loader PRIVATE BOOST_DLL_USE_STD_FS MRA_HOST_VERSION="${PROJECT_VERSION}")
@@ -33,7 +33,7 @@ string(REGEX MATCH "MINOR ([0-9]+)" _ "${abi_lines}")
 set(MRA_ABI_VERSION_MINOR ${CMAKE_MATCH_1})
 set(MRA_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mra)
 
-install(DIRECTORY include/mra/abi include/mra/sdk DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mra)
+install(DIRECTORY include/mra/abi include/mra/sdk include/mra/search DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mra)
 # The plugin templates, which docs/writing-a-*.md tell third parties to copy.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/plugins/template/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/mra/templates)

@@ -3,7 +3,7 @@
 # processes trials and validation checks run in), and results (results.*). The library is separate so tests can drive it.
 add_library(mra_host STATIC src/experiment.cpp src/results.cpp src/runner.cpp src/text.cpp
   src/validate.cpp src/resolve.cpp src/trial.cpp src/campaign.cpp src/process/child.cpp
-  src/planners/registry.cpp src/planners/engine_planners.cpp src/merge.cpp
+  src/planners/registry.cpp src/planners/plugin_planner.cpp src/merge.cpp
   src/planners/continuous_space.cpp src/planners/ompl_planners.cpp src/planners/qdtree.cpp
   src/planners/wa_ad.cpp)
 target_include_directories(mra_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

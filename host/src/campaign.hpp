@@ -8,6 +8,7 @@
 #include "planners/planner.hpp"
 #include "results.hpp"
 
+#include <mra/loader/planner_adapter.hpp>
 #include <mra/loader/plugin_loader.hpp>
 
 #include <signal.h>
@@ -37,6 +38,8 @@ struct ResolvedExperiment {
   const Experiment* experiment = nullptr;
   std::unique_ptr<loader::HostServices> host;
   std::vector<std::string> plugin_dirs;
+  // The scheduler plugins planner plugins run (MRA*'s), served through the host.
+  std::unique_ptr<loader::SchedulerService> schedulers;
   loader::Plugin domain_plugin;
   std::unique_ptr<loader::AbiDomain> domain;
   std::vector<std::unique_ptr<Planner>> planners;  // one per experiment->planners entry

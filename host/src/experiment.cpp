@@ -133,31 +133,23 @@ std::vector<PlannerConfig> read_planners(const std::string& file, const YAML::No
   r.require_map();
   const std::string algorithm = r.string("algorithm", "", true);
   const PlannerKind* kind = find_planner_kind(algorithm);
-  std::vector<std::string> all_keys = {"label", "algorithm", "max_expansions"};
-  std::string known;
-  for (const PlannerKind& k : planner_kinds()) {
-    known += (known.empty() ? "" : ", ") + k.algorithm;
-    for (const std::string& key : k.keys)
-      if (std::find(all_keys.begin(), all_keys.end(), key) == all_keys.end())
-        all_keys.push_back(key);
+  // Not a kind of the host: a planner plugin, by id or path.
+  if (!kind) kind = plugin_planner_kind(r, r.get("algorithm"), algorithm, base_dir);
+  if (!kind->takes_any_key) {
+    std::vector<std::string> all_keys = {"label", "algorithm", "max_expansions"};
+    all_keys.insert(all_keys.end(), kind->keys.begin(), kind->keys.end());
+    for (const auto& item : node) {
+      const std::string key = item.first.as<std::string>();
+      if (std::count(all_keys.begin(), all_keys.end(), key)) continue;
+      std::string takes;
+      for (const std::string& k : all_keys) takes += (takes.empty() ? "" : ", ") + k;
+      r.fail(item.first, r.key_path(key) + ": algorithm '" + algorithm +
+                             "' does not take this key (it takes: " + takes + ")");
+    }
   }
-  if (!kind)
-    r.fail(r.get("algorithm"), r.key_path("algorithm") + ": unknown algorithm '" + algorithm +
-                                   "' (expected one of: " + known + ")");
-  r.allow_keys(all_keys);
-  for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
-    if (key == "label" || key == "algorithm" || key == "max_expansions" ||
-        std::count(kind->keys.begin(), kind->keys.end(), key))
-      continue;
-    std::string takers;
-    for (const PlannerKind& k : planner_kinds())
-      if (std::count(k.keys.begin(), k.keys.end(), key))
-        takers += (takers.empty() ? "'" : ", '") + k.algorithm + "'";
-    r.fail(item.first, r.key_path(key) + ": algorithm '" + algorithm +
-                           "' does not take this key (only planners with algorithm " + takers +
-                           " do)");
-  }
+  std::vector<std::string> written;  // allow_keys then refuses only a key given twice
+  for (const auto& item : node) written.push_back(item.first.as<std::string>());
+  r.allow_keys(written);
   const std::string label = r.string("label", "", true);
   if (label.empty()) r.fail(r.key_path("label") + ": must not be empty");
 
@@ -192,7 +184,11 @@ std::vector<PlannerConfig> read_planners(const std::string& file, const YAML::No
     p.algorithm = algorithm;
     p.kind = kind;
     p.max_expansions = pr.count("max_expansions", 0);
-    kind->parse(pr, p, base_dir);
+    p.plugin = kind->plugin;
+    if (kind->parse_node)
+      kind->parse_node(pr, p, base_dir, one);
+    else
+      kind->parse(pr, p, base_dir);
     p.canonical = flow(one);
     out.push_back(std::move(p));
     size_t i = sweeps.size();

@@ -66,6 +66,11 @@ struct PlannerConfig {
   std::map<std::string, double> options;
   std::string canonical;  // the planner's mapping as flow-style YAML
   SourceLocation location;
+  // A planner plugin: the file, and its own configuration (the mapping without the host's keys).
+  std::shared_ptr<loader::Plugin> plugin;
+  ConfigSource plugin_config;
+  // Every setting as JSON, written or defaulted, for the records; "" for the host's kinds.
+  std::string settings_json;
 };
 
 struct PictureConfig {

@@ -11,6 +11,8 @@ std::vector<std::pair<std::string, const loader::Plugin*>> ResolvedExperiment::p
   std::vector<std::pair<std::string, const loader::Plugin*>> used = {{"domain", &domain->plugin()}};
   for (const auto& planner : planners)
     for (const auto& p : planner->plugins()) used.push_back(p);
+  if (schedulers)
+    for (const auto& p : schedulers->plugins()) used.push_back(p);
   return used;
 }
 
@@ -29,6 +31,7 @@ ResolvedExperiment resolve_experiment(const Experiment& e, std::ostream& log, in
   };
   r.host = std::make_unique<loader::HostServices>(&log, log_level, e.memory_budget);
   r.host->set_trial_seed(e.seed);
+  r.schedulers = std::make_unique<loader::SchedulerService>(*r.host, r.plugin_dirs);
   if (interruptible) InterruptGuard::watch(r.host.get());
   try {
     r.domain_plugin =

@@ -122,11 +122,24 @@ std::string TrialRecord::to_json() const {
     s << ",\"processed_cost\":" << number(processed_cost)
       << ",\"processed_states\":" << processed_states
       << ",\"processed_s\":" << number(processed_seconds);
-  if (!domain_stats.empty()) {
-    s << ",\"domain_stats\":{";
-    for (size_t i = 0; i < domain_stats.size(); ++i)
-      s << (i ? "," : "") << quote(domain_stats[i].first) << ":" << number(domain_stats[i].second);
+  auto named = [&](const char* key, const std::vector<std::pair<std::string, double>>& stats) {
+    if (stats.empty()) return;
+    s << ",\"" << key << "\":{";
+    for (size_t i = 0; i < stats.size(); ++i)
+      s << (i ? "," : "") << quote(stats[i].first) << ":" << number(stats[i].second);
     s << "}";
+  };
+  named("domain_stats", domain_stats);
+  if (!planner_plugin.empty())
+    s << ",\"planner_plugin\":" << quote(planner_plugin)
+      << ",\"planner_version\":" << quote(planner_version);
+  named("planner_stats", planner_stats);
+  if (!solutions.empty()) {
+    s << ",\"solutions\":[";
+    for (size_t i = 0; i < solutions.size(); ++i)
+      s << (i ? "," : "") << "[" << number(solutions[i].seconds) << ","
+        << number(solutions[i].cost) << "," << solutions[i].expansions << "]";
+    s << "]";
   }
   s << "}";
   return s.str();
@@ -176,10 +189,21 @@ TrialRecord TrialRecord::from_json(const std::string& line) {
     r.processed_cost = opt_number("processed_cost", -1.0);
     r.processed_states = n["processed_states"] ? n["processed_states"].as<uint32_t>() : 0;
     r.processed_seconds = opt_number("processed_s", 0.0);
-    if (n["domain_stats"] && n["domain_stats"].IsMap())
-      for (const auto& kv : n["domain_stats"])
-        r.domain_stats.emplace_back(kv.first.as<std::string>(),
-                                    kv.second.IsNull() ? 0.0 : kv.second.as<double>());
+    auto named = [&](const char* key, std::vector<std::pair<std::string, double>>& stats) {
+      if (n[key] && n[key].IsMap())
+        for (const auto& kv : n[key])
+          stats.emplace_back(kv.first.as<std::string>(),
+                             kv.second.IsNull() ? 0.0 : kv.second.as<double>());
+    };
+    named("domain_stats", r.domain_stats);
+    named("planner_stats", r.planner_stats);
+    if (n["planner_plugin"]) r.planner_plugin = n["planner_plugin"].as<std::string>();
+    if (n["planner_version"]) r.planner_version = n["planner_version"].as<std::string>();
+    if (n["solutions"] && n["solutions"].IsSequence())
+      for (const auto& item : n["solutions"])
+        if (item.IsSequence() && item.size() == 3)
+          r.solutions.push_back(
+              {item[0].as<double>(), item[1].as<double>(), item[2].as<uint64_t>()});
     return r;
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(std::string("not a trial record: ") + e.what());

@@ -69,6 +69,15 @@ struct TrialRecord {
   double processed_seconds = 0;
   // From a domain with mra.trial_stats/1: its counters by name, in its order.
   std::vector<std::pair<std::string, double>> domain_stats;
+  // A planner plugin's id and version ("" for the host's kinds), its own named statistics, and
+  // the improving solutions an anytime planner reported: (seconds, cost, expansions).
+  std::string planner_plugin, planner_version;
+  std::vector<std::pair<std::string, double>> planner_stats;
+  struct Solution {
+    double seconds = 0, cost = 0;
+    uint64_t expansions = 0;
+  };
+  std::vector<Solution> solutions;
 
   std::string to_json() const;
   // Parses one line of to_json's form; throws std::runtime_error when it is not a record.

@@ -126,12 +126,16 @@ TrialRecord trial_header(const ResolvedExperiment& r, size_t planner, uint32_t p
   TrialRecord rec;
   rec.planner = p.label;
   rec.algorithm = p.algorithm;
+  if (p.plugin) {
+    rec.planner_plugin = p.plugin->id();
+    rec.planner_version = p.plugin->version();
+  }
   rec.problem = problem;
   rec.start = r.start_texts[problem];
   rec.goal = r.problems[problem].goal_text;
   rec.reference_cost = r.problems[problem].reference_cost;
   rec.seed = trial_seed(r.experiment->seed, p.label, problem);
-  rec.settings_json = planner_settings_json(p);
+  rec.settings_json = p.settings_json.empty() ? planner_settings_json(p) : p.settings_json;
   return rec;
 }
 
@@ -240,6 +244,9 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
   rec.generated = result.generated;
   rec.memory_bytes = result.memory_bytes;
   rec.error = result.error;
+  rec.planner_stats = result.stats;
+  for (const auto& solution : result.solutions)
+    rec.solutions.push_back({solution.seconds, solution.cost, solution.expansions});
   // Read before the path check, whose re-expansions the domain would count as this trial's.
   try {
     rec.domain_stats = r.domain->trial_stats();

@@ -365,7 +365,34 @@ uint64_t HostServices::seed_thunk(const mra_host* host) noexcept {
   return static_cast<const Instance*>(host->host_data)->services->seed_.load();
 }
 
-const void* HostServices::extension_thunk(const mra_host*, const char*) noexcept { return nullptr; }
+const void* HostServices::extension_thunk(const mra_host* host, const char* id) noexcept {
+  if (!host || !id) return nullptr;
+  const HostServices& services = *static_cast<const Instance*>(host->host_data)->services;
+  std::lock_guard<std::mutex> lock(services.mutex_);
+  const auto found = services.extensions_.find(id);
+  return found == services.extensions_.end() ? nullptr : found->second.first;
+}
+
+void HostServices::set_extension(const std::string& id, const void* table, void* context) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (table)
+    extensions_[id] = {table, context};
+  else
+    extensions_.erase(id);
+}
+
+void* HostServices::extension_context(const mra_host* host, const char* id) {
+  if (!host || !id || !host->host_data) return nullptr;
+  const HostServices& services = *static_cast<const Instance*>(host->host_data)->services;
+  std::lock_guard<std::mutex> lock(services.mutex_);
+  const auto found = services.extensions_.find(id);
+  return found == services.extensions_.end() ? nullptr : found->second.second;
+}
+
+std::string HostServices::source_of(const mra_host* host) {
+  if (!host || !host->host_data) return "";
+  return static_cast<const Instance*>(host->host_data)->source;
+}
 
 // ---- Plugin -------------------------------------------------------------------------------------
 

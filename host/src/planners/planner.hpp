@@ -19,6 +19,10 @@
 #include <utility>
 #include <vector>
 
+namespace YAML {
+class Node;
+}
+
 namespace mra::host {
 
 class Reader;
@@ -79,6 +83,13 @@ struct PlannerResult {
   std::vector<int32_t> expanded_states;
   std::vector<uint32_t> expanded_queues;
   uint32_t queue_count = 0;
+  // The planner's own named statistics (planner plugins' add_stat).
+  std::vector<std::pair<std::string, double>> stats;
+  struct Solution {
+    double seconds = 0, cost = 0;
+    uint64_t expansions = 0;
+  };
+  std::vector<Solution> solutions;  // improving solutions of an anytime planner, in order
 };
 
 using Engine = search::MultiResolutionSearch<loader::AbiDomain>;
@@ -127,14 +138,23 @@ struct PlannerKind {
   // returns a planner ready to solve. Errors are InputError or loader::PluginError, before any
   // trial runs.
   std::function<std::unique_ptr<Planner>(const PlannerConfig&, const PlannerEnv&)> create;
+  // A planner plugin's kind: its file, whether it lists no keys (and so takes any), and a parse
+  // that also sees the mapping itself.
+  std::shared_ptr<loader::Plugin> plugin;
+  bool takes_any_key = false;
+  std::function<void(const Reader&, PlannerConfig&, const std::string& base_dir, const YAML::Node&)>
+      parse_node;
 };
+
+// The kind of the planner plugin `algorithm` names (an id or a path, relative to `base_dir`),
+// loaded once per process. Errors are InputErrors at `at`.
+const PlannerKind* plugin_planner_kind(const Reader& r, const YAML::Node& at,
+                                       const std::string& algorithm, const std::string& base_dir);
 
 // Every planner kind the host knows, in the order documented.
 const std::vector<PlannerKind>& planner_kinds();
 const PlannerKind* find_planner_kind(const std::string& algorithm);
 
-// The search-engine kinds: mra, wa, wa_mr, astar.
-std::vector<PlannerKind> engine_planner_kinds();
 // The sampling-based kinds through OMPL: rrt_connect, rrt_star (listed, and refusing to run
 // with a clear error, when mra was built without OMPL).
 std::vector<PlannerKind> ompl_planner_kinds();

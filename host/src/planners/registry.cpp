@@ -6,7 +6,6 @@ const std::vector<PlannerKind>& planner_kinds() {
   // A new kind is one more line here (and its own source file).
   static const std::vector<PlannerKind> kinds = [] {
     std::vector<PlannerKind> all;
-    for (PlannerKind& k : engine_planner_kinds()) all.push_back(std::move(k));
     for (PlannerKind& k : ompl_planner_kinds()) all.push_back(std::move(k));
     for (PlannerKind& k : qdtree_planner_kinds()) all.push_back(std::move(k));
     for (PlannerKind& k : wa_ad_planner_kinds()) all.push_back(std::move(k));

@@ -78,6 +78,13 @@ class HostServices {
   void request_stop(bool stop) { stop_.store(stop); }
   bool stop_requested() const { return stop_.load(); }
   uint64_t memory_budget() const { return anonymous_.host.memory_budget_bytes; }
+  // Offers the host extension `id` (`table`, with `context` for its implementation) to every
+  // plugin; a null table withdraws it. Set before plugins ask for it, not during a search.
+  void set_extension(const std::string& id, const void* table, void* context);
+  // The context registered with extension `id` of the services behind `host`, or null.
+  static void* extension_context(const mra_host* host, const char* id);
+  // The name the instance behind `host` was given by instance() ("" for raw()).
+  static std::string source_of(const mra_host* host);
 
  private:
   struct Instance {
@@ -100,6 +107,7 @@ class HostServices {
   std::atomic<bool> stop_{false};
   std::atomic<uint64_t> seed_{0};
   std::string trial_label_;
+  std::map<std::string, std::pair<const void*, void*>> extensions_;  // id -> (table, context)
 };
 
 class LoadedLibrary;  // owns the dlopen handle; defined in the .cpp to keep Boost out of headers

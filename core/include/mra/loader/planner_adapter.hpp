@@ -1,0 +1,135 @@
+// The host side of planner plugins (abi/planner.h): the checked domain adapter a planner sees,
+// the planner instance whose every answer is checked, and the scheduler service planners use to
+// run scheduler plugins.
+#pragma once
+
+#include <mra/abi/ext/dense_index.h>
+#include <mra/abi/planner.h>
+#include <mra/loader/plugin_loader.hpp>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mra::loader {
+
+// The domain as a planner sees it: an mra_domain whose functions forward to `domain` (an
+// AbiDomain, which checks every value the domain plugin returns) and report its failures
+// through last_error. The problem calls are refused: the host owns the problems.
+class DomainAdapter {
+ public:
+  explicit DomainAdapter(const AbiDomain& domain);
+  DomainAdapter(const DomainAdapter&) = delete;
+  DomainAdapter& operator=(const DomainAdapter&) = delete;
+  const mra_domain* raw() const { return &vtable_; }
+
+ private:
+  static DomainAdapter& self(const mra_domain* d) {
+    return *static_cast<DomainAdapter*>(d->plugin_data);
+  }
+  template <class Body>
+  static mra_status guarded(const mra_domain* d, Body&& body) noexcept;
+  static mra_status get_info(const mra_domain* d, mra_domain_info* info);
+  static mra_status load_problems(const mra_domain* d, const mra_config*, uint32_t*);
+  static mra_status problem_get(const mra_domain* d, uint32_t, mra_problem*);
+  static mra_status set_problem(const mra_domain* d, uint32_t);
+  static mra_status expand(const mra_domain* d, const int32_t* state, uint32_t resolution,
+                           mra_successor_batch* out);
+  static mra_status evaluate(const mra_domain* d, const int32_t* states, uint32_t count,
+                             double* heuristics, uint32_t* space_masks, uint32_t* flags);
+  static mra_status state_to_text(const mra_domain* d, const int32_t* state,
+                                  mra_message_buffer text);
+  static const void* get_extension(const mra_domain* d, const char* id);
+  static void last_error(const mra_domain* d, mra_error* error);
+  static void destroy(const mra_domain*) {}
+  static mra_status get_box(const mra_domain* d, int32_t* lower, uint32_t* extent);
+
+  const AbiDomain& domain_;
+  mra_domain vtable_{};
+  mra_dense_index_extension dense_index_{};
+  std::vector<std::string> resolution_names_, heuristic_names_;
+  std::vector<const char*> resolution_pointers_, heuristic_pointers_;
+  std::string error_;
+};
+
+// What one solve of a planner plugin returned, every part checked.
+struct PlannerRun {
+  uint32_t outcome = 0;  // MRA_SOLVE_*
+  double cost = -1.0;
+  std::vector<int32_t> path;   // MRA_PATH_STATES: path_count * state_words
+  std::vector<double> points;  // MRA_PATH_POINTS: path_count * dimension
+  uint32_t path_count = 0;
+  uint64_t total_expansions = 0;
+  std::vector<uint64_t> expansions;  // per queue, empty when the planner counts only a total
+  std::vector<std::string> queue_names;
+  uint64_t generated = 0, memory_bytes = 0;
+  uint32_t iterations = 1;
+  double setup_seconds = 0, search_seconds = 0, post_seconds = 0;
+  std::vector<std::pair<std::string, double>> stats;
+  struct Solution {
+    double seconds = 0, cost = 0;
+    uint64_t expansions = 0;
+  };
+  std::vector<Solution> solutions;  // improving solutions, in order
+  std::vector<int32_t> expanded_states;
+  std::vector<uint32_t> expanded_queues;
+};
+
+// A planner instance from a plugin. Checks the vtable, get_info and everything a solve writes.
+class AbiPlanner {
+ public:
+  // `label` names the planner in messages and log lines ("planner 'MRA*'"); `host` is the
+  // services whose per-instance host the planner gets. `domain` must outlive the planner.
+  AbiPlanner(const Plugin& plugin, const ConfigTree& config, const AbiDomain& domain,
+             const HostServices& host, const std::string& label);
+  ~AbiPlanner();
+  AbiPlanner(const AbiPlanner&) = delete;
+  AbiPlanner& operator=(const AbiPlanner&) = delete;
+
+  const mra_planner_info& info() const { return info_; }
+  // `dimension`: the point dimension of the domain's continuous space, for MRA_PATH_POINTS
+  // planners (0 when the domain has none). Throws PluginError when the solve failed or wrote
+  // something wrong; PluginOutOfMemory when it ran out of memory.
+  PlannerRun solve(const int32_t* start, double time_limit_seconds, uint64_t max_expansions,
+                   bool record_expansions, uint32_t dimension);
+  const Plugin& plugin() const { return plugin_; }
+  // "planner 'MRA*' (mra in /path/engine.so)".
+  std::string name() const;
+
+ private:
+  [[noreturn]] void fail(const char* call, mra_status status) const;
+  Plugin plugin_;
+  std::string label_;
+  DomainAdapter adapter_;
+  const AbiDomain& domain_;
+  mra_planner* planner_ = nullptr;
+  mra_planner_info info_{};
+};
+
+// MRA_HOST_EXTENSION_SCHEDULERS: finds scheduler plugins as the experiment's own are found and
+// hands planners checked mra_scheduler adapters over AbiScheduler. Registered with `host` for
+// as long as it lives.
+class SchedulerService {
+ public:
+  SchedulerService(HostServices& host, std::vector<std::string> plugin_dirs);
+  ~SchedulerService();
+  SchedulerService(const SchedulerService&) = delete;
+  SchedulerService& operator=(const SchedulerService&) = delete;
+  // Every scheduler plugin handed out so far, by who asked ("scheduler of planner 'MRA*'").
+  std::vector<std::pair<std::string, const Plugin*>> plugins() const;
+
+ private:
+  struct Adapter;
+  static mra_status create(const mra_host* host, const char* plugin, const mra_config* config,
+                           uint64_t seed, mra_scheduler** out, mra_error* error) noexcept;
+  HostServices& host_;
+  std::vector<std::string> dirs_;
+  mra_host_schedulers table_{};
+  std::map<std::pair<std::string, std::string>, Plugin> found_;  // (plugin, base_dir) -> file
+  std::vector<std::pair<std::string, const Plugin*>> used_;
+};
+
+}  // namespace mra::loader
