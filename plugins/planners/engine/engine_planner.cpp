@@ -205,36 +205,33 @@ void EnginePlanner::solve(const int32_t* start, const sdk::Termination& terminat
   output.set_seconds(setup, result.seconds, seconds_since(t1));
 }
 
-std::vector<const mra_param_info*> params_of(Kind kind) {
-  static const mra_param_info w1 = {sizeof(mra_param_info), MRA_PARAM_NUMBER, MRA_PARAM_FLAG_SWEEP, 0,
-                                    "w1", "3", "weight of the inadmissible queues' heuristic"};
-  static const mra_param_info w2 = {sizeof(mra_param_info), MRA_PARAM_NUMBER, MRA_PARAM_FLAG_SWEEP, 0,
-                                    "w2", "3", "suboptimality bound against the anchor"};
-  static const mra_param_info weight = {sizeof(mra_param_info), MRA_PARAM_NUMBER,
-                                        MRA_PARAM_FLAG_SWEEP, 0, "weight", "3",
-                                        "heuristic weight of the one queue"};
-  static const mra_param_info resolutions = {
-      sizeof(mra_param_info), MRA_PARAM_LIST, 0, 0, "resolutions", "",
-      "the domain resolutions to search, by name (default: all; wa and astar: the finest)"};
-  static const mra_param_info heuristic = {sizeof(mra_param_info), MRA_PARAM_STRING, 0, 0,
-                                           "heuristic", "", "the heuristic of the queues, by name (default: heuristic 0)"};
-  static const mra_param_info heuristics = {sizeof(mra_param_info), MRA_PARAM_LIST, 0, 0,
-                                            "heuristics", "", "one queue per resolution and heuristic (mra) or the one heuristic"};
-  static const mra_param_info queues = {sizeof(mra_param_info), MRA_PARAM_TREE, 0, 0, "queues", "",
-                                        "explicit {resolution, heuristic} queues"};
-  static const mra_param_info scheduler = {sizeof(mra_param_info), MRA_PARAM_STRING, 0, 0,
-                                           "scheduler", "round_robin", "the scheduler plugin that chooses queues"};
-  static const mra_param_info scheduler_config = {sizeof(mra_param_info), MRA_PARAM_TREE, 0, 0,
-                                                  "scheduler_config", "", "the scheduler's configuration"};
-  static const mra_param_info variant = {sizeof(mra_param_info), MRA_PARAM_STRING, 0, 0, "variant",
-                                         "alg1", "alg1, shared_actions or optimistic"};
+std::vector<sdk::Param> params_of(Kind kind) {
+  const sdk::Param w1{MRA_PARAM_NUMBER, "w1", "3", "weight of the inadmissible queues' heuristic",
+                      true};
+  const sdk::Param w2{MRA_PARAM_NUMBER, "w2", "3", "suboptimality bound against the anchor", true};
+  const sdk::Param weight{MRA_PARAM_NUMBER, "weight", "3", "heuristic weight of the one queue",
+                          true};
+  const sdk::Param resolutions{
+      MRA_PARAM_LIST, "resolutions", "",
+      "the resolutions to search, by name (default: all; wa and astar: the finest)"};
+  const sdk::Param heuristic{MRA_PARAM_STRING, "heuristic", "",
+                             "the heuristic of the queues, by name (default: heuristic 0)"};
+  const sdk::Param heuristics{MRA_PARAM_LIST, "heuristics", "",
+                              "mra: one queue per resolution and heuristic; else the one heuristic"};
   switch (kind) {
     case Kind::kMra:
-      return {&w1, &w2, &resolutions, &heuristic, &heuristics, &queues, &scheduler,
-              &scheduler_config, &variant};
+      return {w1,
+              w2,
+              resolutions,
+              heuristic,
+              heuristics,
+              {MRA_PARAM_TREE, "queues", "", "explicit {resolution, heuristic} queues"},
+              {MRA_PARAM_STRING, "scheduler", "round_robin", "the scheduler plugin"},
+              {MRA_PARAM_TREE, "scheduler_config", "", "the scheduler's configuration"},
+              {MRA_PARAM_STRING, "variant", "alg1", "alg1, shared_actions or optimistic"}};
     case Kind::kWeightedA:
-    case Kind::kWeightedAMr: return {&weight, &resolutions, &heuristic, &heuristics};
-    case Kind::kAStar: return {&resolutions, &heuristic, &heuristics};
+    case Kind::kWeightedAMr: return {weight, resolutions, heuristic, heuristics};
+    case Kind::kAStar: return {resolutions, heuristic, heuristics};
   }
   return {};
 }

@@ -5,6 +5,7 @@
 
 #include <mra/sdk/config_copy.hpp>
 #include <mra/sdk/planner.hpp>
+#include <mra/sdk/plugin.hpp>
 #include <mra/search/search.hpp>
 
 #include <memory>
@@ -37,6 +38,6 @@ class EnginePlanner {
 };
 
 // The planners' own configuration keys, for their descriptors.
-std::vector<const mra_param_info*> params_of(Kind kind);
+std::vector<sdk::Param> params_of(Kind kind);
 
 }  // namespace mra::engine_planners
