@@ -121,7 +121,6 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
   // grace the parent gives it, and its trial would read `timeout`.
   rlimit no_core{0, 0};
   ::setrlimit(RLIMIT_CORE, &no_core);
-  std::unique_ptr<Engine> engine;
   std::string buffer;
   for (;;) {
     size_t nl;
@@ -140,11 +139,7 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
     reset_peak_rss();
     TrialOutcome outcome;
     try {
-      if (!engine) {
-        engine = std::make_unique<Engine>(*r.domain);
-        engine->prefault();  // before the first trial: it runs on pages as warm as the next
-      }
-      outcome = run_trial(r, *engine, planner, problem, output_dir, std::cout);
+      outcome = run_trial(r, planner, problem, output_dir, std::cout);
     } catch (const std::bad_alloc& ex) {
       // An allocation that failed, or a plugin that answered MRA_ERROR_OUT_OF_MEMORY.
       outcome = TrialOutcome();

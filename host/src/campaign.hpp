@@ -66,7 +66,7 @@ struct TrialOutcome {
   std::vector<std::string> path;
   std::vector<std::string> processed_path;  // from a domain that post-processes; may be empty
 };
-TrialOutcome run_trial(ResolvedExperiment& resolved, Engine& engine, size_t planner,
+TrialOutcome run_trial(ResolvedExperiment& resolved, size_t planner,
                        uint32_t problem, const std::string& output_dir, std::ostream& log);
 
 // The record of a trial as the campaign knows it before it runs (planner, problem, start, goal).

@@ -191,7 +191,7 @@ void post_process(const std::string& output_dir, const std::string& label, uint3
 
 }  // namespace
 
-TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, uint32_t problem,
+TrialOutcome run_trial(ResolvedExperiment& r, size_t planner, uint32_t problem,
                        const std::string& output_dir, std::ostream& log) {
   const Experiment& e = *r.experiment;
   const PlannerConfig& p = e.planners[planner];
@@ -222,7 +222,7 @@ TrialOutcome run_trial(ResolvedExperiment& r, Engine& engine, size_t planner, ui
     r.domain->set_problem(problem);
     rec.problem_seconds = since(t0);
     if (counts_problem_time) termination.time_limit_seconds -= rec.problem_seconds;
-    TrialContext context{*r.domain, engine, *r.host, seed, picture};
+    TrialContext context{*r.domain, *r.host, seed, picture};
     if (termination.time_limit_seconds > 0)
       result = r.planners[planner]->solve(start.data(), context, termination);
     else

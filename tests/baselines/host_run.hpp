@@ -34,8 +34,7 @@ inline std::string write_experiment(const mra::test::TempDir& dir, const std::st
 struct Run {
   explicit Run(const std::string& yaml)
       : experiment(mra::host::load_experiment(yaml)),
-        resolved(mra::host::resolve_experiment(experiment, log)),
-        engine(std::make_unique<mra::host::Engine>(*resolved.domain)) {}
+        resolved(mra::host::resolve_experiment(experiment, log)) {}
 
   size_t index(const std::string& label) const {
     for (size_t i = 0; i < experiment.planners.size(); ++i)
@@ -43,14 +42,14 @@ struct Run {
     throw std::logic_error("test bug: no planner " + label);
   }
   mra::host::TrialOutcome trial(const std::string& label, uint32_t problem) {
-    return mra::host::run_trial(resolved, *engine, index(label), problem, experiment.output_dir,
+    return mra::host::run_trial(resolved, index(label), problem, experiment.output_dir,
                                 log);
   }
   PlannerResult solve(const std::string& label, uint32_t problem, uint64_t seed,
                       double time_limit = 20) {
     resolved.domain->set_problem(problem);
     resolved.host->set_trial_seed(seed);
-    mra::host::TrialContext context{*resolved.domain, *engine, *resolved.host, seed, false};
+    mra::host::TrialContext context{*resolved.domain, *resolved.host, seed, false};
     mra::host::Termination termination;
     termination.time_limit_seconds = time_limit;
     return resolved.planners[index(label)]->solve(resolved.problems[problem].start.data(), context,
@@ -63,7 +62,6 @@ struct Run {
   mra::host::Experiment experiment;
   std::ostringstream log;
   mra::host::ResolvedExperiment resolved;
-  std::unique_ptr<mra::host::Engine> engine;
 };
 
 // `label` (RRT-Connect) solves problem 0 with seed 42 twice, with solves between (`other` on

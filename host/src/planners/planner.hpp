@@ -92,13 +92,10 @@ struct PlannerResult {
   std::vector<Solution> solutions;  // improving solutions of an anytime planner, in order
 };
 
-using Engine = search::MultiResolutionSearch<loader::AbiDomain>;
-
-// What a solve may use: the domain (its problem already set), the host services (seeded for this
-// trial), and the search engine the worker keeps across trials.
+// What a solve may use: the domain (its problem already set) and the host services (seeded for
+// this trial).
 struct TrialContext {
   const loader::AbiDomain& domain;
-  Engine& engine;
   loader::HostServices& host;
   uint64_t seed = 0;
   bool record_expansions = false;

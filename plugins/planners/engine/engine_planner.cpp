@@ -174,14 +174,21 @@ void EnginePlanner::solve(const int32_t* start, const sdk::Termination& terminat
     scheduler = std::make_unique<sdk::HostScheduler>(host_, scheduler_plugin_,
                                                      scheduler_config_->config(),
                                                      host_.trial_seed());
-  engine_->set_record_expansions(output.record_expansions());
   const double setup = seconds_since(t0);
   search::SearchLimits limits;
   limits.time_limit_seconds = termination.remaining();
   limits.max_expansions = termination.max_expansions();
   const sdk::Host host = host_;
   limits.should_stop = [host] { return host.should_stop(); };
-  search::SearchResult result = engine_->solve(spec_, start, scheduler.get(), limits);
+  // Pictures: every expansion goes to the host as the engine makes it.
+  search::SearchObserver observer;
+  if (output.record_expansions()) {
+    observer.user = &output;
+    observer.on_expand = [](void* user, uint32_t, const int32_t* state, uint32_t queue, double) {
+      static_cast<sdk::Output*>(user)->record_expansion(state, queue);
+    };
+  }
+  search::SearchResult result = engine_->solve(spec_, start, scheduler.get(), limits, observer);
   const auto t1 = sdk::Termination::Clock::now();
   if (result.status == search::SearchStatus::kError) throw sdk::Error(result.error, nullptr, MRA_ERROR_INTERNAL);
   switch (result.status) {
@@ -197,11 +204,6 @@ void EnginePlanner::solve(const int32_t* start, const sdk::Termination& terminat
   output.set_memory_bytes(result.memory_bytes);
   if (result.status == search::SearchStatus::kSolved)
     output.set_path(result.path.data(), result.path_length, result.cost);
-  if (output.record_expansions()) {
-    const auto& ids = engine_->expansion_log_states();
-    const auto& queues = engine_->expansion_log_queues();
-    for (size_t i = 0; i < ids.size(); ++i) output.record_expansion(engine_->state_words(ids[i]), queues[i]);
-  }
   output.set_seconds(setup, result.seconds, seconds_since(t1));
 }
 
