@@ -38,15 +38,16 @@ const char* kUsage =
     "  report DIR... [--output R] [--ompl-log FILE]              tables, plots, OMPL logs\n"
     "  --help | --version\n";
 
-// Lists every plugin file found. Each is probed in a child process, so a broken file (one whose
-// constructor aborts, a non-ELF file, a wrong ABI) is listed as broken and the rest still show.
+// Lists every plugin found, one line each: a file holding several plugins shows each of them.
+// Each file is probed in a child process, so a broken file (one whose constructor aborts, a
+// non-ELF file, a wrong ABI, bad descriptors) is listed as broken and the rest still show.
 int list_plugins(bool verbose) {
   const std::vector<std::string> dirs = mra::loader::plugin_search_dirs();
-  const std::vector<mra::loader::PluginInfo> plugins = mra::loader::discover_plugins(dirs);
+  const std::vector<mra::loader::PluginInfo> files = mra::loader::discover_plugins(dirs);
   // Columns as wide as their longest entry: reverse-DNS ids run long.
   size_t id_width = 22, version_width = 10;
-  for (const auto& p : plugins)
-    if (p.ok()) {
+  for (const auto& f : files)
+    for (const auto& p : f.plugins) {
       id_width = std::max(id_width, printable(p.id).size() + 2);
       version_width = std::max(version_width, printable(p.version).size() + 2);
     }
@@ -55,19 +56,27 @@ int list_plugins(bool verbose) {
             << std::setw(version_w) << "version" << std::setw(6) << "abi"
             << "path\n";
   size_t broken = 0;
-  for (const auto& p : plugins) {
-    if (!p.ok()) {
+  for (const auto& f : files) {
+    if (!f.ok()) {
       ++broken;
       std::cout << std::setw(id_w) << "(broken)" << std::setw(11) << "-" << std::setw(version_w)
-                << "-" << std::setw(6) << "-" << printable(p.path) << "\n    "
-                << printable(p.problem) << "\n";
+                << "-" << std::setw(6) << "-" << printable(f.path) << "\n    "
+                << printable(f.problem) << "\n";
       continue;
     }
-    const std::string abi = std::to_string(p.abi_major) + "." + std::to_string(p.abi_minor);
-    std::cout << std::setw(id_w) << printable(p.id) << std::setw(11) << p.kind_name()
-              << std::setw(version_w) << printable(p.version) << std::setw(6) << abi
-              << printable(p.path) << "\n";
-    if (verbose && !p.description.empty()) std::cout << "    " << printable(p.description) << "\n";
+    const std::string abi = std::to_string(f.abi_major) + "." + std::to_string(f.abi_minor);
+    for (const auto& p : f.plugins) {
+      std::cout << std::setw(id_w) << printable(p.id) << std::setw(11) << p.kind_name()
+                << std::setw(version_w) << printable(p.version) << std::setw(6) << abi
+                << printable(f.path) << "\n";
+      if (!verbose) continue;
+      if (!p.description.empty()) std::cout << "    " << printable(p.description) << "\n";
+      for (const auto& k : p.params)
+        std::cout << "    " << printable(k.key) << " (" << mra::loader::param_kind_name(k.kind)
+                  << (k.sweep() ? ", sweeps" : "") << (k.default_value.empty() ? "" : ", default ")
+                  << printable(k.default_value) << ")"
+                  << (k.description.empty() ? "" : ": " + printable(k.description)) << "\n";
+    }
   }
   if (verbose)
     for (const std::string& d : dirs) std::cout << "searched: " << printable(d) << "\n";

@@ -31,8 +31,8 @@ ResolvedExperiment resolve_experiment(const Experiment& e, std::ostream& log, in
   r.host->set_trial_seed(e.seed);
   if (interruptible) InterruptGuard::watch(r.host.get());
   try {
-    r.domain_plugin =
-        loader::find_plugin(e.domain.plugin, e.base_dir, r.plugin_dirs, MRA_PLUGIN_KIND_DOMAIN);
+    r.domain_plugin = loader::find_plugin(e.domain.plugin, e.base_dir, r.plugin_dirs,
+                                          loader::PluginKind::kDomain);
   } catch (const loader::PluginError& ex) {
     throw at(e.domain.location, "domain.plugin", ex);
   }

@@ -34,19 +34,21 @@ using validate::Verdict;
 using validate::warn;
 
 const char* kValidateUsage =
-    "usage: mra validate PLUGIN.so [--experiment EXPERIMENT.yaml] [--samples N] "
+    "usage: mra validate PLUGIN.so[#ID] [--experiment EXPERIMENT.yaml] [--samples N] "
     "[--timeout SECONDS]";
 
 Verdict run(const Context& c, bool load, Check check) {
   return validate::run_in_child(
-      c.plugin_path, load, c.options.timeout_seconds,
+      c.plugin_path, c.plugin_id, load, c.options.timeout_seconds,
       [&c, check](const loader::Plugin* plugin) { return check(c, plugin); });
 }
 
-bool names_plugin(const Experiment& e, const std::string& ref, const std::string& id,
+bool names_plugin(const Experiment& e, const std::string& ref_in, const std::string& id,
                   const std::string& path) {
-  if (ref == id) return true;
-  bool is_path = ref.find('/') != std::string::npos ||
+  if (ref_in == id) return true;
+  const auto [ref, ref_id] = loader::split_plugin_reference(ref_in);
+  if (!ref_id.empty() && ref_id != id) return false;
+  bool is_path = !ref_id.empty() || ref.find('/') != std::string::npos ||
                  (ref.size() > 3 && ref.compare(ref.size() - 3, 3, ".so") == 0);
   if (!is_path) return false;
   fs::path p(ref);
@@ -136,8 +138,9 @@ int validate_plugin(const ValidateOptions& options, std::ostream& out) {
   using namespace validate;  // the checks
   // Every refusal names the file; a symlink loop or a directory is not "no such file".
   struct stat info {};
-  const std::string shown = printable(options.plugin_path);
-  if (::stat(options.plugin_path.c_str(), &info) != 0)
+  const auto [file, plugin_id] = loader::split_plugin_reference(options.plugin_path);
+  const std::string shown = printable(file);
+  if (::stat(file.c_str(), &info) != 0)
     throw InputError(shown + (errno == ENOENT ? std::string(": no such plugin file")
                                               : ": cannot open plugin file: " +
                                                     std::string(std::strerror(errno))));
@@ -145,7 +148,8 @@ int validate_plugin(const ValidateOptions& options, std::ostream& out) {
   std::error_code ec;
   Context c;
   c.options = options;
-  c.plugin_path = fs::absolute(options.plugin_path, ec).lexically_normal().string();
+  c.plugin_path = fs::absolute(file, ec).lexically_normal().string();
+  c.plugin_id = plugin_id;
   c.domain_config.tree = std::make_shared<loader::ConfigTree>();
   c.scheduler_config.tree = c.domain_config.tree;
   c.domain_config_source = "an empty config";
@@ -167,7 +171,13 @@ int validate_plugin(const ValidateOptions& options, std::ostream& out) {
     report.line("remaining checks", warn("skipped: the plugin cannot be loaded"));
     return report.finish();
   }
-  const bool is_domain = entry.data["kind"] == std::to_string(MRA_PLUGIN_KIND_DOMAIN);
+  const bool is_domain = entry.data["kind"] == "domain";
+  if (!is_domain && entry.data["kind"] != "scheduler") {
+    report.line("remaining checks",
+                warn("skipped: `mra validate` checks domain and scheduler plugins, this is a " +
+                     entry.data["kind"] + " plugin"));
+    return report.finish();
+  }
   report.line("unknown-ids", run(c, true, check_unknown_ids));
 
   if (is_domain) {

@@ -120,18 +120,24 @@ std::string status_text(mra_status status) {
   return std::string(status_name(status)) + " (" + std::to_string(status) + ")";
 }
 
-// ---- Entry checks, shared by the in-process load and the child-process probe ---------------
+// ---- Entry and descriptor checks, shared by the in-process load and the child-process probe --
 
 // What a probe (or a load) read from a file's entry symbol.
 struct EntryFields {
-  uint32_t struct_size = 0, abi_major = 0, abi_minor = 0, min_host_minor = 0, kind = 0;
-  bool has_id = false, has_version = false, has_description = false, has_get_factory = false;
-  std::string id, version, description;
+  uint32_t struct_size = 0, abi_major = 0, abi_minor = 0, min_host_minor = 0;
+  bool has_get_factory = false;
+  std::string old_id;  // the id of an entry of ABI 1.x or 2.x, to name it in the refusal
 };
 
-constexpr size_t kEntrySize20 = offsetof(mra_plugin_entry, get_factory) + sizeof(void*);
-// The 1.0 entry: struct_size, abi_major, abi_minor, kind, then id (at offset 16 on LP64).
+constexpr size_t kEntrySize30 = offsetof(mra_plugin_entry, get_factory) + sizeof(void*);
+// Where older majors kept their id (LP64): 1.0 after four words, 2.0 after five (and padding).
 constexpr size_t kEntry10IdOffset = 4 * sizeof(uint32_t);
+constexpr size_t kEntry20IdOffset = 6 * sizeof(uint32_t);
+constexpr size_t kDescriptorSize30 = offsetof(mra_plugin_descriptor, params) + sizeof(void*);
+constexpr size_t kParamSize30 = offsetof(mra_param_info, description) + sizeof(void*);
+// Bounds on what factories may list: the host copies every descriptor into each record.
+constexpr uint32_t kMaxPluginsPerKind = 256;
+constexpr uint32_t kMaxParams = 256;
 
 std::string versions_text(const EntryFields& e) {
   return "plugin ABI " + std::to_string(e.abi_major) + "." + std::to_string(e.abi_minor) +
@@ -152,22 +158,15 @@ std::string entry_problem(const EntryFields& e) {
   if (e.abi_major != MRA_ABI_VERSION_MAJOR)
     return "built against another ABI major version (" + versions_text(e) +
            "): rebuild it against ABI " + std::to_string(MRA_ABI_VERSION_MAJOR) + ".x";
-  if (e.struct_size < kEntrySize20)
+  if (e.struct_size < kEntrySize30)
     return "malformed entry: struct_size " + std::to_string(e.struct_size) +
-           " is smaller than the ABI 2.0 entry (" + std::to_string(kEntrySize20) + " bytes)";
+           " is smaller than the ABI 3.0 entry (" + std::to_string(kEntrySize30) + " bytes)";
   if (e.min_host_minor > e.abi_minor)
     return "malformed entry: min_host_minor " + std::to_string(e.min_host_minor) +
            " is newer than abi_minor " + std::to_string(e.abi_minor);
   if (e.min_host_minor > MRA_ABI_VERSION_MINOR)
-    return "needs a newer host: it needs ABI 2." + std::to_string(e.min_host_minor) +
-           " or later (" + versions_text(e) + ")";
-  if (e.kind != MRA_PLUGIN_KIND_DOMAIN && e.kind != MRA_PLUGIN_KIND_SCHEDULER)
-    return "malformed entry: unknown plugin kind " + std::to_string(e.kind);
-  if (!e.has_id) return "malformed entry: id is NULL";
-  if (!valid_id(e.id))
-    return "malformed entry: id '" + e.id +
-           "' is not 1..128 of [A-Za-z0-9._-] (and does not end in .so)";
-  if (!e.has_version) return "malformed entry: version is NULL";
+    return "needs a newer host: it needs ABI " + std::to_string(MRA_ABI_VERSION_MAJOR) + "." +
+           std::to_string(e.min_host_minor) + " or later (" + versions_text(e) + ")";
   if (!e.has_get_factory) return "malformed entry: get_factory is NULL";
   return "";
 }
@@ -177,16 +176,9 @@ EntryFields fields_of(const mra_plugin_entry& entry) {
   e.struct_size = entry.struct_size;
   e.abi_major = entry.abi_major;
   e.abi_minor = entry.abi_minor;
-  if (e.abi_major != MRA_ABI_VERSION_MAJOR || e.struct_size < kEntrySize20) return e;
+  if (e.abi_major != MRA_ABI_VERSION_MAJOR || e.struct_size < kEntrySize30) return e;
   e.min_host_minor = entry.min_host_minor;
-  e.kind = entry.kind;
-  e.has_id = entry.id != nullptr;
-  e.has_version = entry.version != nullptr;
-  e.has_description = entry.description != nullptr;
   e.has_get_factory = entry.get_factory != nullptr;
-  e.id = plugin_text(entry.id, 200);
-  e.version = plugin_text(entry.version);
-  e.description = plugin_text(entry.description);
   return e;
 }
 
@@ -196,6 +188,345 @@ const char* kEntryHint =
 std::string no_entry_problem() {
   return std::string("not an mra plugin: it does not export the entry symbol '") +
          MRA_PLUGIN_ENTRY_SYMBOL + "': " + kEntryHint;
+}
+
+const PluginKind kKinds[] = {PluginKind::kDomain, PluginKind::kScheduler, PluginKind::kPlanner};
+
+const char* factory_id(PluginKind kind) {
+  switch (kind) {
+    case PluginKind::kDomain: return MRA_DOMAIN_FACTORY_ID;
+    case PluginKind::kScheduler: return MRA_SCHEDULER_FACTORY_ID;
+    case PluginKind::kPlanner: return MRA_PLANNER_FACTORY_ID;
+  }
+  return "";
+}
+
+// ---- The report of a library: tagged, length-prefixed fields --------------------------------
+// The probe child writes it to a pipe; an in-process load writes the same to a string and reads
+// it back with the same parser, so both see exactly the same checks.
+constexpr char kProbeMagic[8] = {'M', 'R', 'A', 'P', 'R', 'O', 'B', '3'};
+enum ProbeTag : uint32_t {
+  kTagLoadFailed = 1,  // text: dlerror()
+  kTagNoEntry = 2,
+  kTagStructSize = 3,
+  kTagMajor,
+  kTagMinor,
+  kTagMinHostMinor,
+  kTagOldId,
+  kTagGetFactory,
+  kTagInitStatus,    // u32: what init returned
+  kTagInitMessage,   // text: what it wrote
+  kTagFactory = 20,  // u32: the kind; the fields below describe it
+  kTagFactoryStructSize,
+  kTagFactoryFunctions,  // u32: bit 0 count, 1 get_descriptor, 2 create (not NULL)
+  kTagCount,
+  kTagDescriptor,  // u32: 1 present, 0 NULL; the fields below describe it
+  kTagDescStructSize,
+  kTagDescId,
+  kTagDescName,
+  kTagDescVersion,
+  kTagDescDescription,
+  kTagParamCount,
+  kTagParams,  // u32: the params array is not NULL
+  kTagParam,   // u32: 1 present, 0 NULL; the fields below describe it
+  kTagParamStructSize,
+  kTagParamKind,
+  kTagParamFlags,
+  kTagParamKey,
+  kTagParamDefault,
+  kTagParamDescription,
+  kTagEnd = 99,
+};
+constexpr size_t kMaxProbeBytes = 1 << 22;
+constexpr size_t kMaxProbeText = 512;
+
+// A pipe (the probe child: write() only, no allocation) or a string (in process).
+class ReportSink {
+ public:
+  explicit ReportSink(int fd) : fd_(fd) {}
+  explicit ReportSink(std::string* out) : out_(out) {}
+  void write(const void* data, size_t size) {
+    const char* p = static_cast<const char*>(data);
+    if (out_) {
+      out_->append(p, size);
+      return;
+    }
+    while (size > 0) {
+      const ssize_t n = ::write(fd_, p, size);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        ::_exit(3);
+      }
+      p += n;
+      size -= size_t(n);
+    }
+  }
+  void field(uint32_t tag, const void* data, uint32_t size) {
+    write(&tag, sizeof tag);
+    write(&size, sizeof size);
+    if (size) write(data, size);
+  }
+  void u32(uint32_t tag, uint32_t value) { field(tag, &value, 4); }
+  // A NULL text writes nothing: the reader sees it absent.
+  void text(uint32_t tag, const char* text) {
+    if (!text) return;
+    uint32_t n = 0;
+    while (n < kMaxProbeText && text[n] != '\0') ++n;
+    field(tag, text, n);
+  }
+
+ private:
+  int fd_ = -1;
+  std::string* out_ = nullptr;
+};
+
+// All three factory structs begin struct_size, count, get_descriptor, create.
+template <class Factory>
+void describe_factory(const Factory* f, ReportSink& sink) {
+  sink.u32(kTagFactoryStructSize, f->struct_size);
+  if (f->struct_size < offsetof(Factory, create) + sizeof(void*)) return;
+  const uint32_t functions =
+      (f->count ? 1u : 0u) | (f->get_descriptor ? 2u : 0u) | (f->create ? 4u : 0u);
+  sink.u32(kTagFactoryFunctions, functions);
+  if (functions != 7u) return;
+  const uint32_t count = f->count(f);
+  sink.u32(kTagCount, count);
+  if (count > kMaxPluginsPerKind) return;
+  for (uint32_t i = 0; i < count; ++i) {
+    const mra_plugin_descriptor* d = f->get_descriptor(f, i);
+    sink.u32(kTagDescriptor, d ? 1u : 0u);
+    if (!d) continue;
+    sink.u32(kTagDescStructSize, d->struct_size);
+    if (d->struct_size < kDescriptorSize30) continue;
+    sink.text(kTagDescId, d->id);
+    sink.text(kTagDescName, d->name);
+    sink.text(kTagDescVersion, d->version);
+    sink.text(kTagDescDescription, d->description);
+    sink.u32(kTagParamCount, d->param_count);
+    if (d->param_count == 0 || d->param_count > kMaxParams) continue;
+    sink.u32(kTagParams, d->params ? 1u : 0u);
+    if (!d->params) continue;
+    for (uint32_t j = 0; j < d->param_count; ++j) {
+      const mra_param_info* p = d->params[j];
+      sink.u32(kTagParam, p ? 1u : 0u);
+      if (!p) continue;
+      sink.u32(kTagParamStructSize, p->struct_size);
+      if (p->struct_size < kParamSize30) continue;
+      sink.u32(kTagParamKind, p->kind);
+      sink.u32(kTagParamFlags, p->flags);
+      sink.text(kTagParamKey, p->key);
+      sink.text(kTagParamDefault, p->default_value);
+      sink.text(kTagParamDescription, p->description);
+    }
+  }
+}
+
+// Every factory of an initialised library.
+void describe_library(const mra_plugin_entry& entry, ReportSink& sink) {
+  for (PluginKind kind : kKinds) {
+    const void* f = entry.get_factory(factory_id(kind));
+    if (!f) continue;
+    sink.u32(kTagFactory, uint32_t(kind));
+    switch (kind) {
+      case PluginKind::kDomain:
+        describe_factory(static_cast<const mra_domain_factory*>(f), sink);
+        break;
+      case PluginKind::kScheduler:
+        describe_factory(static_cast<const mra_scheduler_factory*>(f), sink);
+        break;
+      case PluginKind::kPlanner:
+        describe_factory(static_cast<const mra_planner_factory*>(f), sink);
+        break;
+    }
+  }
+}
+
+// What a report says, field by field; absent texts are NULL pointers of the plugin.
+struct RawParam {
+  bool present = false, has_size = false, has_key = false;
+  uint32_t struct_size = 0, kind = 0, flags = 0;
+  std::string key, default_value, description;
+};
+struct RawDescriptor {
+  bool present = false, has_size = false, has_id = false, has_name = false, has_version = false;
+  bool has_params = false, params_present = false;
+  uint32_t struct_size = 0, param_count = 0;
+  std::string id, name, version, description;
+  std::vector<RawParam> params;
+};
+struct RawFactory {
+  uint32_t kind = 0, struct_size = 0, functions = 0, count = 0;
+  bool has_functions = false, has_count = false;
+  std::vector<RawDescriptor> descriptors;
+};
+struct Report {
+  EntryFields entry;
+  bool have_major = false, have_size = false, loaded = true, no_entry = false, complete = false;
+  bool read_entry = false, init_ran = false;
+  uint32_t init_status = MRA_OK;
+  std::string load_error, init_message;
+  std::vector<RawFactory> factories;
+};
+
+// Reads the tags of `data` from `at` into `r`; false when they are garbage.
+bool parse_report(const std::string& data, size_t at, Report& r) {
+  while (at + 8 <= data.size()) {
+    uint32_t tag, size;
+    std::memcpy(&tag, data.data() + at, 4);
+    std::memcpy(&size, data.data() + at + 4, 4);
+    at += 8;
+    if (size > kMaxProbeText || at + size > data.size()) return false;
+    const std::string value = data.substr(at, size);
+    at += size;
+    uint32_t u = 0;
+    if (size == 4) std::memcpy(&u, value.data(), 4);
+    RawFactory* f = r.factories.empty() ? nullptr : &r.factories.back();
+    RawDescriptor* d = f && !f->descriptors.empty() ? &f->descriptors.back() : nullptr;
+    RawParam* p = d && !d->params.empty() ? &d->params.back() : nullptr;
+    if (tag >= kTagFactoryStructSize && tag < kTagEnd && !f) return false;
+    if (tag >= kTagDescStructSize && tag < kTagEnd && tag != kTagDescriptor && !d) return false;
+    if (tag >= kTagParamStructSize && tag < kTagEnd && !p) return false;
+    switch (tag) {
+      case kTagLoadFailed: r.loaded = false, r.load_error = escaped(value); break;
+      case kTagNoEntry: r.no_entry = true; break;
+      case kTagStructSize:
+        r.entry.struct_size = u, r.have_size = size == 4, r.read_entry = true;
+        break;
+      case kTagMajor: r.entry.abi_major = u, r.have_major = size == 4; break;
+      case kTagMinor: r.entry.abi_minor = u; break;
+      case kTagMinHostMinor: r.entry.min_host_minor = u; break;
+      case kTagOldId: r.entry.old_id = escaped(value, 200); break;
+      case kTagGetFactory: r.entry.has_get_factory = u != 0; break;
+      case kTagInitStatus: r.init_ran = true, r.init_status = u; break;
+      case kTagInitMessage: r.init_message = escaped(value); break;
+      case kTagFactory: r.factories.emplace_back().kind = u; break;
+      case kTagFactoryStructSize: f->struct_size = u; break;
+      case kTagFactoryFunctions: f->functions = u, f->has_functions = true; break;
+      case kTagCount: f->count = u, f->has_count = true; break;
+      case kTagDescriptor: f->descriptors.emplace_back().present = u != 0; break;
+      case kTagDescStructSize: d->struct_size = u, d->has_size = true; break;
+      case kTagDescId: d->id = escaped(value, 200), d->has_id = true; break;
+      case kTagDescName: d->name = escaped(value), d->has_name = true; break;
+      case kTagDescVersion: d->version = escaped(value), d->has_version = true; break;
+      case kTagDescDescription: d->description = escaped(value); break;
+      case kTagParamCount: d->param_count = u; break;
+      case kTagParams: d->has_params = true, d->params_present = u != 0; break;
+      case kTagParam: d->params.emplace_back().present = u != 0; break;
+      case kTagParamStructSize: p->struct_size = u, p->has_size = true; break;
+      case kTagParamKind: p->kind = u; break;
+      case kTagParamFlags: p->flags = u; break;
+      case kTagParamKey: p->key = escaped(value, 200), p->has_key = true; break;
+      case kTagParamDefault: p->default_value = escaped(value); break;
+      case kTagParamDescription: p->description = escaped(value); break;
+      case kTagEnd: r.complete = true; return true;
+      default: return false;
+    }
+  }
+  return true;
+}
+
+std::string init_problem(uint32_t status, const std::string& message) {
+  return "init failed: " + (message.empty() ? "" : message + " ") + "(" +
+         status_text(mra_status(status)) + ")";
+}
+
+// The checked descriptors of `factories` into `out`; empty when all is well, else the one
+// problem (without the path).
+std::string descriptors_problem(const std::vector<RawFactory>& factories,
+                                std::vector<PluginDescriptor>& out) {
+  out.clear();
+  std::map<std::string, PluginKind> ids;
+  for (const RawFactory& f : factories) {
+    const PluginKind kind = PluginKind(f.kind);
+    const std::string k = kind_name(kind);
+    const std::string factory = "malformed " + k + " factory: ";
+    if (f.struct_size < offsetof(mra_domain_factory, create) + sizeof(void*))
+      return factory + "struct_size " + std::to_string(f.struct_size) + " does not cover create";
+    if (!f.has_functions) return factory + "incomplete report";
+    if (!(f.functions & 1u)) return factory + "count is NULL";
+    if (!(f.functions & 2u)) return factory + "get_descriptor is NULL";
+    if (!(f.functions & 4u)) return factory + "create is NULL";
+    if (!f.has_count) return factory + "incomplete report";
+    if (f.count > kMaxPluginsPerKind)
+      return factory + "count " + std::to_string(f.count) + " is over " +
+             std::to_string(kMaxPluginsPerKind);
+    if (f.descriptors.size() != f.count) return factory + "incomplete report";
+    for (size_t i = 0; i < f.descriptors.size(); ++i) {
+      const RawDescriptor& d = f.descriptors[i];
+      std::string at = "malformed descriptor: " + k + " " + std::to_string(i);
+      if (!d.present) return at + " is NULL";
+      if (d.struct_size < kDescriptorSize30)
+        return at + ": struct_size " + std::to_string(d.struct_size) +
+               " is smaller than ABI 3.0's (" + std::to_string(kDescriptorSize30) + " bytes)";
+      if (!d.has_id) return at + ": id is NULL";
+      if (!valid_id(d.id))
+        return at + ": id '" + d.id + "' is not 1..128 of [A-Za-z0-9._-] (and does not end in .so)";
+      at = "malformed descriptor: " + k + " '" + d.id + "'";
+      if (!d.has_name) return at + ": name is NULL";
+      if (!d.has_version) return at + ": version is NULL";
+      if (d.param_count > kMaxParams)
+        return at + ": param_count " + std::to_string(d.param_count) + " is over " +
+               std::to_string(kMaxParams);
+      if (d.param_count > 0 && !d.params_present)
+        return at + ": params is NULL but param_count is " + std::to_string(d.param_count);
+      if (d.params.size() != d.param_count) return at + ": incomplete report";
+      auto [seen, fresh] = ids.emplace(d.id, kind);
+      if (!fresh)
+        return "malformed descriptors: plugin id '" + d.id + "' is listed twice (" +
+               kind_name(seen->second) + " and " + k + "); ids are unique in a library";
+      PluginDescriptor desc;
+      desc.kind = kind;
+      desc.id = d.id;
+      desc.name = d.name;
+      desc.version = d.version;
+      desc.description = d.description;
+      std::set<std::string> keys;
+      for (size_t j = 0; j < d.params.size(); ++j) {
+        const RawParam& p = d.params[j];
+        const std::string param = at + ": param " + std::to_string(j);
+        if (!p.present) return param + " is NULL";
+        if (p.struct_size < kParamSize30)
+          return param + ": struct_size " + std::to_string(p.struct_size) +
+                 " is smaller than ABI 3.0's (" + std::to_string(kParamSize30) + " bytes)";
+        if (!p.has_key || p.key.empty()) return param + ": key is NULL or empty";
+        const std::string key = at + ": key '" + p.key + "'";
+        if (p.kind < MRA_PARAM_NUMBER || p.kind > MRA_PARAM_TREE)
+          return key + " has unknown kind " + std::to_string(p.kind) + " (MRA_PARAM_*: 1..6)";
+        if ((p.flags & MRA_PARAM_FLAG_SWEEP) && p.kind > MRA_PARAM_STRING)
+          return key + " is a " + param_kind_name(p.kind) +
+                 " key with the sweep flag (only number, integer, boolean and string keys sweep)";
+        if (!keys.insert(p.key).second) return key + " is listed twice";
+        desc.params.push_back(ParamInfo{p.kind, p.flags, p.key, p.default_value, p.description});
+      }
+      out.push_back(std::move(desc));
+    }
+  }
+  if (out.empty()) return "holds no plugins: every factory is absent or lists none";
+  return "";
+}
+
+// The file's info from a complete report: its problem, or its plugins.
+void info_of(const Report& r, PluginInfo& info) {
+  info.abi_major = r.entry.abi_major;
+  info.abi_minor = r.entry.abi_minor;
+  info.min_host_minor = r.entry.min_host_minor;
+  if (!r.loaded) {
+    info.problem = "cannot load shared object: " + r.load_error;
+    return;
+  }
+  if (r.no_entry) {
+    info.problem = no_entry_problem();
+    return;
+  }
+  info.refused_id = r.entry.old_id;
+  info.problem = entry_problem(r.entry);
+  if (!info.problem.empty()) return;
+  if (r.init_ran && r.init_status != MRA_OK) {
+    info.problem = init_problem(r.init_status, r.init_message);
+    return;
+  }
+  info.problem = descriptors_problem(r.factories, info.plugins);
+  if (!info.problem.empty()) info.plugins.clear();
 }
 
 // FNV-1a, 64 bits.
@@ -247,6 +578,7 @@ class LoadedLibrary {
   }
   boost::dll::shared_library library;
   const mra_plugin_entry* entry = nullptr;
+  std::shared_ptr<const PluginInfo> info;  // its plugins, checked at load
   bool initialised = false;
 };
 
@@ -288,12 +620,6 @@ const char* status_name(mra_status status) {
     case MRA_ERROR_OUT_OF_MEMORY: return "out of memory";
     default: return "unknown status";
   }
-}
-
-std::string PluginInfo::kind_name() const {
-  return kind == MRA_PLUGIN_KIND_DOMAIN      ? "domain"
-         : kind == MRA_PLUGIN_KIND_SCHEDULER ? "scheduler"
-                                             : "unknown";
 }
 
 // ---- HostServices -----------------------------------------------------------------------------
@@ -347,7 +673,7 @@ void HostServices::log_thunk(const mra_host* host, int32_t level, const char* me
   try {
     std::lock_guard<std::mutex> lock(self->mutex_);
     std::string line = "plugin";
-    if (!instance->source.empty()) line += " " + plugin_text(instance->source.c_str(), 64);
+    if (!instance->source.empty()) line += " " + plugin_text(instance->source.c_str(), 200);
     if (!self->trial_label_.empty()) line += " (" + self->trial_label_ + ")";
     line += std::string(": ") + name + ": " + plugin_text(message) + "\n";
     *self->log_ << line << std::flush;
@@ -369,7 +695,81 @@ const void* HostServices::extension_thunk(const mra_host*, const char*) noexcept
 
 // ---- Plugin -------------------------------------------------------------------------------------
 
-Plugin Plugin::load(const std::string& path_in) {
+namespace {
+
+// Chooses the plugin of `kind` (any kind when null) with `id` ("" for the only one) among
+// `plugins`; throws naming `where` when there is none, or several and no id.
+size_t choose_plugin(const std::vector<PluginDescriptor>& plugins, const PluginKind* kind,
+                     const std::string& id, const std::string& where) {
+  const std::string what = kind ? std::string(kind_name(*kind)) + " plugin" : "plugin";
+  std::vector<size_t> candidates;
+  std::string listed;
+  for (size_t i = 0; i < plugins.size(); ++i) {
+    if (kind && plugins[i].kind != *kind) continue;
+    if (!id.empty() && plugins[i].id != id) continue;
+    candidates.push_back(i);
+    listed += (listed.empty() ? "'" : ", '") + plugins[i].id + "'";
+  }
+  if (candidates.size() == 1) return candidates[0];
+  if (!id.empty()) {
+    std::string held;
+    for (const PluginDescriptor& p : plugins)
+      held += (held.empty() ? "" : ", ") + p.kind_name() + " '" + p.id + "'";
+    throw PluginError(where + ": holds no " + what + " '" + escaped(id, 200) + "' (it holds " +
+                      held + ")");
+  }
+  if (candidates.empty()) {
+    std::string held;
+    for (const PluginDescriptor& p : plugins)
+      held += (held.empty() ? "" : ", ") + p.kind_name() + " '" + p.id + "'";
+    throw PluginError(where + ": holds no " + what + " (it holds " + held + ")");
+  }
+  throw PluginError(where + ": holds " + std::to_string(candidates.size()) + " " + what + "s (" +
+                    listed + "): name one as FILE#ID");
+}
+
+}  // namespace
+
+const char* kind_name(PluginKind kind) {
+  switch (kind) {
+    case PluginKind::kDomain: return "domain";
+    case PluginKind::kScheduler: return "scheduler";
+    case PluginKind::kPlanner: return "planner";
+  }
+  return "unknown";
+}
+
+const char* param_kind_name(uint32_t kind) {
+  switch (kind) {
+    case MRA_PARAM_NUMBER: return "number";
+    case MRA_PARAM_INTEGER: return "integer";
+    case MRA_PARAM_BOOLEAN: return "boolean";
+    case MRA_PARAM_STRING: return "string";
+    case MRA_PARAM_LIST: return "list";
+    case MRA_PARAM_TREE: return "tree";
+    default: return "unknown";
+  }
+}
+
+const PluginDescriptor* PluginInfo::find(PluginKind kind, const std::string& id) const {
+  for (const PluginDescriptor& p : plugins)
+    if (p.kind == kind && p.id == id) return &p;
+  return nullptr;
+}
+
+Plugin Plugin::load(const std::string& path, const std::string& id) {
+  Plugin plugin = open(path);
+  plugin.chosen_ = choose_plugin(plugin.plugins(), nullptr, id, quoted_path(plugin.path_));
+  return plugin;
+}
+
+Plugin Plugin::load(const std::string& path, PluginKind kind, const std::string& id) {
+  Plugin plugin = open(path);
+  plugin.chosen_ = choose_plugin(plugin.plugins(), &kind, id, quoted_path(plugin.path_));
+  return plugin;
+}
+
+Plugin Plugin::open(const std::string& path_in) {
   const std::string path = absolute_path(path_in);
   const std::string where = quoted_path(path);
   struct stat info {};
@@ -407,13 +807,28 @@ Plugin Plugin::load(const std::string& path_in) {
         if (entry->init) {
           MessageBuffer message;
           const mra_status status = entry->init(path.c_str(), message.view());
-          if (status != MRA_OK) {
-            const std::string text = message.text();
-            throw PluginError(where + ": init failed: " + (text.empty() ? "" : text + " ") + "(" +
-                              status_text(status) + ")");
-          }
+          // A failed init: nothing else of the library is called, not deinit.
+          if (status != MRA_OK)
+            throw PluginError(where + ": " + init_problem(uint32_t(status), message.text()));
         }
         fresh->initialised = true;
+        // Every factory and descriptor, read and checked as the probe reads them: a library
+        // that cannot describe itself is refused at load, not at its first use (dropping it
+        // here still deinitialises it).
+        std::string data;
+        ReportSink sink(&data);
+        describe_library(*entry, sink);
+        sink.field(kTagEnd, nullptr, 0);
+        Report report;
+        report.entry = fields_of(*entry);
+        auto described = std::make_shared<PluginInfo>();
+        described->path = path;
+        if (!parse_report(data, 0, report) || !report.complete)
+          throw PluginError(where + ": its descriptors cannot be read (a text over " +
+                            std::to_string(kMaxProbeText) + " bytes?)");
+        info_of(report, *described);
+        if (!described->ok()) throw PluginError(where + ": " + described->problem);
+        fresh->info = std::move(described);
         library = std::move(fresh);
       }
       registry[key] = library;
@@ -421,50 +836,32 @@ Plugin Plugin::load(const std::string& path_in) {
   }
   Plugin plugin;
   plugin.entry_ = library->entry;
+  plugin.info_ = library->info;
   plugin.library_ = std::move(library);
   plugin.path_ = path;
   plugin.hash_ = fnv1a_file(path);
-  // The factory of its kind, checked now: a plugin that cannot create anything is refused at
-  // load, not at its first use (dropping it here still deinitialises it).
-  if (plugin.entry_->kind == MRA_PLUGIN_KIND_DOMAIN)
-    plugin.domain_factory();
-  else
-    plugin.scheduler_factory();
   return plugin;
 }
 
-std::string Plugin::id() const { return plugin_text(entry_->id, 200); }
-std::string Plugin::version() const { return plugin_text(entry_->version); }
-
-std::string Plugin::kind_name() const {
-  return entry_->kind == MRA_PLUGIN_KIND_DOMAIN ? "domain" : "scheduler";
+const void* Plugin::factory_of(PluginKind kind) const {
+  const std::string who = quoted_path(path_) + ": plugin '" + id() + "'";
+  if (this->kind() != kind)
+    throw PluginError(who + " is a " + kind_name() + " plugin, not a " + loader::kind_name(kind) +
+                      " plugin");
+  // Checked at load; a library that answers differently now is refused all the same.
+  const void* f = entry_->get_factory(factory_id(kind));
+  if (!f) throw PluginError(who + ": get_factory no longer offers " + factory_id(kind));
+  return f;
 }
 
 const mra_domain_factory& Plugin::domain_factory() const {
-  const std::string who = quoted_path(path_) + ": plugin '" + id() + "'";
-  if (entry_->kind != MRA_PLUGIN_KIND_DOMAIN)
-    throw PluginError(who + " is a " + kind_name() + " plugin, not a domain plugin");
-  auto* f = static_cast<const mra_domain_factory*>(entry_->get_factory(MRA_DOMAIN_FACTORY_ID));
-  if (!f) throw PluginError(who + " offers no " + MRA_DOMAIN_FACTORY_ID);
-  if (f->struct_size < offsetof(mra_domain_factory, create) + sizeof(void*))
-    throw PluginError(who + ": domain factory struct_size " + std::to_string(f->struct_size) +
-                      " does not cover create");
-  if (!f->create) throw PluginError(who + ": domain factory has no create (NULL)");
-  return *f;
+  return *static_cast<const mra_domain_factory*>(factory_of(PluginKind::kDomain));
 }
-
 const mra_scheduler_factory& Plugin::scheduler_factory() const {
-  const std::string who = quoted_path(path_) + ": plugin '" + id() + "'";
-  if (entry_->kind != MRA_PLUGIN_KIND_SCHEDULER)
-    throw PluginError(who + " is a " + kind_name() + " plugin, not a scheduler plugin");
-  auto* f =
-      static_cast<const mra_scheduler_factory*>(entry_->get_factory(MRA_SCHEDULER_FACTORY_ID));
-  if (!f) throw PluginError(who + " offers no " + MRA_SCHEDULER_FACTORY_ID);
-  if (f->struct_size < offsetof(mra_scheduler_factory, create) + sizeof(void*))
-    throw PluginError(who + ": scheduler factory struct_size " + std::to_string(f->struct_size) +
-                      " does not cover create");
-  if (!f->create) throw PluginError(who + ": scheduler factory has no create (NULL)");
-  return *f;
+  return *static_cast<const mra_scheduler_factory*>(factory_of(PluginKind::kScheduler));
+}
+const mra_planner_factory& Plugin::planner_factory() const {
+  return *static_cast<const mra_planner_factory*>(factory_of(PluginKind::kPlanner));
 }
 
 // ---- AbiDomain ------------------------------------------------------------------------------
@@ -483,7 +880,7 @@ constexpr uint64_t kMaxBatchWords = 1ull << 26;
   }
 
 // Throws naming `plugin` when a freshly created instance's vtable cannot be used: struct_size
-// short of the ABI 2.0 vtable, or a required slot NULL. The vtable is checked before any call
+// short of the ABI 3.0 vtable, or a required slot NULL. The vtable is checked before any call
 // through it; without a usable destroy a refused instance can only be leaked.
 template <class Vtable, class Slot, size_t N>
 void refuse_unusable_vtable(Vtable* created, size_t vtable_size, const Slot (&slots)[N],
@@ -491,7 +888,7 @@ void refuse_unusable_vtable(Vtable* created, size_t vtable_size, const Slot (&sl
   std::string problem;
   if (created->struct_size < vtable_size) {
     problem = "vtable struct_size " + std::to_string(created->struct_size) +
-              " is smaller than the ABI 2.0 vtable (" + std::to_string(vtable_size) + " bytes)";
+              " is smaller than the ABI 3.0 vtable (" + std::to_string(vtable_size) + " bytes)";
   } else {
     for (const Slot& slot : slots)
       if (!slot.present(*created)) {
@@ -549,7 +946,8 @@ AbiDomain::AbiDomain(const Plugin& plugin, const ConfigTree& config, const HostS
   MessageBuffer message;
   mra_error error{sizeof(mra_error), message.view(), nullptr};
   mra_domain* created = nullptr;
-  const mra_status status = factory.create(host.instance(plugin.id()), &view, &created, &error);
+  const mra_status status = factory.create(&factory, host.instance(plugin.id()),
+                                           plugin.id().c_str(), &view, &created, &error);
   if (status != MRA_OK) {
     // A plugin that returned an instance with a failure keeps it: the contract says *out is NULL,
     // and nothing says destroy is safe on it.
@@ -948,7 +1346,7 @@ constexpr size_t kSchedulerVtableSize = offsetof(mra_scheduler, destroy) + sizeo
 }  // namespace
 
 AbiScheduler::AbiScheduler(const Plugin& plugin, const ConfigTree& config, const HostServices& host,
-                           uint64_t seed)
+                           uint64_t seed, const std::string& source)
     : plugin_(plugin) {
   const mra_scheduler_factory& factory = plugin.scheduler_factory();
   const mra_config view = config.view();
@@ -956,7 +1354,8 @@ AbiScheduler::AbiScheduler(const Plugin& plugin, const ConfigTree& config, const
   mra_error error{sizeof(mra_error), message.view(), nullptr};
   mra_scheduler* created = nullptr;
   const mra_status status =
-      factory.create(host.instance(plugin.id()), &view, seed, &created, &error);
+      factory.create(&factory, host.instance(source.empty() ? plugin.id() : source),
+                     plugin.id().c_str(), &view, seed, &created, &error);
   if (status != MRA_OK) {
     const std::string text = message.text();
     throw PluginError(name() + ": create: " + (text.empty() ? status_text(status) : text),
@@ -986,8 +1385,8 @@ void AbiScheduler::fail(const char* call, mra_status status) const {
   throw PluginError(what);
 }
 
-void AbiScheduler::reset(uint32_t queue_count) {
-  const mra_status status = scheduler_->reset(scheduler_, queue_count);
+void AbiScheduler::reset(const mra_search_info& search) {
+  const mra_status status = scheduler_->reset(scheduler_, &search);
   if (status != MRA_OK) fail("reset", status);
 }
 
@@ -1008,51 +1407,6 @@ void AbiScheduler::feedback(uint32_t queue, const mra_queue_stats* stats, uint32
 
 namespace {
 
-// The child's report: a magic line, then tagged, length-prefixed fields.
-constexpr char kProbeMagic[8] = {'M', 'R', 'A', 'P', 'R', 'O', 'B', '2'};
-enum ProbeTag : uint32_t {
-  kTagLoadFailed = 1,  // text: dlerror()
-  kTagNoEntry = 2,
-  kTagStructSize = 3,
-  kTagMajor,
-  kTagMinor,
-  kTagMinHostMinor,
-  kTagKind,
-  kTagId,
-  kTagVersion,
-  kTagDescription,
-  kTagGetFactory,
-  kTagEnd = 99,
-};
-constexpr size_t kMaxProbeBytes = 1 << 16;
-constexpr size_t kMaxProbeText = 512;
-
-// Child side: write() only, no allocation.
-void child_write(int fd, const void* data, size_t size) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::write(fd, p, size);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ::_exit(3);
-    }
-    p += n;
-    size -= size_t(n);
-  }
-}
-void child_field(int fd, uint32_t tag, const void* data, uint32_t size) {
-  child_write(fd, &tag, sizeof tag);
-  child_write(fd, &size, sizeof size);
-  if (size) child_write(fd, data, size);
-}
-void child_u32(int fd, uint32_t tag, uint32_t value) { child_field(fd, tag, &value, 4); }
-void child_text(int fd, uint32_t tag, const char* text) {
-  if (!text) return;
-  uint32_t n = 0;
-  while (n < kMaxProbeText && text[n] != '\0') ++n;
-  child_field(fd, tag, text, n);
-}
-
 [[noreturn]] void probe_child(const char* path, int report_fd, int error_fd) {
   const int null_fd = ::open("/dev/null", O_RDWR);
   if (null_fd >= 0) {
@@ -1065,41 +1419,52 @@ void child_text(int fd, uint32_t tag, const char* text) {
   if (max_fd < 0 || max_fd > 65536) max_fd = 65536;
   for (int fd = 3; fd < max_fd; ++fd)
     if (fd != report_fd) ::close(fd);
-  child_write(report_fd, kProbeMagic, sizeof kProbeMagic);
+  ReportSink sink(report_fd);
+  sink.write(kProbeMagic, sizeof kProbeMagic);
   void* handle = ::dlopen(path, RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* why = ::dlerror();
-    child_text(report_fd, kTagLoadFailed, why ? why : "dlopen failed");
-    child_field(report_fd, kTagEnd, nullptr, 0);
+    sink.text(kTagLoadFailed, why ? why : "dlopen failed");
+    sink.field(kTagEnd, nullptr, 0);
     ::_exit(0);
   }
   void* symbol = ::dlsym(handle, MRA_PLUGIN_ENTRY_SYMBOL);
   if (!symbol) {
-    child_field(report_fd, kTagNoEntry, nullptr, 0);
-    child_field(report_fd, kTagEnd, nullptr, 0);
+    sink.field(kTagNoEntry, nullptr, 0);
+    sink.field(kTagEnd, nullptr, 0);
     ::_exit(0);
   }
   const auto* raw = static_cast<const unsigned char*>(symbol);
   uint32_t words[4];
   std::memcpy(words, raw, sizeof words);  // struct_size, abi_major, abi_minor, word 3
-  child_u32(report_fd, kTagStructSize, words[0]);
-  child_u32(report_fd, kTagMajor, words[1]);
-  child_u32(report_fd, kTagMinor, words[2]);
-  if (words[1] == 1 && words[0] >= kEntry10IdOffset + sizeof(void*)) {
-    // A 1.x entry: only its id, to name it in the refusal.
+  sink.u32(kTagStructSize, words[0]);
+  sink.u32(kTagMajor, words[1]);
+  sink.u32(kTagMinor, words[2]);
+  const size_t old_id_offset = words[1] == 1 ? kEntry10IdOffset : kEntry20IdOffset;
+  if ((words[1] == 1 || words[1] == 2) && words[0] >= old_id_offset + sizeof(void*)) {
+    // An entry of an older major: only its id, to name it in the refusal.
     const char* id;
-    std::memcpy(&id, raw + kEntry10IdOffset, sizeof id);
-    child_text(report_fd, kTagId, id);
-  } else if (words[1] == MRA_ABI_VERSION_MAJOR && words[0] >= kEntrySize20) {
+    std::memcpy(&id, raw + old_id_offset, sizeof id);
+    sink.text(kTagOldId, id);
+  } else if (words[1] == MRA_ABI_VERSION_MAJOR && words[0] >= kEntrySize30) {
     const auto* entry = static_cast<const mra_plugin_entry*>(symbol);
-    child_u32(report_fd, kTagMinHostMinor, entry->min_host_minor);
-    child_u32(report_fd, kTagKind, entry->kind);
-    child_text(report_fd, kTagId, entry->id);
-    child_text(report_fd, kTagVersion, entry->version);
-    child_text(report_fd, kTagDescription, entry->description);
-    child_u32(report_fd, kTagGetFactory, entry->get_factory ? 1u : 0u);
+    sink.u32(kTagMinHostMinor, entry->min_host_minor);
+    sink.u32(kTagGetFactory, entry->get_factory ? 1u : 0u);
+    // The library is initialised, as the life cycle asks before get_factory, only when this
+    // host would load it. The child exits without deinit.
+    if (entry_problem(fields_of(*entry)).empty()) {
+      mra_status status = MRA_OK;
+      if (entry->init) {
+        static char message[1024];
+        status = entry->init(path, mra_message_buffer{message, sizeof message});
+        message[sizeof message - 1] = '\0';
+        sink.u32(kTagInitStatus, uint32_t(status));
+        if (status != MRA_OK) sink.text(kTagInitMessage, message);
+      }
+      if (status == MRA_OK) describe_library(*entry, sink);
+    }
   }
-  child_field(report_fd, kTagEnd, nullptr, 0);
+  sink.field(kTagEnd, nullptr, 0);
   ::_exit(0);
 }
 
@@ -1109,57 +1474,14 @@ bool parse_probe(const std::string& data, PluginInfo& info, bool& complete, bool
   read_entry = false;
   if (data.size() < sizeof kProbeMagic || std::memcmp(data.data(), kProbeMagic, 8) != 0)
     return false;
-  EntryFields e;
-  bool have_major = false, have_size = false, loaded = true, no_entry = false;
-  std::string load_error;
-  size_t at = sizeof kProbeMagic;
-  while (at + 8 <= data.size()) {
-    uint32_t tag, size;
-    std::memcpy(&tag, data.data() + at, 4);
-    std::memcpy(&size, data.data() + at + 4, 4);
-    at += 8;
-    if (size > kMaxProbeText || at + size > data.size()) return false;
-    const std::string value = data.substr(at, size);
-    at += size;
-    uint32_t u = 0;
-    const bool is_u32 = size == 4;
-    if (is_u32) std::memcpy(&u, value.data(), 4);
-    if (tag == kTagStructSize) read_entry = true;
-    switch (tag) {
-      case kTagLoadFailed: loaded = false, load_error = escaped(value); break;
-      case kTagNoEntry: no_entry = true; break;
-      case kTagStructSize: e.struct_size = u, have_size = is_u32; break;
-      case kTagMajor: e.abi_major = u, have_major = is_u32; break;
-      case kTagMinor: e.abi_minor = u; break;
-      case kTagMinHostMinor: e.min_host_minor = u; break;
-      case kTagKind: e.kind = u; break;
-      case kTagId: e.has_id = true, e.id = escaped(value, 200); break;
-      case kTagVersion: e.has_version = true, e.version = escaped(value); break;
-      case kTagDescription: e.has_description = true, e.description = escaped(value); break;
-      case kTagGetFactory: e.has_get_factory = u != 0; break;
-      case kTagEnd: complete = true; break;
-      default: return false;
-    }
-    if (complete) break;
-  }
+  Report r;
+  const bool parsed = parse_report(data, sizeof kProbeMagic, r);
+  read_entry = r.read_entry;
+  if (!parsed) return false;
+  complete = r.complete;
   if (!complete) return true;
-  if (!loaded) {
-    info.problem = "cannot load shared object: " + load_error;
-    return true;
-  }
-  if (no_entry) {
-    info.problem = no_entry_problem();
-    return true;
-  }
-  if (!have_major || !have_size) return false;
-  info.abi_major = e.abi_major;
-  info.abi_minor = e.abi_minor;
-  info.min_host_minor = e.min_host_minor;
-  info.kind = e.kind;
-  info.id = e.id;
-  info.version = e.version;
-  info.description = e.description;
-  info.problem = entry_problem(e);
+  if (r.loaded && !r.no_entry && (!r.have_major || !r.have_size)) return false;
+  info_of(r, info);
   return true;
 }
 
@@ -1256,8 +1578,11 @@ PluginInfo probe_uncached(const std::string& path, double timeout_seconds) {
   const bool parsed = parse_probe(data, info, complete, read_entry);
   if (parsed && complete) return info;
   if (WIFSIGNALED(wait_status) && read_entry)
-    info.problem = "reading its entry killed the probe with " + signal_text(WTERMSIG(wait_status)) +
-                   " (an id, version or description that is not a string?)" + tail;
+    info.problem = "reading its entry, init or descriptors killed the probe with " +
+                   signal_text(WTERMSIG(wait_status)) +
+                   " (an init that crashes, or an id, version or description that is not a "
+                   "string?)" +
+                   tail;
   else if (WIFSIGNALED(wait_status))
     info.problem = "loading it killed the probe with " + signal_text(WTERMSIG(wait_status)) +
                    " (a constructor that crashes or aborts?)" + tail;
@@ -1386,59 +1711,73 @@ std::vector<PluginInfo> discover_plugins(const std::vector<std::string>& dirs) {
   return found;
 }
 
+std::pair<std::string, std::string> split_plugin_reference(const std::string& value) {
+  const size_t hash = value.rfind('#');
+  if (hash == std::string::npos) return {value, ""};
+  return {value.substr(0, hash), value.substr(hash + 1)};
+}
+
 Plugin find_plugin(const std::string& id_or_path, const std::string& base_dir,
-                   const std::vector<std::string>& dirs, uint32_t expected_kind) {
-  const char* kind = expected_kind == MRA_PLUGIN_KIND_DOMAIN ? "domain" : "scheduler";
-  const bool is_path =
-      id_or_path.find('/') != std::string::npos ||
-      (id_or_path.size() > 3 && id_or_path.compare(id_or_path.size() - 3, 3, ".so") == 0);
-  Plugin plugin;
+                   const std::vector<std::string>& dirs, PluginKind expected_kind) {
+  const char* kind = kind_name(expected_kind);
+  const auto [file, chosen_id] = split_plugin_reference(id_or_path);
+  const bool is_path = !chosen_id.empty() || file.find('/') != std::string::npos ||
+                       (file.size() > 3 && file.compare(file.size() - 3, 3, ".so") == 0);
   if (is_path) {
-    fs::path p(id_or_path);
+    if (file.empty())
+      throw PluginError("plugin '" + escaped(id_or_path, 200) + "': no file before '#'");
+    fs::path p(file);
     if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
-    plugin = Plugin::load(p.string());
-  } else {
-    const std::string id = escaped(id_or_path, 200);
-    std::vector<PluginInfo> matches, refused;
-    size_t broken = 0;
-    std::string first_broken;
-    for (const PluginInfo& info : discover_plugins(dirs)) {
-      if (info.id == id_or_path) {
-        (info.ok() ? matches : refused).push_back(info);
-      } else if (!info.ok() && info.id.empty()) {
-        if (broken++ == 0) first_broken = quoted_path(info.path) + ": " + info.problem;
-      }
-    }
-    if (matches.size() > 1) {
-      std::string paths;
-      for (const PluginInfo& m : matches)
-        paths += (paths.empty() ? "" : ", ") + quoted_path(m.path);
-      throw PluginError("plugin id '" + id + "' is ambiguous: " + std::to_string(matches.size()) +
-                        " files declare it (" + paths +
-                        "); remove one from the plugin path or name the file by its path");
-    }
-    if (matches.empty()) {
-      if (!refused.empty())
-        throw PluginError(quoted_path(refused[0].path) + ": plugin '" + id +
-                          "' cannot be loaded: " + refused[0].problem);
-      std::string searched;
-      for (const std::string& d : dirs) searched += (searched.empty() ? "" : ":") + quoted_path(d);
-      std::string message = std::string("no ") + kind + " plugin with id '" + id + "' (searched " +
-                            searched + "; set MRA_PLUGIN_PATH or give a path)";
-      if (broken > 0)
-        message += "; " + std::to_string(broken) + " file" + (broken > 1 ? "s" : "") +
-                   " could not be read, e.g. " + first_broken;
-      throw PluginError(message);
-    }
-    plugin = Plugin::load(matches[0].path);
-    if (plugin.id() != id_or_path)
-      throw PluginError(quoted_path(plugin.path()) + ": the file changed while it was loaded " +
-                        "(it now declares id '" + plugin.id() + "', not '" + id + "')");
+    return Plugin::load(p.string(), expected_kind, chosen_id);
   }
-  if (plugin.entry().kind != expected_kind)
-    throw PluginError(quoted_path(plugin.path()) + ": plugin '" + plugin.id() + "' is a " +
-                      plugin.kind_name() + " plugin, expected a " + kind + " plugin");
-  return plugin;
+  const std::string id = escaped(id_or_path, 200);
+  std::vector<const PluginInfo*> matches, refused;
+  size_t broken = 0;
+  std::string first_broken;
+  const std::vector<PluginInfo> found = discover_plugins(dirs);
+  for (const PluginInfo& info : found) {
+    if (info.ok()) {
+      if (info.find(expected_kind, id_or_path)) matches.push_back(&info);
+    } else if (info.refused_id == id_or_path) {
+      refused.push_back(&info);
+    } else if (broken++ == 0) {
+      first_broken = quoted_path(info.path) + ": " + info.problem;
+    }
+  }
+  if (matches.size() > 1) {
+    std::string paths;
+    for (const PluginInfo* m : matches) paths += (paths.empty() ? "" : ", ") + quoted_path(m->path);
+    throw PluginError(std::string(kind) + " plugin id '" + id +
+                      "' is ambiguous: " + std::to_string(matches.size()) + " files offer it (" +
+                      paths + "); remove one from the plugin path or name the file by its path");
+  }
+  if (matches.empty()) {
+    if (!refused.empty())
+      throw PluginError(quoted_path(refused[0]->path) + ": plugin '" + id +
+                        "' cannot be loaded: " + refused[0]->problem);
+    std::string other;
+    for (const PluginInfo& info : found)
+      for (const PluginDescriptor& p : info.plugins)
+        if (p.id == id_or_path && other.empty())
+          other = "; " + quoted_path(info.path) + " has a " + p.kind_name() + " plugin '" + id +
+                  "', not a " + kind + " plugin";
+    std::string searched;
+    for (const std::string& d : dirs) searched += (searched.empty() ? "" : ":") + quoted_path(d);
+    std::string message = std::string("no ") + kind + " plugin with id '" + id + "' (searched " +
+                          searched + "; set MRA_PLUGIN_PATH or give a path)" + other;
+    if (broken > 0)
+      message += "; " + std::to_string(broken) + " file" + (broken > 1 ? "s" : "") +
+                 " could not be read, e.g. " + first_broken;
+    throw PluginError(message);
+  }
+  try {
+    return Plugin::load(matches[0]->path, expected_kind, id_or_path);
+  } catch (const PluginError& e) {
+    // The file probed as holding the id, but not once loaded.
+    if (std::string(e.what()).find(": holds no ") == std::string::npos) throw;
+    throw PluginError(quoted_path(matches[0]->path) + ": the file changed while it was loaded " +
+                      "(it no longer holds the " + kind + " plugin '" + id + "')");
+  }
 }
 
 }  // namespace mra::loader

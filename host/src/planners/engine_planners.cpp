@@ -102,14 +102,20 @@ class EnginePlanner : public Planner {
     const ConfigSource& source = config.scheduler.config;
     try {
       scheduler_plugin_ = loader::find_plugin(config.scheduler.plugin, env.experiment.base_dir,
-                                              env.plugin_dirs, MRA_PLUGIN_KIND_SCHEDULER);
+                                              env.plugin_dirs, loader::PluginKind::kScheduler);
       // Create one now so a bad scheduler_config fails before any trial runs.
-      loader::AbiScheduler probe(scheduler_plugin_, *source.tree, env.host, env.experiment.seed);
+      loader::AbiScheduler probe(scheduler_plugin_, *source.tree, env.host, env.experiment.seed,
+                                 instance_name());
     } catch (const loader::PluginError& ex) {
       throw InputError(source.where(ex.node()) + ": planner '" + config.label +
                        "' scheduler_config: " + ex.what());
     }
     has_scheduler_ = true;
+  }
+
+  // How the scheduler's log lines name it.
+  std::string instance_name() const {
+    return "scheduler '" + scheduler_plugin_.id() + "' of planner '" + config_.label + "'";
   }
 
   PlannerResult solve(const int32_t* start, const TrialContext& context,
@@ -121,7 +127,8 @@ class EnginePlanner : public Planner {
     try {
       if (has_scheduler_)
         scheduler = std::make_unique<loader::AbiScheduler>(
-            scheduler_plugin_, *config_.scheduler.config.tree, context.host, context.seed);
+            scheduler_plugin_, *config_.scheduler.config.tree, context.host, context.seed,
+            instance_name());
       context.engine.set_record_expansions(context.record_expansions);
       out.setup_seconds = since(t0);
       search::SearchLimits limits;

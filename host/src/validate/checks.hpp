@@ -18,6 +18,7 @@ namespace mra::host::validate {
 
 struct Context {
   std::string plugin_path;  // absolute
+  std::string plugin_id;    // the plugin chosen in it ("FILE#ID"); "" for the file's only one
   ValidateOptions options;
   std::optional<Experiment> experiment;
   // Without an experiment: empty trees (a NULL root) at no location.

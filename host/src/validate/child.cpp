@@ -86,7 +86,8 @@ std::optional<Verdict> deserialize(const std::string& text) {
   return v;
 }
 
-[[noreturn]] void child_main(const std::string& path, bool load, const ChildBody& body, int fd) {
+[[noreturn]] void child_main(const std::string& path, const std::string& id, bool load,
+                             const ChildBody& body, int fd) {
   // Our stdout carries only check lines; whatever the plugin prints goes to stderr.
   ::dup2(STDERR_FILENO, STDOUT_FILENO);
   std::optional<loader::Plugin> plugin;
@@ -94,7 +95,7 @@ std::optional<Verdict> deserialize(const std::string& text) {
   try {
     if (load) {
       Crumb crumb("loading the shared object (its static initialisers and init)");
-      plugin = loader::Plugin::load(path);
+      plugin = loader::Plugin::load(path, id);
     }
     verdict = body(plugin ? &*plugin : nullptr);
   } catch (const loader::PluginError& e) {
@@ -128,12 +129,13 @@ CrumbPage::~CrumbPage() {
   g_crumb = nullptr;
 }
 
-Verdict run_in_child(const std::string& plugin_path, bool load, double timeout_seconds,
-                     const ChildBody& body) {
+Verdict run_in_child(const std::string& plugin_path, const std::string& plugin_id, bool load,
+                     double timeout_seconds, const ChildBody& body) {
   write_crumb("");
   process::Child child;
   try {
-    child = process::spawn([&](int, int out) { child_main(plugin_path, load, body, out); });
+    child =
+        process::spawn([&](int, int out) { child_main(plugin_path, plugin_id, load, body, out); });
   } catch (const std::exception& e) {
     return fail(e.what());
   }

@@ -56,10 +56,11 @@ class CrumbPage {
 using ChildBody = std::function<Verdict(const loader::Plugin*)>;
 
 // Forks; the child loads `plugin_path` when `load` (its static initialisers and init run under
-// a breadcrumb), runs `body`, sends the verdict, unloads (deinit, dlclose) and _exits. The
-// parent waits at most `timeout_seconds`, then kills it. A child that dies, exits without a
-// verdict or hangs gives a FAIL saying how and where.
-Verdict run_in_child(const std::string& plugin_path, bool load, double timeout_seconds,
-                     const ChildBody& body);
+// a breadcrumb) and chooses the plugin `plugin_id` in it ("" for the file's only one), runs `body`,
+// sends the verdict, unloads (deinit, dlclose) and _exits. The parent waits at most
+// `timeout_seconds`, then kills it. A child that dies, exits without a verdict or hangs gives a
+// FAIL saying how and where.
+Verdict run_in_child(const std::string& plugin_path, const std::string& plugin_id, bool load,
+                     double timeout_seconds, const ChildBody& body);
 
 }  // namespace mra::host::validate

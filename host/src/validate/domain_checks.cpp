@@ -373,7 +373,7 @@ Verdict check_domain_create(const Context& c, const Plugin* plugin) {
   mra_status status;
   {
     Crumb crumb("create");
-    status = factory.create(host_of(c).raw(), &view, &raw, &error);
+    status = factory.create(&factory, host_of(c).raw(), plugin->id().c_str(), &view, &raw, &error);
   }
   message.back() = '\0';
   if (status != MRA_OK || !raw) {
@@ -386,7 +386,7 @@ Verdict check_domain_create(const Context& c, const Plugin* plugin) {
   }
   if (raw->struct_size < sizeof(mra_domain))
     return fail("the instance's vtable struct_size " + std::to_string(raw->struct_size) +
-                " is below the ABI 2.0 vtable's " + std::to_string(sizeof(mra_domain)) +
+                " is below the ABI 3.0 vtable's " + std::to_string(sizeof(mra_domain)) +
                 " bytes (set it to sizeof(mra_domain))");
   std::vector<std::string> missing;
   if (!raw->get_info) missing.push_back("get_info");

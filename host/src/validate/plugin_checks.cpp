@@ -57,17 +57,21 @@ class Bytes {
 
 Verdict check_entry(const Context&, const loader::Plugin* plugin) {
   const mra_plugin_entry& e = plugin->entry();
+  const loader::PluginDescriptor& p = plugin->descriptor();
   std::ostringstream d;
-  d << "id '" << plugin->id() << "', " << plugin->kind_name() << " plugin, version "
-    << (e.version && *e.version ? plugin->version() : "(none)") << ", ABI " << e.abi_major << "."
-    << e.abi_minor << " (needs a host of 2." << e.min_host_minor << " or later; this host is "
+  d << "id '" << p.id << "', " << p.kind_name() << " plugin, version "
+    << (p.version.empty() ? "(none)" : p.version) << ", " << p.params.size() << " param"
+    << (p.params.size() == 1 ? "" : "s");
+  if (plugin->plugins().size() > 1) d << " (one of " << plugin->plugins().size() << " in the file)";
+  d << ", ABI " << e.abi_major << "." << e.abi_minor << " (needs a host of "
+    << MRA_ABI_VERSION_MAJOR << "." << e.min_host_minor << " or later; this host is "
     << MRA_ABI_VERSION_MAJOR << "." << MRA_ABI_VERSION_MINOR << "); init "
     << (e.init ? "ran" : "not offered") << ", deinit " << (e.deinit ? "offered" : "not offered");
   Verdict v = pass(d.str());
-  if (!e.version || !*e.version || !e.description || !*e.description)
-    v = warn(d.str() + "; the entry's version or description is missing");
-  v.data["kind"] = std::to_string(e.kind);
-  v.data["id"] = plugin->id();
+  if (p.version.empty() || p.description.empty())
+    v = warn(d.str() + "; the descriptor's version or description is empty");
+  v.data["kind"] = p.kind_name();
+  v.data["id"] = p.id;
   return v;
 }
 
@@ -158,22 +162,47 @@ Verdict check_exports(const Context& c, const loader::Plugin*) {
 
 Verdict check_unknown_ids(const Context& c, const loader::Plugin* plugin) {
   const mra_plugin_entry& e = plugin->entry();
-  const bool is_domain = e.kind == MRA_PLUGIN_KIND_DOMAIN;
+  const bool is_domain = plugin->kind() == loader::PluginKind::kDomain;
   const char* kUnknown = "no.such.factory/1";
   {
     Crumb crumb(std::string("get_factory(\"") + kUnknown + "\")");
     if (e.get_factory(kUnknown))
       return fail(std::string("get_factory(\"") + kUnknown + "\") returned non-NULL");
   }
-  const char* other = is_domain ? MRA_SCHEDULER_FACTORY_ID : MRA_DOMAIN_FACTORY_ID;
+  // A factory id of an older major is unknown too: ids are matched exactly.
+  const char* older = is_domain ? "mra.domain_factory/2" : "mra.scheduler_factory/2";
   {
-    Crumb crumb(std::string("get_factory(\"") + other + "\")");
-    if (e.get_factory(other))
-      return fail(std::string("get_factory(\"") + other + "\") returned non-NULL for a " +
-                  plugin->kind_name() + " plugin");
+    Crumb crumb(std::string("get_factory(\"") + older + "\")");
+    if (e.get_factory(older))
+      return fail(std::string("get_factory(\"") + older +
+                  "\") returned non-NULL (an ABI 2 factory id: match ids exactly)");
   }
-  std::string detail =
-      std::string("get_factory gives NULL for \"") + kUnknown + "\" and for \"" + other + "\"";
+  // The factory's create answers an id it does not list with MRA_ERROR_NOT_FOUND.
+  {
+    const char* kNoPlugin = "no.such.plugin";
+    char text[256] = "";
+    mra_error error{sizeof(mra_error), mra_message_buffer{text, sizeof text}, nullptr};
+    const loader::ConfigTree empty;
+    const mra_config view = empty.view();
+    mra_status status;
+    Crumb crumb(std::string("create(\"") + kNoPlugin + "\")");
+    if (is_domain) {
+      const mra_domain_factory& f = plugin->domain_factory();
+      mra_domain* out = nullptr;
+      status = f.create(&f, host_of(c).raw(), kNoPlugin, &view, &out, &error);
+      if (status == MRA_OK && out) out->destroy(out);
+    } else {
+      const mra_scheduler_factory& f = plugin->scheduler_factory();
+      mra_scheduler* out = nullptr;
+      status = f.create(&f, host_of(c).raw(), kNoPlugin, &view, kValidationSeed, &out, &error);
+      if (status == MRA_OK && out) out->destroy(out);
+    }
+    if (status != MRA_ERROR_NOT_FOUND)
+      return fail(std::string("create(\"") + kNoPlugin + "\"), an id the factory does not list, " +
+                  "returned " + loader::status_name(status) + ", not MRA_ERROR_NOT_FOUND");
+  }
+  std::string detail = std::string("get_factory gives NULL for \"") + kUnknown + "\" and for \"" +
+                       older + "\"; create of an unlisted id gives MRA_ERROR_NOT_FOUND";
   if (!is_domain) return pass(detail);
   std::unique_ptr<loader::AbiDomain> d;
   try {

@@ -25,7 +25,8 @@ class SchedulerInstance {
     mra_status status;
     {
       Crumb crumb("create");
-      status = factory.create(host_of(c).raw(), &view, seed, &raw_, &error);
+      status = factory.create(&factory, host_of(c).raw(), plugin.id().c_str(), &view, seed, &raw_,
+                              &error);
     }
     message.back() = '\0';
     if (status != MRA_OK || !raw_) {
@@ -39,7 +40,7 @@ class SchedulerInstance {
         !raw_->last_error || !raw_->destroy) {
       raw_ = nullptr;  // a vtable we cannot trust is not destroyed through
       throw PluginError(
-          "the scheduler vtable is smaller than ABI 2.0's, or reset, choose, last_error or "
+          "the scheduler vtable is smaller than ABI 3.0's, or reset, choose, last_error or "
           "destroy is NULL");
     }
   }
@@ -52,9 +53,15 @@ class SchedulerInstance {
   SchedulerInstance& operator=(const SchedulerInstance&) = delete;
 
   bool has_feedback() const { return raw_->feedback != nullptr; }
+  // A search of `queues` queues, resolutions "r0".., heuristic "h", w1 2 and w2 3.
   mra_status reset(uint32_t queues) {
-    Crumb crumb("reset(" + std::to_string(queues) + ")");
-    return raw_->reset(raw_, queues);
+    static const char* const kNames[] = {"r0", "r1", "r2", "r3", "r4", "r5", "r6", "r7"};
+    std::vector<mra_queue_info> info(queues);
+    for (uint32_t i = 0; i < queues; ++i)
+      info[i] = mra_queue_info{sizeof(mra_queue_info), i % 8, 0, 0, 2.0, kNames[i % 8], "h"};
+    const mra_search_info search{sizeof(mra_search_info), queues, info.data(), 3.0, "alg1"};
+    Crumb crumb("reset(" + std::to_string(queues) + " queues)");
+    return raw_->reset(raw_, &search);
   }
   mra_status choose(const std::vector<mra_queue_stats>& stats, uint32_t* chosen) {
     Crumb crumb("choose");

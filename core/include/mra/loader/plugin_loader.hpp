@@ -104,39 +104,84 @@ class HostServices {
 
 class LoadedLibrary;  // owns the dlopen handle; defined in the .cpp to keep Boost out of headers
 
-// What a file's entry says, read without loading the file into this process (probe_plugin).
-struct PluginInfo {
-  std::string path;  // absolute
-  std::string id, version, description;
-  uint32_t kind = 0, abi_major = 0, abi_minor = 0, min_host_minor = 0;
-  std::string problem;  // empty when the file is a loadable plugin; else why it is not
-  bool ok() const { return problem.empty(); }
-  std::string kind_name() const;
+// The kinds of plugins, one factory each (abi/plugin.h).
+enum class PluginKind : uint32_t { kDomain = 1, kScheduler = 2, kPlanner = 3 };
+// "domain", "scheduler", "planner".
+const char* kind_name(PluginKind kind);
+
+// One configuration key of a plugin, from its descriptor (mra_param_info).
+struct ParamInfo {
+  uint32_t kind = 0;   // MRA_PARAM_*
+  uint32_t flags = 0;  // MRA_PARAM_FLAG_*
+  std::string key, default_value, description;
+  bool sweep() const { return (flags & MRA_PARAM_FLAG_SWEEP) != 0; }
+};
+// "number", "integer", "boolean", "string", "list", "tree".
+const char* param_kind_name(uint32_t kind);
+
+// What a library's factory says of one of its plugins (mra_plugin_descriptor), checked.
+struct PluginDescriptor {
+  PluginKind kind = PluginKind::kDomain;
+  std::string id, name, version, description;
+  std::vector<ParamInfo> params;
+  std::string kind_name() const { return loader::kind_name(kind); }
 };
 
-// One loaded plugin file. Copies share the library, which stays loaded (and initialised) while
-// any copy, domain or scheduler made from it lives; the last one calls deinit and unloads.
+// What a file holds, read without loading the file into this process (probe_plugin): its entry's
+// versions and every plugin its factories list, in factory order (domains, schedulers,
+// planners), each as its factory lists them.
+struct PluginInfo {
+  std::string path;  // absolute
+  uint32_t abi_major = 0, abi_minor = 0, min_host_minor = 0;
+  std::vector<PluginDescriptor> plugins;
+  std::string problem;  // empty when the file is a loadable library; else why it is not
+  // The id an entry of an older major (1.x, 2.x: one plugin per file) declares, to name it.
+  std::string refused_id;
+  bool ok() const { return problem.empty(); }
+  // The plugin of `kind` with `id`, or null.
+  const PluginDescriptor* find(PluginKind kind, const std::string& id) const;
+};
+
+// One loaded plugin file and the plugin chosen in it. Copies share the library, which stays
+// loaded (and initialised) while any copy, domain or scheduler made from it lives; the last one
+// calls deinit and unloads.
 class Plugin {
  public:
   // Loads `path` (made absolute first, so it never depends on the current directory), checks
-  // its entry symbol, ABI versions and entry fields, calls init(path), and checks the factory of
-  // its kind.
-  static Plugin load(const std::string& path);
+  // its entry symbol and ABI versions, calls init(path), and reads and checks every factory and
+  // descriptor. Then chooses the plugin `id` (of any kind; ids are unique in a library), or,
+  // when `id` is "", the file's only plugin (an error naming the ids when it holds several).
+  static Plugin load(const std::string& path, const std::string& id = "");
+  // The same, choosing a plugin of `kind`: `id`, or the file's only plugin of that kind.
+  static Plugin load(const std::string& path, PluginKind kind, const std::string& id);
 
   const std::string& path() const { return path_; }
   const mra_plugin_entry& entry() const { return *entry_; }
-  std::string id() const;
-  std::string version() const;
-  std::string kind_name() const;
+  // Every plugin the file holds.
+  const std::vector<PluginDescriptor>& plugins() const { return info_->plugins; }
+  // The chosen plugin.
+  const PluginDescriptor& descriptor() const { return info_->plugins[chosen_]; }
+  PluginKind kind() const { return descriptor().kind; }
+  const std::string& id() const { return descriptor().id; }
+  const std::string& version() const { return descriptor().version; }
+  std::string kind_name() const { return descriptor().kind_name(); }
   // FNV-1a 64 of the file's bytes as 16 hex digits: which build ran, for campaign records.
   const std::string& file_hash() const { return hash_; }
-  // Factories, checked: present, struct_size covering create, create not NULL.
+  // The factories, checked at load (struct_size covering create; count, get_descriptor and
+  // create not NULL). Each throws PluginError when the chosen plugin is of another kind; pass
+  // the factory and id() to create.
   const mra_domain_factory& domain_factory() const;
   const mra_scheduler_factory& scheduler_factory() const;
+  const mra_planner_factory& planner_factory() const;
 
  private:
+  // Loads and checks the library, choosing nothing.
+  static Plugin open(const std::string& path);
+  const void* factory_of(PluginKind kind) const;
   std::shared_ptr<LoadedLibrary> library_;
   const mra_plugin_entry* entry_ = nullptr;
+  std::shared_ptr<const PluginInfo> info_;
+  size_t chosen_ = 0;
   std::string path_, hash_;
 };
 
@@ -235,13 +280,15 @@ class AbiDomain {
 // checked by the engine (in range, non-empty queue).
 class AbiScheduler : public search::Scheduler {
  public:
+  // `source` names the instance in its log lines ("scheduler 'dts' of planner 'MRA*'"); "" is
+  // the plugin's id.
   AbiScheduler(const Plugin& plugin, const ConfigTree& config, const HostServices& host,
-               uint64_t seed);
+               uint64_t seed, const std::string& source = "");
   ~AbiScheduler() override;
   AbiScheduler(const AbiScheduler&) = delete;
   AbiScheduler& operator=(const AbiScheduler&) = delete;
 
-  void reset(uint32_t queue_count) override;
+  void reset(const mra_search_info& search) override;
   uint32_t choose(const mra_queue_stats* stats, uint32_t queue_count) override;
   bool wants_feedback() const override { return scheduler_->feedback != nullptr; }
   void feedback(uint32_t queue, const mra_queue_stats* stats, uint32_t queue_count) override;
@@ -262,21 +309,30 @@ const char* status_name(mra_status status);
 // the build tree and the install tree.
 std::vector<std::string> plugin_search_dirs();
 
-// Reads the entry of the plugin file `path` in a child process, so that a constructor that
-// aborts, a missing library or a non-ELF file costs nothing here. Bounded in time (the child is
-// killed after `timeout_seconds`). An unchanged file is probed once per process. Call it before
-// starting threads: the child runs dlopen after fork. Never throws.
+// Reads the entry of the plugin file `path` and the descriptors its factories list in a child
+// process (which calls init, as the life cycle asks, and exits without deinit), so that a
+// constructor or init that aborts, a missing library or a non-ELF file costs nothing here.
+// Bounded in time (the child is killed after `timeout_seconds`). An unchanged file is probed
+// once per process. Call it before starting threads: the child runs dlopen after fork. Never
+// throws.
 PluginInfo probe_plugin(const std::string& path, double timeout_seconds = 10.0);
 
 // Every *.so file in `dirs`, probed (broken files included, with their problem), in directory
 // order and then by name.
 std::vector<PluginInfo> discover_plugins(const std::vector<std::string>& dirs);
 
-// Resolves an experiment's `plugin:` value: a value containing '/' or ending in ".so" is a
-// path (relative to `base_dir`); anything else is a plugin id searched for in `dirs` by
-// probing. Two files with the id is an error naming both paths. Only the file chosen is
-// loaded into this process.
+// Splits an experiment's `plugin:` value "FILE#ID" into the file and the plugin id; a value
+// without '#' has id "".
+std::pair<std::string, std::string> split_plugin_reference(const std::string& value);
+
+// Resolves an experiment's `plugin:` value to a plugin of `expected_kind`:
+// - an id ("round_robin") is searched for, by id and kind, in every file of `dirs` (probed);
+//   two files that offer it is an error naming both;
+// - a value containing '/' or ending in ".so" is a file (relative to `base_dir`), which must
+//   hold exactly one plugin of that kind;
+// - "FILE#ID" is the plugin ID in FILE, for a file that holds several of that kind.
+// Only the file chosen is loaded into this process.
 Plugin find_plugin(const std::string& id_or_path, const std::string& base_dir,
-                   const std::vector<std::string>& dirs, uint32_t expected_kind);
+                   const std::vector<std::string>& dirs, PluginKind expected_kind);
 
 }  // namespace mra::loader

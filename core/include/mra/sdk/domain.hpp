@@ -1,4 +1,6 @@
-// Turns a plain C++ domain class into the mra_domain C vtable (ABI 2.0). Header-only.
+// Turns a plain C++ domain class into the mra_domain C vtable (ABI 3.0). Header-only.
+// sdk/plugin.hpp lists it in a library (mra::sdk::domain<T>) or as a library of one
+// (MRA_SDK_DOMAIN_PLUGIN).
 //
 // A domain class T provides (the same members the search engine's domain concept asks for,
 // see core/include/mra/search/domain_concept.hpp, plus the host-facing ones):
@@ -165,11 +167,6 @@ class DomainBinding {
     return status;
   }
 
-  static const mra_domain_factory* factory() {
-    static const mra_domain_factory f = {sizeof(mra_domain_factory), &create};
-    return &f;
-  }
-
  private:
   struct Instance {
     Instance(const Config& config, const Host& host_in)
@@ -203,11 +200,11 @@ class DomainBinding {
 
   static mra_status get_info(const mra_domain* self, mra_domain_info* info) {
     Instance& in = self_of(self);
-    // A host of an older 2.x minor passes the struct it knows: the 2.0 prefix is required, any
+    // A host of an older 3.x minor passes the struct it knows: the 3.0 prefix is required, any
     // field added later is written only when the host's struct_size covers it.
-    constexpr size_t kInfoSize_2_0 = offsetof(mra_domain_info, heuristic_names) + sizeof(void*);
-    if (!info || info->struct_size < kInfoSize_2_0)
-      return refuse(in, "get_info: info is NULL or smaller than ABI 2.0's");
+    constexpr size_t kInfoSize_3_0 = offsetof(mra_domain_info, heuristic_names) + sizeof(void*);
+    if (!info || info->struct_size < kInfoSize_3_0)
+      return refuse(in, "get_info: info is NULL or smaller than ABI 3.0's");
     return guarded(in.error, [&] {
       info->state_words = in.domain->state_words();
       info->resolution_count = static_cast<uint32_t>(in.names.size());

@@ -175,7 +175,9 @@ struct PlannerSpec {
 class Scheduler {
  public:
   virtual ~Scheduler() = default;
-  virtual void reset(uint32_t queue_count) = 0;
+  // Starts a search over search.queue_count inadmissible queues (MRA* queues 1..n), described
+  // by `search` (valid during the call; its queues have sizeof(mra_queue_info) stride).
+  virtual void reset(const mra_search_info& search) = 0;
   // Returns the index of a queue with stats[i].size > 0.
   virtual uint32_t choose(const mra_queue_stats* stats, uint32_t queue_count) = 0;
   virtual bool wants_feedback() const { return false; }

@@ -36,6 +36,7 @@
 #include <mra/search/domain_concept.hpp>
 #include <mra/search/indexed_heap.hpp>
 #include <mra/search/planner.hpp>
+#include <mra/search/search_info.hpp>
 #include <mra/search/state_table.hpp>
 #include <mra/search/zeroed_array.hpp>
 
@@ -489,7 +490,7 @@ class MultiResolutionSearch {
     result.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible, mra_queue_stats{});
     init_stats(spec);
-    if (inadmissible > 0) scheduler->reset(inadmissible);
+    if (inadmissible > 0) scheduler->reset(search_info_.build(spec, domain_));
     // Asked once: whether a scheduler learns is a property of the scheduler, not of the iteration
     // (a virtual call per expansion otherwise, for round-robin always false).
     const bool feedback = inadmissible > 0 && scheduler->wants_feedback();
@@ -629,6 +630,7 @@ class MultiResolutionSearch {
   }
 
   const Domain& domain_;
+  SearchInfo search_info_;  // what the scheduler's reset is told, rebuilt per search
   uint32_t words_;
   uint32_t heuristics_;  // values per state in h_ and per successor in the batch
   StateTable table_;
