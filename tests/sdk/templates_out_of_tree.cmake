@@ -13,7 +13,9 @@ run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 foreach(file bin/mra include/mra/abi/plugin.h include/mra/abi/ext/render_png.h
              include/mra/sdk/plugin.hpp include/mra/sdk/host.hpp include/mra/sdk/config.hpp
              lib/cmake/mra/mraConfig.cmake lib/mra/plugins/grid2d.so
-             share/mra/templates/domain_c/room.c share/mra/templates/scheduler_cpp/greedy.cpp)
+             include/mra/sdk/planner.hpp include/mra/search/search.hpp
+             share/mra/templates/domain_c/room.c share/mra/templates/scheduler_cpp/greedy.cpp
+             share/mra/templates/planner_cpp/gbfs.cpp lib/mra/plugins/engine.so)
   if(NOT EXISTS ${prefix}/${file})
     message(FATAL_ERROR "the install lacks ${file}")
   endif()
@@ -22,22 +24,26 @@ endforeach()
 # Each template is its own project, built from its installed copy (what the docs point at):
 # only the installed package is on the search path, and the C template is compiled as C alone
 # (its project enables no C++).
-foreach(template domain_c scheduler_cpp)
+foreach(template domain_c scheduler_cpp planner_cpp)
   run(${CMAKE_COMMAND} -S ${prefix}/share/mra/templates/${template} -B ${WORK_DIR}/${template}
       -G "${GENERATOR}" -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
   run(${CMAKE_COMMAND} --build ${WORK_DIR}/${template})
 endforeach()
 set(room ${WORK_DIR}/domain_c/template_room.so)
 set(greedy ${WORK_DIR}/scheduler_cpp/template_greedy.so)
+set(gbfs ${WORK_DIR}/planner_cpp/template_gbfs.so)
 
 # The installed host lists them when MRA_PLUGIN_PATH names their folders.
-set(ENV{MRA_PLUGIN_PATH} "${WORK_DIR}/domain_c:${WORK_DIR}/scheduler_cpp")
+set(ENV{MRA_PLUGIN_PATH} "${WORK_DIR}/domain_c:${WORK_DIR}/scheduler_cpp:${WORK_DIR}/planner_cpp")
 run(${prefix}/bin/mra plugins)
-foreach(id template.room template.greedy_h grid2d round_robin)
+foreach(id template.room template.greedy_h template.gbfs grid2d round_robin mra astar)
   if(NOT last_output MATCHES "${id}")
     message(FATAL_ERROR "mra plugins does not list ${id}:\n${last_output}")
   endif()
 endforeach()
+if(NOT last_output MATCHES "planner[^\n]*template.gbfs")
+  message(FATAL_ERROR "mra plugins does not list template.gbfs as a planner:\n${last_output}")
+endif()
 
 function(expect_trials output count)
   file(STRINGS ${output}/trials.jsonl lines)
@@ -64,9 +70,25 @@ planners:
   - {label: MRA*, algorithm: mra, w1: 2, w2: 2, resolutions: ['1', '3']}
   - {label: MRA*-greedy, algorithm: mra, w1: 2, w2: 2, scheduler: template.greedy_h}
   - {label: A*, algorithm: astar}
+  - {label: GBFS, algorithm: template.gbfs, resolution: '3'}
+  - {label: GBFS-by-path, algorithm: ${gbfs}, heuristic: h}
 ")
 run(${prefix}/bin/mra run ${WORK_DIR}/room.yaml --output ${WORK_DIR}/room-out --quiet)
-expect_trials(${WORK_DIR}/room-out 12)
+expect_trials(${WORK_DIR}/room-out 20)
+# The out-of-tree planner's records name it, its version and every setting, defaults included.
+file(STRINGS ${WORK_DIR}/room-out/trials.jsonl gbfs_lines REGEX "\"planner\":\"GBFS\"")
+list(GET gbfs_lines 0 gbfs_line)
+foreach(part "\"planner_plugin\":\"template.gbfs\"" "\"planner_version\":\"0.1.0\""
+             "\"settings\":{\"resolution\":\"3\"}" "\"planner_stats\":{\"reached\":")
+  string(FIND "${gbfs_line}" "${part}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "a GBFS record lacks ${part}:\n${gbfs_line}")
+  endif()
+endforeach()
+run(${prefix}/bin/mra report ${WORK_DIR}/room-out --no-plots)
+if(NOT last_output MATCHES "GBFS")
+  message(FATAL_ERROR "mra report does not show the GBFS planner:\n${last_output}")
+endif()
 
 # The installed validator passes both templates.
 run(${prefix}/bin/mra validate ${room} --experiment ${WORK_DIR}/room.yaml)
@@ -76,6 +98,10 @@ endif()
 run(${prefix}/bin/mra validate ${greedy})
 if(NOT last_output MATCHES "passed, 0 warned, 0 failed")
   message(FATAL_ERROR "mra validate of the C++ template:\n${last_output}")
+endif()
+run(${prefix}/bin/mra validate ${gbfs} --experiment ${WORK_DIR}/room.yaml)
+if(NOT last_output MATCHES "passed, 0 warned, 0 failed")
+  message(FATAL_ERROR "mra validate of the planner template:\n${last_output}")
 endif()
 
 # The C++ template scheduler (by path) driving the bundled grid2d domain.

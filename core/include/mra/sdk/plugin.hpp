@@ -28,6 +28,7 @@
 
 #include <mra/abi/plugin.h>
 #include <mra/sdk/domain.hpp>
+#include <mra/sdk/planner.hpp>
 #include <mra/sdk/scheduler.hpp>
 
 #include <cstring>
@@ -125,6 +126,10 @@ PluginEntry<DomainCreate> domain(PluginSpec spec) {
 template <class T>
 PluginEntry<SchedulerCreate> scheduler(PluginSpec spec) {
   return make_entry<T>(std::move(spec), &SchedulerBinding<T>::create);
+}
+template <class T>
+PluginEntry<PlannerCreate> planner(PluginSpec spec) {
+  return make_entry<T>(std::move(spec), &PlannerBinding<T>::create);
 }
 
 // The C factory struct and id of each kind.
