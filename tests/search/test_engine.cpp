@@ -183,15 +183,19 @@ TEST_CASE("Each MRA* queue expands a state at most once (Theorem 1)") {
   for (const auto& p : problems) {
     grid.set_problem(p);
     MultiResolutionSearch<Grid2D> engine(grid);
-    engine.set_record_expansions(true);
+    std::vector<std::pair<uint32_t, uint32_t>> log;
+    mra::search::SearchObserver observer;
+    observer.user = &log;
+    observer.on_expand = [](void* user, uint32_t id, const int32_t*, uint32_t queue, double) {
+      static_cast<std::vector<std::pair<uint32_t, uint32_t>>*>(user)->push_back({id, queue});
+    };
     auto rr = round_robin();
-    SearchResult r = engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), p.start.data(), rr.get());
+    SearchResult r =
+        engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), p.start.data(), rr.get(), {}, observer);
     REQUIRE(r.status == SearchStatus::kSolved);
     std::set<std::pair<uint32_t, uint32_t>> seen;
-    const auto& states = engine.expansion_log_states();
-    const auto& queues = engine.expansion_log_queues();
-    REQUIRE(states.size() == r.total_expansions);
-    for (size_t i = 0; i < states.size(); ++i) REQUIRE(seen.insert({states[i], queues[i]}).second);
+    REQUIRE(log.size() == r.total_expansions);
+    for (const auto& expansion : log) REQUIRE(seen.insert(expansion).second);
   }
 }
 

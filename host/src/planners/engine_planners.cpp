@@ -92,6 +92,19 @@ search::PlannerSpec planner_spec(const PlannerConfig& p,
   }
 }
 
+// Pictures: each expanded state and its queue, as the engine expands them.
+struct Picture {
+  PlannerResult* out;
+  uint32_t words;
+  static void on_expand(void* user, uint32_t /*id*/, const int32_t* state, uint32_t queue,
+                        double /*g*/) {
+    auto* picture = static_cast<Picture*>(user);
+    picture->out->expanded_states.insert(picture->out->expanded_states.end(), state,
+                                         state + picture->words);
+    picture->out->expanded_queues.push_back(queue);
+  }
+};
+
 // One search-engine planner: its queues, and its scheduler plugin for MRA*.
 class EnginePlanner : public Planner {
  public:
@@ -122,13 +135,18 @@ class EnginePlanner : public Planner {
       if (has_scheduler_)
         scheduler = std::make_unique<loader::AbiScheduler>(
             scheduler_plugin_, *config_.scheduler.config.tree, context.host, context.seed);
-      context.engine.set_record_expansions(context.record_expansions);
       out.setup_seconds = since(t0);
       search::SearchLimits limits;
       limits.time_limit_seconds = termination.time_limit_seconds;
       limits.max_expansions = termination.max_expansions;
       limits.should_stop = termination.should_stop;
-      result = context.engine.solve(spec_, start, scheduler.get(), limits);
+      Picture picture{&out, context.domain.state_words()};
+      search::SearchObserver observer;
+      if (context.record_expansions) {
+        observer.user = &picture;
+        observer.on_expand = &Picture::on_expand;
+      }
+      result = context.engine.solve(spec_, start, scheduler.get(), limits, observer);
     } catch (const std::bad_alloc&) {
       throw;  // ends the trial as out_of_memory
     } catch (const std::exception& ex) {
@@ -148,16 +166,7 @@ class EnginePlanner : public Planner {
       out.path = std::move(result.path);
       out.path_length = result.path_length;
     }
-    if (context.record_expansions) {
-      const auto& ids = context.engine.expansion_log_states();
-      const uint32_t words = context.domain.state_words();
-      out.expanded_states.reserve(ids.size() * words);
-      for (uint32_t id : ids)
-        out.expanded_states.insert(out.expanded_states.end(), context.engine.state_words(id),
-                                   context.engine.state_words(id) + words);
-      out.expanded_queues = context.engine.expansion_log_queues();
-      out.queue_count = uint32_t(spec_.queues.size());
-    }
+    if (context.record_expansions) out.queue_count = uint32_t(spec_.queues.size());
     out.post_seconds = since(t1);
     return out;
   }

@@ -24,7 +24,12 @@
 // optimum, closed states never reopened) needs it consistent. A single-queue planner given
 // another heuristic makes no promise that h0 could void, so h0 is not checked there.
 //
-// The engine object is reusable, and a trial does not depend on the trials before it: solve()
+// A search runs in steps (as hog2's TemplateAStar and libMultiRobotPlanning's A*): begin() sets it
+// up, each step() is one iteration of the main loop, and status()/result() give the outcome;
+// solve() is begin() and step() to the end, the one loop there is. A SearchObserver sees each
+// expansion and the solution as they happen.
+//
+// The engine object is reusable, and a trial does not depend on the trials before it: begin()
 // resets the previous search's tables before its clock starts (zeroing only what that search
 // wrote, and keeping the pages: ZeroedArray), and each search grows its own geometrically from a
 // small size. A trial's results and memory_bytes are then the same whatever ran before, and its
@@ -49,6 +54,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mra::search {
@@ -96,6 +102,23 @@ struct SearchResult {
   std::string error;
 };
 
+// Sees a search as it runs, so planners, pictures and tests observe it without a copy of the
+// loop. Plain function pointers with the caller's `user` pointer: an unset hook costs one compare
+// per expansion and no std::function call. Pointers handed to a hook are valid only during the
+// call. A hook must not call into the engine that runs it.
+struct SearchObserver {
+  void* user = nullptr;
+  // Each expansion, in order, before the state's successors are generated: the engine's number
+  // of the state, its words (state_words of the domain), the queue it was popped from (0: the
+  // anchor or the single queue) and its g. Also called for an expansion whose actions were all
+  // applied already (SearchResult::repeat_expansions): every call is one counted expansion.
+  void (*on_expand)(void* user, uint32_t id, const int32_t* state, uint32_t queue,
+                    double g) = nullptr;
+  // Once, when the search ends solved (never for any other status): the cost and the number of
+  // states of the returned path, and the expansions so far (SearchResult::total_expansions).
+  void (*on_solution)(void* user, double cost, uint32_t path_length, uint64_t expansions) = nullptr;
+};
+
 template <class Domain>
 class MultiResolutionSearch {
   static_assert(is_domain<Domain>::value, "Domain does not model the domain concept");
@@ -128,11 +151,6 @@ class MultiResolutionSearch {
     start_h_.resize(heuristics_);
   }
 
-  // Keeps a log of (state, queue) per expansion for pictures; off by default because a large
-  // search would otherwise hold millions of entries it never needs.
-  void set_record_expansions(bool on) { record_expansions_ = on; }
-  const std::vector<uint32_t>& expansion_log_states() const { return log_states_; }
-  const std::vector<uint32_t>& expansion_log_queues() const { return log_queues_; }
   const int32_t* state_words(uint32_t index) const { return words_of(index); }
   // Whether solve() may number states by the domain's dense-index box when it offers one (on by
   // default; off runs the hash table, for comparisons).
@@ -144,33 +162,77 @@ class MultiResolutionSearch {
   // a test show that).
   void set_skip_repeat_actions(bool on) { skip_repeat_actions_ = on; }
 
+  // Runs one search to its end: begin() and step() until it ends. The result is moved out, so
+  // result() is empty afterwards.
   SearchResult solve(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
-                     const SearchLimits& limits = {}) {
-    SearchResult result;
+                     const SearchLimits& limits = {}, const SearchObserver& observer = {}) {
+    begin(spec, start, scheduler, limits, observer);
+    while (step()) {
+    }
+    return std::move(result_);
+  }
+
+  // Sets up a search (hog2's TemplateAStar::InitializeSearch): resets the previous search's
+  // tables, starts the clock and offers the start. The spec, limits and observer are copied; the
+  // scheduler must outlive the search. A start that fails the checks, or a spec the engine
+  // cannot run, ends the search at once (running() false, status() kError).
+  void begin(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
+             const SearchLimits& limits = {}, const SearchObserver& observer = {}) {
+    running_ = false;
+    result_ = SearchResult{};
     release();
+    spec_ = spec;
+    scheduler_ = scheduler;
+    limits_ = limits;
+    observer_ = observer;
     // Outside the clock: the first search on a box allocates its directory.
     try {
       dense_ = use_dense_index_ && dense_box_of_domain();
     } catch (const std::exception& e) {
       dense_ = false;
-      result.status = SearchStatus::kError;
-      result.error = e.what();
-      return result;
+      result_.status = SearchStatus::kError;
+      result_.error = e.what();
+      return;
     }
-    auto t0 = std::chrono::steady_clock::now();
+    t0_ = std::chrono::steady_clock::now();
     try {
-      run(spec, start, scheduler, limits, t0, result);
+      setup(start);
+      running_ = true;
     } catch (const std::bad_alloc&) {
       throw;  // a memory failure ends the trial as one (out_of_memory), not as a search error
     } catch (const std::exception& e) {
-      result.status = SearchStatus::kError;
-      result.error = e.what();
+      result_.status = SearchStatus::kError;
+      result_.error = e.what();
     }
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    result.generated = dense_ ? dense_table_.size() : table_.size();
-    result.memory_bytes = memory_bytes();
-    return result;
+    if (!running_) finish();
   }
+
+  // One iteration of the main loop (Alg. 1, lines 8-30; the WA* loop for a single queue): at most
+  // one expansion, or the search's end. Returns whether the search is still running; false at
+  // once when it has ended (or never began). The clock runs from begin(): time between calls
+  // counts against the time limit.
+  bool step() {
+    if (!running_) return false;
+    try {
+      if (iterate()) return true;
+    } catch (const std::bad_alloc&) {
+      running_ = false;
+      throw;  // as in begin()
+    } catch (const std::exception& e) {
+      result_.status = SearchStatus::kError;
+      result_.error = e.what();
+    }
+    running_ = false;
+    finish();
+    return false;
+  }
+
+  bool running() const { return running_; }
+  // The outcome, once running() is false. While the search runs, result() holds the counters so
+  // far (expansions, repeat_expansions, dropped); status, path, seconds and the table sizes are
+  // set when it ends.
+  SearchStatus status() const { return result_.status; }
+  const SearchResult& result() const { return result_; }
 
   // Maps and touches the tables of a search of up to kPrefaultStates states (about 2 MiB) once,
   // ahead of the first search: a worker process calls it before its first trial, so that trial
@@ -211,12 +273,6 @@ class MultiResolutionSearch {
     h_.reset();
     positions_.reset();
     for (QueueHeap& open : open_) open.reset();
-    free_vector(log_states_);
-    free_vector(log_queues_);
-  }
-  template <class T>
-  static void free_vector(std::vector<T>& v) {
-    std::vector<T>().swap(v);
   }
 
   void reset(const PlannerSpec& spec) {
@@ -372,10 +428,8 @@ class MultiResolutionSearch {
   // Returns false when every action was already applied at the state's current g (nothing to do).
   bool expand(const PlannerSpec& spec, uint32_t q, uint32_t id) {
     states_[id].closed |= 1u << q;
-    if (record_expansions_) {
-      log_states_.push_back(id);
-      log_queues_.push_back(q);
-    }
+    if (observer_.on_expand)
+      observer_.on_expand(observer_.user, id, words_of(id), q, states_[id].g);
     // Actions applied at the current g (by this or another queue with the same resolution) left
     // every successor with g <= g(id) + c: applying them again would improve nothing.
     const uint32_t actions = spec.queues[q].action_mask & states_[id].space &
@@ -473,26 +527,27 @@ class MultiResolutionSearch {
     }
   }
 
-  void run(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
-           const SearchLimits& limits, std::chrono::steady_clock::time_point t0,
-           SearchResult& result) {
+  // Alg. 1, lines 1-7: everything before the main loop; throws what ends the search as kError.
+  void setup(const int32_t* start) {
+    const PlannerSpec& spec = spec_;
     const uint32_t queue_count = uint32_t(spec.queues.size());
-    const uint32_t inadmissible = spec.anchored ? queue_count - 1 : 0;
-    if (inadmissible > 0 && scheduler == nullptr)
+    inadmissible_ = spec.anchored ? queue_count - 1 : 0;
+    if (inadmissible_ > 0 && scheduler_ == nullptr)
       throw std::invalid_argument("MRA* needs a scheduler");
     if (spec.heuristics_needed() > heuristics_)
       throw std::invalid_argument("a queue uses heuristic " +
                                   std::to_string(spec.heuristics_needed() - 1) +
                                   ", but the domain offers " + std::to_string(heuristics_));
     reset(spec);
-    const bool optimistic = spec.variant == MraVariant::kOptimistic && inadmissible > 0;
-    result.expansions.assign(queue_count, 0);
-    stats_.assign(inadmissible, mra_queue_stats{});
+    optimistic_ = spec.variant == MraVariant::kOptimistic && inadmissible_ > 0;
+    result_.expansions.assign(queue_count, 0);
+    stats_.assign(inadmissible_, mra_queue_stats{});
     init_stats(spec);
-    if (inadmissible > 0) scheduler->reset(inadmissible);
+    if (inadmissible_ > 0) scheduler_->reset(inadmissible_);
     // Asked once: whether a scheduler learns is a property of the scheduler, not of the iteration
     // (a virtual call per expansion otherwise, for round-robin always false).
-    const bool feedback = inadmissible > 0 && scheduler->wants_feedback();
+    feedback_ = inadmissible_ > 0 && scheduler_->wants_feedback();
+    iteration_ = 0;
 
     // One flag for the heuristic-0 checks (see the top of this file).
     check_h0_ = false;
@@ -510,109 +565,123 @@ class MultiResolutionSearch {
       goal_g_ = 0.0;
     }
     offer(spec, start_id);
+  }
 
-    auto past_limit = [&] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
-             limits.time_limit_seconds;
-    };
-    for (uint64_t iteration = 0;; ++iteration) {
-      // A clock read costs about 20 ns against several hundred per expansion: every 16th
-      // iteration keeps the overshoot to microseconds.
-      if ((iteration & 15) == 0) {
-        if (iteration > 0 && past_limit()) {
-          result.status = SearchStatus::kTimeout;
-          return;
-        }
-        if (limits.should_stop && limits.should_stop()) {
-          result.status = SearchStatus::kStopped;
-          return;
-        }
-      }
-      if (result.total_expansions >= limits.max_expansions) {
-        result.status = SearchStatus::kExpansionLimit;
-        return;
-      }
-      if (spec.variant == MraVariant::kSharedActions)
-        for (uint32_t q = 0; q < queue_count; ++q) result.dropped += drop_applied_tops(spec, q);
-      // One scan of the inadmissible queues serves both tests below.
-      bool any_inadmissible = false;
-      for (uint32_t q = 1; q < queue_count; ++q)
-        any_inadmissible = any_inadmissible || !open_[q].empty();
-      if (!any_inadmissible && open_[0].empty()) {
-        // The search fails only when every queue is empty (Alg. 1, line 8). A goal reached but
-        // never proven within the bound still counts: every queue is exhausted, so g(goal) is
-        // the best this union space offers.
-        if (goal_ != StateTable::kNone) break;
-        result.status = SearchStatus::kNoPath;
-        return;
-      }
+  bool past_limit() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() >
+           limits_.time_limit_seconds;
+  }
 
-      uint32_t chosen = 0;        // 0: the anchor (or the single queue of a baseline)
-      uint32_t picked = kNoPick;  // the scheduler's choice, whether or not it passed the w2 test
-      if (optimistic) {
-        // The only stop: an anchor-certified goal (an empty anchor with a goal: every anchor
-        // state was expanded, so g(goal) is within the anchor-space optimum).
-        if (goal_ != StateTable::kNone && goal_g_ <= spec.w2 * open_[0].min_key()) break;
-        // The scheduler's queue expands while it may still improve on the goal reached (its
-        // MinKey below g(goal); always before a goal is reached); otherwise the anchor raises
-        // OPEN_0.MinKey towards the certificate.
-        if (any_inadmissible) {
-          fill_stats(spec, result.expansions);
-          picked = scheduler->choose(stats_.data(), inadmissible);
-          if (picked >= inadmissible || open_[picked + 1].empty())
-            throw std::runtime_error("scheduler chose queue " + std::to_string(picked) +
-                                     ", which is out of range or empty");
-          if (open_[picked + 1].min_key() < goal_g_ || open_[0].empty()) chosen = picked + 1;
-        }
-      } else if (inadmissible > 0) {
-        if (any_inadmissible) {
-          fill_stats(spec, result.expansions);
-          uint32_t pick = scheduler->choose(stats_.data(), inadmissible);
-          if (pick >= inadmissible || open_[pick + 1].empty())
-            throw std::runtime_error("scheduler chose queue " + std::to_string(pick) +
-                                     ", which is out of range or empty");
-          uint32_t i = pick + 1;
-          picked = pick;
-          if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
-        }
+  // One iteration of the main loop: true to go on; false when the search has ended, with
+  // result_.status set (and the path, when solved).
+  bool iterate() {
+    const PlannerSpec& spec = spec_;
+    SearchResult& result = result_;
+    const uint32_t queue_count = uint32_t(spec.queues.size());
+    const uint32_t inadmissible = inadmissible_;
+    // A clock read costs about 20 ns against several hundred per expansion: every 16th
+    // iteration keeps the overshoot to microseconds.
+    if ((iteration_ & 15) == 0) {
+      if (iteration_ > 0 && past_limit()) {
+        result.status = SearchStatus::kTimeout;
+        return false;
       }
-      // Without a goal g(goal) is infinite, and so may a key be (a huge finite h times a
-      // weight): infinity <= infinity is no goal within the bound.
-      if (optimistic || goal_ == StateTable::kNone) {
-        // Stopped above or not at all.
-      } else if (chosen != 0) {
-        if (goal_g_ <= open_[chosen].min_key()) break;
-      } else {
-        // Reached with a non-empty anchor: an empty anchor makes w2 * MinKey infinite, so any
-        // non-empty inadmissible queue passes the test above.
-        if (goal_g_ <= spec.w2 * open_[0].min_key()) break;
-      }
-      // The state to expand is known before the pop's sift-down: its record and words are asked
-      // for first, so their misses overlap the sift. An anchor pops states generated long
-      // before (its OPEN is a wide band of the map), whose lines are no longer cached, where a
-      // weighted A* mostly pops the states it has just generated.
-      {
-        const uint32_t top = open_[chosen].top();
-        __builtin_prefetch(&states_[top]);
-        __builtin_prefetch(words_of(top));
-      }
-      uint32_t id = open_[chosen].pop();
-      if (!expand(spec, chosen, id)) ++result.repeat_expansions;
-      ++result.expansions[chosen];
-      ++result.total_expansions;
-      // Feedback follows every choice, also when the anchor expanded in the chosen queue's place:
-      // a learning scheduler that heard only of its successful picks would keep picking a queue
-      // that fails the w2 test, starving the others (seen with DTS on grid2d).
-      if (picked != kNoPick && feedback) {
-        fill_stats(spec, result.expansions);
-        scheduler->feedback(picked, stats_.data(), inadmissible);
+      if (limits_.should_stop && limits_.should_stop()) {
+        result.status = SearchStatus::kStopped;
+        return false;
       }
     }
+    if (result.total_expansions >= limits_.max_expansions) {
+      result.status = SearchStatus::kExpansionLimit;
+      return false;
+    }
+    if (spec.variant == MraVariant::kSharedActions)
+      for (uint32_t q = 0; q < queue_count; ++q) result.dropped += drop_applied_tops(spec, q);
+    // One scan of the inadmissible queues serves both tests below.
+    bool any_inadmissible = false;
+    for (uint32_t q = 1; q < queue_count; ++q)
+      any_inadmissible = any_inadmissible || !open_[q].empty();
+    if (!any_inadmissible && open_[0].empty()) {
+      // The search fails only when every queue is empty (Alg. 1, line 8). A goal reached but
+      // never proven within the bound still counts: every queue is exhausted, so g(goal) is
+      // the best this union space offers.
+      if (goal_ != StateTable::kNone) return conclude();
+      result.status = SearchStatus::kNoPath;
+      return false;
+    }
 
+    uint32_t chosen = 0;        // 0: the anchor (or the single queue of a baseline)
+    uint32_t picked = kNoPick;  // the scheduler's choice, whether or not it passed the w2 test
+    if (optimistic_) {
+      // The only stop: an anchor-certified goal (an empty anchor with a goal: every anchor
+      // state was expanded, so g(goal) is within the anchor-space optimum).
+      if (goal_ != StateTable::kNone && goal_g_ <= spec.w2 * open_[0].min_key()) return conclude();
+      // The scheduler's queue expands while it may still improve on the goal reached (its
+      // MinKey below g(goal); always before a goal is reached); otherwise the anchor raises
+      // OPEN_0.MinKey towards the certificate.
+      if (any_inadmissible) {
+        fill_stats(spec, result.expansions);
+        picked = scheduler_->choose(stats_.data(), inadmissible);
+        if (picked >= inadmissible || open_[picked + 1].empty())
+          throw std::runtime_error("scheduler chose queue " + std::to_string(picked) +
+                                   ", which is out of range or empty");
+        if (open_[picked + 1].min_key() < goal_g_ || open_[0].empty()) chosen = picked + 1;
+      }
+    } else if (inadmissible > 0) {
+      if (any_inadmissible) {
+        fill_stats(spec, result.expansions);
+        uint32_t pick = scheduler_->choose(stats_.data(), inadmissible);
+        if (pick >= inadmissible || open_[pick + 1].empty())
+          throw std::runtime_error("scheduler chose queue " + std::to_string(pick) +
+                                   ", which is out of range or empty");
+        uint32_t i = pick + 1;
+        picked = pick;
+        if (open_[i].min_key() <= spec.w2 * open_[0].min_key()) chosen = i;
+      }
+    }
+    // Without a goal g(goal) is infinite, and so may a key be (a huge finite h times a
+    // weight): infinity <= infinity is no goal within the bound.
+    if (optimistic_ || goal_ == StateTable::kNone) {
+      // Stopped above or not at all.
+    } else if (chosen != 0) {
+      if (goal_g_ <= open_[chosen].min_key()) return conclude();
+    } else {
+      // Reached with a non-empty anchor: an empty anchor makes w2 * MinKey infinite, so any
+      // non-empty inadmissible queue passes the test above.
+      if (goal_g_ <= spec.w2 * open_[0].min_key()) return conclude();
+    }
+    // The state to expand is known before the pop's sift-down: its record and words are asked
+    // for first, so their misses overlap the sift. An anchor pops states generated long
+    // before (its OPEN is a wide band of the map), whose lines are no longer cached, where a
+    // weighted A* mostly pops the states it has just generated.
+    {
+      const uint32_t top = open_[chosen].top();
+      __builtin_prefetch(&states_[top]);
+      __builtin_prefetch(words_of(top));
+    }
+    uint32_t id = open_[chosen].pop();
+    if (!expand(spec, chosen, id)) ++result.repeat_expansions;
+    ++result.expansions[chosen];
+    ++result.total_expansions;
+    // Feedback follows every choice, also when the anchor expanded in the chosen queue's place:
+    // a learning scheduler that heard only of its successful picks would keep picking a queue
+    // that fails the w2 test, starving the others (seen with DTS on grid2d).
+    if (picked != kNoPick && feedback_) {
+      fill_stats(spec, result.expansions);
+      scheduler_->feedback(picked, stats_.data(), inadmissible);
+    }
+    ++iteration_;
+    return true;
+  }
+
+  // The goal passed a termination test: the path, unless the clock ran out first. Returns false
+  // (the search has ended).
+  bool conclude() {
+    SearchResult& result = result_;
     // A solution found after the limit does not count as found within it.
     if (past_limit()) {
       result.status = SearchStatus::kTimeout;
-      return;
+      return false;
     }
     result.status = SearchStatus::kSolved;
     result.goal_g = goal_g_;
@@ -626,6 +695,18 @@ class MultiResolutionSearch {
     result.path.reserve(reversed.size() * words_);
     for (auto it = reversed.rbegin(); it != reversed.rend(); ++it)
       result.path.insert(result.path.end(), words_of(*it), words_of(*it) + words_);
+    return false;
+  }
+
+  // The search has ended (result_.status set): its time and table sizes, then on_solution,
+  // outside the clock.
+  void finish() {
+    result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    result_.generated = dense_ ? dense_table_.size() : table_.size();
+    result_.memory_bytes = memory_bytes();
+    if (result_.status == SearchStatus::kSolved && observer_.on_solution)
+      observer_.on_solution(observer_.user, result_.cost, result_.path_length,
+                            result_.total_expansions);
   }
 
   const Domain& domain_;
@@ -675,8 +756,18 @@ class MultiResolutionSearch {
   std::vector<uint32_t> batch_ids_;  // the engine's number of each successor in the batch
   mra_successor_batch batch_{};
 
-  bool record_expansions_ = false;
-  std::vector<uint32_t> log_states_, log_queues_;
+  // The search begin() set up, and what step() carries from one iteration to the next.
+  PlannerSpec spec_;
+  Scheduler* scheduler_ = nullptr;
+  SearchLimits limits_;
+  SearchObserver observer_;
+  std::chrono::steady_clock::time_point t0_;
+  SearchResult result_;
+  bool running_ = false;
+  uint64_t iteration_ = 0;
+  uint32_t inadmissible_ = 0;  // MRA*'s scheduled queues; 0 for a single-queue planner
+  bool optimistic_ = false;    // MraVariant::kOptimistic with scheduled queues
+  bool feedback_ = false;      // the scheduler learns (asked once per search)
 };
 
 }  // namespace mra::search
