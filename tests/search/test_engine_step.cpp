@@ -304,6 +304,7 @@ TEST_CASE("Stepping stops at a termination and stays stopped") {
     int steps = 0;
     while (engine.step()) ++steps;
     REQUIRE(steps == 10);
+    REQUIRE_FALSE(engine.running());
     REQUIRE_FALSE(engine.step());
     REQUIRE(engine.status() == SearchStatus::kExpansionLimit);
     REQUIRE(engine.result().total_expansions == 10);
@@ -315,6 +316,9 @@ TEST_CASE("Stepping stops at a termination and stays stopped") {
     SearchLimits limits;
     int polls = 0;
     limits.should_stop = [&polls] { return ++polls == 2; };  // polled at iterations 0 and 16
+    // The cadence counts from each begin, whatever a search left unfinished before it.
+    engine.begin(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr);
+    for (int k = 0; k < 5; ++k) REQUIRE(engine.step());
     engine.begin(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr, limits);
     int steps = 0;
     while (engine.step()) ++steps;
