@@ -17,7 +17,8 @@ install(TARGETS mra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # `mra validate`, by concern: child processes, the checks, the report (validate.cpp drives them).
 target_sources(mra_host PRIVATE src/validate/child.cpp src/validate/plugin_checks.cpp
-  src/validate/domain_checks.cpp src/validate/scheduler_checks.cpp src/validate/report.cpp)
+  src/validate/domain_checks.cpp src/validate/scheduler_checks.cpp src/validate/planner_checks.cpp
+  src/validate/report.cpp)
 
 # `mra report`: tables, plots (scripts/report_plots.py, copied to share/mra/scripts in the build
 # and install trees), OMPL logs.

@@ -200,6 +200,15 @@ std::vector<PlannerConfig> read_planners(const std::string& file, const YAML::No
 
 }  // namespace
 
+PlannerConfig plugin_planner_config(const std::string& plugin, const std::string& label,
+                                    const std::string& base_dir) {
+  YAML::Node node;
+  node["label"] = label;
+  node["algorithm"] = plugin;
+  std::vector<PlannerConfig> planners = read_planners("(validate)", node, 0, base_dir);
+  return planners.front();
+}
+
 std::string ConfigSource::where(const mra_config_node* node) const {
   // Only a node of this section's tree is trusted to be readable: a plugin may hand back any
   // pointer, and an unknown one is reported at the section instead of being dereferenced.

@@ -102,6 +102,11 @@ struct Experiment {
   std::vector<std::pair<std::string, std::string>> canonical;
 };
 
+// The planner `{label: LABEL, algorithm: PLUGIN}`: a planner plugin with an empty configuration
+// (what `mra validate` checks a planner with when the experiment names none of its plugin).
+PlannerConfig plugin_planner_config(const std::string& plugin, const std::string& label,
+                                    const std::string& base_dir);
+
 // Reads and checks `path`. The file must be a regular file of at most kMaxExperimentBytes, in
 // UTF-8, nested at most ConfigLimits::max_depth deep; anything else is one InputError line.
 Experiment load_experiment(const std::string& path);

@@ -172,13 +172,24 @@ int validate_plugin(const ValidateOptions& options, std::ostream& out) {
     return report.finish();
   }
   const bool is_domain = entry.data["kind"] == "domain";
-  if (!is_domain && entry.data["kind"] != "scheduler") {
-    report.line("remaining checks",
-                warn("skipped: `mra validate` checks domain and scheduler plugins, this is a " +
-                     entry.data["kind"] + " plugin"));
+  report.line("unknown-ids", run(c, true, check_unknown_ids));
+  if (entry.data["kind"] == "planner") {
+    if (!c.experiment) {
+      report.line("create", warn("skipped: a planner is checked against an experiment's domain "
+                                 "and problems (--experiment EXP.yaml)"));
+      return report.finish();
+    }
+    Verdict create = run(c, true, check_planner_create);
+    report.line("create", create);
+    const std::vector<std::pair<const char*, Check>> checks = {
+        {"solve", check_planner_solve},
+        {"expansion-budget", check_planner_budget},
+        {"determinism", check_planner_determinism}};
+    for (const auto& [name, check] : checks)
+      report.line(name, create.data.count("created") ? run(c, true, check)
+                                                     : warn("skipped (no planner instance)"));
     return report.finish();
   }
-  report.line("unknown-ids", run(c, true, check_unknown_ids));
 
   if (is_domain) {
     Verdict create = run(c, true, check_domain_create);

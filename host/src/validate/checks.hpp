@@ -54,6 +54,13 @@ Verdict check_consistency(const Context& c, const loader::Plugin* plugin);
 // the continuous bounds, lattice edges valid motions; counters by name. Runs without problems.
 Verdict check_extensions(const Context& c, const loader::Plugin* plugin);
 
+// Planners (need --experiment: its domain and problems; its planners of this plugin, else one
+// with an empty configuration).
+Verdict check_planner_create(const Context& c, const loader::Plugin* plugin);
+Verdict check_planner_solve(const Context& c, const loader::Plugin* plugin);
+Verdict check_planner_budget(const Context& c, const loader::Plugin* plugin);
+Verdict check_planner_determinism(const Context& c, const loader::Plugin* plugin);
+
 // Schedulers.
 Verdict check_scheduler_create(const Context& c, const loader::Plugin* plugin);
 Verdict check_scheduler_choice(const Context& c, const loader::Plugin* plugin);

@@ -170,7 +170,10 @@ Verdict check_unknown_ids(const Context& c, const loader::Plugin* plugin) {
       return fail(std::string("get_factory(\"") + kUnknown + "\") returned non-NULL");
   }
   // A factory id of an older major is unknown too: ids are matched exactly.
-  const char* older = is_domain ? "mra.domain_factory/2" : "mra.scheduler_factory/2";
+  const bool is_planner = plugin->kind() == loader::PluginKind::kPlanner;
+  const char* older = is_domain    ? "mra.domain_factory/2"
+                      : is_planner ? "mra.planner_factory/2"
+                                   : "mra.scheduler_factory/2";
   {
     Crumb crumb(std::string("get_factory(\"") + older + "\")");
     if (e.get_factory(older))
@@ -190,6 +193,12 @@ Verdict check_unknown_ids(const Context& c, const loader::Plugin* plugin) {
       const mra_domain_factory& f = plugin->domain_factory();
       mra_domain* out = nullptr;
       status = f.create(&f, host_of(c).raw(), kNoPlugin, &view, &out, &error);
+      if (status == MRA_OK && out) out->destroy(out);
+    } else if (is_planner) {
+      // No domain: an id the factory does not list is refused before the domain is looked at.
+      const mra_planner_factory& f = plugin->planner_factory();
+      mra_planner* out = nullptr;
+      status = f.create(&f, host_of(c).raw(), kNoPlugin, &view, nullptr, &out, &error);
       if (status == MRA_OK && out) out->destroy(out);
     } else {
       const mra_scheduler_factory& f = plugin->scheduler_factory();
