@@ -15,6 +15,7 @@ set(abi_alone_common mra_config)
 set(abi_alone_domain mra_domain_info)
 set(abi_alone_scheduler mra_queue_stats)
 set(abi_alone_plugin mra_plugin_entry)
+set(abi_alone_planner mra_planner_info)
 set(abi_alone_render_png mra_render_request)
 set(abi_path_render_png ext/render_png)
 set(abi_alone_post_process mra_post_process_request)
@@ -23,7 +24,7 @@ set(abi_alone_trial_stats mra_trial_stats_extension)
 set(abi_path_trial_stats ext/trial_stats)
 set(abi_alone_c_sources)
 set(abi_alone_cxx_sources)
-foreach(name common domain scheduler plugin render_png post_process trial_stats)
+foreach(name common domain scheduler planner plugin render_png post_process trial_stats)
   set(type ${abi_alone_${name}})
   set(header ${name})
   if(abi_path_${name})
@@ -87,3 +88,10 @@ if(MRA_ABI_CLANG)
             ${abi_alone_cxx_sources})
   set_tests_properties(abi_headers_clang_c11 abi_headers_clang_cxx17 PROPERTIES LABELS "abi")
 endif()
+
+# The ABI 3.0 headers as released, frozen in tests/abi/frozen_3_0: never edited, and equal to the
+# current headers while those say 3.0. The loader's fixture `frozen_3_0` is built against them.
+add_test(NAME abi_frozen_3_0_unchanged
+  COMMAND ${CMAKE_COMMAND} -DFROZEN=${CMAKE_CURRENT_SOURCE_DIR}/frozen_3_0
+          -DCURRENT=${PROJECT_SOURCE_DIR}/core/include -P ${CMAKE_CURRENT_SOURCE_DIR}/check_frozen.cmake)
+set_tests_properties(abi_frozen_3_0_unchanged PROPERTIES LABELS "abi")

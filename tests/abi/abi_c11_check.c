@@ -1,5 +1,5 @@
 /*
- * The ABI 2.0 headers as strict C11 (-std=c11 -Wall -Wextra -pedantic -Werror): every struct is
+ * The ABI 3.0 headers as strict C11 (-std=c11 -Wall -Wextra -pedantic -Werror): every struct is
  * built with designated initialisers naming every field, every function pointer is assigned a
  * function of exactly its type (a signature change is an incompatible-pointer error), field
  * types are pinned with _Generic, and the layout of abi_layout.h is asserted with
@@ -178,25 +178,59 @@ static mra_domain the_domain = {
     .destroy = d_destroy,
 };
 
-static mra_status d_create(const mra_host* host, const mra_config* config, mra_domain** out,
+static mra_status d_create(const mra_domain_factory* factory, const mra_host* host,
+                           const char* plugin_id, const mra_config* config, mra_domain** out,
                            mra_error* error) {
+  (void)factory;
   (void)config;
   (void)error;
+  *out = NULL;
+  if (strcmp(plugin_id, "abi_c11_domain") != 0) return MRA_ERROR_NOT_FOUND;
   host->log(host, MRA_LOG_INFO, "created");
   *out = &the_domain;
   return MRA_OK;
 }
+/* One library, two plugins: the domain and the scheduler below, each with a descriptor. */
+static const mra_param_info kSideParam = {.struct_size = sizeof(mra_param_info),
+                                          .kind = MRA_PARAM_INTEGER,
+                                          .flags = MRA_PARAM_FLAG_SWEEP,
+                                          .key = "side",
+                                          .default_value = "4",
+                                          .description = "cells per side"};
+static const mra_param_info* const kDomainParams[] = {&kSideParam};
+static const mra_plugin_descriptor kDomainDescriptor = {
+    .struct_size = sizeof(mra_plugin_descriptor),
+    .id = "abi_c11_domain",
+    .name = "C11 check domain",
+    .version = "0.0.0",
+    .description = "C11 compile check",
+    .param_count = 1,
+    .params = kDomainParams};
+static uint32_t d_count(const mra_domain_factory* factory) {
+  (void)factory;
+  return 1;
+}
+static const mra_plugin_descriptor* d_descriptor(const mra_domain_factory* factory,
+                                                 uint32_t index) {
+  (void)factory;
+  return index == 0 ? &kDomainDescriptor : NULL;
+}
 static const mra_domain_factory kDomainFactory = {
     .struct_size = sizeof(mra_domain_factory),
+    .count = d_count,
+    .get_descriptor = d_descriptor,
     .create = d_create,
 };
 
 /* ---- a miniature scheduler: always the first non-empty queue ----------------------------- */
 
 static uint64_t scheduler_seed = 0;
-static mra_status s_reset(const mra_scheduler* self, uint32_t queue_count) {
+static mra_status s_reset(const mra_scheduler* self, const mra_search_info* search) {
   (void)self;
-  return queue_count > 0 ? MRA_OK : MRA_ERROR_INVALID_ARGUMENT;
+  return search->queue_count > 0 && search->w2 >= 1.0 &&
+                 strcmp(search->queues[search->queue_count - 1].resolution_name, "7") == 0
+             ? MRA_OK
+             : MRA_ERROR_INVALID_ARGUMENT;
 }
 static mra_status s_choose(const mra_scheduler* self, const mra_queue_stats* stats,
                            uint32_t queue_count, uint32_t* chosen) {
@@ -231,16 +265,39 @@ static mra_scheduler the_scheduler = {
     .last_error = s_last_error,
     .destroy = s_destroy,
 };
-static mra_status s_create(const mra_host* host, const mra_config* config, uint64_t seed,
+static mra_status s_create(const mra_scheduler_factory* factory, const mra_host* host,
+                           const char* plugin_id, const mra_config* config, uint64_t seed,
                            mra_scheduler** out, mra_error* error) {
+  (void)factory;
   (void)config;
   (void)error;
+  *out = NULL;
+  if (strcmp(plugin_id, "abi_c11_scheduler") != 0) return MRA_ERROR_NOT_FOUND;
   scheduler_seed = seed + host->trial_seed(host);
   *out = &the_scheduler;
   return MRA_OK;
 }
+static const mra_plugin_descriptor kSchedulerDescriptor = {
+    .struct_size = sizeof(mra_plugin_descriptor),
+    .id = "abi_c11_scheduler",
+    .name = "C11 check scheduler",
+    .version = "0.0.0",
+    .description = "C11 compile check",
+    .param_count = 0,
+    .params = NULL};
+static uint32_t s_count(const mra_scheduler_factory* factory) {
+  (void)factory;
+  return 1;
+}
+static const mra_plugin_descriptor* s_descriptor(const mra_scheduler_factory* factory,
+                                                 uint32_t index) {
+  (void)factory;
+  return index == 0 ? &kSchedulerDescriptor : NULL;
+}
 static const mra_scheduler_factory kSchedulerFactory = {
     .struct_size = sizeof(mra_scheduler_factory),
+    .count = s_count,
+    .get_descriptor = s_descriptor,
     .create = s_create,
 };
 
@@ -264,10 +321,6 @@ static const mra_plugin_entry kEntry = {
     .abi_major = MRA_ABI_VERSION_MAJOR,
     .abi_minor = MRA_ABI_VERSION_MINOR,
     .min_host_minor = 0,
-    .kind = MRA_PLUGIN_KIND_DOMAIN,
-    .id = "abi_c11_check",
-    .version = "0.0.0",
-    .description = "C11 compile check",
     .init = p_init,
     .deinit = p_deinit,
     .get_factory = get_factory,
@@ -288,7 +341,9 @@ static void check_types(void) {
   mra_render_request r = {0};
   EXPECT(HAS_TYPE(e.struct_size, uint32_t) && HAS_TYPE(e.abi_major, uint32_t) &&
          HAS_TYPE(e.abi_minor, uint32_t) && HAS_TYPE(e.min_host_minor, uint32_t) &&
-         HAS_TYPE(e.kind, uint32_t) && HAS_TYPE(e.id, const char*));
+         HAS_TYPE(e.get_factory, const void* (*)(const char*)));
+  EXPECT(HAS_TYPE(kDomainDescriptor.params, const mra_param_info* const*) &&
+         HAS_TYPE(kSideParam.key, const char*) && HAS_TYPE(kSideParam.flags, uint32_t));
   EXPECT(HAS_TYPE(e.init, mra_status(*)(const char*, mra_message_buffer)) &&
          HAS_TYPE(e.deinit, void (*)(void)));
   EXPECT(HAS_TYPE(b.heuristic_count, uint32_t) && HAS_TYPE(b.states, int32_t*) &&
@@ -372,6 +427,21 @@ int main(void) {
                                .heuristics = succ_h,
                                .space_masks = succ_masks,
                                .flags = succ_flags};
+  const mra_queue_info queues[2] = {{.struct_size = sizeof(mra_queue_info),
+                                     .resolution = 0,
+                                     .weight = 2.0,
+                                     .resolution_name = "1",
+                                     .heuristic_name = "h"},
+                                    {.struct_size = sizeof(mra_queue_info),
+                                     .resolution = 1,
+                                     .weight = 2.0,
+                                     .resolution_name = "7",
+                                     .heuristic_name = "h"}};
+  const mra_search_info search = {.struct_size = sizeof(mra_search_info),
+                                  .queue_count = 2,
+                                  .queues = queues,
+                                  .w2 = 3.0,
+                                  .variant = "alg1"};
   mra_queue_stats stats[2] = {{.struct_size = sizeof(mra_queue_stats),
                                .resolution = 0,
                                .size = 0,
@@ -408,8 +478,11 @@ int main(void) {
   EXPECT(mra_abi_alone_render_png_c() == 0);
 
   EXPECT(strcmp(MRA_PLUGIN_ENTRY_SYMBOL, "mra_entry") == 0);
-  EXPECT(strcmp(MRA_DOMAIN_FACTORY_ID, "mra.domain_factory/2") == 0);
-  EXPECT(strcmp(MRA_SCHEDULER_FACTORY_ID, "mra.scheduler_factory/2") == 0);
+  EXPECT(strcmp(MRA_DOMAIN_FACTORY_ID, "mra.domain_factory/3") == 0);
+  EXPECT(strcmp(MRA_SCHEDULER_FACTORY_ID, "mra.scheduler_factory/3") == 0);
+  EXPECT(strcmp(MRA_PLANNER_FACTORY_ID, "mra.planner_factory/3") == 0);
+  EXPECT(strcmp(MRA_HOST_EXTENSION_SCHEDULERS, "mra.host_schedulers/1") == 0);
+  EXPECT(kEntry.get_factory(MRA_PLANNER_FACTORY_ID) == NULL);
   EXPECT(strcmp(MRA_EXTENSION_RENDER_PNG, "mra.render_png/1") == 0);
   EXPECT(kEntry.get_factory("no such factory") == NULL);
   EXPECT(kEntry.min_host_minor <= kEntry.abi_minor);
@@ -417,7 +490,13 @@ int main(void) {
   EXPECT(kEntry.init("/plugins/abi_c11_check.so", buffer) == MRA_OK && initialised);
   df = (const mra_domain_factory*)kEntry.get_factory(MRA_DOMAIN_FACTORY_ID);
   EXPECT(df && df->struct_size == sizeof(mra_domain_factory));
-  EXPECT(df->create(&kHost, &config, &domain, &error) == MRA_OK && domain == &the_domain);
+  EXPECT(df->count(df) == 1 && df->get_descriptor(df, 0) == &kDomainDescriptor &&
+         df->get_descriptor(df, 0)->params[0]->flags == MRA_PARAM_FLAG_SWEEP);
+  EXPECT(df->create(df, &kHost, "abi_c11_scheduler", &config, &domain, &error) ==
+             MRA_ERROR_NOT_FOUND &&
+         domain == NULL);
+  EXPECT(df->create(df, &kHost, "abi_c11_domain", &config, &domain, &error) == MRA_OK &&
+         domain == &the_domain);
   EXPECT(logged == 1);
   EXPECT(domain->get_info(domain, &info) == MRA_OK);
   EXPECT(info.state_words == 1 && info.resolution_count == 1 && info.heuristic_count == 2 &&
@@ -448,9 +527,11 @@ int main(void) {
   EXPECT(destroyed == 1);
 
   sf = (const mra_scheduler_factory*)kEntry.get_factory(MRA_SCHEDULER_FACTORY_ID);
-  EXPECT(sf && sf->create(&kHost, &config, UINT64_C(1), &scheduler, &error) == MRA_OK);
+  EXPECT(sf && sf->count(sf) == 1 && sf->get_descriptor(sf, 0)->param_count == 0);
+  EXPECT(sf->create(sf, &kHost, "abi_c11_scheduler", &config, UINT64_C(1), &scheduler, &error) ==
+         MRA_OK);
   EXPECT(scheduler_seed == 43);
-  EXPECT(scheduler->reset(scheduler, 2) == MRA_OK);
+  EXPECT(scheduler->reset(scheduler, &search) == MRA_OK);
   EXPECT(scheduler->choose(scheduler, stats, 2, &chosen) == MRA_OK && chosen == 1);
   EXPECT(scheduler->feedback(scheduler, chosen, stats, 2) == MRA_OK);
   stats[1].size = 0;

@@ -43,6 +43,16 @@ static_assert(c_compatible<mra_queue_stats>(), "C-compatible struct");
 static_assert(c_compatible<mra_scheduler>(), "C-compatible struct");
 static_assert(c_compatible<mra_scheduler_factory>(), "C-compatible struct");
 static_assert(c_compatible<mra_plugin_entry>(), "C-compatible struct");
+static_assert(c_compatible<mra_param_info>(), "C-compatible struct");
+static_assert(c_compatible<mra_plugin_descriptor>(), "C-compatible struct");
+static_assert(c_compatible<mra_queue_info>(), "C-compatible struct");
+static_assert(c_compatible<mra_search_info>(), "C-compatible struct");
+static_assert(c_compatible<mra_planner_info>(), "C-compatible struct");
+static_assert(c_compatible<mra_termination>(), "C-compatible struct");
+static_assert(c_compatible<mra_planner_output>(), "C-compatible struct");
+static_assert(c_compatible<mra_planner>(), "C-compatible struct");
+static_assert(c_compatible<mra_planner_factory>(), "C-compatible struct");
+static_assert(c_compatible<mra_host_schedulers>(), "C-compatible struct");
 
 template <class A, class B>
 constexpr bool same() {
@@ -79,12 +89,29 @@ static_assert(
 static_assert(same<decltype(mra_domain::last_error), void (*)(const mra_domain*, mra_error*)>(),
               "domain last_error signature");
 static_assert(same<decltype(mra_domain_factory::create),
-                   mra_status (*)(const mra_host*, const mra_config*, mra_domain**, mra_error*)>(),
+                   mra_status (*)(const mra_domain_factory*, const mra_host*, const char*,
+                                  const mra_config*, mra_domain**, mra_error*)>(),
               "domain create signature");
+static_assert(same<decltype(mra_domain_factory::count), uint32_t (*)(const mra_domain_factory*)>(),
+              "domain count signature");
+static_assert(same<decltype(mra_domain_factory::get_descriptor),
+                   const mra_plugin_descriptor* (*)(const mra_domain_factory*, uint32_t)>(),
+              "domain get_descriptor signature");
 static_assert(same<decltype(mra_scheduler_factory::create),
-                   mra_status (*)(const mra_host*, const mra_config*, uint64_t, mra_scheduler**,
-                                  mra_error*)>(),
+                   mra_status (*)(const mra_scheduler_factory*, const mra_host*, const char*,
+                                  const mra_config*, uint64_t, mra_scheduler**, mra_error*)>(),
               "scheduler create signature");
+static_assert(
+    same<decltype(mra_planner_factory::create),
+         mra_status (*)(const mra_planner_factory*, const mra_host*, const char*, const mra_config*,
+                        const mra_domain*, mra_planner**, mra_error*)>(),
+    "planner create signature");
+static_assert(same<decltype(mra_scheduler::reset),
+                   mra_status (*)(const mra_scheduler*, const mra_search_info*)>(),
+              "reset signature");
+static_assert(same<decltype(mra_param_info::key), const char*>() &&
+                  same<decltype(mra_plugin_descriptor::params), const mra_param_info* const*>(),
+              "descriptor field types");
 static_assert(
     same<decltype(mra_scheduler::choose),
          mra_status (*)(const mra_scheduler*, const mra_queue_stats*, uint32_t, uint32_t*)>(),
@@ -100,7 +127,7 @@ static_assert(same<decltype(mra_successor_batch::space_masks), uint32_t*>() &&
               "a space mask holds one bit per resolution");
 
 // The macros are usable in constant expressions.
-constexpr uint32_t kKinds[] = {MRA_PLUGIN_KIND_DOMAIN, MRA_PLUGIN_KIND_SCHEDULER};
+constexpr uint32_t kKinds[] = {MRA_PARAM_NUMBER, MRA_PARAM_INTEGER};
 constexpr mra_status kStatuses[] = {MRA_OK,
                                     MRA_ERROR_INVALID_ARGUMENT,
                                     MRA_ERROR_NOT_FOUND,
@@ -123,8 +150,10 @@ int failures = 0;
 
 // A scheduler vtable built the way a C++ plugin without the SDK would.
 const char* last_message = "";
-mra_status reset(const mra_scheduler*, uint32_t n) {
-  return n ? MRA_OK : MRA_ERROR_INVALID_ARGUMENT;
+mra_status reset(const mra_scheduler*, const mra_search_info* search) {
+  return search && search->queue_count && std::strcmp(search->queues[0].heuristic_name, "h") == 0
+             ? MRA_OK
+             : MRA_ERROR_INVALID_ARGUMENT;
 }
 mra_status choose(const mra_scheduler*, const mra_queue_stats* stats, uint32_t n,
                   uint32_t* chosen) {
@@ -144,9 +173,25 @@ void destroy(const mra_scheduler*) {}
 mra_scheduler scheduler = {sizeof(mra_scheduler), nullptr, &reset, &choose, nullptr,
                            &last_error,           &destroy};
 
-mra_status create(const mra_host* host, const mra_config* config, uint64_t seed,
-                  mra_scheduler** out, mra_error* error) {
+const mra_param_info param = {
+    sizeof(mra_param_info),       MRA_PARAM_NUMBER, MRA_PARAM_FLAG_SWEEP, 0, "bias", "0.5",
+    "how much it prefers queue 0"};
+const mra_param_info* const params[] = {&param};
+const mra_plugin_descriptor descriptor = {sizeof(mra_plugin_descriptor),
+                                          "abi_cxx17_check",
+                                          "C++17 check",
+                                          "0.0.0",
+                                          "C++17 compile check",
+                                          1,
+                                          params};
+uint32_t count(const mra_scheduler_factory*) { return 1; }
+const mra_plugin_descriptor* get_descriptor(const mra_scheduler_factory*, uint32_t index) {
+  return index == 0 ? &descriptor : nullptr;
+}
+mra_status create(const mra_scheduler_factory*, const mra_host* host, const char* id,
+                  const mra_config* config, uint64_t seed, mra_scheduler** out, mra_error* error) {
   *out = nullptr;
+  if (!id || std::strcmp(id, descriptor.id) != 0) return MRA_ERROR_NOT_FOUND;
   if (!host || seed != host->trial_seed(host)) return MRA_ERROR_INVALID_ARGUMENT;
   const mra_config_node* root = config->root;
   if (root->kind == MRA_CONFIG_MAPPING && root->child_count > 0) {
@@ -158,7 +203,8 @@ mra_status create(const mra_host* host, const mra_config* config, uint64_t seed,
   *out = &scheduler;
   return MRA_OK;
 }
-const mra_scheduler_factory factory = {sizeof(mra_scheduler_factory), &create};
+const mra_scheduler_factory factory = {sizeof(mra_scheduler_factory), &count, &get_descriptor,
+                                       &create};
 const void* get_factory(const char* id) {
   return std::strcmp(id, MRA_SCHEDULER_FACTORY_ID) == 0 ? &factory : nullptr;
 }
@@ -166,10 +212,6 @@ const mra_plugin_entry entry = {sizeof(mra_plugin_entry),
                                 MRA_ABI_VERSION_MAJOR,
                                 MRA_ABI_VERSION_MINOR,
                                 0,
-                                MRA_PLUGIN_KIND_SCHEDULER,
-                                "abi_cxx17_check",
-                                "0.0.0",
-                                "C++17 compile check",
                                 nullptr,
                                 nullptr,
                                 &get_factory};
@@ -205,16 +247,23 @@ int main() {
   EXPECT(f != nullptr && entry.get_factory(MRA_DOMAIN_FACTORY_ID) == nullptr);
   EXPECT(entry.init == nullptr && entry.deinit == nullptr);  // both optional
   mra_scheduler* s = nullptr;
-  EXPECT(f->create(&host, &config, 7, &s, &error) == MRA_ERROR_INVALID_ARGUMENT);
+  EXPECT(f->count(f) == 1 && f->get_descriptor(f, 0) == &descriptor &&
+         f->get_descriptor(f, 1) == nullptr);
+  EXPECT(f->create(f, &host, "abi_cxx17_check", &config, 7, &s, &error) ==
+         MRA_ERROR_INVALID_ARGUMENT);
   EXPECT(s == nullptr && std::strcmp(text, "unknown key 'seed'") == 0 && error.node == &key);
   config.root = &null_node;
-  EXPECT(f->create(&host, &config, 7, &s, &error) == MRA_OK && s);
+  EXPECT(f->create(f, &host, "no_such_plugin", &config, 7, &s, &error) == MRA_ERROR_NOT_FOUND);
+  EXPECT(f->create(f, &host, "abi_cxx17_check", &config, 7, &s, &error) == MRA_OK && s);
 
   const double inf = std::numeric_limits<double>::infinity();
   mra_queue_stats stats[] = {{sizeof(mra_queue_stats), 0, 0, 0, inf, inf, 0, 0, inf},
                              {sizeof(mra_queue_stats), 1, 3, 1, 2.5, 1.0, 1, 0, 7.5}};
   uint32_t chosen = 99;
-  EXPECT(s->reset(s, 2) == MRA_OK);
+  const mra_queue_info queues[] = {{sizeof(mra_queue_info), 0, 0, 0, 2.0, "1", "h"},
+                                   {sizeof(mra_queue_info), 1, 0, 0, 2.0, "7", "h"}};
+  const mra_search_info search = {sizeof(mra_search_info), 2, queues, 3.0, "alg1"};
+  EXPECT(s->reset(s, &search) == MRA_OK);
   EXPECT(s->choose(s, stats, 2, &chosen) == MRA_OK && chosen == 1);
   EXPECT(s->feedback == nullptr);
   stats[1].size = 0;

@@ -77,8 +77,8 @@ SearchResult solve(Grid2D& grid, const mra::sdk::Problem& p, const PlannerSpec& 
 TEST_CASE("The dts plugin announces itself as scheduler 'dts' 0.1.0 that learns") {
   const mra_plugin_entry& entry = dts_plugin().entry();
   REQUIRE(dts_plugin().id() == "dts");
-  REQUIRE(entry.kind == MRA_PLUGIN_KIND_SCHEDULER);
-  REQUIRE(std::strcmp(entry.version, "0.1.0") == 0);
+  REQUIRE(dts_plugin().kind() == mra::loader::PluginKind::kScheduler);
+  REQUIRE(dts_plugin().version() == "0.1.0");
   REQUIRE(entry.abi_major == MRA_ABI_VERSION_MAJOR);
   auto scheduler = dts(1);
   REQUIRE(scheduler->wants_feedback());
@@ -102,7 +102,7 @@ TEST_CASE("A bad dts config fails create with one line naming the key and its no
 
 TEST_CASE("The plugin refuses a choose that breaks the contract instead of crashing") {
   auto scheduler = dts(1);
-  scheduler->reset(2);
+  scheduler->reset(mra::test::SearchInfoFor(2));
   mra_queue_stats none{};
   none.struct_size = sizeof(mra_queue_stats);  // size 0: neither queue can be chosen
   std::vector<mra_queue_stats> empty(2, none);

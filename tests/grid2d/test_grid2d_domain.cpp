@@ -1255,7 +1255,8 @@ TEST_CASE("the grid2d plugin refuses past the host's memory budget", "[plugin]")
   const mra_config view = config.view();
   mra_domain* domain = nullptr;
   mra::test::ErrorText error;
-  CHECK(factory.create(host.raw(), &view, &domain, &error.raw) == MRA_ERROR_OUT_OF_MEMORY);
+  CHECK(mra::test::create_domain(factory, host.raw(), &view, &domain, &error.raw) ==
+        MRA_ERROR_OUT_OF_MEMORY);
   CHECK(domain == nullptr);
   CHECK_THAT(error.message(), Contains("key 'size'") && Contains("16.0 GiB"));
   REQUIRE(error.raw.node != nullptr);

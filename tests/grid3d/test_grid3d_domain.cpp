@@ -1087,8 +1087,8 @@ TEST_CASE("3D component labels are checked against the budget first", "[memory]"
 TEST_CASE("the grid3d plugin works through the C ABI", "[plugin]") {
   const mra::test::PluginLibrary library(MRA_GRID3D_PLUGIN_PATH);
   const mra_plugin_entry& entry = mra::test::require_domain_entry(library, "grid3d");
-  CHECK(std::string(entry.version) == "0.1.0");
   const mra_domain_factory& factory = mra::test::require_domain_factory(entry);
+  CHECK(std::string(mra::test::only_descriptor(factory).version) == "0.1.0");
 
   TempDir dir;
   dir.write_map("p.3dmap", 9, 9, 9, {{4, 4, 4}});

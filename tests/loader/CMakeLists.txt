@@ -12,17 +12,21 @@ set(MRA_LOADER_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
 set(MRA_LOADER_CONSTRUCTOR_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures/constructors)
 set(MRA_LOADER_FIXTURE_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/line_domain.c)
 
-# mra_loader_fixture(<name> [SOURCE <file>] [DIRECTORY <dir>] [VERSION_SCRIPT]
-#                    [DEFINITIONS <def>...])
-# Target loader_fixture_<name>, file fixture_<name>.so.
+# mra_loader_fixture(<name> [SOURCE <file>...] [DIRECTORY <dir>] [INCLUDE <dir>]
+#                    [VERSION_SCRIPT] [DEFINITIONS <def>...])
+# Target loader_fixture_<name>, file fixture_<name>.so. INCLUDE replaces core/include (the
+# frozen 3.0 headers).
 set(MRA_LOADER_FIXTURES)
 function(mra_loader_fixture fixture)
-  cmake_parse_arguments(FIX "VERSION_SCRIPT" "SOURCE;DIRECTORY" "DEFINITIONS" ${ARGN})
+  cmake_parse_arguments(FIX "VERSION_SCRIPT" "DIRECTORY;INCLUDE" "SOURCE;DEFINITIONS" ${ARGN})
   if(NOT FIX_SOURCE)
     set(FIX_SOURCE ${MRA_LOADER_FIXTURE_SOURCE})
   endif()
   if(NOT FIX_DIRECTORY)
     set(FIX_DIRECTORY ${MRA_LOADER_FIXTURE_DIR})
+  endif()
+  if(NOT FIX_INCLUDE)
+    set(FIX_INCLUDE ${PROJECT_SOURCE_DIR}/core/include)
   endif()
   set(name loader_fixture_${fixture})
   add_library(${name} MODULE ${FIX_SOURCE})
@@ -34,7 +38,7 @@ function(mra_loader_fixture fixture)
     LINKER_LANGUAGE C
     C_VISIBILITY_PRESET hidden)
   # Deliberately not mra::plugin_api (which also carries the C++ SDK): the ABI headers only.
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+  target_include_directories(${name} PRIVATE ${FIX_INCLUDE})
   target_compile_options(${name} PRIVATE -pedantic -Werror)
   target_compile_definitions(${name} PRIVATE ${FIX_DEFINITIONS})
   target_link_options(${name} PRIVATE -Wl,--no-undefined)
@@ -65,8 +69,26 @@ mra_loader_fixture(failing_create VERSION_SCRIPT DEFINITIONS
   FIXTURE_ID="mra.test.failing_create" FIXTURE_FAILING_CREATE)
 mra_loader_fixture(failing_init VERSION_SCRIPT DEFINITIONS
   FIXTURE_ID="mra.test.failing_init" FIXTURE_FAILING_INIT)
-mra_loader_fixture(unknown_kind VERSION_SCRIPT DEFINITIONS
-  FIXTURE_ID="mra.test.unknown_kind" FIXTURE_KIND=7)
+# Descriptors a host must refuse (FIXTURE_DESCRIPTORS, see line_domain.c).
+set(MRA_LOADER_BAD_DESCRIPTORS
+  duplicate_id null_id bad_param_kind null_param_key sweep_tree null_descriptor null_count)
+set(defect 0)
+foreach(name ${MRA_LOADER_BAD_DESCRIPTORS})
+  math(EXPR defect "${defect} + 1")
+  mra_loader_fixture(descriptors_${name} VERSION_SCRIPT DEFINITIONS
+    FIXTURE_ID="mra.test.descriptors_${name}" FIXTURE_DESCRIPTORS=${defect})
+endforeach()
+# Libraries of several plugins: two domains; a domain and a scheduler.
+mra_loader_fixture(two_domains VERSION_SCRIPT DEFINITIONS
+  FIXTURE_ID="mra.test.two_domains" FIXTURE_SECOND_DOMAIN)
+mra_loader_fixture(domain_and_scheduler VERSION_SCRIPT
+  SOURCE ${MRA_LOADER_FIXTURE_SOURCE} ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/c_scheduler.c
+  DEFINITIONS FIXTURE_ID="mra.test.pair_domain" FIXTURE_WITH_SCHEDULER C_SCHEDULER_IN_LIBRARY
+  C_SCHEDULER_ID="mra.test.pair_scheduler")
+# The promise of ABI 3.x: a plugin built against the 3.0 headers, as frozen in
+# tests/abi/frozen_3_0 (never edited), loads on this host whatever 3.x minor it is.
+mra_loader_fixture(frozen_3_0 VERSION_SCRIPT INCLUDE ${PROJECT_SOURCE_DIR}/tests/abi/frozen_3_0
+  DEFINITIONS FIXTURE_ID="mra.test.frozen_3_0")
 mra_loader_fixture(truncated_entry VERSION_SCRIPT DEFINITIONS
   FIXTURE_ID="mra.test.truncated_entry" FIXTURE_TRUNCATED_ENTRY)
 mra_loader_fixture(small_factory VERSION_SCRIPT DEFINITIONS
@@ -84,7 +106,8 @@ mra_loader_fixture(exiting VERSION_SCRIPT DIRECTORY ${MRA_LOADER_CONSTRUCTOR_DIR
 
 # ---- test_loader (Catch2) ------------------------------------------------------------------
 add_executable(test_loader test_loader.cpp)
-target_link_libraries(test_loader PRIVATE mra::loader Catch2::Catch2WithMain Threads::Threads)
+target_link_libraries(test_loader PRIVATE mra::loader mra_test_support Catch2::Catch2WithMain
+  Threads::Threads)
 set(fixture_definitions)
 foreach(target ${MRA_LOADER_FIXTURES})
   string(REPLACE "loader_fixture_" "" short ${target})

@@ -5,6 +5,7 @@
 #include <mra/loader/plugin_loader.hpp>
 #include <mra/search/path_check.hpp>
 #include <mra/search/search.hpp>
+#include <support/search_info.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -35,10 +36,12 @@ using mra::loader::HostServices;
 using mra::loader::Plugin;
 using mra::loader::PluginError;
 using mra::loader::PluginInfo;
+using mra::loader::PluginKind;
 using mra::search::MultiResolutionSearch;
 using mra::search::PlannerSpec;
 using mra::search::SearchResult;
 using mra::search::SearchStatus;
+using mra::test::SearchInfoFor;
 
 static_assert(mra::search::is_domain<AbiDomain>::value, "AbiDomain models the domain concept");
 
@@ -228,14 +231,27 @@ TEST_CASE("the plain-C domain plugin loads and reports its entry", "[loader]") {
   CHECK(plugin.id() == "mra.test.c_domain");
   CHECK(plugin.version() == "0.3.1");
   CHECK(plugin.kind_name() == "domain");
-  CHECK(plugin.entry().kind == MRA_PLUGIN_KIND_DOMAIN);
-  CHECK(std::string(plugin.entry().description).find("plain C") != std::string::npos);
+  CHECK(plugin.kind() == PluginKind::kDomain);
+  CHECK(plugin.descriptor().name == "C line");
+  CHECK(plugin.descriptor().description.find("plain C") != std::string::npos);
+  REQUIRE(plugin.plugins().size() == 1);
+  // Its configuration keys, as the descriptor lists them.
+  const std::vector<mra::loader::ParamInfo>& params = plugin.descriptor().params;
+  REQUIRE(params.size() == 11);
+  CHECK(params[0].key == "length");
+  CHECK(params[0].kind == MRA_PARAM_INTEGER);
+  CHECK(params[0].default_value == "64");
+  CHECK(params[0].sweep());
+  CHECK(params[5].key == "corrupt");
+  CHECK(params[5].kind == MRA_PARAM_TREE);
+  CHECK_FALSE(params[5].sweep());
   CHECK(plugin.entry().abi_major == MRA_ABI_VERSION_MAJOR);
   CHECK(plugin.entry().abi_minor == MRA_ABI_VERSION_MINOR);
   CHECK(plugin.entry().min_host_minor == 0u);
   CHECK(plugin.entry().struct_size == sizeof(mra_plugin_entry));
   CHECK(plugin.path() == reported(MRA_TEST_C_DOMAIN));
   CHECK(plugin.domain_factory().struct_size == sizeof(mra_domain_factory));
+  CHECK(plugin.domain_factory().count(&plugin.domain_factory()) == 1u);
   CHECK(plugin.entry().get_factory("mra.no_such_factory/1") == nullptr);
   CHECK_THROWS_WITH(plugin.scheduler_factory(),
                     Contains(plugin.path()) && Contains("'mra.test.c_domain'") &&
@@ -334,7 +350,8 @@ TEST_CASE("a plugin of ABI 1.0 is refused, naming both versions", "[loader][refu
   // The probe says the same, and still tells which plugin it is.
   PluginInfo info = mra::loader::probe_plugin(MRA_TEST_ABI1);
   CHECK_FALSE(info.ok());
-  CHECK(info.id == "mra.test.abi1");
+  CHECK(info.refused_id == "mra.test.abi1");
+  CHECK(info.plugins.empty());
   CHECK(info.abi_major == 1u);
   CHECK_THAT(info.problem, Contains("plugin ABI 1.0") && Contains("host ABI " + kHostAbi));
 }
@@ -350,12 +367,17 @@ TEST_CASE("a plugin of a later ABI major is refused, naming both versions",
 
 TEST_CASE("a newer minor loads when this host can serve it, and is refused when not",
           "[loader][version]") {
-  SECTION("built against 2.(k+1), needing only 2.k: loads and runs") {
+  SECTION("built against 3.(k+1), needing only 3.k: loads and runs") {
     Plugin plugin = Plugin::load(MRA_TEST_NEWER_MINOR_SERVABLE);
     CHECK(plugin.entry().abi_minor == MRA_ABI_VERSION_MINOR + 1);
     CHECK(plugin.entry().min_host_minor == 0u);
-    // Its entry is longer than this host's (fields of the newer minor): only the prefix is read.
+    // Its entry, descriptors and params are longer than this host's (fields of the newer minor):
+    // only the prefix is read.
     CHECK(plugin.entry().struct_size > sizeof(mra_plugin_entry));
+    const mra_domain_factory& factory = plugin.domain_factory();
+    CHECK(factory.get_descriptor(&factory, 0)->struct_size > sizeof(mra_plugin_descriptor));
+    CHECK(factory.get_descriptor(&factory, 0)->params[0]->struct_size > sizeof(mra_param_info));
+    CHECK(plugin.descriptor().params.size() == 11);
     auto config = yaml("length: 30");
     AbiDomain domain(plugin, *config, host());
     auto problems = yaml("{start: [2], goal: [25]}");
@@ -368,16 +390,17 @@ TEST_CASE("a newer minor loads when this host can serve it, and is refused when 
     CHECK(r.cost == 23.0);
     CHECK(mra::loader::probe_plugin(MRA_TEST_NEWER_MINOR_SERVABLE).ok());
   }
-  SECTION("built against 2.(k+1) and needing it: refused, naming the versions") {
-    const std::string needs = "ABI 2." + std::to_string(MRA_ABI_VERSION_MINOR + 1) + " or later";
+  SECTION("built against 3.(k+1) and needing it: refused, naming the versions") {
+    const std::string needs = "ABI 3." + std::to_string(MRA_ABI_VERSION_MINOR + 1) + " or later";
     const std::string versions = "plugin ABI " +
                                  abi(MRA_ABI_VERSION_MAJOR, MRA_ABI_VERSION_MINOR + 1) +
                                  ", host ABI " + kHostAbi;
     CHECK_THROWS_WITH(Plugin::load(MRA_TEST_NEWER_MINOR),
                       Contains(reported(MRA_TEST_NEWER_MINOR)) && Contains("needs a newer host") &&
                           Contains(needs) && Contains(versions));
+    // Refused before init: nothing of the library ran, so it is not known by its ids.
     PluginInfo info = mra::loader::probe_plugin(MRA_TEST_NEWER_MINOR);
-    CHECK(info.id == "mra.test.newer_minor");
+    CHECK(info.plugins.empty());
     CHECK_THAT(info.problem, Contains(needs) && Contains(versions));
   }
   SECTION("min_host_minor past its own abi_minor: a malformed entry") {
@@ -400,15 +423,152 @@ TEST_CASE("a shared object without the entry symbol is refused, with the export 
 }
 
 TEST_CASE("malformed entries and factories are refused, naming the file", "[loader][refuse]") {
-  CHECK_THROWS_WITH(Plugin::load(MRA_TEST_UNKNOWN_KIND),
-                    Contains(reported(MRA_TEST_UNKNOWN_KIND)) && Contains("unknown plugin kind 7"));
   CHECK_THROWS_WITH(Plugin::load(MRA_TEST_TRUNCATED_ENTRY),
                     Contains(reported(MRA_TEST_TRUNCATED_ENTRY)) && Contains("malformed entry") &&
                         Contains("struct_size"));
   // The entry is fine, the factory is not: refused at load, not at the first create.
   CHECK_THROWS_WITH(Plugin::load(MRA_TEST_SMALL_FACTORY),
-                    Contains(reported(MRA_TEST_SMALL_FACTORY)) && Contains("factory struct_size") &&
+                    Contains(reported(MRA_TEST_SMALL_FACTORY)) &&
+                        Contains("malformed domain factory: struct_size") &&
                         Contains("does not cover create"));
+}
+
+TEST_CASE("bad descriptors are refused in one line naming the file, at load and in the probe",
+          "[loader][refuse][descriptors]") {
+  const struct {
+    const char* path;
+    std::string problem;
+  } cases[] = {
+      {MRA_TEST_DESCRIPTORS_DUPLICATE_ID,
+       "malformed descriptors: plugin id 'mra.test.descriptors_duplicate_id' is listed twice "
+       "(domain and domain); ids are unique in a library"},
+      {MRA_TEST_DESCRIPTORS_NULL_ID, "malformed descriptor: domain 0: id is NULL"},
+      {MRA_TEST_DESCRIPTORS_BAD_PARAM_KIND,
+       "malformed descriptor: domain 'mra.test.descriptors_bad_param_kind': key 'log_info' has "
+       "unknown kind 9 (MRA_PARAM_*: 1..6)"},
+      {MRA_TEST_DESCRIPTORS_NULL_PARAM_KEY,
+       "malformed descriptor: domain 'mra.test.descriptors_null_param_key': param 9: key is "
+       "NULL or empty"},
+      {MRA_TEST_DESCRIPTORS_SWEEP_TREE,
+       "malformed descriptor: domain 'mra.test.descriptors_sweep_tree': key 'corrupt' is a tree "
+       "key with the sweep flag"},
+      {MRA_TEST_DESCRIPTORS_NULL_DESCRIPTOR, "malformed descriptor: domain 0 is NULL"},
+      {MRA_TEST_DESCRIPTORS_NULL_COUNT, "malformed domain factory: count is NULL"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.path);
+    std::string message;
+    try {
+      Plugin::load(c.path);
+    } catch (const PluginError& e) {
+      message = e.what();
+    }
+    // One line: the file, then the problem.
+    CHECK(message.rfind(reported(c.path) + ": " + c.problem, 0) == 0);
+    CHECK(message.find('\n') == std::string::npos);
+    const PluginInfo info = mra::loader::probe_plugin(c.path);
+    CHECK_THAT(info.problem, Contains(c.problem));
+    CHECK(info.plugins.empty());
+  }
+}
+
+TEST_CASE("one library holds a domain and a scheduler, each found by id and kind",
+          "[loader][library]") {
+  const PluginInfo info = mra::loader::probe_plugin(MRA_TEST_DOMAIN_AND_SCHEDULER);
+  INFO(info.problem);
+  REQUIRE(info.ok());
+  REQUIRE(info.plugins.size() == 2);
+  CHECK(info.plugins[0].id == "mra.test.pair_domain");
+  CHECK(info.plugins[0].kind == PluginKind::kDomain);
+  CHECK(info.plugins[1].id == "mra.test.pair_scheduler");
+  CHECK(info.plugins[1].kind == PluginKind::kScheduler);
+  CHECK(info.plugins[1].params.size() == 4);
+  CHECK(info.find(PluginKind::kScheduler, "mra.test.pair_scheduler") == &info.plugins[1]);
+  CHECK(info.find(PluginKind::kDomain, "mra.test.pair_scheduler") == nullptr);
+
+  const std::vector<std::string> dirs = {kFixtureDir};
+  Plugin d = mra::loader::find_plugin("mra.test.pair_domain", "", dirs, PluginKind::kDomain);
+  Plugin s = mra::loader::find_plugin("mra.test.pair_scheduler", "", dirs, PluginKind::kScheduler);
+  CHECK(d.path() == reported(MRA_TEST_DOMAIN_AND_SCHEDULER));
+  CHECK(s.path() == d.path());
+  CHECK(s.id() == "mra.test.pair_scheduler");
+  CHECK(&d.entry() == &s.entry());  // one library, loaded and initialised once
+  CHECK(counters(d).init_calls == 1u);
+  // Both usable from one search: the domain searched with MRA* scheduled by its twin.
+  auto config = yaml("length: 40");
+  AbiDomain domain(d, *config, host());
+  auto problems = yaml("{start: [3], goal: [31]}");
+  REQUIRE(domain.load_problems(*problems) == 1);
+  domain.set_problem(0);
+  auto scheduler_config = yaml();
+  AbiScheduler scheduler(s, *scheduler_config, host(), 1);
+  MultiResolutionSearch<AbiDomain> search(domain);
+  const int32_t start = 3;
+  const PlannerSpec spec = PlannerSpec::mra({0, 1}, 2.0, 2.0);
+  SearchResult r = search.solve(spec, &start, &scheduler);
+  check_path(domain, spec, r, start);
+  // Each factory refuses the other's id, and an id it does not hold.
+  const mra_domain_factory& df = d.domain_factory();
+  mra_domain* out = nullptr;
+  char text[128] = "";
+  mra_error error{sizeof(mra_error), mra_message_buffer{text, sizeof text}, nullptr};
+  const mra_config view = config->view();
+  CHECK(df.create(&df, host().raw(), "mra.test.pair_scheduler", &view, &out, &error) ==
+        MRA_ERROR_NOT_FOUND);
+  CHECK(out == nullptr);
+}
+
+TEST_CASE("a file of two plugins of one kind needs FILE#ID", "[loader][library]") {
+  const std::string file = reported(MRA_TEST_TWO_DOMAINS);
+  CHECK_THROWS_WITH(mra::loader::find_plugin(MRA_TEST_TWO_DOMAINS, "", {}, PluginKind::kDomain),
+                    Contains(file + ": holds 2 domain plugins ('mra.test.two_domains', "
+                                    "'mra.test.two_domains_twin'): name one as FILE#ID"));
+  Plugin twin =
+      mra::loader::find_plugin(std::string(MRA_TEST_TWO_DOMAINS) + "#mra.test.two_domains_twin", "",
+                               {}, PluginKind::kDomain);
+  CHECK(twin.id() == "mra.test.two_domains_twin");
+  CHECK(twin.descriptor().name == "C line (twin)");
+  auto config = yaml("length: 5");
+  AbiDomain domain(twin, *config, host());
+  CHECK(domain.name() == "domain 'mra.test.two_domains_twin' (" + file + ")");
+  // Relative to the experiment directory, as any path.
+  Plugin first = mra::loader::find_plugin("fixture_two_domains.so#mra.test.two_domains",
+                                          kFixtureDir, {}, PluginKind::kDomain);
+  CHECK(first.id() == "mra.test.two_domains");
+  CHECK_THROWS_WITH(mra::loader::find_plugin(std::string(MRA_TEST_TWO_DOMAINS) + "#mra.test.nope",
+                                             "", {}, PluginKind::kDomain),
+                    Contains(file + ": holds no domain plugin 'mra.test.nope' (it holds domain "
+                                    "'mra.test.two_domains', domain 'mra.test.two_domains_twin')"));
+  CHECK_THROWS_WITH(
+      mra::loader::find_plugin(std::string(MRA_TEST_TWO_DOMAINS) + "#mra.test.two_domains", "", {},
+                               PluginKind::kScheduler),
+      Contains("holds no scheduler plugin 'mra.test.two_domains'"));
+  CHECK(mra::loader::split_plugin_reference("a/b.so#x.y") ==
+        std::make_pair(std::string("a/b.so"), std::string("x.y")));
+  CHECK(mra::loader::split_plugin_reference("round_robin") ==
+        std::make_pair(std::string("round_robin"), std::string()));
+}
+
+TEST_CASE("a plugin built against the frozen ABI 3.0 headers loads and runs on this host",
+          "[loader][version][frozen]") {
+  // fixture_frozen_3_0 is line_domain.c compiled against tests/abi/frozen_3_0, never edited:
+  // whatever 3.x minor this host is, it must serve it.
+  Plugin plugin = Plugin::load(MRA_TEST_FROZEN_3_0);
+  CHECK(plugin.entry().abi_major == 3u);
+  CHECK(plugin.entry().abi_minor == 0u);
+  CHECK(plugin.entry().min_host_minor == 0u);
+  CHECK(plugin.descriptor().params.size() == 11);
+  auto config = yaml("{length: 30, dense_box: 30, heuristics: 2}");
+  AbiDomain domain(plugin, *config, host());
+  auto problems = yaml("{start: [2], goal: [25]}");
+  REQUIRE(domain.load_problems(*problems) == 1);
+  domain.set_problem(0);
+  MultiResolutionSearch<AbiDomain> search(domain);
+  const int32_t start = 2;
+  SearchResult r = search.solve(PlannerSpec::weighted_a(0, 1.0), &start, nullptr);
+  REQUIRE(r.status == SearchStatus::kSolved);
+  CHECK(r.cost == 23.0);
+  CHECK(mra::loader::probe_plugin(MRA_TEST_FROZEN_3_0).ok());
 }
 
 TEST_CASE("an id with control characters is refused and never echoed raw", "[loader][refuse]") {
@@ -418,11 +578,11 @@ TEST_CASE("an id with control characters is refused and never echoed raw", "[loa
   } catch (const PluginError& e) {
     message = e.what();
   }
-  CHECK_THAT(message, Contains("malformed entry: id 'mra.test.\\x1b[31mred\\x0a'"));
+  CHECK_THAT(message, Contains("malformed descriptor: domain 0: id 'mra.test.\\x1b[31mred\\x0a'"));
   CHECK(message.find('\x1b') == std::string::npos);
   CHECK(message.find('\n') == std::string::npos);
   PluginInfo info = mra::loader::probe_plugin(MRA_TEST_ODD_ID);
-  CHECK(info.id.find('\x1b') == std::string::npos);
+  CHECK(info.plugins.empty());
   CHECK_THAT(info.problem, Contains("\\x1b"));
 }
 
@@ -680,7 +840,7 @@ TEST_CASE("a vtable whose struct_size is 8 is refused at creation", "[loader][re
   auto config = yaml("vtable: size_8");
   CHECK_THROWS_WITH(AbiDomain(Plugin::load(MRA_TEST_C_DOMAIN), *config, host()),
                     Contains(named(MRA_TEST_C_DOMAIN)) &&
-                        Contains("vtable struct_size 8 is smaller than the ABI 2.0 vtable (" +
+                        Contains("vtable struct_size 8 is smaller than the ABI 3.0 vtable (" +
                                  std::to_string(sizeof(mra_domain)) + " bytes)"));
 }
 
@@ -1118,7 +1278,7 @@ TEST_CASE("AbiScheduler drives the C scheduler and the round_robin plugin", "[lo
         3, mra_queue_stats{sizeof(mra_queue_stats), 0, 1, 0, 1.0, 1.0, 0, 0, inf});
     auto config = yaml();
     AbiScheduler scheduler(plugin, *config, host(), 1);
-    scheduler.reset(3);
+    scheduler.reset(SearchInfoFor(3));
     CHECK(scheduler.choose(stats.data(), 3) == 0);
     CHECK(scheduler.choose(stats.data(), 3) == 1);
     stats[2].size = 0;
@@ -1140,7 +1300,7 @@ TEST_CASE("AbiScheduler: last_error, feedback and vtable refusals", "[loader][sc
   {
     auto config = yaml("fail_choose: true");
     AbiScheduler scheduler(plugin, *config, host(), 1);
-    scheduler.reset(2);
+    scheduler.reset(SearchInfoFor(2));
     CHECK_THROWS_WITH(scheduler.choose(stats.data(), 2),
                       Contains("choose: fixture: choose fails on purpose (internal error (6))"));
   }
@@ -1148,7 +1308,7 @@ TEST_CASE("AbiScheduler: last_error, feedback and vtable refusals", "[loader][sc
     auto config = yaml("feedback: true");
     AbiScheduler scheduler(plugin, *config, host(), 1);
     CHECK(scheduler.wants_feedback());
-    scheduler.reset(2);
+    scheduler.reset(SearchInfoFor(2));
     scheduler.feedback(scheduler.choose(stats.data(), 2), stats.data(), 2);
   }
   for (const char* slot : {"reset", "choose", "last_error", "destroy"}) {
@@ -1160,7 +1320,42 @@ TEST_CASE("AbiScheduler: last_error, feedback and vtable refusals", "[loader][sc
   }
   auto size_8 = yaml("vtable: size_8");
   CHECK_THROWS_WITH(AbiScheduler(plugin, *size_8, host(), 1),
-                    Contains("vtable struct_size 8 is smaller than the ABI 2.0 vtable"));
+                    Contains("vtable struct_size 8 is smaller than the ABI 3.0 vtable"));
+}
+
+TEST_CASE("AbiScheduler::reset passes the search info through, names included",
+          "[loader][scheduler]") {
+  Plugin plugin = Plugin::load(MRA_TEST_C_SCHEDULER);
+  auto config = yaml("log_reset: true");
+  AbiScheduler scheduler(plugin, *config, host(), 1, "scheduler 'c' of planner 'MRA* test'");
+  // Through the engine: the domain's names, the queues' weights, w2 and the variant.
+  auto domain = line("heuristics: 2", "{start: [2], goal: [20]}");
+  MultiResolutionSearch<AbiDomain> search(*domain);
+  const int32_t start = 2;
+  const PlannerSpec spec = PlannerSpec::mra_queues({{0, 0}, {1, 1}}, 2.5, 3.0);
+  host_log().str("");
+  SearchResult r = search.solve(spec, &start, &scheduler);
+  REQUIRE(r.status == SearchStatus::kSolved);
+  CHECK_THAT(host_log().str(),
+             Contains("plugin scheduler 'c' of planner 'MRA* test': warning: reset: 2 queues, "
+                      "w2 3, variant alg1: q0 resolution '1' (0) heuristic 'distance' (0) "
+                      "weight 2.5; q1 resolution '2' (1) heuristic 'double' (1) weight 2.5"));
+}
+
+TEST_CASE("host extensions are matched by exact id, drafts included", "[loader][extension]") {
+  HostServices services;
+  static const int draft_table = 1, settled_table = 2;
+  services.add_extension("mra.test_ext/1-draft", &draft_table);
+  services.add_extension("mra.test_ext/1", &settled_table);
+  for (const mra_host* h : {services.raw(), services.instance("some plugin")}) {
+    CHECK(h->get_extension(h, "mra.test_ext/1-draft") == &draft_table);
+    CHECK(h->get_extension(h, "mra.test_ext/1") == &settled_table);
+    CHECK(h->get_extension(h, "mra.test_ext/1-draf") == nullptr);
+    CHECK(h->get_extension(h, "mra.test_ext/1-draft2") == nullptr);
+    CHECK(h->get_extension(h, "mra.test_ext/") == nullptr);
+    CHECK(h->get_extension(h, "MRA.TEST_EXT/1") == nullptr);
+    CHECK(h->get_extension(h, nullptr) == nullptr);
+  }
 }
 
 TEST_CASE("plugins of the wrong kind are refused by the wrappers", "[loader][scheduler]") {
@@ -1179,13 +1374,15 @@ TEST_CASE("probe_plugin reads the entry in a child process", "[loader][discover]
   INFO(info.problem);
   REQUIRE(info.ok());
   CHECK(info.path == reported(MRA_TEST_C_DOMAIN));
-  CHECK(info.id == "mra.test.c_domain");
-  CHECK(info.version == "0.3.1");
-  CHECK(info.kind == MRA_PLUGIN_KIND_DOMAIN);
-  CHECK(info.kind_name() == "domain");
+  REQUIRE(info.plugins.size() == 1);
+  CHECK(info.plugins[0].id == "mra.test.c_domain");
+  CHECK(info.plugins[0].version == "0.3.1");
+  CHECK(info.plugins[0].kind == PluginKind::kDomain);
+  CHECK(info.plugins[0].kind_name() == "domain");
+  CHECK(info.plugins[0].params.size() == 11);
   CHECK(info.abi_major == MRA_ABI_VERSION_MAJOR);
   CHECK(info.abi_minor == MRA_ABI_VERSION_MINOR);
-  CHECK_THAT(info.description, Contains("plain C"));
+  CHECK_THAT(info.plugins[0].description, Contains("plain C"));
 }
 
 TEST_CASE("a constructor that aborts, hangs or exits costs only its own file",
@@ -1211,7 +1408,7 @@ TEST_CASE("a constructor that aborts, hangs or exits costs only its own file",
     fs::copy_file(MRA_TEST_C_DOMAIN, plugins.path() / "b_line.so");
     // Were the aborting file loaded into this process, the test program would die here.
     Plugin p = mra::loader::find_plugin("mra.test.c_domain", "", {plugins.path().string()},
-                                        MRA_PLUGIN_KIND_DOMAIN);
+                                        PluginKind::kDomain);
     CHECK(p.path() == plugins.file("b_line.so"));
     std::vector<PluginInfo> all = mra::loader::discover_plugins({plugins.path().string()});
     REQUIRE(all.size() == 2);
@@ -1228,16 +1425,16 @@ TEST_CASE("two files with one id are an error naming both, unless a path is give
   fs::copy_file(MRA_TEST_C_DOMAIN, one.path() / "line.so");
   fs::copy_file(MRA_TEST_C_DOMAIN, two.path() / "line_copy.so");
   const std::vector<std::string> dirs = {one.path().string(), two.path().string()};
-  CHECK_THROWS_WITH(mra::loader::find_plugin("mra.test.c_domain", "", dirs, MRA_PLUGIN_KIND_DOMAIN),
-                    Contains("plugin id 'mra.test.c_domain' is ambiguous") &&
+  CHECK_THROWS_WITH(mra::loader::find_plugin("mra.test.c_domain", "", dirs, PluginKind::kDomain),
+                    Contains("domain plugin id 'mra.test.c_domain' is ambiguous") &&
                         Contains(one.file("line.so")) && Contains(two.file("line_copy.so")));
   // Naming the file resolves it.
-  Plugin p = mra::loader::find_plugin(two.file("line_copy.so"), "", dirs, MRA_PLUGIN_KIND_DOMAIN);
+  Plugin p = mra::loader::find_plugin(two.file("line_copy.so"), "", dirs, PluginKind::kDomain);
   CHECK(p.path() == two.file("line_copy.so"));
   // One file reached twice (a directory listed twice, a symlink to it) is one plugin.
   fs::create_symlink(one.path() / "line.so", one.path() / "link.so");
   Plugin q = mra::loader::find_plugin(
-      "mra.test.c_domain", "", {one.path().string(), one.path().string()}, MRA_PLUGIN_KIND_DOMAIN);
+      "mra.test.c_domain", "", {one.path().string(), one.path().string()}, PluginKind::kDomain);
   CHECK(q.path() == one.file("line.so"));
 }
 
@@ -1254,8 +1451,9 @@ TEST_CASE("discover_plugins lists broken files as broken, with the reason", "[lo
   CHECK(all[0].path == dir.file("a_garbage.so"));
   CHECK_THAT(all[0].problem, Contains("cannot load shared object"));
   CHECK(all[1].ok());
-  CHECK(all[1].id == "mra.test.c_domain");
-  CHECK(all[2].id == "mra.test.abi1");
+  REQUIRE(all[1].plugins.size() == 1);
+  CHECK(all[1].plugins[0].id == "mra.test.c_domain");
+  CHECK(all[2].refused_id == "mra.test.abi1");
   CHECK_THAT(all[2].problem, Contains("plugin ABI 1.0"));
   CHECK(all[3].path == dir.file("d_loop.so"));
   CHECK_THAT(all[3].problem, Contains("symbolic links"));
@@ -1265,47 +1463,49 @@ TEST_CASE("discover_plugins lists broken files as broken, with the reason", "[lo
 TEST_CASE("find_plugin resolves ids and paths", "[loader][find]") {
   const std::vector<std::string> dirs = {kFixtureDir, kBundledDir};
   SECTION("by id") {
-    Plugin p = mra::loader::find_plugin("mra.test.c_domain", "", dirs, MRA_PLUGIN_KIND_DOMAIN);
+    Plugin p = mra::loader::find_plugin("mra.test.c_domain", "", dirs, PluginKind::kDomain);
     CHECK(p.path() == reported(MRA_TEST_C_DOMAIN));
-    Plugin s = mra::loader::find_plugin("round_robin", "", dirs, MRA_PLUGIN_KIND_SCHEDULER);
+    Plugin s = mra::loader::find_plugin("round_robin", "", dirs, PluginKind::kScheduler);
     CHECK(s.path() == reported(MRA_TEST_ROUND_ROBIN));
   }
   SECTION("by a path relative to the experiment directory") {
     Plugin p =
-        mra::loader::find_plugin("fixture_c_domain.so", kFixtureDir, {}, MRA_PLUGIN_KIND_DOMAIN);
+        mra::loader::find_plugin("fixture_c_domain.so", kFixtureDir, {}, PluginKind::kDomain);
     CHECK(p.id() == "mra.test.c_domain");
     const std::string parent = fs::path(kFixtureDir).parent_path().string();
-    Plugin q = mra::loader::find_plugin("fixtures/fixture_c_domain.so", parent, {},
-                                        MRA_PLUGIN_KIND_DOMAIN);
+    Plugin q =
+        mra::loader::find_plugin("fixtures/fixture_c_domain.so", parent, {}, PluginKind::kDomain);
     CHECK(q.path() == reported(MRA_TEST_C_DOMAIN));
   }
   SECTION("an unknown id names the id, where it looked and what could not be read") {
     CHECK_THROWS_WITH(
-        mra::loader::find_plugin("com.example.nope", "", {kFixtureDir}, MRA_PLUGIN_KIND_DOMAIN),
+        mra::loader::find_plugin("com.example.nope", "", {kFixtureDir}, PluginKind::kDomain),
         Contains("no domain plugin with id 'com.example.nope'") && Contains(kFixtureDir) &&
             Contains("could not be read"));
-    CHECK_THROWS_WITH(
-        mra::loader::find_plugin("com.example.nope", "", {}, MRA_PLUGIN_KIND_SCHEDULER),
-        Contains("no scheduler plugin with id 'com.example.nope'"));
+    CHECK_THROWS_WITH(mra::loader::find_plugin("com.example.nope", "", {}, PluginKind::kScheduler),
+                      Contains("no scheduler plugin with id 'com.example.nope'"));
   }
   SECTION("an id whose only file is refused says why") {
     CHECK_THROWS_WITH(
-        mra::loader::find_plugin("mra.test.abi1", "", {kFixtureDir}, MRA_PLUGIN_KIND_DOMAIN),
+        mra::loader::find_plugin("mra.test.abi1", "", {kFixtureDir}, PluginKind::kDomain),
         Contains(reported(MRA_TEST_ABI1)) && Contains("'mra.test.abi1' cannot be loaded") &&
             Contains("plugin ABI 1.0"));
   }
   SECTION("the wrong kind") {
     CHECK_THROWS_WITH(
-        mra::loader::find_plugin("mra.test.c_domain", "", dirs, MRA_PLUGIN_KIND_SCHEDULER),
-        Contains(reported(MRA_TEST_C_DOMAIN)) &&
-            Contains("is a domain plugin, expected a scheduler plugin"));
-    CHECK_THROWS_WITH(mra::loader::find_plugin("round_robin", "", dirs, MRA_PLUGIN_KIND_DOMAIN),
-                      Contains("'round_robin' is a scheduler plugin, expected a domain plugin"));
+        mra::loader::find_plugin("mra.test.c_domain", "", dirs, PluginKind::kScheduler),
+        Contains("no scheduler plugin with id 'mra.test.c_domain'") &&
+            Contains(reported(MRA_TEST_C_DOMAIN) + " has a domain plugin 'mra.test.c_domain', not "
+                                                   "a scheduler plugin"));
+    CHECK_THROWS_WITH(mra::loader::find_plugin("round_robin", "", dirs, PluginKind::kDomain),
+                      Contains("has a scheduler plugin 'round_robin', not a domain plugin"));
+    CHECK_THROWS_WITH(mra::loader::find_plugin(MRA_TEST_ROUND_ROBIN, "", dirs, PluginKind::kDomain),
+                      Contains(reported(MRA_TEST_ROUND_ROBIN)) &&
+                          Contains("holds no domain plugin (it holds scheduler 'round_robin')"));
   }
   SECTION("a missing path") {
-    CHECK_THROWS_WITH(
-        mra::loader::find_plugin("missing.so", kFixtureDir, {}, MRA_PLUGIN_KIND_DOMAIN),
-        Contains(kFixtureDir + "/missing.so") && Contains("cannot open"));
+    CHECK_THROWS_WITH(mra::loader::find_plugin("missing.so", kFixtureDir, {}, PluginKind::kDomain),
+                      Contains(kFixtureDir + "/missing.so") && Contains("cannot open"));
   }
 }
 
@@ -1327,7 +1527,7 @@ TEST_CASE("plugin_search_dirs honours MRA_PLUGIN_PATH before the bundled directo
     ScopedEnv env("MRA_PLUGIN_PATH", kFixtureDir.c_str());
     std::vector<std::string> dirs = mra::loader::plugin_search_dirs();
     REQUIRE(dirs.front() == reported(kFixtureDir));
-    Plugin p = mra::loader::find_plugin("mra.test.c_domain", "", dirs, MRA_PLUGIN_KIND_DOMAIN);
+    Plugin p = mra::loader::find_plugin("mra.test.c_domain", "", dirs, PluginKind::kDomain);
     CHECK(p.path() == reported(MRA_TEST_C_DOMAIN));
   }
 }

@@ -256,7 +256,7 @@ TEST_CASE("An external stop ends the search as stopped within 16 iterations of t
 
 TEST_CASE("passing_round_robin picks only queues that pass the w2 test, in turn") {
   auto sched = passing_round_robin();
-  sched->reset(4);
+  sched->reset(mra::test::SearchInfoFor(4));
   // Queue 0 is empty, queue 2 fails (min_key > anchor_bound): 1 and 3 take turns.
   const std::vector<mra_queue_stats> stats = {queue_stats(0, 1.0, 10.0), queue_stats(5, 9.0, 10.0),
                                               queue_stats(5, 11.0, 10.0),

@@ -76,7 +76,7 @@ class Line {
 
 class FirstNonEmpty : public mra::search::Scheduler {
  public:
-  void reset(uint32_t) override {}
+  void reset(const mra_search_info&) override {}
   uint32_t choose(const mra_queue_stats* stats, uint32_t n) override {
     for (uint32_t q = 0; q < n; ++q)
       if (stats[q].size > 0) return q;

@@ -114,7 +114,7 @@ class RegionGrid {
 
 class RoundRobin : public mra::search::Scheduler {
  public:
-  void reset(uint32_t) override { last_ = 0; }
+  void reset(const mra_search_info&) override { last_ = 0; }
   uint32_t choose(const mra_queue_stats* stats, uint32_t n) override {
     for (uint32_t step = 1; step <= n; ++step) {
       const uint32_t q = (last_ + step) % n;

@@ -1,4 +1,4 @@
-// A domain plugin through its C ABI (2.0), as the host sees it: the library opened with dlopen,
+// A domain plugin through its C ABI (3.0), as the host sees it: the library opened with dlopen,
 // its entry and domain factory, and the checks every bundled domain plugin must pass the same
 // way. Configurations are YAML trees (support/domain_config.hpp). The consumer links the dl
 // library, mra::config_tree and Catch2.
@@ -36,7 +36,27 @@ class PluginLibrary {
   void* handle_;
 };
 
-// The library's entry, which must announce the ABI 2.x domain plugin `id`.
+inline const mra_domain_factory& require_domain_factory(const mra_plugin_entry& entry) {
+  const auto* factory =
+      static_cast<const mra_domain_factory*>(entry.get_factory(MRA_DOMAIN_FACTORY_ID));
+  REQUIRE(factory != nullptr);
+  CHECK(entry.get_factory("mra.domain_factory/2") == nullptr);
+  REQUIRE(factory->count != nullptr);
+  REQUIRE(factory->get_descriptor != nullptr);
+  REQUIRE(factory->create != nullptr);
+  return *factory;
+}
+
+// The descriptor of the factory's only plugin.
+inline const mra_plugin_descriptor& only_descriptor(const mra_domain_factory& factory) {
+  REQUIRE(factory.count(&factory) == 1u);
+  const mra_plugin_descriptor* d = factory.get_descriptor(&factory, 0);
+  REQUIRE(d != nullptr);
+  REQUIRE(d->id != nullptr);
+  return *d;
+}
+
+// The library's entry, an ABI 3.x library of the one domain plugin `id`.
 inline const mra_plugin_entry& require_domain_entry(const PluginLibrary& library,
                                                     const std::string& id) {
   REQUIRE(library.handle() != nullptr);
@@ -44,17 +64,15 @@ inline const mra_plugin_entry& require_domain_entry(const PluginLibrary& library
   REQUIRE(entry != nullptr);
   CHECK(entry->abi_major == MRA_ABI_VERSION_MAJOR);
   CHECK(entry->min_host_minor <= entry->abi_minor);
-  CHECK(entry->kind == MRA_PLUGIN_KIND_DOMAIN);
-  CHECK(std::string(entry->id) == id);
+  CHECK(std::string(only_descriptor(require_domain_factory(*entry)).id) == id);
+  CHECK(entry->get_factory(MRA_SCHEDULER_FACTORY_ID) == nullptr);
   return *entry;
 }
 
-inline const mra_domain_factory& require_domain_factory(const mra_plugin_entry& entry) {
-  const auto* factory =
-      static_cast<const mra_domain_factory*>(entry.get_factory(MRA_DOMAIN_FACTORY_ID));
-  REQUIRE(factory != nullptr);
-  CHECK(entry.get_factory("mra.domain_factory/1") == nullptr);
-  return *factory;
+// create of the factory's only plugin.
+inline mra_status create_domain(const mra_domain_factory& factory, const mra_host* host,
+                                const mra_config* config, mra_domain** out, mra_error* error) {
+  return factory.create(&factory, host, only_descriptor(factory).id, config, out, error);
 }
 
 // An error record whose message buffer is its own.
@@ -84,7 +102,7 @@ inline void check_create_refuses_misspelt_key(const mra_domain_factory& factory,
   mra_domain sentinel{};
   mra_domain* domain = &sentinel;  // create must reset it to NULL
   ErrorText error;
-  CHECK(factory.create(nullptr, &view, &domain, &error.raw) == MRA_ERROR_INVALID_ARGUMENT);
+  CHECK(create_domain(factory, nullptr, &view, &domain, &error.raw) == MRA_ERROR_INVALID_ARGUMENT);
   CHECK(domain == nullptr);
   CHECK_THAT(error.message(), Catch::Matchers::Contains("unknown key 'resolution'"));
   REQUIRE(error.raw.node != nullptr);
@@ -102,7 +120,7 @@ inline mra_domain* require_create(const mra_domain_factory& factory, const mra_h
   const mra_config view = config.view();
   mra_domain* domain = nullptr;
   ErrorText error;
-  const mra_status status = factory.create(host, &view, &domain, &error.raw);
+  const mra_status status = create_domain(factory, host, &view, &domain, &error.raw);
   INFO(error.message());
   REQUIRE(status == MRA_OK);
   REQUIRE(domain != nullptr);

@@ -3,6 +3,8 @@
 // adversarial random scheduler. The consumer links mra::search, mra::loader and Catch2.
 #pragma once
 
+#include <support/search_info.hpp>
+
 #include <mra/loader/plugin_loader.hpp>
 #include <mra/sdk/domain.hpp>
 #include <mra/search/path_check.hpp>
@@ -61,7 +63,7 @@ mra::search::SearchResult solve_checked(Domain& domain, const mra::sdk::Problem&
 class RandomScheduler : public mra::search::Scheduler {
  public:
   explicit RandomScheduler(uint64_t seed) : rng_(seed) {}
-  void reset(uint32_t) override {}
+  void reset(const mra_search_info&) override {}
   uint32_t choose(const mra_queue_stats* stats, uint32_t n) override {
     while (true) {
       uint32_t q = uint32_t(rng_() % n);

@@ -691,7 +691,26 @@ uint64_t HostServices::seed_thunk(const mra_host* host) noexcept {
   return static_cast<const Instance*>(host->host_data)->services->seed_.load();
 }
 
-const void* HostServices::extension_thunk(const mra_host*, const char*) noexcept { return nullptr; }
+void HostServices::add_extension(const std::string& extension_id, const void* table) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto& [id, existing] : extensions_)
+    if (id == extension_id) {
+      existing = table;
+      return;
+    }
+  extensions_.emplace_back(extension_id, table);
+}
+
+const void* HostServices::extension_thunk(const mra_host* host, const char* id) noexcept {
+  if (!host || !host->host_data || !id) return nullptr;
+  const HostServices* self = static_cast<const Instance*>(host->host_data)->services;
+  std::lock_guard<std::mutex> lock(self->mutex_);
+  // Exact ids only: a draft ("/1-draft") and its settled version ("/1") are different
+  // extensions, and a plugin built against another draft must not get this one.
+  for (const auto& [known, table] : self->extensions_)
+    if (std::strcmp(known.c_str(), id) == 0) return table;
+  return nullptr;
+}
 
 // ---- Plugin -------------------------------------------------------------------------------------
 

@@ -1,5 +1,5 @@
 /*
- * Template domain in plain C11 (ABI 2.0): an open W x H room, 4-connected, seen at resolutions
+ * Template domain in plain C11 (ABI 3.0): an open W x H room, 4-connected, seen at resolutions
  * 1 and 3.
  *
  * Copy this file to start a domain plugin. It implements every function of mra_domain
@@ -327,14 +327,23 @@ static void create_error(mra_error* error, const mra_config_node* node, const ch
   if (error->struct_size >= offsetof(mra_error, node) + sizeof(error->node)) error->node = node;
 }
 
-static mra_status create(const mra_host* host, const mra_config* config, mra_domain** out,
+#define ROOM_ID "template.room"
+
+/* Creates the plugin `plugin_id` of this library (it holds one, ROOM_ID). */
+static mra_status create(const mra_domain_factory* factory, const mra_host* host,
+                         const char* plugin_id, const mra_config* config, mra_domain** out,
                          mra_error* error) {
   static const char* const kKeys[] = {"width", "height", NULL};
   const mra_config_node* root = config ? config->root : NULL;
   const mra_config_node* bad = unknown_key(root, kKeys);
   long width = 30, height = 30;
   room* r;
+  (void)factory;
   if (out) *out = NULL;
+  if (!plugin_id || strcmp(plugin_id, ROOM_ID) != 0) {
+    create_error(error, NULL, "create: no plugin '%s' in this library", plugin_id ? plugin_id : "");
+    return MRA_ERROR_NOT_FOUND;
+  }
   if (!root || !out || !host) {
     create_error(error, NULL, "create: %s must not be NULL", "config, host and out");
     return MRA_ERROR_INVALID_ARGUMENT;
@@ -379,7 +388,38 @@ static mra_status create(const mra_host* host, const mra_config* config, mra_dom
   return MRA_OK;
 }
 
-static const mra_domain_factory kFactory = {sizeof(mra_domain_factory), create};
+/* What `mra plugins --verbose` lists: the plugin and its configuration keys. */
+static const mra_param_info kWidth = {
+    sizeof(mra_param_info), MRA_PARAM_INTEGER, MRA_PARAM_FLAG_SWEEP, 0, "width", "30",
+    "cells across"};
+static const mra_param_info kHeight = {sizeof(mra_param_info),
+                                       MRA_PARAM_INTEGER,
+                                       MRA_PARAM_FLAG_SWEEP,
+                                       0,
+                                       "height",
+                                       "30",
+                                       "cells down"};
+static const mra_param_info* const kParams[] = {&kWidth, &kHeight};
+static const mra_plugin_descriptor kDescriptor = {
+    sizeof(mra_plugin_descriptor),
+    ROOM_ID,
+    "Room (template)",
+    "0.2.0",
+    "Template: an open room, 4-connected, resolutions 1 and 3 (plain C)",
+    2,
+    kParams};
+
+static uint32_t count(const mra_domain_factory* factory) {
+  (void)factory;
+  return 1;
+}
+
+static const mra_plugin_descriptor* descriptor(const mra_domain_factory* factory, uint32_t index) {
+  (void)factory;
+  return index == 0 ? &kDescriptor : NULL;
+}
+
+static const mra_domain_factory kFactory = {sizeof(mra_domain_factory), count, descriptor, create};
 
 static const void* get_factory(const char* factory_id) {
   return factory_id && strcmp(factory_id, MRA_DOMAIN_FACTORY_ID) == 0 ? &kFactory : NULL;
@@ -400,11 +440,7 @@ MRA_PLUGIN_EXPORT const mra_plugin_entry mra_entry = {
     sizeof(mra_plugin_entry),
     MRA_ABI_VERSION_MAJOR,
     MRA_ABI_VERSION_MINOR,
-    0, /* min_host_minor: uses nothing past ABI 2.0 */
-    MRA_PLUGIN_KIND_DOMAIN,
-    "template.room",
-    "0.2.0",
-    "Template: an open room, 4-connected, resolutions 1 and 3 (plain C)",
+    0, /* min_host_minor: uses nothing past ABI 3.0 */
     init,
     deinit,
     get_factory};

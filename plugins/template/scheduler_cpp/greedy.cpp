@@ -1,4 +1,4 @@
-// Template scheduler in C++ through the SDK (ABI 2.0): expand from the queue whose best state
+// Template scheduler in C++ through the SDK (ABI 3.0): expand from the queue whose best state
 // looks closest to the goal (smallest min_h), breaking ties toward the queue used least.
 //
 // Copy this file to start a scheduler plugin. The SDK (mra/sdk/scheduler.hpp) turns the class
@@ -8,6 +8,7 @@
 #include <mra/sdk/plugin.hpp>
 
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -26,29 +27,60 @@ class GreedyByHeuristic {
     prefer_fewest_ = rule == "fewest";
   }
 
-  void reset(uint32_t /*queue_count*/) {}
+  // Called before every search with what stays fixed in it: each queue's resolution and
+  // heuristic (by index and by the domain's name) and weight, w2 and the MRA* variant.
+  void reset(const mra_search_info& search) {
+    // stats[q].min_h is the h of queue q's best state under the heuristic that queue orders by.
+    // With several heuristics those values are on different scales: this template then compares
+    // them as they are only among the queues of the first queue's heuristic when it can.
+    first_heuristic_ = search.queues[0].heuristic;
+    shared_heuristic_ = true;
+    for (uint32_t q = 1; q < search.queue_count; ++q)
+      shared_heuristic_ = shared_heuristic_ && search.queues[q].heuristic == first_heuristic_;
+  }
 
-  // stats[q].min_h is the h of queue q's best state under the heuristic that queue orders by
-  // (stats[q].heuristic). With several heuristics those values are on different scales; this
-  // template compares them as they are, which suits queues that share one heuristic.
   uint32_t choose(const mra_queue_stats* stats, uint32_t queue_count) {
+    if (!shared_heuristic_) {
+      const uint32_t best = pick(stats, queue_count, true);
+      if (best != queue_count) return best;
+    }
+    const uint32_t best = pick(stats, queue_count, false);
+    if (best == queue_count) throw mra::sdk::Error("every queue is empty");
+    return best;
+  }
+
+  // The configuration keys, as `mra plugins --verbose` lists them.
+  static std::vector<mra::sdk::Param> params() {
+    return {{MRA_PARAM_STRING, "tie_break", "fewest",
+             "fewest: ties go to the queue expanded least; first: to the lowest index", true}};
+  }
+
+ private:
+  // The non-empty queue with the smallest min_h (among those of the first queue's heuristic
+  // when `same_heuristic_only`), or queue_count when there is none.
+  uint32_t pick(const mra_queue_stats* stats, uint32_t queue_count,
+                bool same_heuristic_only) const {
     uint32_t best = queue_count;
     for (uint32_t q = 0; q < queue_count; ++q) {
       if (stats[q].size == 0) continue;
+      if (same_heuristic_only && stats[q].heuristic != first_heuristic_) continue;
       if (best == queue_count || stats[q].min_h < stats[best].min_h ||
           (prefer_fewest_ && stats[q].min_h == stats[best].min_h &&
            stats[q].expansions < stats[best].expansions))
         best = q;
     }
-    if (best == queue_count) throw mra::sdk::Error("every queue is empty");
     return best;
   }
 
- private:
   bool prefer_fewest_ = true;
+  bool shared_heuristic_ = true;
+  uint32_t first_heuristic_ = 0;
 };
 
 }  // namespace
 
-MRA_SDK_SCHEDULER_PLUGIN(GreedyByHeuristic, "template.greedy_h", "0.1.0",
-                         "Template: the queue whose best state has the smallest h")
+// The library's one exported symbol. A library may list several plugins of any kinds here
+// (mra::sdk::domain<T>, mra::sdk::scheduler<T>), each with its id, name, version and description.
+MRA_SDK_PLUGINS(mra::sdk::scheduler<GreedyByHeuristic>(
+    {"template.greedy_h", "Greedy by h (template)", "0.1.0",
+     "Template: the queue whose best state has the smallest h"}))

@@ -157,8 +157,7 @@ struct mra_domain_factory {
   uint32_t (*count)(const mra_domain_factory* factory);
   /* The descriptor of plugin `index` (< count), static for the library's lifetime.
    * [any-thread] */
-  const mra_plugin_descriptor* (*get_descriptor)(const mra_domain_factory* factory,
-                                                 uint32_t index);
+  const mra_plugin_descriptor* (*get_descriptor)(const mra_domain_factory* factory, uint32_t index);
   /* Creates an instance of the plugin `plugin_id` (one of the descriptors' ids) from `config`
    * (the experiment's domain `config` tree). `host` stays valid until the instance is
    * destroyed. On success *out is a new instance owned by the caller, to be released with

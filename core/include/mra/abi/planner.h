@@ -82,13 +82,13 @@ struct mra_planner_output {
   /* out: MRA_SOLVE_*; a solve that returns MRA_OK must set it. */
   uint32_t outcome;
   /* out: counters of the solve. */
-  uint64_t generated;     /* successors generated */
-  uint64_t memory_bytes;  /* the planner's own memory at its peak */
-  uint32_t iterations;    /* rounds of a planner that iterates (0 is read as 1) */
-  uint32_t reserved;      /* 0 */
-  double setup_seconds;   /* before the search proper */
-  double search_seconds;  /* the search */
-  double post_seconds;    /* after it: building the path, the planner's own smoothing */
+  uint64_t generated;    /* successors generated */
+  uint64_t memory_bytes; /* the planner's own memory at its peak */
+  uint32_t iterations;   /* rounds of a planner that iterates (0 is read as 1) */
+  uint32_t reserved;     /* 0 */
+  double setup_seconds;  /* before the search proper */
+  double search_seconds; /* the search */
+  double post_seconds;   /* after it: building the path, the planner's own smoothing */
 
   /* The solution: `count` states (state_words words each, start first) or points (the
    * continuous space's dimension values each), and its cost in the domain's metric. Given once,

@@ -49,8 +49,8 @@ typedef struct mra_search_info {
   uint32_t queue_count; /* inadmissible queues, >= 1 */
   /* queue_count entries with stride queues[0].struct_size; queue i is MRA* queue i + 1. */
   const mra_queue_info* queues;
-  double w2;                /* the anchor test's bound: a queue expands iff min_key <= w2 * anchor */
-  const char* variant;      /* the MRA* variant ("alg1", "shared_actions", "optimistic") */
+  double w2;           /* the anchor test's bound: a queue expands iff min_key <= w2 * anchor */
+  const char* variant; /* the MRA* variant ("alg1", "shared_actions", "optimistic") */
 } mra_search_info;
 
 typedef struct mra_scheduler mra_scheduler;

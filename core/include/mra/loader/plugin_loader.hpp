@@ -78,6 +78,10 @@ class HostServices {
   void request_stop(bool stop) { stop_.store(stop); }
   bool stop_requested() const { return stop_.load(); }
   uint64_t memory_budget() const { return anonymous_.host.memory_budget_bytes; }
+  // Offers `table` to plugins under `extension_id` (host->get_extension), which matches ids
+  // exactly: "mra.x/1-draft" is not "mra.x/1". Register before creating instances; `table`
+  // must outlive them.
+  void add_extension(const std::string& extension_id, const void* table);
 
  private:
   struct Instance {
@@ -95,6 +99,7 @@ class HostServices {
   Instance anonymous_;
   mutable std::mutex mutex_;  // the instances, the trial label and the log stream
   mutable std::map<std::string, std::unique_ptr<Instance>> instances_;
+  std::vector<std::pair<std::string, const void*>> extensions_;  // under mutex_
   std::ostream* log_;
   std::atomic<int32_t> max_level_;
   std::atomic<bool> stop_{false};

@@ -1,0 +1,37 @@
+# Checks the frozen ABI 3.0 headers (FROZEN) against their recorded digests, and, while the
+# current headers (CURRENT) still declare minor 0, that they are the same files.
+file(STRINGS ${FROZEN}/SHA256SUMS lines)
+set(count 0)
+foreach(line ${lines})
+  string(REGEX MATCH "^([0-9a-f]+)  (.+)$" matched "${line}")
+  if(NOT matched)
+    message(FATAL_ERROR "${FROZEN}/SHA256SUMS: malformed line '${line}'")
+  endif()
+  set(digest ${CMAKE_MATCH_1})
+  set(name ${CMAKE_MATCH_2})
+  file(SHA256 ${FROZEN}/${name} actual)
+  if(NOT actual STREQUAL digest)
+    message(FATAL_ERROR "${FROZEN}/${name}: the frozen ABI 3.0 header was edited "
+                        "(sha256 ${actual}, recorded ${digest}); it must never change")
+  endif()
+  math(EXPR count "${count} + 1")
+endforeach()
+file(READ ${CURRENT}/mra/abi/common.h common)
+if(common MATCHES "#define MRA_ABI_VERSION_MINOR 0\n")
+  file(GLOB_RECURSE current RELATIVE ${CURRENT} ${CURRENT}/mra/abi/*.h)
+  list(LENGTH current current_count)
+  if(NOT current_count EQUAL count)
+    message(FATAL_ERROR "${CURRENT}/mra/abi holds ${current_count} headers, the frozen 3.0 copy "
+                        "${count}: while the ABI is 3.0, refreeze the copy (tests/abi/frozen_3_0)")
+  endif()
+  foreach(name ${current})
+    file(SHA256 ${CURRENT}/${name} a)
+    file(SHA256 ${FROZEN}/${name} b)
+    if(NOT a STREQUAL b)
+      message(FATAL_ERROR "${CURRENT}/${name} differs from its frozen 3.0 copy: while the ABI "
+                          "is 3.0, refreeze tests/abi/frozen_3_0 and its SHA256SUMS; once 3.0 is "
+                          "released, change the headers only as a new minor")
+    endif()
+  endforeach()
+endif()
+message(STATUS "frozen ABI 3.0 headers intact (${count} files)")
