@@ -59,20 +59,40 @@ bool names_plugin(const Experiment& e, const std::string& ref_in, const std::str
 
 // The scheduler config: that of the first mra planner whose scheduler is this plugin, else of
 // the first mra planner, else empty.
+// The child `key` of a planner plugin's configuration, or null.
+const mra_config_node* planner_key(const PlannerConfig& p, const char* key) {
+  const mra_config_node* root = p.plugin_config.tree ? p.plugin_config.tree->root() : nullptr;
+  for (uint32_t i = 0; root && i < root->child_count; ++i)
+    if (root->children[i]->key && std::strcmp(root->children[i]->key, key) == 0)
+      return root->children[i];
+  return nullptr;
+}
+
+// The scheduler plugin an MRA* planner names (its `scheduler` key, round_robin by default).
+std::string scheduler_of(const PlannerConfig& p) {
+  const mra_config_node* node = planner_key(p, "scheduler");
+  return node && node->kind == MRA_CONFIG_SCALAR ? node->scalar : "round_robin";
+}
+
 void choose_scheduler_config(Context& c, const std::string& id) {
   c.scheduler_config_source = "an empty config";
   if (!c.experiment) return;
   const PlannerConfig* chosen = nullptr;
   for (const PlannerConfig& p : c.experiment->planners)
-    if (p.algorithm == "mra" &&
-        names_plugin(*c.experiment, p.scheduler.plugin, id, c.plugin_path)) {
+    if (p.algorithm == "mra" && names_plugin(*c.experiment, scheduler_of(p), id, c.plugin_path)) {
       chosen = &p;
       break;
     }
   for (const PlannerConfig& p : c.experiment->planners)
     if (!chosen && p.algorithm == "mra") chosen = &p;
   if (!chosen) return;
-  c.scheduler_config = chosen->scheduler.config;
+  // A view of the planner's own tree (which the experiment keeps): nodes keep their lines.
+  auto tree = std::make_shared<loader::ConfigTree>(chosen->plugin_config.tree->file(),
+                                                   chosen->plugin_config.tree->base_dir());
+  const mra_config_node* node = planner_key(*chosen, "scheduler_config");
+  if (node) tree->set_root(node);
+  c.scheduler_config.tree = tree;
+  c.scheduler_config.location = chosen->plugin_config.location;
   c.scheduler_config_source = "the scheduler_config of planner '" + chosen->label + "'";
 }
 

@@ -150,7 +150,7 @@ TEST_CASE("mra run rejects a bad dts scheduler_config in one line naming file, l
     INFO(c.config << " -> " << r.err);
     REQUIRE(r.code != 0);
     // One line: the node's file and line, the planner, the plugin, and the plugin's message.
-    const std::string head = "mra: bad.yaml:14: planner 'DTS' scheduler_config: ";
+    const std::string head = "mra: bad.yaml:14: planner 'DTS': scheduler_config: ";
     const std::string tail = ": " + c.expected + "\n";
     REQUIRE(r.err.compare(0, head.size(), head) == 0);
     REQUIRE(r.err.size() > head.size() + tail.size());

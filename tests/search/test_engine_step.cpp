@@ -39,7 +39,7 @@ std::string config_map(const std::string& name) {
 // Round-robin that asks for feedback, so the feedback branch of the loop runs too.
 class LearningRoundRobin : public Scheduler {
  public:
-  void reset(uint32_t) override { next_ = 0; }
+  void reset(const mra_search_info&) override { next_ = 0; }
   uint32_t choose(const mra_queue_stats* stats, uint32_t n) override {
     for (uint32_t k = 0; k < n; ++k) {
       const uint32_t q = (next_ + k) % n;

@@ -314,11 +314,11 @@ AbiPlanner::AbiPlanner(const Plugin& plugin, const ConfigTree& config, const Abi
       factory.create(&factory, host.instance("planner '" + label + "'"), plugin.id().c_str(),
                      &view, adapter_.raw(), &created, &error);
   if (status != MRA_OK || !created) {
+    // The plugin's own words: the caller names the planner.
     const mra_config_node* node = config.owns(error.node) ? error.node : nullptr;
-    throw PluginError(name() + ": create: " +
-                          (message[0] ? std::string(message)
-                                      : std::string(status == MRA_OK ? "returned no planner"
-                                                                     : status_name(status))),
+    throw PluginError(message[0] ? std::string(message)
+                                 : "create: " + std::string(status == MRA_OK ? "returned no planner"
+                                                                             : status_name(status)),
                       node);
   }
   planner_ = created;
@@ -509,10 +509,14 @@ mra_status SchedulerService::create(const mra_host* host, const char* plugin,
     const auto key = std::make_pair(std::string(plugin), base_dir);
     auto found = service->found_.find(key);
     if (found == service->found_.end()) {
-      found = service->found_
-                  .emplace(key, find_plugin(plugin, base_dir, service->dirs_,
-                                            PluginKind::kScheduler))
-                  .first;
+      Plugin file;
+      try {
+        file = find_plugin(plugin, base_dir, service->dirs_, PluginKind::kScheduler);
+      } catch (const PluginError& ex) {
+        write_error(error, ex.what(), nullptr);
+        return MRA_ERROR_NOT_FOUND;
+      }
+      found = service->found_.emplace(key, file).first;
       service->used_.emplace_back("scheduler of " + HostServices::source_of(host), &found->second);
     }
     // A view of the caller's tree: the scheduler reads it during create only.

@@ -187,7 +187,7 @@ const PlannerKind* plugin_planner_kind(const Reader& r, const YAML::Node& at,
       return std::make_unique<PluginPlanner>(config, env);
     } catch (const loader::PluginError& ex) {
       throw InputError(config.plugin_config.where(ex.node()) + ": planner '" + config.label +
-                       "': " + ex.what());
+                       "': " + ex.what());  // the plugin's message names the key
     }
   };
   kinds.push_back(std::move(kind));

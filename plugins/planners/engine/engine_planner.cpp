@@ -130,8 +130,17 @@ EnginePlanner::EnginePlanner(Kind kind, const sdk::Config& config, const sdk::Do
           !scheduler_config.is_mapping())
         scheduler_config.fail("expected a mapping");
       scheduler_config_ = std::make_unique<sdk::ConfigCopy>(scheduler_config);
-      // Create one now, so a bad scheduler or scheduler_config fails before any trial runs.
-      sdk::HostScheduler probe(host_, scheduler_plugin_, scheduler_config_->config(), 1);
+      // Create one now, from the host's own tree (whose nodes it can place), so a bad scheduler
+      // or scheduler_config fails before any trial runs, at its line.
+      try {
+        sdk::HostScheduler probe(host_, scheduler_plugin_, scheduler_config, 1);
+      } catch (const sdk::Error& ex) {
+        if (ex.status() == MRA_ERROR_NOT_FOUND)
+          throw sdk::Error(std::string("scheduler: ") + ex.what(),
+                           config.get("scheduler").nearest_node(), ex.status());
+        throw sdk::Error(std::string("scheduler_config: ") + ex.what(),
+                         ex.node() ? ex.node() : scheduler_config.nearest_node(), ex.status());
+      }
     } else if (kind == Kind::kWeightedAMr) {
       spec_ = search::PlannerSpec::weighted_a_mr(rs, weight_of(config, "weight"), hs[0]);
     } else {

@@ -130,7 +130,14 @@ class HostScheduler : public search::Scheduler {
     char text[1024];
     text[0] = '\0';
     mra_error error{sizeof(mra_error), {text, sizeof text}, nullptr};
-    const mra_config tree{sizeof(mra_config), config.nearest_node(), config.base_dir().c_str()};
+    // An absent configuration is a NULL node where it would have been.
+    mra_config_node null{sizeof(mra_config_node), MRA_CONFIG_NULL, "", nullptr, 0, nullptr, "", 0, 0};
+    if (const mra_config_node* parent = config.nearest_node()) {
+      null.file = parent->file;
+      null.line = parent->line;
+    }
+    const mra_config tree{sizeof(mra_config), config.node() ? config.node() : &null,
+                          config.base_dir().c_str()};
     const mra_status status = service->create(raw, plugin.c_str(), &tree, seed, &scheduler_, &error);
     if (status != MRA_OK || !scheduler_)
       throw Error(text[0] ? text : "scheduler '" + plugin + "' could not be created", error.node,
