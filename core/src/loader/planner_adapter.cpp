@@ -1,6 +1,8 @@
 #include <mra/loader/planner_adapter.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -129,7 +131,75 @@ const void* DomainAdapter::get_extension(const mra_domain* d, const char* id) {
     }
     return &a.dense_index_;
   }
+  // The tables are filled here, on first use, so that a planner that never asks pays nothing.
+  try {
+    if (std::strcmp(id, MRA_EXTENSION_CONTINUOUS_SPACE) == 0) {
+      if (!look_up(a.space_, a.domain_)) {
+        a.error_ = domain_id_text(a.domain_) + " does not provide " + id;
+        return nullptr;
+      }
+      a.space_table_ = {sizeof(mra_continuous_space_extension),
+                        &cs_get_info,
+                        &cs_state_to_point,
+                        &cs_point_valid,
+                        &cs_motion_valid,
+                        &cs_motion_cost,
+                        &cs_get_goal,
+                        &cs_goal_distance,
+                        &cs_sample_goal};
+      return &a.space_table_;
+    }
+    if (std::strcmp(id, MRA_EXTENSION_GRID_OCCUPANCY) == 0) {
+      if (!look_up(a.grid_, a.domain_)) {
+        a.error_ = domain_id_text(a.domain_) + " does not provide " + id;
+        return nullptr;
+      }
+      a.grid_table_ = {sizeof(mra_grid_occupancy_extension), &grid_get_info, &grid_read_row,
+                       &grid_state_to_cell};
+      return &a.grid_table_;
+    }
+    if (std::strcmp(id, MRA_EXTENSION_PROJECTION) == 0) {
+      if (!look_up(a.projection_, a.domain_)) {
+        a.error_ = domain_id_text(a.domain_) + " does not provide " + id;
+        return nullptr;
+      }
+      a.projection_table_ = {sizeof(mra_projection_extension),
+                             &proj_get_info,
+                             &proj_project,
+                             &proj_lift,
+                             &proj_expand_low,
+                             &proj_low_heuristic,
+                             &proj_low_distance,
+                             &proj_goal_projection};
+      return &a.projection_table_;
+    }
+  } catch (const std::exception& ex) {
+    // Out of memory filling a table: the planner sees the extension as absent, and why.
+    a.error_ = ex.what();
+  }
   return nullptr;
+}
+
+template <class Reader>
+bool DomainAdapter::look_up(Offered<Reader>& offered, const AbiDomain& domain) {
+  if (!offered.looked) {
+    offered.looked = true;
+    try {
+      offered.reader = Reader::find(domain);
+      if (!offered.reader) return false;
+    } catch (const PluginError& ex) {
+      // A malformed extension is offered, and every call through it fails with the reason, so
+      // the planner reports it (with the domain's name) as it reports any failed call.
+      offered.broken = ex.what();
+    }
+  }
+  return offered.reader || !offered.broken.empty();
+}
+
+template <class Reader>
+const Reader& DomainAdapter::reader_of(const Offered<Reader>& offered) {
+  if (!offered.reader) throw PluginError(offered.broken);
+  return *offered.reader;
 }
 
 mra_status DomainAdapter::get_box(const mra_domain* d, int32_t* lower, uint32_t* extent) {
@@ -142,6 +212,203 @@ mra_status DomainAdapter::get_box(const mra_domain* d, int32_t* lower, uint32_t*
     }
   });
   return guard != MRA_OK ? guard : status;
+}
+
+// ---- mra.continuous_space/1 ---------------------------------------------------------------------
+
+mra_status DomainAdapter::cs_get_info(const mra_domain* d, mra_continuous_info* info) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!info || info->struct_size < sizeof(mra_continuous_info))
+      throw PluginError("continuous_space get_info: info is NULL or too small");
+    const ContinuousSpace& cs = reader_of(a.space_);
+    info->dimension = cs.dimension();
+    info->lower = cs.lower().data();
+    info->upper = cs.upper().data();
+    info->wraps = cs.wraps().data();
+    info->motion_resolution = cs.motion_resolution();
+  });
+}
+
+mra_status DomainAdapter::cs_state_to_point(const mra_domain* d, const int32_t* state,
+                                            double* point) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!state || !point) throw PluginError("continuous_space state_to_point: NULL argument");
+    reader_of(a.space_).point_of(state, point);
+  });
+}
+
+mra_status DomainAdapter::cs_point_valid(const mra_domain* d, const double* point, int32_t* valid) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!point || !valid) throw PluginError("continuous_space point_valid: NULL argument");
+    *valid = reader_of(a.space_).valid(point) ? 1 : 0;
+  });
+}
+
+mra_status DomainAdapter::cs_motion_valid(const mra_domain* d, const double* from, const double* to,
+                                          int32_t* valid) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!from || !to || !valid) throw PluginError("continuous_space motion_valid: NULL argument");
+    *valid = reader_of(a.space_).motion_valid(from, to) ? 1 : 0;
+  });
+}
+
+mra_status DomainAdapter::cs_motion_cost(const mra_domain* d, const double* from, const double* to,
+                                         double* cost) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!from || !to || !cost) throw PluginError("continuous_space motion_cost: NULL argument");
+    *cost = reader_of(a.space_).motion_cost(from, to);
+  });
+}
+
+mra_status DomainAdapter::cs_get_goal(const mra_domain* d, mra_continuous_goal* goal) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!goal || goal->struct_size < sizeof(mra_continuous_goal) || !goal->point)
+      throw PluginError("continuous_space get_goal: goal is NULL, too small or has no point");
+    const ContinuousSpace::Goal g = reader_of(a.space_).goal();
+    std::copy(g.point.begin(), g.point.end(), goal->point);
+    goal->kind = g.kind;
+    goal->tolerance = g.tolerance;
+  });
+}
+
+mra_status DomainAdapter::cs_goal_distance(const mra_domain* d, const double* point,
+                                           double* distance) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!point || !distance) throw PluginError("continuous_space goal_distance: NULL argument");
+    *distance = reader_of(a.space_).goal_distance(point);
+  });
+}
+
+mra_status DomainAdapter::cs_sample_goal(const mra_domain* d, uint64_t draw, double* point) {
+  bool found = true;
+  const mra_status status = guarded(d, [&](DomainAdapter& a) {
+    if (!point) throw PluginError("continuous_space sample_goal: point is NULL");
+    found = reader_of(a.space_).sample_goal(draw, point);
+    if (!found) a.error_ = "sample_goal: draw " + std::to_string(draw) + " gave no goal point";
+  });
+  return status == MRA_OK && !found ? MRA_ERROR_NOT_FOUND : status;
+}
+
+// ---- mra.grid_occupancy/1 -----------------------------------------------------------------------
+
+mra_status DomainAdapter::grid_get_info(const mra_domain* d, mra_grid_occupancy_info* info) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!info || info->struct_size < sizeof(mra_grid_occupancy_info))
+      throw PluginError("grid_occupancy get_info: info is NULL or too small");
+    const GridOccupancy& grid = reader_of(a.grid_);
+    info->width = grid.width();
+    info->height = grid.height();
+  });
+}
+
+mra_status DomainAdapter::grid_read_row(const mra_domain* d, uint32_t y, uint32_t x0,
+                                        uint32_t count, uint8_t* free_cells) {
+  bool outside = false;
+  const mra_status status = guarded(d, [&](DomainAdapter& a) {
+    const GridOccupancy& grid = reader_of(a.grid_);
+    if (count > 0 && !free_cells) throw PluginError("grid_occupancy read_row: free_cells is NULL");
+    // Checked here, so a planner's bad request is its own error, not the domain's.
+    if (y >= grid.height() || x0 > grid.width() || count > grid.width() - x0) {
+      outside = true;
+      a.error_ = "grid_occupancy read_row: cells (" + std::to_string(x0) + ".." +
+                 std::to_string(uint64_t(x0) + count) + ", " + std::to_string(y) + ") leave the " +
+                 std::to_string(grid.width()) + "x" + std::to_string(grid.height()) + " grid";
+      return;
+    }
+    grid.read_row(y, x0, count, free_cells);
+  });
+  return status == MRA_OK && outside ? MRA_ERROR_INVALID_ARGUMENT : status;
+}
+
+mra_status DomainAdapter::grid_state_to_cell(const mra_domain* d, const int32_t* state, uint32_t* x,
+                                             uint32_t* y) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!state || !x || !y) throw PluginError("grid_occupancy state_to_cell: NULL argument");
+    reader_of(a.grid_).state_to_cell(state, x, y);
+  });
+}
+
+// ---- mra.projection/1 ---------------------------------------------------------------------------
+
+mra_status DomainAdapter::proj_get_info(const mra_domain* d, mra_projection_info* info) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!info || info->struct_size < sizeof(mra_projection_info))
+      throw PluginError("projection get_info: info is NULL or too small");
+    const Projection& p = reader_of(a.projection_);
+    info->low_words = p.low_words();
+    info->max_low_successors = p.max_low_successors();
+    info->max_lifted = p.max_lifted();
+  });
+}
+
+mra_status DomainAdapter::proj_project(const mra_domain* d, const int32_t* state, int32_t* low) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!state || !low) throw PluginError("projection project: NULL argument");
+    reader_of(a.projection_).project(state, low);
+  });
+}
+
+mra_status DomainAdapter::proj_lift(const mra_domain* d, const int32_t* low, uint32_t capacity,
+                                    int32_t* states, uint32_t* count) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!low || !count || (capacity > 0 && !states))
+      throw PluginError("projection lift: NULL argument");
+    const Projection& p = reader_of(a.projection_);
+    const size_t words = a.domain_.state_words();
+    a.lift_check_.resize(p.low_words());
+    if (capacity >= p.max_lifted()) {
+      *count = p.lift(low, states, a.lift_check_.data());
+      return;
+    }
+    a.lifted_.resize(size_t(p.max_lifted()) * words);
+    const uint32_t n = std::min(p.lift(low, a.lifted_.data(), a.lift_check_.data()), capacity);
+    std::copy(a.lifted_.begin(), a.lifted_.begin() + ptrdiff_t(n * words), states);
+    *count = n;
+  });
+}
+
+mra_status DomainAdapter::proj_expand_low(const mra_domain* d, const int32_t* low,
+                                          uint32_t capacity, int32_t* states, double* costs,
+                                          uint32_t* count) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!low || !count || (capacity > 0 && (!states || !costs)))
+      throw PluginError("projection expand_low: NULL argument");
+    const Projection& p = reader_of(a.projection_);
+    if (capacity >= p.max_low_successors()) {
+      *count = p.expand_low(low, states, costs);
+      return;
+    }
+    a.low_states_.resize(size_t(p.max_low_successors()) * p.low_words());
+    a.low_costs_.resize(p.max_low_successors());
+    const uint32_t n =
+        std::min(p.expand_low(low, a.low_states_.data(), a.low_costs_.data()), capacity);
+    std::copy(a.low_states_.begin(), a.low_states_.begin() + ptrdiff_t(size_t(n) * p.low_words()),
+              states);
+    std::copy(a.low_costs_.begin(), a.low_costs_.begin() + n, costs);
+    *count = n;
+  });
+}
+
+mra_status DomainAdapter::proj_low_heuristic(const mra_domain* d, const int32_t* low, double* h) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!low || !h) throw PluginError("projection low_heuristic: NULL argument");
+    *h = reader_of(a.projection_).low_heuristic(low);
+  });
+}
+
+mra_status DomainAdapter::proj_low_distance(const mra_domain* d, const int32_t* x, const int32_t* y,
+                                            double* distance) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!x || !y || !distance) throw PluginError("projection low_distance: NULL argument");
+    *distance = reader_of(a.projection_).low_distance(x, y);
+  });
+}
+
+mra_status DomainAdapter::proj_goal_projection(const mra_domain* d, int32_t* low) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!low) throw PluginError("projection goal_projection: low is NULL");
+    reader_of(a.projection_).goal_projection(low);
+  });
 }
 
 void DomainAdapter::last_error(const mra_domain* d, mra_error* error) {

@@ -5,6 +5,7 @@
 
 #include <mra/abi/ext/dense_index.h>
 #include <mra/abi/planner.h>
+#include <mra/loader/extensions.hpp>
 #include <mra/loader/plugin_loader.hpp>
 
 #include <cstdint>
@@ -18,7 +19,9 @@ namespace mra::loader {
 
 // The domain as a planner sees it: an mra_domain whose functions forward to `domain` (an
 // AbiDomain, which checks every value the domain plugin returns) and report its failures
-// through last_error. The problem calls are refused: the host owns the problems.
+// through last_error. The problem calls are refused: the host owns the problems. Its extensions
+// are tables whose functions forward through the checked readers of extensions.hpp; a domain
+// that lacks one gets NULL, with last_error saying "domain 'id' does not provide <extension>".
 class DomainAdapter {
  public:
   explicit DomainAdapter(const AbiDomain& domain);
@@ -47,9 +50,61 @@ class DomainAdapter {
   static void destroy(const mra_domain*) {}
   static mra_status get_box(const mra_domain* d, int32_t* lower, uint32_t* extent);
 
+  // mra.continuous_space/1 through ContinuousSpace.
+  static mra_status cs_get_info(const mra_domain* d, mra_continuous_info* info);
+  static mra_status cs_state_to_point(const mra_domain* d, const int32_t* state, double* point);
+  static mra_status cs_point_valid(const mra_domain* d, const double* point, int32_t* valid);
+  static mra_status cs_motion_valid(const mra_domain* d, const double* from, const double* to,
+                                    int32_t* valid);
+  static mra_status cs_motion_cost(const mra_domain* d, const double* from, const double* to,
+                                   double* cost);
+  static mra_status cs_get_goal(const mra_domain* d, mra_continuous_goal* goal);
+  static mra_status cs_goal_distance(const mra_domain* d, const double* point, double* distance);
+  static mra_status cs_sample_goal(const mra_domain* d, uint64_t draw, double* point);
+  // mra.grid_occupancy/1 through GridOccupancy.
+  static mra_status grid_get_info(const mra_domain* d, mra_grid_occupancy_info* info);
+  static mra_status grid_read_row(const mra_domain* d, uint32_t y, uint32_t x0, uint32_t count,
+                                  uint8_t* free_cells);
+  static mra_status grid_state_to_cell(const mra_domain* d, const int32_t* state, uint32_t* x,
+                                       uint32_t* y);
+  // mra.projection/1 through Projection.
+  static mra_status proj_get_info(const mra_domain* d, mra_projection_info* info);
+  static mra_status proj_project(const mra_domain* d, const int32_t* state, int32_t* low);
+  static mra_status proj_lift(const mra_domain* d, const int32_t* low, uint32_t capacity,
+                              int32_t* states, uint32_t* count);
+  static mra_status proj_expand_low(const mra_domain* d, const int32_t* low, uint32_t capacity,
+                                    int32_t* states, double* costs, uint32_t* count);
+  static mra_status proj_low_heuristic(const mra_domain* d, const int32_t* low, double* h);
+  static mra_status proj_low_distance(const mra_domain* d, const int32_t* a, const int32_t* b,
+                                      double* distance);
+  static mra_status proj_goal_projection(const mra_domain* d, int32_t* low);
+
+  // One extension the adapter offers: the checked reader, found on first use, or why the
+  // domain's extension is unusable (then every call fails with that).
+  template <class Reader>
+  struct Offered {
+    bool looked = false;
+    std::unique_ptr<Reader> reader;
+    std::string broken;
+  };
+  // The reader of `offered`, found on first use; null when the domain lacks the extension.
+  template <class Reader>
+  static bool look_up(Offered<Reader>& offered, const AbiDomain& domain);
+  template <class Reader>
+  static const Reader& reader_of(const Offered<Reader>& offered);
+
   const AbiDomain& domain_;
   mra_domain vtable_{};
   mra_dense_index_extension dense_index_{};
+  Offered<ContinuousSpace> space_;
+  Offered<GridOccupancy> grid_;
+  Offered<Projection> projection_;
+  mra_continuous_space_extension space_table_{};
+  mra_grid_occupancy_extension grid_table_{};
+  mra_projection_extension projection_table_{};
+  // For a caller whose capacity is below the domain's maxima: the full answer, then a prefix.
+  std::vector<int32_t> lifted_, lift_check_, low_states_;
+  std::vector<double> low_costs_;
   std::vector<std::string> resolution_names_, heuristic_names_;
   std::vector<const char*> resolution_pointers_, heuristic_pointers_;
   std::string error_;
