@@ -4,8 +4,7 @@
 add_library(mra_host STATIC src/experiment.cpp src/results.cpp src/runner.cpp src/text.cpp
   src/validate.cpp src/resolve.cpp src/trial.cpp src/campaign.cpp src/process/child.cpp
   src/planners/registry.cpp src/planners/plugin_planner.cpp src/merge.cpp
-  src/planners/continuous_space.cpp src/planners/ompl_planners.cpp src/planners/qdtree.cpp
-  src/planners/wa_ad.cpp)
+  src/planners/continuous_space.cpp)
 target_include_directories(mra_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mra_host PUBLIC mra::loader yaml-cpp)
 target_compile_definitions(mra_host PRIVATE MRA_VERSION="${PROJECT_VERSION}")
@@ -28,27 +27,3 @@ set_source_files_properties(src/report/report.cpp PROPERTIES COMPILE_DEFINITIONS
   "MRA_REPORT_VERSION=\"${PROJECT_VERSION}\";MRA_REPORT_SOURCE_SCRIPT=\"${mra_report_script}\"")
 configure_file(${mra_report_script} ${CMAKE_BINARY_DIR}/share/mra/scripts/report_plots.py COPYONLY)
 install(FILES ${mra_report_script} DESTINATION ${CMAKE_INSTALL_DATADIR}/mra/scripts)
-
-# OMPL (Debian libompl-dev 1.5, which also needs libboost-serialization-dev and
-# libboost-filesystem-dev) for the rrt_connect and rrt_star planner kinds. Optional: without it
-# everything else builds and those kinds refuse to run with one clear error. Only OMPL's own
-# directories are added, as SYSTEM (its headers warn under -Wpedantic); its config also lists
-# /usr/include, which as -isystem would break libstdc++'s #include_next.
-option(MRA_WITH_OMPL "Build the OMPL planner kinds (rrt_connect, rrt_star) when OMPL is found" ON)
-if(MRA_WITH_OMPL)
-  find_package(ompl CONFIG QUIET)
-endif()
-if(MRA_WITH_OMPL AND OMPL_FOUND)
-  message(STATUS "OMPL ${OMPL_VERSION} found: planner kinds rrt_connect and rrt_star enabled")
-  set(mra_ompl_includes ${OMPL_INCLUDE_DIRS})
-  list(REMOVE_ITEM mra_ompl_includes /usr/include)
-  target_include_directories(mra_host SYSTEM PRIVATE ${mra_ompl_includes})
-  target_link_libraries(mra_host PRIVATE ${OMPL_LIBRARIES})
-  target_compile_definitions(mra_host PRIVATE MRA_HAVE_OMPL=1)
-  set(MRA_HAVE_OMPL ON CACHE INTERNAL "Whether the OMPL planner kinds are built")
-else()
-  message(STATUS "OMPL not found (or MRA_WITH_OMPL=OFF): planner kinds rrt_connect and rrt_star "
-                 "will refuse to run; install libompl-dev for them")
-  target_compile_definitions(mra_host PRIVATE MRA_HAVE_OMPL=0)
-  set(MRA_HAVE_OMPL OFF CACHE INTERNAL "Whether the OMPL planner kinds are built")
-endif()

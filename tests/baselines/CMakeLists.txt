@@ -4,7 +4,7 @@
 # one end-to-end `mra run`.
 add_executable(test_baselines_geometry test_geometry.cpp)
 target_link_libraries(test_baselines_geometry PRIVATE mra_host mra_grid2d_domain
-                      mra_grid3d_domain mra_test_support Catch2::Catch2WithMain)
+                      mra_grid3d_domain mra_quadtree mra_test_support Catch2::Catch2WithMain)
 mra_catch_tests(test_baselines_geometry LABELS "baselines")
 
 # fixtures/bad_domain.cpp once per misbehaviour: grid2d (grid3d for lift) with one extension
@@ -35,11 +35,17 @@ target_compile_definitions(test_baselines_planners PRIVATE
   MRA_FIXTURE_C_DOMAIN="$<TARGET_FILE:loader_fixture_c_domain>"
   MRA_BAD_DOMAIN_DIR="$<TARGET_FILE_DIR:baselines_bad_lift>"
   MRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_baselines_planners mra grid2d grid3d round_robin loader_fixture_c_domain)
+# The planners are plugins the host finds in its plugin directory.
+set(MRA_BASELINE_PLANNERS engine qdtree wa_ad)
+if(MRA_HAVE_OMPL)
+  list(APPEND MRA_BASELINE_PLANNERS ompl_planners)
+endif()
+add_dependencies(test_baselines_planners mra grid2d grid3d round_robin loader_fixture_c_domain
+                 ${MRA_BASELINE_PLANNERS})
 foreach(mode IN LISTS MRA_BAD_MODES)
   add_dependencies(test_baselines_planners baselines_bad_${mode})
 endforeach()
-# Without OMPL the sampling kinds refuse to run: only the cases that need no OMPL are run.
+# Without OMPL the sampling planners are not built: only the cases that need no OMPL are run.
 if(MRA_HAVE_OMPL)
   mra_catch_tests(test_baselines_planners LABELS "baselines")
 else()
@@ -55,10 +61,20 @@ if(TARGET pr2arm)
   target_compile_definitions(test_pr2arm_baselines PRIVATE
     MRA_PR2ARM_PLUGIN="$<TARGET_FILE:pr2arm>"
     MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
-  add_dependencies(test_pr2arm_baselines pr2arm)
+  add_dependencies(test_pr2arm_baselines pr2arm ${MRA_BASELINE_PLANNERS})
   if(MRA_HAVE_OMPL)
     mra_catch_tests(test_pr2arm_baselines LABELS "baselines;pr2arm")
   else()
     mra_catch_tests(test_pr2arm_baselines TEST_SPEC "~[ompl]" LABELS "baselines;pr2arm")
   endif()
 endif()
+
+# The host holds no planner code: `mra` links no OMPL and lists the baseline planners as plugins.
+set(MRA_BASELINE_PLANNER_IDS qdtree wa_ad)
+if(MRA_HAVE_OMPL)
+  list(APPEND MRA_BASELINE_PLANNER_IDS rrt_connect rrt_star)
+endif()
+add_test(NAME baselines.planners_are_plugins
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_planner_plugins.sh $<TARGET_FILE:mra>
+          ${MRA_BASELINE_PLANNER_IDS})
+set_tests_properties(baselines.planners_are_plugins PROPERTIES LABELS "baselines;plugins")

@@ -7,7 +7,7 @@
 #include "grid2d.hpp"
 #include "grid3d.hpp"
 #include "grid_common/supercover.hpp"
-#include "planners/qdtree.hpp"
+#include "quadtree.hpp"
 
 #include <support/batch.hpp>
 #include <support/domain_config.hpp>
@@ -24,8 +24,8 @@
 
 namespace {
 
-using mra::host::qdtree::Leaf;
-using mra::host::qdtree::QuadTree;
+using mra::qdtree::Leaf;
+using mra::qdtree::QuadTree;
 
 // A random occupancy grid, row-major, 1 = free.
 struct Occupancy {

@@ -1,7 +1,8 @@
 // Planners as one interface. A planner kind (the `algorithm` of a planner in the experiment) owns
 // its YAML keys and turns a PlannerConfig into a Planner, which solves one problem of the domain
-// under a Termination and returns a PlannerResult. The runner knows only this interface: a new
-// kind (QDTree, WA-AD, an OMPL planner) is one more entry in planner_kinds(), nothing else.
+// under a Termination and returns a PlannerResult. The runner knows only this interface. Every
+// planner (the engine's, OMPL's, QDTree, WA-AD) is a planner plugin, one kind per plugin
+// (plugin_planner_kind).
 #pragma once
 
 #include "experiment.hpp"
@@ -154,13 +155,5 @@ const PlannerKind* plugin_planner_kind(const Reader& r, const YAML::Node& at,
 // Every planner kind the host knows, in the order documented.
 const std::vector<PlannerKind>& planner_kinds();
 const PlannerKind* find_planner_kind(const std::string& algorithm);
-
-// The sampling-based kinds through OMPL: rrt_connect, rrt_star (listed, and refusing to run
-// with a clear error, when mra was built without OMPL).
-std::vector<PlannerKind> ompl_planner_kinds();
-// QDTree: weighted A* over a quadtree of a 2D grid.
-std::vector<PlannerKind> qdtree_planner_kinds();
-// WA-AD: weighted A* with adaptive dimensionality over mra.projection/1.
-std::vector<PlannerKind> wa_ad_planner_kinds();
 
 }  // namespace mra::host

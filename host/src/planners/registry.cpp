@@ -3,14 +3,9 @@
 namespace mra::host {
 
 const std::vector<PlannerKind>& planner_kinds() {
-  // A new kind is one more line here (and its own source file).
-  static const std::vector<PlannerKind> kinds = [] {
-    std::vector<PlannerKind> all;
-    for (PlannerKind& k : ompl_planner_kinds()) all.push_back(std::move(k));
-    for (PlannerKind& k : qdtree_planner_kinds()) all.push_back(std::move(k));
-    for (PlannerKind& k : wa_ad_planner_kinds()) all.push_back(std::move(k));
-    return all;
-  }();
+  // Every planner is a plugin now (plugin_planner_kind); a kind compiled into the host would be
+  // one more entry here.
+  static const std::vector<PlannerKind> kinds;
   return kinds;
 }
 

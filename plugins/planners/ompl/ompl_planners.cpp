@@ -1,8 +1,7 @@
-// RRT-Connect and RRT* through OMPL (Debian libompl-dev 1.5), on any domain that offers
-// mra.continuous_space/1: OMPL samples and grows its trees, and every check it makes (a point, a
-// motion, the cost of a motion) is the domain's own, so times and costs compare like with like
-// with the lattice planners. Built without OMPL, both kinds still parse their keys and refuse to
-// run with one clear error.
+// RRT-Connect and RRT* through OMPL (Debian libompl-dev 1.5) as planner plugins, on any domain
+// that offers mra.continuous_space/1: OMPL samples and grows its trees, and every check it makes
+// (a point, a motion, the cost of a motion) is the domain's own, through the host's checked
+// adapter, so times and costs compare like with like with the lattice planners.
 //
 // Seeds: OMPL's RNG::setSeed is process-global and ignored once any RNG exists, and a worker
 // solves many trials, so it is never used. Instead every random number a solve draws comes from
@@ -10,17 +9,10 @@
 // sampler, seeded per allocation) and the goal region's draws. The nearest-neighbour structure's
 // pivots still come from OMPL's global seed, but its queries are exact, so they change only how
 // fast a query is answered, never its answer.
-#include "planners/continuous_space.hpp"
-#include "planners/planner.hpp"
-#include "yaml_reader.hpp"
+#include <mra/sdk/ext/continuous_space_view.hpp>
+#include <mra/sdk/planner.hpp>
+#include <mra/sdk/plugin.hpp>
 
-#include <cmath>
-#include <limits>
-#include <memory>
-#include <new>
-#include <string>
-
-#if MRA_HAVE_OMPL
 #include <ompl/base/Goal.h>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
@@ -38,38 +30,18 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
-#endif
 
-namespace mra::host {
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
 namespace {
 
-bool read_flag(const Reader& r, const char* key, bool fallback) {
-  YAML::Node n = r.get(key);
-  if (!n) return fallback;
-  bool v = false;
-  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
-    r.fail(n, r.key_path(key) + ": expected true or false, got '" + Reader::scalar_text(n) + "'");
-  return v;
-}
-
-void parse_sampling_planner(const Reader& r, PlannerConfig& p, const std::string&) {
-  if (r.has("range")) {
-    const double range = r.number("range", 0.0);
-    if (!(range > 0))
-      r.fail(r.get("range"), r.key_path("range") + ": must be > 0, got " + r.get("range").Scalar());
-    p.options["range"] = range;
-  }
-  if (p.algorithm != "rrt_star") return;
-  const double bias = r.number("goal_bias", 0.05);
-  if (bias < 0 || bias > 1)
-    r.fail(r.get("goal_bias"),
-           r.key_path("goal_bias") + ": must be in [0, 1], got " + r.get("goal_bias").Scalar());
-  p.options["goal_bias"] = bias;
-  p.options["refine"] = read_flag(r, "refine", false) ? 1.0 : 0.0;
-}
-
-#if MRA_HAVE_OMPL
-
+using ContinuousSpace = mra::sdk::ContinuousSpaceView;
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
@@ -315,165 +287,209 @@ class SeededRRTstar : public og::RRTstar {
   void seed(uint32_t s) { rng_.setLocalSeed(s); }
 };
 
-class OmplPlanner : public Planner {
+// The planners with their own RNG (RRT*'s goal bias) seeded per solve.
+class SeededRRTConnect : public og::RRTConnect {
  public:
-  OmplPlanner(const PlannerConfig& config, std::unique_ptr<ContinuousSpace> space)
-      : config_(config), space_(std::move(space)) {}
-
-  PlannerResult solve(const int32_t* start, const TrialContext& context,
-                      const Termination& termination) override {
-    PlannerResult out;
-    QuietOutput& console = quiet_output();
-    console.take();
-    const auto t0 = Clock::now();
-    // The time limit counts from here: setting up the space and the planner is part of it.
-    const Deadline deadline(termination, t0);
-    Counters counters;
-    try {
-      const ContinuousSpace& cs = *space_;
-      auto state_space = std::make_shared<DomainStateSpace>(cs, sub_seed(context.seed, 0));
-      auto si = std::make_shared<ob::SpaceInformation>(state_space);
-      si->setStateValidityChecker(std::make_shared<DomainValidity>(si, cs, counters));
-      si->setMotionValidator(std::make_shared<DomainMotions>(si, cs, counters));
-      si->setup();
-      auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-      ob::ScopedState<> start_state(state_space);
-      const std::vector<double> start_point = cs.point_of(start);
-      std::copy(start_point.begin(), start_point.end(), values(start_state.get()));
-      pdef->addStartState(start_state);
-      const ContinuousSpace::Goal goal = cs.goal();
-      if (goal.kind == MRA_CONTINUOUS_GOAL_STATE) {
-        auto goal_state = std::make_shared<ob::GoalState>(si);
-        ob::ScopedState<> g(state_space);
-        std::copy(goal.point.begin(), goal.point.end(), values(g.get()));
-        goal_state->setState(g);
-        // OMPL's goal test is distance < threshold: only the goal state itself (copied in by the
-        // goal bias or the goal tree, at distance 0) passes, so the path ends exactly there.
-        goal_state->setThreshold(std::numeric_limits<double>::min());
-        pdef->setGoal(goal_state);
-      } else {
-        pdef->setGoal(std::make_shared<DomainGoalRegion>(si, cs, goal, sub_seed(context.seed, 1)));
-      }
-      // A start that is a goal is the one-point path every planner returns; OMPL's trees would
-      // grow out to a sample and back.
-      if (cs.satisfies(goal, start_point.data()) && cs.valid(start_point.data())) {
-        out.setup_seconds = since(t0);
-        out.points = start_point;
-        fill_continuous_result(out, cs);
-        return out;
-      }
-      auto objective = std::make_shared<DomainCost>(si, cs);
-      const bool refine = config_.options.count("refine") && config_.options.at("refine") != 0;
-      // The paper's RRT* stops at its first solution: every cost satisfies an infinite threshold.
-      objective->setCostThreshold(ob::Cost(refine ? 0.0 : std::numeric_limits<double>::infinity()));
-      pdef->setOptimizationObjective(objective);
-
-      ob::PlannerPtr planner;
-      if (config_.algorithm == "rrt_connect") {
-        auto p = std::make_shared<SeededRRTConnect>(si);
-        p->seed(sub_seed(context.seed, 2));
-        if (config_.options.count("range")) p->setRange(config_.options.at("range"));
-        planner = p;
-      } else {
-        auto p = std::make_shared<SeededRRTstar>(si);
-        p->seed(sub_seed(context.seed, 2));
-        if (config_.options.count("range")) p->setRange(config_.options.at("range"));
-        p->setGoalBias(config_.options.at("goal_bias"));
-        planner = p;
-      }
-      planner->setProblemDefinition(pdef);
-      planner->setup();
-      out.setup_seconds = since(t0);
-
-      const auto t1 = Clock::now();
-      bool out_of_checks = false;
-      ob::PlannerTerminationCondition ptc([&] {
-        if (deadline.over_budget(counters.motions)) out_of_checks = true;
-        return out_of_checks || deadline.expired();
-      });
-      const ob::PlannerStatus status = planner->solve(ptc);
-      out.search_seconds = since(t1);
-
-      const auto t2 = Clock::now();
-      // The trees' states: OMPL's own structures are not measured, the states they hold are.
-      ob::PlannerData trees(si);
-      planner->getPlannerData(trees);
-      out.memory_bytes =
-          uint64_t(trees.numVertices()) *
-          (sizeof(ob::RealVectorStateSpace::StateType) + cs.dimension() * sizeof(double));
-      out.total_expansions = counters.motions;
-      out.expansions = {counters.motions};
-      out.generated = counters.points;
-      if (status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution()) {
-        const auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
-        const uint32_t n = cs.dimension();
-        out.points.reserve(path.getStateCount() * n);
-        for (std::size_t i = 0; i < path.getStateCount(); ++i) {
-          const double* v = values(path.getState(i));
-          out.points.insert(out.points.end(), v, v + n);
-        }
-        fill_continuous_result(out, cs);
-      } else if (status == ob::PlannerStatus::INVALID_START ||
-                 status == ob::PlannerStatus::INVALID_GOAL ||
-                 status == ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE ||
-                 status == ob::PlannerStatus::CRASH || status == ob::PlannerStatus::ABORT) {
-        out.status = TrialStatus::kError;
-        const std::string said = console.take();
-        out.error = "OMPL: " + status.asString() + (said.empty() ? "" : ": " + said);
-      } else {
-        out.status = out_of_checks ? TrialStatus::kExpansionLimit : TrialStatus::kTimeout;
-      }
-      out.post_seconds = since(t2);
-    } catch (const std::bad_alloc&) {
-      throw;  // ends the trial as out_of_memory
-    } catch (const std::exception& ex) {
-      out.status = TrialStatus::kError;
-      out.error = ex.what();
-      out.points.clear();
-    }
-    return out;
-  }
-
-  uint32_t path_resolutions() const override { return 0; }
-  const ContinuousSpace* continuous_space() const override { return space_.get(); }
-
- private:
-  const PlannerConfig& config_;
-  std::unique_ptr<ContinuousSpace> space_;
+  using og::RRTConnect::RRTConnect;
+  void seed(uint32_t s) { rng_.setLocalSeed(s); }
+};
+class SeededRRTstar : public og::RRTstar {
+ public:
+  using og::RRTstar::RRTstar;
+  void seed(uint32_t s) { rng_.setLocalSeed(s); }
 };
 
-#endif  // MRA_HAVE_OMPL
+enum class Algorithm { kRrtConnect, kRrtStar };
 
-std::unique_ptr<Planner> create_sampling_planner(const PlannerConfig& config,
-                                                 const PlannerEnv& env) {
-#if MRA_HAVE_OMPL
-  std::unique_ptr<ContinuousSpace> space =
-      require_extension(config, env.domain, MRA_EXTENSION_CONTINUOUS_SPACE, ContinuousSpace::find);
-  return std::make_unique<OmplPlanner>(config, std::move(space));
-#else
-  (void)env;
-  throw InputError(config.location.where() + ": planner '" + config.label + "': algorithm '" +
-                   config.algorithm +
-                   "' is not available: mra was built without OMPL (install libompl-dev, "
-                   "libboost-serialization-dev and libboost-filesystem-dev and configure again)");
-#endif
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
+
+// One sampling planner; rrt_connect takes `range`, rrt_star also `goal_bias` and `refine`.
+class SamplingPlanner {
+ public:
+  SamplingPlanner(Algorithm algorithm, const mra::sdk::Config& config,
+                  const mra::sdk::DomainView& domain, const mra::sdk::Host& host)
+      : algorithm_(algorithm),
+        host_(host),
+        space_(domain, std::string("algorithm '") +
+                           (algorithm == Algorithm::kRrtConnect ? "rrt_connect" : "rrt_star") +
+                           "'") {
+    quiet_output();  // before any OMPL object can log
+    if (algorithm == Algorithm::kRrtConnect)
+      config.reject_unknown_keys({"range"});
+    else
+      config.reject_unknown_keys({"range", "goal_bias", "refine"});
+    const mra::sdk::Config range = config.get("range");
+    if (!range.is_null()) {
+      range_ = range.as_double();
+      if (!(range_ > 0)) range.fail("must be > 0, got " + range.as_string());
+    }
+    if (algorithm == Algorithm::kRrtStar) {
+      const mra::sdk::Config bias = config.get("goal_bias");
+      if (!bias.is_null()) {
+        goal_bias_ = bias.as_double();
+        if (goal_bias_ < 0 || goal_bias_ > 1)
+          bias.fail("must be in [0, 1], got " + bias.as_string());
+      }
+      refine_ = config.get_bool("refine", false);
+    }
+  }
+
+  mra_planner_info info() const { return {sizeof(mra_planner_info), MRA_PATH_POINTS, 0, 1}; }
+
+  void solve(const int32_t* start, const mra::sdk::Termination& termination,
+             mra::sdk::Output& output) {
+    QuietOutput& console = quiet_output();
+    console.take();
+    const auto t0 = std::chrono::steady_clock::now();
+    const uint64_t seed = host_.trial_seed();
+    Counters counters;
+    const ContinuousSpace& cs = space_;
+    auto state_space = std::make_shared<DomainStateSpace>(cs, sub_seed(seed, 0));
+    auto si = std::make_shared<ob::SpaceInformation>(state_space);
+    si->setStateValidityChecker(std::make_shared<DomainValidity>(si, cs, counters));
+    si->setMotionValidator(std::make_shared<DomainMotions>(si, cs, counters));
+    si->setup();
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<> start_state(state_space);
+    const std::vector<double> start_point = cs.point_of(start);
+    std::copy(start_point.begin(), start_point.end(), values(start_state.get()));
+    pdef->addStartState(start_state);
+    const ContinuousSpace::Goal goal = cs.goal();
+    if (goal.kind == MRA_CONTINUOUS_GOAL_STATE) {
+      auto goal_state = std::make_shared<ob::GoalState>(si);
+      ob::ScopedState<> g(state_space);
+      std::copy(goal.point.begin(), goal.point.end(), values(g.get()));
+      goal_state->setState(g);
+      // OMPL's goal test is distance < threshold: only the goal state itself (copied in by the
+      // goal bias or the goal tree, at distance 0) passes, so the path ends exactly there.
+      goal_state->setThreshold(std::numeric_limits<double>::min());
+      pdef->setGoal(goal_state);
+    } else {
+      pdef->setGoal(std::make_shared<DomainGoalRegion>(si, cs, goal, sub_seed(seed, 1)));
+    }
+    // A start that is a goal is the one-point path every planner returns; OMPL's trees would
+    // grow out to a sample and back.
+    if (cs.satisfies(goal, start_point.data()) && cs.valid(start_point.data())) {
+      report(output, counters, 0);
+      output.set_outcome(MRA_SOLVE_SOLVED);
+      output.set_points(start_point.data(), 1, 0.0);
+      output.set_seconds(seconds_since(t0), 0, 0);
+      return;
+    }
+    auto objective = std::make_shared<DomainCost>(si, cs);
+    // The paper's RRT* stops at its first solution: every cost satisfies an infinite threshold.
+    objective->setCostThreshold(ob::Cost(refine_ ? 0.0 : std::numeric_limits<double>::infinity()));
+    pdef->setOptimizationObjective(objective);
+
+    ob::PlannerPtr planner;
+    if (algorithm_ == Algorithm::kRrtConnect) {
+      auto p = std::make_shared<SeededRRTConnect>(si);
+      p->seed(sub_seed(seed, 2));
+      if (range_ > 0) p->setRange(range_);
+      planner = p;
+    } else {
+      auto p = std::make_shared<SeededRRTstar>(si);
+      p->seed(sub_seed(seed, 2));
+      if (range_ > 0) p->setRange(range_);
+      p->setGoalBias(goal_bias_);
+      planner = p;
+    }
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const double setup = seconds_since(t0);
+
+    const auto t1 = std::chrono::steady_clock::now();
+    bool out_of_checks = false;
+    ob::PlannerTerminationCondition ptc([&] {
+      if (termination.over_budget(counters.motions)) out_of_checks = true;
+      return out_of_checks || termination.expired();
+    });
+    const ob::PlannerStatus status = planner->solve(ptc);
+    const double search = seconds_since(t1);
+
+    const auto t2 = std::chrono::steady_clock::now();
+    // The trees' states: OMPL's own structures are not measured, the states they hold are.
+    ob::PlannerData trees(si);
+    planner->getPlannerData(trees);
+    report(output, counters, trees.numVertices());
+    output.set_memory_bytes(
+        uint64_t(trees.numVertices()) *
+        (sizeof(ob::RealVectorStateSpace::StateType) + cs.dimension() * sizeof(double)));
+    if (status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution()) {
+      const auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
+      const uint32_t n = cs.dimension();
+      std::vector<double> points;
+      points.reserve(path.getStateCount() * n);
+      for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+        const double* v = values(path.getState(i));
+        points.insert(points.end(), v, v + n);
+      }
+      const uint32_t count = uint32_t(path.getStateCount());
+      output.set_outcome(MRA_SOLVE_SOLVED);
+      output.set_points(points.data(), count, cs.path_cost(points.data(), count));
+    } else if (status == ob::PlannerStatus::INVALID_START ||
+               status == ob::PlannerStatus::INVALID_GOAL ||
+               status == ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE ||
+               status == ob::PlannerStatus::CRASH || status == ob::PlannerStatus::ABORT) {
+      const std::string said = console.take();
+      throw mra::sdk::Error("OMPL: " + status.asString() + (said.empty() ? "" : ": " + said),
+                            nullptr, MRA_ERROR_INTERNAL);
+    } else if (out_of_checks) {
+      output.set_outcome(MRA_SOLVE_EXPANSION_LIMIT);
+    } else {
+      output.set_outcome(termination.stop_requested() ? MRA_SOLVE_STOPPED : MRA_SOLVE_TIMEOUT);
+    }
+    output.set_seconds(setup, search, seconds_since(t2));
+  }
+
+ private:
+  // Motion checks count as expansions (each is one attempt to extend a tree): what
+  // max_expansions bounds. Point checks are the states generated.
+  static void report(mra::sdk::Output& output, const Counters& counters, size_t tree_states) {
+    output.set_expansions(counters.motions, {counters.motions}, {"motions"});
+    output.set_generated(counters.points);
+    output.add_stat("motion_checks", double(counters.motions));
+    output.add_stat("point_checks", double(counters.points));
+    output.add_stat("tree_states", double(tree_states));
+  }
+
+  Algorithm algorithm_;
+  mra::sdk::Host host_;
+  ContinuousSpace space_;
+  double range_ = 0;  // 0: OMPL's default (a fraction of the space's extent)
+  double goal_bias_ = 0.05;
+  bool refine_ = false;
+};
+
+template <Algorithm A>
+class Planner : public SamplingPlanner {
+ public:
+  Planner(const mra::sdk::Config& config, const mra::sdk::DomainView& domain,
+          const mra::sdk::Host& host)
+      : SamplingPlanner(A, config, domain, host) {}
+};
+
+const mra::sdk::Param kRange{MRA_PARAM_NUMBER, "range", "",
+                             "longest motion added to a tree (default: OMPL's, from the extent)",
+                             true};
 
 }  // namespace
 
-std::vector<PlannerKind> ompl_planner_kinds() {
-  return {{"rrt_connect",
-           "RRT-Connect",
-           {"range"},
-           {"range"},
-           parse_sampling_planner,
-           create_sampling_planner},
-          {"rrt_star",
-           "RRT*",
-           {"range", "goal_bias", "refine"},
-           {"range", "goal_bias"},
-           parse_sampling_planner,
-           create_sampling_planner}};
-}
-
-}  // namespace mra::host
+MRA_SDK_PLUGINS(
+    mra::sdk::planner<Planner<Algorithm::kRrtConnect>>(
+        {"rrt_connect",
+         "RRT-Connect",
+         "0.2.0",
+         "RRT-Connect (OMPL): two trees grown towards each other in the continuous space",
+         {kRange}}),
+    mra::sdk::planner<Planner<Algorithm::kRrtStar>>(
+        {"rrt_star",
+         "RRT*",
+         "0.2.0",
+         "RRT* (OMPL): a tree that rewires towards shorter paths, in the continuous space",
+         {kRange,
+          {MRA_PARAM_NUMBER, "goal_bias", "0.05", "probability of sampling the goal", true},
+          {MRA_PARAM_BOOLEAN, "refine", "false",
+           "keep improving after the first solution until the time limit"}}}))

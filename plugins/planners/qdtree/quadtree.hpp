@@ -9,7 +9,7 @@
 #include <functional>
 #include <vector>
 
-namespace mra::host::qdtree {
+namespace mra::qdtree {
 
 struct Leaf {
   uint64_t code = 0;  // Morton code of its first cell (x bits even, y bits odd)
@@ -58,4 +58,4 @@ class QuadTree {
   std::vector<uint64_t> codes_;  // leaves_[i].code, for the binary search
 };
 
-}  // namespace mra::host::qdtree
+}  // namespace mra::qdtree
