@@ -24,10 +24,14 @@ namespace YAML {
 class Node;
 }
 
+namespace mra::loader {
+class ContinuousSpace;
+}
+
 namespace mra::host {
 
 class Reader;
-class ContinuousSpace;
+using loader::ContinuousSpace;
 
 // When a solve must end. The time limit and the expansion budget are checked by the planner;
 // `should_stop` is an external stop a planner polls where it can. The campaign also enforces the

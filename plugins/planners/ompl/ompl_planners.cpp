@@ -287,18 +287,6 @@ class SeededRRTstar : public og::RRTstar {
   void seed(uint32_t s) { rng_.setLocalSeed(s); }
 };
 
-// The planners with their own RNG (RRT*'s goal bias) seeded per solve.
-class SeededRRTConnect : public og::RRTConnect {
- public:
-  using og::RRTConnect::RRTConnect;
-  void seed(uint32_t s) { rng_.setLocalSeed(s); }
-};
-class SeededRRTstar : public og::RRTstar {
- public:
-  using og::RRTstar::RRTstar;
-  void seed(uint32_t s) { rng_.setLocalSeed(s); }
-};
-
 enum class Algorithm { kRrtConnect, kRrtStar };
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
