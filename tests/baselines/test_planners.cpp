@@ -265,8 +265,9 @@ TEST_CASE("a domain without the extensions gets an error naming planner and doma
   const std::string problems = "problems: {start: [0], goal: [40]}\n";
   std::string message = input_error(
       write_experiment(dir, line, problems, "planners:\n  - {label: R, algorithm: rrt_connect}\n"));
+  CHECK(contains(message, "planner 'R'"));
   CHECK(contains(message,
-                 "planner 'R': algorithm 'rrt_connect' needs extension "
+                 "algorithm 'rrt_connect' needs extension "
                  "mra.continuous_space/1, which domain 'mra.test.c_domain' does not "
                  "provide"));
   CHECK(contains(message, dir.file("exp.yaml") + ":"));
@@ -298,8 +299,9 @@ TEST_CASE("QDTree refuses a grid whose bits exceed the memory budget", "[baselin
       "memory_budget: 1MiB\nproblems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n",
       "planners:\n  - {label: Q, algorithm: qdtree}\n");
   const std::string message = input_error(yaml);
+  CHECK(contains(message, "planner 'Q'"));
   CHECK(contains(message,
-                 "planner 'Q': algorithm 'qdtree' would hold the 4096x4096 occupancy "
+                 "algorithm 'qdtree' would hold the 4096x4096 occupancy "
                  "grid in 2097152 bytes, over the memory budget of 1048576 bytes"));
   CHECK(contains(message, dir.file("exp.yaml") + ":"));
 }
@@ -315,14 +317,15 @@ TEST_CASE("bad keys of the baseline planners are named", "[baselines][errors]") 
   };
   const Case cases[] = {
       {"{label: R, algorithm: rrt_connect, weight: 3}", "planners[0].weight"},
-      {"{label: R, algorithm: rrt_connect, range: abc}", "planners[0].range: expected a number"},
-      {"{label: R, algorithm: rrt_connect, range: -1}", "planners[0].range: must be > 0"},
+      {"{label: R, algorithm: rrt_connect, range: abc}", "key 'range': expected a finite number"},
+      {"{label: R, algorithm: rrt_connect, range: -1}", "key 'range': must be > 0"},
       {"{label: R, algorithm: rrt_star, refine: maybe}",
-       "planners[0].refine: expected true or false, got 'maybe'"},
-      {"{label: R, algorithm: rrt_star, goal_bias: 2}", "planners[0].goal_bias: must be in [0, 1]"},
+       "key 'refine': expected true or false, got 'maybe'"},
+      {"{label: R, algorithm: rrt_star, goal_bias: 2}", "key 'goal_bias': must be in [0, 1]"},
       {"{label: R, algorithm: rrt_connect, refine: true}", "planners[0].refine"},
-      {"{label: Q, algorithm: qdtree, weight: 0.5}", "planners[0].weight: must be >= 1"},
-      {"{label: Q, algorithm: qdtree, weight: [1, x]}", "planners[0].weight"},
+      {"{label: Q, algorithm: qdtree, weight: 0.5}", "key 'weight': must be >= 1"},
+      {"{label: Q, algorithm: qdtree, weight: [1, x]}",
+       "key 'weight': expected a finite number, got 'x'"},
       {"{label: Q, algorithm: qdtre}", "qdtre"},
   };
   for (const Case& c : cases) {
@@ -445,22 +448,26 @@ TEST_CASE("WA-AD needs mra.projection/1 and checks its keys", "[baselines][wa_ad
   const std::string map = dir.write("w.map", winding_map());
   const std::string problems =
       "problems: {kind: list, problems: [{start: [5, 5], goal: [60, 60]}]}\n";
-  CHECK(contains(input_error(write_experiment(dir, grid2d_domain(map), problems,
-                                              "planners:\n  - {label: AD, algorithm: wa_ad}\n")),
-                 "planner 'AD': algorithm 'wa_ad' needs extension mra.projection/1, which domain "
+  const std::string missing = input_error(write_experiment(
+      dir, grid2d_domain(map), problems, "planners:\n  - {label: AD, algorithm: wa_ad}\n"));
+  CHECK(contains(missing, "planner 'AD'"));
+  CHECK(contains(missing,
+                 "algorithm 'wa_ad' needs extension mra.projection/1, which domain "
                  "'grid2d' does not provide"));
   const std::string map3 = dir.write("f.3dmap", floor_far_hole(false));
   const std::string problems3 =
       "problems: {kind: list, problems: [{start: [2, 2, 2], goal: [3, 3, 10]}]}\n";
   for (auto [planner, says] : std::vector<std::pair<std::string, std::string>>{
-           {"{label: AD, algorithm: wa_ad, track_weight: 0.5}", "track_weight: must be >= 1"},
-           {"{label: AD, algorithm: wa_ad, tunnel: 0}", "tunnel: must be > 0"},
-           {"{label: AD, algorithm: wa_ad, region_radius: x}", "region_radius: expected a number"},
+           {"{label: AD, algorithm: wa_ad, track_weight: 0.5}", "key 'track_weight': must be >= 1"},
+           {"{label: AD, algorithm: wa_ad, tunnel: 0}", "key 'tunnel': must be > 0"},
+           {"{label: AD, algorithm: wa_ad, region_radius: x}",
+            "key 'region_radius': expected a finite number"},
            {"{label: AD, algorithm: wa_ad, track_search_weight: 0}",
-            "track_search_weight: must be >= 1"},
+            "key 'track_search_weight': must be >= 1"},
            {"{label: AD, algorithm: wa_ad, track_heuristic: tip}",
-            "track_heuristic: expected domain or low, got 'tip'"},
-           {"{label: AD, algorithm: wa_ad, track_heuristic: [low]}", "track_heuristic: expected"},
+            "key 'track_heuristic': expected domain or low, got 'tip'"},
+           {"{label: AD, algorithm: wa_ad, track_heuristic: [low]}",
+            "key 'track_heuristic': expected"},
            {"{label: AD, algorithm: wa_ad, range: 3}", "planners[0].range"}}) {
     INFO(planner);
     CHECK(contains(input_error(write_experiment(dir, grid3d_domain(map3), problems3,
