@@ -778,7 +778,7 @@ mra_status SchedulerService::create(const mra_host* host, const char* plugin,
     if (found == service->found_.end()) {
       found = service->found_
                   .emplace(key, find_plugin(plugin, base_dir, service->dirs_,
-                                            MRA_PLUGIN_KIND_SCHEDULER))
+                                            PluginKind::kScheduler))
                   .first;
       service->used_.emplace_back("scheduler of " + HostServices::source_of(host), &found->second);
     }

@@ -139,15 +139,14 @@ void parse_plugin_planner(const Reader& r, PlannerConfig& p, const std::string& 
   auto add = [&](const std::string& key, const std::string& value) {
     settings += (settings.size() > 1 ? "," : "") + json_string(key) + ":" + value;
   };
-  const mra_plugin_descriptor& d = p.plugin->descriptor();
-  for (uint32_t i = 0; i < d.param_count; ++i) {
-    const mra_param_info& param = *d.params[i];
+  const loader::PluginDescriptor& d = p.plugin->descriptor();
+  for (const loader::ParamInfo& param : d.params) {
     if (node[param.key])
       add(param.key, json_of(node[param.key]));
-    else if (param.default_value && *param.default_value)
+    else if (!param.default_value.empty())
       add(param.key, json_of_default(param.default_value));
   }
-  if (d.param_count == 0)
+  if (d.params.empty())
     for (const auto& item : node)
       if (!is_host_key(item.first.Scalar())) add(item.first.Scalar(), json_of(item.second));
   p.settings_json = settings + "}";
@@ -160,7 +159,7 @@ const PlannerKind* plugin_planner_kind(const Reader& r, const YAML::Node& at,
   loader::Plugin plugin;
   try {
     plugin = loader::find_plugin(algorithm, base_dir, loader::plugin_search_dirs(),
-                                 MRA_PLUGIN_KIND_PLANNER);
+                                 loader::PluginKind::kPlanner);
   } catch (const loader::PluginError& ex) {
     r.fail(at, r.key_path("algorithm") + ": " + ex.what());
   }
@@ -174,13 +173,13 @@ const PlannerKind* plugin_planner_kind(const Reader& r, const YAML::Node& at,
       return &k;
   PlannerKind kind;
   kind.algorithm = algorithm;
-  const mra_plugin_descriptor& d = plugin.descriptor();
-  kind.display = d.name && *d.name ? d.name : plugin.id();
-  for (uint32_t i = 0; i < d.param_count; ++i) {
-    kind.keys.push_back(d.params[i]->key);
-    if (d.params[i]->flags & MRA_PARAM_FLAG_SWEEP) kind.grid_keys.push_back(d.params[i]->key);
+  const loader::PluginDescriptor& d = plugin.descriptor();
+  kind.display = d.name.empty() ? plugin.id() : d.name;
+  for (const loader::ParamInfo& param : d.params) {
+    kind.keys.push_back(param.key);
+    if (param.sweep()) kind.grid_keys.push_back(param.key);
   }
-  kind.takes_any_key = d.param_count == 0;
+  kind.takes_any_key = d.params.empty();
   kind.plugin = std::make_shared<loader::Plugin>(plugin);
   kind.parse_node = parse_plugin_planner;
   kind.create = [](const PlannerConfig& config, const PlannerEnv& env) -> std::unique_ptr<Planner> {
