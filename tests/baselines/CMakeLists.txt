@@ -52,6 +52,18 @@ else()
   mra_catch_tests(test_baselines_planners TEST_SPEC "~[ompl]" LABELS "baselines")
 endif()
 
+# The domain adapter's extension tables and the SDK's views over them, on grid2d, grid3d and
+# one bad fixture.
+add_executable(test_baselines_adapter test_extension_adapter.cpp)
+target_link_libraries(test_baselines_adapter PRIVATE mra_host mra_test_support
+                      Catch2::Catch2WithMain)
+target_compile_definitions(test_baselines_adapter PRIVATE
+  MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>"
+  MRA_GRID3D_PLUGIN="$<TARGET_FILE:grid3d>"
+  MRA_BAD_DOMAIN_DIR="$<TARGET_FILE_DIR:baselines_bad_nan_cost>")
+add_dependencies(test_baselines_adapter grid2d grid3d baselines_bad_nan_cost engine)
+mra_catch_tests(test_baselines_adapter LABELS "baselines;adapter")
+
 # The baselines on the PR2 arm (RRT-Connect, RRT*, WA-AD through the pr2arm plugin); the cases
 # warn and return when the PR2 data is absent.
 if(TARGET pr2arm)
