@@ -183,15 +183,19 @@ TEST_CASE("Each MRA* queue expands a state at most once (Theorem 1)") {
   for (const auto& p : problems) {
     grid.set_problem(p);
     MultiResolutionSearch<Grid2D> engine(grid);
-    engine.set_record_expansions(true);
+    std::vector<std::pair<uint32_t, uint32_t>> log;
+    mra::search::SearchObserver observer;
+    observer.user = &log;
+    observer.on_expand = [](void* user, uint32_t id, const int32_t*, uint32_t queue, double) {
+      static_cast<std::vector<std::pair<uint32_t, uint32_t>>*>(user)->push_back({id, queue});
+    };
     auto rr = round_robin();
-    SearchResult r = engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), p.start.data(), rr.get());
+    SearchResult r =
+        engine.solve(PlannerSpec::mra({0, 1, 2}, 3.0, 3.0), p.start.data(), rr.get(), {}, observer);
     REQUIRE(r.status == SearchStatus::kSolved);
     std::set<std::pair<uint32_t, uint32_t>> seen;
-    const auto& states = engine.expansion_log_states();
-    const auto& queues = engine.expansion_log_queues();
-    REQUIRE(states.size() == r.total_expansions);
-    for (size_t i = 0; i < states.size(); ++i) REQUIRE(seen.insert({states[i], queues[i]}).second);
+    REQUIRE(log.size() == r.total_expansions);
+    for (const auto& expansion : log) REQUIRE(seen.insert(expansion).second);
   }
 }
 
@@ -256,7 +260,7 @@ TEST_CASE("An external stop ends the search as stopped within 16 iterations of t
 
 TEST_CASE("passing_round_robin picks only queues that pass the w2 test, in turn") {
   auto sched = passing_round_robin();
-  sched->reset(4);
+  sched->reset(mra::test::SearchInfoFor(4));
   // Queue 0 is empty, queue 2 fails (min_key > anchor_bound): 1 and 3 take turns.
   const std::vector<mra_queue_stats> stats = {queue_stats(0, 1.0, 10.0), queue_stats(5, 9.0, 10.0),
                                               queue_stats(5, 11.0, 10.0),
