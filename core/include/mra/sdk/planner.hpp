@@ -16,7 +16,6 @@
 #include <mra/sdk/domain.hpp>
 #include <mra/sdk/domain_view.hpp>
 #include <mra/sdk/host.hpp>
-#include <mra/sdk/plugin.hpp>
 #include <mra/search/planner.hpp>
 
 #include <chrono>
@@ -235,11 +234,5 @@ class PlannerBinding {
   }
   static void destroy(const mra_planner* self) { delete &self_of(self); }
 };
-
-// The entry of planner class P for MRA_SDK_PLUGINS: mra::sdk::planner<P>({id, name, ...}).
-template <class P>
-PluginEntry<PlannerCreate> planner(PluginSpec spec) {
-  return make_entry<P>(std::move(spec), &PlannerBinding<P>::create);
-}
 
 }  // namespace mra::sdk
