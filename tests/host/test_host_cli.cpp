@@ -523,8 +523,8 @@ TEST_CASE("plugins: mra plugins lists the bundled plugins", "[host][plugins]") {
   CHECK(rr[1] == "scheduler");
   CHECK(grid[2] == "0.1.0");
   CHECK(rr[2] == "0.1.0");
-  CHECK(grid[3] == "2.0");
-  CHECK(rr[3] == "2.0");
+  CHECK(grid[3] == "3.0");
+  CHECK(rr[3] == "3.0");
   CHECK(fs::equivalent(grid[4], MRA_GRID2D_PLUGIN));
   CHECK(fs::equivalent(rr[4], MRA_ROUND_ROBIN_PLUGIN));
 }
@@ -555,6 +555,73 @@ TEST_CASE("plugins: columns hold a long reverse-DNS id", "[host][plugins]") {
   CHECK(listed);
 }
 
+TEST_CASE("plugins: one library of a domain and a scheduler serves one experiment",
+          "[host][plugins][library]") {
+  World w;
+  const fs::path dir = w.sb.path("pair");
+  fs::create_directories(dir);
+  const fs::path file = dir / "pair.so";
+  fs::copy_file(MRA_FIXTURE_DOMAIN_AND_SCHEDULER, file);
+  RunEnv env;
+  env.plugin_path = dir.string();
+  // mra plugins: one line per plugin of the file, each with its kind; --verbose adds the keys.
+  RunResult listed = w.sb.mra({"plugins", "--verbose"}, env);
+  INFO(listed.describe());
+  REQUIRE(listed.code == 0);
+  std::map<std::string, std::string> rows;
+  for (const std::string& line : split_lines(listed.out))
+    if (contains(line, file.string())) rows[line.substr(0, line.find(' '))] = line;
+  REQUIRE(rows.size() == 2);
+  CHECK(contains(rows["mra.test.pair_domain"], " domain "));
+  CHECK(contains(rows["mra.test.pair_scheduler"], " scheduler "));
+  CHECK(contains(listed.out, "    length (integer, sweeps, default 64): cells in the line\n"));
+  CHECK(contains(listed.out, "    log_reset (boolean, default false): log what reset is told\n"));
+  // One experiment: the domain by its id, the scheduler of the same file by FILE#ID.
+  w.yaml.domain = "domain:\n  plugin: mra.test.pair_domain\n  config:\n    length: 64\n";
+  w.yaml.problems = "problems: {start: [0, 30], goal: [40, 50]}\n";
+  w.yaml.planners = "planners:\n  - {label: MRA, algorithm: mra, w1: 2, w2: 2, scheduler: '" +
+                    file.string() +
+                    "#mra.test.pair_scheduler', scheduler_config: {log_reset: true}}\n";
+  w.write();
+  RunResult r = w.run({"--jobs", "1"}, env);
+  require_good_run(r);
+  INFO(r.describe());
+  // The scheduler's lines name it and its planner; its reset saw the domain's names.
+  CHECK(contains(r.out + r.err,
+                 "plugin scheduler 'mra.test.pair_scheduler' of planner 'MRA' "
+                 "(MRA problem 0): warning: reset: 2 queues, w2 2, variant alg1: "
+                 "q0 resolution '1' (0) heuristic 'distance' (0) weight 2; "
+                 "q1 resolution '2' (1) heuristic 'distance' (0) weight 2"));
+  const auto trials = by_key(read_trials(w.default_output() / "trials.jsonl"));
+  REQUIRE(trials.size() == 2);
+  for (const auto& [key, trial] : trials) CHECK(trial.node["status"].as<std::string>() == "solved");
+  YAML::Node plugins = YAML::LoadFile((w.default_output() / "plugins.json").string());
+  REQUIRE(plugins.size() == 2);
+  CHECK(plugins[0]["id"].as<std::string>() == "mra.test.pair_domain");
+  CHECK(plugins[1]["id"].as<std::string>() == "mra.test.pair_scheduler");
+  CHECK(fs::equivalent(plugins[0]["path"].as<std::string>(), plugins[1]["path"].as<std::string>()));
+}
+
+TEST_CASE("plugins: a file with bad descriptors is listed as broken, in one line",
+          "[host][plugins][descriptors]") {
+  World w;
+  const fs::path dir = w.sb.path("bad");
+  fs::create_directories(dir);
+  fs::copy_file(MRA_FIXTURE_DUPLICATE_ID, dir / "dup.so");
+  RunEnv env;
+  env.plugin_path = dir.string();
+  RunResult listed = w.sb.mra({"plugins"}, env);
+  INFO(listed.describe());
+  REQUIRE(listed.code == 0);
+  CHECK(contains(listed.out, "(broken)"));
+  CHECK(contains(listed.out,
+                 "    malformed descriptors: plugin id "
+                 "'mra.test.descriptors_duplicate_id' is listed twice"));
+  w.yaml.domain = "domain:\n  plugin: " + (dir / "dup.so").string() + "\n";
+  w.write();
+  require_input_error(w.run({}, env), {(dir / "dup.so").string(), "listed twice"});
+}
+
 TEST_CASE("plugins: MRA_PLUGIN_PATH adds a directory", "[host][plugins]") {
   World w;
   const fs::path dir = w.sb.path("extra plugins");  // a space, to check quoting nowhere breaks
@@ -576,7 +643,7 @@ TEST_CASE("plugins: MRA_PLUGIN_PATH adds a directory", "[host][plugins]") {
         listed = true;
         CHECK(contains(line, "domain"));
         CHECK(contains(line, "9.8.7"));
-        CHECK(contains(line, " 2.0 "));
+        CHECK(contains(line, " 3.0 "));
         CHECK(contains(line, (dir / "fail_create.so").string()));
       }
     CHECK(listed);
@@ -592,7 +659,7 @@ TEST_CASE("plugins: MRA_PLUGIN_PATH adds a directory", "[host][plugins]") {
     REQUIRE(broken.size() == 2);
     CHECK(contains(broken[(dir / "no_entry.so").string()], "mra_entry"));
     CHECK(contains(broken[(dir / "no_entry.so").string()], "MRA_PLUGIN_EXPORT"));
-    CHECK(contains(broken[(dir / "abi_major.so").string()], "plugin ABI 1.0, host ABI 2.0"));
+    CHECK(contains(broken[(dir / "abi_major.so").string()], "plugin ABI 1.0, host ABI 3.0"));
     CHECK(split_lines(r.err) ==
           std::vector<std::string>{"mra: 2 plugin file(s) are broken (listed above)"});
   }
@@ -618,7 +685,7 @@ TEST_CASE("cli: --version", "[host][cli]") {
   INFO(r.describe());
   REQUIRE_FALSE(r.crashed);
   CHECK(r.code == 0);
-  CHECK(r.out == std::string("mra ") + MRA_EXPECTED_VERSION + " (plugin ABI 2.0)\n");
+  CHECK(r.out == std::string("mra ") + MRA_EXPECTED_VERSION + " (plugin ABI 3.0)\n");
   CHECK(r.err.empty());
 }
 
@@ -1158,7 +1225,7 @@ TEST_CASE("untrusted: a bad memory_budget value", "[host][untrusted]") {
   require_experiment_error(w, r, {at_line(w.exp, w.line("memory_budget")), "memory_budget"});
 }
 
-// ---- ABI 2.0 through the host: heuristics, queues, limits, records ----------------------------
+// ---- ABI 3.0 through the host: heuristics, queues, limits, records ----------------------------
 
 TEST_CASE("run: a heuristic the domain does not offer is named with the known ones",
           "[host][heuristics]") {
@@ -1268,7 +1335,7 @@ TEST_CASE("run: plugins.json records each plugin's path, version, ABI and hash",
   REQUIRE(plugins.size() == 2);  // the domain and the one MRA planner's scheduler
   CHECK(plugins[0]["role"].as<std::string>() == "domain");
   CHECK(plugins[0]["id"].as<std::string>() == "grid2d");
-  CHECK(plugins[0]["abi"].as<std::string>() == "2.0");
+  CHECK(plugins[0]["abi"].as<std::string>() == "3.0");
   CHECK(fs::equivalent(plugins[0]["path"].as<std::string>(), MRA_GRID2D_PLUGIN));
   CHECK(plugins[0]["fnv1a64"].as<std::string>().size() == 16);
   CHECK(plugins[1]["id"].as<std::string>() == "round_robin");
@@ -1715,7 +1782,7 @@ const std::vector<BadInput>& bad_inputs() {
        kKeep,
        kKeep,
        "fixture_abi_major",
-       {fs::path(MRA_FIXTURE_ABI_MAJOR).filename().string(), "ABI", "2.0", "1.0"}},
+       {fs::path(MRA_FIXTURE_ABI_MAJOR).filename().string(), "ABI", "3.0", "1.0"}},
       {"domain create failure shows the plugin's message",
        kKeep,
        "domain:\n  plugin: " + std::string(MRA_FIXTURE_FAIL_CREATE) +
