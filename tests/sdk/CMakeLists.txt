@@ -8,3 +8,8 @@ add_test(NAME sdk_templates_out_of_tree
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/templates_out_of_tree.cmake)
 set_tests_properties(sdk_templates_out_of_tree PROPERTIES LABELS sdk TIMEOUT 300)
+
+# The library machinery of the SDK compiled into a test program (which then exports mra_entry).
+add_executable(test_sdk_library test_sdk_library.cpp)
+target_link_libraries(test_sdk_library PRIVATE mra::plugin_api Catch2::Catch2WithMain)
+mra_catch_tests(test_sdk_library TEST_PREFIX "sdk/" LABELS "sdk")

@@ -41,16 +41,32 @@
 namespace mra::sdk {
 
 // One configuration key of a plugin, as its descriptor lists it.
+// (Constructors rather than aggregates, so that the optional trailing members can be left out
+// under -Wextra.)
 struct Param {
-  uint32_t kind = MRA_PARAM_STRING;  // MRA_PARAM_*
+  Param(uint32_t kind_in, std::string key_in, std::string default_in, std::string description_in,
+        bool sweep_in = false)
+      : kind(kind_in),
+        key(std::move(key_in)),
+        default_value(std::move(default_in)),
+        description(std::move(description_in)),
+        sweep(sweep_in) {}
+  uint32_t kind;  // MRA_PARAM_*
   std::string key;
   std::string default_value;  // YAML text; "" when it has none (or is required)
   std::string description;    // one line
-  bool sweep = false;         // a sequence given for the key sweeps it (MRA_PARAM_FLAG_SWEEP)
+  bool sweep;                 // a sequence given for the key sweeps it (MRA_PARAM_FLAG_SWEEP)
 };
 
-// What a library says of one plugin: {id, name, version, description, params}.
+// What a library says of one plugin: {id, name, version, description[, params]}.
 struct PluginSpec {
+  PluginSpec(std::string id_in, std::string name_in, std::string version_in,
+             std::string description_in, std::vector<Param> params_in = {})
+      : id(std::move(id_in)),
+        name(std::move(name_in)),
+        version(std::move(version_in)),
+        description(std::move(description_in)),
+        params(std::move(params_in)) {}
   std::string id;
   std::string name;  // "" means the id
   std::string version;
@@ -261,7 +277,7 @@ class Library {
                                                                    &mra_sdk_get_factory};
 
 #define MRA_SDK_DOMAIN_PLUGIN(TYPE, ID, VERSION, DESCRIPTION) \
-  MRA_SDK_PLUGINS(::mra::sdk::domain<TYPE>({ID, ID, VERSION, DESCRIPTION, {}}))
+  MRA_SDK_PLUGINS(::mra::sdk::domain<TYPE>({ID, ID, VERSION, DESCRIPTION}))
 
 #define MRA_SDK_SCHEDULER_PLUGIN(TYPE, ID, VERSION, DESCRIPTION) \
-  MRA_SDK_PLUGINS(::mra::sdk::scheduler<TYPE>({ID, ID, VERSION, DESCRIPTION, {}}))
+  MRA_SDK_PLUGINS(::mra::sdk::scheduler<TYPE>({ID, ID, VERSION, DESCRIPTION}))
