@@ -188,6 +188,22 @@ TEST_CASE("validate: round_robin passes every scheduler check") {
   CHECK_THAT(r.at("feedback").detail, Catch::Contains("not offered"));
 }
 
+TEST_CASE("validate: a file of a domain and a scheduler is validated one plugin at a time") {
+  // Without an id the file is ambiguous: entry fails, naming the ids and FILE#ID.
+  Result both = validate({MRA_LOADER_PAIR_PLUGIN});
+  INFO(both.describe());
+  CHECK(both.at("entry").status == "FAIL");
+  CHECK_THAT(both.at("entry").detail,
+             Catch::Contains("holds 2 plugins ('mra.test.pair_domain', 'mra.test.pair_scheduler'): "
+                             "name one as FILE#ID"));
+  // FILE#ID chooses one; the scheduler passes every scheduler check.
+  Result scheduler = validate({std::string(MRA_LOADER_PAIR_PLUGIN) + "#mra.test.pair_scheduler"});
+  require_all_pass(scheduler, kSchedulerChecks);
+  CHECK_THAT(scheduler.at("entry").detail,
+             Catch::Contains("id 'mra.test.pair_scheduler', scheduler plugin") &&
+                 Catch::Contains("4 params (one of 2 in the file)"));
+}
+
 #ifdef MRA_DTS_PLUGIN
 TEST_CASE("validate: dts passes every scheduler check") {
   require_all_pass(validate({MRA_DTS_PLUGIN}), kSchedulerChecks);
