@@ -339,6 +339,16 @@ TEST_CASE("a failing init refuses the plugin with its message, and deinit is not
                     Contains(reported(MRA_TEST_FAILING_INIT)) && Contains("init failed") &&
                         Contains("fixture: init refused on purpose") && Contains("I/O error"));
   CHECK(read_file(deinit_file).empty());
+  // The probe calls init too (before it reads any descriptor), and says the same.
+  const PluginInfo info = mra::loader::probe_plugin(MRA_TEST_FAILING_INIT);
+  CHECK(info.problem == "init failed: fixture: init refused on purpose (I/O error (3))");
+  CHECK(info.plugins.empty());
+  CHECK(read_file(deinit_file).empty());
+  // Resolving an id skips it, naming it among the files that could not be read.
+  CHECK_THROWS_WITH(mra::loader::find_plugin("mra.test.failing_init", "", {kFixtureDir},
+                                             PluginKind::kDomain),
+                    Contains("no domain plugin with id 'mra.test.failing_init'") &&
+                        Contains("could not be read"));
 }
 
 // ---- Versions -----------------------------------------------------------------------------------
