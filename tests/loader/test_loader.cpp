@@ -345,10 +345,10 @@ TEST_CASE("a failing init refuses the plugin with its message, and deinit is not
   CHECK(info.plugins.empty());
   CHECK(read_file(deinit_file).empty());
   // Resolving an id skips it, naming it among the files that could not be read.
-  CHECK_THROWS_WITH(mra::loader::find_plugin("mra.test.failing_init", "", {kFixtureDir},
-                                             PluginKind::kDomain),
-                    Contains("no domain plugin with id 'mra.test.failing_init'") &&
-                        Contains("could not be read"));
+  CHECK_THROWS_WITH(
+      mra::loader::find_plugin("mra.test.failing_init", "", {kFixtureDir}, PluginKind::kDomain),
+      Contains("no domain plugin with id 'mra.test.failing_init'") &&
+          Contains("could not be read"));
 }
 
 // ---- Versions -----------------------------------------------------------------------------------
