@@ -81,6 +81,8 @@ endforeach()
 # Libraries of several plugins: two domains; a domain and a scheduler.
 mra_loader_fixture(two_domains VERSION_SCRIPT DEFINITIONS
   FIXTURE_ID="mra.test.two_domains" FIXTURE_SECOND_DOMAIN)
+mra_loader_fixture(domain_and_planner VERSION_SCRIPT DEFINITIONS
+  FIXTURE_ID="mra.test.with_planner" FIXTURE_WITH_PLANNER)
 mra_loader_fixture(domain_and_scheduler VERSION_SCRIPT
   SOURCE ${MRA_LOADER_FIXTURE_SOURCE} ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/c_scheduler.c
   DEFINITIONS FIXTURE_ID="mra.test.pair_domain" FIXTURE_WITH_SCHEDULER C_SCHEDULER_IN_LIBRARY

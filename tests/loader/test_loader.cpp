@@ -528,6 +528,37 @@ TEST_CASE("one library holds a domain and a scheduler, each found by id and kind
   CHECK(out == nullptr);
 }
 
+TEST_CASE("a planner factory is read, checked and chosen like the others", "[loader][library]") {
+  const PluginInfo info = mra::loader::probe_plugin(MRA_TEST_DOMAIN_AND_PLANNER);
+  INFO(info.problem);
+  REQUIRE(info.ok());
+  REQUIRE(info.plugins.size() == 2);
+  CHECK(info.plugins[1].kind == PluginKind::kPlanner);
+  CHECK(info.plugins[1].kind_name() == "planner");
+  CHECK(info.plugins[1].id == "mra.test.with_planner_planner");
+  REQUIRE(info.plugins[1].params.size() == 1);
+  CHECK(info.plugins[1].params[0].key == "greed");
+  Plugin planner = mra::loader::find_plugin("mra.test.with_planner_planner", "", {kFixtureDir},
+                                            PluginKind::kPlanner);
+  CHECK(planner.kind_name() == "planner");
+  const mra_planner_factory& f = planner.planner_factory();
+  CHECK(f.count(&f) == 1u);
+  mra_planner* out = nullptr;
+  char text[128] = "";
+  mra_error error{sizeof(mra_error), mra_message_buffer{text, sizeof text}, nullptr};
+  auto config = yaml();
+  const mra_config view = config->view();
+  CHECK(f.create(&f, host().raw(), planner.id().c_str(), &view, nullptr, &out, &error) ==
+        MRA_ERROR_UNSUPPORTED);
+  CHECK(std::string(text) == "fixture: this planner creates nothing");
+  CHECK_THROWS_WITH(planner.domain_factory(), Contains("is a planner plugin, not a domain plugin"));
+  // The domain of the same file is its only domain: a path alone chooses it.
+  Plugin domain =
+      mra::loader::find_plugin(MRA_TEST_DOMAIN_AND_PLANNER, "", {}, PluginKind::kDomain);
+  CHECK(domain.id() == "mra.test.with_planner");
+  CHECK_THROWS_WITH(domain.planner_factory(), Contains("is a domain plugin, not a planner plugin"));
+}
+
 TEST_CASE("a file of two plugins of one kind needs FILE#ID", "[loader][library]") {
   const std::string file = reported(MRA_TEST_TWO_DOMAINS);
   CHECK_THROWS_WITH(mra::loader::find_plugin(MRA_TEST_TWO_DOMAINS, "", {}, PluginKind::kDomain),
