@@ -188,6 +188,22 @@ TEST_CASE("validate: round_robin passes every scheduler check") {
   CHECK_THAT(r.at("feedback").detail, Catch::Contains("not offered"));
 }
 
+TEST_CASE("validate: a file of a domain and a scheduler is validated one plugin at a time") {
+  // Without an id the file is ambiguous: entry fails, naming the ids and FILE#ID.
+  Result both = validate({MRA_LOADER_PAIR_PLUGIN});
+  INFO(both.describe());
+  CHECK(both.at("entry").status == "FAIL");
+  CHECK_THAT(both.at("entry").detail,
+             Catch::Contains("holds 2 plugins ('mra.test.pair_domain', 'mra.test.pair_scheduler'): "
+                             "name one as FILE#ID"));
+  // FILE#ID chooses one; the scheduler passes every scheduler check.
+  Result scheduler = validate({std::string(MRA_LOADER_PAIR_PLUGIN) + "#mra.test.pair_scheduler"});
+  require_all_pass(scheduler, kSchedulerChecks);
+  CHECK_THAT(scheduler.at("entry").detail,
+             Catch::Contains("id 'mra.test.pair_scheduler', scheduler plugin") &&
+                 Catch::Contains("4 params (one of 2 in the file)"));
+}
+
 #ifdef MRA_DTS_PLUGIN
 TEST_CASE("validate: dts passes every scheduler check") {
   require_all_pass(validate({MRA_DTS_PLUGIN}), kSchedulerChecks);
@@ -219,7 +235,7 @@ TEST_CASE("validate: the correct line fixture passes every check") {
   CHECK_THAT(r.at("problems").detail,
              Catch::Contains("4 problem(s) loaded") &&
                  Catch::Contains("refuses index 4 with \"no such problem\""));
-  CHECK_THAT(r.at("entry").detail, Catch::Contains("ABI 2.0"));
+  CHECK_THAT(r.at("entry").detail, Catch::Contains("ABI 3.0"));
   // Heuristic 1 is twice the distance, inadmissible: only heuristic 0 is held to the rules.
   CHECK_THAT(r.at("consistency").detail, Catch::Contains("heuristic 0"));
   CHECK_THAT(r.at("goal-heuristic").detail, Catch::Contains("each of 4 problem(s)"));
@@ -239,7 +255,7 @@ TEST_CASE("validate: a plugin built for another ABI major fails entry and the re
   INFO(r.describe());
   CHECK(r.at("entry").status == "FAIL");
   CHECK_THAT(r.at("entry").detail,
-             Catch::Contains("another ABI major version (plugin ABI 3.0, host ABI 2.0)"));
+             Catch::Contains("another ABI major version (plugin ABI 4.0, host ABI 3.0)"));
   CHECK(r.at("exports").status == "PASS");
   CHECK(r.at("remaining checks").status == "WARN");
   CHECK_THAT(r.at("remaining checks").detail, Catch::Contains("skipped"));
