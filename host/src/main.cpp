@@ -1,5 +1,7 @@
 // mra: the host. Loads plugins through the C ABI and runs YAML-described experiments.
+#include "campaign.hpp"
 #include "experiment.hpp"
+#include "process/child.hpp"
 #include "report/report.hpp"
 #include "runner.hpp"
 #include "text.hpp"
@@ -101,7 +103,18 @@ int run(const std::vector<std::string>& args) {
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
   if (!vm.count("experiment")) throw po::error("run: missing EXPERIMENT.yaml");
-  mra::host::Experiment experiment = mra::host::load_experiment(vm["experiment"].as<std::string>());
+  mra::host::Experiment experiment;
+  {
+    // Reading the experiment finds its planner plugins (probing files in children): a signal
+    // then ends the run cleanly too.
+    mra::host::InterruptGuard interrupts;
+    experiment = mra::host::load_experiment(vm["experiment"].as<std::string>());
+    if (const int signal = mra::host::InterruptGuard::signal()) {
+      std::cerr << "mra: interrupted by " << mra::host::process::signal_name(signal)
+                << " while reading the experiment: no trial ran\n";
+      return 128 + signal;
+    }
+  }
   mra::host::RunOptions run_options;
   if (vm.count("output")) run_options.output_dir = vm["output"].as<std::string>();
   run_options.resume = vm.count("resume") > 0;

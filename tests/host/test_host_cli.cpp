@@ -550,7 +550,8 @@ TEST_CASE("plugins: columns hold a long reverse-DNS id", "[host][plugins]") {
     listed |= starts_with(line, "org.thirdparty.car_lattice_with_trailer ");
     if (line != lines[0])
       CHECK((line.compare(kind_column, 6, "domain") == 0 ||
-             line.compare(kind_column, 9, "scheduler") == 0));
+             line.compare(kind_column, 9, "scheduler") == 0 ||
+             line.compare(kind_column, 7, "planner") == 0));
   }
   CHECK(listed);
 }
@@ -596,10 +597,10 @@ TEST_CASE("plugins: one library of a domain and a scheduler serves one experimen
   REQUIRE(trials.size() == 2);
   for (const auto& [key, trial] : trials) CHECK(trial.node["status"].as<std::string>() == "solved");
   YAML::Node plugins = YAML::LoadFile((w.default_output() / "plugins.json").string());
-  REQUIRE(plugins.size() == 2);
+  REQUIRE(plugins.size() == 3);  // the domain, the planner, the scheduler
   CHECK(plugins[0]["id"].as<std::string>() == "mra.test.pair_domain");
-  CHECK(plugins[1]["id"].as<std::string>() == "mra.test.pair_scheduler");
-  CHECK(fs::equivalent(plugins[0]["path"].as<std::string>(), plugins[1]["path"].as<std::string>()));
+  CHECK(plugins[2]["id"].as<std::string>() == "mra.test.pair_scheduler");
+  CHECK(fs::equivalent(plugins[0]["path"].as<std::string>(), plugins[2]["path"].as<std::string>()));
 }
 
 TEST_CASE("plugins: a file with bad descriptors is listed as broken, in one line",
@@ -1332,13 +1333,18 @@ TEST_CASE("run: plugins.json records each plugin's path, version, ABI and hash",
   require_good_run(r);
   YAML::Node plugins = YAML::LoadFile((w.default_output() / "plugins.json").string());
   REQUIRE(plugins.IsSequence());
-  REQUIRE(plugins.size() == 2);  // the domain and the one MRA planner's scheduler
+  // The domain, each planner's plugin, then the scheduler the MRA planner runs.
+  REQUIRE(plugins.size() == 5);  // three planners
   CHECK(plugins[0]["role"].as<std::string>() == "domain");
   CHECK(plugins[0]["id"].as<std::string>() == "grid2d");
   CHECK(plugins[0]["abi"].as<std::string>() == "3.0");
   CHECK(fs::equivalent(plugins[0]["path"].as<std::string>(), MRA_GRID2D_PLUGIN));
   CHECK(plugins[0]["fnv1a64"].as<std::string>().size() == 16);
-  CHECK(plugins[1]["id"].as<std::string>() == "round_robin");
+  CHECK(plugins[1]["role"].as<std::string>() == "planner 'MRA'");
+  CHECK(plugins[1]["id"].as<std::string>() == "mra");
+  const YAML::Node last = plugins[plugins.size() - 1];
+  CHECK(last["role"].as<std::string>() == "scheduler of planner 'MRA'");
+  CHECK(last["id"].as<std::string>() == "round_robin");
 }
 
 // ---- A plugin is a stranger's code: what it returns is checked, what it does is survived ------

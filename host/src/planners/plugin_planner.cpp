@@ -63,7 +63,8 @@ std::string json_of_default(const std::string& text) {
 class PluginPlanner : public Planner {
  public:
   PluginPlanner(const PlannerConfig& config, const PlannerEnv& env)
-      : planner_(*config.plugin, *config.plugin_config.tree, env.domain, env.host, config.label) {
+      : planner_(*config.plugin, *config.plugin_config.tree, env.domain, env.host, config.label),
+        label_(config.label) {
     if (planner_.info().path_kind == MRA_PATH_POINTS) {
       space_ = require_extension(config, env.domain, MRA_EXTENSION_CONTINUOUS_SPACE,
                                  ContinuousSpace::find);
@@ -115,12 +116,12 @@ class PluginPlanner : public Planner {
   uint32_t path_resolutions() const override { return planner_.info().path_resolutions; }
   const ContinuousSpace* continuous_space() const override { return space_.get(); }
   std::vector<std::pair<std::string, const loader::Plugin*>> plugins() const override {
-    return {{"planner " + label_of(planner_), &planner_.plugin()}};
+    return {{"planner '" + label_ + "'", &planner_.plugin()}};
   }
 
  private:
-  static std::string label_of(const loader::AbiPlanner& p) { return p.plugin().id(); }
   loader::AbiPlanner planner_;
+  std::string label_;
   std::unique_ptr<ContinuousSpace> space_;
 };
 

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <initializer_list>
 #include <stdexcept>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,17 @@ class Error : public std::runtime_error {
  private:
   const mra_config_node* node_;
   mra_status status_;
+};
+
+// A call that answered MRA_ERROR_OUT_OF_MEMORY, with its message: a std::bad_alloc, so that it
+// ends a solve as a memory failure however it is caught, and keeps its words across the ABI.
+class OutOfMemory : public std::bad_alloc {
+ public:
+  explicit OutOfMemory(std::string message) : message_(std::move(message)) {}
+  const char* what() const noexcept override { return message_.c_str(); }
+
+ private:
+  std::string message_;
 };
 
 class Config {

@@ -120,6 +120,9 @@ mra_status guarded(ErrorRecord& record, Body&& body) noexcept {
   } catch (const Error& e) {
     record = ErrorRecord{e.what(), e.node()};
     return e.status();
+  } catch (const OutOfMemory& e) {
+    record = ErrorRecord{e.what(), nullptr};
+    return MRA_ERROR_OUT_OF_MEMORY;
   } catch (const std::bad_alloc&) {
     record = ErrorRecord{"out of memory", nullptr};
     return MRA_ERROR_OUT_OF_MEMORY;

@@ -20,16 +20,6 @@
 
 namespace mra::sdk {
 
-// A call that answered MRA_ERROR_OUT_OF_MEMORY.
-class OutOfMemory : public std::bad_alloc {
- public:
-  explicit OutOfMemory(std::string message) : message_(std::move(message)) {}
-  const char* what() const noexcept override { return message_.c_str(); }
-
- private:
-  std::string message_;
-};
-
 class DomainView {
  public:
   // `domain` must outlive the view; it is the adapter the planner's create received.
