@@ -167,8 +167,7 @@ class MultiResolutionSearch {
   SearchResult solve(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
                      const SearchLimits& limits = {}, const SearchObserver& observer = {}) {
     begin(spec, start, scheduler, limits, observer);
-    while (step()) {
-    }
+    advance(std::numeric_limits<uint64_t>::max());
     return std::move(result_);
   }
 
@@ -211,21 +210,7 @@ class MultiResolutionSearch {
   // one expansion, or the search's end. Returns whether the search is still running; false at
   // once when it has ended (or never began). The clock runs from begin(): time between calls
   // counts against the time limit.
-  bool step() {
-    if (!running_) return false;
-    try {
-      if (iterate()) return true;
-    } catch (const std::bad_alloc&) {
-      running_ = false;
-      throw;  // as in begin()
-    } catch (const std::exception& e) {
-      result_.status = SearchStatus::kError;
-      result_.error = e.what();
-    }
-    running_ = false;
-    finish();
-    return false;
-  }
+  bool step() { return advance(1); }
 
   bool running() const { return running_; }
   // The outcome, once running() is false. While the search runs, result() holds the counters so
@@ -527,6 +512,26 @@ class MultiResolutionSearch {
     }
   }
 
+  // Up to `steps` iterations of the main loop: the one loop, which step() runs once and solve()
+  // to the end. Returns whether the search is still running.
+  bool advance(uint64_t steps) {
+    if (!running_) return false;
+    try {
+      for (; steps > 0; --steps)
+        if (!iterate()) break;
+      if (steps > 0) running_ = false;
+    } catch (const std::bad_alloc&) {
+      running_ = false;
+      throw;  // as in begin()
+    } catch (const std::exception& e) {
+      running_ = false;
+      result_.status = SearchStatus::kError;
+      result_.error = e.what();
+    }
+    if (!running_) finish();
+    return running_;
+  }
+
   // Alg. 1, lines 1-7: everything before the main loop; throws what ends the search as kError.
   void setup(const int32_t* start) {
     const PlannerSpec& spec = spec_;
@@ -547,7 +552,6 @@ class MultiResolutionSearch {
     // Asked once: whether a scheduler learns is a property of the scheduler, not of the iteration
     // (a virtual call per expansion otherwise, for round-robin always false).
     feedback_ = inadmissible_ > 0 && scheduler_->wants_feedback();
-    iteration_ = 0;
 
     // One flag for the heuristic-0 checks (see the top of this file).
     check_h0_ = false;
@@ -574,15 +578,17 @@ class MultiResolutionSearch {
 
   // One iteration of the main loop: true to go on; false when the search has ended, with
   // result_.status set (and the path, when solved).
-  bool iterate() {
+  __attribute__((always_inline)) bool iterate() {
     const PlannerSpec& spec = spec_;
     SearchResult& result = result_;
     const uint32_t queue_count = uint32_t(spec.queues.size());
     const uint32_t inadmissible = inadmissible_;
     // A clock read costs about 20 ns against several hundred per expansion: every 16th
-    // iteration keeps the overshoot to microseconds.
-    if ((iteration_ & 15) == 0) {
-      if (iteration_ > 0 && past_limit()) {
+    // iteration keeps the overshoot to microseconds. Each iteration that goes on expands one
+    // state, so the expansion count numbers the iterations.
+    const uint64_t iteration = result.total_expansions;
+    if ((iteration & 15) == 0) {
+      if (iteration > 0 && past_limit()) {
         result.status = SearchStatus::kTimeout;
         return false;
       }
@@ -591,7 +597,7 @@ class MultiResolutionSearch {
         return false;
       }
     }
-    if (result.total_expansions >= limits_.max_expansions) {
+    if (iteration >= limits_.max_expansions) {
       result.status = SearchStatus::kExpansionLimit;
       return false;
     }
@@ -670,7 +676,6 @@ class MultiResolutionSearch {
       fill_stats(spec, result.expansions);
       scheduler_->feedback(picked, stats_.data(), inadmissible);
     }
-    ++iteration_;
     return true;
   }
 
@@ -764,7 +769,6 @@ class MultiResolutionSearch {
   std::chrono::steady_clock::time_point t0_;
   SearchResult result_;
   bool running_ = false;
-  uint64_t iteration_ = 0;
   uint32_t inadmissible_ = 0;  // MRA*'s scheduled queues; 0 for a single-queue planner
   bool optimistic_ = false;    // MraVariant::kOptimistic with scheduled queues
   bool feedback_ = false;      // the scheduler learns (asked once per search)
