@@ -302,7 +302,7 @@ TEST_CASE("Stepping stops at a termination and stays stopped") {
                  observer_of(seen));
     REQUIRE(engine.running());
     int steps = 0;
-    while (engine.step()) ++steps;
+    while (engine.step()) REQUIRE(++steps <= 10);  // bounded: a step that expands nothing fails
     REQUIRE(steps == 10);
     REQUIRE_FALSE(engine.running());
     REQUIRE_FALSE(engine.step());
@@ -321,7 +321,7 @@ TEST_CASE("Stepping stops at a termination and stays stopped") {
     for (int k = 0; k < 5; ++k) REQUIRE(engine.step());
     engine.begin(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr, limits);
     int steps = 0;
-    while (engine.step()) ++steps;
+    while (engine.step()) REQUIRE(++steps <= 16);
     REQUIRE(steps == 16);
     REQUIRE(engine.status() == SearchStatus::kStopped);
     REQUIRE(polls == 2);
@@ -340,8 +340,8 @@ TEST_CASE("Stepping stops at a termination and stays stopped") {
     engine.begin(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr);
     for (int k = 0; k < 5; ++k) REQUIRE(engine.step());
     engine.begin(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr);
-    while (engine.step()) {
-    }
+    uint64_t steps = 0;
+    while (engine.step()) REQUIRE(++steps == engine.result().total_expansions);
     MultiResolutionSearch<Grid2D> fresh(grid);
     require_same(engine.result(),
                  fresh.solve(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr));
