@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -335,6 +336,17 @@ TEST_CASE("Stepping stops at a termination and stays stopped") {
     REQUIRE(engine.status() == SearchStatus::kError);
     REQUIRE(engine.result().error == "MRA* needs a scheduler");
     REQUIRE(seen.expansions.empty());
+  }
+  SECTION("a hook that throws ends the search as an error") {
+    SearchObserver throwing;
+    throwing.on_expand = [](void*, uint32_t, const int32_t*, uint32_t, double) {
+      throw std::runtime_error("picture full");
+    };
+    const SearchResult r =
+        engine.solve(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr, {}, throwing);
+    REQUIRE(r.status == SearchStatus::kError);
+    REQUIRE(r.error == "picture full");
+    REQUIRE(r.total_expansions == 0);
   }
   SECTION("a new begin replaces a search not stepped to its end") {
     engine.begin(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr);

@@ -26,7 +26,7 @@
 //
 // A search runs in steps (as hog2's TemplateAStar and libMultiRobotPlanning's A*): begin() sets it
 // up, each step() is one iteration of the main loop, and status()/result() give the outcome;
-// solve() is begin() and step() to the end, the one loop there is. A SearchObserver sees each
+// solve() is begin() and the same loop run to the end (there is one). A SearchObserver sees each
 // expansion and the solution as they happen.
 //
 // The engine object is reusable, and a trial does not depend on the trials before it: begin()
@@ -105,7 +105,9 @@ struct SearchResult {
 // Sees a search as it runs, so planners, pictures and tests observe it without a copy of the
 // loop. Plain function pointers with the caller's `user` pointer: an unset hook costs one compare
 // per expansion and no std::function call. Pointers handed to a hook are valid only during the
-// call. A hook must not call into the engine that runs it.
+// call. A hook must not call into the engine that runs it. An exception from on_expand ends the
+// search as one from the domain would (std::bad_alloc passes through, any other is kError);
+// on_solution runs once the search has ended, and what it throws reaches step()'s caller.
 struct SearchObserver {
   void* user = nullptr;
   // Each expansion, in order, before the state's successors are generated: the engine's number
@@ -162,8 +164,8 @@ class MultiResolutionSearch {
   // a test show that).
   void set_skip_repeat_actions(bool on) { skip_repeat_actions_ = on; }
 
-  // Runs one search to its end: begin() and step() until it ends. The result is moved out, so
-  // result() is empty afterwards.
+  // Runs one search to its end: begin(), then the loop of step() until the search ends. The
+  // result is moved out, so result() is empty afterwards.
   SearchResult solve(const PlannerSpec& spec, const int32_t* start, Scheduler* scheduler,
                      const SearchLimits& limits = {}, const SearchObserver& observer = {}) {
     begin(spec, start, scheduler, limits, observer);
