@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -302,7 +303,7 @@ TEST_CASE("Stepping stops at a termination and stays stopped") {
                  observer_of(seen));
     REQUIRE(engine.running());
     int steps = 0;
-    while (engine.step()) ++steps;
+    while (engine.step()) REQUIRE(++steps <= 10);  // bounded: a step that expands nothing fails
     REQUIRE(steps == 10);
     REQUIRE_FALSE(engine.running());
     REQUIRE_FALSE(engine.step());
@@ -321,7 +322,7 @@ TEST_CASE("Stepping stops at a termination and stays stopped") {
     for (int k = 0; k < 5; ++k) REQUIRE(engine.step());
     engine.begin(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr, limits);
     int steps = 0;
-    while (engine.step()) ++steps;
+    while (engine.step()) REQUIRE(++steps <= 16);
     REQUIRE(steps == 16);
     REQUIRE(engine.status() == SearchStatus::kStopped);
     REQUIRE(polls == 2);
@@ -336,12 +337,23 @@ TEST_CASE("Stepping stops at a termination and stays stopped") {
     REQUIRE(engine.result().error == "MRA* needs a scheduler");
     REQUIRE(seen.expansions.empty());
   }
+  SECTION("a hook that throws ends the search as an error") {
+    SearchObserver throwing;
+    throwing.on_expand = [](void*, uint32_t, const int32_t*, uint32_t, double) {
+      throw std::runtime_error("picture full");
+    };
+    const SearchResult r =
+        engine.solve(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr, {}, throwing);
+    REQUIRE(r.status == SearchStatus::kError);
+    REQUIRE(r.error == "picture full");
+    REQUIRE(r.total_expansions == 0);
+  }
   SECTION("a new begin replaces a search not stepped to its end") {
     engine.begin(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr);
     for (int k = 0; k < 5; ++k) REQUIRE(engine.step());
     engine.begin(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr);
-    while (engine.step()) {
-    }
+    uint64_t steps = 0;
+    while (engine.step()) REQUIRE(++steps == engine.result().total_expansions);
     MultiResolutionSearch<Grid2D> fresh(grid);
     require_same(engine.result(),
                  fresh.solve(PlannerSpec::weighted_a(0, 1.0), p.start.data(), nullptr));
