@@ -66,8 +66,8 @@ struct TrialOutcome {
   std::vector<std::string> path;
   std::vector<std::string> processed_path;  // from a domain that post-processes; may be empty
 };
-TrialOutcome run_trial(ResolvedExperiment& resolved, size_t planner,
-                       uint32_t problem, const std::string& output_dir, std::ostream& log);
+TrialOutcome run_trial(ResolvedExperiment& resolved, size_t planner, uint32_t problem,
+                       const std::string& output_dir, std::ostream& log);
 
 // The record of a trial as the campaign knows it before it runs (planner, problem, start, goal).
 TrialRecord trial_header(const ResolvedExperiment& resolved, size_t planner, uint32_t problem);

@@ -137,8 +137,8 @@ std::string TrialRecord::to_json() const {
   if (!solutions.empty()) {
     s << ",\"solutions\":[";
     for (size_t i = 0; i < solutions.size(); ++i)
-      s << (i ? "," : "") << "[" << number(solutions[i].seconds) << ","
-        << number(solutions[i].cost) << "," << solutions[i].expansions << "]";
+      s << (i ? "," : "") << "[" << number(solutions[i].seconds) << "," << number(solutions[i].cost)
+        << "," << solutions[i].expansions << "]";
     s << "]";
   }
   s << "}";

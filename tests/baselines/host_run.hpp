@@ -42,8 +42,7 @@ struct Run {
     throw std::logic_error("test bug: no planner " + label);
   }
   mra::host::TrialOutcome trial(const std::string& label, uint32_t problem) {
-    return mra::host::run_trial(resolved, index(label), problem, experiment.output_dir,
-                                log);
+    return mra::host::run_trial(resolved, index(label), problem, experiment.output_dir, log);
   }
   PlannerResult solve(const std::string& label, uint32_t problem, uint64_t seed,
                       double time_limit = 20) {

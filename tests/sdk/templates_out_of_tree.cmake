@@ -70,8 +70,8 @@ planners:
   - {label: MRA*, algorithm: mra, w1: 2, w2: 2, resolutions: ['1', '3']}
   - {label: MRA*-greedy, algorithm: mra, w1: 2, w2: 2, scheduler: template.greedy_h}
   - {label: A*, algorithm: astar}
-  - {label: GBFS, algorithm: template.gbfs, resolution: '3'}
-  - {label: GBFS-by-path, algorithm: ${gbfs}, heuristic: h}
+  - {label: GBFS, algorithm: template.gbfs, resolution: '1'}
+  - {label: GBFS-by-path, algorithm: ${gbfs}, heuristic: weighted}
 ")
 run(${prefix}/bin/mra run ${WORK_DIR}/room.yaml --output ${WORK_DIR}/room-out --quiet)
 expect_trials(${WORK_DIR}/room-out 20)
@@ -79,15 +79,16 @@ expect_trials(${WORK_DIR}/room-out 20)
 file(STRINGS ${WORK_DIR}/room-out/trials.jsonl gbfs_lines REGEX "\"planner\":\"GBFS\"")
 list(GET gbfs_lines 0 gbfs_line)
 foreach(part "\"planner_plugin\":\"template.gbfs\"" "\"planner_version\":\"0.1.0\""
-             "\"settings\":{\"resolution\":\"3\"}" "\"planner_stats\":{\"reached\":")
+             "\"settings\":{\"resolution\":\"1\"}" "\"planner_stats\":{\"reached\":")
   string(FIND "${gbfs_line}" "${part}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "a GBFS record lacks ${part}:\n${gbfs_line}")
   endif()
 endforeach()
 run(${prefix}/bin/mra report ${WORK_DIR}/room-out --no-plots)
-if(NOT last_output MATCHES "GBFS")
-  message(FATAL_ERROR "mra report does not show the GBFS planner:\n${last_output}")
+file(READ ${WORK_DIR}/room-out/report/report.md report_text)
+if(NOT report_text MATCHES "GBFS-by-path")
+  message(FATAL_ERROR "the report does not show the GBFS planners:\n${report_text}")
 endif()
 
 # The installed validator passes both templates.

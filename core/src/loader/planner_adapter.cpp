@@ -36,9 +36,9 @@ DomainAdapter::DomainAdapter(const AbiDomain& domain) : domain_(domain) {
   heuristic_names_ = domain.heuristic_names();
   for (const std::string& n : resolution_names_) resolution_pointers_.push_back(n.c_str());
   for (const std::string& n : heuristic_names_) heuristic_pointers_.push_back(n.c_str());
-  vtable_ = {sizeof(mra_domain), this,         &get_info, &load_problems, &problem_get,
-             &set_problem,       &expand,      &evaluate, &state_to_text, &get_extension,
-             &last_error,        &destroy};
+  vtable_ = {sizeof(mra_domain), this,           &get_info,   &load_problems,
+             &problem_get,       &set_problem,   &expand,     &evaluate,
+             &state_to_text,     &get_extension, &last_error, &destroy};
   dense_index_ = {sizeof(mra_dense_index_extension), &get_box};
 }
 
@@ -487,7 +487,8 @@ struct OutputSink {
       s.run->expansions.assign(per_queue, per_queue + count);
       s.run->queue_names.clear();
       for (uint32_t i = 0; i < count; ++i) {
-        if (!names[i]) return s.refuse("set_expansions: queue " + std::to_string(i) + " has no name");
+        if (!names[i])
+          return s.refuse("set_expansions: queue " + std::to_string(i) + " has no name");
         s.run->queue_names.emplace_back(names[i], strnlen(names[i], 64));
         sum += per_queue[i];
       }
@@ -578,8 +579,8 @@ AbiPlanner::AbiPlanner(const Plugin& plugin, const ConfigTree& config, const Abi
   mra_error error{sizeof(mra_error), {message, sizeof message}, nullptr};
   mra_planner* created = nullptr;
   const mra_status status =
-      factory.create(&factory, host.instance("planner '" + label + "'"), plugin.id().c_str(),
-                     &view, adapter_.raw(), &created, &error);
+      factory.create(&factory, host.instance("planner '" + label + "'"), plugin.id().c_str(), &view,
+                     adapter_.raw(), &created, &error);
   if (status != MRA_OK || !created) {
     // The plugin's own words: the caller names the planner.
     const mra_config_node* node = config.owns(error.node) ? error.node : nullptr;
@@ -596,7 +597,8 @@ AbiPlanner::AbiPlanner(const Plugin& plugin, const ConfigTree& config, const Abi
         planner_->destroy)
       planner_->destroy(planner_);
     planner_ = nullptr;
-    throw PluginError(name() + ": create returned a vtable that is too small or has a NULL function");
+    throw PluginError(name() +
+                      ": create returned a vtable that is too small or has a NULL function");
   }
   info_.struct_size = sizeof info_;
   const mra_status info_status = planner_->get_info(planner_, &info_);
@@ -606,8 +608,8 @@ AbiPlanner::AbiPlanner(const Plugin& plugin, const ConfigTree& config, const Abi
                       " is neither MRA_PATH_STATES nor MRA_PATH_POINTS");
   const uint32_t resolutions = domain.resolution_count();
   const uint32_t allowed = resolutions >= 32 ? 0xffffffffu : (1u << resolutions) - 1;
-  if (info_.path_kind == MRA_PATH_STATES && (info_.path_resolutions == 0 ||
-                                             (info_.path_resolutions & ~allowed) != 0))
+  if (info_.path_kind == MRA_PATH_STATES &&
+      (info_.path_resolutions == 0 || (info_.path_resolutions & ~allowed) != 0))
     throw PluginError(name() + ": get_info: path_resolutions " +
                       std::to_string(info_.path_resolutions) + " is not a non-empty mask of the " +
                       std::to_string(resolutions) + " resolutions");
@@ -654,8 +656,7 @@ PlannerRun AbiPlanner::solve(const int32_t* start, double time_limit_seconds,
   sink.out.add_stat = &OutputSink::add_stat;
   sink.out.add_solution = &OutputSink::add_solution;
   sink.out.record_expansion = &OutputSink::record_expansion;
-  const mra_termination termination{sizeof(mra_termination), 0, time_limit_seconds,
-                                    max_expansions};
+  const mra_termination termination{sizeof(mra_termination), 0, time_limit_seconds, max_expansions};
   const mra_status status = planner_->solve(planner_, start, &termination, &sink.out);
   if (status != MRA_OK) fail("solve", status);
   if (!sink.refusal.empty()) throw PluginError(name() + ": " + sink.refusal);
@@ -728,8 +729,8 @@ struct SchedulerService::Adapter {
       if (q >= count)
         throw PluginError(a.scheduler->name() + ": choose: queue " + std::to_string(q) + " of " +
                           std::to_string(count));
-      const auto* chosen_stats =
-          reinterpret_cast<const mra_queue_stats*>(reinterpret_cast<const char*>(stats) + q * stride);
+      const auto* chosen_stats = reinterpret_cast<const mra_queue_stats*>(
+          reinterpret_cast<const char*>(stats) + q * stride);
       if (chosen_stats->size == 0)
         throw PluginError(a.scheduler->name() + ": choose: queue " + std::to_string(q) +
                           " is empty");
@@ -793,10 +794,13 @@ mra_status SchedulerService::create(const mra_host* host, const char* plugin,
     adapter->scheduler = std::make_unique<AbiScheduler>(
         found->second, tree, service->host_, seed,
         "scheduler '" + found->second.id() + "' of " + HostServices::source_of(host));
-    adapter->vtable = {sizeof(mra_scheduler), adapter.get(), &Adapter::reset,
+    adapter->vtable = {sizeof(mra_scheduler),
+                       adapter.get(),
+                       &Adapter::reset,
                        &Adapter::choose,
                        adapter->scheduler->wants_feedback() ? &Adapter::feedback : nullptr,
-                       &Adapter::last_error, &Adapter::destroy};
+                       &Adapter::last_error,
+                       &Adapter::destroy};
     *out = &adapter.release()->vtable;
     return MRA_OK;
   } catch (const PluginOutOfMemory& ex) {

@@ -34,7 +34,8 @@ std::string json_of(const YAML::Node& node) {
     if (node.Tag() != "!" && (text == "true" || text == "false")) return text;
     char* end = nullptr;
     std::strtod(text.c_str(), &end);
-    if (node.Tag() != "!" && !text.empty() && *end == '\0' && text.find_first_of("nNiI") == std::string::npos)
+    if (node.Tag() != "!" && !text.empty() && *end == '\0' &&
+        text.find_first_of("nNiI") == std::string::npos)
       return text;
     return json_string(text);
   }

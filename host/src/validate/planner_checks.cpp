@@ -34,7 +34,8 @@ std::string joined(const std::vector<std::string>& items) {
 }
 
 std::unique_ptr<PlannerRun> resolve_planner(const Context& c, const loader::Plugin& plugin) {
-  if (!c.experiment) throw InputError("a planner is checked against an experiment: give --experiment");
+  if (!c.experiment)
+    throw InputError("a planner is checked against an experiment: give --experiment");
   auto run = std::make_unique<PlannerRun>();
   run->experiment = *c.experiment;
   std::vector<PlannerConfig> own;
@@ -46,8 +47,8 @@ std::unique_ptr<PlannerRun> resolve_planner(const Context& c, const loader::Plug
                                         run->experiment.base_dir));
   run->experiment.planners = std::move(own);
   run->experiment.pictures = PictureConfig();
-  run->output_dir = (fs::temp_directory_path() / ("mra-validate-" + std::to_string(::getpid())))
-                        .string();
+  run->output_dir =
+      (fs::temp_directory_path() / ("mra-validate-" + std::to_string(::getpid()))).string();
   run->experiment.output_dir = run->output_dir;
   Crumb crumb("resolving the experiment with planner '" + run->experiment.planners[0].label + "'");
   run->resolved = resolve_experiment(run->experiment, run->log, MRA_LOG_WARNING);
@@ -112,7 +113,8 @@ Verdict check_planner_determinism(const Context& c, const loader::Plugin* plugin
   std::unique_ptr<PlannerRun> run = resolve_planner(c, *plugin);
   const TrialRecord a = run_trial(run->resolved, 0, 0, run->output_dir, run->log).record;
   const TrialRecord b = run_trial(run->resolved, 0, 0, run->output_dir, run->log).record;
-  if (is_failure(a.status) || is_failure(b.status)) return fail(trial_text(is_failure(a.status) ? a : b));
+  if (is_failure(a.status) || is_failure(b.status))
+    return fail(trial_text(is_failure(a.status) ? a : b));
   if (a.status != b.status || a.cost != b.cost || a.total_expansions != b.total_expansions)
     return warn(std::string("problem 0 twice under one seed: ") + to_string(a.status) + ", cost " +
                 num(a.cost) + ", " + std::to_string(a.total_expansions) + " expansions, then " +

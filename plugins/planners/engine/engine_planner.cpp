@@ -24,8 +24,8 @@ uint32_t index_of(const sdk::Config& at, const char* what, const std::string& na
     if (names[i] == name) return i;
   std::string known;
   for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-  at.fail(std::string(what) + " '" + name + "' is not one of the domain's " + what + "s (" +
-          known + ")");
+  at.fail(std::string(what) + " '" + name + "' is not one of the domain's " + what + "s (" + known +
+          ")");
 }
 
 double weight_of(const sdk::Config& config, const char* key) {
@@ -52,7 +52,9 @@ EnginePlanner::EnginePlanner(Kind kind, const sdk::Config& config, const sdk::Do
     case Kind::kWeightedAMr:
       config.reject_unknown_keys({"weight", "resolutions", "heuristic", "heuristics"});
       break;
-    case Kind::kAStar: config.reject_unknown_keys({"resolutions", "heuristic", "heuristics"}); break;
+    case Kind::kAStar:
+      config.reject_unknown_keys({"resolutions", "heuristic", "heuristics"});
+      break;
   }
   const std::vector<std::string>& resolution_names = domain.resolution_names();
   const std::vector<std::string>& heuristic_names = domain.heuristic_names();
@@ -63,7 +65,8 @@ EnginePlanner::EnginePlanner(Kind kind, const sdk::Config& config, const sdk::Do
     resolutions_node.fail("algorithm '" + algorithm + "' takes one resolution");
   if (config.has("heuristic") && config.has("heuristics"))
     config.get("heuristics").fail("give 'heuristic' or 'heuristics', not both");
-  sdk::Config heuristics_node = config.has("heuristic") ? config.get("heuristic") : config.get("heuristics");
+  sdk::Config heuristics_node =
+      config.has("heuristic") ? config.get("heuristic") : config.get("heuristics");
   std::vector<std::string> heuristics;
   if (config.has("heuristic"))
     heuristics = {heuristics_node.as_string()};
@@ -108,17 +111,16 @@ EnginePlanner::EnginePlanner(Kind kind, const sdk::Config& config, const sdk::Do
           q.reject_unknown_keys({"resolution", "heuristic"});
           const sdk::Config r = q.require("resolution");
           const std::string h = q.get_string("heuristic", "");
-          queues.push_back({index_of(r, "resolution", r.as_string(), resolution_names),
-                            h.empty() ? 0u
-                                      : index_of(q.get("heuristic"), "heuristic", h,
-                                                 heuristic_names)});
+          queues.push_back(
+              {index_of(r, "resolution", r.as_string(), resolution_names),
+               h.empty() ? 0u : index_of(q.get("heuristic"), "heuristic", h, heuristic_names)});
         }
       } else {
         for (uint32_t r : rs)
           for (uint32_t h : hs) queues.push_back({r, h});
       }
-      spec_ = search::PlannerSpec::mra_queues(queues, weight_of(config, "w1"),
-                                              weight_of(config, "w2"));
+      spec_ =
+          search::PlannerSpec::mra_queues(queues, weight_of(config, "w1"), weight_of(config, "w2"));
       const sdk::Config variant = config.get("variant");
       if (!variant.is_null() && !search::mra_variant_of(variant.as_string(), spec_.variant))
         variant.fail("must be alg1, shared_actions or optimistic, got '" + variant.as_string() +
@@ -152,8 +154,8 @@ EnginePlanner::EnginePlanner(Kind kind, const sdk::Config& config, const sdk::Do
   }
   for (size_t q = 0; q < spec_.queues.size(); ++q) {
     const search::QueueSpec& queue = spec_.queues[q];
-    std::string name = is_mra && q == 0 ? std::string("anchor")
-                                        : "r" + resolution_names[queue.resolution];
+    std::string name =
+        is_mra && q == 0 ? std::string("anchor") : "r" + resolution_names[queue.resolution];
     if (queue.heuristic != 0) name += "/" + heuristic_names[queue.heuristic];
     queue_names_.push_back(name);
   }
@@ -180,9 +182,8 @@ void EnginePlanner::solve(const int32_t* start, const sdk::Termination& terminat
   };
   std::unique_ptr<sdk::HostScheduler> scheduler;
   if (has_scheduler_)
-    scheduler = std::make_unique<sdk::HostScheduler>(host_, scheduler_plugin_,
-                                                     scheduler_config_->config(),
-                                                     host_.trial_seed());
+    scheduler = std::make_unique<sdk::HostScheduler>(
+        host_, scheduler_plugin_, scheduler_config_->config(), host_.trial_seed());
   const double setup = seconds_since(t0);
   search::SearchLimits limits;
   limits.time_limit_seconds = termination.remaining();
@@ -199,12 +200,15 @@ void EnginePlanner::solve(const int32_t* start, const sdk::Termination& terminat
   }
   search::SearchResult result = engine_->solve(spec_, start, scheduler.get(), limits, observer);
   const auto t1 = sdk::Termination::Clock::now();
-  if (result.status == search::SearchStatus::kError) throw sdk::Error(result.error, nullptr, MRA_ERROR_INTERNAL);
+  if (result.status == search::SearchStatus::kError)
+    throw sdk::Error(result.error, nullptr, MRA_ERROR_INTERNAL);
   switch (result.status) {
     case search::SearchStatus::kSolved: output.set_outcome(MRA_SOLVE_SOLVED); break;
     case search::SearchStatus::kNoPath: output.set_outcome(MRA_SOLVE_NO_PATH); break;
     case search::SearchStatus::kTimeout: output.set_outcome(MRA_SOLVE_TIMEOUT); break;
-    case search::SearchStatus::kExpansionLimit: output.set_outcome(MRA_SOLVE_EXPANSION_LIMIT); break;
+    case search::SearchStatus::kExpansionLimit:
+      output.set_outcome(MRA_SOLVE_EXPANSION_LIMIT);
+      break;
     case search::SearchStatus::kStopped: output.set_outcome(MRA_SOLVE_STOPPED); break;
     case search::SearchStatus::kError: break;
   }
@@ -227,8 +231,9 @@ std::vector<sdk::Param> params_of(Kind kind) {
       "the resolutions to search, by name (default: all; wa and astar: the finest)"};
   const sdk::Param heuristic{MRA_PARAM_STRING, "heuristic", "",
                              "the heuristic of the queues, by name (default: heuristic 0)"};
-  const sdk::Param heuristics{MRA_PARAM_LIST, "heuristics", "",
-                              "mra: one queue per resolution and heuristic; else the one heuristic"};
+  const sdk::Param heuristics{
+      MRA_PARAM_LIST, "heuristics", "",
+      "mra: one queue per resolution and heuristic; else the one heuristic"};
   switch (kind) {
     case Kind::kMra:
       return {w1,

@@ -29,5 +29,5 @@ MRA_SDK_PLUGINS(
         {"wa_mr", "WA-MR", "0.2.0",
          "Weighted A* whose actions are the union of every resolution a state lies in",
          params_of(Kind::kWeightedAMr)}),
-    mra::sdk::planner<Planner<Kind::kAStar>>(
-        {"astar", "A*", "0.2.0", "A* on one resolution", params_of(Kind::kAStar)}))
+    mra::sdk::planner<Planner<Kind::kAStar>>({"astar", "A*", "0.2.0", "A* on one resolution",
+                                              params_of(Kind::kAStar)}))

@@ -32,8 +32,15 @@ class GreedyBestFirst {
     h_.resize(size_t(n) * domain.heuristic_count());
     masks_.resize(n);
     flags_.resize(n);
-    batch_ = {sizeof(mra_successor_batch), n, 0, domain.heuristic_count(), states_.data(),
-              costs_.data(), h_.data(), masks_.data(), flags_.data()};
+    batch_ = {sizeof(mra_successor_batch),
+              n,
+              0,
+              domain.heuristic_count(),
+              states_.data(),
+              costs_.data(),
+              h_.data(),
+              masks_.data(),
+              flags_.data()};
   }
 
   mra_planner_info info() const {
@@ -153,7 +160,9 @@ class GreedyBestFirst {
 }  // namespace
 
 MRA_SDK_PLUGINS(mra::sdk::planner<GreedyBestFirst>(
-    {"template.gbfs", "GBFS", "0.1.0",
+    {"template.gbfs",
+     "GBFS",
+     "0.1.0",
      "Greedy best-first search on one resolution: the smallest heuristic first",
      {{MRA_PARAM_STRING, "resolution", "", "the resolution to search (default: the finest)"},
       {MRA_PARAM_STRING, "heuristic", "", "the heuristic to order by (default: heuristic 0)"}}}))

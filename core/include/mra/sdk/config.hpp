@@ -14,8 +14,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <initializer_list>
-#include <stdexcept>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

@@ -17,8 +17,8 @@ class ConfigCopy {
   ConfigCopy() = default;
   // Copies `config`'s node (absent: a NULL node at its parent's line) and everything under it.
   explicit ConfigCopy(const Config& config) : base_dir_(config.base_dir()) {
-    static const mra_config_node kNull = {sizeof(mra_config_node), MRA_CONFIG_NULL, "", nullptr, 0,
-                                          nullptr, "", 0, 0};
+    static const mra_config_node kNull = {
+        sizeof(mra_config_node), MRA_CONFIG_NULL, "", nullptr, 0, nullptr, "", 0, 0};
     const mra_config_node* from = config.node();
     if (!from) {
       mra_config_node null = kNull;
@@ -46,7 +46,8 @@ class ConfigCopy {
   const mra_config_node* copy(const mra_config_node& from, uint32_t depth) {
     if (depth > 256) throw Error("configuration nested too deep to copy", &from);
     std::vector<const mra_config_node*> children;
-    for (uint32_t i = 0; i < from.child_count; ++i) children.push_back(copy(*from.children[i], depth + 1));
+    for (uint32_t i = 0; i < from.child_count; ++i)
+      children.push_back(copy(*from.children[i], depth + 1));
     child_arrays_.push_back(std::move(children));
     mra_config_node node{};
     node.struct_size = sizeof(mra_config_node);

@@ -118,27 +118,27 @@ class HostScheduler : public search::Scheduler {
  public:
   // Throws Error (naming the node the host or the plugin named) when the host offers no
   // schedulers or the scheduler cannot be created.
-  HostScheduler(const Host& host, const std::string& plugin, const Config& config,
-                uint64_t seed) {
+  HostScheduler(const Host& host, const std::string& plugin, const Config& config, uint64_t seed) {
     const mra_host* raw = host.raw();
-    const auto* service =
-        raw && raw->get_extension
-            ? static_cast<const mra_host_schedulers*>(
-                  raw->get_extension(raw, MRA_HOST_EXTENSION_SCHEDULERS))
-            : nullptr;
+    const auto* service = raw && raw->get_extension
+                              ? static_cast<const mra_host_schedulers*>(
+                                    raw->get_extension(raw, MRA_HOST_EXTENSION_SCHEDULERS))
+                              : nullptr;
     if (!service || !service->create) throw Error("the host offers no scheduler plugins");
     char text[1024];
     text[0] = '\0';
     mra_error error{sizeof(mra_error), {text, sizeof text}, nullptr};
     // An absent configuration is a NULL node where it would have been.
-    mra_config_node null{sizeof(mra_config_node), MRA_CONFIG_NULL, "", nullptr, 0, nullptr, "", 0, 0};
+    mra_config_node null{
+        sizeof(mra_config_node), MRA_CONFIG_NULL, "", nullptr, 0, nullptr, "", 0, 0};
     if (const mra_config_node* parent = config.nearest_node()) {
       null.file = parent->file;
       null.line = parent->line;
     }
     const mra_config tree{sizeof(mra_config), config.node() ? config.node() : &null,
                           config.base_dir().c_str()};
-    const mra_status status = service->create(raw, plugin.c_str(), &tree, seed, &scheduler_, &error);
+    const mra_status status =
+        service->create(raw, plugin.c_str(), &tree, seed, &scheduler_, &error);
     if (status != MRA_OK || !scheduler_)
       throw Error(text[0] ? text : "scheduler '" + plugin + "' could not be created", error.node,
                   status == MRA_OK ? MRA_ERROR_INTERNAL : status);
@@ -179,8 +179,8 @@ class HostScheduler : public search::Scheduler {
 template <class P>
 class PlannerBinding {
  public:
-  static mra_status create(const mra_host* host, const mra_config* config,
-                           const mra_domain* domain, mra_planner** out, mra_error* error) {
+  static mra_status create(const mra_host* host, const mra_config* config, const mra_domain* domain,
+                           mra_planner** out, mra_error* error) {
     if (out) *out = nullptr;
     ErrorRecord record;
     if (!config || !config->root || !domain || !out) {
