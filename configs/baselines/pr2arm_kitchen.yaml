@@ -36,9 +36,8 @@ domain:
                                     # with the tip within elbow_radius (0.3 m) of the goal
     orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     # The tip frame's Dijkstra keeps 12 cm from the scene: room for the forearm (its largest
-    # sphere 7.5 cm, plus the padding) along the path it guides the wrist on. Against 4 cm:
-    # -49% expansions in the bookshelf, -23% in the narrow passage (docs/pr2arm.md); 16 cm
-    # closes the bookshelf's compartments.
+    # sphere 7.5 cm, plus the padding) along the path it guides the wrist on. Of 4-16 cm it needs
+    # the fewest expansions over the four scenes; 16 cm closes the bookshelf's compartments.
     workspace: {voxel_size: 0.02, inflation: 0.12}
     goal_tolerance: {position: 0.015, orientation: 0.05}
     snap: {distance: 0.3}

@@ -5,18 +5,15 @@
 # scheduler as in the paper, MRA* with round-robin beside it, and WA-MR with w = 25; 70 seeded
 # random problems. Reads the PR2 model from ../shared/data (never copied).
 #
-# MRA*'s inadmissible queues, one per resolution and heuristic (MHA*-style), order by the
-# workspace Dijkstra heuristic plus the tip's orientation error (bfs3d_pose) and by that plus
-# 0.1 x the Manhattan joint distance to the nearest collision-free IK solution of the goal pose
-# (bfs3d_pose_joints). The paper's bfs3d guides the position only: without the orientation term
-# most searches stall with the tip at the goal and the wrist turned wrong, without the joint term
-# many with the tip at the goal and the arm where no straight snap gets in; the joint term alone
-# misleads some easy problems, so both run (docs/pr2arm.md). WA-MR stays on bfs3d_pose (not
-# measured with the joint term). A third, bfs3d_pose_elbow, adds (with the tip within 0.3 m of
-# the goal) the elbow's workspace distance to the goal solutions' elbows: 100% success in all
-# four scenes, the bookshelf and narrow passage faster, the kitchen and the industrial scene
-# slower (docs/pr2arm.md);
-# the anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
+# MRA*'s inadmissible queues, one per resolution and heuristic (MHA*-style), order by
+# bfs3d_pose (the workspace Dijkstra plus the tip's orientation error), bfs3d_pose_joints (that
+# plus 0.1 x the joint distance to the nearest free IK solution of the goal pose) and
+# bfs3d_pose_elbow (bfs3d_pose plus, with the tip within 0.3 m of the goal, the elbow's distance
+# to the goal solutions' elbows). bfs3d alone guides the position only, and searches stall with
+# the tip at the goal and the wrist or the arm posed wrong; the joint term alone misleads easy
+# problems; so the three run side by side (docs/pr2arm.md, "Why the settings are what they
+# are"). WA-MR orders by bfs3d_pose: the joint and elbow terms were measured for MRA* only. The
+# anchor orders by heuristic 0, the admissible pose_distance, so the cost bound w2 (25 x the
 # anchor space's optimum) holds. To run the anchor on the inadmissible heuristic too (the
 # paper's setting, with no bound), list heuristics: [bfs3d_pose, pose_distance] in the domain
 # config; for the paper's position-only heuristic, [tip_distance, bfs3d] and bfs3d.
@@ -52,9 +49,8 @@ domain:
                                     # with the tip within elbow_radius (0.3 m) of the goal
     orientation_weight: 0.5         # bfs3d_pose = bfs3d + 0.5 x the orientation error (radians)
     # The tip frame's Dijkstra keeps 12 cm from the scene: room for the forearm (its largest
-    # sphere 7.5 cm, plus the padding) along the path it guides the wrist on. Against 4 cm:
-    # -49% expansions in the bookshelf, -23% in the narrow passage (docs/pr2arm.md); 16 cm
-    # closes the bookshelf's compartments.
+    # sphere 7.5 cm, plus the padding) along the path it guides the wrist on. Of 4-16 cm it needs
+    # the fewest expansions over the four scenes; 16 cm closes the bookshelf's compartments.
     workspace: {voxel_size: 0.02, inflation: 0.12}
     goal_tolerance: {position: 0.015, orientation: 0.05}
     snap: {distance: 0.3}

@@ -5,12 +5,9 @@
 # boxes around the slot. Frame: base_footprint (x ahead, z up); the right shoulder is at
 # (-0.05, -0.188, 0.79).
 #
-# Redesigned on 2026-12-15: the first wall stood 0.40 m ahead with a 0.36 x 0.30 m slot, so a
-# goal behind it (0.73 m ahead or more) was at the wrist's full reach (0.82 m from the shoulder)
-# and only a nearly straight arm with the elbow itself inside the slot could get there; no
-# planner solved one problem in 60 s (400k expansions) and the tip never came within 0.38 m of
-# a goal. Now the elbow stays in front of the wall and the forearm and gripper thread the slot
-# (docs/pr2arm.md).
+# The goals lie behind the wall 0.62-0.95 m ahead, so the elbow stays in front of it while the
+# forearm and gripper thread the slot. A wall further ahead would put the goals at the wrist's
+# full reach, where only a nearly straight arm with the elbow inside the slot gets there.
 name: narrow_passage
 frame: base_footprint
 objects:
