@@ -3,7 +3,7 @@
 # processes trials and validation checks run in), and results (results.*). The library is separate so tests can drive it.
 add_library(mra_host STATIC src/experiment.cpp src/results.cpp src/runner.cpp src/text.cpp
   src/validate.cpp src/resolve.cpp src/trial.cpp src/campaign.cpp src/process/child.cpp
-  src/planners/registry.cpp src/planners/plugin_planner.cpp src/merge.cpp
+  src/planners/plugin_planner.cpp src/merge.cpp
   src/planners/continuous_space.cpp)
 target_include_directories(mra_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mra_host PUBLIC mra::loader yaml-cpp)

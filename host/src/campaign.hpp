@@ -87,9 +87,6 @@ std::string check_processed_path(const loader::AbiDomain& domain, const Continuo
                                  const loader::AbiDomain::Processed& processed,
                                  const int32_t* start);
 
-// A planner's settings by their YAML keys, defaults included, as one JSON object.
-std::string planner_settings_json(const PlannerConfig& planner);
-
 // Re-derives every step of `path` from the domain's own successors under `resolutions` (a mask
 // of domain resolution indices). Empty when the path is valid and costs `cost`; else why not.
 std::string check_path(const loader::AbiDomain& domain, const std::vector<int32_t>& path,

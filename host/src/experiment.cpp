@@ -132,9 +132,7 @@ std::vector<PlannerConfig> read_planners(const std::string& file, const YAML::No
   Reader r(file, node, "planners[" + std::to_string(index) + "]");
   r.require_map();
   const std::string algorithm = r.string("algorithm", "", true);
-  const PlannerKind* kind = find_planner_kind(algorithm);
-  // Not a kind of the host: a planner plugin, by id or path.
-  if (!kind) kind = plugin_planner_kind(r, r.get("algorithm"), algorithm, base_dir);
+  const PlannerKind* kind = plugin_planner_kind(r, r.get("algorithm"), algorithm, base_dir);
   if (!kind->takes_any_key) {
     std::vector<std::string> all_keys = {"label", "algorithm", "max_expansions"};
     all_keys.insert(all_keys.end(), kind->keys.begin(), kind->keys.end());
@@ -185,10 +183,7 @@ std::vector<PlannerConfig> read_planners(const std::string& file, const YAML::No
     p.kind = kind;
     p.max_expansions = pr.count("max_expansions", 0);
     p.plugin = kind->plugin;
-    if (kind->parse_node)
-      kind->parse_node(pr, p, base_dir, one);
-    else
-      kind->parse(pr, p, base_dir);
+    kind->parse(pr, p, base_dir, one);
     p.canonical = flow(one);
     out.push_back(std::move(p));
     size_t i = sweeps.size();

@@ -40,36 +40,20 @@ struct PluginRef {
   ConfigSource config;
 };
 
-// One inadmissible queue of an MRA* planner, by the domain's names.
-struct QueueConfig {
-  std::string resolution;
-  std::string heuristic;  // empty: heuristic 0
-  SourceLocation location;
-};
-
 struct PlannerKind;
 
 struct PlannerConfig {
   std::string label;
-  std::string algorithm;  // the kind's name: "mra", "wa", "wa_mr", "astar", ...
+  // The planner plugin, as `algorithm` names it: an id ("mra"), a path, or FILE#ID.
+  std::string algorithm;
   const PlannerKind* kind = nullptr;
-  double w1 = 3.0, w2 = 3.0, weight = 3.0;
-  std::vector<std::string> resolutions;  // names; empty means the default of the algorithm
-  // The heuristics of the inadmissible queues (mra: one queue per resolution and heuristic) or
-  // of the single queue (wa, wa_mr). Empty: heuristic 0.
-  std::vector<std::string> heuristics;
-  std::vector<QueueConfig> queues;  // mra only: explicit (resolution, heuristic) queues
-  PluginRef scheduler;              // mra only
-  std::string variant = "alg1";     // mra only: search::MraVariant by its YAML name
-  uint64_t max_expansions = 0;      // 0: no limit
-  // The numeric and boolean keys of other kinds (rrt_star's `range`, `refine` as 0 or 1), by key.
-  std::map<std::string, double> options;
-  std::string canonical;  // the planner's mapping as flow-style YAML
+  uint64_t max_expansions = 0;  // 0: no limit
+  std::string canonical;        // the planner's mapping as flow-style YAML
   SourceLocation location;
-  // A planner plugin: the file, and its own configuration (the mapping without the host's keys).
+  // The plugin file, and the plugin's own configuration (the mapping without the host's keys).
   std::shared_ptr<loader::Plugin> plugin;
   ConfigSource plugin_config;
-  // Every setting as JSON, written or defaulted, for the records; "" for the host's kinds.
+  // Every setting as JSON, written or defaulted, and max_expansions, for the records.
   std::string settings_json;
 };
 

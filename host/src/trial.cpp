@@ -76,51 +76,6 @@ std::string check_processed_path(const loader::AbiDomain& domain, const Continuo
   return check_continuous_path(*space, points, start, processed.cost);
 }
 
-std::string planner_settings_json(const PlannerConfig& p) {
-  std::string out = "{";
-  auto add = [&](const std::string& key, const std::string& value) {
-    out += (out.size() > 1 ? "," : "") + json_string(key) + ":" + value;
-  };
-  auto number = [](double v) {
-    std::ostringstream s;
-    s << std::setprecision(17) << v;
-    return s.str();
-  };
-  auto names = [](const std::vector<std::string>& list) {
-    std::string text = "[";
-    for (size_t i = 0; i < list.size(); ++i) text += (i ? "," : "") + json_string(list[i]);
-    return text + "]";
-  };
-  for (const std::string& key : p.kind ? p.kind->keys : std::vector<std::string>()) {
-    if (key == "w1")
-      add(key, number(p.w1));
-    else if (key == "w2")
-      add(key, number(p.w2));
-    else if (key == "weight")
-      add(key, number(p.weight));
-    else if (key == "resolutions")
-      add(key, names(p.resolutions));
-    else if (key == "heuristics")
-      add(key, names(p.heuristics));
-    else if (key == "variant")
-      add(key, json_string(p.variant));
-    else if (key == "scheduler")
-      add(key, json_string(p.scheduler.plugin));
-    else if (key == "queues") {
-      std::string list = "[";
-      for (size_t i = 0; i < p.queues.size(); ++i)
-        list += std::string(i ? "," : "") +
-                "{\"resolution\":" + json_string(p.queues[i].resolution) +
-                ",\"heuristic\":" + json_string(p.queues[i].heuristic) + "}";
-      add(key, list + "]");
-    } else if (auto it = p.options.find(key); it != p.options.end()) {
-      add(key, number(it->second));
-    }
-  }
-  add("max_expansions", std::to_string(p.max_expansions));
-  return out + "}";
-}
-
 TrialRecord trial_header(const ResolvedExperiment& r, size_t planner, uint32_t problem) {
   const PlannerConfig& p = r.experiment->planners[planner];
   TrialRecord rec;
@@ -135,7 +90,7 @@ TrialRecord trial_header(const ResolvedExperiment& r, size_t planner, uint32_t p
   rec.goal = r.problems[problem].goal_text;
   rec.reference_cost = r.problems[problem].reference_cost;
   rec.seed = trial_seed(r.experiment->seed, p.label, problem);
-  rec.settings_json = p.settings_json.empty() ? planner_settings_json(p) : p.settings_json;
+  rec.settings_json = p.settings_json;
   return rec;
 }
 

@@ -79,7 +79,7 @@ expect_trials(${WORK_DIR}/room-out 20)
 file(STRINGS ${WORK_DIR}/room-out/trials.jsonl gbfs_lines REGEX "\"planner\":\"GBFS\"")
 list(GET gbfs_lines 0 gbfs_line)
 foreach(part "\"planner_plugin\":\"template.gbfs\"" "\"planner_version\":\"0.1.0\""
-             "\"settings\":{\"resolution\":\"1\"}" "\"planner_stats\":{\"reached\":")
+             "\"settings\":{\"resolution\":\"1\",\"max_expansions\":0}" "\"planner_stats\":{\"reached\":")
   string(FIND "${gbfs_line}" "${part}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "a GBFS record lacks ${part}:\n${gbfs_line}")

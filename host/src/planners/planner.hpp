@@ -134,27 +134,22 @@ struct PlannerKind {
   std::string display;                 // for messages and derived labels: "MRA*"
   std::vector<std::string> keys;       // the keys it takes besides label, algorithm, max_expansions
   std::vector<std::string> grid_keys;  // numeric keys a list may sweep (`w1: [1.5, 2, 3]`)
-  // Reads the kind's keys of one planner mapping into `config`; errors name file, line and key.
-  std::function<void(const Reader&, PlannerConfig&, const std::string& base_dir)> parse;
+  // Reads one planner mapping (`node`, a sweep's values set) into `config`; errors name file,
+  // line and key.
+  std::function<void(const Reader&, PlannerConfig&, const std::string& base_dir, const YAML::Node&)>
+      parse;
   // Resolves `config` against the domain (names of resolutions and heuristics, plugins) and
   // returns a planner ready to solve. Errors are InputError or loader::PluginError, before any
   // trial runs.
   std::function<std::unique_ptr<Planner>(const PlannerConfig&, const PlannerEnv&)> create;
-  // A planner plugin's kind: its file, whether it lists no keys (and so takes any), and a parse
-  // that also sees the mapping itself.
+  // The plugin file, and whether its descriptor lists no keys (and so it takes any).
   std::shared_ptr<loader::Plugin> plugin;
   bool takes_any_key = false;
-  std::function<void(const Reader&, PlannerConfig&, const std::string& base_dir, const YAML::Node&)>
-      parse_node;
 };
 
 // The kind of the planner plugin `algorithm` names (an id or a path, relative to `base_dir`),
 // loaded once per process. Errors are InputErrors at `at`.
 const PlannerKind* plugin_planner_kind(const Reader& r, const YAML::Node& at,
                                        const std::string& algorithm, const std::string& base_dir);
-
-// Every planner kind the host knows, in the order documented.
-const std::vector<PlannerKind>& planner_kinds();
-const PlannerKind* find_planner_kind(const std::string& algorithm);
 
 }  // namespace mra::host

@@ -151,6 +151,7 @@ void parse_plugin_planner(const Reader& r, PlannerConfig& p, const std::string& 
   if (d.params.empty())
     for (const auto& item : node)
       if (!is_host_key(item.first.Scalar())) add(item.first.Scalar(), json_of(item.second));
+  add("max_expansions", std::to_string(p.max_expansions));
   p.settings_json = settings + "}";
 }
 
@@ -183,7 +184,7 @@ const PlannerKind* plugin_planner_kind(const Reader& r, const YAML::Node& at,
   }
   kind.takes_any_key = d.params.empty();
   kind.plugin = std::make_shared<loader::Plugin>(plugin);
-  kind.parse_node = parse_plugin_planner;
+  kind.parse = parse_plugin_planner;
   kind.create = [](const PlannerConfig& config, const PlannerEnv& env) -> std::unique_ptr<Planner> {
     try {
       return std::make_unique<PluginPlanner>(config, env);
