@@ -24,6 +24,28 @@ void write_error(mra_error* error, const std::string& text, const mra_config_nod
   if (error->struct_size >= offsetof(mra_error, node) + sizeof(error->node)) error->node = node;
 }
 
+// Runs `body` for an adapter's C function: MRA_OK, or the status its exception means with the
+// message kept in `error` for last_error. Nothing unwinds into the caller.
+template <class Body>
+mra_status status_of(std::string& error, Body&& body) noexcept {
+  try {
+    body();
+    return MRA_OK;
+  } catch (const PluginOutOfMemory& ex) {
+    error = ex.what();
+    return MRA_ERROR_OUT_OF_MEMORY;
+  } catch (const std::bad_alloc&) {
+    error = "out of memory";
+    return MRA_ERROR_OUT_OF_MEMORY;
+  } catch (const std::exception& ex) {
+    error = ex.what();
+    return MRA_ERROR_INTERNAL;
+  } catch (...) {
+    error = "unknown exception";
+    return MRA_ERROR_INTERNAL;
+  }
+}
+
 // The most states or points one path may hold: a bound on what a planner can make the host copy.
 constexpr uint64_t kMaxPathValues = uint64_t(1) << 28;
 
@@ -45,22 +67,7 @@ DomainAdapter::DomainAdapter(const AbiDomain& domain) : domain_(domain) {
 template <class Body>
 mra_status DomainAdapter::guarded(const mra_domain* d, Body&& body) noexcept {
   DomainAdapter& a = self(d);
-  try {
-    body(a);
-    return MRA_OK;
-  } catch (const PluginOutOfMemory& ex) {
-    a.error_ = ex.what();
-    return MRA_ERROR_OUT_OF_MEMORY;
-  } catch (const std::bad_alloc&) {
-    a.error_ = "out of memory";
-    return MRA_ERROR_OUT_OF_MEMORY;
-  } catch (const std::exception& ex) {
-    a.error_ = ex.what();
-    return MRA_ERROR_INTERNAL;
-  } catch (...) {
-    a.error_ = "unknown exception";
-    return MRA_ERROR_INTERNAL;
-  }
+  return status_of(a.error_, [&] { body(a); });
 }
 
 mra_status DomainAdapter::get_info(const mra_domain* d, mra_domain_info* info) {
@@ -697,22 +704,7 @@ struct SchedulerService::Adapter {
   template <class Body>
   static mra_status guarded(const mra_scheduler* s, Body&& body) noexcept {
     Adapter& a = of(s);
-    try {
-      body(a);
-      return MRA_OK;
-    } catch (const PluginOutOfMemory& ex) {
-      a.error = ex.what();
-      return MRA_ERROR_OUT_OF_MEMORY;
-    } catch (const std::bad_alloc&) {
-      a.error = "out of memory";
-      return MRA_ERROR_OUT_OF_MEMORY;
-    } catch (const std::exception& ex) {
-      a.error = ex.what();
-      return MRA_ERROR_INTERNAL;
-    } catch (...) {
-      a.error = "unknown exception";
-      return MRA_ERROR_INTERNAL;
-    }
+    return status_of(a.error, [&] { body(a); });
   }
   static mra_status reset(const mra_scheduler* s, const mra_search_info* search) {
     return guarded(s, [&](Adapter& a) {
