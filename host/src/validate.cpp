@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -37,10 +38,15 @@ const char* kValidateUsage =
     "usage: mra validate PLUGIN.so[#ID] [--experiment EXPERIMENT.yaml] [--samples N] "
     "[--timeout SECONDS]";
 
+// One check in a child of its own, timed from the fork to the verdict (loading the plugin and
+// the experiment's problems included), so an author sees which check costs what.
 Verdict run(const Context& c, bool load, Check check) {
-  return validate::run_in_child(
+  const auto t0 = std::chrono::steady_clock::now();
+  Verdict v = validate::run_in_child(
       c.plugin_path, c.plugin_id, load, c.options.timeout_seconds,
       [&c, check](const loader::Plugin* plugin) { return check(c, plugin); });
+  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return v;
 }
 
 bool names_plugin(const Experiment& e, const std::string& ref_in, const std::string& id,

@@ -66,9 +66,10 @@ target_compile_definitions(test_validate PRIVATE
   MRA_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:round_robin>"
   # The loader's line domain: a region goal reached by a snap successor of space mask 0.
   MRA_LOADER_LINE_PLUGIN="$<TARGET_FILE:loader_fixture_c_domain>"
-  MRA_LOADER_PAIR_PLUGIN="$<TARGET_FILE:loader_fixture_domain_and_scheduler>")
+  MRA_LOADER_PAIR_PLUGIN="$<TARGET_FILE:loader_fixture_domain_and_scheduler>"
+  MRA_ENGINE_PLUGIN="$<TARGET_FILE:engine>")
 get_property(fixtures GLOBAL PROPERTY MRA_VALIDATE_FIXTURES)
-add_dependencies(test_validate mra grid2d round_robin loader_fixture_c_domain
+add_dependencies(test_validate mra grid2d round_robin engine loader_fixture_c_domain
                  loader_fixture_domain_and_scheduler ${fixtures})
 # Other bundled plugins, when this tree has them.
 foreach(bundled dts pr2arm)

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -96,7 +97,13 @@ Result validate(const std::vector<std::string>& args) {
         colon != std::string::npos && colon > 6) {
       const std::string name = line.substr(6, colon - 6);
       r.order.push_back(name);
-      r.checks[name] = Line{tag, line.substr(colon + 2)};
+      // The check's time, " (0.0123 s)", is not part of its detail.
+      std::string detail = line.substr(colon + 2);
+      const size_t timed = detail.rfind(" (");
+      if (timed != std::string::npos && detail.size() > 3 &&
+          detail.compare(detail.size() - 3, 3, " s)") == 0)
+        detail.erase(timed);
+      r.checks[name] = Line{tag, detail};
     }
   }
   int passed = 0, warned = 0, failed = 0;
@@ -135,6 +142,14 @@ void require_all_pass(const Result& r, const std::vector<std::string>& names) {
   require_well_formed(r, names);
   INFO(r.describe());
   for (const std::string& name : names) CHECK(r.at(name).status == "PASS");
+  // Each check says how long it took: "(0.0123 s)".
+  for (size_t i = 0; i + 1 < r.lines.size(); ++i) {
+    const std::string& line = r.lines[i];
+    const size_t open = line.rfind(" (");
+    CHECK((open != std::string::npos && line.size() > open + 4 &&
+           line.compare(line.size() - 3, 3, " s)") == 0 &&
+           std::isdigit(static_cast<unsigned char>(line[open + 2]))));
+  }
   CHECK(r.code == 0);
 }
 
@@ -580,6 +595,57 @@ TEST_CASE("validate: the scheduler config comes from the experiment's mra planne
              Catch::Contains("scheduler_config of planner 'MRA*'") && Catch::Contains("bogus_key"));
   CHECK(r.at("feedback").detail == "skipped (no scheduler instance)");
   CHECK(r.code == 1);
+}
+
+const std::vector<std::string> kPlannerChecks = {
+    "entry", "exports", "unknown-ids", "create", "solve", "expansion-budget", "determinism"};
+
+TEST_CASE("validate: a planner plugin is created against the experiment and solves as trials do") {
+  const fs::path dir =
+      fs::temp_directory_path() / ("mra_validate_planner_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "experiment.yaml";
+  {
+    std::ofstream map(dir / "open.map");
+    map << "type octile\nheight 16\nwidth 16\nmap\n";
+    for (int row = 0; row < 16; ++row) map << "................\n";
+  }
+  std::ofstream(yaml) << "domain: {plugin: grid2d, config: {map: open.map}}\n"
+                         "problems: {kind: random, count: 4}\n"
+                         "planners:\n"
+                         "  - {label: WA, algorithm: wa, weight: 2}\n";
+  const std::string engine = std::string(MRA_ENGINE_PLUGIN);
+  SECTION("the experiment's planner of the plugin") {
+    Result r = validate({engine + "#wa", "--experiment", yaml.string()});
+    require_all_pass(r, kPlannerChecks);
+    CHECK_THAT(r.at("create").detail, Catch::Contains("planner 'WA' created"));
+    CHECK_THAT(r.at("solve").detail, Catch::Contains("3 of 3 problem(s) solved"));
+    CHECK_THAT(r.at("expansion-budget").detail, Catch::Contains("after 1 expansion(s)"));
+  }
+  SECTION("a plugin the experiment does not name runs with an empty configuration") {
+    Result r = validate({engine + "#astar", "--experiment", yaml.string()});
+    require_all_pass(r, kPlannerChecks);
+    CHECK_THAT(r.at("create").detail, Catch::Contains("planner 'astar' created"));
+  }
+  SECTION("a configuration the planner refuses fails create, naming the key") {
+    std::ofstream(yaml) << "domain: {plugin: grid2d, config: {map: open.map}}\n"
+                           "problems: {kind: random, count: 4}\n"
+                           "planners:\n"
+                           "  - {label: A, algorithm: astar, heuristic: nope}\n";
+    Result r = validate({engine + "#astar", "--experiment", yaml.string()});
+    require_well_formed(r, kPlannerChecks);
+    INFO(r.describe());
+    CHECK(r.at("create").status == "FAIL");
+    CHECK_THAT(r.at("create").detail, Catch::Contains("heuristic 'nope'"));
+    CHECK(r.at("solve").detail == "skipped (no planner instance)");
+    CHECK(r.code == 1);
+  }
+  SECTION("without an experiment the planner checks are skipped") {
+    Result r = validate({engine + "#astar"});
+    require_well_formed(r, {"entry", "exports", "unknown-ids", "create"});
+    CHECK(r.at("create").status == "WARN");
+  }
+  fs::remove_all(dir);
 }
 
 TEST_CASE("validate: a file that is not a plugin fails entry and exports") {

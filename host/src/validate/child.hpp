@@ -19,6 +19,7 @@ struct Verdict {
   // Facts a check hands back to the parent (the plugin's kind, whether create worked), since
   // the parent never loads the plugin itself.
   std::map<std::string, std::string> data;
+  double seconds = -1;  // how long the check took; negative for a verdict no check ran
 };
 
 inline Verdict pass(std::string detail) { return {Status::kPass, std::move(detail), {}}; }

@@ -10,7 +10,9 @@ void Report::line(const std::string& name, const Verdict& v) {
                                                 : "FAIL";
   (v.status == Status::kPass ? passed_ : v.status == Status::kWarn ? warned_ : failed_)++;
   // Details quote plugin texts and file names: one printable line each.
-  out_ << tag << "  " << name << ": " << printable(v.detail, 2000) << std::endl;
+  out_ << tag << "  " << name << ": " << printable(v.detail, 2000);
+  if (v.seconds >= 0) out_ << " (" << seconds_text(v.seconds) << ")";
+  out_ << std::endl;
 }
 
 int Report::finish() {
