@@ -10,10 +10,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <deque>
-#include <iomanip>
 #include <mutex>
-#include <sstream>
 
 namespace mra::host {
 namespace {
@@ -26,17 +25,36 @@ bool is_host_key(const std::string& key) {
   return false;
 }
 
-// A YAML value as JSON: numbers and booleans as themselves, other scalars as strings.
+// Whether `text` is a number as JSON writes one (no "0x10", ".5", "+1" or "inf").
+bool is_json_number(const std::string& text) {
+  size_t i = 0;
+  auto digits = [&] {
+    const size_t from = i;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+    return i > from;
+  };
+  if (i < text.size() && text[i] == '-') ++i;
+  if (i < text.size() && text[i] == '0')
+    ++i;
+  else if (!digits())
+    return false;
+  if (i < text.size() && text[i] == '.' && (++i, !digits())) return false;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+    if (!digits()) return false;
+  }
+  return i == text.size();
+}
+
+// A YAML value as JSON: numbers and booleans as themselves, other scalars (and quoted ones) as
+// strings.
 std::string json_of(const YAML::Node& node) {
   if (!node || node.IsNull()) return "null";
   if (node.IsScalar()) {
     const std::string text = node.Scalar();
-    if (node.Tag() != "!" && (text == "true" || text == "false")) return text;
-    char* end = nullptr;
-    std::strtod(text.c_str(), &end);
-    if (node.Tag() != "!" && !text.empty() && *end == '\0' &&
-        text.find_first_of("nNiI") == std::string::npos)
-      return text;
+    const bool quoted = node.Tag() == "!";
+    if (!quoted && (text == "true" || text == "false" || is_json_number(text))) return text;
     return json_string(text);
   }
   std::string out = node.IsSequence() ? "[" : "{";
