@@ -11,7 +11,15 @@ target_compile_definitions(mra_host PRIVATE MRA_VERSION="${PROJECT_VERSION}")
 
 add_executable(mra src/main.cpp)
 target_link_libraries(mra PRIVATE mra_host Boost::program_options)
-target_compile_definitions(mra PRIVATE MRA_VERSION="${PROJECT_VERSION}")
+# `mra --version` names the commit it was configured from ("unknown" outside git).
+execute_process(COMMAND git describe --always --dirty
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE mra_commit
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE mra_commit_status)
+if(NOT mra_commit_status EQUAL 0 OR mra_commit STREQUAL "")
+  set(mra_commit unknown)
+endif()
+set(MRA_COMMIT ${mra_commit} CACHE INTERNAL "the commit mra --version names")
+target_compile_definitions(mra PRIVATE MRA_VERSION="${PROJECT_VERSION}" MRA_COMMIT="${mra_commit}")
 install(TARGETS mra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # `mra validate`, by concern: child processes, the checks, the report (validate.cpp drives them).

@@ -315,9 +315,9 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
     if (!options.quiet) {
       if (::isatty(2) == 1 && ::isatty(1) == 1) process::write_all(2, "\r\033[K");
       log << "  problem " << std::setw(3) << rec.problem << "  " << std::left << std::setw(12)
-          << rec.planner << std::right << " " << std::setw(8) << to_string(rec.status) << std::fixed
-          << std::setprecision(4) << std::setw(10) << rec.seconds << " s";
-      if (rec.cost >= 0) log << std::setprecision(2) << "  cost " << rec.cost;
+          << rec.planner << std::right << " " << std::setw(8) << to_string(rec.status) << " "
+          << pad_left(format_seconds(rec.seconds), 10);
+      if (rec.cost >= 0) log << std::fixed << std::setprecision(2) << "  cost " << rec.cost;
       log << "  expansions " << rec.total_expansions;
       if (!rec.error.empty()) log << "  (" << printable(rec.error) << ")";
       log << "\n";

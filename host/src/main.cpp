@@ -18,6 +18,9 @@
 #include <iomanip>
 #include <iostream>
 #include <iterator>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
 #include <thread>
 
 namespace po = boost::program_options;
@@ -25,20 +28,187 @@ using mra::host::printable;
 
 namespace {
 
-const char* kUsage =
-    "usage: mra <command> [options]\n"
-    "commands:\n"
-    "  run EXPERIMENT.yaml [--output DIR] [--resume [--retry-failed]] [--jobs N|auto] [--quiet]\n"
-    "                                                           run an experiment\n"
-    "      [--log-level error|warning|info|debug]               plugin lines shown\n"
-    "      [--shard K/N]                                        run one shard of it\n"
-    "      [--report]                                           then write its report\n"
-    "  merge OUT... --output DIR                                combine shards' output folders\n"
-    "  plugins [--verbose]                                      list the plugins found\n"
-    "  validate PLUGIN.so [--experiment EXPERIMENT.yaml] [--samples N] [--timeout SECONDS]\n"
-    "                                                           check a plugin against the ABI\n"
-    "  report DIR... [--output R] [--ompl-log FILE]              tables, plots, OMPL logs\n"
-    "  --help | --version\n";
+// One command's option table: the parser reads it and `mra <command> --help` prints it, so the
+// help cannot drift from what is accepted.
+struct CommandLine {
+  std::string name, synopsis, summary;
+  po::options_description visible{"options"};
+  po::options_description hidden;  // positional arguments, named in the synopsis instead
+  po::positional_options_description positional;
+};
+
+std::unique_ptr<CommandLine> make_run() {
+  auto c = std::make_unique<CommandLine>();
+  c->name = "run";
+  c->synopsis = "run EXPERIMENT.yaml [options]";
+  c->summary = "run an experiment";
+  c->visible.add_options()("output,o", po::value<std::string>()->value_name("DIR"),
+                           "output directory (default: the experiment's output_dir)")(
+      "resume", "skip trials already recorded in the output directory")(
+      "retry-failed", "with --resume: run crashed, out_of_memory and error trials again")(
+      "jobs,j", po::value<std::string>()->value_name("N|auto"),
+      "trials at once (default 1; auto: one per core)")(
+      "shard", po::value<std::string>()->value_name("K/N"),
+      "run only shard K (0-based) of N (default: from SLURM_ARRAY_TASK_ID, "
+      "SLURM_ARRAY_TASK_COUNT and SLURM_ARRAY_TASK_MIN when set)")("quiet,q",
+                                                                   "print only the summary")(
+      "log-level", po::value<std::string>()->value_name("LEVEL"),
+      "plugin lines shown: error, warning (default), info or debug")(
+      "report", "when the campaign ends, write its report (as `mra report OUTPUT`)")(
+      "help,h", "show this help");
+  c->hidden.add_options()("experiment", po::value<std::string>(), "");
+  c->positional.add("experiment", 1);
+  return c;
+}
+
+std::unique_ptr<CommandLine> make_merge() {
+  auto c = std::make_unique<CommandLine>();
+  c->name = "merge";
+  c->synopsis = "merge OUT... --output DIR";
+  c->summary = "combine shards' output folders";
+  c->visible.add_options()("output,o", po::value<std::string>()->value_name("DIR"),
+                           "the merged output folder")("help,h", "show this help");
+  c->hidden.add_options()("inputs", po::value<std::vector<std::string>>(), "");
+  c->positional.add("inputs", -1);
+  return c;
+}
+
+std::unique_ptr<CommandLine> make_report() {
+  auto c = std::make_unique<CommandLine>();
+  c->name = "report";
+  c->synopsis = "report DIR... [options]";
+  c->summary = "tables, plots and OMPL logs of output folders";
+  c->visible.add_options()("output,o", po::value<std::string>()->value_name("R"),
+                           "report folder (default: DIR/report of the first DIR)")(
+      "ompl-log", po::value<std::string>()->value_name("FILE"),
+      "also write an OMPL benchmark log (one DIR only)")(
+      "reference", po::value<std::string>()->value_name("LABEL"),
+      "planner the others are compared with")("no-plots", "write tables only, no pictures")(
+      "help,h", "show this help");
+  c->hidden.add_options()("dirs", po::value<std::vector<std::string>>(), "");
+  c->positional.add("dirs", -1);
+  return c;
+}
+
+std::unique_ptr<CommandLine> make_plugins() {
+  auto c = std::make_unique<CommandLine>();
+  c->name = "plugins";
+  c->synopsis = "plugins [options]";
+  c->summary = "list the plugins found";
+  c->visible.add_options()("verbose,v", "show descriptions, settings and searched directories")(
+      "help,h", "show this help");
+  return c;
+}
+
+std::unique_ptr<CommandLine> make_validate() {
+  auto c = std::make_unique<CommandLine>();
+  c->name = "validate";
+  c->synopsis = "validate PLUGIN.so[#ID] [options]";
+  c->summary = "check a plugin against the ABI";
+  c->visible.add_options()("experiment", po::value<std::string>()->value_name("EXPERIMENT.yaml"),
+                           "also check it on this experiment's problems")(
+      "samples", po::value<std::string>()->value_name("N"), "states sampled per check")(
+      "timeout", po::value<std::string>()->value_name("SECONDS"), "time allowed per check")(
+      "help,h", "show this help");
+  c->hidden.add_options()("plugin", po::value<std::string>(), "");
+  c->positional.add("plugin", 1);
+  return c;
+}
+
+const std::vector<std::unique_ptr<CommandLine>>& commands() {
+  static const std::vector<std::unique_ptr<CommandLine>> all = [] {
+    std::vector<std::unique_ptr<CommandLine>> v;
+    v.push_back(make_run());
+    v.push_back(make_merge());
+    v.push_back(make_report());
+    v.push_back(make_plugins());
+    v.push_back(make_validate());
+    return v;
+  }();
+  return all;
+}
+
+const CommandLine* find_command(const std::string& name) {
+  for (const auto& c : commands())
+    if (c->name == name) return c.get();
+  return nullptr;
+}
+
+std::string usage() {
+  std::string text = "usage: mra <command> [options]\ncommands:\n";
+  for (const auto& c : commands()) {
+    std::string line = "  " + c->synopsis;
+    line += std::string(line.size() < 40 ? 40 - line.size() : 1, ' ');
+    text += line + c->summary + "\n";
+  }
+  return text +
+         "  --help | --version\n"
+         "`mra <command> --help` lists a command's options.\n";
+}
+
+std::string command_help(const CommandLine& c) {
+  std::ostringstream out;
+  out << "usage: mra " << c.synopsis << "\n" << c.summary << "\n\n" << c.visible;
+  return out.str();
+}
+
+// Edit distance, to suggest the option a mistyped one was meant to be.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean '--jobs'?" for the visible option nearest to `written`, if one is near.
+std::string suggestion(const CommandLine& c, const std::string& written) {
+  std::string word = written;
+  word.erase(0, word.find_first_not_of('-'));
+  word = word.substr(0, word.find('='));
+  std::string best;
+  size_t best_distance = std::max<size_t>(2, word.size() / 3) + 1;
+  for (const auto& option : c.visible.options()) {
+    const std::string name = option->long_name();
+    const size_t d = edit_distance(word, name);
+    if (d < best_distance || (name.rfind(word, 0) == 0 && !word.empty() && best.empty()))
+      best = name, best_distance = std::min(d, best_distance);
+  }
+  return best.empty() ? "" : "; did you mean '--" + best + "'?";
+}
+
+// Parses `args` with the command's table. Abbreviations are refused: an option is spelled in
+// full, as the help shows it.
+po::variables_map parse(const CommandLine& c, const std::vector<std::string>& args) {
+  po::options_description all;
+  all.add(c.visible).add(c.hidden);
+  po::variables_map vm;
+  try {
+    po::store(
+        po::command_line_parser(args)
+            .options(all)
+            .positional(c.positional)
+            .style(po::command_line_style::default_style & ~po::command_line_style::allow_guessing)
+            .run(),
+        vm);
+  } catch (const po::unknown_option& e) {
+    const std::string written = e.get_option_name();
+    throw po::error(c.name + ": unknown option '" + printable(written) + "'" +
+                    suggestion(c, written));
+  } catch (const po::too_many_positional_options_error&) {
+    throw po::error(c.name + ": too many arguments (usage: mra " + c.synopsis + ")");
+  } catch (const po::error& e) {
+    throw po::error(c.name + ": " + e.what());
+  }
+  return vm;
+}
 
 // Lists every plugin found, one line each: a file holding several plugins shows each of them.
 // Each file is probed in a child process, so a broken file (one whose constructor aborts, a
@@ -87,21 +257,7 @@ int list_plugins(bool verbose) {
 }
 
 int run(const std::vector<std::string>& args) {
-  po::options_description options("run options");
-  options.add_options()("output", po::value<std::string>(), "output directory")(
-      "resume", "skip trials already recorded in the output directory")(
-      "retry-failed", "with --resume: run crashed, out_of_memory and error trials again")(
-      "jobs,j", po::value<std::string>(), "trials at once (default 1; auto: one per core)")(
-      "shard", po::value<std::string>(), "K/N: run only shard K (0-based) of N")(
-      "quiet", "print only the summary")(
-      "log-level", po::value<std::string>(),
-      "plugin lines shown: error, warning (default), info or debug")(
-      "report", "when the campaign ends, write its report (as `mra report OUTPUT`)")(
-      "experiment", po::value<std::string>(), "");
-  po::positional_options_description positional;
-  positional.add("experiment", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
+  const po::variables_map vm = parse(*find_command("run"), args);
   if (!vm.count("experiment")) throw po::error("run: missing EXPERIMENT.yaml");
   mra::host::Experiment experiment;
   {
@@ -136,26 +292,43 @@ int run(const std::vector<std::string>& args) {
   if (run_options.retry_failed && !run_options.resume)
     throw po::error("run: --retry-failed needs --resume");
   // The shard: --shard K/N, else a Slurm job array's task (its id less the array's first id).
-  std::string shard;
+  // A bad shard is reported as what the user set: the option or the Slurm variables.
+  std::string shard, shard_source = "--shard";
   if (vm.count("shard")) {
     shard = vm["shard"].as<std::string>();
   } else if (const char* id = std::getenv("SLURM_ARRAY_TASK_ID")) {
     const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
     const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
     if (count) {
+      shard_source = std::string("SLURM_ARRAY_TASK_ID=") + id +
+                     ", SLURM_ARRAY_TASK_COUNT=" + count +
+                     (min ? std::string(", SLURM_ARRAY_TASK_MIN=") + min : "");
+      size_t id_used = 0, count_used = 0, min_used = 0;
+      long task = -1, first = 0;
       try {
-        shard = std::to_string(std::stol(id) - (min ? std::stol(min) : 0)) + "/" + count;
+        task = std::stol(id, &id_used);
+        std::stol(count, &count_used);
+        if (min) first = std::stol(min, &min_used);
       } catch (const std::exception&) {
-        throw po::error("run: SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT are not numbers");
+        id_used = 0;
       }
+      if (id_used == 0 || id[id_used] || count[count_used] || (min && min[min_used]) ||
+          count_used == 0 || (min && min_used == 0))
+        throw po::error("run: " + printable(shard_source) + ": expected whole numbers");
+      shard = std::to_string(task - first) + "/" + count;
     }
   }
   if (!shard.empty()) {
     unsigned k = 0, n = 0;
     char tail = 0;
     if (std::sscanf(shard.c_str(), "%u/%u%c", &k, &n, &tail) != 2 || n == 0 || k >= n ||
-        shard.find('-') != std::string::npos)
-      throw po::error("run: --shard: expected K/N with 0 <= K < N, got '" + printable(shard) + "'");
+        shard.find('-') != std::string::npos) {
+      if (shard_source == "--shard")
+        throw po::error("run: --shard: expected K/N with 0 <= K < N, got '" + printable(shard) +
+                        "'");
+      throw po::error("run: " + printable(shard_source) + ": gives shard " + printable(shard) +
+                      ", expected K/N with 0 <= K < N (K = task id less the array's first id)");
+    }
     run_options.shard = k;
     run_options.shards = n;
   }
@@ -192,41 +365,56 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-      std::cout << kUsage;
+      (args.empty() ? std::cerr : std::cout) << usage();
       return args.empty() ? 2 : 0;
     }
     if (args[0] == "--version") {
-      std::cout << "mra " << MRA_VERSION << " (plugin ABI " << MRA_ABI_VERSION_MAJOR << "."
-                << MRA_ABI_VERSION_MINOR << ")\n";
+      std::cout << "mra " << MRA_VERSION << " (commit " << MRA_COMMIT << ", plugin ABI "
+                << MRA_ABI_VERSION_MAJOR << "." << MRA_ABI_VERSION_MINOR << ")\n";
       return 0;
     }
-    std::string command = args[0];
+    const std::string command = args[0];
     args.erase(args.begin());
+    const CommandLine* line = find_command(command);
+    if (!line) {
+      std::cerr << "mra: unknown command '" << printable(command) << "'\n" << usage();
+      return 2;
+    }
+    if (std::find_if(args.begin(), args.end(), [](const std::string& a) {
+          return a == "--help" || a == "-h";
+        }) != args.end()) {
+      std::cout << command_help(*line);
+      return 0;
+    }
     if (command == "run") return run(args);
-    if (command == "report") return mra::host::report::report_command(args, std::cout);
+    const po::variables_map vm = parse(*line, args);
+    if (command == "report") {
+      if (!vm.count("dirs"))
+        throw po::error("report: no output folders given (usage: mra " + line->synopsis + ")");
+      // report_command reads the options in their plain spelling.
+      std::vector<std::string> forwarded = vm["dirs"].as<std::vector<std::string>>();
+      for (const char* key : {"output", "ompl-log", "reference"})
+        if (vm.count(key))
+          forwarded.insert(forwarded.end(), {std::string("--") + key, vm[key].as<std::string>()});
+      if (vm.count("no-plots")) forwarded.push_back("--no-plots");
+      return mra::host::report::report_command(forwarded, std::cout);
+    }
     if (command == "merge") {
-      po::options_description options("merge options");
-      options.add_options()("output", po::value<std::string>(), "the merged output folder")(
-          "inputs", po::value<std::vector<std::string>>(), "");
-      po::positional_options_description positional;
-      positional.add("inputs", -1);
-      po::variables_map vm;
-      po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
       if (!vm.count("inputs")) throw po::error("merge: no output folders given");
       if (!vm.count("output")) throw po::error("merge: missing --output DIR");
       return mra::host::merge_outputs(vm["inputs"].as<std::vector<std::string>>(),
                                       vm["output"].as<std::string>(), std::cout);
     }
-    if (command == "validate") return mra::host::validate_command(args, std::cout);
-    if (command == "plugins") {
-      po::options_description options("plugins options");
-      options.add_options()("verbose,v", "show descriptions and searched directories");
-      po::variables_map vm;
-      po::store(po::command_line_parser(args).options(options).run(), vm);
-      return list_plugins(vm.count("verbose") > 0);
+    if (command == "validate") {
+      std::vector<std::string> forwarded;
+      if (vm.count("plugin")) forwarded.push_back(vm["plugin"].as<std::string>());
+      for (const char* key : {"experiment", "samples", "timeout"})
+        if (vm.count(key))
+          forwarded.insert(forwarded.end(), {std::string("--") + key, vm[key].as<std::string>()});
+      return mra::host::validate_command(forwarded, std::cout);
     }
-    std::cerr << "mra: unknown command '" << command << "'\n" << kUsage;
-    return 2;
+    if (command == "plugins") return list_plugins(vm.count("verbose") > 0);
+    throw std::logic_error("command '" + command + "' has an option table but no handler");
   } catch (const po::error& e) {
     std::cerr << "mra: " << printable(e.what()) << "\n";
     return 2;

@@ -1,5 +1,6 @@
 #include "text.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 
@@ -108,6 +109,41 @@ std::string csv_field(const std::string& text) {
   std::string out = "\"";
   for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
+}
+
+std::string format_seconds(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "-";
+  // Below a second the unit shrinks so the digits stay significant. %#.3g keeps trailing zeros,
+  // so a column of times reads alike; from 100 up the digits are whole ("414 µs", not "414.").
+  // A value that rounds up to 1000 moves to the next unit.
+  double value = seconds;
+  const char* unit = "s";
+  if (seconds > 0 && seconds < 999.5e-6) {
+    value = seconds * 1e6;
+    unit = "\u00b5s";
+  } else if (seconds > 0 && seconds < 0.9995) {
+    value = seconds * 1e3;
+    unit = "ms";
+  }
+  char buf[48];
+  std::snprintf(buf, sizeof buf, value >= 99.95 ? "%.0f %s" : "%#.3g %s", value, unit);
+  return buf;
+}
+
+size_t display_width(const std::string& text) {
+  size_t n = 0;
+  for (const char c : text) n += (static_cast<unsigned char>(c) & 0xc0) != 0x80;
+  return n;
+}
+
+std::string pad_left(const std::string& text, size_t width) {
+  const size_t w = display_width(text);
+  return w >= width ? text : std::string(width - w, ' ') + text;
+}
+
+std::string pad_right(const std::string& text, size_t width) {
+  const size_t w = display_width(text);
+  return w >= width ? text : text + std::string(width - w, ' ');
 }
 
 }  // namespace mra::host

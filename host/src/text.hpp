@@ -22,4 +22,13 @@ std::string json_string(const std::string& text);
 // its quotes doubled.
 std::string csv_field(const std::string& text);
 
+// A duration for the console with three significant digits whatever its size (not "0.0000 s"):
+// "21.4 µs", "2.10 ms", "312 ms", "12.0 s", "4512 s". Negative or not finite: "-".
+std::string format_seconds(double seconds);
+
+// Columns in characters, not bytes ("µs" is one character wider than it is long in UTF-8).
+size_t display_width(const std::string& text);
+std::string pad_left(const std::string& text, size_t width);
+std::string pad_right(const std::string& text, size_t width);
+
 }  // namespace mra::host

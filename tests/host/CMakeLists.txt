@@ -30,6 +30,7 @@ target_compile_definitions(test_host_cli PRIVATE
   MRA_FIXTURE_DOMAIN_AND_SCHEDULER="$<TARGET_FILE:loader_fixture_domain_and_scheduler>"
   MRA_FIXTURE_DUPLICATE_ID="$<TARGET_FILE:loader_fixture_descriptors_duplicate_id>"
   MRA_EXPECTED_VERSION="${PROJECT_VERSION}"
+  MRA_EXPECTED_COMMIT="${MRA_COMMIT}"
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
 add_dependencies(test_host_cli mra grid2d round_robin loader_fixture_c_domain
                  loader_fixture_aborting loader_fixture_long_id

@@ -30,6 +30,7 @@
 #include <map>
 #include <optional>
 #include <queue>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -686,7 +687,9 @@ TEST_CASE("cli: --version", "[host][cli]") {
   INFO(r.describe());
   REQUIRE_FALSE(r.crashed);
   CHECK(r.code == 0);
-  CHECK(r.out == std::string("mra ") + MRA_EXPECTED_VERSION + " (plugin ABI 3.0)\n");
+  CHECK(r.out == std::string("mra ") + MRA_EXPECTED_VERSION + " (commit " + MRA_EXPECTED_COMMIT +
+                     ", plugin ABI 3.0)\n");
+  CHECK_FALSE(std::string(MRA_EXPECTED_COMMIT).empty());
   CHECK(r.err.empty());
 }
 
@@ -733,9 +736,170 @@ TEST_CASE("cli: run with an unknown option", "[host][cli]") {
   CHECK_FALSE(fs::exists(w.default_output()));
 }
 
+// Every command's options, as its --help lists them (the same table the parser reads).
+const std::vector<std::pair<std::string, std::vector<std::string>>> kCommandOptions = {
+    {"run",
+     {"--output", "--resume", "--retry-failed", "--jobs", "--shard", "--quiet", "--log-level",
+      "--report", "--help"}},
+    {"merge", {"--output", "--help"}},
+    {"report", {"--output", "--ompl-log", "--reference", "--no-plots", "--help"}},
+    {"plugins", {"--verbose", "--help"}},
+    {"validate", {"--experiment", "--samples", "--timeout", "--help"}}};
+
+TEST_CASE("cli: every command answers --help and -h with all its options", "[host][cli]") {
+  Sandbox sb;
+  for (const auto& [command, options] : kCommandOptions)
+    for (const std::string flag : {"--help", "-h"}) {
+      INFO(command << " " << flag);
+      RunResult r = sb.mra({command, flag});
+      INFO(r.describe());
+      REQUIRE_FALSE(r.crashed);
+      CHECK(r.code == 0);
+      CHECK(r.err.empty());
+      CHECK(starts_with(r.out, "usage: mra " + command + " "));
+      for (const std::string& option : options) {
+        INFO("expected in the help: " << option);
+        CHECK(contains(r.out, option));
+      }
+    }
+}
+
+TEST_CASE("cli: the top-level usage lists every command", "[host][cli]") {
+  Sandbox sb;
+  RunResult r = sb.mra({"--help"});
+  INFO(r.describe());
+  REQUIRE(r.code == 0);
+  for (const auto& [command, options] : kCommandOptions) {
+    INFO(command);
+    CHECK(contains(r.out, "\n  " + command + " "));
+  }
+}
+
+TEST_CASE("cli: an unknown option names the command and suggests the nearest", "[host][cli]") {
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"run", "x.yaml", "--job", "2"}, "mra: run: unknown option '--job'; did you mean '--jobs'?"},
+      {{"run", "x.yaml", "--outptu", "o"},
+       "mra: run: unknown option '--outptu'; did you mean '--output'?"},
+      {{"report", "d", "--refrence", "A"},
+       "mra: report: unknown option '--refrence'; did you mean '--reference'?"},
+      {{"report", "d", "--no-plot"},
+       "mra: report: unknown option '--no-plot'; did you mean '--no-plots'?"},
+      {{"merge", "a", "--ouput", "o"},
+       "mra: merge: unknown option '--ouput'; did you mean '--output'?"},
+      {{"plugins", "--verbos"},
+       "mra: plugins: unknown option '--verbos'; did you mean '--verbose'?"},
+      {{"validate", "p.so", "--sample", "3"},
+       "mra: validate: unknown option '--sample'; did you mean '--samples'?"},
+      // Nothing near: no suggestion.
+      {{"run", "x.yaml", "--frobnicate"}, "mra: run: unknown option '--frobnicate'"},
+      // Abbreviations are refused, as the help spells every option in full.
+      {{"run", "x.yaml", "--out", "o"},
+       "mra: run: unknown option '--out'; did you mean '--output'?"},
+  };
+  Sandbox sb;
+  for (const Case& c : cases) {
+    RunResult r = sb.mra(c.args);
+    INFO(r.describe());
+    CHECK(r.code == 2);
+    CHECK(r.err == c.message + "\n");
+    CHECK(r.out.empty());
+  }
+}
+
+TEST_CASE("cli: report and validate read the options the help lists", "[host][cli]") {
+  Sandbox sb;
+  // report: the forms the table accepts reach the report (here: a folder that is not an output).
+  RunResult r = sb.mra({"report", "missing_dir", "--reference=A", "--no-plots", "-o", "r"});
+  INFO(r.describe());
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "missing_dir"));
+  CHECK_FALSE(contains(r.err, "unknown option"));
+  // validate: --samples=N is forwarded and checked by validate itself.
+  RunResult v = sb.mra({"validate", "p.so", "--samples=zero"});
+  INFO(v.describe());
+  CHECK(v.code == 2);
+  CHECK(contains(v.err, "--samples"));
+  CHECK(contains(v.err, "zero"));
+}
+
+TEST_CASE("cli: a bad shard from Slurm names the Slurm variables", "[host][cli]") {
+  World w;
+  w.write();
+  struct Case {
+    std::vector<std::pair<std::string, std::string>> vars;
+    std::vector<std::string> needles;
+  };
+  const std::vector<Case> cases = {
+      {{{"SLURM_ARRAY_TASK_ID", "7"}, {"SLURM_ARRAY_TASK_COUNT", "4"}},
+       {"SLURM_ARRAY_TASK_ID=7", "SLURM_ARRAY_TASK_COUNT=4", "shard 7/4"}},
+      {{{"SLURM_ARRAY_TASK_ID", "3"},
+        {"SLURM_ARRAY_TASK_COUNT", "4"},
+        {"SLURM_ARRAY_TASK_MIN", "5"}},
+       {"SLURM_ARRAY_TASK_ID=3", "SLURM_ARRAY_TASK_MIN=5"}},
+      {{{"SLURM_ARRAY_TASK_ID", "x"}, {"SLURM_ARRAY_TASK_COUNT", "4"}},
+       {"SLURM_ARRAY_TASK_ID=x", "whole numbers"}},
+      {{{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "4z"}},
+       {"SLURM_ARRAY_TASK_COUNT=4z", "whole numbers"}},
+  };
+  for (const Case& c : cases) {
+    RunEnv env;
+    env.vars = c.vars;
+    RunResult r = w.run({}, env);
+    require_input_error(r, c.needles);
+    CHECK_FALSE(contains(r.err, "--shard"));
+  }
+  // --shard given: the option is named.
+  RunResult r = w.run({"--shard", "4/4"});
+  require_input_error(r, {"--shard", "'4/4'"});
+}
+
 // =================================================================================================
 // Good runs
 // =================================================================================================
+
+TEST_CASE("console: times with three significant digits and a summary that holds long labels",
+          "[host][run]") {
+  World w;
+  const std::string label = "MRA-w1_2-w2_2-with-a-long-label";
+  w.yaml.planners = "planners:\n  - {label: " + label +
+                    ", algorithm: mra, w1: 2, w2: 2, resolutions: [1, 3, 9]}\n"
+                    "  - {label: AStar, algorithm: astar}\n";
+  w.write();
+  RunResult r = w.run();
+  INFO(r.describe());
+  REQUIRE(r.code == 0);
+  // A time: three significant digits and a unit, e.g. "21.4 µs", "2.10 ms", "1.25 s".
+  const std::regex time(R"((^| )([0-9]\.[0-9]{2}|[0-9]{2}\.[0-9]|[0-9]{3}) (µs|ms|s)( |$))");
+  size_t trial_lines = 0;
+  std::vector<std::string> summary;
+  bool in_summary = false;
+  for (const std::string& line : split_lines(r.out)) {
+    CHECK_FALSE(contains(line, "0.0000"));
+    if (starts_with(line, "  problem ")) {
+      ++trial_lines;
+      INFO(line);
+      CHECK(std::regex_search(line, time));
+    }
+    if (starts_with(line, "planner ")) in_summary = true;
+    if (in_summary) summary.push_back(line);
+  }
+  CHECK(trial_lines == 2 * kProblems);
+  REQUIRE(summary.size() >= 5);
+  // The planner column holds the long label: every row's success column ends where the header's
+  // does, and the label is whole.
+  const size_t success_end = summary[0].find("success") + std::string("success").size();
+  for (size_t k = 1; k <= 2; ++k) {
+    INFO(summary[k]);
+    CHECK(summary[k].find('%') + 1 == success_end);
+    CHECK(std::regex_search(summary[k], time));
+  }
+  CHECK(starts_with(summary[1], label + " "));
+  CHECK(contains(r.out, "means and medians: over each planner's solved trials"));
+}
 
 TEST_CASE("run: trials, summary.csv and the summary table", "[host][run]") {
   World w;

@@ -85,19 +85,24 @@ std::vector<PlannerRow> planner_rows(const std::vector<TrialRecord>& records,
 }
 
 std::string format_summary(const std::vector<PlannerRow>& rows, const std::string& reference) {
+  // The planner column holds the longest label.
+  size_t label_width = 14;
+  for (const PlannerRow& r : rows)
+    label_width = std::max(label_width, display_width(r.planner) + 2);
   std::ostringstream s;
-  s << std::left << std::setw(14) << "planner" << std::right << std::setw(9) << "success"
-    << std::setw(11) << "mean t[s]" << std::setw(11) << "median t" << std::setw(12) << "mean cost"
-    << std::setw(13) << "mean exp" << std::setw(8) << "common" << std::setw(10) << "t/ref"
-    << std::setw(10) << "exp/ref" << std::setw(10) << "cost/ref"
+  s << pad_right("planner", label_width) << std::right << std::setw(9) << "success" << std::setw(11)
+    << "mean t" << std::setw(11) << "median t" << std::setw(12) << "mean cost" << std::setw(13)
+    << "mean exp" << std::setw(8) << "common" << std::setw(10) << "t/ref" << std::setw(10)
+    << "exp/ref" << std::setw(10) << "cost/ref"
     << "\n";
   for (const PlannerRow& r : rows)
-    s << std::left << std::setw(14) << r.planner << std::right << std::setw(9)
-      << cell(100.0 * r.success_rate(), 1) + "%" << std::setw(11) << cell(r.mean_t, 4)
-      << std::setw(11) << cell(r.median_t, 4) << std::setw(12) << cell(r.mean_cost, 2)
+    s << pad_right(r.planner, label_width) << std::right << std::setw(9)
+      << cell(100.0 * r.success_rate(), 1) + "%" << pad_left(format_seconds(r.mean_t), 11)
+      << pad_left(format_seconds(r.median_t), 11) << std::setw(12) << cell(r.mean_cost, 2)
       << std::setw(13) << cell(r.mean_exp, 0) << std::setw(8) << r.common << std::setw(10)
       << cell(r.t_ratio, 3) << std::setw(10) << cell(r.exp_ratio, 3) << std::setw(10)
       << cell(r.cost_ratio, 3) << "\n";
+  s << "means and medians: over each planner's solved trials (success says how many)\n";
   s << "ratios: each planner's mean over the problems it and '" << reference
     << "' both solved, divided by '" << reference << "''s mean\n";
   return s.str();
