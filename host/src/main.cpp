@@ -202,6 +202,10 @@ po::variables_map parse(const CommandLine& c, const std::vector<std::string>& ar
     const std::string written = e.get_option_name();
     throw po::error(c.name + ": unknown option '" + printable(written) + "'" +
                     suggestion(c, written));
+  } catch (const po::invalid_command_line_syntax& e) {
+    if (e.kind() != po::invalid_command_line_syntax::missing_parameter)
+      throw po::error(c.name + ": " + e.what());
+    throw po::error(c.name + ": " + e.get_option_name() + ": missing value");
   } catch (const po::too_many_positional_options_error&) {
     throw po::error(c.name + ": too many arguments (usage: mra " + c.synopsis + ")");
   } catch (const po::error& e) {
