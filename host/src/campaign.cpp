@@ -305,6 +305,9 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
   bool stopping = false;
 
   Progress progress(tasks.size(), options.quiet);
+  // The planner column of the trial lines holds the longest label.
+  size_t label_width = 12;
+  for (const auto& p : e.planners) label_width = std::max(label_width, display_width(p.label));
   auto finish = [&](TrialRecord rec, const std::string& path_line) {
     // A trial that was running when the campaign was interrupted has no result: it runs again
     // on --resume.
@@ -314,9 +317,9 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
     if (is_failure(rec.status)) *any_error = true;
     if (!options.quiet) {
       if (::isatty(2) == 1 && ::isatty(1) == 1) process::write_all(2, "\r\033[K");
-      log << "  problem " << std::setw(3) << rec.problem << "  " << std::left << std::setw(12)
-          << rec.planner << std::right << " " << std::setw(8) << to_string(rec.status) << " "
-          << pad_left(format_seconds(rec.seconds), 10);
+      log << "  problem " << std::setw(3) << rec.problem << "  "
+          << pad_right(rec.planner, label_width) << std::right << " " << std::setw(8)
+          << to_string(rec.status) << " " << pad_left(format_seconds(rec.seconds), 10);
       if (rec.cost >= 0) log << std::fixed << std::setprecision(2) << "  cost " << rec.cost;
       log << "  expansions " << rec.total_expansions;
       if (!rec.error.empty()) log << "  (" << printable(rec.error) << ")";

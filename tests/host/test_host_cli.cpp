@@ -875,6 +875,7 @@ TEST_CASE("console: times with three significant digits and a summary that holds
   // A time: three significant digits and a unit, e.g. "21.4 µs", "2.10 ms", "1.25 s".
   const std::regex time(R"((^| )([0-9]\.[0-9]{2}|[0-9]{2}\.[0-9]|[0-9]{3}) (µs|ms|s)( |$))");
   size_t trial_lines = 0;
+  std::set<size_t> status_columns;  // where " solved " stands on each trial line
   std::vector<std::string> summary;
   bool in_summary = false;
   for (const std::string& line : split_lines(r.out)) {
@@ -883,11 +884,14 @@ TEST_CASE("console: times with three significant digits and a summary that holds
       ++trial_lines;
       INFO(line);
       CHECK(std::regex_search(line, time));
+      status_columns.insert(line.find(" solved "));
     }
     if (starts_with(line, "planner ")) in_summary = true;
     if (in_summary) summary.push_back(line);
   }
   CHECK(trial_lines == 2 * kProblems);
+  // The trial lines' planner column holds the long label too: their statuses line up.
+  CHECK(status_columns.size() == 1);
   REQUIRE(summary.size() >= 5);
   // The planner column holds the long label: every row's success column ends where the header's
   // does, and the label is whole.
