@@ -29,6 +29,7 @@
 
 namespace fs = std::filesystem;
 using Catch::Contains;
+using Catch::EndsWith;
 using mra::loader::AbiDomain;
 using mra::loader::AbiScheduler;
 using mra::loader::ConfigTree;
@@ -337,11 +338,12 @@ TEST_CASE("a failing init refuses the plugin with its message, and deinit is not
   ScopedEnv env("MRA_TEST_DEINIT_FILE", deinit_file.c_str());
   CHECK_THROWS_WITH(Plugin::load(MRA_TEST_FAILING_INIT),
                     Contains(reported(MRA_TEST_FAILING_INIT)) && Contains("init failed") &&
-                        Contains("fixture: init refused on purpose") && Contains("I/O error"));
+                        Contains("fixture: init refused on purpose"));
   CHECK(read_file(deinit_file).empty());
   // The probe calls init too (before it reads any descriptor), and says the same.
   const PluginInfo info = mra::loader::probe_plugin(MRA_TEST_FAILING_INIT);
-  CHECK(info.problem == "init failed: fixture: init refused on purpose (I/O error (3))");
+  // The plugin's message says what went wrong; its status is not repeated after it.
+  CHECK(info.problem == "init failed: fixture: init refused on purpose");
   CHECK(info.plugins.empty());
   CHECK(read_file(deinit_file).empty());
   // Resolving an id skips it, naming it among the files that could not be read.
@@ -744,9 +746,8 @@ TEST_CASE("AbiDomain: the plugin's messages and nodes come through", "[loader][d
     auto config = yaml("length: 10");
     AbiDomain domain(plugin, *config, host());
     auto seed = yaml("{start: [1], goal: [2], seed: 1}");
-    CHECK_THROWS_WITH(
-        domain.load_problems(*seed),
-        Contains("load_problems: problems: unknown key 'seed'") && Contains("invalid argument"));
+    CHECK_THROWS_WITH(domain.load_problems(*seed),
+                      EndsWith("load_problems: problems: unknown key 'seed'"));
     auto outside = yaml("start: [1, 2]\ngoal:\n  - 3\n  - 10\n");
     auto [what, node] = catch_error([&] { domain.load_problems(*outside); });
     CHECK_THAT(what, Contains("item 1 is not a cell of the line"));
@@ -754,7 +755,7 @@ TEST_CASE("AbiDomain: the plugin's messages and nodes come through", "[loader][d
     CHECK(ConfigTree::where(node) == "test.yaml:4");
     auto neither = yaml("{start: [1]}");
     CHECK_THROWS_WITH(domain.load_problems(*neither),
-                      Contains("exactly one of 'goal' and 'region'") && Contains("not found"));
+                      EndsWith("exactly one of 'goal' and 'region'"));
   }
   SECTION("a node that is not in the tree of the failing call is dropped") {
     // Here the plugin names the root of create's config, long gone: the host must not print it.
@@ -814,11 +815,9 @@ TEST_CASE("AbiDomain: expand and evaluate through the domain concept", "[loader]
   SECTION("failed statuses become errors with the plugin's message") {
     CHECK_THROWS_WITH(domain->expand(&start, 2, batch.fresh()),
                       Contains(named(MRA_TEST_C_DOMAIN)) && Contains("expand(x=4, resolution 2)") &&
-                          Contains("expand: bad argument (resolution 2)") &&
-                          Contains("invalid argument"));
+                          EndsWith("expand: bad argument (resolution 2)"));
     Batch small(1, 2);
-    CHECK_THROWS_WITH(domain->expand(&start, 0, small.fresh()),
-                      Contains("the batch is full") && Contains("buffer too small"));
+    CHECK_THROWS_WITH(domain->expand(&start, 0, small.fresh()), EndsWith("the batch is full"));
     CHECK(small.batch.count <= small.batch.capacity);
   }
   SECTION("a batch that holds another number of heuristics is the host's error") {
@@ -887,7 +886,7 @@ TEST_CASE("a vtable whose struct_size is 8 is refused at creation", "[loader][re
 
 TEST_CASE("get_info that fails or describes an impossible domain is refused", "[loader][refuse]") {
   const std::pair<const char*, const char*> cases[] = {
-      {"fail", "get_info: fixture: get_info fails on purpose (internal error (6))"},
+      {"fail", "get_info: fixture: get_info fails on purpose"},
       {"zero_words", "state_words 0 is not in 1..4096"},
       {"resolutions_33", "resolution_count 33 is not in 1..32"},
       {"heuristics_0", "heuristic_count 0 is not in 1..16"},
@@ -990,10 +989,17 @@ TEST_CASE("bad values from evaluate and failed calls end the call with the plugi
     auto domain = line("{length: 30, corrupt: {kind: fail, at: 12, message: 'no luck at 12'}}",
                        "{start: [3], goal: [20]}");
     CHECK_THROWS_WITH(domain->evaluate(&bad, &h, &space, &flags),
-                      Contains("evaluate(x=12): no luck at 12 (internal error (6))"));
+                      EndsWith("evaluate(x=12): no luck at 12"));
     Batch batch(*domain);
     CHECK_THROWS_WITH(domain->expand(&bad, 0, batch.fresh()),
-                      Contains("expand(x=12, resolution 0): no luck at 12 (internal error (6))"));
+                      EndsWith("expand(x=12, resolution 0): no luck at 12"));
+  }
+  {
+    // A plugin that says nothing: its status is what the message says.
+    auto domain = line("{length: 30, corrupt: {kind: fail, at: 12, message: ''}}",
+                       "{start: [3], goal: [20]}");
+    CHECK_THROWS_WITH(domain->evaluate(&bad, &h, &space, &flags),
+                      EndsWith("evaluate(x=12): internal error (6)"));
   }
 }
 
@@ -1199,8 +1205,7 @@ TEST_CASE("the host a plugin receives: log, should_stop and the trial seed", "[l
     AbiDomain domain(plugin, *config, host());
     auto problems = yaml("{start: [1], goal: [2], wait_for_stop: true}");
     host().request_stop(true);
-    CHECK_THROWS_WITH(domain.load_problems(*problems),
-                      Contains("problems: cancelled by the host (cancelled (7))"));
+    CHECK_THROWS_WITH(domain.load_problems(*problems), EndsWith("problems: cancelled by the host"));
     host().request_stop(false);
   }
   SECTION("should_stop from another thread") {
@@ -1343,7 +1348,7 @@ TEST_CASE("AbiScheduler: last_error, feedback and vtable refusals", "[loader][sc
     AbiScheduler scheduler(plugin, *config, host(), 1);
     scheduler.reset(SearchInfoFor(2));
     CHECK_THROWS_WITH(scheduler.choose(stats.data(), 2),
-                      Contains("choose: fixture: choose fails on purpose (internal error (6))"));
+                      EndsWith("choose: fixture: choose fails on purpose"));
   }
   {
     auto config = yaml("feedback: true");

@@ -46,8 +46,8 @@ std::string number_text(double v) {
 std::string extension_failure(const AbiDomain& domain, const char* extension, const char* call,
                               mra_status status) {
   const std::string text = last_error(domain);
-  return domain.name() + ": " + extension + " " + call + ": " + (text.empty() ? "" : text + " ") +
-         "(" + status_name(status) + ")";
+  return domain.name() + ": " + extension + " " + call + ": " +
+         (text.empty() ? std::string(status_name(status)) : text);
 }
 
 std::string domain_id_text(const AbiDomain& domain) {

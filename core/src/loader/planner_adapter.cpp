@@ -638,9 +638,8 @@ void AbiPlanner::fail(const char* call, mra_status status) const {
   message[0] = '\0';
   mra_error error{sizeof(mra_error), {message, sizeof message}, nullptr};
   planner_->last_error(planner_, &error);
-  const std::string what = name() + ": " + call + ": " +
-                           (message[0] ? std::string(message) + " " : std::string()) + "(" +
-                           status_name(status) + ")";
+  const std::string what =
+      name() + ": " + call + ": " + (message[0] ? std::string(message) : status_name(status));
   if (status == MRA_ERROR_OUT_OF_MEMORY) throw PluginOutOfMemory(what);
   throw PluginError(what);
 }

@@ -120,6 +120,12 @@ std::string status_text(mra_status status) {
   return std::string(status_name(status)) + " (" + std::to_string(status) + ")";
 }
 
+// What a failed call says: the plugin's own message, or the status when it wrote none (a message
+// already says what is wrong; "(invalid argument (1))" after it only repeats it).
+std::string failure_text(const std::string& message, mra_status status) {
+  return message.empty() ? status_text(status) : message;
+}
+
 // ---- Entry and descriptor checks, shared by the in-process load and the child-process probe --
 
 // What a probe (or a load) read from a file's entry symbol.
@@ -426,8 +432,7 @@ bool parse_report(const std::string& data, size_t at, Report& r) {
 }
 
 std::string init_problem(uint32_t status, const std::string& message) {
-  return "init failed: " + (message.empty() ? "" : message + " ") + "(" +
-         status_text(mra_status(status)) + ")";
+  return "init failed: " + failure_text(message, mra_status(status));
 }
 
 // The checked descriptors of `factories` into `out`; empty when all is well, else the one
@@ -1058,8 +1063,7 @@ void AbiDomain::fail(const std::string& call, mra_status status,
                      const mra_config_node* tree) const {
   const mra_config_node* node = nullptr;
   const std::string text = last_error_text(tree, &node);
-  const std::string message = name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" +
-                              status_text(status) + ")";
+  const std::string message = name() + ": " + call + ": " + failure_text(text, status);
   if (status == MRA_ERROR_OUT_OF_MEMORY) throw PluginOutOfMemory(message);
   throw PluginError(message, node);
 }
@@ -1406,8 +1410,7 @@ void AbiScheduler::fail(const char* call, mra_status status) const {
   mra_error error{sizeof(mra_error), message.view(), nullptr};
   scheduler_->last_error(scheduler_, &error);
   const std::string text = message.text();
-  const std::string what = name() + ": " + call + ": " + (text.empty() ? "" : text + " ") + "(" +
-                           status_text(status) + ")";
+  const std::string what = name() + ": " + call + ": " + failure_text(text, status);
   if (status == MRA_ERROR_OUT_OF_MEMORY) throw PluginOutOfMemory(what);
   throw PluginError(what);
 }
