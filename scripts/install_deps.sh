@@ -25,6 +25,12 @@ packages=(
   libcairo2-dev
   python3
   python3-matplotlib
+  python3-dev
+  python3-pybind11
+  pybind11-dev
+  python3-numpy
+  python3-pandas
+  python3-pytest
   clang-format
   parallel
 )
