@@ -52,3 +52,6 @@ if(MRA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# After enable_testing: the package registers its pytest suite with ctest.
+add_subdirectory(python)

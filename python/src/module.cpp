@@ -1,0 +1,117 @@
+// The native half of the Python package: the host library's own entry points (load_experiment,
+// run_experiment, resolve_experiment, run_trial, TrialLog), so Python and the CLI share the
+// loader, the plugin search path, the input checks and the records.
+#include "campaign.hpp"
+#include "experiment.hpp"
+#include "results.hpp"
+#include "runner.hpp"
+
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <iostream>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace py = pybind11;
+
+namespace {
+
+// `mra run EXPERIMENT`: the exit code the CLI would return. Bad input throws (mra.Error).
+int run(const std::string& path, const std::string& output, unsigned jobs, bool resume,
+        bool quiet) {
+  py::gil_scoped_release release;
+  const mra::host::Experiment experiment = mra::host::load_experiment(path);
+  mra::host::RunOptions options;
+  options.output_dir = output;
+  options.jobs = jobs;
+  options.resume = resume;
+  options.quiet = quiet;
+  return mra::host::run_experiment(experiment, options, std::cout);
+}
+
+// The first trial (planner 0, problem 0) of an experiment file, run in this process: its record
+// as JSON and the text form of each state of its path.
+py::dict plan_first_trial(const std::string& path, const std::string& output_dir) {
+  mra::host::Experiment experiment;
+  mra::host::ResolvedExperiment resolved;
+  {
+    py::gil_scoped_release release;
+    experiment = mra::host::load_experiment(path);
+    resolved = mra::host::resolve_experiment(experiment, std::cerr);
+  }
+  // The search runs on its own thread so this one can take Python's signals meanwhile: a
+  // KeyboardInterrupt asks the host to stop, and the planner ends as `stopped`.
+  mra::host::TrialOutcome outcome;
+  std::exception_ptr failure;
+  std::mutex mutex;
+  std::condition_variable done_cv;
+  bool done = false;
+  std::thread worker([&] {
+    try {
+      outcome = mra::host::run_trial(resolved, 0, 0, output_dir, std::cerr);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    done = true;
+    done_cv.notify_one();
+  });
+  bool interrupted = false;
+  for (;;) {
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(mutex);
+      if (done_cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) break;
+    }
+    if (!interrupted && PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      resolved.host->request_stop(true);
+    }
+  }
+  {
+    py::gil_scoped_release release;
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  if (failure) std::rethrow_exception(failure);
+  py::dict result;
+  result["record"] = outcome.record.to_json();
+  result["path"] = outcome.path;
+  result["processed_path"] = outcome.processed_path;
+  return result;
+}
+
+// The records of a trials.jsonl file, each as the JSON line the host writes.
+std::vector<std::string> read_records(const std::string& path) {
+  std::vector<std::string> warnings;
+  std::vector<std::string> lines;
+  for (const mra::host::TrialRecord& record : mra::host::TrialLog::read(path, &warnings))
+    lines.push_back(record.to_json());
+  return lines;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_mra, m) {
+  m.doc() = "Native part of the mra package (use the `mra` package instead).";
+  static py::exception<std::runtime_error> error(m, "Error");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const mra::host::InputError& e) {
+      error(e.what());
+    } catch (const mra::loader::PluginError& e) {
+      error(e.what());
+    }
+  });
+  m.def("run", &run, py::arg("path"), py::arg("output"), py::arg("jobs"), py::arg("resume"),
+        py::arg("quiet"));
+  m.def("plan_first_trial", &plan_first_trial, py::arg("path"), py::arg("output_dir"));
+  m.def("read_records", &read_records, py::arg("path"));
+}
