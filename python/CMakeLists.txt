@@ -49,5 +49,5 @@ elseif(MRA_BUILD_TESTS)
   add_test(NAME python_tests
     COMMAND ${MRA_PYTHON_TEST_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES LABELS python
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MRA_TEST_BIN=${CMAKE_BINARY_DIR}/bin")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MRA_TEST_FIXTURE_MISBEHAVING=$<TARGET_FILE:mra_host_fixture_misbehaving>")
 endif()

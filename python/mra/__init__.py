@@ -121,7 +121,8 @@ def plan(domain, problem, planner="mra", time_limit=120.0, **settings):
     grid2d: {"kind": "list", "problems": [{"start": [x, y], "goal": [x, y]}]}).
     planner: a planner plugin id or path; settings: its keys (w1=3, resolutions=[1, 7]).
     Relative paths in the domain config are resolved against the current directory. The search
-    runs without the GIL; Ctrl-C (KeyboardInterrupt) stops it and is raised again.
+    runs without the GIL; Ctrl-C stops it, and the KeyboardInterrupt raised then carries the
+    stopped search's PlanResult as its last argument.
     """
     lines = ["name: python_plan", f"time_limit: {_yaml_value(float(time_limit))}"]
     base = os.getcwd()
@@ -157,4 +158,7 @@ def plan(domain, problem, planner="mra", time_limit=120.0, **settings):
                                str(error))) from None
         finally:
             os.remove(experiment)
-    return PlanResult(json.loads(outcome["record"]), outcome["path"], outcome["processed_path"])
+    result = PlanResult(json.loads(outcome["record"]), outcome["path"], outcome["processed_path"])
+    if outcome["interrupted"]:
+        raise KeyboardInterrupt("mra.plan: stopped", result)
+    return result

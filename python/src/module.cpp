@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -63,14 +64,20 @@ py::dict plan_first_trial(const std::string& path, const std::string& output_dir
     done_cv.notify_one();
   });
   bool interrupted = false;
+  std::unique_ptr<py::error_already_set> handler_error;  // raised by a Python signal handler
   for (;;) {
     {
       py::gil_scoped_release release;
       std::unique_lock<std::mutex> lock(mutex);
       if (done_cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) break;
     }
-    if (!interrupted && PyErr_CheckSignals() != 0) {
-      interrupted = true;
+    if (!interrupted && !handler_error && PyErr_CheckSignals() != 0) {
+      // A KeyboardInterrupt is raised again in Python, with the stopped trial's result.
+      interrupted = PyErr_ExceptionMatches(PyExc_KeyboardInterrupt);
+      if (interrupted)
+        PyErr_Clear();
+      else
+        handler_error = std::make_unique<py::error_already_set>();
       resolved.host->request_stop(true);
     }
   }
@@ -78,12 +85,13 @@ py::dict plan_first_trial(const std::string& path, const std::string& output_dir
     py::gil_scoped_release release;
     worker.join();
   }
-  if (interrupted) throw py::error_already_set();
+  if (handler_error) throw *handler_error;
   if (failure) std::rethrow_exception(failure);
   py::dict result;
   result["record"] = outcome.record.to_json();
   result["path"] = outcome.path;
   result["processed_path"] = outcome.processed_path;
+  result["interrupted"] = interrupted;
   return result;
 }
 

@@ -2,6 +2,9 @@
 
 import math
 import os
+import signal
+import threading
+import time
 import textwrap
 
 import numpy as np
@@ -174,3 +177,52 @@ def test_plan_bad_domain_config_raises(tmp_path):
                                              "resolutions": [1]}}
     with pytest.raises(mra.Error, match="absent.map"):
         mra.plan(domain, one_problem([0, 0], [5, 0]), planner="astar")
+
+
+MISBEHAVING = os.environ.get("MRA_TEST_FIXTURE_MISBEHAVING")
+
+
+@pytest.mark.skipif(not MISBEHAVING, reason="MRA_TEST_FIXTURE_MISBEHAVING not set (ctest sets it)")
+def test_a_crashing_plugin_costs_its_trial_only(tmp_path, monkeypatch):
+    # The line domain whose expand writes through NULL at cell 10: problem 0 (0 -> 40) gets
+    # there, problem 1 (30 -> 50) does not.
+    monkeypatch.setenv("MRA_TEST_MISBEHAVE", "segv:10")
+    path = tmp_path / "crash.yaml"
+    path.write_text(textwrap.dedent(f"""\
+        name: python_crash
+        seed: 1
+        time_limit: 5
+        domain: {{plugin: {MISBEHAVING}, config: {{length: 64}}}}
+        problems: {{start: [0, 30], goal: [40, 50]}}
+        planners:
+          - {{label: AStar, algorithm: astar}}
+        """))
+    out = tmp_path / "out"
+    assert mra.run(path, output=out, jobs=2) == 1
+    trials = mra.read_trials(out).set_index("problem")
+    assert trials.loc[0, "status"] == "crashed"
+    assert trials.loc[0, "signal"] == "SIGSEGV"
+    assert trials.loc[1, "status"] == "solved"
+
+
+def test_keyboard_interrupt_stops_the_search(tmp_path):
+    # A large open map whose goal sits in a closed box: A* expands every reachable cell first.
+    side = 2500
+    rows = [["."] * side for _ in range(side)]
+    for i in range(side - 10, side):
+        rows[side - 11][i] = rows[i][side - 11] = "@"
+    path = tmp_path / "big.map"
+    path.write_text(f"type octile\nheight {side}\nwidth {side}\nmap\n"
+                    + "\n".join("".join(r) for r in rows) + "\n")
+    domain = {"plugin": "grid2d", "config": {"map": str(path), "resolutions": [1]}}
+    problem = one_problem([0, 0], [side - 1, side - 1])
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt) as caught:
+        mra.plan(domain, problem, planner="astar", time_limit=60)
+    elapsed = time.monotonic() - start
+    timer.cancel()
+    # The search saw the stop: it ended as `stopped`, long before its time limit.
+    assert caught.value.args and caught.value.args[-1].status == "stopped"
+    assert elapsed < 10
