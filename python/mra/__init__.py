@@ -8,6 +8,7 @@ import json
 import math
 import os
 import re
+import signal
 import tempfile
 
 from . import _paths
@@ -30,12 +31,18 @@ def run(yaml_path, output=None, jobs=1, resume=False, quiet=True):
     """Runs an experiment file as `mra run` does; returns its exit code (0: every trial ran).
 
     Raises mra.Error with the host's one-line message when the file or a plugin's config is
-    wrong. Trials run in worker processes, so a crashing plugin costs its trial only.
+    wrong. Trials run in worker processes, so a crashing plugin costs its trial only. Ctrl-C
+    interrupts the campaign as it interrupts the command and raises KeyboardInterrupt.
     """
     if int(jobs) < 1:
         raise Error(f"{yaml_path}: jobs: expected a number from 1, got {jobs!r}")
-    return _mra.run(os.fspath(yaml_path), "" if output is None else os.fspath(output),
+    code = _mra.run(os.fspath(yaml_path), "" if output is None else os.fspath(output),
                     int(jobs), bool(resume), bool(quiet))
+    # The host ends an interrupted campaign with 128 + the signal, as the command exits.
+    if code == 128 + signal.SIGINT:
+        raise KeyboardInterrupt("mra.run: interrupted: finished trials are kept, resume=True "
+                                "runs the rest")
+    return code
 
 
 # Column types of the records (docs/results.md gives the units: seconds, bytes).

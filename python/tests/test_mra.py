@@ -205,20 +205,34 @@ def test_a_crashing_plugin_costs_its_trial_only(tmp_path, monkeypatch):
     assert trials.loc[1, "status"] == "solved"
 
 
-def test_keyboard_interrupt_stops_the_search(tmp_path):
-    # A large open map whose goal sits in a closed box: A* expands every reachable cell first.
-    side = 2500
-    rows = [["."] * side for _ in range(side)]
-    for i in range(side - 10, side):
-        rows[side - 11][i] = rows[i][side - 11] = "@"
+BIG = 2500
+
+
+def boxed_goal_map(tmp_path):
+    # A large open map whose far corner sits in a closed box: A* expands every reachable cell
+    # before it knows there is no path (seconds).
+    rows = [["."] * BIG for _ in range(BIG)]
+    for i in range(BIG - 10, BIG):
+        rows[BIG - 11][i] = rows[i][BIG - 11] = "@"
     path = tmp_path / "big.map"
-    path.write_text(f"type octile\nheight {side}\nwidth {side}\nmap\n"
+    path.write_text(f"type octile\nheight {BIG}\nwidth {BIG}\nmap\n"
                     + "\n".join("".join(r) for r in rows) + "\n")
+    return path
+
+
+def interrupt_soon():
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    return timer
+
+
+def test_keyboard_interrupt_stops_the_search(tmp_path):
+    side = BIG
+    path = boxed_goal_map(tmp_path)
     domain = {"plugin": "grid2d", "config": {"map": str(path), "resolutions": [1]}}
     problem = one_problem([0, 0], [side - 1, side - 1])
-    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.monotonic()
-    timer.start()
+    timer = interrupt_soon()
     with pytest.raises(KeyboardInterrupt) as caught:
         mra.plan(domain, problem, planner="astar", time_limit=60)
     elapsed = time.monotonic() - start
@@ -226,3 +240,23 @@ def test_keyboard_interrupt_stops_the_search(tmp_path):
     # The search saw the stop: it ended as `stopped`, long before its time limit.
     assert caught.value.args and caught.value.args[-1].status == "stopped"
     assert elapsed < 10
+
+
+def test_keyboard_interrupt_stops_a_campaign(tmp_path):
+    boxed_goal_map(tmp_path)
+    path = tmp_path / "long.yaml"
+    path.write_text(textwrap.dedent(f"""\
+        name: python_interrupt
+        time_limit: 60
+        domain: {{plugin: grid2d, config: {{map: big.map, resolutions: [1]}}}}
+        problems: {{kind: list, problems: [{{start: [0, 0], goal: [{BIG - 1}, {BIG - 1}]}}]}}
+        planners:
+          - {{label: AStar, algorithm: astar}}
+        """))
+    out = tmp_path / "out"
+    timer = interrupt_soon()
+    with pytest.raises(KeyboardInterrupt, match="resume"):
+        mra.run(path, output=out)
+    timer.cancel()
+    # The interrupted trial is not recorded: resume runs it.
+    assert len(mra.read_trials(out)) == 0
