@@ -30,7 +30,8 @@ set_target_properties(_mra PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${mra_python_dir}
 set(MRA_PYTHON_INSTALL_DIR lib/python3/dist-packages/mra CACHE STRING
   "Install directory of the Python package, relative to the prefix")
 file(RELATIVE_PATH mra_build_plugins ${mra_python_dir} ${MRA_PLUGIN_OUTPUT_DIR})
-file(RELATIVE_PATH mra_install_plugins /prefix/${MRA_PYTHON_INSTALL_DIR} /prefix/${MRA_PLUGIN_SUBDIR})
+file(RELATIVE_PATH mra_install_plugins
+  /prefix/${MRA_PYTHON_INSTALL_DIR} /prefix/${MRA_PLUGIN_SUBDIR})
 
 set(MRA_PLUGIN_RELATIVE_DIR ${mra_build_plugins})
 configure_file(mra/_paths.py.in ${mra_python_dir}/_paths.py @ONLY)
@@ -42,12 +43,17 @@ install(TARGETS _mra LIBRARY DESTINATION ${MRA_PYTHON_INSTALL_DIR})
 install(FILES mra/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py
   DESTINATION ${MRA_PYTHON_INSTALL_DIR})
 
-if(MRA_BUILD_TESTS AND NOT MRA_PYTHON_TEST_EXECUTABLE)
+# A sanitized module cannot be loaded by an interpreter built without the sanitizer runtime.
+if(MRA_BUILD_TESTS AND MRA_SANITIZE)
+  message(STATUS "python: the package's tests do not run in sanitizer builds")
+elseif(MRA_BUILD_TESTS AND NOT MRA_PYTHON_TEST_EXECUTABLE)
   message(FATAL_ERROR "python: no python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR} with "
     "numpy, pandas and pytest (run scripts/install_deps.sh or set MRA_PYTHON_TEST_EXECUTABLE)")
 elseif(MRA_BUILD_TESTS)
   add_test(NAME python_tests
-    COMMAND ${MRA_PYTHON_TEST_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    COMMAND ${MRA_PYTHON_TEST_EXECUTABLE} -m pytest -q -p no:cacheprovider
+      ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES LABELS python
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MRA_TEST_FIXTURE_MISBEHAVING=$<TARGET_FILE:mra_host_fixture_misbehaving>")
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;\
+MRA_TEST_FIXTURE_MISBEHAVING=$<TARGET_FILE:mra_host_fixture_misbehaving>")
 endif()
