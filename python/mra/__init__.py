@@ -24,6 +24,7 @@ if _PLUGIN_DIR not in _search:
 from . import _mra  # noqa: E402  (after the search path is set)
 
 Error = _mra.Error
+Error.__module__ = "mra"  # shown as mra.Error in tracebacks
 __all__ = ["Error", "run", "read_trials", "plan", "PlanResult"]
 
 
@@ -34,8 +35,8 @@ def run(yaml_path, output=None, jobs=1, resume=False, quiet=True):
     wrong. Trials run in worker processes, so a crashing plugin costs its trial only. Ctrl-C
     interrupts the campaign as it interrupts the command and raises KeyboardInterrupt.
     """
-    if int(jobs) < 1:
-        raise Error(f"{yaml_path}: jobs: expected a number from 1, got {jobs!r}")
+    if not 1 <= int(jobs) <= 4096:  # the command's --jobs range
+        raise Error(f"mra.run: jobs: expected a number from 1 to 4096, got {jobs!r}")
     code = _mra.run(os.fspath(yaml_path), "" if output is None else os.fspath(output),
                     int(jobs), bool(resume), bool(quiet))
     # The host ends an interrupted campaign with 128 + the signal, as the command exits.

@@ -260,3 +260,10 @@ def test_keyboard_interrupt_stops_a_campaign(tmp_path):
     timer.cancel()
     # The interrupted trial is not recorded: resume runs it.
     assert len(mra.read_trials(out)) == 0
+
+
+@pytest.mark.parametrize("jobs", [0, -1, 5000])
+def test_run_refuses_jobs_out_of_range(tmp_path, grid_map, jobs):
+    with pytest.raises(mra.Error, match="jobs"):
+        mra.run(experiment(tmp_path, PLANNERS), output=tmp_path / "out", jobs=jobs)
+    assert not (tmp_path / "out").exists()
