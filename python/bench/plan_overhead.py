@@ -28,9 +28,9 @@ def main():
         grid = os.path.join(tmp, "bench.map")
         with open(grid, "w") as f:
             f.write(f"type octile\nheight {SIDE}\nwidth {SIDE}\nmap\n" + "\n".join(rows) + "\n")
-        domain = {"plugin": "grid2d", "config": {"map": grid, "resolutions": [1, 4, 16]}}
+        domain = {"plugin": "grid2d", "config": {"map": grid, "resolutions": [1, 5, 15]}}
         problem = {"kind": "list", "problems": [{"start": [8, 8], "goal": [SIDE - 8, 8]}]}
-        settings = {"w1": 3, "w2": 3, "resolutions": [1, 4, 16]}
+        settings = {"w1": 3, "w2": 3, "resolutions": [1, 5, 15]}
         experiment = os.path.join(tmp, "one.yaml")
         entry = dict(label="MRA", algorithm="mra", **settings)
         with open(experiment, "w") as f:
