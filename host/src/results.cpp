@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -44,33 +45,50 @@ std::string read_all(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-// A JSON object read back as YAML, written again as JSON: plain scalars that JSON reads as
-// numbers, booleans or null stay so, quoted ones (tag "!") stay strings.
-std::string flow_json(const YAML::Node& node) {
-  if (node.IsMap()) {
-    std::string out = "{";
-    for (const auto& kv : node)
-      out += (out.size() > 1 ? "," : "") + quote(kv.first.as<std::string>()) + ":" +
-             flow_json(kv.second);
-    return out + "}";
+// Whether `text` is a number as JSON writes one (no "0x10", ".5", "+1" or "inf").
+bool is_json_number(const std::string& text) {
+  size_t i = 0;
+  auto digits = [&] {
+    const size_t from = i;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+    return i > from;
+  };
+  if (i < text.size() && text[i] == '-') ++i;
+  if (i < text.size() && text[i] == '0')
+    ++i;
+  else if (!digits())
+    return false;
+  if (i < text.size() && text[i] == '.' && (++i, !digits())) return false;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+    if (!digits()) return false;
   }
-  if (node.IsSequence()) {
-    std::string out = "[";
-    for (const auto& item : node) out += (out.size() > 1 ? "," : "") + flow_json(item);
-    return out + "]";
-  }
-  if (!node.IsScalar()) return "null";
-  const std::string text = node.Scalar();
-  if (node.Tag() != "!") {
-    if (text == "true" || text == "false" || text == "null") return text;
-    char* end = nullptr;
-    std::strtod(text.c_str(), &end);
-    if (!text.empty() && end && *end == '\0') return text;
-  }
-  return quote(text);
+  return i == text.size();
 }
 
 }  // namespace
+
+std::string yaml_to_json(const YAML::Node& node) {
+  if (!node || node.IsNull()) return "null";
+  if (node.IsScalar()) {
+    const std::string text = node.Scalar();
+    const bool quoted = node.Tag() == "!";
+    if (!quoted && (text == "true" || text == "false" || is_json_number(text))) return text;
+    return json_string(text);
+  }
+  std::string out = node.IsSequence() ? "[" : "{";
+  bool first = true;
+  for (const auto& item : node) {
+    out += first ? "" : ",";
+    first = false;
+    if (node.IsSequence())
+      out += yaml_to_json(item);
+    else
+      out += json_string(item.first.Scalar()) + ":" + yaml_to_json(item.second);
+  }
+  return out + (node.IsSequence() ? "]" : "}");
+}
 
 namespace {
 constexpr std::pair<TrialStatus, const char*> kStatusNames[] = {
@@ -183,7 +201,7 @@ TrialRecord TrialRecord::from_json(const std::string& line) {
     r.setup_seconds = opt_number("setup_s", 0.0);
     r.search_seconds = opt_number("search_s", 0.0);
     r.post_seconds = opt_number("post_s", 0.0);
-    if (n["settings"] && n["settings"].IsMap()) r.settings_json = flow_json(n["settings"]);
+    if (n["settings"] && n["settings"].IsMap()) r.settings_json = yaml_to_json(n["settings"]);
     if (n["w1"] && !n["w1"].IsNull()) r.w1 = n["w1"].as<double>();
     if (n["w2"] && !n["w2"].IsNull()) r.w2 = n["w2"].as<double>();
     r.processed_cost = opt_number("processed_cost", -1.0);

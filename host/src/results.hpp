@@ -10,7 +10,15 @@
 #include <utility>
 #include <vector>
 
+namespace YAML {
+class Node;
+}
+
 namespace mra::host {
+
+// A YAML value as JSON: plain scalars JSON reads as numbers or booleans stay so (strictly: no
+// "0x10", ".5", "+1" or "inf"), null stays null, quoted and other scalars become strings.
+std::string yaml_to_json(const YAML::Node& node);
 
 // How a trial ended. kStopped (the campaign was interrupted) is never recorded: such a trial runs
 // again on --resume. The text forms are the records' `status` values.

@@ -10,7 +10,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cctype>
 #include <deque>
 #include <mutex>
 
@@ -25,55 +24,10 @@ bool is_host_key(const std::string& key) {
   return false;
 }
 
-// Whether `text` is a number as JSON writes one (no "0x10", ".5", "+1" or "inf").
-bool is_json_number(const std::string& text) {
-  size_t i = 0;
-  auto digits = [&] {
-    const size_t from = i;
-    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
-    return i > from;
-  };
-  if (i < text.size() && text[i] == '-') ++i;
-  if (i < text.size() && text[i] == '0')
-    ++i;
-  else if (!digits())
-    return false;
-  if (i < text.size() && text[i] == '.' && (++i, !digits())) return false;
-  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
-    ++i;
-    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
-    if (!digits()) return false;
-  }
-  return i == text.size();
-}
-
-// A YAML value as JSON: numbers and booleans as themselves, other scalars (and quoted ones) as
-// strings.
-std::string json_of(const YAML::Node& node) {
-  if (!node || node.IsNull()) return "null";
-  if (node.IsScalar()) {
-    const std::string text = node.Scalar();
-    const bool quoted = node.Tag() == "!";
-    if (!quoted && (text == "true" || text == "false" || is_json_number(text))) return text;
-    return json_string(text);
-  }
-  std::string out = node.IsSequence() ? "[" : "{";
-  bool first = true;
-  for (const auto& item : node) {
-    out += first ? "" : ",";
-    first = false;
-    if (node.IsSequence())
-      out += json_of(item);
-    else
-      out += json_string(item.first.Scalar()) + ":" + json_of(item.second);
-  }
-  return out + (node.IsSequence() ? "]" : "}");
-}
-
 // A default as the descriptor writes it (YAML text), as JSON.
 std::string json_of_default(const std::string& text) {
   try {
-    return json_of(YAML::Load(text));
+    return yaml_to_json(YAML::Load(text));
   } catch (const std::exception&) {
     return json_string(text);
   }
@@ -162,13 +116,13 @@ void parse_plugin_planner(const Reader& r, PlannerConfig& p, const std::string& 
   const loader::PluginDescriptor& d = p.plugin->descriptor();
   for (const loader::ParamInfo& param : d.params) {
     if (node[param.key])
-      add(param.key, json_of(node[param.key]));
+      add(param.key, yaml_to_json(node[param.key]));
     else if (!param.default_value.empty())
       add(param.key, json_of_default(param.default_value));
   }
   if (d.params.empty())
     for (const auto& item : node)
-      if (!is_host_key(item.first.Scalar())) add(item.first.Scalar(), json_of(item.second));
+      if (!is_host_key(item.first.Scalar())) add(item.first.Scalar(), yaml_to_json(item.second));
   add("max_expansions", std::to_string(p.max_expansions));
   p.settings_json = settings + "}";
 }
