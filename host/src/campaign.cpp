@@ -110,10 +110,7 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
   // instead of dying (which the parent would record as a crash).
   g_worker_host = r.host.get();
   set_interrupt_handler(&on_worker_interrupt, nullptr, nullptr);
-  if (memory_limit) {
-    rlimit limit{memory_limit, memory_limit};
-    ::setrlimit(RLIMIT_AS, &limit);
-  }
+  process::limit_address_space(memory_limit);
   // A crash writes no core file: dumping a worker near its memory limit takes longer than the
   // grace the parent gives it, and its trial would read `timeout`.
   rlimit no_core{0, 0};

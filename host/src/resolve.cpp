@@ -174,10 +174,7 @@ class LineForwarder : public std::streambuf {
     ::dup2(nothing, STDOUT_FILENO);  // the parent's resolution prints what a plugin prints
     ::close(nothing);
   }
-  if (memory_limit) {
-    rlimit limit{memory_limit, memory_limit};
-    ::setrlimit(RLIMIT_AS, &limit);
-  }
+  process::limit_address_space(memory_limit);
   rlimit no_core{0, 0};
   ::setrlimit(RLIMIT_CORE, &no_core);
   ::signal(SIGINT, SIG_IGN);  // the parent decides what an interrupt ends

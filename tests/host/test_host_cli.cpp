@@ -2381,13 +2381,8 @@ constexpr bool kSanitized = true;
 constexpr bool kSanitized = false;
 #endif
 
-// memory_limit is RLIMIT_AS, and a sanitizer has reserved terabytes of address space by then:
-// under one a limited worker can map nothing more and every trial crashes. So there the limit
-// is set only where a test needs it (`limit_memory`).
-void use_misbehaving_fixture(World& w, const std::string& time_limit = "0.5",
-                             bool limit_memory = !kSanitized) {
-  w.yaml.head = "name: host_test\nseed: 1\ntime_limit: " + time_limit + "\n" +
-                (limit_memory ? "memory_limit: 256MiB\n" : "");
+void use_misbehaving_fixture(World& w, const std::string& time_limit = "0.5") {
+  w.yaml.head = "name: host_test\nseed: 1\ntime_limit: " + time_limit + "\nmemory_limit: 256MiB\n";
   w.yaml.domain = "domain:\n  plugin: " + std::string(MRA_FIXTURE_MISBEHAVING) +
                   "\n  config:\n    length: 64\n";
   w.yaml.problems = "problems: {start: [0, 30], goal: [40, 50]}\n";
@@ -2428,7 +2423,7 @@ TEST_CASE("isolation: a plugin that crashes, aborts, exits, hangs or hogs memory
     // short limit such a worker is killed as a hang first.
     const bool hog = std::string(c.how) == "hog";
     const bool sanitizer_report = kSanitized && std::string(c.status) == "crashed";
-    use_misbehaving_fixture(w, hog ? "30" : sanitizer_report ? "20" : "0.5", hog || !kSanitized);
+    use_misbehaving_fixture(w, hog ? "30" : sanitizer_report ? "20" : "0.5");
     w.write();
     RunEnv env = misbehaving(c.how);
     const fs::path helper_pid = w.sb.path("helper.pid");
@@ -2451,21 +2446,15 @@ TEST_CASE("isolation: a plugin that crashes, aborts, exits, hangs or hogs memory
     for (const std::string planner : {"AStar", "MRA"}) {
       const YAML::Node& bad = trials.at(planner + "#0").node;
       const std::string status = bad["status"].as<std::string>();
-      // ASan's allocator dies its own way when the worker's memory limit stops it.
-      if (kSanitized && std::string(c.how) == "hog")
-        CHECK((status == "out_of_memory" || status == "crashed"));
-      else
-        CHECK(status == c.status);
+      CHECK(status == c.status);
       // Under ASan the sanitizer's own handlers take a SIGSEGV, a SIGABRT or an exit (its leak
       // check at exit needs memory past the worker's limit) and end the worker their own way:
       // the trial is still `crashed`, with the sanitizer's reason instead of the plugin's.
-      if (!(kSanitized && (std::string(c.status) == "crashed" || std::string(c.how) == "hog"))) {
+      if (!(kSanitized && std::string(c.status) == "crashed")) {
         CHECK(contains(bad["error"].as<std::string>(), c.error));
         if (*c.signal) CHECK(bad["signal"].as<std::string>() == c.signal);
       }
       CHECK(bad["jobs"].as<int>() == 2);
-      // (Under a sanitizer the memory limit the hog needs leaves no worker room to run.)
-      if (kSanitized && hog) continue;
       const YAML::Node& good = trials.at(planner + "#1").node;
       CHECK(good["status"].as<std::string>() == "solved");
       CHECK(good["peak_rss_bytes"].as<uint64_t>() > 0);
@@ -2496,10 +2485,8 @@ TEST_CASE("isolation: a plugin that fails before the first trial costs one line 
   };
   for (const Case& c : cases) {
     INFO(c.in);
-    const bool hog = std::string(c.in) == "set_problem:hog";
-    if (kSanitized && hog) continue;  // a sanitizer leaves no room for a memory limit
     World w;
-    use_misbehaving_fixture(w, "0.5", hog || !kSanitized);
+    use_misbehaving_fixture(w);
     w.write();
     RunEnv env;
     env.vars.push_back({"MRA_TEST_MISBEHAVE_IN", c.in});

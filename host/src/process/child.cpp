@@ -17,6 +17,14 @@
 
 namespace mra::host::process {
 
+namespace {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+}  // namespace
+
 std::string signal_name(int sig) {
   static const std::map<int, const char*> kNames = {
       {SIGSEGV, "SIGSEGV"}, {SIGABRT, "SIGABRT"}, {SIGBUS, "SIGBUS"},   {SIGFPE, "SIGFPE"},
@@ -65,6 +73,9 @@ Child spawn(const std::function<void(int in, int out)>& body) {
   std::fflush(stdout);
   std::fflush(stderr);
   const pid_t parent = ::getpid();
+  Child self;
+  self.pid = parent;
+  const uint64_t inherited = kSanitized ? memory_of(self).address_space_bytes : 0;
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int err = errno;
@@ -91,6 +102,7 @@ Child spawn(const std::function<void(int in, int out)>& body) {
   child.pid = pid;
   child.to_child = down[1];
   child.from_child = up[0];
+  child.inherited_address_space = inherited;
   return child;
 }
 
@@ -146,11 +158,23 @@ Memory memory_of(const Child& child) {
   unsigned long long size = 0, resident = 0;
   if (std::fscanf(file, "%llu %llu", &size, &resident) == 2) {
     const uint64_t page = uint64_t(::sysconf(_SC_PAGE_SIZE));
-    memory.address_space_bytes = size * page;
+    const uint64_t mapped = uint64_t(size) * page;
+    memory.address_space_bytes = mapped - std::min(mapped, child.inherited_address_space);
     memory.resident_bytes = resident * page;
   }
   std::fclose(file);
   return memory;
+}
+
+void limit_address_space(uint64_t bytes) {
+  if (bytes == 0) return;
+  if (kSanitized) {
+    Child self;
+    self.pid = ::getpid();
+    bytes += memory_of(self).address_space_bytes;
+  }
+  rlimit limit{bytes, bytes};
+  ::setrlimit(RLIMIT_AS, &limit);
 }
 
 }  // namespace mra::host::process

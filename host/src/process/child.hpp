@@ -38,6 +38,9 @@ struct Child {
   pid_t pid = -1;
   int to_child = -1;    // the child's stdin-like command pipe
   int from_child = -1;  // what the child reports
+  // Sanitizer builds: the address space mapped at fork (the sanitizer's shadow), which
+  // memory_of and limit_address_space do not count. 0 otherwise.
+  uint64_t inherited_address_space = 0;
 };
 
 // Forks; the child leads a process group of its own (so whatever it forks dies with it in
@@ -55,11 +58,16 @@ bool has_exited(const Child& child);
 // Whether `fd` has data (or end of file) to read now.
 bool readable(int fd);
 
-// What a running child holds now (0 when it cannot be read).
+// What a running child holds now, less what it inherited (0 when it cannot be read).
 struct Memory {
   uint64_t resident_bytes = 0;
   uint64_t address_space_bytes = 0;
 };
 Memory memory_of(const Child& child);
+
+// Caps this process's address space (RLIMIT_AS) at `bytes`; 0: no cap. A sanitizer build has
+// reserved terabytes for its shadow before any plugin runs, so there the cap is `bytes` beyond
+// what is mapped now: a plugin still gets `bytes` to allocate, and a hog is still stopped.
+void limit_address_space(uint64_t bytes);
 
 }  // namespace mra::host::process
