@@ -342,6 +342,9 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
   std::map<std::string, Row> rows;
   MultiResolutionSearch<AbiDomain> engine(domain), hash_engine(domain);
   hash_engine.set_use_dense_index(false);
+  // As the host does before a worker's first trial: the first trial runs on warm pages.
+  engine.prefault();
+  hash_engine.prefault();
   MonolithicAStar mono;
   SearchLimits limits;
   limits.time_limit_seconds = o.time_limit;
