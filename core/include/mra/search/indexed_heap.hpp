@@ -26,8 +26,7 @@ namespace mra::search {
 class OwnedPositions {
  public:
   bool has(uint32_t id) const { return id < array_.size() && array_[id] != 0; }
-  uint32_t get(uint32_t id) const { return array_[id]; }
-  void set(uint32_t id, uint32_t v) { array_[id] = v; }
+  uint32_t& at(uint32_t id) { return array_[id]; }
   void ensure(uint32_t id) {
     if (id < array_.size()) return;
     size_t n = array_.size() < 1024 ? 1024 : array_.size();
@@ -55,10 +54,7 @@ class LanePositions {
     const size_t i = index(id);
     return i < array_->size() && (*array_)[i] != 0;
   }
-  uint32_t get(uint32_t id) const { return (*array_)[index(id)]; }
-  void set(uint32_t id, uint32_t v) { (*array_)[index(id)] = v; }
-  // The lane's word as stored, for a GenerationalHeap that shares it between its tiers.
-  uint32_t raw(uint32_t id) const { return (*array_)[index(id)]; }
+  uint32_t& at(uint32_t id) { return (*array_)[index(id)]; }
   void ensure(uint32_t) {}
   void reset() {}
   size_t memory_bytes() const { return 0; }
@@ -67,33 +63,6 @@ class LanePositions {
   size_t index(uint32_t id) const { return (size_t(id) << shift_) | lane_; }
   ZeroedArray<uint32_t>* array_ = nullptr;
   uint32_t shift_ = 0, lane_ = 0;
-};
-
-// One lane shared by the tiers of a GenerationalHeap: the top two bits of the word name the
-// tier that holds the state (0: the old tier, 1 and 2: the young ones), the rest is position + 1
-// in that tier. A tier reads 0 (absent) for a state another tier holds.
-class TaggedLanePositions {
- public:
-  static constexpr uint32_t kTagShift = 30;
-  static constexpr uint32_t kPositionMask = (1u << kTagShift) - 1;
-  void bind(ZeroedArray<uint32_t>* array, uint32_t shift, uint32_t lane, uint32_t tag) {
-    lane_.bind(array, shift, lane);
-    tag_ = tag;
-  }
-  bool has(uint32_t id) const { return lane_.has(id) && (lane_.raw(id) >> kTagShift) == tag_; }
-  uint32_t get(uint32_t id) const {
-    const uint32_t raw = lane_.raw(id);
-    return (raw >> kTagShift) == tag_ ? raw & kPositionMask : 0u;
-  }
-  void set(uint32_t id, uint32_t v) { lane_.set(id, v == 0 ? 0u : v | (tag_ << kTagShift)); }
-  uint32_t raw(uint32_t id) const { return lane_.raw(id); }
-  void ensure(uint32_t) {}
-  void reset() {}
-  size_t memory_bytes() const { return 0; }
-
- private:
-  LanePositions lane_;
-  uint32_t tag_ = 0;
 };
 
 template <class Positions>
@@ -107,24 +76,6 @@ class BasicIndexedHeap {
     return nodes_.empty() ? std::numeric_limits<double>::infinity() : nodes_[0].key;
   }
   uint32_t top() const { return nodes_[0].id; }
-  // Whether this heap's top goes before `other`'s in the heap order (both non-empty).
-  bool top_before(const BasicIndexedHeap& other) const { return less(nodes_[0], other.nodes_[0]); }
-  // Inserts `id`, which no heap sharing the positions holds.
-  void push_new(uint32_t id, double key, double tie) {
-    const uint32_t at = uint32_t(nodes_.size());
-    nodes_.push_back(Node{key, tie, id});
-    position_.set(id, at + 1);
-    sift_up(at);
-  }
-  // Moves every entry into `into` (which writes their positions) and empties this heap without
-  // touching the positions.
-  void move_all_into(BasicIndexedHeap& into) {
-    for (size_t i = 0; i < nodes_.size(); ++i)
-      into.push_new(nodes_[i].id, nodes_[i].key, nodes_[i].tie);
-    nodes_.clear();
-  }
-  double key_at(size_t i) const { return nodes_[i].key; }
-  double tie_at(size_t i) const { return nodes_[i].tie; }
   // The tie value of the top (the engine's h of the top in this queue's heuristic).
   double top_tie() const { return nodes_[0].tie; }
   bool contains(uint32_t id) const { return position_.has(id); }
@@ -141,7 +92,7 @@ class BasicIndexedHeap {
   void prefault(size_t entries) { nodes_.prefault(entries); }
 
   void clear() {
-    for (size_t i = 0; i < nodes_.size(); ++i) position_.set(nodes_[i].id, 0);
+    for (size_t i = 0; i < nodes_.size(); ++i) position_.at(nodes_[i].id) = 0;
     nodes_.clear();
   }
 
@@ -149,11 +100,11 @@ class BasicIndexedHeap {
   // improves), so a larger key for a present id is ignored.
   void push_or_decrease(uint32_t id, double key, double tie) {
     position_.ensure(id);
-    uint32_t at = position_.get(id) - 1;
+    uint32_t at = position_.at(id) - 1;
     if (at == kAbsent) {
       at = uint32_t(nodes_.size());
       nodes_.push_back(Node{key, tie, id});
-      position_.set(id, at + 1);
+      position_.at(id) = at + 1;
     } else {
       if (!less(Node{key, tie, id}, nodes_[at])) return;
       nodes_[at].key = key;
@@ -164,12 +115,12 @@ class BasicIndexedHeap {
 
   uint32_t pop() {
     uint32_t id = nodes_[0].id;
-    position_.set(id, 0);
+    position_.at(id) = 0;
     Node last = nodes_.back();
     nodes_.pop_back();
     if (!nodes_.empty()) {
       nodes_[0] = last;
-      position_.set(last.id, 1);
+      position_.at(last.id) = 1;
       sift_down(0);
     }
     return id;
@@ -205,7 +156,7 @@ class BasicIndexedHeap {
   }
   void place(uint32_t at, const Node& n) {
     nodes_[at] = n;
-    position_.set(n.id, at + 1);
+    position_.at(n.id) = at + 1;
   }
   void sift_up(uint32_t at) {
     Node moving = nodes_[at];

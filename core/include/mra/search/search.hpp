@@ -39,7 +39,6 @@
 
 #include <mra/search/dense_table.hpp>
 #include <mra/search/domain_concept.hpp>
-#include <mra/search/generational_heap.hpp>
 #include <mra/search/indexed_heap.hpp>
 #include <mra/search/planner.hpp>
 #include <mra/search/search_info.hpp>
@@ -287,20 +286,9 @@ class MultiResolutionSearch {
     lane_shift_ = 0;
     while ((size_t{1} << lane_shift_) < spec.queues.size()) ++lane_shift_;
     for (uint32_t q = 0; q < open_.size(); ++q)
-      open_[q].bind(&positions_, lane_shift_, q < spec.queues.size() ? q : 0, young_limit(spec, q));
+      open_[q].positions().bind(&positions_, lane_shift_, q < spec.queues.size() ? q : 0);
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
-  }
-
-  // The young tier's size of queue q's heap (GenerationalHeap; 0: one plain heap).
-  static uint32_t young_limit(const PlannerSpec& spec, uint32_t q) {
-    static const uint32_t limit = getenv("MRA_YOUNG") ? uint32_t(atoi(getenv("MRA_YOUNG"))) : 0u;
-    static const uint32_t which =
-        getenv("MRA_YOUNG_Q") ? uint32_t(atoi(getenv("MRA_YOUNG_Q"))) : 0u;
-    if (q >= spec.queues.size()) return 0;
-    if (which == 0) return q == 0 && spec.anchored ? limit : 0;  // the anchor
-    if (which == 1) return q == 0 ? limit : 0;                   // queue 0 of every planner
-    return limit;                                                // every queue
   }
 
   // Asks the domain for its dense-index box and sets the dense table to it; false when the
@@ -848,7 +836,7 @@ class MultiResolutionSearch {
   static constexpr double kH0Tolerance = 1e-9;
   bool check_h0_ = false;  // this search checks heuristic 0 (a queue orders by it)
   // One heap per queue; their positions side by side per state in positions_ (LanePositions).
-  using QueueHeap = GenerationalHeap;
+  using QueueHeap = BasicIndexedHeap<LanePositions>;
   std::vector<QueueHeap> open_;
   ZeroedArray<uint32_t> positions_;
   uint32_t lane_shift_ = 0;
