@@ -248,10 +248,7 @@ class MultiResolutionSearch {
     states_.prefault(kStates);
     h_.prefault(kStates * heuristics_);
     // Four lanes: MRA* on three resolutions (its anchor and three queues).
-    positions_.prefault(kStates * kSharedLanes);
-    // MRA* on three resolutions: two coarse queues with arrays of their own.
-    if (coarse_positions_.size() < 2) coarse_positions_.resize(2);
-    for (ZeroedArray<uint32_t>& positions : coarse_positions_) positions.prefault(kStates);
+    positions_.prefault(kStates * 4);
     if (open_.size() < 4) open_.resize(4);
     for (QueueHeap& open : open_) open.prefault(kStates / 2);
     // Coarse lattices put a state in a tile of its own: blocks for half the states.
@@ -263,8 +260,6 @@ class MultiResolutionSearch {
     size_t bytes = table_.memory_bytes() + dense_table_.memory_bytes() +
                    states_.capacity() * sizeof(StateRecord) + h_.capacity() * sizeof(double) +
                    positions_.capacity() * sizeof(uint32_t);
-    for (const ZeroedArray<uint32_t>& positions : coarse_positions_)
-      bytes += positions.capacity() * sizeof(uint32_t);
     for (const QueueHeap& q : open_) bytes += q.memory_bytes();
     return bytes;
   }
@@ -279,7 +274,6 @@ class MultiResolutionSearch {
     states_.reset();
     h_.reset();
     positions_.reset();
-    for (ZeroedArray<uint32_t>& positions : coarse_positions_) positions.reset();
     for (QueueHeap& open : open_) open.reset();
   }
 
@@ -287,20 +281,12 @@ class MultiResolutionSearch {
     // Never shrinks: a heap destroyed here would return its pages, and the next search with more
     // queues would fault them in again. Heaps past the spec's queues stay empty.
     if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
-    // The first two queues (MRA*'s anchor and finest queue, which hold nearly every state) keep
-    // their positions side by side per state in positions_; each further queue (a coarse one,
-    // holding a lattice's states only) has an array of its own, so the shared array takes 8 bytes
-    // per state rather than 16 and more of it stays in cache.
-    const uint32_t count = uint32_t(spec.queues.size());
-    lane_shift_ = count > 1 ? 1 : 0;
-    extra_queues_ = count > kSharedLanes ? count - kSharedLanes : 0;
-    if (coarse_positions_.size() < extra_queues_) coarse_positions_.resize(extra_queues_);
-    for (uint32_t q = 0; q < open_.size(); ++q) {
-      if (q < kSharedLanes || q >= count)
-        open_[q].positions().bind(&positions_, lane_shift_, q < count ? q : 0);
-      else
-        open_[q].positions().bind(&coarse_positions_[q - kSharedLanes], 0, 0);
-    }
+    // Lanes per state in positions_: the queue count rounded up to a power of two, so a state's
+    // lanes never straddle a cache line.
+    lane_shift_ = 0;
+    while ((size_t{1} << lane_shift_) < spec.queues.size()) ++lane_shift_;
+    for (uint32_t q = 0; q < open_.size(); ++q)
+      open_[q].positions().bind(&positions_, lane_shift_, q < spec.queues.size() ? q : 0);
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
   }
@@ -427,7 +413,6 @@ class MultiResolutionSearch {
           StateRecord{std::numeric_limits<double>::infinity(), 0.0, kNoParent, space, 0, 0});
       h_.append(h, heuristics_);
       positions_.grow_to((size_t(id) + 1) << lane_shift_);
-      for (uint32_t k = 0; k < extra_queues_; ++k) coarse_positions_[k].grow_to(size_t(id) + 1);
     }
     return id;
   }
@@ -850,14 +835,10 @@ class MultiResolutionSearch {
   // edge cost.
   static constexpr double kH0Tolerance = 1e-9;
   bool check_h0_ = false;  // this search checks heuristic 0 (a queue orders by it)
-  // One heap per queue; the positions of the first kSharedLanes side by side per state in
-  // positions_ (LanePositions), those of the others in coarse_positions_ (reset()).
+  // One heap per queue; their positions side by side per state in positions_ (LanePositions).
   using QueueHeap = BasicIndexedHeap<LanePositions>;
   std::vector<QueueHeap> open_;
   ZeroedArray<uint32_t> positions_;
-  static constexpr uint32_t kSharedLanes = 2;
-  std::vector<ZeroedArray<uint32_t>> coarse_positions_;
-  uint32_t extra_queues_ = 0;  // queues past kSharedLanes in this search
   uint32_t lane_shift_ = 0;
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;
