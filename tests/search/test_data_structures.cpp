@@ -122,6 +122,26 @@ TEST_CASE(
   REQUIRE(values[0] == 5);
 }
 
+TEST_CASE("ZeroedArray reset past 64 MiB keeps the first 64 MiB mapped, zeroed where written") {
+  // A worker keeps no more than 64 MiB of a huge trial's table, but keeps that much warm: the
+  // next trial's small search would otherwise fault in every page it touches inside its clock.
+  ZeroedArray<uint64_t> values;
+  const size_t count = (size_t{80} << 20) / sizeof(uint64_t);
+  values.grow_to(count);
+  for (size_t i = 0; i < count; i += 509) values[i] = i + 1;
+  REQUIRE(values.mapped_bytes() > (size_t{64} << 20));
+  values.reset();
+  REQUIRE(values.size() == 0);
+  REQUIRE(values.capacity() == 0);
+  CHECK(values.mapped_bytes() == (size_t{64} << 20));
+  values.grow_to(count);  // the head reused, the tail mapped again
+  bool zero = true;
+  for (size_t i = 0; i < count; i += 509) zero = zero && values[i] == 0;
+  CHECK(zero);
+  values.push_back(3);
+  CHECK(values.back() == 3);
+}
+
 #if defined(__SANITIZE_ADDRESS__)
 TEST_CASE("ZeroedArray under ASan: the bytes past size() are poisoned, its elements are not") {
   // AddressSanitizer does not track mmap'd memory by itself; the array tells it (sanitize build).

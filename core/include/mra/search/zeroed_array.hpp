@@ -120,11 +120,14 @@ class ZeroedArray {
 
   // Forgets the elements and zeroes what was written since the last reset (time proportional to
   // that, not to the mapping), keeping the pages; the reported capacity starts again from zero.
-  // A mapping past kKeptBytes (a large search's) goes back to the kernel instead: a worker that
-  // ran one huge trial must not hold its memory, against its address-space limit, through every
-  // later trial. Small searches, whose first-touch faults would dominate them, keep theirs.
+  // A mapping past kKeptBytes (a large search's) gives its pages past kKeptBytes back to the
+  // kernel: a worker that ran one huge trial must not hold its memory, against its address-space
+  // limit, through every later trial. It keeps the first kKeptBytes, warm: returning them all
+  // made the next trial fault in every page it touched inside its clock (an anytime planner
+  // after a long trial ran its first, small iteration up to 2x slower than the same search on
+  // warm pages).
   void reset() {
-    if (mapped_bytes_ > kKeptBytes) return release();
+    if (mapped_bytes_ > kKeptBytes) keep_head();
     resized(size_, written_);
     if (written_ > 0) std::memset(static_cast<void*>(data_), 0, written_ * sizeof(T));
     resized(written_, 0);
@@ -152,6 +155,9 @@ class ZeroedArray {
 #endif
     prefaulted_ = mapped_bytes_ / sizeof(T);
   }
+
+  // The bytes mapped (warm or not), for tests.
+  size_t mapped_bytes() const { return mapped_bytes_; }
 
   // Returns the pages to the kernel.
   void release() {
@@ -193,6 +199,23 @@ class ZeroedArray {
 #endif
     }
     capacity_ = bytes / sizeof(T);
+  }
+
+  // Unmaps the mapping past kKeptBytes; the elements below stay as they are, the size at most
+  // what was written of the head.
+  void keep_head() {
+    unpoison_mapping();
+    munmap(reinterpret_cast<char*>(data_) + kKeptBytes, mapped_bytes_ - kKeptBytes);
+    mapped_bytes_ = kKeptBytes;
+    const size_t kept = kKeptBytes / sizeof(T);
+    if (written_ > kept) written_ = kept;
+    if (prefaulted_ > kept) prefaulted_ = kept;
+    size_ = written_;
+    capacity_ = capacity_ < kept ? capacity_ : kept;
+#ifdef MRA_ZEROED_ARRAY_POISON
+    ASAN_POISON_MEMORY_REGION(reinterpret_cast<char*>(data_) + size_ * sizeof(T),
+                              mapped_bytes_ - size_ * sizeof(T));
+#endif
   }
 
   // The size goes from `before` to `after` elements: under ASan their bytes become addressable
