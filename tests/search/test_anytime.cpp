@@ -125,7 +125,9 @@ TEST_CASE("ARA* first solution is WA* at the same weight, expansion for expansio
         SearchResult ara = solve_checked(map.grid, p, PlannerSpec::ara(0, {epsilon, 1.2, 1.0}));
         REQUIRE(ara.solutions.size() == 3);
         REQUIRE(ara.solutions[0].expansions == wa.total_expansions);
-        REQUIRE(ara.solutions[0].bound == epsilon);
+        // epsilon, or the tighter bound of ARA*'s solutions (the test below).
+        REQUIRE(ara.solutions[0].bound <= epsilon);
+        REQUIRE(ara.solutions[0].bound >= 1.0);
         ++compared;
       }
     }
@@ -155,6 +157,38 @@ TEST_CASE("ARA* solutions stay within epsilon of A* and end at A*'s cost at epsi
     }
   }
   REQUIRE(compared >= 40);
+}
+
+TEST_CASE("ARA* bounds are min(epsilon, cost over the lowest g + h0 of OPEN and INCONS)") {
+  // The tighter bound of ARA* (NIPS 2003): it must hold against A*'s optimum, never exceed the
+  // iteration's epsilon, and be tighter than epsilon somewhere (else it is not computed).
+  mra::test::TempDir dir("anytime");
+  int solutions = 0, tighter = 0;
+  for (Map& map : random_maps(dir, 6, 5)) {
+    for (const mra::sdk::Problem& p : map.problems) {
+      SearchResult astar = solve_checked(map.grid, p, PlannerSpec::weighted_a(0, 1.0));
+      if (astar.status != SearchStatus::kSolved) continue;
+      for (const std::vector<double>& schedule :
+           {std::vector<double>{5, 3, 2, 1.5, 1.2, 1}, std::vector<double>{10, 3}}) {
+        SearchResult ara = solve_checked(map.grid, p, PlannerSpec::ara(0, schedule));
+        require_sequence(ara, astar.cost);
+        for (size_t i = 0; i < ara.solutions.size(); ++i) {
+          const SearchResult::Solution& s = ara.solutions[i];
+          INFO("solution " << i << ": cost " << s.cost << ", bound " << s.bound << ", optimum "
+                           << astar.cost);
+          REQUIRE(s.bound <= schedule[i]);
+          REQUIRE(s.bound >= 1.0);
+          // Held against the optimum (require_sequence) and as tight as the cost allows: the
+          // bound is at least the cost's true ratio.
+          REQUIRE(s.bound * astar.cost >= s.cost * (1 - 1e-12));
+          ++solutions;
+          if (s.bound < schedule[i]) ++tighter;
+        }
+      }
+    }
+  }
+  REQUIRE(solutions >= 100);
+  REQUIRE(tighter * 2 >= solutions);  // mostly tighter, on these maps
 }
 
 TEST_CASE("AMRA* with one heuristic and one iteration is MRA*, expansion for expansion") {

@@ -45,6 +45,7 @@
 #include <mra/search/state_table.hpp>
 #include <mra/search/zeroed_array.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -565,6 +566,7 @@ class MultiResolutionSearch {
                                   ", but the domain offers " + std::to_string(heuristics_));
     reset(spec);
     iteration_ = 0;
+    lower_bound_ = 0.0;
     incons_bit_ = spec.is_anytime() ? kInconsBit : 0u;
     if (spec.is_anytime()) result_.solutions.reserve(spec.anytime.iterations());
     optimistic_ = spec.variant == MraVariant::kOptimistic && inadmissible_ > 0;
@@ -726,7 +728,7 @@ class MultiResolutionSearch {
       result.path_length = length;
       result.cost = cost;
     }
-    const double bound = spec_.bound();
+    const double bound = tightened(spec_.bound(), result.cost);
     result.solutions.push_back(
         {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(), result.cost,
          bound, result.total_expansions});
@@ -764,6 +766,16 @@ class MultiResolutionSearch {
   // g-values, back-pointers and the applied actions stay: the search resumes, it does not
   // restart. O(states generated); no allocation.
   void next_iteration() {
+    // ARA* (heuristic 0): the lowest g + h0 over OPEN and INCONS, a lower bound on the optimum,
+    // read before OPEN and INCONS change; infinite when both are empty (every g is optimal).
+    const bool tighten = tightens();
+    const size_t h_stride = heuristics_;
+    double floor = std::numeric_limits<double>::infinity();
+    if (tighten)
+      for (size_t i = 0; i < open_[0].size(); ++i) {
+        const uint32_t id = open_[0].id_at(i);
+        floor = std::min(floor, states_[id].g + h_[size_t(id) * h_stride]);
+      }
     ++iteration_;
     spec_.set_iteration(iteration_);
     const PlannerSpec& spec = spec_;
@@ -778,10 +790,27 @@ class MultiResolutionSearch {
       StateRecord& record = states_[id];
       const bool incons = (record.closed & kInconsBit) != 0;
       record.closed = 0;
-      if (incons) offer(spec, id);
+      if (incons) {
+        if (tighten) floor = std::min(floor, record.g + h_[size_t(id) * h_stride]);
+        offer(spec, id);
+      }
     }
     if (spec.anchored)
       for (size_t i = 0; i < open_[0].size(); ++i) offer(spec, open_[0].id_at(i));
+    if (tighten) {
+      lower_bound_ = std::max(lower_bound_, floor);
+      SearchResult::Solution& last = result_.solutions.back();
+      last.bound = tightened(last.bound, last.cost);
+    }
+  }
+
+  // ARA*'s tighter bound (Likhachev, Gordon & Thrun, NIPS 2003): min(epsilon, cost / the lowest
+  // g + h0 over OPEN and INCONS), the lower bound being the largest any iteration's end gave.
+  // Only with heuristic 0, the admissible one: otherwise no bound is claimed.
+  bool tightens() const { return !spec_.anchored && spec_.queues[0].heuristic == 0; }
+  double tightened(double bound, double cost) const {
+    if (!tightens() || !(lower_bound_ > 0.0)) return bound;
+    return std::min(bound, std::max(1.0, cost / lower_bound_));
   }
 
   // The search has ended (result_.status set): its time and table sizes, then on_solution,
@@ -848,6 +877,7 @@ class MultiResolutionSearch {
   static constexpr uint32_t kInconsBit = 1u << 31;
   uint32_t incons_bit_ = 0;
   size_t iteration_ = 0;
+  double lower_bound_ = 0.0;           // ARA*: the optimum is at least this (next_iteration)
   std::vector<uint32_t> reversed_;     // extract_path's scratch
   std::vector<int32_t> path_scratch_;  // an anytime iteration's path before it is kept
 
