@@ -19,10 +19,13 @@ problems: {kind: random, count: 100, seed: 1, lattice: coarsest}
 
 planners:
   - {label: ARA*, algorithm: ara, epsilon: 3, epsilon_decrement: 0.5}
-  - {label: AMRA*, algorithm: amra, w1: 3, w2: 3, w1_decrement: 0.5, w2_decrement: 0.5,
+  # AMRA*: w1 drops to 1 after the first iteration while w2 falls slowly (as the authors' halving
+  # schedules reach w1 = 1 first): at w1 = 1 the coarse queues search their lattices optimally and
+  # improve the path cheaply; with both falling by 0.5 no iteration before the last improved it.
+  - {label: AMRA*, algorithm: amra, w1: [3, 1], w2: [3, 2, 1.2, 1.1, 1],
      resolutions: [1, 7, 21], scheduler: round_robin}
   # The first iteration of this one is MRA* exactly (anchor g + h0; bound w2).
-  - {label: AMRA* flat, algorithm: amra, w1: 3, w2: 3, w1_decrement: 0.5, w2_decrement: 0.5,
+  - {label: AMRA* flat, algorithm: amra, w1: [3, 1], w2: [3, 2, 1.2, 1.1, 1],
      inflate_anchor: false, resolutions: [1, 7, 21], scheduler: round_robin}
   - {label: MRA*, algorithm: mra, w1: 3, w2: 3, resolutions: [1, 7, 21], scheduler: round_robin}
   - {label: WA-High, algorithm: wa, weight: 3, resolutions: [1]}
