@@ -239,7 +239,9 @@ TEST_CASE("AMRA* solutions stay within w1 w2 of A* and end at A*'s cost at weigh
       };
       for (const Case& c :
            {Case{{5, 3, 2, 1}, {5, 3, 2, 1}, true}, Case{{10, 4, 1}, {2, 1.5, 1}, true},
-            Case{{20, 8, 4, 2, 1}, {3, 1}, false}}) {
+            Case{{20, 8, 4, 2, 1}, {3, 1}, false},
+            // configs/anytime's grid2d schedule: w1 at 1 while w2 still falls.
+            Case{{3, 1}, {3, 2, 1.2, 1.1, 1}, true}, Case{{3, 1}, {3, 2, 1.2, 1.1, 1}, false}}) {
         std::vector<PlannerSpec::Queue> one{{0, 0}, {1, 0}, {2, 0}};
         auto rr = round_robin();
         SearchResult a =
