@@ -1,3 +1,4 @@
+add_subdirectory(domains/picture)
 add_subdirectory(domains/grid_common)
 add_subdirectory(domains/grid2d)
 add_subdirectory(domains/grid3d)

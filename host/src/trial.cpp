@@ -331,6 +331,7 @@ TrialOutcome run_trial(ResolvedExperiment& r, size_t planner, uint32_t problem,
     }
   }
   if (picture) {
+    // The file carries a file-safe form of the label; the request carries the label itself.
     std::string file = (fs::path(output_dir) / "pictures" /
                         (safe_file_name(p.label) + "-problem" + std::to_string(problem) + ".png"))
                            .string();
@@ -344,7 +345,8 @@ TrialOutcome run_trial(ResolvedExperiment& r, size_t planner, uint32_t problem,
                                result.path_length,
                                nullptr,
                                0,
-                               0};
+                               0,
+                               p.label.c_str()};
     // A continuous planner's path is drawn from its points: it has no lattice states (its
     // path_length counts the points).
     if (const ContinuousSpace* space = r.planners[planner]->continuous_space()) {

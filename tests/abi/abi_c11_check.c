@@ -365,7 +365,7 @@ static void check_types(void) {
          HAS_TYPE(h.trial_seed, uint64_t(*)(const mra_host*)));
   EXPECT(HAS_TYPE(m.data, char*) && HAS_TYPE(m.capacity, size_t));
   EXPECT(HAS_TYPE(r.expanded_states, const int32_t*) &&
-         HAS_TYPE(r.expanded_queue, const uint32_t*));
+         HAS_TYPE(r.expanded_queue, const uint32_t*) && HAS_TYPE(r.label, const char*));
   EXPECT(HAS_TYPE(e.get_factory, const void* (*)(const char*)));
   EXPECT(sizeof(*b.space_masks) * 8 == MRA_MAX_RESOLUTIONS);
 }

@@ -119,6 +119,7 @@ static_assert(
 static_assert(
     same<decltype(mra_scheduler::last_error), void (*)(const mra_scheduler*, mra_error*)>(),
     "scheduler last_error signature");
+static_assert(same<decltype(mra_render_request::label), const char*>(), "render label type");
 static_assert(same<decltype(mra_render_png_extension::render),
                    mra_status (*)(const mra_domain*, const mra_render_request*)>(),
               "render signature");

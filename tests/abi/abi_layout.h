@@ -7,8 +7,9 @@
  *   (x86_64, aarch64 Linux), where a field's offset can only change by breaking the ABI. They
  *   are the frozen 3.0 layout: a 3.x minor may only append.
  * - The sizes are exactly those of ABI 3.0, except what 3.1 appended (mra_planner_output's
- *   add_solution_bounded); a new minor may append fields, so they are checked only while the
- *   headers say 3.0 or 3.1. The vtables are frozen for the major.
+ *   add_solution_bounded) and 3.2 (mra_render_request's label); a new minor may append fields,
+ *   so they are checked only while the headers say 3.0 to 3.2. The vtables are frozen for the
+ *   major.
  * - The numeric values of status codes, kinds, node kinds, log levels and flags are part of the
  *   ABI too.
  */
@@ -190,6 +191,9 @@ MRA_CHECK_OFFSET(mra_render_request, path_count, 48);
 MRA_CHECK_OFFSET(mra_render_request, path_points, 56);
 MRA_CHECK_OFFSET(mra_render_request, point_count, 64);
 MRA_CHECK_OFFSET(mra_render_request, point_dimension, 68);
+#if MRA_ABI_VERSION_MINOR >= 2
+MRA_CHECK_OFFSET(mra_render_request, label, 72); /* appended in 3.2 */
+#endif
 
 MRA_CHECK_OFFSET(mra_render_png_extension, render, 8);
 
@@ -318,7 +322,7 @@ MRA_CHECK_OFFSET(mra_plugin_entry, get_factory, 32);
 MRA_CHECK(sizeof(mra_domain) == 96, "mra_domain is frozen for ABI major 3");
 MRA_CHECK(sizeof(mra_scheduler) == 56, "mra_scheduler is frozen for ABI major 3");
 MRA_CHECK(sizeof(mra_planner) == 48, "mra_planner is frozen for ABI major 3");
-#if MRA_ABI_VERSION_MINOR <= 1
+#if MRA_ABI_VERSION_MINOR <= 2
 MRA_CHECK(sizeof(mra_config_node) == 56, "ABI 3.0 size");
 MRA_CHECK(sizeof(mra_config) == 24, "ABI 3.0 size");
 MRA_CHECK(sizeof(mra_message_buffer) == 16, "ABI 3.0 size");
@@ -330,7 +334,11 @@ MRA_CHECK(sizeof(mra_domain_info) == 40, "ABI 3.0 size");
 MRA_CHECK(sizeof(mra_successor_batch) == 56, "ABI 3.0 size");
 MRA_CHECK(sizeof(mra_problem) == 40, "ABI 3.0 size");
 MRA_CHECK(sizeof(mra_domain_factory) == 32, "ABI 3.0 size");
+#if MRA_ABI_VERSION_MINOR <= 1
 MRA_CHECK(sizeof(mra_render_request) == 72, "mra.render_png/1 with the continuous path");
+#else
+MRA_CHECK(sizeof(mra_render_request) == 80, "ABI 3.2 size: label appended");
+#endif
 MRA_CHECK(sizeof(mra_render_png_extension) == 16, "ABI 3.0 size");
 MRA_CHECK(sizeof(mra_queue_stats) == 56, "ABI 3.0 size");
 MRA_CHECK(sizeof(mra_queue_info) == 40, "ABI 3.0 size");

@@ -13,16 +13,19 @@
 #include <support/files.hpp>
 #include <support/host.hpp>
 #include <support/maps.hpp>
+#include <support/png_text.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -821,6 +824,46 @@ TEST_CASE("render_png gives a wide picture a title and a legend below the map", 
   // The title and the entries' names: dark text pixels.
   CHECK(count([](int r, int g, int b) { return r < 80 && g < 80 && b < 80; }) >= 300);
   png_image_free(&image);
+}
+
+// The host names the file after a file-safe form of the label (every character but a letter or
+// a digit becomes '_'); since ABI 3.2 the request carries the label itself, which the title uses.
+TEST_CASE("render_png titles a picture with the request's label, else with the file's name",
+          "[render][title]") {
+  TempDir dir;
+  const std::string map = dir.write_map("t.map", open_rows(300, 40));
+  Grid2D grid = make_grid(map);
+  const int32_t start[2] = {1, 1}, goal[2] = {200, 30};
+  mra::test::set_problem(grid, start, goal);
+  const std::vector<int32_t> expanded = {1, 1, 2, 2};
+  const std::vector<uint32_t> queues = {0, 1};
+  const std::vector<int32_t> path = {1, 1, 2, 2, 200, 30};
+  struct Case {
+    const char* label;  // the request's label (nullptr: none)
+    uint32_t struct_size;
+    const char* title;
+  };
+  const uint32_t full = sizeof(mra_render_request);
+  const uint32_t before_label = offsetof(mra_render_request, label);
+  const std::string rest = ", problem 3: 2 expansions, path of 3 states";
+  const Case cases[] = {
+      {"WA* (w=2.5)", full, "WA* (w=2.5)"},
+      {"WA* (w=2.5) / \xce\xb5", full, "WA* (w=2.5) / \xce\xb5"},
+      // No label, or a host older than 3.2 (its request ends before the label): the file's
+      // stem, file-safe.
+      {nullptr, full, "WA___w_2_5_"},
+      {"", full, "WA___w_2_5_"},
+      {"WA* (w=2.5)", before_label, "WA___w_2_5_"},
+  };
+  const std::string out = dir.file("WA___w_2_5_-problem3.png");
+  for (const Case& c : cases) {
+    INFO((c.label ? c.label : "(no label)") << ", struct_size " << c.struct_size);
+    mra_render_request request = mra::test::render_request(out, expanded, queues, 2, path, 2);
+    request.struct_size = c.struct_size;
+    request.label = c.label;
+    grid.render_png(request);
+    CHECK(mra::test::png_text(out, "Title") == std::optional<std::string>(c.title + rest));
+  }
 }
 
 TEST_CASE("render_png writes a valid PNG of the search", "[render]") {

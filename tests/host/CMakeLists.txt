@@ -15,7 +15,7 @@ foreach(fixture ${mra_host_fixtures})
 endforeach()
 
 add_executable(test_host_cli test_host_cli.cpp)
-target_link_libraries(test_host_cli PRIVATE yaml-cpp Catch2::Catch2WithMain)
+target_link_libraries(test_host_cli PRIVATE yaml-cpp mra_test_support Catch2::Catch2WithMain)
 target_compile_definitions(test_host_cli PRIVATE
   MRA_BIN="$<TARGET_FILE:mra>"
   MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>"
@@ -33,7 +33,7 @@ target_compile_definitions(test_host_cli PRIVATE
   MRA_EXPECTED_VERSION="${PROJECT_VERSION}"
   MRA_EXPECTED_COMMIT="${MRA_COMMIT}"
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
-add_dependencies(test_host_cli mra grid2d round_robin loader_fixture_c_domain
+add_dependencies(test_host_cli mra grid2d engine round_robin loader_fixture_c_domain
                  loader_fixture_aborting loader_fixture_long_id
                  loader_fixture_domain_and_scheduler loader_fixture_descriptors_duplicate_id mra_maps)
 foreach(fixture ${mra_host_fixtures})

@@ -9,6 +9,7 @@
 // non-zero exit; no crash; and no trial recorded.
 #include <yaml-cpp/yaml.h>
 #include <catch2/catch.hpp>
+#include <support/png_text.hpp>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -526,8 +527,8 @@ TEST_CASE("plugins: mra plugins lists the bundled plugins", "[host][plugins]") {
   CHECK(rr[1] == "scheduler");
   CHECK(grid[2] == "0.1.0");
   CHECK(rr[2] == "0.1.0");
-  CHECK(grid[3] == "3.1");
-  CHECK(rr[3] == "3.1");
+  CHECK(grid[3] == "3.2");
+  CHECK(rr[3] == "3.2");
   CHECK(fs::equivalent(grid[4], MRA_GRID2D_PLUGIN));
   CHECK(fs::equivalent(rr[4], MRA_ROUND_ROBIN_PLUGIN));
 }
@@ -671,7 +672,7 @@ TEST_CASE("plugins: MRA_PLUGIN_PATH adds a directory", "[host][plugins]") {
         listed = true;
         CHECK(contains(line, "domain"));
         CHECK(contains(line, "9.8.7"));
-        CHECK(contains(line, " 3.1 "));
+        CHECK(contains(line, " 3.2 "));
         CHECK(contains(line, (dir / "fail_create.so").string()));
       }
     CHECK(listed);
@@ -687,7 +688,7 @@ TEST_CASE("plugins: MRA_PLUGIN_PATH adds a directory", "[host][plugins]") {
     REQUIRE(broken.size() == 2);
     CHECK(contains(broken[(dir / "no_entry.so").string()], "mra_entry"));
     CHECK(contains(broken[(dir / "no_entry.so").string()], "MRA_PLUGIN_EXPORT"));
-    CHECK(contains(broken[(dir / "abi_major.so").string()], "plugin ABI 1.0, host ABI 3.1"));
+    CHECK(contains(broken[(dir / "abi_major.so").string()], "plugin ABI 1.0, host ABI 3.2"));
     CHECK(split_lines(r.err) ==
           std::vector<std::string>{"mra: 2 plugin file(s) are broken (listed above)"});
   }
@@ -714,7 +715,7 @@ TEST_CASE("cli: --version", "[host][cli]") {
   REQUIRE_FALSE(r.crashed);
   CHECK(r.code == 0);
   CHECK(r.out == std::string("mra ") + MRA_EXPECTED_VERSION + " (commit " + MRA_EXPECTED_COMMIT +
-                     ", plugin ABI 3.1)\n");
+                     ", plugin ABI 3.2)\n");
   CHECK_FALSE(std::string(MRA_EXPECTED_COMMIT).empty());
   CHECK(r.err.empty());
 }
@@ -1214,6 +1215,25 @@ TEST_CASE("run: pictures are PNG files", "[host][run]") {
   }
 }
 
+// The file takes a file-safe form of the label; the picture's title (the PNG's Title text) the
+// label as written, which the host hands the domain in the render request (ABI 3.2).
+TEST_CASE("run: a picture's title names the planner by its label as written", "[host][run]") {
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: \"WA* (w=2)\", algorithm: wa, weight: 2}\n";
+  w.yaml.tail = "pictures:\n  planners: [\"WA* (w=2)\"]\n  problems: [1]\n";
+  w.write();
+  RunResult r = w.run();
+  require_good_run(r);
+  INFO(r.describe());
+  const fs::path png = w.default_output() / "pictures" / "WA___w_2_-problem1.png";
+  REQUIRE(fs::exists(png));
+  const std::optional<std::string> title = mra::test::png_text(png.string(), "Title");
+  REQUIRE(title);
+  CHECK(title->rfind("WA* (w=2), problem 1: ", 0) == 0);
+}
+
 TEST_CASE("run: astar matches the published optimum on a shared Moving AI scenario",
           "[host][run][shared]") {
   const fs::path map = fs::path(MRA_SHARED_DATA_DIR) / "movingai/sc1/Aftershock.map";
@@ -1555,7 +1575,7 @@ TEST_CASE("run: plugins.json records each plugin's path, version, ABI and hash",
   REQUIRE(plugins.size() == 5);  // three planners
   CHECK(plugins[0]["role"].as<std::string>() == "domain");
   CHECK(plugins[0]["id"].as<std::string>() == "grid2d");
-  CHECK(plugins[0]["abi"].as<std::string>() == "3.1");
+  CHECK(plugins[0]["abi"].as<std::string>() == "3.2");
   CHECK(fs::equivalent(plugins[0]["path"].as<std::string>(), MRA_GRID2D_PLUGIN));
   CHECK(plugins[0]["fnv1a64"].as<std::string>().size() == 16);
   CHECK(plugins[1]["role"].as<std::string>() == "planner 'MRA'");
@@ -2048,7 +2068,7 @@ const std::vector<BadInput>& bad_inputs() {
        kKeep,
        kKeep,
        "fixture_abi_major",
-       {fs::path(MRA_FIXTURE_ABI_MAJOR).filename().string(), "ABI", "3.1", "1.0"}},
+       {fs::path(MRA_FIXTURE_ABI_MAJOR).filename().string(), "ABI", "3.2", "1.0"}},
       {"domain create failure shows the plugin's message",
        kKeep,
        "domain:\n  plugin: " + std::string(MRA_FIXTURE_FAIL_CREATE) +

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -613,6 +614,36 @@ TEST_CASE("a plugin built against the frozen ABI 3.0 headers loads and runs on t
   REQUIRE(r.status == SearchStatus::kSolved);
   CHECK(r.cost == 23.0);
   CHECK(mra::loader::probe_plugin(MRA_TEST_FROZEN_3_0).ok());
+}
+
+// ABI 3.2 appended the planner's label to mra.render_png/1's request: a plugin of 3.2 reads it, a
+// 3.0 plugin (the frozen headers) ignores it, and a 3.2 plugin given a 3.1 host's shorter request
+// does without it.
+TEST_CASE("the render request's label reaches a new plugin and an old one ignores it",
+          "[loader][version][frozen][render]") {
+  TempDir dir;
+  const std::string out = dir.file("A__w_2_-problem0.png");
+  mra_render_request request{};
+  request.struct_size = sizeof request;
+  request.path = out.c_str();
+  request.label = "A* (w=2)";
+  auto config = yaml("{length: 8, pictures: true}");
+
+  Plugin current = Plugin::load(MRA_TEST_C_DOMAIN);
+  AbiDomain domain(current, *config, host());
+  REQUIRE(domain.render_extension() != nullptr);
+  domain.render_png(request);
+  CHECK(read_file(out) == "struct_size 80\nlabel A* (w=2)\n");
+  // What a 3.1 host sends: the request ends before the label, and the plugin must not read it.
+  request.struct_size = offsetof(mra_render_request, label);
+  domain.render_png(request);
+  CHECK(read_file(out) == "struct_size 72\nno label\n");
+
+  Plugin frozen = Plugin::load(MRA_TEST_FROZEN_3_0);
+  AbiDomain old(frozen, *config, host());
+  request.struct_size = sizeof request;
+  old.render_png(request);
+  CHECK(read_file(out) == "struct_size 80\nno label\n");
 }
 
 TEST_CASE("an id with control characters is refused and never echoed raw", "[loader][refuse]") {

@@ -5,7 +5,7 @@ if(NOT DEFINED MRA_SHARED_DATA_DIR)
 endif()
 
 add_executable(test_pr2arm_domain test_pr2arm_domain.cpp)
-target_link_libraries(test_pr2arm_domain PRIVATE mra_arm_domain mra_arm_model
+target_link_libraries(test_pr2arm_domain PRIVATE mra_arm_domain mra_arm_model PNG::PNG
                       mra::config_tree mra_test_support Catch2::Catch2WithMain)
 target_compile_definitions(test_pr2arm_domain PRIVATE MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
 mra_catch_tests(test_pr2arm_domain LABELS "pr2arm")

@@ -3,10 +3,12 @@
 // heuristics, snap, problems and smoothing are tested apart from the Bullet checker.
 #include <catch2/catch.hpp>
 
+#include <png.h>
 #include <arm_domain.hpp>
 #include <lattice.hpp>
 #include <mra/loader/config_tree.hpp>
 #include <smoothing.hpp>
+#include <support/png_text.hpp>
 #include <support/pr2_data.hpp>
 #include <support/shared_data.hpp>
 #include <workspace.hpp>
@@ -16,9 +18,13 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <random>
 
+#include <unistd.h>
+
 using namespace mra::arm;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -1205,4 +1211,79 @@ TEST_CASE("pr2arm: motion_valid checks each sample of a motion once and agrees w
   CHECK(free_motions > 30);
   CHECK(blocked_motions > 30);
   CHECK(long_motions > 30);
+}
+
+TEST_CASE("pr2arm: a picture has a strip below its views with the title and a legend",
+          "[pr2arm][render]") {
+  if (!have_pr2()) return;
+  Settings settings;
+  settings.picture_size = 200;
+  Holder h = build(table_scene(), settings);
+  ArmDomain& d = *h.domain;
+  GoalPose goal;
+  goal.pose = Eigen::Isometry3d(Eigen::Translation3d(0.6, -0.2, 0.9));
+  d.set_goal(goal);
+  const std::vector<int32_t> zero(7, 0);
+  std::vector<int32_t> bent = zero;
+  bent[3] = -3000;
+  std::vector<int32_t> expanded = zero;
+  expanded.insert(expanded.end(), bent.begin(), bent.end());
+  expanded.insert(expanded.end(), bent.begin(), bent.end());
+  const std::vector<uint32_t> queues = {0, 1, 2};
+  std::vector<int32_t> path = zero;
+  path.insert(path.end(), bent.begin(), bent.end());
+  const fs::path dir =
+      fs::temp_directory_path() / ("mra_arm_picture_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string out = (dir / "MRA_-problem2.png").string();
+  mra_render_request request{};
+  request.struct_size = sizeof request;
+  request.path = out.c_str();
+  request.expanded_states = expanded.data();
+  request.expanded_queue = queues.data();
+  request.expanded_count = 3;
+  request.queue_count = 3;
+  request.path_states = path.data();
+  request.path_count = 2;
+  request.label = "MRA* (bfs3d)";
+  d.render_png(request);
+  CHECK(mra::test::png_text(out, "Title") ==
+        std::optional<std::string>("MRA* (bfs3d), problem 2: 3 expansions, path of 2 states"));
+
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  REQUIRE(png_image_begin_read_from_file(&image, out.c_str()) != 0);
+  image.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(image));
+  REQUIRE(png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr) != 0);
+  const uint32_t w = image.width, height = image.height;
+  png_image_free(&image);
+  fs::remove_all(dir);
+  auto at = [&](uint32_t x, uint32_t y) { return &pixels[(size_t{y} * w + x) * 3]; };
+  // The strip starts at a grey rule across the whole picture; the views have white margins.
+  uint32_t rule = height;
+  for (uint32_t y = 0; y < height && rule == height; ++y) {
+    bool grey = true;
+    for (uint32_t x = 0; x < w && grey; ++x) grey = at(x, y)[0] == 153 && at(x, y)[1] == 153;
+    if (grey) rule = y;
+  }
+  REQUIRE(rule < height);
+  REQUIRE(height - rule >= 40);  // a title line and a legend line
+  auto count = [&](int r, int g, int b) {
+    long n = 0;
+    for (uint32_t y = rule; y < height; ++y)
+      for (uint32_t x = 0; x < w; ++x) {
+        const uint8_t* p = at(x, y);
+        n += std::abs(p[0] - r) <= 1 && std::abs(p[1] - g) <= 1 && std::abs(p[2] - b) <= 1;
+      }
+    return n;
+  };
+  CHECK(count(26, 26, 26) >= 50);   // the anchor queue 0
+  CHECK(count(0, 153, 77) >= 50);   // queue 1
+  CHECK(count(230, 140, 0) >= 50);  // queue 2
+  CHECK(count(140, 51, 191) == 0);  // no queue 3 in this search
+  CHECK(count(0, 51, 255) >= 15);   // the arm at the start
+  CHECK(count(255, 51, 0) >= 15);   // the arm at the goal
+  CHECK(count(26, 153, 26) >= 15);  // the tip's path
+  CHECK(count(217, 0, 0) >= 10);    // the goal position's cross
 }

@@ -250,7 +250,7 @@ TEST_CASE("validate: the correct line fixture passes every check") {
   CHECK_THAT(r.at("problems").detail,
              Catch::Contains("4 problem(s) loaded") &&
                  Catch::Contains("refuses index 4 with \"no such problem\""));
-  CHECK_THAT(r.at("entry").detail, Catch::Contains("ABI 3.1"));
+  CHECK_THAT(r.at("entry").detail, Catch::Contains("ABI 3.2"));
   // Heuristic 1 is twice the distance, inadmissible: only heuristic 0 is held to the rules.
   CHECK_THAT(r.at("consistency").detail, Catch::Contains("heuristic 0"));
   CHECK_THAT(r.at("goal-heuristic").detail, Catch::Contains("each of 4 problem(s)"));
@@ -270,7 +270,7 @@ TEST_CASE("validate: a plugin built for another ABI major fails entry and the re
   INFO(r.describe());
   CHECK(r.at("entry").status == "FAIL");
   CHECK_THAT(r.at("entry").detail,
-             Catch::Contains("another ABI major version (plugin ABI 4.1, host ABI 3.1)"));
+             Catch::Contains("another ABI major version (plugin ABI 4.2, host ABI 3.2)"));
   CHECK(r.at("exports").status == "PASS");
   CHECK(r.at("remaining checks").status == "WARN");
   CHECK_THAT(r.at("remaining checks").detail, Catch::Contains("skipped"));

@@ -9,7 +9,5 @@ add_library(mra_grid_common STATIC
   resolutions.cpp resolutions.hpp
   text.cpp text.hpp)
 target_include_directories(mra_grid_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-# cairo draws the pictures' title and legend (text needs a font renderer).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-target_link_libraries(mra_grid_common PUBLIC mra::plugin_api PRIVATE PNG::PNG PkgConfig::CAIRO)
+# cairo draws the pictures, their title and legend (mra_picture, shared with the arm).
+target_link_libraries(mra_grid_common PUBLIC mra::plugin_api PRIVATE mra_picture)

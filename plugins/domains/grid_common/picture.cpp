@@ -1,10 +1,12 @@
 #include "grid_common/picture.hpp"
 
 #include "grid_common/text.hpp"
+#include "picture/legend.hpp"
+#include "picture/png_file.hpp"
+#include "picture/title.hpp"
 
 #include <cairo.h>
 #include <dlfcn.h>
-#include <png.h>
 
 #include <algorithm>
 #include <cmath>
@@ -37,6 +39,11 @@ constexpr Rgb kQueueColors[8] = {{250, 200, 90},  {120, 200, 250}, {170, 230, 13
 constexpr Rgb kPath = {20, 60, 230};
 constexpr Rgb kStart = {0, 170, 0};
 constexpr Rgb kGoal = {220, 0, 0};
+
+mra::picture::Colour colour(Rgb c) { return mra::picture::from_bytes(c.r, c.g, c.b); }
+
+using CairoSurface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
+using Cairo = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
 
 // The picture's size: the grid's, shrunk to a longest side of max_side.
 int64_t fit(int64_t side, int64_t longest, int64_t max_side) {
@@ -144,107 +151,28 @@ void Picture::draw_search(uint32_t state_words, const int32_t* start, const int3
   }
 }
 
-namespace {
-
-// One entry of a picture's legend: a colour and what it marks, drawn as a square or a line.
-struct LegendEntry {
-  Rgb colour;
-  std::string text;
-  bool line = false;
-};
-
-using CairoSurface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
-using Cairo = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
-
-constexpr double kFontSize = 12, kLineHeight = 18, kPad = 6, kSwatch = 10;
-
-void set_colour(cairo_t* cr, Rgb c) {
-  cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
-}
-
-// The legend's rows: entries laid left to right, a new row where the next would not fit.
-std::vector<std::vector<std::pair<double, const LegendEntry*>>> legend_rows(
-    cairo_t* cr, const std::vector<LegendEntry>& entries, double width) {
-  std::vector<std::vector<std::pair<double, const LegendEntry*>>> rows(1);
-  double x = kPad;
-  for (const LegendEntry& e : entries) {
-    cairo_text_extents_t ext;
-    cairo_text_extents(cr, e.text.c_str(), &ext);
-    const double w = kSwatch + 4 + ext.x_advance + 14;
-    if (x + w > width - kPad && !rows.back().empty()) {
-      rows.emplace_back();
-      x = kPad;
-    }
-    rows.back().push_back({x, &e});
-    x += w;
-  }
-  return rows;
-}
-
-}  // namespace
-
-std::string Picture::title() const {
-  // The host names a picture LABEL-problemN.png: its title says so in words.
-  std::string stem = path_.substr(path_.find_last_of('/') + 1);
-  stem = stem.substr(0, stem.rfind('.'));
-  const size_t at = stem.rfind("-problem");
-  std::string title = stem;
-  if (at != std::string::npos && at > 0 && at + 8 < stem.size())
-    title = stem.substr(0, at) + ", problem " + stem.substr(at + 8);
-  title += ": " + std::to_string(request_.expanded_count) + " expansions";
-  if (request_.path_count > 0)
-    title += ", path of " + std::to_string(request_.path_count) + " states";
-  return title;
-}
-
 void Picture::write() const {
+  // A picture at least kMinLegendWidth wide gets the strip; a narrower one is the map alone.
+  const std::string title = mra::picture::title(request_);
+  std::unique_ptr<mra::picture::Strip> strip;
   if (image_w_ >= kMinLegendWidth) {
-    write_with_legend();
-    return;
+    std::vector<mra::picture::LegendEntry> entries;
+    const uint32_t queues = std::max<uint32_t>(1, std::min<uint32_t>(request_.queue_count, 8));
+    for (uint32_t q = 0; q < queues; ++q)
+      entries.push_back({colour(kQueueColors[q]), mra::picture::queue_name(q, queues)});
+    entries.push_back({colour(kStart), "start"});
+    entries.push_back({colour(kGoal), "goal"});
+    entries.push_back({colour(kPath), "path", mra::picture::Mark::kLine});
+    strip = std::make_unique<mra::picture::Strip>(title, std::move(entries), double(image_w_));
   }
-  // The simplified API keeps libpng's setjmp/longjmp error handling inside libpng, so no
-  // longjmp ever crosses these C++ frames.
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  image.width = static_cast<png_uint_32>(image_w_);
-  image.height = static_cast<png_uint_32>(image_h_);
-  image.format = PNG_FORMAT_RGB;
-  const int ok = png_image_write_to_file(&image, path_.c_str(), 0, canvas_.data(), 0, nullptr);
-  const std::string message = image.message;
-  png_image_free(&image);
-  if (!ok) throw Error("cannot write PNG file " + path_text(path_) + ": " + message);
-}
-
-void Picture::write_with_legend() const {
-  std::vector<LegendEntry> entries;
-  const uint32_t queues = std::max<uint32_t>(1, std::min<uint32_t>(request_.queue_count, 8));
-  for (uint32_t q = 0; q < queues; ++q)
-    entries.push_back({kQueueColors[q], queues == 1 ? "expanded"
-                                        : q == 0    ? "anchor queue 0"
-                                                    : "queue " + std::to_string(q)});
-  entries.push_back({kStart, "start"});
-  entries.push_back({kGoal, "goal"});
-  entries.push_back({kPath, "path", true});
-
-  const std::string text = title();
-  double strip = 0;
-  std::vector<std::vector<std::pair<double, const LegendEntry*>>> rows;
-  {
-    CairoSurface probe(cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1), cairo_surface_destroy);
-    Cairo cr(cairo_create(probe.get()), cairo_destroy);
-    cairo_select_font_face(cr.get(), "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                           CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr.get(), kFontSize);
-    rows = legend_rows(cr.get(), entries, double(image_w_));
-    strip = kPad + kLineHeight * double(1 + rows.size()) + kPad;
-  }
-  const int width = int(image_w_), height = int(image_h_ + int64_t(strip));
+  const int width = int(image_w_);
+  const int height = int(image_h_ + (strip ? int64_t(std::ceil(strip->height())) : 0));
   CairoSurface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height),
                        cairo_surface_destroy);
   if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
     throw Error("cannot draw PNG file " + path_text(path_) + ": " +
                 cairo_status_to_string(cairo_surface_status(surface.get())));
-  // The map, pixel for pixel, then the strip below it: title, then the legend.
+  // The map, pixel for pixel, then the strip below it.
   cairo_surface_flush(surface.get());
   unsigned char* data = cairo_image_surface_get_data(surface.get());
   const int stride = cairo_image_surface_get_stride(surface.get());
@@ -257,46 +185,14 @@ void Picture::write_with_legend() const {
     }
   }
   cairo_surface_mark_dirty(surface.get());
-  Cairo cr(cairo_create(surface.get()), cairo_destroy);
-  cairo_t* c = cr.get();
-  cairo_set_source_rgb(c, 1, 1, 1);
-  cairo_rectangle(c, 0, double(image_h_), width, strip);
-  cairo_fill(c);
-  cairo_set_source_rgb(c, 0.6, 0.6, 0.6);
-  cairo_set_line_width(c, 1);
-  cairo_move_to(c, 0, double(image_h_) + 0.5);
-  cairo_line_to(c, width, double(image_h_) + 0.5);
-  cairo_stroke(c);
-  cairo_select_font_face(c, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-  cairo_set_font_size(c, kFontSize);
-  cairo_set_source_rgb(c, 0, 0, 0);
-  const double top = double(image_h_) + kPad;
-  cairo_move_to(c, kPad, top + kFontSize);
-  cairo_show_text(c, text.c_str());
-  cairo_select_font_face(c, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  for (size_t r = 0; r < rows.size(); ++r) {
-    const double base = top + kLineHeight * double(r + 1) + kFontSize;
-    for (const auto& [x, e] : rows[r]) {
-      set_colour(c, e->colour);
-      if (e->line) {
-        cairo_set_line_width(c, 3);
-        cairo_move_to(c, x, base - kSwatch / 2 + 1);
-        cairo_line_to(c, x + kSwatch, base - kSwatch / 2 + 1);
-        cairo_stroke(c);
-      } else {
-        cairo_rectangle(c, x, base - kSwatch + 1, kSwatch, kSwatch);
-        cairo_fill(c);
-      }
-      cairo_set_source_rgb(c, 0, 0, 0);
-      cairo_move_to(c, x + kSwatch + 4, base);
-      cairo_show_text(c, e->text.c_str());
-    }
+  if (strip) {
+    Cairo cr(cairo_create(surface.get()), cairo_destroy);
+    strip->draw(cr.get(), double(image_h_));
+    cairo_surface_flush(surface.get());
   }
-  cairo_surface_flush(surface.get());
-  const cairo_status_t status = cairo_surface_write_to_png(surface.get(), path_.c_str());
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw Error("cannot write PNG file " + path_text(path_) + ": " +
-                cairo_status_to_string(status));
+  const std::string failed = mra::picture::write_png(surface.get(), path_, title);
+  if (!failed.empty())
+    throw Error("cannot write PNG file " + path_text(path_) + ": " + failed, nullptr, MRA_ERROR_IO);
 }
 
 }  // namespace mra::grid_common

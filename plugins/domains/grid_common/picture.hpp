@@ -62,15 +62,14 @@ class Picture {
   // goal. States are `state_words` coordinates, x and y first.
   void draw_search(uint32_t state_words, const int32_t* start, const int32_t* goal);
   // Throws mra::sdk::Error "cannot write PNG file ...". A picture at least kMinLegendWidth
-  // wide gets a strip below the map with a title (the planner and problem the file is named
-  // after, the expansions, the path's length) and a legend (each queue's colour, start, goal,
-  // path); a narrower one has no room for text and is the map alone.
+  // wide gets a strip below the map with a title (picture/title.hpp: the planner, the problem,
+  // the expansions, the path's length) and a legend (each queue's colour, start, goal, path); a
+  // narrower one has no room for text and is the map alone. The file's metadata holds the
+  // title either way.
   void write() const;
   static constexpr int64_t kMinLegendWidth = 240;
 
  private:
-  std::string title() const;
-  void write_with_legend() const;
   int64_t pixel_x(int32_t x) const { return int64_t{x} * image_w_ / grid_w_; }
   int64_t pixel_y(int32_t y) const { return int64_t{y} * image_h_ / grid_h_; }
 

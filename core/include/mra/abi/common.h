@@ -1,5 +1,5 @@
 /*
- * mra C plugin ABI 3.1: common definitions.
+ * mra C plugin ABI 3.2: common definitions.
  *
  * This header is the normative specification of the ABI shared by the mra host and its plugins.
  * It is plain C11 with no dependencies beyond <stddef.h> and <stdint.h>, and it compiles as C11
@@ -41,7 +41,7 @@ extern "C" {
 #endif
 
 #define MRA_ABI_VERSION_MAJOR 3
-#define MRA_ABI_VERSION_MINOR 1
+#define MRA_ABI_VERSION_MINOR 2
 
 typedef int32_t mra_status;
 #define MRA_OK 0

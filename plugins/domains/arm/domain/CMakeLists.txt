@@ -4,9 +4,6 @@
 # written against the model's contract only, so tests can drive it with an arm model of their
 # own; config.cpp (the experiment keys, which load the real model) goes with the plugin.
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-
 add_library(mra_arm_domain STATIC
   lattice.cpp lattice.hpp
   workspace.cpp workspace.hpp
@@ -20,7 +17,7 @@ add_library(mra_arm_domain STATIC
 target_include_directories(mra_arm_domain PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/../model)
 target_link_libraries(mra_arm_domain PUBLIC mra::plugin_api Eigen3::Eigen
-                      PRIVATE PkgConfig::CAIRO)
+                      PRIVATE mra_picture)
 
 # The plugin needs the robot model library; without it (a tree where model/ builds nothing yet)
 # only the domain library and its tests build.

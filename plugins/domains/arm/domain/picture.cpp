@@ -2,10 +2,14 @@
 // top (x right, y up) and side (x right, z up), of the scene's shapes, the robot's static body
 // (base, torso, head, the other arm) in grey, the expanded states' tip positions in their queue's
 // colour, the arm (its link origins) at a few waypoints from blue (start) to red (goal), the
-// end-effector's trace along the path, the goal position and a scale bar.
+// end-effector's trace along the path, the goal position and a scale bar; below them the strip
+// of grid pictures too (picture/legend.hpp): the title, and a legend of those colours.
 #include "arm_domain.hpp"
 
 #include <mra/sdk/ext/render_png.hpp>
+#include <picture/legend.hpp>
+#include <picture/png_file.hpp>
+#include <picture/title.hpp>
 
 #include <cairo.h>
 
@@ -104,15 +108,36 @@ double scale_bar_length(double most) {
   return decade;
 }
 
+using mra::picture::Colour;
+
+constexpr std::array<Colour, 6> kQueueColours{{{0.10, 0.10, 0.10},
+                                               {0.00, 0.60, 0.30},
+                                               {0.90, 0.55, 0.00},
+                                               {0.55, 0.20, 0.75},
+                                               {0.00, 0.55, 0.80},
+                                               {0.80, 0.20, 0.40}}};
+// The arm along the path runs from kStartPose to kGoalPose.
+constexpr Colour kStartPose{0, 0.2, 1}, kGoalPose{1, 0.2, 0};
+constexpr Colour kTrace{0.1, 0.6, 0.1}, kGoalPosition{0.85, 0, 0};
+
 void queue_colour(cairo_t* cr, uint32_t queue, double alpha) {
-  static const std::array<std::array<double, 3>, 6> colours{{{0.10, 0.10, 0.10},
-                                                             {0.00, 0.60, 0.30},
-                                                             {0.90, 0.55, 0.00},
-                                                             {0.55, 0.20, 0.75},
-                                                             {0.00, 0.55, 0.80},
-                                                             {0.80, 0.20, 0.40}}};
-  const auto& c = colours[queue % colours.size()];
-  cairo_set_source_rgba(cr, c[0], c[1], c[2], alpha);
+  const Colour& c = kQueueColours[queue % kQueueColours.size()];
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+}
+
+// What the marks mean: the queues the search had (as many as there are colours), then the arm
+// at the start and at the goal, the tip's path and the goal position.
+std::vector<mra::picture::LegendEntry> legend(uint32_t queue_count) {
+  std::vector<mra::picture::LegendEntry> entries;
+  const uint32_t queues =
+      std::max<uint32_t>(1, std::min<uint32_t>(queue_count, kQueueColours.size()));
+  for (uint32_t q = 0; q < queues; ++q)
+    entries.push_back({kQueueColours[q], mra::picture::queue_name(q, queues) + " (tip)"});
+  entries.push_back({kStartPose, "arm at start", mra::picture::Mark::kLine});
+  entries.push_back({kGoalPose, "arm at goal", mra::picture::Mark::kLine});
+  entries.push_back({kTrace, "tip path", mra::picture::Mark::kLine});
+  entries.push_back({kGoalPosition, "goal position", mra::picture::Mark::kCross});
+  return entries;
 }
 
 }  // namespace
@@ -155,8 +180,11 @@ void ArmDomain::render_png(const mra_render_request& request) const {
     view.height = h * view.scale;
   }
   const int width = 2 * side + 3 * margin;
-  const int height =
+  const int views_height =
       static_cast<int>(std::max(views[0].height, views[1].height)) + 2 * margin + label;
+  const std::string title = mra::picture::title(request);
+  const mra::picture::Strip strip(title, legend(request.queue_count), width);
+  const int height = views_height + static_cast<int>(std::ceil(strip.height()));
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
       cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height), &cairo_surface_destroy);
   std::unique_ptr<cairo_t, decltype(&cairo_destroy)> context(cairo_create(surface.get()),
@@ -238,7 +266,8 @@ void ArmDomain::render_png(const mra_render_request& request) const {
     }
     for (std::size_t k = 0; k < arms.size(); ++k) {
       const double t = arms.size() == 1 ? 0.0 : static_cast<double>(k) / (arms.size() - 1);
-      cairo_set_source_rgba(cr, t, 0.2, 1 - t, 0.85);
+      cairo_set_source_rgba(cr, kStartPose.r + t * (kGoalPose.r - kStartPose.r), kStartPose.g,
+                            kStartPose.b + t * (kGoalPose.b - kStartPose.b), 0.85);
       cairo_set_line_width(cr, 3);
       for (std::size_t i = 0; i < arms[k].size(); ++i) {
         const Eigen::Vector2d p = view.to_px(arms[k][i]);
@@ -252,7 +281,7 @@ void ArmDomain::render_png(const mra_render_request& request) const {
       }
     }
     if (!trace.empty()) {
-      cairo_set_source_rgb(cr, 0.1, 0.6, 0.1);
+      cairo_set_source_rgb(cr, kTrace.r, kTrace.g, kTrace.b);
       cairo_set_line_width(cr, 2);
       for (std::size_t i = 0; i < trace.size(); ++i) {
         const Eigen::Vector2d p = view.to_px(trace[i]);
@@ -262,7 +291,7 @@ void ArmDomain::render_png(const mra_render_request& request) const {
     }
     if (has_goal_) {
       const Eigen::Vector2d g = view.to_px(goal_.pose.translation());
-      cairo_set_source_rgb(cr, 0.85, 0.0, 0.0);
+      cairo_set_source_rgb(cr, kGoalPosition.r, kGoalPosition.g, kGoalPosition.b);
       cairo_set_line_width(cr, 2.5);
       cairo_move_to(cr, g.x() - 7, g.y() - 7);
       cairo_line_to(cr, g.x() + 7, g.y() + 7);
@@ -291,11 +320,11 @@ void ArmDomain::render_png(const mra_render_request& request) const {
         scene_.name + (v == 0 ? ": top view (x right, y up)" : ": side view (x right, z up)");
     cairo_show_text(cr, title.c_str());
   }
+  strip.draw(cr, views_height);
   cairo_surface_flush(surface.get());
-  const cairo_status_t status = cairo_surface_write_to_png(surface.get(), request.path);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw mra::sdk::Error(std::string("render: cannot write '") + request.path +
-                              "': " + cairo_status_to_string(status),
+  const std::string failed = mra::picture::write_png(surface.get(), request.path, title);
+  if (!failed.empty())
+    throw mra::sdk::Error(std::string("render: cannot write '") + request.path + "': " + failed,
                           nullptr, MRA_ERROR_IO);
 }
 

@@ -1,5 +1,6 @@
 /*
- * mra ABI 3.0 domain extension "mra.render_png/1": pictures of a search.
+ * mra ABI 3.2 domain extension "mra.render_png/1": pictures of a search (3.2 appended the
+ * planner's label to the request).
  *
  * A domain that can draw its space returns an mra_render_png_extension from
  * get_extension(self, MRA_EXTENSION_RENDER_PNG). Extensions version themselves by their id:
@@ -34,6 +35,12 @@ typedef struct mra_render_request {
   const double* path_points;
   uint32_t point_count;
   uint32_t point_dimension;
+
+  /* ---- ABI 3.2 (present when struct_size covers it; a 3.0 or 3.1 host's request ends above) ---
+   * The label of the planner whose search this is, as the experiment file spells it (UTF-8, any
+   * characters; the file name in `path` carries a file-safe form of it). NULL when the host has
+   * none. A plugin given an older request falls back to the file name. */
+  const char* label;
 } mra_render_request;
 
 typedef struct mra_render_png_extension {

@@ -25,6 +25,15 @@ inline RenderPoints render_points(const mra_render_request& request) {
   return {request.path_points, request.point_count, request.point_dimension};
 }
 
+// The planner's label (ABI 3.2), or nullptr: a request from an older host, or a host without
+// one. A picture then names the planner after its file (LABEL-problemN.png, LABEL file-safe).
+inline const char* render_label(const mra_render_request& request) {
+  if (request.struct_size < offsetof(mra_render_request, label) + sizeof(const char*) ||
+      !request.label || !*request.label)
+    return nullptr;
+  return request.label;
+}
+
 // The size of the request before the appended fields: what a plugin may require of any host.
 constexpr uint32_t kRenderRequestBaseSize = offsetof(mra_render_request, path_points);
 
