@@ -141,14 +141,15 @@ const CommandLine* find_command(const std::string& name) {
 }
 
 std::string usage() {
-  std::string text = "usage: mra <command> [options]\ncommands:\n";
-  for (const auto& c : commands()) {
-    std::string line = "  " + c->synopsis;
+  // One column for every summary, `help`'s too.
+  auto row = [](const std::string& synopsis, const std::string& summary) {
+    std::string line = "  " + synopsis;
     line += std::string(line.size() < 40 ? 40 - line.size() : 1, ' ');
-    text += line + c->summary + "\n";
-  }
-  return text +
-         "  help [COMMAND | --man]                 a command's options, or the man page\n"
+    return line + summary + "\n";
+  };
+  std::string text = "usage: mra <command> [options]\ncommands:\n";
+  for (const auto& c : commands()) text += row(c->synopsis, c->summary);
+  return text + row("help [COMMAND | --man]", "a command's options, or the man page") +
          "  --help | --version\n"
          "`mra <command> --help` lists a command's options.\n";
 }
@@ -189,6 +190,20 @@ std::string suggestion(const CommandLine& c, const std::string& written) {
       best = name, best_distance = std::min(d, best_distance);
   }
   return best.empty() ? "" : "; did you mean '--" + best + "'?";
+}
+
+// "; did you mean 'run'?" for the command (or top-level option) nearest to `written`, if one is
+// near.
+std::string command_suggestion(const std::string& written) {
+  std::vector<std::string> names = {"help", "--help", "--version"};
+  for (const auto& c : commands()) names.push_back(c->name);
+  std::string best;
+  size_t best_distance = std::max<size_t>(2, written.size() / 3) + 1;
+  for (const std::string& name : names) {
+    const size_t d = edit_distance(written, name);
+    if (d < best_distance) best = name, best_distance = d;
+  }
+  return best.empty() ? "" : "; did you mean '" + best + "'?";
 }
 
 // Parses `args` with the command's table. Abbreviations are refused: an option is spelled in
@@ -565,8 +580,17 @@ int main(int argc, char** argv) {
         std::cout << man_page();
         return 0;
       }
+      if (args.empty()) {
+        std::cout << usage();
+        return 0;
+      }
       const CommandLine* c = args.size() == 1 ? find_command(args[0]) : nullptr;
-      std::cout << (c ? command_help(*c) : usage());
+      if (!c)
+        throw po::error(args.size() == 1 ? "help: unknown command '" + args[0] + "'" +
+                                               command_suggestion(args[0])
+                                         : "help: too many arguments (usage: mra help [COMMAND "
+                                           "| --man])");
+      std::cout << command_help(*c);
       return 0;
     }
     if (command == "__complete") return complete(args);
@@ -578,7 +602,9 @@ int main(int argc, char** argv) {
     }
     const CommandLine* line = find_command(command);
     if (!line) {
-      std::cerr << "mra: unknown command '" << printable(command) << "'\n" << usage();
+      std::cerr << "mra: unknown command '" << printable(command) << "'"
+                << printable(command_suggestion(command)) << "\n"
+                << usage();
       return 2;
     }
     if (std::find_if(args.begin(), args.end(), [](const std::string& a) {

@@ -157,6 +157,20 @@ def help_command(tmp):
         check(mra("help", command) == mra(command, "--help"), "mra help %s" % command)
     check(mra("help") == mra("--help"), "mra help is the usage")
     check("help [COMMAND | --man]" in mra("--help"), "the usage names help")
+    # A command help does not know is refused, naming it and the nearest command.
+    for args, message in (
+            (["help", "rnu"], "mra: help: unknown command 'rnu'; did you mean 'run'?\n"),
+            (["help", "frobnicate"], "mra: help: unknown command 'frobnicate'\n"),
+            (["help", "run", "merge"],
+             "mra: help: too many arguments (usage: mra help [COMMAND | --man])\n")):
+        p = subprocess.run([MRA] + args, capture_output=True, text=True)
+        check(p.returncode == 2 and p.stdout == "" and p.stderr == message,
+              "mra %s: exit %d, %r" % (" ".join(args), p.returncode, p.stderr))
+    # An unknown command suggests the nearest command or top-level option.
+    p = subprocess.run([MRA, "--verison"], capture_output=True, text=True)
+    check(p.returncode == 2 and
+          p.stderr.startswith("mra: unknown command '--verison'; did you mean '--version'?\n"),
+          "mra --verison: exit %d, %r" % (p.returncode, p.stderr))
     p = subprocess.run([MRA, "completion", "zsh"], capture_output=True, text=True)
     check(p.returncode == 2 and p.stdout == "" and
           p.stderr == "mra: completion: usage: mra completion bash (the only shell supported)\n",

@@ -801,6 +801,19 @@ TEST_CASE("cli: the top-level usage lists every command", "[host][cli]") {
     INFO(command);
     CHECK(contains(r.out, "\n  " + command + " "));
   }
+  // Each command's summary, `help`'s too, starts in one column.
+  std::istringstream lines(r.out);
+  std::set<size_t> columns;
+  size_t rows = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  ", 0) != 0 || line.rfind("  --", 0) == 0) continue;
+    const size_t gap = line.find("  ", 2);
+    REQUIRE(gap != std::string::npos);
+    columns.insert(line.find_first_not_of(' ', gap));
+    ++rows;
+  }
+  CHECK(rows == kCommandOptions.size() + 1);
+  CHECK(columns.size() == 1);
 }
 
 TEST_CASE("cli: an unknown option names the command and suggests the nearest", "[host][cli]") {

@@ -1,23 +1,29 @@
 #!/usr/bin/env python3
 """Fails when the user-facing text names what is not there, or reads as a lab notebook.
 
-Usage: check_docs.py SOURCE_DIR
+Usage: check_docs.py SOURCE_DIR [--mra MRA] [--load-configs LOAD_CONFIGS]
 
 Checks, over README.md and docs/*.md:
 - every repository path quoted (configs/..., scripts/..., tests/..., docs/..., plugins/...,
   core/..., host/...) exists; `{a,b}` is expanded, `*` and `<name>` match at least one file;
 - every relative Markdown link points at a file that exists, and its #anchor at a heading;
-- every `build/bin/mra COMMAND` (or a code span `mra COMMAND ...`) names a command of the host.
+- every `build/bin/mra COMMAND` (or a code span `mra COMMAND ...`) names a command of the host;
+  with --mra, every `--option` it quotes is one that `mra COMMAND --help` lists;
+- with --load-configs, every quoted configs/....yaml loads as the host reads it (an experiment
+  through the host's experiment reader, any other YAML file parses).
 Over README.md, docs/ and configs/ (text files): no line names a work period, a session, a
-helper or an engineer, and no Markdown heading carries a date. docs/benchmarks.md and
-docs/pr2arm.md are at most 600 lines.
+helper or an engineer, and no Markdown heading carries a date. A page of docs/ is at most 400
+lines, docs/benchmarks.md and docs/pr2arm.md at most 600, and the few longer references say why
+(LINE_LIMITS).
 
 Each problem is one line naming the file, the line and what is wrong; exit status 1 if any.
 """
+import argparse
 import glob
 import itertools
 import os
 import re
+import subprocess
 import sys
 
 PREFIXES = ("configs", "scripts", "tests", "docs", "plugins", "core", "host")
@@ -35,7 +41,15 @@ WORK_PERIOD_RE = re.compile(
     r"|\b(?:pass|round) [0-9]+\b|\bbefore this (?:pass|round|change)\b",
     re.IGNORECASE)
 DATE_RE = re.compile(r"\b20[0-9]{2}-[0-9]{2}-[0-9]{2}\b")
-LINE_LIMITS = {"docs/benchmarks.md": 600, "docs/pr2arm.md": 600}
+DEFAULT_LINE_LIMIT = 400
+LINE_LIMITS = {
+    "docs/benchmarks.md": 600,
+    "docs/pr2arm.md": 600,
+    # The reference of every experiment key, one table per section: split, it would send a reader
+    # across pages for one file's keys.
+    "docs/experiment-yaml.md": 500,
+}
+OPTION_RE = re.compile(r"(?<![\w-])(--[a-z][\w-]*)")
 TEXT_SUFFIXES = (".md", ".yaml", ".yml", ".txt", ".py", ".sh")
 
 
@@ -99,7 +113,14 @@ def host_commands(root):
         return set(re.findall(r'command == "([a-z][\w-]*)"', f.read()))
 
 
-def check_markdown(root, rel, commands, generated, problems, anchor_cache):
+def help_text(mra, command):
+    """What `mra COMMAND --help` prints (`help`'s help is the usage, which names --man)."""
+    done = subprocess.run([mra, command, "--help"], capture_output=True, text=True, check=False)
+    return done.stdout
+
+
+def check_markdown(root, rel, commands, generated, problems, anchor_cache, mra, helps,
+                   quoted_configs):
     full = os.path.join(root, rel)
     with open(full, encoding="utf-8") as f:
         lines = f.read().splitlines()
@@ -126,6 +147,17 @@ def check_markdown(root, rel, commands, generated, problems, anchor_cache):
             command = m.group(1) or m.group(2)
             if command not in commands:
                 problems.append(f"{where}: `mra {command}` is not a command of host/src/main.cpp")
+            elif helps is not None:
+                # The options of this command line: a code span's, or the rest of the line up to a
+                # comment or the end of the span.
+                quoted = m.group(0) if m.group(2) else re.split(r"`|\s#", line[m.end():])[0]
+                for option in OPTION_RE.findall(quoted):
+                    if option not in helps.setdefault(command, help_text(mra, command)):
+                        problems.append(f"{where}: `mra {command}` has no option {option}")
+        for raw in PATH_RE.findall(line):
+            path = clean_path(raw)
+            if path and path.startswith("configs/") and path.endswith(".yaml"):
+                quoted_configs.update(expand_braces(path))
 
 
 def check_wording(root, rel, problems):
@@ -141,7 +173,8 @@ def check_wording(root, rel, problems):
                 fenced = not fenced
             if not fenced and line.startswith("#") and DATE_RE.search(line):
                 problems.append(f"{rel}:{number}: a heading carries a date")
-    limit = LINE_LIMITS.get(rel)
+    limit = LINE_LIMITS.get(rel, DEFAULT_LINE_LIMIT if rel.startswith("docs/") and
+                            rel.endswith(".md") else None)
     if limit is not None and len(lines) > limit:
         problems.append(f"{rel}: {len(lines)} lines, more than {limit}")
 
@@ -156,23 +189,38 @@ def text_files(root):
 
 
 def main():
-    if len(sys.argv) != 2:
-        print("usage: check_docs.py SOURCE_DIR", file=sys.stderr)
-        return 2
-    root = sys.argv[1]
+    parser = argparse.ArgumentParser(description="Checks README.md, docs/ and configs/.")
+    parser.add_argument("root")
+    parser.add_argument("--mra", help="the built mra, to check quoted options")
+    parser.add_argument("--load-configs", help="the built load_configs, to load quoted configs")
+    args = parser.parse_args()
+    root = args.root
     commands, generated = host_commands(root), generated_maps(root)
     markdown = ["README.md"] + sorted(
         os.path.relpath(p, root) for p in glob.glob(os.path.join(root, "docs", "*.md")))
-    problems, anchor_cache = [], {}
+    problems, anchor_cache, quoted_configs = [], {}, set()
+    helps = {} if args.mra else None
     for rel in markdown:
-        check_markdown(root, rel, commands, generated, problems, anchor_cache)
+        check_markdown(root, rel, commands, generated, problems, anchor_cache, args.mra, helps,
+                       quoted_configs)
+    loaded = sorted(c for c in quoted_configs
+                    if "*" not in c and "<" not in c and os.path.isfile(os.path.join(root, c)))
+    if args.load_configs and loaded:
+        done = subprocess.run([args.load_configs] + loaded, cwd=root, capture_output=True,
+                              text=True, check=False)
+        problems += [f"{line} (quoted in README.md or docs/)"
+                     for line in done.stdout.splitlines() if line.strip()]
+        if done.returncode != 0 and not done.stdout.strip():
+            problems.append(f"load_configs failed: {done.stderr.strip()}")
     scanned = 0
     for rel in text_files(root):
         check_wording(root, rel, problems)
         scanned += 1
     for line in problems:
         print(line)
-    print(f"{len(markdown)} Markdown files checked for paths, links and commands, {scanned} text "
+    print(f"{len(markdown)} Markdown files checked for paths, links and commands"
+          f"{' (options too)' if args.mra else ''}, "
+          f"{len(loaded) if args.load_configs else 0} quoted configs loaded, {scanned} text "
           f"files for wording; {len(problems)} problems")
     return 1 if problems else 0
 
