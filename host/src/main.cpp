@@ -580,7 +580,7 @@ int main(int argc, char** argv) {
         std::cout << man_page();
         return 0;
       }
-      if (args.empty()) {
+      if (args.empty() || (args.size() == 1 && (args[0] == "--help" || args[0] == "-h"))) {
         std::cout << usage();
         return 0;
       }

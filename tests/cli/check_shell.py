@@ -156,6 +156,7 @@ def help_command(tmp):
     for command in commands():
         check(mra("help", command) == mra(command, "--help"), "mra help %s" % command)
     check(mra("help") == mra("--help"), "mra help is the usage")
+    check(mra("help", "--help") == mra("--help") == mra("help", "-h"), "mra help --help")
     check("help [COMMAND | --man]" in mra("--help"), "the usage names help")
     # A command help does not know is refused, naming it and the nearest command.
     for args, message in (
