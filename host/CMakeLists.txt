@@ -2,7 +2,7 @@
 # checking (runner.*: resolve, trial, campaign; planners/ the planner kinds; process/ the child
 # processes trials and validation checks run in), and results (results.*). The library is separate so tests can drive it.
 add_library(mra_host STATIC src/experiment.cpp src/results.cpp src/runner.cpp src/text.cpp
-  src/validate.cpp src/resolve.cpp src/trial.cpp src/campaign.cpp src/process/child.cpp
+  src/validate.cpp src/resolve.cpp src/trial.cpp src/campaign.cpp src/process/child.cpp src/process/step_guard.cpp
   src/planners/plugin_planner.cpp src/merge.cpp src/fingerprint.cpp
   src/planners/continuous_space.cpp)
 target_include_directories(mra_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -80,6 +80,14 @@ double trial_kill_seconds(double time_limit);
 bool rehearse_resolution(const Experiment& experiment, std::ostream& log, int32_t log_level,
                          uint64_t memory_limit);
 
+// resolve_experiment in the campaign process once rehearse_resolution passed, each step under
+// the same limits: a plugin that fails only when run again (a second load, a file it changed)
+// ends the process with one line "PLUGIN: STEP: what happened" and status 2 (a crash, an exit,
+// a step past its limit, memory past `memory_limit` more than the process held); nothing is
+// written yet then, so every record of an earlier run is kept.
+ResolvedExperiment resolve_guarded(const Experiment& experiment, std::ostream& log,
+                                   int32_t log_level, uint64_t memory_limit);
+
 // One trial, as a worker runs it: the record, and the text form of each state of a solved path.
 struct TrialOutcome {
   TrialRecord record;

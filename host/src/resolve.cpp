@@ -2,6 +2,7 @@
 // so a bad input is reported before any trial runs rather than as the 40th trial's error.
 #include "campaign.hpp"
 #include "process/child.hpp"
+#include "process/step_guard.hpp"
 #include "text.hpp"
 
 #include <fcntl.h>
@@ -286,6 +287,21 @@ bool rehearse_resolution(const Experiment& e, std::ostream& log, int32_t log_lev
   if (exit.signaled) throw InputError(at + exit.describe() + "; no trial ran");
   throw InputError(at + "ended the process (exit status " + std::to_string(exit.code) +
                    ") without an answer; no trial ran");
+}
+
+ResolvedExperiment resolve_guarded(const Experiment& e, std::ostream& log, int32_t log_level,
+                                   uint64_t memory_limit) {
+  const double step_limit = trial_kill_seconds(e.time_limit);
+  process::StepGuard guard(memory_limit);
+  try {
+    return resolve_experiment(
+        e, log, log_level, true, [&](const std::string& plugin, const std::string& step) {
+          guard.begin(plugin, step, step_limit_seconds(plugin, step, step_limit));
+        });
+  } catch (const std::bad_alloc&) {
+    throw InputError(guard.where() + "out of memory" + guard.limit_text() +
+                     " in the campaign process (it had passed in a child); no trial ran");
+  }
 }
 
 }  // namespace mra::host

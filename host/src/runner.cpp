@@ -272,7 +272,7 @@ int run_experiment(const Experiment& e, const RunOptions& given, std::ostream& l
     // loading or checking its problems costs one line, not the campaign process.
     if (!rehearse_resolution(e, log, options.log_level, options.memory_limit))
       return interrupted(" while resolving the experiment: no trial ran");
-    resolved = resolve_experiment(e, log, options.log_level, true);
+    resolved = resolve_guarded(e, log, options.log_level, options.memory_limit);
   } catch (const std::exception&) {
     InterruptGuard::watch(nullptr);
     if (InterruptGuard::signal())

@@ -2523,6 +2523,49 @@ TEST_CASE("isolation: a plugin that fails before the first trial costs one line 
   }
 }
 
+// The campaign process resolves the experiment again after its child did: a plugin that passes
+// once and fails when run again must cost one line there too, not the campaign process.
+TEST_CASE("isolation: a plugin that fails only when resolved again costs one line naming the step",
+          "[host][isolation][resolve]") {
+  struct Case {
+    const char* in;                    // $MRA_TEST_MISBEHAVE_IN, from its second call on
+    std::vector<std::string> needles;  // the plugin, the step and how it failed
+  };
+  const std::string id = "mra.test.misbehaving";
+  const std::vector<Case> cases = {
+      {"create:segv", {id, "create: ", "crashed with SIGSEGV"}},
+      {"create:exit3", {id, "create: ", "exit status 3"}},
+      {"load_problems:segv", {id, "load_problems: ", "crashed with SIGSEGV"}},
+      {"set_problem:hang", {id, "set_problem(0): ", "did not return within 1.55 s"}},
+      {"set_problem:segv", {id, "set_problem(0): ", "crashed with SIGSEGV"}},
+      {"set_problem:hog", {id, "set_problem(0): ", "memory_limit"}},
+  };
+  for (const Case& c : cases) {
+    INFO(c.in);
+    if (kSanitized) continue;  // a sanitizer reports the crash its own way, before the line
+    World w;
+    use_misbehaving_fixture(w, "0.5", true);
+    w.write();
+    // An earlier run's records: kept whatever the resumed run's second resolution does.
+    RunResult first = w.run();
+    require_good_run(first);
+    const fs::path trials = w.default_output() / "trials.jsonl";
+    const std::string recorded = read_text(trials);
+    RunEnv env;
+    env.vars.push_back({"MRA_TEST_MISBEHAVE_IN", c.in});
+    env.vars.push_back({"MRA_TEST_MISBEHAVE_COUNT_FILE", w.sb.path("calls").string()});
+    env.kill_after = 60;
+    const auto t0 = std::chrono::steady_clock::now();
+    RunResult r = w.run({"--resume"}, env);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    require_input_error(r, c.needles);
+    CHECK(r.code == 2);
+    CHECK(seconds < 20);
+    CHECK(read_text(trials) == recorded);
+  }
+}
+
 TEST_CASE("isolation: what a plugin logged before it failed in resolution is shown once",
           "[host][isolation][resolve]") {
   World w;
