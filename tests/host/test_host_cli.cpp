@@ -2304,6 +2304,22 @@ const std::vector<BadInput>& bad_inputs() {
        kKeep,
        kAnyLine,
        {"w1 must be in [1, 1e6]"}},
+      {"an empty list of heuristics is refused, not the default",
+       kKeep,
+       kKeep,
+       kKeep,
+       "planners:\n  - {label: MRA, algorithm: mra, heuristics: []}\n",
+       kKeep,
+       "heuristics: []",
+       {"'heuristics'", "empty"}},
+      {"an empty list of resolutions is refused, not every resolution",
+       kKeep,
+       kKeep,
+       kKeep,
+       "planners:\n  - {label: MRA, algorithm: mra, resolutions: []}\n",
+       kKeep,
+       "resolutions: []",
+       {"'resolutions'", "empty"}},
   };
   return cases;
 }

@@ -110,6 +110,9 @@ EnginePlanner::EnginePlanner(Kind kind, const sdk::Config& config, const sdk::Do
 
   const sdk::Config resolutions_node = config.get("resolutions");
   const std::vector<std::string> resolutions = resolutions_node.as_string_list();
+  // An empty list given is a mistake, not a request for the defaults.
+  if (resolutions_node.present() && !resolutions_node.is_null() && resolutions.empty())
+    resolutions_node.fail("empty list; name at least one resolution, or leave the key out");
   if (one_resolution && resolutions.size() > 1)
     resolutions_node.fail("algorithm '" + algorithm + "' takes one resolution");
   if (config.has("heuristic") && config.has("heuristics"))
@@ -121,6 +124,8 @@ EnginePlanner::EnginePlanner(Kind kind, const sdk::Config& config, const sdk::Do
     heuristics = {heuristics_node.as_string()};
   else
     heuristics = heuristics_node.as_string_list();
+  if (heuristics_node.present() && !heuristics_node.is_null() && heuristics.empty())
+    heuristics_node.fail("empty list; name at least one heuristic, or leave the key out");
   if (!is_mra && heuristics.size() > 1)
     heuristics_node.fail("algorithm '" + algorithm + "' has one queue and takes one heuristic");
 
