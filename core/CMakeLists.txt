@@ -19,7 +19,7 @@ target_include_directories(mra_config_tree PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 target_link_libraries(mra_config_tree PUBLIC mra::plugin_api PRIVATE yaml-cpp)
 
 # mra::loader: loads plugin shared objects (Boost.DLL) and adapts their vtables.
-add_library(mra_loader STATIC src/loader/plugin_loader.cpp src/loader/planner_adapter.cpp
+add_library(mra_loader STATIC src/loader/plugin_loader.cpp src/loader/probe_cache.cpp src/loader/planner_adapter.cpp
   src/loader/extensions.cpp)
 add_library(mra::loader ALIAS mra_loader)
 target_link_libraries(mra_loader PUBLIC mra::search mra::config_tree PRIVATE Boost::headers ${CMAKE_DL_LIBS})

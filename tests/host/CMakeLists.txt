@@ -27,6 +27,7 @@ target_compile_definitions(test_host_cli PRIVATE
   MRA_FIXTURE_MISBEHAVING="$<TARGET_FILE:mra_host_fixture_misbehaving>"
   MRA_FIXTURE_C_DOMAIN="$<TARGET_FILE:loader_fixture_c_domain>"
   MRA_FIXTURE_ABORTING="$<TARGET_FILE:loader_fixture_aborting>"
+  MRA_FIXTURE_HANGING="$<TARGET_FILE:loader_fixture_hanging>"
   MRA_FIXTURE_LONG_ID="$<TARGET_FILE:loader_fixture_long_id>"
   MRA_FIXTURE_DOMAIN_AND_SCHEDULER="$<TARGET_FILE:loader_fixture_domain_and_scheduler>"
   MRA_FIXTURE_DUPLICATE_ID="$<TARGET_FILE:loader_fixture_descriptors_duplicate_id>"
@@ -34,7 +35,7 @@ target_compile_definitions(test_host_cli PRIVATE
   MRA_EXPECTED_COMMIT="${MRA_COMMIT}"
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}")
 add_dependencies(test_host_cli mra grid2d round_robin loader_fixture_c_domain
-                 loader_fixture_aborting loader_fixture_long_id
+                 loader_fixture_aborting loader_fixture_hanging loader_fixture_long_id
                  loader_fixture_domain_and_scheduler loader_fixture_descriptors_duplicate_id mra_maps)
 foreach(fixture ${mra_host_fixtures})
   add_dependencies(test_host_cli mra_host_fixture_${fixture})

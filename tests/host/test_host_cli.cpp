@@ -1856,6 +1856,7 @@ TEST_CASE("untrusted plugin: an aborting plugin beside the one named costs nothi
   w.write();
   RunEnv env;
   env.plugin_path = fs::path(MRA_FIXTURE_ABORTING).parent_path().string();
+  env.vars.push_back({"MRA_PROBE_CACHE_DIR", w.sb.path("probe-cache").string()});
   RunResult r = w.run({}, env);
   require_good_run(r);
   require_complete_trials(w.default_output() / "trials.jsonl");
@@ -1865,6 +1866,42 @@ TEST_CASE("untrusted plugin: an aborting plugin beside the one named costs nothi
   CHECK(list.code == 0);
   CHECK(contains(list.out, "(broken)"));
   CHECK(contains(list.out, "grid2d"));
+}
+
+// Every discovery probes every file on the path: a constructor that never returns would cost its
+// whole timeout in each (the resolution's child, the campaign process, every later command).
+TEST_CASE("plugins: a file whose probe hung is not probed again for its whole timeout",
+          "[host][plugins][probe]") {
+  Sandbox sb;
+  const fs::path dir = sb.path("plugins");
+  fs::create_directories(dir);
+  fs::copy_file(MRA_FIXTURE_HANGING, dir / "fixture_hanging.so");
+  RunEnv env;
+  env.plugin_path = dir.string();
+  env.vars.push_back({"MRA_PROBE_CACHE_DIR", sb.path("probe-cache").string()});
+  env.kill_after = 60;
+  auto timed = [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    RunResult r = sb.mra({"plugins", "--verbose"}, env);
+    return std::make_pair(
+        r, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  };
+  const auto [first, first_s] = timed();
+  INFO(first.describe());
+  CHECK(first.code == 0);
+  CHECK(contains(first.out, "timed out"));
+  CHECK(first_s >= 9);  // probed: the whole 10 s timeout
+  const auto [again, again_s] = timed();
+  INFO(again.describe());
+  CHECK(again.code == 0);
+  CHECK(contains(again.out, "timed out"));
+  CHECK(contains(again.out, "remembered"));
+  CHECK(again_s < 5);
+  // Another environment (a plugin may behave by its variables) is probed afresh.
+  env.vars.push_back({"MRA_TEST_OTHER_ENVIRONMENT", "1"});
+  const auto [other, other_s] = timed();
+  CHECK_FALSE(contains(other.out, "remembered"));
+  CHECK(other_s >= 9);
 }
 
 // ---- Bad input, table-driven --------------------------------------------------------------------
@@ -2631,6 +2668,113 @@ TEST_CASE("isolation: --resume skips crashed trials and --retry-failed runs them
   CHECK(report.code == 0);
   const std::string md = read_text(w.sb.path("report") / "report.md");
   CHECK(contains(md, "| AStar |"));
+}
+
+// `mra report` reads what a campaign wrote and the experiment file its manifest names: each bad
+// one is one line naming the file (and the key), non-zero exit.
+TEST_CASE("report: bad campaign folders and outputs are one line naming the file",
+          "[host][report][untrusted]") {
+  struct Case {
+    std::string what;
+    std::function<void(World&)> spoil;  // after a good run
+    std::vector<std::string> extra;     // more arguments of `mra report`
+    std::vector<std::string> needles;   // "@/" is the sandbox
+  };
+  const std::vector<Case> cases = {
+      {"trials.jsonl is a symlink loop",
+       [](World& w) {
+         const fs::path trials = w.default_output() / "trials.jsonl";
+         fs::remove(trials);
+         fs::create_symlink("trials.jsonl", trials);
+       },
+       {},
+       {"trials.jsonl", "cannot read the trial records", "symbolic link"}},
+      {"--ompl-log on a full disk",
+       [](World&) {},
+       {"--ompl-log", "/dev/full"},
+       {"/dev/full", "cannot write"}},
+      {"the experiment file was edited since: a value of the wrong type",
+       [](World& w) {
+         std::string text = read_text(w.exp);
+         text.replace(text.find("time_limit: 5"), 13, "time_limit: abc");
+         w.sb.write(w.exp.filename().string(), text);
+       },
+       {},
+       {"@/exp.yaml", "time_limit", "expected a number"}},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    World w;
+    w.write();
+    require_good_run(w.run());
+    c.spoil(w);
+    std::vector<std::string> args = {"report", w.default_output().string(), "--output", "report",
+                                     "--no-plots"};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    RunResult r = w.sb.mra(args);
+    INFO(r.describe());
+    CHECK(r.code == 2);
+    const std::vector<std::string> lines = split_lines(r.err);
+    REQUIRE(lines.size() == 1);
+    for (std::string needle : c.needles) {
+      if (starts_with(needle, "@/")) needle = w.sb.path(needle.substr(2)).string();
+      INFO("expected: " << needle);
+      CHECK(contains(lines[0], needle));
+    }
+  }
+}
+
+TEST_CASE("report: a label with a newline, an ESC or HTML is escaped in report.md",
+          "[host][report][untrusted]") {
+  World w;
+  w.write();
+  require_good_run(w.run());
+  // The label as the records hold it (JSON escapes), as any program may have written them.
+  const fs::path trials = w.default_output() / "trials.jsonl";
+  std::string text = read_text(trials);
+  const std::string plain = "\"planner\":\"AStar\"";
+  const std::string hostile = "\"planner\":\"A*\\nStar <script>alert(1)</script> \\u001b[31m|x\"";
+  REQUIRE(contains(text, plain));
+  for (size_t at; (at = text.find(plain)) != std::string::npos;)
+    text.replace(at, plain.size(), hostile);
+  w.sb.write("records.jsonl", text);
+  fs::copy_file(w.sb.path("records.jsonl"), trials, fs::copy_options::overwrite_existing);
+  RunResult r = w.sb.mra({"report", w.default_output().string(), "--output", "report", "--no-plots",
+                          "--reference", "MRA"});
+  INFO(r.describe());
+  REQUIRE(r.code == 0);
+  const std::string md = read_text(w.sb.path("report") / "report.md");
+  CHECK_FALSE(contains(md, "<script>"));
+  CHECK_FALSE(contains(md, "\x1b"));
+  CHECK(contains(md, "&lt;script&gt;"));
+  // The row stays one line of the table.
+  bool row = false;
+  for (const std::string& line : split_lines(md))
+    row |= starts_with(line, "| A\\*") && contains(line, "Star &lt;script&gt;") &&
+           contains(line, "\\|x |");
+  CHECK(row);
+}
+
+TEST_CASE("report: a plotting step that never ends is stopped at its limit with one line",
+          "[host][report]") {
+  World w;
+  w.write();
+  require_good_run(w.run());
+  w.sb.write("slow_python", "#!/bin/sh\nexec sleep 60\n");
+  fs::permissions(w.sb.path("slow_python"), fs::perms::owner_all);
+  RunEnv env;
+  env.vars.push_back({"MRA_PYTHON", w.sb.path("slow_python").string()});
+  env.vars.push_back({"MRA_REPORT_PLOT_SECONDS", "1"});
+  env.kill_after = 50;
+  const auto t0 = std::chrono::steady_clock::now();
+  RunResult r = w.sb.mra({"report", w.default_output().string(), "--output", "report"}, env);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(r.describe());
+  CHECK_FALSE(r.crashed);
+  CHECK(seconds < 30);
+  CHECK(contains(r.err, "did not finish within 1 s"));
+  CHECK(fs::exists(w.sb.path("report") / "report.md"));
 }
 
 TEST_CASE("run: --jobs runs trials in parallel workers and records how many", "[host][run]") {

@@ -1,5 +1,7 @@
 #include <mra/loader/plugin_loader.hpp>
 
+#include "probe_cache.hpp"
+
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
@@ -1762,12 +1764,19 @@ PluginInfo probe_plugin(const std::string& path_in, double timeout_seconds) {
     auto found = cache.find(key);
     if (found != cache.end()) return found->second;
   }
-  if (elf_lacks_entry(path))
+  if (elf_lacks_entry(path)) {
     info.problem = no_entry_problem();
-  else
+  } else if (auto remembered = probe_cache::find(path, st, timeout_seconds)) {
+    // A file that crashed, exited or hung its probe moments ago (in the run's other process, in
+    // the last `mra` command) does it again: not probed once more for its whole timeout.
+    info.unsafe = true;
+    info.problem = *remembered;
+  } else {
     info = probe_uncached(path, timeout_seconds);
-  // A timeout or a failed fork may be the machine's fault: not remembered.
-  if (info.problem.rfind("probe timed out", 0) != 0 && info.problem.rfind("cannot probe", 0) != 0) {
+    if (info.unsafe) probe_cache::remember(path, st, timeout_seconds, info.problem);
+  }
+  // A failed fork or pipe is the machine's, not the file's: not remembered.
+  if (info.problem.rfind("cannot probe", 0) != 0) {
     std::lock_guard<std::mutex> lock(cache_mutex);
     cache[key] = info;
   }

@@ -7,6 +7,7 @@
 #include "results.hpp"
 #include "text.hpp"
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -17,8 +18,11 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +34,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 extern char** environ;
 
@@ -96,11 +101,33 @@ std::string full(double v) {
 
 std::string csv(const std::string& s) { return csv_field(s); }
 
-// Markdown table cells: a '|' in a label would split the cell.
+// A label, name or file name from the input as Markdown text: one line (a newline would end a
+// table row), no control character (an ESC reaches the terminal that shows the file), no HTML
+// (a `<script>` in a label runs where the Markdown is rendered), no Markdown markup ('|' would
+// split a cell, '*' or '`' restyle the rest of the line).
 std::string md(const std::string& s) {
   std::string out;
-  for (char c : s)
-    out += c == '|' ? std::string("\\|") : c == '*' ? std::string("\\*") : std::string(1, c);
+  for (char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\n' || c == '\r' || c == '\t') {
+      out += ' ';
+    } else if (u < 0x20 || u == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      out += hex;
+    } else if (c == '<') {
+      out += "&lt;";
+    } else if (c == '>') {
+      out += "&gt;";
+    } else if (c == '&') {
+      out += "&amp;";
+    } else if (std::strchr("|*`_[]\\#!", c)) {
+      out += '\\';
+      out += c;
+    } else {
+      out += c;
+    }
+  }
   return out;
 }
 
@@ -237,11 +264,36 @@ std::optional<fs::path> experiment_file(const fs::path& dir) {
   return std::nullopt;
 }
 
-// The weights a planner mapping (or a record's settings) gives, where `info` has none yet.
-void take_weights(PlannerInfo& info, const YAML::Node& keys) {
+// A scalar of the experiment file as T; an edited or unrelated file names the file, line and key.
+template <class T>
+T value_of(const YAML::Node& node, const fs::path& file, const std::string& key) {
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    const YAML::Mark mark = node.Mark();
+    const std::string where =
+        mark.is_null() ? file.string()
+                       : SourceLocation{file.string(), mark.line + 1, mark.column + 1}.where();
+    throw InputError(where + ": key '" + key + "': " +
+                     (std::is_same_v<T, std::string> ? "expected a string"
+                      : std::is_same_v<T, double>    ? "expected a number"
+                                                     : "expected a non-negative integer") +
+                     " (the experiment file the campaign's manifest names)");
+  }
+}
+
+// The weights a planner mapping (or a record's settings) gives, where `info` has none yet. From
+// the experiment file (`file` given) a weight that is no number is an error naming the key; in a
+// record's settings it is skipped.
+void take_weights(PlannerInfo& info, const YAML::Node& keys, const fs::path* file = nullptr) {
   auto number = [&](const char* key) -> std::optional<double> {
     if (!keys[key] || !keys[key].IsScalar()) return std::nullopt;
-    return keys[key].as<double>();
+    if (file) return value_of<double>(keys[key], *file, std::string("planners[].") + key);
+    try {
+      return keys[key].as<double>();
+    } catch (const YAML::Exception&) {
+      return std::nullopt;
+    }
   };
   if (!info.w1) info.w1 = number("w1");
   if (!info.w2) info.w2 = number("w2");
@@ -260,19 +312,25 @@ void read_experiment(Group& g, const fs::path& file) {
     std::ifstream in(file);
     g.experiment_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  if (e["name"] && e["name"].IsScalar()) g.name = e["name"].as<std::string>();
+  if (e["name"] && e["name"].IsScalar()) g.name = value_of<std::string>(e["name"], file, "name");
   // The documented defaults (docs/experiment-yaml.md) stand where the file sets none.
-  g.time_limit = e["time_limit"] && e["time_limit"].IsScalar() ? e["time_limit"].as<double>()
-                                                               : g.time_limit.value_or(120.0);
-  if (!g.seed) g.seed = e["seed"] && e["seed"].IsScalar() ? e["seed"].as<uint64_t>() : 1;
-  if (e["reference"] && e["reference"].IsScalar()) g.reference = e["reference"].as<std::string>();
+  g.time_limit = e["time_limit"] && e["time_limit"].IsScalar()
+                     ? value_of<double>(e["time_limit"], file, "time_limit")
+                     : g.time_limit.value_or(120.0);
+  if (!g.seed)
+    g.seed = e["seed"] && e["seed"].IsScalar() ? value_of<uint64_t>(e["seed"], file, "seed") : 1;
+  if (e["reference"] && e["reference"].IsScalar())
+    g.reference = value_of<std::string>(e["reference"], file, "reference");
   if (const YAML::Node d = e["domain"]; d && d.IsMap()) {
-    if (d["plugin"] && d["plugin"].IsScalar()) g.domain = d["plugin"].as<std::string>();
+    if (d["plugin"] && d["plugin"].IsScalar())
+      g.domain = value_of<std::string>(d["plugin"], file, "domain.plugin");
     if (const YAML::Node c = d["config"]; c && c.IsMap()) {
-      if (c["map"] && c["map"].IsScalar()) g.map = fs::path(c["map"].as<std::string>()).filename();
+      if (c["map"] && c["map"].IsScalar())
+        g.map = fs::path(value_of<std::string>(c["map"], file, "domain.config.map")).filename();
       if (c["size"] && c["size"].IsSequence() && c["size"].size() >= 1) {
         uint64_t side = 0;
-        for (const auto& s : c["size"]) side = std::max(side, s.as<uint64_t>());
+        for (const auto& s : c["size"])
+          side = std::max(side, value_of<uint64_t>(s, file, "domain.config.size"));
         g.size = side;
       }
     }
@@ -280,10 +338,10 @@ void read_experiment(Group& g, const fs::path& file) {
   if (const YAML::Node planners = e["planners"]; planners && planners.IsSequence())
     for (const auto& p : planners) {
       if (!p.IsMap() || !p["label"]) continue;
-      const std::string label = p["label"].as<std::string>();
+      const std::string label = value_of<std::string>(p["label"], file, "planners[].label");
       for (PlannerInfo& info : g.planners) {
         if (info.label != label) continue;
-        take_weights(info, p);
+        take_weights(info, p, &file);
         if (info.algorithm == "mra") {  // the documented defaults
           if (!info.w1) info.w1 = 3.0;
           if (!info.w2) info.w2 = 3.0;
@@ -296,11 +354,18 @@ Group load_group(const std::string& dir) {
   Group g;
   g.dir = dir;
   const fs::path path(dir);
-  if (!fs::is_directory(path)) throw InputError(dir + ": not a directory");
+  std::error_code ec;
+  if (!fs::is_directory(path, ec))
+    throw InputError(dir + ": not a directory" + (ec ? " (" + ec.message() + ")" : ""));
   g.name = fs::absolute(path).lexically_normal().filename().string();
   if (g.name.empty()) g.name = fs::absolute(path).lexically_normal().parent_path().filename();
   const fs::path trials = path / "trials.jsonl";
-  if (!fs::is_regular_file(trials)) throw InputError(dir + ": no trial records (no trials.jsonl)");
+  const fs::file_status st = fs::status(trials, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw InputError(trials.string() + ": cannot read the trial records: " + ec.message());
+  if (!fs::exists(st)) throw InputError(dir + ": no trial records (no trials.jsonl)");
+  if (!fs::is_regular_file(st))
+    throw InputError(trials.string() + ": cannot read the trial records: not a regular file");
   g.records = TrialLog::read(trials.string(), nullptr);
   if (g.records.empty()) throw InputError(trials.string() + ": no trial records");
 
@@ -309,6 +374,8 @@ Group load_group(const std::string& dir) {
   // (--resume --retry-failed): its last record wins, as in the summary and in `mra merge`.
   std::map<std::pair<std::string, uint32_t>, size_t> seen;
   std::map<uint32_t, std::pair<std::string, std::string>> endpoints;
+  std::map<std::string, size_t> planner_index;  // label -> g.planners: linear in the records
+  for (size_t k = 0; k < g.planners.size(); ++k) planner_index.emplace(g.planners[k].label, k);
   std::vector<TrialRecord> last;
   for (size_t i = 0; i < g.records.size(); ++i) {
     const TrialRecord& r = g.records[i];
@@ -322,9 +389,7 @@ Group load_group(const std::string& dir) {
       throw InputError(trials.string() + ":" + std::to_string(i + 1) +
                        ": records of two different experiments: problem " +
                        std::to_string(r.problem) + " has two different start/goal pairs");
-    bool known = false;
-    for (const PlannerInfo& p : g.planners) known |= p.label == r.planner;
-    if (!known) {
+    if (planner_index.emplace(r.planner, g.planners.size()).second) {
       PlannerInfo info;
       info.label = r.planner;
       info.algorithm = r.algorithm;
@@ -333,15 +398,17 @@ Group load_group(const std::string& dir) {
   }
   g.records = std::move(last);
   // w1/w2: the records' settings (or their w1/w2 fields) first, then the experiment's planner
-  // entries, then, for records older than settings, the label.
-  for (PlannerInfo& p : g.planners)
-    for (const TrialRecord& r : g.records)
-      if (r.planner == p.label) {
-        if (r.w1) p.w1 = r.w1;
-        if (r.w2) p.w2 = r.w2;
-        if (r.settings_json.empty()) continue;
-        take_weights(p, YAML::Load(r.settings_json));
-      }
+  // entries, then, for records older than settings, the label. A planner's settings are the
+  // same in each of its records: the first is read.
+  std::map<std::string, const TrialRecord*> last_of;
+  for (const TrialRecord& r : g.records) {
+    PlannerInfo& p = g.planners[planner_index.at(r.planner)];
+    if (r.w1) p.w1 = r.w1;
+    if (r.w2) p.w2 = r.w2;
+    if (!r.settings_json.empty()) last_of.emplace(r.planner, &r);
+  }
+  for (const auto& [label, r] : last_of)
+    take_weights(g.planners[planner_index.at(label)], YAML::Load(r->settings_json));
   read_manifest(g, path);
   if (auto file = experiment_file(path)) read_experiment(g, *file);
   // The experiment's order, whatever order the trials ended in; planners it does not name
@@ -426,8 +493,18 @@ std::vector<Improvement> improvements(const Group& g) {
 
 std::ofstream open_out(const fs::path& p) {
   std::ofstream out(p, std::ios::trunc);
-  if (!out) throw InputError(p.string() + ": cannot write");
+  if (!out) throw InputError(p.string() + ": cannot write: " + std::strerror(errno));
   return out;
+}
+
+// Every write is checked: a full disk (or /dev/full) is an error naming the file, not exit 0.
+void close_out(std::ofstream& out, const fs::path& p) {
+  out.flush();
+  const bool written = static_cast<bool>(out);
+  const int err = errno;
+  out.close();
+  if (!written || !out)
+    throw InputError(p.string() + ": cannot write: " + std::strerror(written ? errno : err));
 }
 
 std::string experiment_id(const Group& g) {
@@ -581,6 +658,7 @@ void write_ompl_log(const Group& g, const fs::path& file) {
     }
     out << ".\n";
   }
+  close_out(out, file);
 }
 
 std::string script_path() {
@@ -596,8 +674,22 @@ std::string script_path() {
 
 // Runs `python SCRIPT --quiet-missing ARGS... DIR`; the exit status, 127 when `python` cannot be
 // started.
+constexpr int kTimedOut = -1;
+
+// $MRA_REPORT_PLOT_SECONDS, else 300: the plotting step's limit.
+double plot_seconds() {
+  if (const char* env = std::getenv("MRA_REPORT_PLOT_SECONDS"); env && *env) {
+    char* end = nullptr;
+    const double v = std::strtod(env, &end);
+    if (end != env && *end == '\0' && v > 0 && std::isfinite(v)) return v;
+    throw InputError("MRA_REPORT_PLOT_SECONDS: expected a positive number of seconds, got '" +
+                     printable(env) + "'");
+  }
+  return 300.0;
+}
+
 int run_python(const std::string& python, const std::string& script,
-               const std::vector<std::string>& args, const fs::path& dir) {
+               const std::vector<std::string>& args, const fs::path& dir, double seconds) {
   std::vector<std::string> argv_s = {python, script, "--quiet-missing"};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   argv_s.push_back(dir.string());
@@ -606,8 +698,21 @@ int run_python(const std::string& python, const std::string& script,
   argv.push_back(nullptr);
   pid_t pid = 0;
   if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return 127;
+  // A plotting step that never ends (a hung font cache, a huge campaign) must not hold the
+  // report: killed after its limit.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  for (;;) {
+    const pid_t w = waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) return 127;
+    if (std::chrono::steady_clock::now() >= deadline) {
+      ::kill(pid, SIGKILL);
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      return kTimedOut;
+    }
+    ::usleep(20000);
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
@@ -622,9 +727,16 @@ std::string make_plots(const fs::path& output, const std::vector<std::string>& a
   std::vector<std::string> pythons = {"python3", "/usr/bin/python3"};
   if (const char* env = std::getenv("MRA_PYTHON"); env && *env) pythons = {env};
   bool found = false;
+  const double seconds = plot_seconds();
   for (const std::string& python : pythons) {
-    const int status = run_python(python, script, args, output);
+    const int status = run_python(python, script, args, output, seconds);
     if (status == 0) return "";
+    if (status == kTimedOut) {
+      char limit[32];
+      std::snprintf(limit, sizeof limit, "%g", seconds);
+      return "plots failed: " + script + " did not finish within " + limit +
+             " s and was stopped (MRA_REPORT_PLOT_SECONDS sets the limit)";
+    }
     if (status == 127) continue;
     found = true;
     if (status == 3) continue;  // this python has no matplotlib
@@ -822,8 +934,8 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
     const double limit = g.time_limit.value_or(std::numeric_limits<double>::quiet_NaN());
     report << "## " << md(g.name) << "\n\n";
     report << "Records: `" << relative_to(fs::path(g.dir) / "trials.jsonl", r) << "`";
-    if (!g.domain.empty()) report << "; domain `" << g.domain << "`";
-    if (!g.map.empty()) report << ", map `" << g.map << "`";
+    if (!g.domain.empty()) report << "; domain " << md(g.domain);
+    if (!g.map.empty()) report << ", map " << md(g.map);
     if (g.size) report << ", " << *g.size << " a side";
     if (g.time_limit) report << "; time limit " << *g.time_limit << " s";
     report << "; reference **" << md(g.reference) << "**.\n\n";
@@ -921,7 +1033,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
         if (ec)
           throw InputError((dest / png.filename()).string() + ": cannot copy: " + ec.message());
         const std::string rel = "pictures/" + experiment_id(g) + "/" + png.filename().string();
-        report << "![" << png.stem().string() << "](" << rel << ")\n";
+        report << "![" << md(png.stem().string()) << "](" << rel << ")\n";
       }
       report << "\n";
     }
@@ -929,11 +1041,11 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   report << "Numbers unrounded: `tables.csv`, `improvement.csv`, `sweep.csv` (planners with "
             "known w1 and w2), `scaling.csv`, one line per trial in `runs.csv`. OMPL benchmark "
             "logs (open with `ompl_benchmark_statistics.py`, then Planner Arena): `ompl/*.log`.\n";
-  tables.close();
-  improvement.close();
-  sweep.close();
-  scaling.close();
-  runs.close();
+  close_out(tables, r / "tables.csv");
+  close_out(improvement, r / "improvement.csv");
+  close_out(sweep, r / "sweep.csv");
+  close_out(scaling, r / "scaling.csv");
+  close_out(runs, r / "runs.csv");
 
   if (!ompl_log.empty()) write_ompl_log(groups.front(), ompl_log);
 
@@ -958,7 +1070,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   if (!figures.str().empty()) report << "\n## Figures\n\n" << figures.str();
   std::ofstream md_out = open_out(r / "report.md");
   md_out << report.str();
-  md_out.close();
+  close_out(md_out, r / "report.md");
   if (!plot_problem.empty() && plots) std::cerr << "mra: report: " << plot_problem << "\n";
   out << "wrote " << (r / "report.md").string() << " (" << groups.size() << " experiment(s))\n";
   return 0;

@@ -328,8 +328,11 @@ std::vector<std::string> plugin_search_dirs();
 // process (which calls init, as the life cycle asks, and exits without deinit), so that a
 // constructor or init that aborts, a missing library or a non-ELF file costs nothing here.
 // Bounded in time (the child is killed after `timeout_seconds`). An unchanged file is probed
-// once per process. Call it before starting threads: the child runs dlopen after fork. Never
-// throws.
+// once per process; one whose probe crashed, exited or timed out is remembered for ten minutes
+// across processes too (probe_cache.hpp: $MRA_PROBE_CACHE_DIR, "off" for none, else
+// $XDG_CACHE_HOME or ~/.cache /mra/probes), keyed by the file's identity, size, times, the
+// timeout and the environment. Call it before starting threads: the child runs dlopen after fork.
+// Never throws.
 PluginInfo probe_plugin(const std::string& path, double timeout_seconds = 10.0);
 
 // Every *.so file in `dirs`, probed (broken files included, with their problem), in directory
