@@ -287,6 +287,17 @@ TEST_CASE("pr2arm bad input: one error line naming the file or key, exit 2", "[p
         fails("e.yaml", experiment(kScene + "    snap: {goal_candidates: -1}\n", kRandom));
     CHECK_THAT(err, Catch::Contains("snap.goal_candidates") && Catch::Contains("must be in"));
   }
+  SECTION("ik_restarts past int is refused, not wrapped to 0") {
+    const std::string err =
+        fails("e.yaml", experiment(kScene + "    snap: {ik_restarts: 4294967296}\n", kRandom));
+    CHECK_THAT(err, Catch::Contains("snap.ik_restarts") && Catch::Contains("must be in"));
+  }
+  SECTION("negative min_distance") {
+    std::string problems = kRandom;
+    problems.replace(problems.find("min_distance: 0.3"), 17, "min_distance: -1");
+    const std::string err = fails("e.yaml", experiment(kScene, problems));
+    CHECK_THAT(err, Catch::Contains("min_distance") && Catch::Contains(">= 0"));
+  }
   SECTION("negative partial shortcut attempts") {
     const std::string err =
         fails("e.yaml", experiment(kScene + "    smoothing: {partial_attempts: -5}\n", kRandom));

@@ -5,7 +5,7 @@ find_package(urdfdom REQUIRED)
 # needs only urdfdom and KDL, so it is found directly.
 find_library(MRA_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
 
-add_executable(test_pr2arm_model test_kinematics.cpp test_scene.cpp
+add_executable(test_pr2arm_model test_kinematics.cpp test_scene.cpp test_hostile_inputs.cpp
                test_collision.cpp test_workspace.cpp workspace_reference.hpp)
 target_link_libraries(test_pr2arm_model PRIVATE mra_arm_model mra_arm_domain mra_test_support
                       ${MRA_KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}

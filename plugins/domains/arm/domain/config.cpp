@@ -2,6 +2,7 @@
 // lattice, turned into the parts the (parts) constructor takes. Kept apart from arm_domain.cpp so a
 // test that brings its own ArmModel links none of the model library.
 #include "arm_domain.hpp"
+#include "input_file.hpp"
 #include "srdf.hpp"
 
 #include <algorithm>
@@ -22,8 +23,9 @@ double positive(const Config& c, const std::string& key, double fallback) {
 
 std::string existing_file(const Config& key) {
   const std::string path = key.as_path();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) key.fail("no such file: " + path);
+  // Stat, never open: a FIFO would block, /dev/zero read without end.
+  const std::string problem = mra::arm::input_file_problem(path);
+  if (!problem.empty()) key.fail(path + ": " + problem);
   return path;
 }
 
@@ -219,10 +221,14 @@ Settings settings_from(const Config& c) {
   if (!(s.snap_jitter >= 0)) snap.get("jitter").fail("must be >= 0");
   s.snap_distance = snap.get_double("distance", s.snap_distance);
   if (s.snap_distance < 0) snap.get("distance").fail("must be >= 0");
-  s.snap_ik.restarts = static_cast<int>(snap.get_int("ik_restarts", s.snap_ik.restarts));
-  s.snap_ik.iterations = static_cast<int>(snap.get_int("ik_iterations", s.snap_ik.iterations));
-  if (s.snap_ik.restarts < 0) snap.get("ik_restarts").fail("must be >= 0");
-  if (s.snap_ik.iterations < 1) snap.get("ik_iterations").fail("must be >= 1");
+  // Range-checked before the narrowing: 4294967296 must not wrap to 0.
+  const long long restarts = snap.get_int("ik_restarts", s.snap_ik.restarts);
+  if (restarts < 0 || restarts > 1000000) snap.get("ik_restarts").fail("must be in 0..1000000");
+  const long long iterations = snap.get_int("ik_iterations", s.snap_ik.iterations);
+  if (iterations < 1 || iterations > 1000000)
+    snap.get("ik_iterations").fail("must be in 1..1000000");
+  s.snap_ik.restarts = static_cast<int>(restarts);
+  s.snap_ik.iterations = static_cast<int>(iterations);
   const Config smoothing = c.get("smoothing");
   smoothing.reject_unknown_keys({"attempts", "partial_attempts"});
   const long long attempts = smoothing.get_int("attempts", s.smoothing_attempts);

@@ -151,6 +151,8 @@ std::vector<mra::sdk::Problem> ArmDomain::load_random(const Config& problems) {
   if (count < 1 || count > 100000) problems.get("count").fail("must be in 1..100000");
   const uint64_t seed = static_cast<uint64_t>(problems.get_int("seed", 1));
   const double min_distance = problems.get_double("min_distance", 0.2);
+  if (!(min_distance >= 0) || !std::isfinite(min_distance))
+    problems.get("min_distance").fail("must be a finite distance >= 0 (metres)");
   const long long max_attempts = problems.get_int("max_attempts", 100000);
   const long long connect_samples = problems.get_int("connect_samples", 20000);
   if (connect_samples < 0 || connect_samples > 10000000)

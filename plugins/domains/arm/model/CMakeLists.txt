@@ -10,6 +10,7 @@ find_package(assimp REQUIRED)
 set(MRA_BULLET_INCLUDE_DIR ${BULLET_INCLUDE_DIR})
 
 add_library(mra_arm_model STATIC arm_model.hpp urdf_arm.hpp urdf_arm.cpp mesh.hpp mesh.cpp
+            input_file.hpp input_file.cpp
             scene.cpp collision.cpp sphere_batch.hpp sphere_batch.cpp srdf.hpp srdf.cpp moveit_scene.hpp moveit_scene.cpp)
 set_target_properties(mra_arm_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(mra_arm_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 // caches and reports near misses as contacts; here one check is per-element AABB queries of a
 // btDbvt over the static world, an AABB test per enabled self pair, and GJK distance (no EPA)
 // on what overlaps, stopping at the first penetration, with no allocation.
+#include "input_file.hpp"
 #include "mesh.hpp"
 #include "sphere_batch.hpp"
 #include "urdf_arm.hpp"
@@ -291,15 +292,12 @@ struct Sphere {
 // robot_collision_model.spheres_models of an SMPL collision model file: link -> spheres.
 std::map<std::string, std::vector<Sphere>> read_spheres(const std::string& path,
                                                         const UrdfArm& arm) {
-  std::ifstream in(path);
-  if (path.empty() || !in)
-    throw ModelError(path.empty() ? "spheres_path" : path, "cannot read the sphere model");
-  std::stringstream text;
-  text << in.rdbuf();
+  if (path.empty()) throw ModelError("spheres_path", "cannot read the sphere model: no file named");
+  const std::string text = read_input_file(path, "sphere model", kMaxYamlFileBytes);
   mra::loader::ConfigTree tree(path, "");
   std::map<std::string, std::vector<Sphere>> out;
   try {
-    mra::loader::ConfigTree::parse_into(tree, text.str());
+    mra::loader::ConfigTree::parse_into(tree, text);
     const mra::sdk::Config root(tree.root(), "");
     const mra::sdk::Config models = root.require("robot_collision_model").require("spheres_models");
     for (const mra::sdk::Config& m : models.items()) {

@@ -5,10 +5,16 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
 namespace mra::arm {
+
+// A collision mesh's most triangles (each becomes an element of the checker's tree) and its
+// largest coordinate once scaled, in metres.
+constexpr size_t kMaxMeshTriangles = 1000000;
+constexpr double kMaxMeshCoordinate = 1e6;
 
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;  // scaled, in the mesh's own frame
@@ -17,7 +23,9 @@ struct TriangleMesh {
 };
 
 // Reads every mesh of the file at `path` (binary or ASCII STL, or any format assimp knows),
-// scaled per axis. Throws ModelError(where, ...) when it cannot be read or holds no triangle.
+// scaled per axis. Throws ModelError(where, ...) when it is no regular file, cannot be read,
+// holds no triangle, more than kMaxMeshTriangles, or a vertex that is not finite or farther
+// than kMaxMeshCoordinate once scaled.
 TriangleMesh read_mesh(const std::string& path, const Eigen::Vector3d& scale,
                        const std::string& where);
 

@@ -1,11 +1,13 @@
 // Scene files (docs/pr2arm-model.md): YAML read through the host's configuration tree, so every
 // error names FILE:LINE and the key.
 #include "arm_model.hpp"
+#include "input_file.hpp"
 #include "mesh.hpp"
 
 #include <mra/loader/config_tree.hpp>
 #include <mra/sdk/config.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -17,6 +19,11 @@ namespace {
 
 using mra::sdk::Config;
 
+constexpr size_t kMaxSceneObjects = 20000;
+// Sizes, positions and scales in metres: far past any arm's reach, a value is a mistake (and a
+// mesh scaled by 1e300 overflows the collision checker's tree build).
+constexpr double kMaxMagnitude = 1e6;
+
 double positive(const Config& c) {
   const double v = c.as_double();
   if (!(v > 0)) c.fail("must be positive, got " + c.as_string());
@@ -26,7 +33,11 @@ double positive(const Config& c) {
 Eigen::Vector3d triple(const Config& c, bool must_be_positive) {
   if (!c.is_sequence() || c.size() != 3) c.fail("expected a list of 3 numbers");
   Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i) v[i] = must_be_positive ? positive(c.at(i)) : c.at(i).as_double();
+  for (int i = 0; i < 3; ++i) {
+    v[i] = must_be_positive ? positive(c.at(i)) : c.at(i).as_double();
+    if (!std::isfinite(v[i]) || std::abs(v[i]) > kMaxMagnitude)
+      c.at(i).fail("must be finite and at most 1e6 in size, got " + c.at(i).as_string());
+  }
   return v;
 }
 
@@ -84,15 +95,12 @@ Shape read_object(const Config& o, std::set<std::string>& names) {
 }  // namespace
 
 Scene load_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ModelError(path, "cannot read the scene file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = read_input_file(path, "scene file", kMaxYamlFileBytes);
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   mra::loader::ConfigTree tree(path, base_dir);
   Scene scene;
   try {
-    mra::loader::ConfigTree::parse_into(tree, text.str());
+    mra::loader::ConfigTree::parse_into(tree, text);
     const Config root(tree.root(), base_dir);
     if (!root.is_mapping()) root.fail("a scene file is a mapping (name, frame, objects)");
     root.reject_unknown_keys({"name", "frame", "objects"});
@@ -103,6 +111,11 @@ Scene load_scene(const std::string& path) {
     }
     const Config objects = root.require("objects");
     if (!objects.is_sequence() && !objects.is_null()) objects.fail("expected a list of objects");
+    // Each object becomes collision elements and memory: a scene of a million boxes is refused
+    // here, not after seconds of building.
+    if (objects.size() > kMaxSceneObjects)
+      objects.fail("holds " + std::to_string(objects.size()) + " objects, more than the " +
+                   std::to_string(kMaxSceneObjects) + " a scene may hold");
     std::set<std::string> names;
     for (const Config& o : objects.items()) {
       if (!o.is_mapping()) o.fail("an object is a mapping");

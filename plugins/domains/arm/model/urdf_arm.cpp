@@ -1,12 +1,15 @@
 // URDF loading (urdfdom), the planning chain, forward kinematics and numerical IK.
 #include "urdf_arm.hpp"
 
+#include "input_file.hpp"
+
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -89,13 +92,64 @@ std::string resolve_robot_path(const std::string& uri,
 
 namespace {
 
+// TinyXML parses elements recursively: a file of 60,000 nested elements overflows the stack. A
+// URDF nests a few levels (robot, link, collision, geometry, mesh); deeper is refused before
+// parsing. Comments, CDATA, declarations and processing instructions nest nothing.
+constexpr int kMaxXmlDepth = 64;
+
+std::string xml_depth_problem(const std::string& text) {
+  int depth = 0;
+  size_t line = 1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') ++line;
+    if (text[i] != '<') continue;
+    auto skip_to = [&](const char* end) {
+      const size_t at = text.find(end, i);
+      const size_t stop = at == std::string::npos ? text.size() : at + std::strlen(end);
+      for (size_t k = i; k < stop; ++k) line += text[k] == '\n';
+      i = stop - 1;
+    };
+    if (text.compare(i, 4, "<!--") == 0) {
+      skip_to("-->");
+    } else if (text.compare(i, 9, "<![CDATA[") == 0) {
+      skip_to("]]>");
+    } else if (i + 1 < text.size() && (text[i + 1] == '?' || text[i + 1] == '!')) {
+      skip_to(">");
+    } else if (i + 1 < text.size() && text[i + 1] == '/') {
+      --depth;
+      skip_to(">");
+    } else {
+      const size_t from = i;
+      // The tag's end, outside quoted attribute values.
+      char quote = 0;
+      size_t k = i + 1;
+      for (; k < text.size(); ++k) {
+        if (quote) {
+          if (text[k] == quote) quote = 0;
+        } else if (text[k] == '"' || text[k] == '\'') {
+          quote = text[k];
+        } else if (text[k] == '>') {
+          break;
+        }
+      }
+      for (size_t n = from; n < k && n < text.size(); ++n) line += text[n] == '\n';
+      const bool empty_element = k < text.size() && k > from && text[k - 1] == '/';
+      if (!empty_element && ++depth > kMaxXmlDepth)
+        return "line " + std::to_string(line) + ": elements nest deeper than " +
+               std::to_string(kMaxXmlDepth) + " levels";
+      i = k;
+    }
+  }
+  return "";
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path, const std::string& key) {
-  std::ifstream in(path);
-  if (path.empty() || !in) throw ModelError(path.empty() ? key : path, "cannot read the URDF file");
-  std::stringstream text;
-  text << in.rdbuf();
+  if (path.empty()) throw ModelError(key, "cannot read the URDF file: no file named");
+  const std::string text = read_input_file(path, "URDF file");
+  const std::string deep = xml_depth_problem(text);
+  if (!deep.empty()) throw ModelError(path, "malformed URDF: " + deep);
   CaptureLog capture;
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   if (!model)
     throw ModelError(
         path, "malformed URDF" + (capture.first_error.empty() ? "" : ": " + capture.first_error));
