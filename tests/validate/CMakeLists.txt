@@ -49,6 +49,8 @@ mra_validate_fixture(null_last_error ${line_source} DEFINITIONS BROKEN_NULL_LAST
 mra_validate_fixture(silent_errors ${line_source} DEFINITIONS BROKEN_SILENT_ERRORS)
 mra_validate_fixture(nan_h1 ${line_source} DEFINITIONS BROKEN_NAN_H1)
 mra_validate_fixture(mask0_nongoal ${line_source} DEFINITIONS BROKEN_MASK0_NONGOAL)
+mra_validate_fixture(claimed_coarse ${line_source} DEFINITIONS BROKEN_CLAIMED_COARSE)
+mra_validate_fixture(start_nowhere ${line_source} DEFINITIONS BROKEN_START_NOWHERE)
 mra_validate_fixture(good_scheduler ${scheduler_source})
 mra_validate_fixture(first_queue ${scheduler_source} DEFINITIONS BROKEN_FIRST_QUEUE)
 mra_validate_fixture(global_rng ${scheduler_source} DEFINITIONS BROKEN_GLOBAL_RNG)

@@ -287,6 +287,19 @@ TEST_CASE("validate: a successor in no space that is not a goal fails space-mask
                        "with space mask 0 and no GOAL flag: it lies in no resolution's space");
 }
 
+TEST_CASE("validate: successors that claim a coarse space evaluate says they are not in fail") {
+  require_only_failure("claimed_coarse", "space-mask",
+                       "space mask 3, but evaluate of the same state gives 1");
+}
+
+TEST_CASE("validate: a start that lies in no space fails problems") {
+  Result r = validate({fixture("start_nowhere"), "--experiment", kLineYaml});
+  INFO(r.describe());
+  CHECK(r.at("problems").status == "FAIL");
+  CHECK_THAT(r.at("problems").detail,
+             Catch::Contains("problem 0's start") && Catch::Contains("lies in no space"));
+}
+
 TEST_CASE("validate: an entry that is not exported fails entry and exports, with the hint") {
   Result r = validate({fixture("hidden_entry"), "--experiment", kLineYaml});
   require_well_formed(r, {"entry", "exports", "remaining checks"});

@@ -450,9 +450,16 @@ Verdict check_problems(const Context& c, const Plugin* plugin) {
   if (problems.empty())
     return warn("the experiment's problems gave no problems, so no states can be sampled");
   std::vector<std::string> no_goal_text;
+  const uint32_t limit = mask_limit(*d);
   for (uint32_t i = 0; i < problems.size(); ++i) {
     set_problem(*d, i);
     if (problems[i].goal_text.empty()) no_goal_text.push_back(std::to_string(i));
+    // A start in no space is never expanded: every trial of the problem would end no_path.
+    if ((evaluate(*d, problems[i].start.data()).mask & limit) == 0)
+      return fail("problem " + std::to_string(i) + "'s start " +
+                  state_text(*d, problems[i].start.data()) +
+                  " lies in no space (evaluate gives space mask 0): no queue can expand it, so "
+                  "every trial would end no_path");
   }
   const uint32_t n = static_cast<uint32_t>(problems.size());
   mra_status status;
@@ -608,6 +615,12 @@ Verdict check_space_mask(const Context& c, const Plugin* plugin) {
       if (!((mask >> s.resolution) & 1u))
         return fail(produced + ", which lacks bit " + std::to_string(s.resolution) +
                     " (a successor under a resolution's actions must lie in its space)");
+      // The successor's mask is what the search believes; evaluate is the domain's own answer
+      // for the state. A successor that claims a coarse space it is not in is expanded there.
+      const uint32_t own = evaluate(*d, batch.state(i)).mask;
+      if (own != mask)
+        return fail(produced + ", but evaluate of the same state gives " + std::to_string(own) +
+                    ": a successor's space mask must be the state's own");
       if (!(mask & 1u) && finest_warning.empty())
         finest_warning = produced + ", which lacks bit 0 (every state lies in the finest space)";
     }
