@@ -4,6 +4,7 @@
 #include "text.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -115,12 +116,24 @@ void copy(char* to, size_t capacity, size_t* size, const std::string& text) {
   to[*size] = '\0';
 }
 
+// A process forked meanwhile (a plugin probe) is no campaign process: its crash or exit is its
+// own, reported by whoever waits for it.
+void in_forked_child() {
+  if (!g_active.load()) return;
+  g_active.store(false);
+  g_space_limit = 0;
+  for (size_t i = 0; i < sizeof kSignals / sizeof kSignals[0]; ++i)
+    ::sigaction(kSignals[i], &g_old[i], nullptr);
+}
+
 }  // namespace
 
 StepGuard::StepGuard(uint64_t memory_limit) : memory_limit_(memory_limit) {
   if (g_active.exchange(true)) throw std::logic_error("StepGuard: one at a time");
   static bool registered = false;
-  if (!registered) registered = ::on_exit(&on_exit_call, nullptr) == 0;
+  if (!registered)
+    registered = ::on_exit(&on_exit_call, nullptr) == 0 &&
+                 ::pthread_atfork(nullptr, nullptr, &in_forked_child) == 0;
   copy(g_where, kLineCapacity, &g_where_size, "mra: the experiment's resolution: ");
   copy(g_limit, sizeof g_limit, &g_limit_size, limit_text());
   g_deadline = Clock::time_point::max();
