@@ -22,6 +22,17 @@ std::string json_string(const std::string& text);
 // its quotes doubled.
 std::string csv_field(const std::string& text);
 
+// `text` (a label, a name, a file name) as one line of Markdown text that renders as itself:
+// line breaks become spaces (a newline would end a table row), other control characters \xNN
+// (an ESC reaches the terminal that shows the file), '<', '>' and '&' HTML entities (a
+// `<script>` would run where the Markdown is rendered), and '|', '*' and '`' backslashed ('|'
+// would split a cell, '*' or '`' restyle the rest of the line).
+std::string markdown_text(const std::string& text);
+
+// `text` as XML character data or an attribute value: '<', '>', '&', quotes as entities, control
+// characters as spaces (XML 1.0 allows none but tab and line breaks).
+std::string xml_text(const std::string& text);
+
 // A duration for the console with three significant digits whatever its size (not "0.0000 s"):
 // "21.4 µs", "2.10 ms", "312 ms", "12.0 s", "4512 s". Negative or not finite: "-".
 std::string format_seconds(double seconds);

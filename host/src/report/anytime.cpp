@@ -62,11 +62,7 @@ std::string fixed(double v, int precision) {
   s << std::fixed << std::setprecision(precision) << v;
   return s.str();
 }
-std::string md_cell(const std::string& s) {
-  std::string out;
-  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
-  return out;
-}
+std::string md_cell(const std::string& s) { return markdown_text(s); }
 std::string file_id(const std::string& name) {
   std::string id;
   for (char c : name) id += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
@@ -99,7 +95,7 @@ std::string svg(const std::string& title, const std::vector<double>& times,
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << left << "\" y=\"22\" font-size=\"14\">" << title << "</text>\n"
+    << "<text x=\"" << left << "\" y=\"22\" font-size=\"14\">" << xml_text(title) << "</text>\n"
     << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
     << "\" fill=\"none\" stroke=\"black\"/>\n";
   for (int e = int(std::ceil(lx0)); e <= int(std::floor(lx1)); ++e) {
@@ -154,14 +150,7 @@ std::string svg(const std::string& title, const std::vector<double>& times,
     s << "<line x1=\"" << left + pw + 12 << "\" y1=\"" << ly << "\" x2=\"" << left + pw + 32
       << "\" y2=\"" << ly << "\" stroke=\"" << color << "\" stroke-width=\"3\"/>\n<text x=\""
       << left + pw + 38 << "\" y=\"" << ly + 4 << "\">";
-    for (char ch : cv.planner) {
-      if (ch == '<')
-        s << "&lt;";
-      else if (ch == '&')
-        s << "&amp;";
-      else
-        s << ch;
-    }
+    s << xml_text(cv.planner);
     s << "</text>\n";
   }
   s << "</svg>\n";

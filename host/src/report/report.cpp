@@ -101,35 +101,7 @@ std::string full(double v) {
 
 std::string csv(const std::string& s) { return csv_field(s); }
 
-// A label, name or file name from the input as Markdown text: one line (a newline would end a
-// table row), no control character (an ESC reaches the terminal that shows the file), no HTML
-// (a `<script>` in a label runs where the Markdown is rendered), no Markdown markup ('|' would
-// split a cell, '*' or '`' restyle the rest of the line).
-std::string md(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (c == '\n' || c == '\r' || c == '\t') {
-      out += ' ';
-    } else if (u < 0x20 || u == 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", u);
-      out += hex;
-    } else if (c == '<') {
-      out += "&lt;";
-    } else if (c == '>') {
-      out += "&gt;";
-    } else if (c == '&') {
-      out += "&amp;";
-    } else if (std::strchr("|*`_[]\\#!", c)) {
-      out += '\\';
-      out += c;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
+std::string md(const std::string& s) { return markdown_text(s); }
 
 // The number after "KEY=" or "KEY:" (spaces allowed around the sign) in `text`, as in a label
 // "MRA* w1=1.5". Scanned by hand: GCC 12 warns inside <regex> under the sanitizers.
