@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -53,9 +54,12 @@ TriangleMesh read_mesh(const std::string& path, const Eigen::Vector3d& scale,
                                 " triangles, more than the " + std::to_string(kMaxMeshTriangles) +
                                 " a collision mesh may have (simplify it)");
   for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(scale[i]) || std::abs(scale[i]) > kMaxMeshCoordinate)
-      throw ModelError(where, "mesh '" + path + "': scale " + std::to_string(scale[i]) +
-                                  " is not finite or larger than 1e6");
+    if (!std::isfinite(scale[i]) || std::abs(scale[i]) > kMaxMeshCoordinate) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%g", scale[i]);
+      throw ModelError(where,
+                       "mesh '" + path + "': scale " + text + " is not finite or larger than 1e6");
+    }
   Assimp::Importer importer;
   // Node transforms are baked in so a multi-node file (a COLLADA scene) lands where it is drawn.
   const aiScene* scene =
