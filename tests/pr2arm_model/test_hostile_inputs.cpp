@@ -109,14 +109,16 @@ TEST_CASE("arm inputs: hostile files are refused naming the file, before any par
     INFO(c.what);
     const auto t0 = std::chrono::steady_clock::now();
     std::string where, what;
+    bool refused = false;
     try {
       c.load();
-      FAIL("no ModelError");
     } catch (const ModelError& e) {
+      refused = true;
       where = e.where();
       what = e.what();
     }
     INFO(where << ": " << what);
+    CHECK(refused);  // every case is tried, so a run without the checks shows each one
     if (!c.where.empty()) CHECK(where.rfind(c.where, 0) == 0);
     CHECK_THAT(what, Catch::Contains(c.says));
     CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 10);
