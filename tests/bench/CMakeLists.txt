@@ -17,12 +17,13 @@ target_compile_definitions(bench_speed PRIVATE
   MRA_PASSING_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:passing_round_robin>")
 add_dependencies(bench_speed grid2d round_robin passing_round_robin)
 
-# The pr2arm robot model (issue 9): FK and state checks. Run: build/bin/bench_pr2arm_model
-add_executable(bench_pr2arm_model bench_pr2arm_model.cpp)
-target_link_libraries(bench_pr2arm_model PRIVATE mra_arm_model mra_arm_domain)
-target_include_directories(bench_pr2arm_model PRIVATE ${CMAKE_SOURCE_DIR}/tests/pr2arm_model
+# The arm robot models (the PR2's and the Panda's): FK, state and edge checks, us per
+# configuration and per edge. Run: build/bin/bench_arm_model
+add_executable(bench_arm_model bench_arm_model.cpp)
+target_link_libraries(bench_arm_model PRIVATE mra_arm_model mra_arm_domain)
+target_include_directories(bench_arm_model PRIVATE ${CMAKE_SOURCE_DIR}/tests/pr2arm_model
                            ${CMAKE_SOURCE_DIR}/tests)
-target_compile_definitions(bench_pr2arm_model PRIVATE
+target_compile_definitions(bench_arm_model PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_PR2ARM_FIXTURES="${CMAKE_SOURCE_DIR}/tests/pr2arm_model/fixtures"
   MRA_PR2ARM_SCENES="${CMAKE_SOURCE_DIR}/configs/pr2arm/scenes")

@@ -1,11 +1,12 @@
-// The pr2arm robot model's speed: forward kinematics, and full-arm state checks with the mesh
-// and the sphere robot models on the shelf fixture, free and colliding configurations apart; then
-// the bfs3d heuristic's setup per goal (the workspace Dijkstra) on the four experiment scenes,
-// against the binary-heap reference it replaced, interleaved. Prints tables; not a test.
-// Last, the arm plugin's Panda (MotionBenchMaker): state checks of the spherized Panda against
-// each scenario's first scene, and lattice edges (one joint by 27 degrees, checked every degree)
-// as one motion check.
-// Run: build/bin/bench_pr2arm_model [--samples N] [--goals G] [--part all|panda]
+// The arm robot models' speed, the PR2's and the Panda's. First the PR2: forward kinematics and
+// full-arm state checks with the mesh and the sphere robot models on the shelf fixture, free and
+// colliding configurations apart; then the bfs3d heuristic's setup per goal (the workspace
+// Dijkstra) on the four experiment scenes, against the binary-heap reference it replaced,
+// interleaved. Last, the arm plugin's Panda (MotionBenchMaker): microseconds per configuration
+// and per edge, state checks of the spherized Panda against each scenario's first scene and
+// lattice edges (one joint by 27 degrees, checked every degree) as one motion check, on the
+// reference and the batched checker. Prints tables; not a test.
+// Run: build/bin/bench_arm_model [--samples N] [--goals G] [--part all|panda]
 #include "../arm/panda.hpp"
 #include "bench_options.hpp"
 #include "workspace_reference.hpp"
@@ -130,7 +131,7 @@ void panda(int samples) {
 int main(int argc, char** argv) {
   int samples = 20000, goals = 3;  // random configurations; goals per scene for the Dijkstra
   bool panda_only = false;
-  mra::bench::parse_options(argc, argv, "bench_pr2arm_model",
+  mra::bench::parse_options(argc, argv, "bench_arm_model",
                             "[--samples N] [--goals G] [--part all|panda]",
                             [&](const std::string& key, const std::string& value) {
                               if (key == "--samples")
