@@ -18,6 +18,10 @@
 //   std::string name() const;  // how messages name the domain: "domain 'grid2d' (/path/grid2d.so)"
 //       // the last four only for messages (the engine's checks of heuristic 0 and space masks);
 //       // without them a state reads as its words and a heuristic by its index.
+//   bool lazy_edges() const;  // true: expand checked its successors as states only, and
+//   bool edge_valid(const int32_t* from, const int32_t* to) const;  // checks their edges
+//       // (the draft mra.lazy_edges/1-draft); the engine then verifies the edge to a state
+//       // before it expands the state or returns a path through it (search.hpp, "Lazy edges")
 //
 // Two kinds of model exist: a domain class compiled in (the same class a plugin binds with the
 // SDK, see mra/sdk/domain.hpp), and mra::loader::AbiDomain, which forwards to a loaded plugin's
@@ -82,6 +86,24 @@ struct has_domain_name : std::false_type {};
 template <class D>
 struct has_domain_name<D, std::void_t<decltype(std::declval<const D&>().name())>> : std::true_type {
 };
+
+template <class D, class = void>
+struct has_lazy_edges : std::false_type {};
+template <class D>
+struct has_lazy_edges<
+    D, std::void_t<decltype(std::declval<const D&>().lazy_edges()),
+                   decltype(std::declval<const D&>().edge_valid(std::declval<const int32_t*>(),
+                                                                std::declval<const int32_t*>()))>>
+    : std::true_type {};
+
+// Whether the domain defers its edge checks to edge_valid (for the current problem).
+template <class D>
+bool lazy_edges_of(const D& domain) {
+  if constexpr (has_lazy_edges<D>::value)
+    return domain.lazy_edges();
+  else
+    return (void)domain, false;
+}
 
 // The number of heuristics a domain offers: its heuristic_count(), or 1.
 template <class D>

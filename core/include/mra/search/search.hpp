@@ -35,11 +35,21 @@
 // small size. A trial's results and memory_bytes are then the same whatever ran before, and its
 // time proportional to what it touches (clearing tables sized to an earlier, larger search inside
 // the clock cost a small search up to 15x its own time).
+//
+// Lazy edges (as SMPL's and SBPL's lazy searches): a domain whose lazy_edges() is true checked
+// its successors as states only, and edge_valid checks the motion of an edge. The engine then
+// verifies the back-pointer edge of a state when the state is popped for expansion, and every
+// edge of the goal's back-pointer path before it returns it. An invalid edge gives way to the
+// state's next best candidate parent (LazyEdgeStore), and the state is offered again at that g;
+// a queue entry whose key a raised g left too low is put back at its key when popped. The
+// bounds and completeness hold as eagerly (docs/architecture.md, "Lazy edges"). The hooks are
+// the calls guarded by lazy_; a domain without lazy edges runs none of them.
 #pragma once
 
 #include <mra/search/dense_table.hpp>
 #include <mra/search/domain_concept.hpp>
 #include <mra/search/indexed_heap.hpp>
+#include <mra/search/lazy_edges.hpp>
 #include <mra/search/planner.hpp>
 #include <mra/search/search_info.hpp>
 #include <mra/search/state_table.hpp>
@@ -98,6 +108,9 @@ struct SearchResult {
   // (MraVariant::kSharedActions only; not counted as expansions).
   uint64_t dropped = 0;
   uint64_t generated = 0;  // distinct states generated
+  // Lazy edges: the edges verified (edge_valid calls), and those found invalid.
+  uint64_t edges_verified = 0;
+  uint64_t edges_invalid = 0;
   double seconds = 0.0;
   size_t memory_bytes = 0;  // engine tables at the end of the search
   std::string error;
@@ -261,7 +274,7 @@ class MultiResolutionSearch {
                    states_.capacity() * sizeof(StateRecord) + h_.capacity() * sizeof(double) +
                    positions_.capacity() * sizeof(uint32_t);
     for (const QueueHeap& q : open_) bytes += q.memory_bytes();
-    return bytes;
+    return bytes + lazy_store_.memory_bytes();
   }
 
  private:
@@ -275,6 +288,7 @@ class MultiResolutionSearch {
     h_.reset();
     positions_.reset();
     for (QueueHeap& open : open_) open.reset();
+    lazy_store_.reset();
   }
 
   void reset(const PlannerSpec& spec) {
@@ -475,6 +489,7 @@ class MultiResolutionSearch {
         const uint32_t succ = batch_ids_[i];
         double g_new = g_parent + batch_costs_[i];
         StateRecord& record = states_[succ];
+        if (lazy_) lazy_edge(succ, id, g_new, batch_costs_[i], batch_flags_[i]);
         if (!(g_new < record.g)) continue;
         record.g = g_new;
         record.applied = 0;  // a lower g makes every action worth applying again
@@ -489,6 +504,88 @@ class MultiResolutionSearch {
         }
         offer(spec, succ);
       }
+    }
+    return true;
+  }
+
+  // Lazy edges: the edge parent -> succ at g_new, before it is relaxed. Every edge into a state
+  // not yet verified is kept as a candidate; an edge that improves a verified state keeps the
+  // verified parent as the fallback of the new, unverified one.
+  void lazy_edge(uint32_t succ, uint32_t parent, double g_new, double cost, uint32_t flags) {
+    lazy_store_.track(succ);
+    uint32_t& lazy = lazy_store_.flags(succ);
+    if ((flags & MRA_STATE_FLAG_GOAL) && !(lazy & LazyEdgeStore::kGoal)) {
+      lazy |= LazyEdgeStore::kGoal;
+      lazy_store_.add_goal(succ);
+    }
+    const StateRecord& record = states_[succ];
+    if (lazy & LazyEdgeStore::kVerified) {
+      if (!(g_new < record.g)) return;  // the verified parent is as good: never needed
+      lazy_store_.add(succ, record.parent, record.g, record.parent_edge_cost);
+      lazy &= ~LazyEdgeStore::kVerified;
+    }
+    lazy_store_.add(succ, parent, g_new, cost);
+  }
+
+  // Lazy edges: verifies the back-pointer edge of `id`. When invalid, the state takes its next
+  // best candidate parent (or g = infinity when none is left) and the goal is chosen again if
+  // it was one. Returns whether the edge was valid.
+  bool lazy_verify(uint32_t id) {
+    StateRecord& record = states_[id];
+    uint32_t& lazy = lazy_store_.flags(id);
+    ++result_.edges_verified;
+    if (domain_.edge_valid(words_of(record.parent), words_of(id))) {
+      lazy |= LazyEdgeStore::kVerified;
+      lazy_store_.forget_candidates(id);
+      return true;
+    }
+    ++result_.edges_invalid;
+    if (const LazyEdgeStore::Candidate* next = lazy_store_.drop(id, record.parent)) {
+      record.g = next->value;
+      record.parent = next->parent;
+      record.parent_edge_cost = next->cost;
+    } else {
+      record.g = std::numeric_limits<double>::infinity();
+      record.parent = kNoParent;
+    }
+    record.applied = 0;  // not applied at this g
+    if (lazy & LazyEdgeStore::kGoal) {
+      goal_ = StateTable::kNone;
+      goal_g_ = std::numeric_limits<double>::infinity();
+      for (size_t i = 0; i < lazy_store_.goal_count(); ++i) {
+        const uint32_t goal = lazy_store_.goal(i);
+        if (states_[goal].g < goal_g_) goal_g_ = states_[goal].g, goal_ = goal;
+      }
+    }
+    return false;
+  }
+
+  // Lazy edges: whether the state popped from queue q at `key` may be expanded. A key below the
+  // state's current one (its g rose when an edge proved invalid) puts it back at its key; an
+  // unverified back-pointer edge is verified first, and an invalid one offers the state again
+  // at its next parent's g.
+  bool lazy_ready(const PlannerSpec& spec, uint32_t q, uint32_t id, double key) {
+    const QueueSpec& queue = spec.queues[q];
+    const StateRecord& record = states_[id];
+    const double h = h_[size_t(id) * heuristics_ + queue.heuristic];
+    const double current = record.g + queue.weight * h;
+    if (key < current) {
+      if (record.g < std::numeric_limits<double>::infinity())
+        open_[q].push_or_decrease(id, current, h);
+      return false;
+    }
+    if ((lazy_store_.flags(id) & LazyEdgeStore::kVerified) || lazy_verify(id)) return true;
+    if (record.g < std::numeric_limits<double>::infinity()) offer(spec, id);
+    return false;
+  }
+
+  // Lazy edges: verifies every edge of the goal's back-pointer path, from the goal. At the first
+  // invalid one the state takes its next parent and is offered again, and the search goes on.
+  bool lazy_path_valid() {
+    for (uint32_t s = goal_; states_[s].parent != kNoParent; s = states_[s].parent) {
+      if ((lazy_store_.flags(s) & LazyEdgeStore::kVerified) || lazy_verify(s)) continue;
+      if (states_[s].g < std::numeric_limits<double>::infinity()) offer(spec_, s);
+      return false;
     }
     return true;
   }
@@ -591,6 +688,11 @@ class MultiResolutionSearch {
       goal_ = start_id;
       goal_g_ = 0.0;
     }
+    lazy_ = lazy_edges_of(domain_);
+    if (lazy_) {
+      lazy_store_.track(start_id);
+      lazy_store_.flags(start_id) = LazyEdgeStore::kVerified;
+    }
     offer(spec, start_id);
   }
 
@@ -688,7 +790,9 @@ class MultiResolutionSearch {
       __builtin_prefetch(&states_[top]);
       __builtin_prefetch(words_of(top));
     }
+    const double popped_key = lazy_ ? open_[chosen].min_key() : 0.0;
     uint32_t id = open_[chosen].pop();
+    if (lazy_ && !lazy_ready(spec, chosen, id, popped_key)) return true;
     if (!expand(spec, chosen, id)) ++result.repeat_expansions;
     ++result.expansions[chosen];
     ++result.total_expansions;
@@ -711,6 +815,7 @@ class MultiResolutionSearch {
       result.status = SearchStatus::kTimeout;
       return false;
     }
+    if (lazy_ && !lazy_path_valid()) return true;
     result.goal_g = goal_g_;
     if (!spec_.is_anytime()) {
       result.status = SearchStatus::kSolved;
@@ -868,6 +973,8 @@ class MultiResolutionSearch {
   uint32_t inadmissible_ = 0;  // MRA*'s scheduled queues; 0 for a single-queue planner
   bool optimistic_ = false;    // MraVariant::kOptimistic with scheduled queues
   bool feedback_ = false;      // the scheduler learns (asked once per search)
+  bool lazy_ = false;          // the domain defers edge checks to edge_valid (this search)
+  LazyEdgeStore lazy_store_;
 };
 
 }  // namespace mra::search
