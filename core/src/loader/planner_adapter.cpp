@@ -62,6 +62,7 @@ DomainAdapter::DomainAdapter(const AbiDomain& domain) : domain_(domain) {
              &problem_get,       &set_problem,   &expand,     &evaluate,
              &state_to_text,     &get_extension, &last_error, &destroy};
   dense_index_ = {sizeof(mra_dense_index_extension), &get_box};
+  lazy_edges_ = {sizeof(mra_lazy_edges_extension), &lazy_is_lazy, &lazy_edge_valid};
 }
 
 template <class Body>
@@ -138,6 +139,8 @@ const void* DomainAdapter::get_extension(const mra_domain* d, const char* id) {
     }
     return &a.dense_index_;
   }
+  if (std::strcmp(id, MRA_EXTENSION_LAZY_EDGES_DRAFT) == 0)
+    return a.domain_.offers_lazy_edges() ? &a.lazy_edges_ : nullptr;
   // The tables are filled here, on first use, so that a planner that never asks pays nothing.
   try {
     if (std::strcmp(id, MRA_EXTENSION_CONTINUOUS_SPACE) == 0) {
@@ -207,6 +210,21 @@ template <class Reader>
 const Reader& DomainAdapter::reader_of(const Offered<Reader>& offered) {
   if (!offered.reader) throw PluginError(offered.broken);
   return *offered.reader;
+}
+
+mra_status DomainAdapter::lazy_is_lazy(const mra_domain* d, uint32_t* lazy) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!lazy) throw PluginError("is_lazy: NULL argument");
+    *lazy = a.domain_.lazy_edges() ? 1u : 0u;
+  });
+}
+
+mra_status DomainAdapter::lazy_edge_valid(const mra_domain* d, const int32_t* from,
+                                          const int32_t* to, uint32_t* valid) {
+  return guarded(d, [&](DomainAdapter& a) {
+    if (!from || !to || !valid) throw PluginError("edge_valid: NULL argument");
+    *valid = a.domain_.edge_valid(from, to) ? 1u : 0u;
+  });
 }
 
 mra_status DomainAdapter::get_box(const mra_domain* d, int32_t* lower, uint32_t* extent) {

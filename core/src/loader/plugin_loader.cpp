@@ -1036,6 +1036,12 @@ AbiDomain::AbiDomain(const Plugin& plugin, const ConfigTree& config, const HostS
       if (ext && ext->struct_size >= offsetof(mra_dense_index_extension, get_box) + sizeof(void*) &&
           ext->get_box)
         dense_index_ = ext;
+      auto* lazy = static_cast<const mra_lazy_edges_extension*>(
+          domain_->get_extension(domain_, MRA_EXTENSION_LAZY_EDGES_DRAFT));
+      if (lazy &&
+          lazy->struct_size >= offsetof(mra_lazy_edges_extension, edge_valid) + sizeof(void*) &&
+          lazy->is_lazy && lazy->edge_valid)
+        lazy_edges_ = lazy;
     }
   } catch (...) {
     domain_->destroy(domain_);
@@ -1252,6 +1258,22 @@ const mra_trajectory_file_extension* trajectory_file_extension(const mra_domain*
              : nullptr;
 }
 }  // namespace
+
+bool AbiDomain::lazy_edges() const {
+  if (!lazy_edges_) return false;
+  uint32_t lazy = 0;
+  const mra_status status = lazy_edges_->is_lazy(domain_, &lazy);
+  if (status != MRA_OK) fail("lazy_edges is_lazy", status);
+  return lazy != 0;
+}
+
+bool AbiDomain::edge_valid(const int32_t* from, const int32_t* to) const {
+  if (!lazy_edges_) throw PluginError(name() + " does not offer " + MRA_EXTENSION_LAZY_EDGES_DRAFT);
+  uint32_t valid = 0;
+  const mra_status status = lazy_edges_->edge_valid(domain_, from, to, &valid);
+  if (status != MRA_OK) fail("lazy_edges edge_valid", status);
+  return valid != 0;
+}
 
 bool AbiDomain::can_write_trajectory_file() const {
   return trajectory_file_extension(domain_) != nullptr;

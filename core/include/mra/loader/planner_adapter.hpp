@@ -50,6 +50,10 @@ class DomainAdapter {
   static void last_error(const mra_domain* d, mra_error* error);
   static void destroy(const mra_domain*) {}
   static mra_status get_box(const mra_domain* d, int32_t* lower, uint32_t* extent);
+  // The draft mra.lazy_edges/1-draft, forwarded when the domain offers it.
+  static mra_status lazy_is_lazy(const mra_domain* d, uint32_t* lazy);
+  static mra_status lazy_edge_valid(const mra_domain* d, const int32_t* from, const int32_t* to,
+                                    uint32_t* valid);
 
   // mra.continuous_space/1 through ContinuousSpace.
   static mra_status cs_get_info(const mra_domain* d, mra_continuous_info* info);
@@ -97,6 +101,7 @@ class DomainAdapter {
   const AbiDomain& domain_;
   mra_domain vtable_{};
   mra_dense_index_extension dense_index_{};
+  mra_lazy_edges_extension lazy_edges_{};
   Offered<ContinuousSpace> space_;
   Offered<GridOccupancy> grid_;
   Offered<Projection> projection_;

@@ -8,6 +8,7 @@
 // candidate file is probed in a child process.
 #pragma once
 
+#include <mra/abi/draft/lazy_edges.h>
 #include <mra/abi/draft/trajectory_file.h>
 #include <mra/abi/ext/dense_index.h>
 #include <mra/abi/ext/post_process.h>
@@ -218,6 +219,11 @@ class AbiDomain {
   // when the plugin offers none (or none for this problem). The engine checks every state it
   // numbers against the box, so a box too small ends a trial as an error.
   bool dense_box(int32_t* lower, uint32_t* extent) const;
+  // The draft mra.lazy_edges/1-draft: whether expand left the current problem's edge checks to
+  // edge_valid (false when the plugin does not offer it), and the check (throws PluginError).
+  bool offers_lazy_edges() const { return lazy_edges_ != nullptr; }
+  bool lazy_edges() const;
+  bool edge_valid(const int32_t* from, const int32_t* to) const;
 
   // ---- Host-facing calls.
   uint32_t resolution_count() const { return info_.resolution_count; }
@@ -289,6 +295,7 @@ class AbiDomain {
   uint32_t space_mask_limit_ = 0;                           // the mask bits resolution_count allows
   uint32_t problem_count_ = 0;                              // of the last load_problems
   const mra_dense_index_extension* dense_index_ = nullptr;  // NULL: not offered
+  const mra_lazy_edges_extension* lazy_edges_ = nullptr;    // NULL: not offered (or too short)
 };
 
 // A scheduler instance from a plugin, as the engine's Scheduler interface. choose's answer is

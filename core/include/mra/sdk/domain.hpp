@@ -19,8 +19,8 @@
 //   const std::vector<std::string>& heuristic_names() const;  // default: one, "h"; [0] admissible
 // plus the members of any extension it offers, each listed in its header under sdk/ext/:
 // render_png, dense_index, continuous_space, grid_occupancy, projection, post_process (with
-// trial_stats), and the draft trajectory_file. A class offers an extension exactly when it has
-// those members.
+// trial_stats), and the drafts trajectory_file and lazy_edges. A class offers an extension exactly
+// when it has those members.
 //
 // Every exception is caught here and becomes a status code plus the instance's last_error (with
 // the configuration node an sdk::Error names): none crosses the ABI.
@@ -31,6 +31,7 @@
 #include <mra/sdk/ext/continuous_space.hpp>
 #include <mra/sdk/ext/dense_index.hpp>
 #include <mra/sdk/ext/grid_occupancy.hpp>
+#include <mra/sdk/ext/lazy_edges.hpp>
 #include <mra/sdk/ext/post_process.hpp>
 #include <mra/sdk/ext/projection.hpp>
 #include <mra/sdk/ext/render_png.hpp>
@@ -300,7 +301,8 @@ class DomainBinding {
           ext::ProjectionBinding<T, Access>::find(id),
           ext::GridOccupancyBinding<T, Access>::find(id),
           ext::PostProcessBinding<T, Access>::find(id),
-          ext::TrajectoryFileBinding<T, Access>::find(id)})
+          ext::TrajectoryFileBinding<T, Access>::find(id),
+          ext::LazyEdgesBinding<T, Access>::find(id)})
       if (table) return table;
     return nullptr;
   }

@@ -9,9 +9,11 @@
 #pragma once
 
 #include <mra/abi/domain.h>
+#include <mra/abi/draft/lazy_edges.h>
 #include <mra/abi/ext/dense_index.h>
 #include <mra/sdk/config.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <new>
 #include <string>
@@ -32,6 +34,11 @@ class DomainView {
     for (uint32_t i = 0; i < info_.heuristic_count; ++i)
       heuristic_names_.emplace_back(info_.heuristic_names[i]);
     dense_ = static_cast<const mra_dense_index_extension*>(extension(MRA_EXTENSION_DENSE_INDEX));
+    lazy_ = static_cast<const mra_lazy_edges_extension*>(extension(MRA_EXTENSION_LAZY_EDGES_DRAFT));
+    if (lazy_ &&
+        (lazy_->struct_size < offsetof(mra_lazy_edges_extension, edge_valid) + sizeof(void*) ||
+         !lazy_->is_lazy || !lazy_->edge_valid))
+      lazy_ = nullptr;
   }
 
   // ---- The engine's domain concept.
@@ -55,6 +62,21 @@ class DomainView {
     if (status == MRA_ERROR_UNSUPPORTED) return false;
     if (status != MRA_OK) fail("dense_index get_box", status);
     return true;
+  }
+  // The draft mra.lazy_edges/1-draft: asked once per search (false when not offered), and
+  // each edge the engine verifies.
+  bool lazy_edges() const {
+    if (!lazy_) return false;
+    uint32_t lazy = 0;
+    const mra_status status = lazy_->is_lazy(domain_, &lazy);
+    if (status != MRA_OK) fail("lazy_edges is_lazy", status);
+    return lazy != 0;
+  }
+  bool edge_valid(const int32_t* from, const int32_t* to) const {
+    uint32_t valid = 0;
+    const mra_status status = lazy_->edge_valid(domain_, from, to, &valid);
+    if (status != MRA_OK) fail("lazy_edges edge_valid", status);
+    return valid != 0;
   }
   std::string state_to_text(const int32_t* state) const {
     char text[256];
@@ -90,6 +112,7 @@ class DomainView {
   mra_domain_info info_{};
   std::vector<std::string> resolution_names_, heuristic_names_;
   const mra_dense_index_extension* dense_ = nullptr;
+  const mra_lazy_edges_extension* lazy_ = nullptr;  // NULL: not offered (or too short)
 };
 
 }  // namespace mra::sdk
