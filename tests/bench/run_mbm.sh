@@ -6,21 +6,24 @@
 # Results go to results/bench/mbm_<scenario>[-TAG]/.
 #
 #   tests/bench/run_mbm.sh [--problems N] [--time-limit S] [--planners LABEL,...] [--tag TAG]
-#                          [--fresh] [SCENARIO...]
+#                          [--lazy on|off] [--fresh] [SCENARIO...]
 #
 # --problems N takes the first N problems of each scenario (default all 100); --planners runs only
-# the planners with these labels (MRA*, WA-MR, WA*, RRT-C, RRT*). An existing output folder is
-# never replaced silently: --fresh deletes it first. Timed: run it alone, under
-# `flock -x /tmp/mra-cpu.lock`. Needs ../shared/data.
+# the planners with these labels (MRA*, WA-MR, WA*, RRT-C, RRT*); --lazy sets the domain's
+# lazy_edges (lazy edge evaluation for the lattice planners; otherwise the configs' value). An
+# existing output folder is never replaced silently: --fresh deletes it first. Timed: run it
+# alone, under `flock -x /tmp/mra-cpu.lock`. Needs ../shared/data.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-problems="" time_limit="" scenarios=() planners="" tag="" fresh=""
+problems="" time_limit="" scenarios=() planners="" tag="" fresh="" lazy=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --problems) problems="$2"; shift 2 ;;
     --time-limit) time_limit="$2"; shift 2 ;;
     --planners) planners="$2"; shift 2 ;;
     --tag) tag="$2"; shift 2 ;;
+    --lazy) lazy="$2"; shift 2
+      [[ "$lazy" == on || "$lazy" == off ]] || { echo "run_mbm.sh: --lazy on|off" >&2; exit 2; } ;;
     --fresh) fresh=1; shift ;;
     -*) echo "run_mbm.sh: unknown option $1" >&2; exit 2 ;;
     *) scenarios+=("$1"); shift ;;
@@ -47,9 +50,9 @@ for s in "${scenarios[@]}"; do
   [[ -f "$config" ]] || { echo "run_mbm.sh: no such scenario config: $config" >&2; exit 2; }
   # A copy beside the original, so its relative paths still resolve, with the overrides applied.
   copy="$root/configs/mbm/.bench_$s${tag:+-$tag}.$$.yaml"
-  python3 - "$config" "$copy" "$problems" "$time_limit" "$planners" <<'PY'
+  python3 - "$config" "$copy" "$problems" "$time_limit" "$planners" "$lazy" <<'PY'
 import re, sys
-src, dst, problems, limit, planners = sys.argv[1:]
+src, dst, problems, limit, planners, lazy = sys.argv[1:]
 text = open(src).read()
 if planners:
     wanted = set(planners.split(","))
@@ -69,6 +72,10 @@ if problems:
     text = re.sub(r"(?m)^(  folder: .*)$", r"\1\n  count: " + problems, text, count=1)
 if limit:
     text = re.sub(r"(?m)^time_limit: \S+", "time_limit: " + limit, text, count=1)
+if lazy:
+    text = re.sub(r"(?m)^    lazy_edges: .*\n", "", text)
+    text = re.sub(r"(?m)^(    motion_step: .*)$",
+                  r"\1\n    lazy_edges: " + ("true" if lazy == "on" else "false"), text, count=1)
 open(dst, "w").write(text)
 PY
   out="$(output_of "$s")"

@@ -381,7 +381,9 @@ bool ArmDomain::snap(const int32_t* state, int32_t* out) const {
     const double d = lattice_.distance(state, goal_units_.data());
     if (d == 0 || d > settings_.snap_joint_distance) return false;
     ++snaps_tried_;
-    if (!motion_valid(state, goal_units_.data())) {
+    // Lazily only the goal configuration (cached): the motion is left to the search.
+    if (!(settings_.lazy_edges ? lattice_point_free(goal_units_.data())
+                               : motion_valid(state, goal_units_.data()))) {
       ++snap_blocked_;
       return false;
     }
@@ -528,7 +530,7 @@ void ArmDomain::expand(const int32_t* state, uint32_t resolution, mra_successor_
   }
   for (uint32_t k = 0; k < lattice_.primitive_count(); ++k) {
     if (!lattice_.apply(state, resolution, k, next)) continue;
-    if (!motion_valid(state, next)) continue;
+    if (!(settings_.lazy_edges ? lattice_point_free(next) : motion_valid(state, next))) continue;
     evaluate(next, h_.data(), &mask, &flags);
     sink.push(next, lattice_.distance(state, next), h_.data(), mask, flags);
   }

@@ -72,6 +72,11 @@ struct Settings {
   double elbow_radius = 0.3;  // metres of the tip from the goal position
   double elbow_cap = 1.0;     // metres
   int elbow_frame = 4;
+  // Lazy edge evaluation (the draft mra.lazy_edges/1-draft): expand checks a lattice
+  // successor's configuration only, and the search checks the motion to it (edge_valid) when it
+  // expands the successor or returns a path through it. The joint goal's snap motion likewise;
+  // a pose goal's snap checks its motion at once (which IK solution to take depends on it).
+  bool lazy_edges = false;
   // Workspace Dijkstra.
   double voxel_size = 0.02;
   double inflation = 0.04;
@@ -122,6 +127,9 @@ class ArmDomain {
   const std::vector<std::string>& resolution_names() const { return resolution_names_; }
   uint32_t heuristic_count() const { return static_cast<uint32_t>(heuristic_kinds_.size()); }
   void expand(const int32_t* state, uint32_t resolution, mra_successor_batch& out) const;
+  // Lazy edges (Settings::lazy_edges): the motion check expand left to the search.
+  bool lazy_edges() const { return settings_.lazy_edges; }
+  bool edge_valid(const int32_t* from, const int32_t* to) const { return motion_valid(from, to); }
   void evaluate(const int32_t* state, double* h, uint32_t* space_mask, uint32_t* flags) const;
 
   // ---- Host-facing -------------------------------------------------------------------------

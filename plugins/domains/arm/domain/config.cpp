@@ -157,6 +157,7 @@ Settings settings_from(const Config& c) {
     }
   }
   s.motion_step = positive(c, "motion_step", 3.0) * kPi / 180;
+  s.lazy_edges = c.get_bool("lazy_edges", s.lazy_edges);
   if (c.has("heuristics")) {
     s.heuristics = c.get("heuristics").as_string_list();
     const std::vector<std::string>& known = ArmDomain::known_heuristics();
@@ -259,6 +260,7 @@ ArmDomain::ArmDomain(const Config& config, const mra::sdk::Host& host, Flavor fl
                               "collision",
                               "resolutions",
                               "motion_step",
+                              "lazy_edges",
                               "heuristics",
                               "orientation_weight",
                               "goal_joints_weight",
