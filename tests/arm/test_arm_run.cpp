@@ -1,6 +1,7 @@
 // The arm plugin end to end through `mra run` on MotionBenchMaker's Panda: a problem of each
-// scenario solves, every returned trajectory re-checks free at a finer step and ends at the
-// request's goal; and every bad scene, request or key is one error line naming the file and key.
+// scenario solves, eagerly and with lazy edges, every returned trajectory re-checks free at a
+// finer step and ends at the request's goal; and every bad scene, request or key is one error line
+// naming the file and key.
 #include <yaml-cpp/yaml.h>
 #include <catch2/catch.hpp>
 
@@ -95,12 +96,20 @@ const std::string kFarBox =
 
 }  // namespace
 
-TEST_CASE("arm end to end: a Panda problem of each MotionBenchMaker scenario solves", "[arm]") {
+TEST_CASE(
+    "arm end to end: a Panda problem of each MotionBenchMaker scenario solves, eagerly and "
+    "with lazy edges",
+    "[arm]") {
   if (!have_panda()) return;
+  // Lazily the motions are checked by the search only for the states it expands and the path it
+  // returns: the re-check below is what shows that no unchecked motion is returned.
+  const bool lazy = GENERATE(false, true);
+  INFO("lazy_edges: " << lazy);
   mra::test::TempDir dir("arm_run_");
   std::string folders = "  kind: moveit\n  count: 1\n  folder:\n";
   for (const std::string& s : kScenarios) folders += "    - " + kPanda + "/problems/" + s + "\n";
-  const std::string config = dir.write("e.yaml", experiment(folders));
+  const std::string config = dir.write(
+      "e.yaml", experiment(folders, lazy ? "    lazy_edges: true\n" : "    lazy_edges: false\n"));
   const fs::path out = dir.path() / "out";
   const Run r = run_mra({"run", config, "--output", out.string(), "--quiet"}, dir.path());
   INFO(r.out << r.err);
