@@ -133,15 +133,14 @@ class RoundRobin : public mra::search::Scheduler {
 struct Planner {
   const char* name;
   PlannerSpec spec;
-  double bound;  // on the optimal cost
 };
 
 std::vector<Planner> planners() {
-  return {{"A*", PlannerSpec::weighted_a(0, 1.0), 1.0},
-          {"WA*", PlannerSpec::weighted_a(0, 2.0), 2.0},
-          {"WA-MR", PlannerSpec::weighted_a_mr({0, 1}, 2.0), 2.0},
-          {"MRA*", PlannerSpec::mra({0, 1}, 2.0, 1.5), 3.0},
-          {"MRA* inadmissible queues", PlannerSpec::mra({0, 1}, 1.5, 2.0, 1), 3.0}};
+  return {{"A*", PlannerSpec::weighted_a(0, 1.0)},
+          {"WA*", PlannerSpec::weighted_a(0, 2.0)},
+          {"WA-MR", PlannerSpec::weighted_a_mr({0, 1}, 2.0)},
+          {"MRA*", PlannerSpec::mra({0, 1}, 2.0, 1.5)},
+          {"MRA* inadmissible queues", PlannerSpec::mra({0, 1}, 1.5, 2.0, 1)}};
 }
 
 SearchResult solve(const WalledGrid& grid, const PlannerSpec& spec) {
@@ -185,7 +184,7 @@ TEST_CASE("a lazy search never returns the invalid edge that the cheapest moves 
     REQUIRE(r.status == SearchStatus::kSolved);
     check_path(gap, r);
     CHECK(r.edges_invalid > 0);
-    CHECK(r.cost <= p.bound * 22.0 + 1e-9);
+    CHECK(r.cost <= p.spec.bound() * 22.0 + 1e-9);
   }
   // A* finds the optimum (22: the gap lies on a cheapest path) through the gap.
   const SearchResult a = solve(gap, PlannerSpec::weighted_a(0, 1.0));
@@ -214,9 +213,9 @@ TEST_CASE("lazy and eager searches agree on random walled grids", "[lazy]") {
       ++solved;
       invalid_seen += l.edges_invalid > 0;
       check_path(lazy, l);
-      CHECK(l.cost <= p.bound * optimum.cost + 1e-9);
+      CHECK(l.cost <= p.spec.bound() * optimum.cost + 1e-9);
       CHECK(l.goal_g >= l.cost - 1e-9);
-      if (p.bound == 1.0) CHECK(l.cost == optimum.cost);
+      if (p.spec.bound() == 1.0) CHECK(l.cost == optimum.cost);
       // Eagerly no edge is verified; lazily each verification is one edge_valid call.
       CHECK(e.edges_verified == 0);
       CHECK(l.edges_verified > 0);
