@@ -648,3 +648,47 @@ TEST_CASE("collision: body outlines are the robot's static body, not the scene",
     CHECK(highest > 1.0);
   }
 }
+
+TEST_CASE("collision: pr2arm's extra spheres hold the shoulder housing below the shoulder",
+          "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  const std::vector<CollisionSpec::ExtraSphere> housing = pr2_shoulder_housing_spheres();
+  // Every vertex of the pan link's collision mesh more than 0.2 m under the joint lies in one of
+  // them (the model's own sphere of the link ends 0.2 m under it).
+  const TriangleMesh mesh =
+      read_mesh(mra::test::shared_data_file("pr2/pr2_description/urdf/meshes/shoulder_v0",
+                                            "shoulder_pan.stl"),
+                Eigen::Vector3d::Ones(), "shoulder_pan.stl");
+  std::size_t below = 0;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    if (v.z() > -0.2) continue;
+    ++below;
+    bool inside = false;
+    for (const CollisionSpec::ExtraSphere& s : housing)
+      inside = inside || (s.link == "r_shoulder_pan_link" && (v - s.center).norm() <= s.radius);
+    INFO("vertex " << v.transpose());
+    CHECK(inside);
+  }
+  CHECK(below > 100);
+
+  // The checker uses them: a 2 cm box inside the housing, 0.35 m under the shoulder and 0.1 m
+  // beside its axis, collides with the arm at every shoulder pan (the housing turns about its
+  // own axis), and not without them.
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  std::vector<double> q = {0.0, 0.0, 0.0, -0.3, 0.0, -0.3, 0.0};
+  std::vector<Eigen::Isometry3d> frames(arm->dof() + 1);
+  arm->frames(q.data(), frames.data());
+  Scene probe;
+  probe.shapes.push_back(box("probe", frames[1] * Eigen::Vector3d(0.0, 0.1, -0.35), 0.02));
+  CollisionSpec with = model_spec(CollisionSpec::RobotModel::spheres), without = with;
+  with.extra_spheres = housing;
+  auto checker = CollisionChecker::create(*arm, probe, with);
+  auto bare = CollisionChecker::create(*arm, probe, without);
+  // (The right pan's upper limit is 0.56 rad.)
+  for (const double pan : {-0.6, -0.3, 0.0, 0.5}) {
+    INFO("shoulder pan " << pan);
+    q[0] = pan;
+    CHECK_FALSE(checker->state_free(q.data()));
+    CHECK(bare->state_free(q.data()));
+  }
+}

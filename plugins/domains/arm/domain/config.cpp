@@ -100,10 +100,11 @@ RobotSpec robot_spec(const Config& c, ArmDomain::Flavor flavor, const Srdf* srdf
   return spec;
 }
 
-CollisionSpec collision_spec(const Config& c, const Srdf* srdf, bool batch_default) {
+CollisionSpec collision_spec(const Config& c, const Srdf* srdf, bool batch_default,
+                             const std::vector<CollisionSpec::ExtraSphere>& extra_default) {
   CollisionSpec spec;
-  c.reject_unknown_keys(
-      {"robot_model", "spheres", "urdf", "padding", "disabled_pairs", "sampling_seed", "batch"});
+  c.reject_unknown_keys({"robot_model", "spheres", "extra_spheres", "urdf", "padding",
+                         "disabled_pairs", "sampling_seed", "batch"});
   const std::string model = c.get_string("robot_model", "meshes");
   if (model == "meshes")
     spec.robot_model = CollisionSpec::RobotModel::meshes;
@@ -114,6 +115,20 @@ CollisionSpec collision_spec(const Config& c, const Srdf* srdf, bool batch_defau
   if (c.has("spheres")) spec.spheres_path = existing_file(c.get("spheres"));
   if (spec.robot_model == CollisionSpec::RobotModel::spheres && spec.spheres_path.empty())
     c.require("spheres");
+  if (!c.has("extra_spheres") && spec.robot_model == CollisionSpec::RobotModel::spheres)
+    spec.extra_spheres = extra_default;
+  for (const Config& s : c.get("extra_spheres").items()) {
+    if (spec.robot_model != CollisionSpec::RobotModel::spheres)
+      c.get("extra_spheres").fail("needs robot_model: spheres");
+    s.reject_unknown_keys({"link", "x", "y", "z", "radius"});
+    CollisionSpec::ExtraSphere extra;
+    extra.link = s.require("link").as_string();
+    extra.center = {s.require("x").as_double(), s.require("y").as_double(),
+                    s.require("z").as_double()};
+    extra.radius = s.require("radius").as_double();
+    if (!(extra.radius > 0)) s.get("radius").fail("must be positive");
+    spec.extra_spheres.push_back(extra);
+  }
   spec.padding = c.get_double("padding", 0.0);
   if (spec.padding < 0) c.get("padding").fail("must be >= 0");
   const Config pairs = c.get("disabled_pairs");
@@ -290,7 +305,9 @@ ArmDomain::ArmDomain(const Config& config, const mra::sdk::Host& host, Flavor fl
   // The batched checker pays on the Panda (MotionBenchMaker 2-3x faster); on the PR2's scenes
   // it measured no faster (docs/arm.md), so pr2arm keeps the reference unless asked.
   const CollisionSpec collision =
-      collision_spec(config.get("collision"), srdf ? &*srdf : nullptr, flavor == Flavor::arm);
+      collision_spec(config.get("collision"), srdf ? &*srdf : nullptr, flavor == Flavor::arm,
+                     flavor == Flavor::pr2 ? pr2_shoulder_housing_spheres()
+                                           : std::vector<CollisionSpec::ExtraSphere>{});
   settings_ = settings_from(config);
   try {
     arm_ = ArmModel::load(robot);

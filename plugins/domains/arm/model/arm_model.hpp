@@ -213,7 +213,15 @@ struct CollisionSpec {
   enum class RobotModel { meshes, spheres };
   RobotModel robot_model = RobotModel::meshes;
   std::string spheres_path;  // SMPL sphere model (smpl_collision_model_pr2.yaml) for `spheres`
-  double padding = 0.0;      // metres added around robot geometry
+  // Spheres added to the sphere model's, for `spheres`: a part the model lacks (the PR2's
+  // shoulder housing below the shoulder pan joint). Centre in the link's frame, metres.
+  struct ExtraSphere {
+    std::string link;
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    double radius = 0.0;
+  };
+  std::vector<ExtraSphere> extra_spheres;
+  double padding = 0.0;  // metres added around robot geometry
   // Link pairs never checked against each other; empty = compute by sampling (adjacent and
   // always-touching pairs, as MoveIt's setup assistant does).
   std::vector<std::pair<std::string, std::string>> disabled_pairs;
@@ -223,6 +231,15 @@ struct CollisionSpec {
   // with the reference (false) to within SphereBatch's 10 micrometre slack, on the safe side.
   bool batch = true;
 };
+
+// pr2arm's default CollisionSpec::extra_spheres (its collision.extra_spheres): the right shoulder
+// housing, which hangs from the shoulder pan joint to 0.49 m below it (a cylinder of 0.127 m
+// radius about the joint's axis in shoulder_v0/shoulder_pan.stl) and which the SMPL model's one
+// sphere of r_shoulder_pan_link (0.16 m, reaching 0.2 m below the joint) leaves out. Three
+// spheres of 0.161 m along the housing, 4 cm behind the axis (the housing's front is flat, 7 cm
+// ahead of it: the spheres reach 12 cm ahead, where the upper arm swings down), hold every vertex
+// of the mesh below z = -0.2 m, and with the model's sphere every one below -0.12 m, unpadded.
+std::vector<CollisionSpec::ExtraSphere> pr2_shoulder_housing_spheres();
 
 // Checks arm configurations against the scene, the rest of the robot and the arm itself. Not
 // thread-safe: one per domain instance.

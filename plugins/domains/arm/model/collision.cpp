@@ -324,6 +324,16 @@ std::map<std::string, std::vector<Sphere>> read_spheres(const std::string& path,
   return out;
 }
 
+}  // namespace
+
+std::vector<CollisionSpec::ExtraSphere> pr2_shoulder_housing_spheres() {
+  return {{"r_shoulder_pan_link", {-0.04, 0.0, -0.16}, 0.161},
+          {"r_shoulder_pan_link", {-0.04, 0.0, -0.30}, 0.161},
+          {"r_shoulder_pan_link", {-0.04, 0.0, -0.44}, 0.161}};
+}
+
+namespace {
+
 class BulletChecker : public CollisionChecker {
  public:
   BulletChecker(const UrdfArm& arm, const Scene& scene, const CollisionSpec& spec);
@@ -714,6 +724,13 @@ BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const Colli
   std::map<std::string, std::vector<Sphere>> spheres;
   if (spec.robot_model == CollisionSpec::RobotModel::spheres)
     spheres = read_spheres(spec.spheres_path, arm);
+  for (const CollisionSpec::ExtraSphere& extra : spec.extra_spheres) {
+    bool known = false;
+    for (const RobotLink& l : arm.links()) known = known || l.name == extra.link;
+    if (!known) throw ModelError("extra_spheres", "no link '" + extra.link + "' in the URDF");
+    if (!(extra.radius > 0)) throw ModelError("extra_spheres", "a radius must be positive");
+    spheres[extra.link].push_back(Sphere{extra.center, extra.radius});
+  }
   const std::vector<RobotLink>& links = arm.links();
   std::vector<int> link_slot(links.size(), -1);
   for (std::size_t i = 0; i < links.size(); ++i) {
@@ -859,6 +876,8 @@ std::string BulletChecker::separation_key(const CollisionSpec& spec) const {
   key << (spec.robot_model == CollisionSpec::RobotModel::meshes ? "meshes" : spec.spheres_path)
       << '\n'
       << spec.padding << '\n';
+  for (const CollisionSpec::ExtraSphere& s : spec.extra_spheres)
+    key << s.link << ' ' << s.center.transpose() << ' ' << s.radius << '\n';
   for (const auto& [a, b] : disabled_) key << a << ' ' << b << '\n';
   return key.str();
 }
