@@ -384,6 +384,12 @@ TEST_CASE("validate: extensions: good ones pass, naming what they offer") {
     CHECK(r.code == 0);
   }
   {
+    Result r = validate_line_extensions("{length: 40, trajectory_file: ok}");
+    INFO(r.describe());
+    CHECK(r.at("extensions").status == "PASS");
+    CHECK_THAT(r.at("extensions").detail, Catch::Contains("mra.trajectory_file/1-draft"));
+  }
+  {
     Result r = validate_line_extensions("{length: 40, post_process: lattice_only}");
     INFO(r.describe());
     CHECK(r.at("extensions").status == "PASS");
@@ -409,6 +415,9 @@ TEST_CASE("validate: extensions: each broken one fails extensions only, naming w
        "trial_stats: stat 1 has no valid name (lowercase letters, digits, '_')"},
       {"{length: 40, trial_stats: nan_value}", "trial_stats: 'problem' is not finite"},
       {"{length: 40, trial_stats: count_65}", "mra.trial_stats/1 is malformed"},
+      {"{length: 40, trajectory_file: short_struct}",
+       "mra.trajectory_file/1-draft: 'write' lies past struct_size 8 (the host cannot read it)"},
+      {"{length: 40, trajectory_file: null_write}", "mra.trajectory_file/1-draft: 'write' is NULL"},
   };
   for (const auto& [config, message] : cases) {
     Result r = validate_line_extensions(config);

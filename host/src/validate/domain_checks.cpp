@@ -9,6 +9,8 @@
 #include "text.hpp"
 #include "validate/checks.hpp"
 
+#include <mra/abi/draft/lazy_edges.h>
+#include <mra/abi/draft/trajectory_file.h>
 #include <mra/abi/ext/dense_index.h>
 #include <mra/abi/ext/post_process.h>
 #include <mra/abi/ext/projection.h>
@@ -959,6 +961,23 @@ Verdict check_extensions(const Context& c, const Plugin* plugin) {
     MRA_VALIDATE_FUNCTION(mra_render_png_extension, render, render, problems)
     structure(MRA_EXTENSION_RENDER_PNG, problems);
     offered.push_back(MRA_EXTENSION_RENDER_PNG);
+  }
+  // The drafts: a malformed one is ignored by mra run (no file written, edges checked eagerly),
+  // which only validate can tell the author.
+  if (const auto* traj = static_cast<const mra_trajectory_file_extension*>(
+          extension_of(*d, MRA_EXTENSION_TRAJECTORY_FILE_DRAFT))) {
+    std::vector<std::string> problems;
+    MRA_VALIDATE_FUNCTION(mra_trajectory_file_extension, traj, write, problems)
+    structure(MRA_EXTENSION_TRAJECTORY_FILE_DRAFT, problems);
+    offered.push_back(MRA_EXTENSION_TRAJECTORY_FILE_DRAFT);
+  }
+  if (const auto* lazy = static_cast<const mra_lazy_edges_extension*>(
+          extension_of(*d, MRA_EXTENSION_LAZY_EDGES_DRAFT))) {
+    std::vector<std::string> problems;
+    MRA_VALIDATE_FUNCTION(mra_lazy_edges_extension, lazy, is_lazy, problems)
+    MRA_VALIDATE_FUNCTION(mra_lazy_edges_extension, lazy, edge_valid, problems)
+    structure(MRA_EXTENSION_LAZY_EDGES_DRAFT, problems);
+    offered.push_back(MRA_EXTENSION_LAZY_EDGES_DRAFT);
   }
   // The host's own wrappers check these two (struct, functions, get_info's values).
   std::unique_ptr<ContinuousSpace> space;
