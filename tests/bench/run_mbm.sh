@@ -6,22 +6,24 @@
 # Results go to results/bench/mbm_<scenario>[-TAG]/.
 #
 #   tests/bench/run_mbm.sh [--problems N] [--time-limit S] [--planners LABEL,...] [--tag TAG]
-#                          [--lazy on|off] [--fresh] [SCENARIO...]
+#                          [--lazy on|off] [--jobs J] [--fresh] [SCENARIO...]
 #
 # --problems N takes the first N problems of each scenario (default all 100); --planners runs only
 # the planners with these labels (MRA*, WA-MR, WA*, RRT-C, RRT*); --lazy sets the domain's
-# lazy_edges (lazy edge evaluation for the lattice planners; otherwise the configs' value). An
-# existing output folder is never replaced silently: --fresh deletes it first. Timed: run it
-# alone, under `flock -x /tmp/mra-cpu.lock`. Needs ../shared/data.
+# lazy_edges (lazy edge evaluation for the lattice planners; otherwise the configs' value);
+# --jobs J runs J trials at once (`mra run --jobs`, default 1). An existing output folder is
+# never replaced silently: --fresh deletes it first. Timed: run it alone, under
+# `flock -x /tmp/mra-cpu.lock`. Needs ../shared/data.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-problems="" time_limit="" scenarios=() planners="" tag="" fresh="" lazy=""
+problems="" time_limit="" scenarios=() planners="" tag="" fresh="" lazy="" jobs=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --problems) problems="$2"; shift 2 ;;
     --time-limit) time_limit="$2"; shift 2 ;;
     --planners) planners="$2"; shift 2 ;;
     --tag) tag="$2"; shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
     --lazy) lazy="$2"; shift 2
       [[ "$lazy" == on || "$lazy" == off ]] || { echo "run_mbm.sh: --lazy on|off" >&2; exit 2; } ;;
     --fresh) fresh=1; shift ;;
@@ -82,7 +84,7 @@ PY
   [[ -n "$fresh" ]] && rm -rf "$out"
   echo "== $s ==" >&2
   status=0
-  "$mra" run "$copy" --output "$out" --quiet >"$work/$s.log" 2>&1 || status=$?
+  "$mra" run "$copy" --output "$out" --jobs "$jobs" --quiet >"$work/$s.log" 2>&1 || status=$?
   rm -f "$copy"
   if [[ $status -ne 0 ]]; then cat "$work/$s.log" >&2; exit $status; fi
   grep -h "left out" "$work/$s.log" >&2 || true

@@ -76,6 +76,7 @@ struct Settings {
   // successor's configuration only, and the search checks the motion to it (edge_valid) when it
   // expands the successor or returns a path through it. The joint goal's snap motion likewise;
   // a pose goal's snap checks its motion at once (which IK solution to take depends on it).
+  // Default: on for arm, off for pr2arm.
   bool lazy_edges = false;
   // Workspace Dijkstra.
   double voxel_size = 0.02;

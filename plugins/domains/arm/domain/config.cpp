@@ -309,6 +309,9 @@ ArmDomain::ArmDomain(const Config& config, const mra::sdk::Host& host, Flavor fl
                      flavor == Flavor::pr2 ? pr2_shoulder_housing_spheres()
                                            : std::vector<CollisionSpec::ExtraSphere>{});
   settings_ = settings_from(config);
+  // Lazy edges measured faster on MotionBenchMaker's Panda (docs/arm.md); pr2arm keeps the
+  // eager checks of its published figures unless asked.
+  if (!config.has("lazy_edges")) settings_.lazy_edges = flavor == Flavor::arm;
   try {
     arm_ = ArmModel::load(robot);
   } catch (const ModelError& e) {
