@@ -2617,7 +2617,7 @@ TEST_CASE("isolation: a plugin that fails only when resolved again costs one lin
     INFO(c.in);
     if (kSanitized) continue;  // a sanitizer reports the crash its own way, before the line
     World w;
-    use_misbehaving_fixture(w, "0.5", true);
+    use_misbehaving_fixture(w);
     w.write();
     // An earlier run's records: kept whatever the resumed run's second resolution does.
     RunResult first = w.run();

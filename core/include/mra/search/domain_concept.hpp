@@ -105,6 +105,16 @@ bool lazy_edges_of(const D& domain) {
     return (void)domain, false;
 }
 
+// Whether the edge from `from` to `to` is free; only a lazy domain is asked (the engine calls
+// this only when lazy_edges_of is true).
+template <class D>
+bool edge_valid_of(const D& domain, const int32_t* from, const int32_t* to) {
+  if constexpr (has_lazy_edges<D>::value)
+    return domain.edge_valid(from, to);
+  else
+    return (void)domain, (void)from, (void)to, true;
+}
+
 // The number of heuristics a domain offers: its heuristic_count(), or 1.
 template <class D>
 uint32_t heuristic_count_of(const D& domain) {

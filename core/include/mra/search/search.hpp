@@ -535,7 +535,7 @@ class MultiResolutionSearch {
     StateRecord& record = states_[id];
     uint32_t& lazy = lazy_store_.flags(id);
     ++result_.edges_verified;
-    if (domain_.edge_valid(words_of(record.parent), words_of(id))) {
+    if (edge_valid_of(domain_, words_of(record.parent), words_of(id))) {
       lazy |= LazyEdgeStore::kVerified;
       lazy_store_.forget_candidates(id);
       return true;
