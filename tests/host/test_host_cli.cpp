@@ -3455,7 +3455,14 @@ TEST_CASE("records: ara and amra hold their solutions as time_s, cost, bound, ex
           CHECK(cost <= s[i - 1]["cost"].as<double>());
         }
       }
-      CHECK(s[0]["bound"].as<double>() == (planner == "ARA" ? 5.0 : 12.0));
+      // ARA*'s bound is its tighter epsilon' = min(epsilon, cost / lowest g + h of OPEN and
+      // INCONS).
+      if (planner == "ARA") {
+        CHECK(s[0]["bound"].as<double>() >= 1.0);
+        CHECK(s[0]["bound"].as<double>() <= 5.0);
+      } else {
+        CHECK(s[0]["bound"].as<double>() == 12.0);
+      }
       CHECK(s[s.size() - 1]["bound"].as<double>() == 1.0);
       CHECK(s[s.size() - 1]["cost"].as<double>() == Approx(optimum).epsilon(1e-9));
       CHECK(t.node["cost"].as<double>() == s[s.size() - 1]["cost"].as<double>());
