@@ -73,9 +73,7 @@ Child spawn(const std::function<void(int in, int out)>& body) {
   std::fflush(stdout);
   std::fflush(stderr);
   const pid_t parent = ::getpid();
-  Child self;
-  self.pid = parent;
-  const uint64_t inherited = kSanitized ? memory_of(self).address_space_bytes : 0;
+  const uint64_t inherited = kSanitized ? own_address_space() : 0;
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int err = errno;
@@ -166,13 +164,22 @@ Memory memory_of(const Child& child) {
   return memory;
 }
 
+uint64_t own_address_space() {
+  const int fd = ::open("/proc/self/statm", O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  char text[64];
+  const ssize_t n = ::read(fd, text, sizeof text - 1);
+  ::close(fd);
+  if (n <= 0) return 0;
+  uint64_t pages = 0;
+  for (ssize_t i = 0; i < n && text[i] >= '0' && text[i] <= '9'; ++i)
+    pages = pages * 10 + uint64_t(text[i] - '0');
+  return pages * uint64_t(::sysconf(_SC_PAGE_SIZE));
+}
+
 void limit_address_space(uint64_t bytes) {
   if (bytes == 0) return;
-  if (kSanitized) {
-    Child self;
-    self.pid = ::getpid();
-    bytes += memory_of(self).address_space_bytes;
-  }
+  if (kSanitized) bytes += own_address_space();
   rlimit limit{bytes, bytes};
   ::setrlimit(RLIMIT_AS, &limit);
 }

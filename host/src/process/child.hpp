@@ -65,6 +65,10 @@ struct Memory {
 };
 Memory memory_of(const Child& child);
 
+// This process's address space now (0 when it cannot be read). Safe in a signal handler: it
+// only opens, reads and closes /proc/self/statm.
+uint64_t own_address_space();
+
 // Caps this process's address space (RLIMIT_AS) at `bytes`; 0: no cap. A sanitizer build has
 // reserved terabytes for its shadow before any plugin runs, so there the cap is `bytes` beyond
 // what is mapped now: a plugin still gets `bytes` to allocate, and a hog is still stopped.

@@ -48,24 +48,10 @@ void put(const char* text, size_t size) {
 }
 void put(const char* text) { put(text, std::strlen(text)); }
 
-// The process's address space now, read as a handler may (open, read, close).
-uint64_t address_space_now() {
-  const int fd = ::open("/proc/self/statm", O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return 0;
-  char text[64];
-  const ssize_t n = ::read(fd, text, sizeof text - 1);
-  ::close(fd);
-  if (n <= 0) return 0;
-  uint64_t pages = 0;
-  for (ssize_t i = 0; i < n && text[i] >= '0' && text[i] <= '9'; ++i)
-    pages = pages * 10 + uint64_t(text[i] - '0');
-  return pages * uint64_t(::sysconf(_SC_PAGE_SIZE));
-}
-
 [[noreturn]] void last_words(const char* what, const char* more = "") {
   put(g_where, g_where_size);
   // A crash near the limit is the memory running out (a careless plugin's unchecked malloc).
-  if (g_space_limit && address_space_now() >= g_space_limit / 10 * 9) {
+  if (g_space_limit && own_address_space() >= g_space_limit / 10 * 9) {
     put("ran out of memory");
     put(g_limit, g_limit_size);
   } else {
@@ -154,7 +140,7 @@ StepGuard::StepGuard(uint64_t memory_limit) : memory_limit_(memory_limit) {
   g_space_limit = 0;
   rlimit limit{};
   if (memory_limit_ && ::getrlimit(RLIMIT_AS, &limit) == 0) {
-    const uint64_t wanted = address_space_now() + memory_limit_;
+    const uint64_t wanted = own_address_space() + memory_limit_;
     if (limit.rlim_cur == RLIM_INFINITY || wanted < limit.rlim_cur) {
       rlimit lower = limit;
       lower.rlim_cur = wanted;
