@@ -22,17 +22,6 @@
 
 namespace mra::search {
 
-// Asks for the cache line at `p` with intent to write (PREFETCHW on x86-64, which GCC emits for
-// __builtin_prefetch(p, 1) only with -mprfchw): a later store then finds the line owned, instead
-// of fetching it when it commits.
-inline void prefetch_for_write(const void* p) {
-#if defined(__x86_64__)
-  asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(p)));
-#else
-  __builtin_prefetch(p, 1);
-#endif
-}
-
 // One position array of the heap's own, grown on push.
 class OwnedPositions {
  public:
@@ -190,10 +179,6 @@ class BasicIndexedHeap {
       for (uint32_t c = first + 1; c < last; ++c)
         if (less(nodes_[c], nodes_[child])) child = c;
       if (!less(nodes_[child], moving)) break;
-      // The child's position is stored next, most often to a line no longer cached: asked for
-      // with intent to write as soon as its id is known, the line's fetch overlaps the levels
-      // below instead of holding up the stores behind it.
-      prefetch_for_write(&position_.at(nodes_[child].id));
       place(at, nodes_[child]);
       at = child;
     }

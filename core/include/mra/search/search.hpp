@@ -791,7 +791,6 @@ class MultiResolutionSearch {
       const uint32_t top = open_[chosen].top();
       __builtin_prefetch(&states_[top]);
       __builtin_prefetch(words_of(top));
-      prefetch_for_write(&positions_[size_t(top) << lane_shift_]);  // the pop clears it
     }
     const double popped_key = lazy_ ? open_[chosen].min_key() : 0.0;
     uint32_t id = open_[chosen].pop();
