@@ -126,16 +126,6 @@ class BasicIndexedHeap {
     return id;
   }
 
-  // Asks for the cache lines a decrease of `id`'s key reads first (its entry and its parent's),
-  // when present; changes nothing. An entry inserted long before lies in a cold part of a large
-  // heap.
-  void prefetch_entry(uint32_t id) {
-    if (!position_.has(id)) return;
-    const uint32_t at = position_.at(id) - 1;
-    __builtin_prefetch(&nodes_[at]);
-    if (at > 0) __builtin_prefetch(&nodes_[(at - 1) / kArity]);
-  }
-
   // The state at position `i` (< size()), in no particular order: for a pass over the entries.
   uint32_t id_at(size_t i) const { return nodes_[i].id; }
 

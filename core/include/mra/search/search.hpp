@@ -453,7 +453,6 @@ class MultiResolutionSearch {
                              (skip_repeat_actions_ ? ~states_[id].applied : ~0u);
     if (actions == 0) return false;
     states_[id].applied |= actions;
-    const uint32_t queue_count = uint32_t(spec.queues.size());
     for (uint32_t r = 0; r < 32; ++r) {
       if (!((actions >> r) & 1u)) continue;
       batch_.count = 0;
@@ -486,15 +485,6 @@ class MultiResolutionSearch {
         batch_ids_[i] = succ;
         __builtin_prefetch(&states_[succ]);
         __builtin_prefetch(&positions_[size_t(succ) << lane_shift_]);
-      }
-      // Then, with the records and positions on their way, the heap entries that relaxing will
-      // decrease: a successor whose g improves and that a queue holds gets its key lowered in
-      // place, and on MRA*'s anchor and finest queue that entry was mostly inserted long before,
-      // in a cold part of a large heap. A hint only: the search is the same.
-      for (uint32_t i = 0; i < batch_.count; ++i) {
-        const uint32_t succ = batch_ids_[i];
-        if (!(g_parent + batch_costs_[i] < states_[succ].g)) continue;
-        for (uint32_t q = 0; q < queue_count; ++q) open_[q].prefetch_entry(succ);
       }
       for (uint32_t i = 0; i < batch_.count; ++i) {
         const uint32_t succ = batch_ids_[i];
