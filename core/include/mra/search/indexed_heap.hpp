@@ -180,17 +180,6 @@ class BasicIndexedHeap {
     while (true) {
       uint32_t first = kArity * at + 1;
       if (first >= n) break;
-      // The children of all four children (the level after next, whichever child wins here):
-      // asked for now, their misses overlap this level's instead of following it. A heap of
-      // millions of entries pops through cold levels (the anchor's and the finest queue's pops
-      // reach entries inserted long before).
-      const uint32_t grand = kArity * first + 1;
-      if (grand < n) {
-        const uint32_t end = grand + kArity * kArity < n ? grand + kArity * kArity : n;
-        for (const char* line = reinterpret_cast<const char*>(&node(grand));
-             line < reinterpret_cast<const char*>(&node(end)); line += 64)
-          __builtin_prefetch(line);
-      }
       uint32_t last = first + kArity < n ? first + kArity : n;
       uint32_t child = first;
       for (uint32_t c = first + 1; c < last; ++c)
