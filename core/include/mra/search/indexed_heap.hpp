@@ -194,11 +194,11 @@ class BasicIndexedHeap {
   // Children per node. Four halve the levels of a binary heap, and with them the position stores
   // of every sift (each to the line of a different state); a level's four children lie side by
   // side.
-  static constexpr uint32_t kArity = 8;
+  static constexpr uint32_t kArity = 4;
   // Entries of 24 bytes from a page-aligned array, the root at slot kPad: every node's four
   // children then start on a 32-byte boundary and span exactly two cache lines (from slot 0,
   // half of them spanned three), and the 16 grandchildren of a node start a line and fill six.
-  static constexpr uint32_t kPad = 7;
+  static constexpr uint32_t kPad = 3;
   ZeroedArray<Node> nodes_;  // kPad unused slots, then the heap; empty until the first push
   uint32_t count_ = 0;       // entries in the heap
   Positions position_;       // per state index: position in nodes_ + 1, or 0
