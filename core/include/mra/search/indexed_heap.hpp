@@ -70,14 +70,14 @@ class BasicIndexedHeap {
  public:
   static constexpr uint32_t kAbsent = 0xffffffffu;
 
-  bool empty() const { return count_ == 0; }
-  size_t size() const { return count_; }
+  bool empty() const { return nodes_.empty(); }
+  size_t size() const { return nodes_.size(); }
   double min_key() const {
-    return count_ == 0 ? std::numeric_limits<double>::infinity() : node(0).key;
+    return nodes_.empty() ? std::numeric_limits<double>::infinity() : nodes_[0].key;
   }
-  uint32_t top() const { return node(0).id; }
+  uint32_t top() const { return nodes_[0].id; }
   // The tie value of the top (the engine's h of the top in this queue's heuristic).
-  double top_tie() const { return node(0).tie; }
+  double top_tie() const { return nodes_[0].tie; }
   bool contains(uint32_t id) const { return position_.has(id); }
   Positions& positions() { return position_; }
 
@@ -85,17 +85,15 @@ class BasicIndexedHeap {
   // reported size starts again from nothing (ZeroedArray::reset).
   void reset() {
     nodes_.reset();
-    count_ = 0;
     position_.reset();
   }
 
   // Maps and touches the pages of `entries` entries ahead of use (ZeroedArray::prefault).
-  void prefault(size_t entries) { nodes_.prefault(entries + kPad); }
+  void prefault(size_t entries) { nodes_.prefault(entries); }
 
   void clear() {
-    for (uint32_t i = 0; i < count_; ++i) position_.at(node(i).id) = 0;
+    for (size_t i = 0; i < nodes_.size(); ++i) position_.at(nodes_[i].id) = 0;
     nodes_.clear();
-    count_ = 0;
   }
 
   // Inserts `id`, or lowers its key if present. Keys never rise in A*-family searches (g only
@@ -104,25 +102,24 @@ class BasicIndexedHeap {
     position_.ensure(id);
     uint32_t at = position_.at(id) - 1;
     if (at == kAbsent) {
-      if (nodes_.empty()) nodes_.grow_to(kPad);
-      at = count_++;
+      at = uint32_t(nodes_.size());
       nodes_.push_back(Node{key, tie, id});
       position_.at(id) = at + 1;
     } else {
-      if (!less(Node{key, tie, id}, node(at))) return;
-      node(at).key = key;
-      node(at).tie = tie;
+      if (!less(Node{key, tie, id}, nodes_[at])) return;
+      nodes_[at].key = key;
+      nodes_[at].tie = tie;
     }
     sift_up(at);
   }
 
   uint32_t pop() {
-    uint32_t id = node(0).id;
+    uint32_t id = nodes_[0].id;
     position_.at(id) = 0;
     Node last = nodes_.back();
     nodes_.pop_back();
-    if (--count_ > 0) {
-      node(0) = last;
+    if (!nodes_.empty()) {
+      nodes_[0] = last;
       position_.at(last.id) = 1;
       sift_down(0);
     }
@@ -130,14 +127,14 @@ class BasicIndexedHeap {
   }
 
   // The state at position `i` (< size()), in no particular order: for a pass over the entries.
-  uint32_t id_at(size_t i) const { return node(uint32_t(i)).id; }
+  uint32_t id_at(size_t i) const { return nodes_[i].id; }
 
   // Gives every entry the key `key_of(id)` and restores the heap order in O(size): an anytime
   // search's weights changed (ARA*'s reorder of OPEN), and the tie values (h) did not.
   template <class KeyOf>
   void rekey(KeyOf key_of) {
-    for (uint32_t i = 0; i < count_; ++i) node(i).key = key_of(node(i).id);
-    const uint32_t n = count_;
+    for (size_t i = 0; i < nodes_.size(); ++i) nodes_[i].key = key_of(nodes_[i].id);
+    const uint32_t n = uint32_t(nodes_.size());
     if (n < 2) return;
     for (uint32_t at = (n - 2) / kArity + 1; at-- > 0;) sift_down(at);
   }
@@ -152,40 +149,37 @@ class BasicIndexedHeap {
     double tie;
     uint32_t id;
   };
-  static_assert(sizeof(Node) == 24, "kPad's alignment of the children assumes 24-byte nodes");
   static bool less(const Node& a, const Node& b) {
     if (a.key != b.key) return a.key < b.key;
     if (a.tie != b.tie) return a.tie < b.tie;
     return a.id < b.id;
   }
-  Node& node(uint32_t at) { return nodes_[size_t(at) + kPad]; }
-  const Node& node(uint32_t at) const { return nodes_[size_t(at) + kPad]; }
   void place(uint32_t at, const Node& n) {
-    node(at) = n;
+    nodes_[at] = n;
     position_.at(n.id) = at + 1;
   }
   void sift_up(uint32_t at) {
-    Node moving = node(at);
+    Node moving = nodes_[at];
     while (at > 0) {
       uint32_t parent = (at - 1) / kArity;
-      if (!less(moving, node(parent))) break;
-      place(at, node(parent));
+      if (!less(moving, nodes_[parent])) break;
+      place(at, nodes_[parent]);
       at = parent;
     }
     place(at, moving);
   }
   void sift_down(uint32_t at) {
-    Node moving = node(at);
-    const uint32_t n = count_;
+    Node moving = nodes_[at];
+    uint32_t n = uint32_t(nodes_.size());
     while (true) {
       uint32_t first = kArity * at + 1;
       if (first >= n) break;
       uint32_t last = first + kArity < n ? first + kArity : n;
       uint32_t child = first;
       for (uint32_t c = first + 1; c < last; ++c)
-        if (less(node(c), node(child))) child = c;
-      if (!less(node(child), moving)) break;
-      place(at, node(child));
+        if (less(nodes_[c], nodes_[child])) child = c;
+      if (!less(nodes_[child], moving)) break;
+      place(at, nodes_[child]);
       at = child;
     }
     place(at, moving);
@@ -195,13 +189,8 @@ class BasicIndexedHeap {
   // of every sift (each to the line of a different state); a level's four children lie side by
   // side.
   static constexpr uint32_t kArity = 4;
-  // Entries of 24 bytes from a page-aligned array, the root at slot kPad: every node's four
-  // children then start on a 32-byte boundary and span exactly two cache lines (from slot 0,
-  // half of them spanned three), and the 16 grandchildren of a node start a line and fill six.
-  static constexpr uint32_t kPad = 3;
-  ZeroedArray<Node> nodes_;  // kPad unused slots, then the heap; empty until the first push
-  uint32_t count_ = 0;       // entries in the heap
-  Positions position_;       // per state index: position in nodes_ + 1, or 0
+  ZeroedArray<Node> nodes_;
+  Positions position_;  // per state index: position in nodes_ + 1, or 0
 };
 
 using IndexedHeap = BasicIndexedHeap<OwnedPositions>;
