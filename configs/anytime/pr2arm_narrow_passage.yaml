@@ -46,9 +46,10 @@ problems:
 
 planners:
   # AMRA*: the anchor on pose_distance (heuristic 0) and one queue per resolution and bfs3d
-  # heuristic, from MRA*'s weights (w1 20, w2 25) down to 1. The anchor is not inflated, so the
-  # first iteration is the MRA* below exactly (bound w2).
-  - {label: AMRA*-flat, algorithm: amra, inflate_anchor: false,
+  # heuristic, from MRA*'s weights (w1 20, w2 25) down to 1. The anchor is not inflated and DTS
+  # draws MRA*'s random numbers (seed_label), so the first iteration is the MRA* below exactly
+  # (bound w2); with its own seed DTS would choose other queues.
+  - {label: AMRA*-flat, algorithm: amra, inflate_anchor: false, seed_label: MRA*,
      w1: [20, 10, 5, 3, 2, 1.5, 1], w2: [25, 10, 5, 3, 2, 1.5, 1],
      resolutions: ["3", "9", "27"], heuristics: [bfs3d_pose, bfs3d_pose_joints, bfs3d_pose_elbow],
      scheduler: dts}

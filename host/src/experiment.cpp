@@ -134,7 +134,7 @@ std::vector<PlannerConfig> read_planners(const std::string& file, const YAML::No
   const std::string algorithm = r.string("algorithm", "", true);
   const PlannerKind* kind = plugin_planner_kind(r, r.get("algorithm"), algorithm, base_dir);
   if (!kind->takes_any_key) {
-    std::vector<std::string> all_keys = {"label", "algorithm", "max_expansions"};
+    std::vector<std::string> all_keys = {"label", "algorithm", "max_expansions", "seed_label"};
     all_keys.insert(all_keys.end(), kind->keys.begin(), kind->keys.end());
     for (const auto& item : node) {
       const std::string key = item.first.as<std::string>();
@@ -182,6 +182,12 @@ std::vector<PlannerConfig> read_planners(const std::string& file, const YAML::No
     p.algorithm = algorithm;
     p.kind = kind;
     p.max_expansions = pr.count("max_expansions", 0);
+    p.seed_label = pr.string("seed_label", "");
+    if (pr.has("seed_label")) {
+      p.seed_label_location = pr.location(pr.get("seed_label"));
+      if (p.seed_label.empty())
+        pr.fail(pr.get("seed_label"), pr.key_path("seed_label") + ": must not be empty");
+    }
     p.plugin = kind->plugin;
     kind->parse(pr, p, base_dir, one);
     p.canonical = flow(one);
@@ -293,6 +299,11 @@ Experiment load_experiment(const std::string& path) {
       e.canonical.push_back({"planner " + p.label, p.canonical});
       e.planners.push_back(std::move(p));
     }
+
+  for (const PlannerConfig& p : e.planners)
+    if (!p.seed_label.empty() && !labels.count(p.seed_label))
+      throw InputError(p.seed_label_location.where() + ": seed_label: no planner is labelled '" +
+                       p.seed_label + "'");
 
   e.reference = r.string("reference", "");
   if (e.reference.empty()) {

@@ -52,7 +52,12 @@ struct PlannerConfig {
   std::string algorithm;
   const PlannerKind* kind = nullptr;
   uint64_t max_expansions = 0;  // 0: no limit
-  std::string canonical;        // the planner's mapping as flow-style YAML
+  // `seed_label`: the planner whose trial seeds this one's trials take (common random numbers:
+  // two planners with the same randomised scheduler then draw the same numbers on a problem);
+  // empty: this planner's own label.
+  std::string seed_label;
+  SourceLocation seed_label_location;
+  std::string canonical;  // the planner's mapping as flow-style YAML
   SourceLocation location;
   // The plugin file, and the plugin's own configuration (the mapping without the host's keys).
   std::shared_ptr<loader::Plugin> plugin;

@@ -89,7 +89,7 @@ TrialRecord trial_header(const ResolvedExperiment& r, size_t planner, uint32_t p
   rec.start = r.start_texts[problem];
   rec.goal = r.problems[problem].goal_text;
   rec.reference_cost = r.problems[problem].reference_cost;
-  rec.seed = trial_seed(r.experiment->seed, p.label, problem);
+  rec.seed = trial_seed(r.experiment->seed, p.seed_label.empty() ? p.label : p.seed_label, problem);
   rec.settings_json = p.settings_json;
   return rec;
 }

@@ -1114,6 +1114,56 @@ TEST_CASE("run: the same seed gives the same trials and another seed other probl
   CHECK(problems_a != problems_c);
 }
 
+TEST_CASE("run: seed_label gives a planner another's trial seeds, and a DTS search its choices",
+          "[host][run]") {
+  // DTS draws its choices from the trial seed, which derives from the label: A and B (the same
+  // planner) search differently; C (seed_label: A) as A does, and so does AMRA* flat's first
+  // iteration (its first weights are A's), whose search is MRA*'s.
+  World w;
+  w.yaml.planners =
+      "planners:\n"
+      "  - {label: A, algorithm: mra, w1: 4, w2: 4, resolutions: [1, 3, 9], scheduler: dts}\n"
+      "  - {label: B, algorithm: mra, w1: 4, w2: 4, resolutions: [1, 3, 9], scheduler: dts}\n"
+      "  - {label: C, algorithm: mra, w1: 4, w2: 4, resolutions: [1, 3, 9], scheduler: dts,\n"
+      "     seed_label: A}\n"
+      "  - {label: F, algorithm: amra, inflate_anchor: false, w1: [4, 1], w2: [4, 1],\n"
+      "     resolutions: [1, 3, 9], scheduler: dts, seed_label: A}\n";
+  w.yaml.problems =
+      "problems:\n"
+      "  kind: random\n"
+      "  count: 6\n"
+      "  seed: 7\n";
+  w.write();
+  RunResult r = w.run({"--quiet"});
+  require_good_run(r);
+  const auto t = by_key(read_trials(w.default_output() / "trials.jsonl"));
+  REQUIRE(t.size() == 24);
+  auto expansions = [](const YAML::Node& n) {
+    std::vector<uint64_t> v;
+    for (const auto& e : n["expansions"]) v.push_back(e.as<uint64_t>());
+    return v;
+  };
+  int differs = 0;
+  for (int p = 0; p < 6; ++p) {
+    const std::string k = "#" + std::to_string(p);
+    INFO("problem " << p);
+    const YAML::Node &a = t.at("A" + k).node, &b = t.at("B" + k).node, &c = t.at("C" + k).node,
+                     &f = t.at("F" + k).node;
+    REQUIRE(a["status"].as<std::string>() == "solved");
+    CHECK(c["seed"].as<uint64_t>() == a["seed"].as<uint64_t>());
+    CHECK(f["seed"].as<uint64_t>() == a["seed"].as<uint64_t>());
+    CHECK(b["seed"].as<uint64_t>() != a["seed"].as<uint64_t>());
+    CHECK(expansions(c) == expansions(a));
+    CHECK(c["cost"].as<std::string>() == a["cost"].as<std::string>());
+    REQUIRE(f["solutions"].size() >= 1);
+    CHECK(f["solutions"][0]["expansions"].as<uint64_t>() == a["total_expansions"].as<uint64_t>());
+    CHECK(f["solutions"][0]["cost"].as<double>() == a["cost"].as<double>());
+    differs += expansions(b) != expansions(a);
+  }
+  // The seed matters on these problems: without seed_label the same planner searches otherwise.
+  CHECK(differs > 0);
+}
+
 TEST_CASE("run: --output overrides the experiment's output", "[host][run]") {
   World w;
   w.yaml.head = "name: host_test\nseed: 1\ntime_limit: 5\noutput: from_yaml\n";
@@ -2382,6 +2432,33 @@ const std::vector<BadInput>& bad_inputs() {
        kKeep,
        "heuristics: []",
        {"'heuristics'", "empty"}},
+      {"seed_label naming no planner",
+       kKeep,
+       kKeep,
+       kKeep,
+       "planners:\n"
+       "  - {label: MRA, algorithm: mra}\n"
+       "  - {label: MRA2, algorithm: mra,\n"
+       "     seed_label: MRB}\n",
+       kKeep,
+       "seed_label: MRB",
+       {"seed_label", "no planner is labelled 'MRB'"}},
+      {"an empty seed_label",
+       kKeep,
+       kKeep,
+       kKeep,
+       "planners:\n  - {label: MRA, algorithm: mra, seed_label: \"\"}\n",
+       kKeep,
+       "seed_label",
+       {"seed_label", "must not be empty"}},
+      {"a seed_label that is not a string",
+       kKeep,
+       kKeep,
+       kKeep,
+       "planners:\n  - {label: MRA, algorithm: mra, seed_label: [MRA]}\n",
+       kKeep,
+       "seed_label",
+       {"seed_label", "expected a string"}},
       {"an empty list of resolutions is refused, not every resolution",
        kKeep,
        kKeep,

@@ -9,11 +9,12 @@ target_compile_definitions(test_search PRIVATE
   MRA_SHARED_DATA_DIR="${MRA_SHARED_DATA_DIR}"
   MRA_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs"
   MRA_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:round_robin>"
+  MRA_DTS_PLUGIN="$<TARGET_FILE:dts>"
   MRA_PASSING_ROUND_ROBIN_PLUGIN="$<TARGET_FILE:passing_round_robin>"
   MRA_GRID2D_PLUGIN="$<TARGET_FILE:grid2d>"
   MRA_LINE_DOMAIN_PLUGIN="$<TARGET_FILE:loader_fixture_c_domain>")
 # mra_maps: the generated configs/maps/ it reads, which a build of this target alone would lack.
-add_dependencies(test_search round_robin passing_round_robin grid2d loader_fixture_c_domain mra_maps)
+add_dependencies(test_search round_robin dts passing_round_robin grid2d loader_fixture_c_domain mra_maps)
 mra_catch_tests(test_search LABELS "search")
 
 # Several heuristics and goals that are not states, on a domain defined in the test itself.

@@ -225,6 +225,40 @@ TEST_CASE("AMRA* with one heuristic and one iteration is MRA*, expansion for exp
   REQUIRE(compared >= 40);
 }
 
+TEST_CASE("AMRA* flat's first iteration is MRA*'s search with several heuristics and DTS") {
+  // As configs/anytime/pr2arm_*.yaml run them: queues per (resolution, heuristic), a learning
+  // scheduler seeded alike, and a schedule of several iterations (whose bookkeeping, INCONS
+  // marks and all, must not change the first).
+  mra::test::TempDir dir("anytime");
+  int compared = 0;
+  for (Map& map : random_maps(dir, 4, 4)) {
+    TwoHeuristics two(map.grid);
+    const std::vector<PlannerSpec::Queue> pairs{{0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 1}};
+    for (size_t i = 0; i < map.problems.size(); ++i) {
+      const mra::sdk::Problem& p = map.problems[i];
+      for (const mra::test::Weights& w :
+           std::vector<mra::test::Weights>{{20, 25}, {3, 3}, {5, 1.5}}) {
+        INFO("problem " << i << " w1=" << w.w1 << " w2=" << w.w2);
+        const uint64_t seed = 1000 * compared + 7;
+        auto d1 = mra::test::dts(seed);
+        SearchResult mra =
+            solve_checked(two, p, PlannerSpec::mra_queues(pairs, w.w1, w.w2), d1.get());
+        auto d2 = mra::test::dts(seed);
+        SearchResult amra = solve_checked(
+            two, p, PlannerSpec::amra(pairs, {w.w1, 2, 1}, {w.w2, 1.2, 1}, false), d2.get());
+        REQUIRE(amra.status == mra.status);
+        if (mra.status != SearchStatus::kSolved) continue;
+        REQUIRE(amra.solutions.size() == 3);
+        REQUIRE(amra.solutions[0].expansions == mra.total_expansions);
+        REQUIRE(amra.solutions[0].cost == mra.cost);
+        REQUIRE(amra.solutions[0].bound == w.w2);
+        ++compared;
+      }
+    }
+  }
+  REQUIRE(compared >= 30);
+}
+
 TEST_CASE("AMRA* solutions stay within w1 w2 of A* and end at A*'s cost at weights 1") {
   mra::test::TempDir dir("anytime");
   int compared = 0;

@@ -96,6 +96,15 @@ inline std::unique_ptr<mra::loader::AbiScheduler> round_robin() {
   return std::make_unique<mra::loader::AbiScheduler>(plugin, empty, host_services(), 1);
 }
 
+#ifdef MRA_DTS_PLUGIN
+// The bundled DTS scheduler with its default config, seeded `seed` (its every draw comes from it).
+inline std::unique_ptr<mra::loader::AbiScheduler> dts(uint64_t seed) {
+  static mra::loader::Plugin plugin = mra::loader::Plugin::load(MRA_DTS_PLUGIN);
+  static const mra::loader::ConfigTree empty;
+  return std::make_unique<mra::loader::AbiScheduler>(plugin, empty, host_services(), seed);
+}
+#endif
+
 // The suboptimality bounds on `problem` (number `index` of its set): A* finds the optimum; MRA*
 // over the resolutions `all` with each of `weights` stays within w2 of it, scheduled round-robin
 // (and then never below it) as well as adversarially; the baselines WA* and WA-MR with w = 3 stay

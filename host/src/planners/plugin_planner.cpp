@@ -1,6 +1,6 @@
 // Planner plugins (abi/planner.h) as a planner kind: `algorithm` names a planner plugin by id or
-// path, the mapping's keys besides label, algorithm and max_expansions are the plugin's own
-// configuration, and its descriptor says which keys it takes, their defaults and which a list
+// path, the mapping's keys besides label, algorithm, max_expansions and seed_label are the plugin's
+// own configuration, and its descriptor says which keys it takes, their defaults and which a list
 // sweeps.
 #include "planners/continuous_space.hpp"
 #include "planners/planner.hpp"
@@ -16,7 +16,7 @@
 namespace mra::host {
 namespace {
 
-const char* const kHostKeys[] = {"label", "algorithm", "max_expansions"};
+const char* const kHostKeys[] = {"label", "algorithm", "max_expansions", "seed_label"};
 
 bool is_host_key(const std::string& key) {
   for (const char* k : kHostKeys)
