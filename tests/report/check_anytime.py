@@ -45,13 +45,19 @@ def main():
         3: [(0.3, 44.0, 3.0), (20.0, 40.0, 1.0)],
     }
     old = {0: [(0.004, 12.0), (0.4, 10.0)], 1: [(0.03, 21.0)], 2: [(5.0, 30.0)]}
+    problem_s = [0.003, 0.0, 0.04, 0.2]
     lines = []
     for p, c in enumerate(optimum):
         lines.append(record("AStar", "astar", p, "solved", 1.0 + p, c))
         s = ara[p]
-        lines.append(record("ARA", "ara", p, "solved", s[-1][0], s[-1][1],
-                            [{"time_s": t, "cost": x, "bound": b, "expansions": 5 * (i + 1)}
-                             for i, (t, x, b) in enumerate(s)]))
+        # set_problem's time counts in time_s (a lattice planner's) and precedes the solve, whose
+        # clock the solutions' times read: the curves place them after it.
+        ara_rec = record("ARA", "ara", p, "solved", problem_s[p] + s[-1][0], s[-1][1],
+                         [{"time_s": t, "cost": x, "bound": b, "expansions": 5 * (i + 1)}
+                          for i, (t, x, b) in enumerate(s)])
+        ara_rec.update({"problem_s": problem_s[p], "setup_s": 0.0, "search_s": s[-1][0],
+                        "post_s": 0.0})
+        lines.append(ara_rec)
         if p in old:
             lines.append(record("OLD", "plugin", p, "solved", old[p][-1][0], old[p][-1][1],
                                 [[t, x, 7] for (t, x) in old[p]]))
@@ -76,7 +82,7 @@ def main():
                 failures.append(what)
 
         steps = {"AStar": {q: [(1.0 + q, optimum[q])] for q in range(4)},
-                 "ARA": {q: [(t, x) for (t, x, _) in ara[q]] for q in range(4)},
+                 "ARA": {q: [(problem_s[q] + t, x) for (t, x, _) in ara[q]] for q in range(4)},
                  "OLD": {q: old.get(q, []) for q in range(4)}}
 
         def cost_at(s, t):

@@ -24,7 +24,14 @@ using Steps = std::vector<std::pair<double, double>>;
 
 Steps steps_of(const TrialRecord& r) {
   Steps s;
-  for (const TrialRecord::Solution& x : r.solutions) s.push_back({x.seconds, x.cost});
+  // A solution's time runs from the start of the solve; time_s from the trial's, and it counts
+  // set_problem (heuristic tables) for a lattice planner. Both on the trial's clock, so that an
+  // anytime planner is not ahead of a one-shot one by the domain's setup alone.
+  const double phases = r.setup_seconds + r.search_seconds + r.post_seconds;
+  const bool problem_counted =
+      r.problem_seconds > 0 && std::abs(r.seconds - (r.problem_seconds + phases)) <= 1e-9;
+  const double offset = problem_counted ? r.problem_seconds : 0.0;
+  for (const TrialRecord::Solution& x : r.solutions) s.push_back({offset + x.seconds, x.cost});
   // A planner without improving solutions: its one path, at its time.
   if (s.empty() && r.status == TrialStatus::kSolved && r.cost >= 0)
     s.push_back({r.seconds, r.cost});
