@@ -26,6 +26,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -379,6 +381,9 @@ class BulletChecker : public CollisionChecker {
   // Whether group g's elements hit the scene or the robot's body, placing them only if the
   // group's box touches a static element's.
   bool group_hits_world(std::size_t g);
+  // Whether group pair group_pairs_[i]'s self pairs collide, placing the groups only if their
+  // boxes touch.
+  bool group_pair_hits(std::size_t i);
   bool hits_static(std::size_t a, std::size_t index);
   // Arm element a as it is checked against static element s: against the scene with its hull's
   // shortfall added (arm_scene_elems_), against the robot's body as it is.
@@ -468,6 +473,57 @@ class BulletChecker : public CollisionChecker {
   std::vector<Group> groups_;
   std::vector<btVector3> group_lo_, group_hi_;
   std::vector<char> group_placed_;
+  // What the last check found for a group against the scene and the body, and for a group
+  // pair's self pairs (Verdict): they depend on the groups' frames only, so
+  // they hold while those frames stay where they were (place_frames forgets them when a frame
+  // moves). A lattice edge mostly turns joints beyond the shoulder: the shoulder frame's spheres
+  // (the PR2's shoulder housing among them) are checked once for the edge, not per sample.
+  enum Verdict : char { unknown, free, hits };
+  std::vector<char> group_world_;
+  std::vector<char> pair_verdict_;  // per group_pairs_ entry
+  // Verdicts by the joint values they depend on (those before the frame), for the checks that
+  // return to a prefix of joints after others: a lattice expansion turns one joint at a time, so
+  // its successors alternate between the parent's values and a changed one (on the PR2's
+  // bookshelf 70 % of the shoulder frame's checks and 35 % of the forearm's come back to values
+  // seen). Not for a frame after the last joint, whose values a search hardly repeats. Direct-
+  // mapped, sized once; a slot holds its verdict and then its key, one cache line for 7 joints.
+  class VerdictCache {
+   public:
+    void reset(std::size_t length, bool on) {
+      length_ = on ? length : 0;
+      slots_.assign(on ? kSlots * (length + 1) : 0, 0.0);
+    }
+    // q's verdict if stored, else unknown (always when off).
+    char find(const double* q) {
+      if (length_ == 0) return unknown;
+      slot_ = slots_.data() + slot_of(q) * (length_ + 1);
+      return slot_[0] != unknown && std::equal(q, q + length_, slot_ + 1)
+                 ? static_cast<char>(slot_[0])
+                 : static_cast<char>(unknown);
+    }
+    // Stores q's verdict in the slot the last find looked at (q's).
+    void store(const double* q, char verdict) {
+      if (length_ == 0) return;
+      slot_[0] = verdict;
+      std::copy(q, q + length_, slot_ + 1);
+    }
+
+   private:
+    static constexpr std::size_t kBits = 10, kSlots = std::size_t{1} << kBits;
+    std::size_t slot_of(const double* q) const {
+      std::uint64_t h = 0;
+      for (std::size_t j = 0; j < length_; ++j) {
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, q + j, sizeof bits);
+        h = (h ^ bits) * 0x9E3779B97F4A7C15ull;
+      }
+      return static_cast<std::size_t>(h >> (64 - kBits));
+    }
+    std::size_t length_ = 0;
+    double* slot_ = nullptr;
+    std::vector<double> slots_;
+  };
+  std::vector<VerdictCache> group_cache_, pair_cache_;
   std::vector<int> group_of_;  // per arm element
   // self_pairs_[begin, end) are the pairs between the elements of groups a and b: when those two
   // groups' boxes are apart, none of the pairs is tested.
@@ -698,6 +754,11 @@ void BulletChecker::finish_elements() {
   group_lo_.resize(groups_.size());
   group_hi_.resize(groups_.size());
   group_placed_.assign(groups_.size(), 0);
+  group_world_.assign(groups_.size(), unknown);
+  group_cache_.resize(groups_.size());
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    group_cache_[g].reset(static_cast<std::size_t>(groups_[g].frame),
+                          static_cast<std::size_t>(groups_[g].frame) < arm_.dof());
 }
 
 void BulletChecker::group_self_pairs() {
@@ -713,6 +774,13 @@ void BulletChecker::group_self_pairs() {
     if (group_pairs_.empty() || group_pairs_.back().a != a || group_pairs_.back().b != b)
       group_pairs_.push_back(GroupPair{a, b, p, p});
     group_pairs_.back().end = p + 1;
+  }
+  pair_verdict_.assign(group_pairs_.size(), unknown);
+  pair_cache_.resize(group_pairs_.size());
+  for (std::size_t p = 0; p < group_pairs_.size(); ++p) {
+    const std::size_t later = static_cast<std::size_t>(
+        std::max(groups_[group_pairs_[p].a].frame, groups_[group_pairs_[p].b].frame));
+    pair_cache_[p].reset(later, later < arm_.dof());
   }
 }
 
@@ -1118,8 +1186,10 @@ void BulletChecker::place_frames(const double* q) {
   frames_placed_ = true;
   for (std::size_t k = kept ? first + 1 : 0; k <= dof; ++k) frames_bt_[k] = to_bullet(fk_.frame(k));
   for (std::size_t g = 0; g < groups_.size(); ++g) {
-    // A group on a frame that did not move keeps its box, and its elements if placed.
+    // A group on a frame that did not move keeps its box, its elements if placed, and its
+    // verdict.
     if (kept && static_cast<std::size_t>(groups_[g].frame) <= first) continue;
+    group_world_[g] = unknown;
     if (groups_[g].end - groups_[g].begin == 1) {
       // One element: its own box is tighter than the ball's, and placing it costs no more.
       place_group(g);
@@ -1132,6 +1202,11 @@ void BulletChecker::place_frames(const double* q) {
     group_lo_[g] = centre - reach;
     group_hi_[g] = centre + reach;
     group_placed_[g] = 0;
+  }
+  for (std::size_t p = 0; p < group_pairs_.size(); ++p) {
+    const std::size_t later = static_cast<std::size_t>(
+        std::max(groups_[group_pairs_[p].a].frame, groups_[group_pairs_[p].b].frame));
+    if (!kept || later > first) pair_verdict_[p] = unknown;
   }
 }
 
@@ -1247,27 +1322,48 @@ bool BulletChecker::reference_state_free(const double* q) {
   ++checks_;
   if (!arm_.within_limits(q)) return false;
   place_frames(q);
-  for (std::size_t g = 0; g < groups_.size(); ++g)
-    if (group_hits_world(g)) return false;
-  for (const GroupPair& gp : group_pairs_) {
-    if (!overlap(group_lo_[gp.a], group_hi_[gp.a], group_lo_[gp.b], group_hi_[gp.b])) continue;
-    if (!group_placed_[gp.a]) place_group(gp.a);
-    if (!group_placed_[gp.b]) place_group(gp.b);
-    for (std::size_t p = gp.begin; p < gp.end; ++p) {
-      const auto [a, b] = self_pairs_[p];
-      if (!overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b])) continue;
-      const int exact =
-          penetrates_exactly(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]);
-      if (exact >= 0) {
-        if (exact) return false;
-        continue;
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    if (group_world_[g] == unknown) {
+      group_world_[g] = group_cache_[g].find(q);
+      if (group_world_[g] == unknown) {
+        group_world_[g] = group_hits_world(g) ? hits : free;
+        group_cache_[g].store(q, group_world_[g]);
       }
-      if (boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
-          penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b], &self_axis_[p]))
-        return false;
     }
+    if (group_world_[g] == hits) return false;
+  }
+  for (std::size_t i = 0; i < group_pairs_.size(); ++i) {
+    if (pair_verdict_[i] == unknown) {
+      pair_verdict_[i] = pair_cache_[i].find(q);
+      if (pair_verdict_[i] == unknown) {
+        pair_verdict_[i] = group_pair_hits(i) ? hits : free;
+        pair_cache_[i].store(q, pair_verdict_[i]);
+      }
+    }
+    if (pair_verdict_[i] == hits) return false;
   }
   return true;
+}
+
+bool BulletChecker::group_pair_hits(std::size_t i) {
+  const GroupPair& gp = group_pairs_[i];
+  if (!overlap(group_lo_[gp.a], group_hi_[gp.a], group_lo_[gp.b], group_hi_[gp.b])) return false;
+  if (!group_placed_[gp.a]) place_group(gp.a);
+  if (!group_placed_[gp.b]) place_group(gp.b);
+  for (std::size_t p = gp.begin; p < gp.end; ++p) {
+    const auto [a, b] = self_pairs_[p];
+    if (!overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b])) continue;
+    const int exact =
+        penetrates_exactly(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]);
+    if (exact >= 0) {
+      if (exact) return true;
+      continue;
+    }
+    if (boxes_overlap(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]) &&
+        penetrates(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b], &self_axis_[p]))
+      return true;
+  }
+  return false;
 }
 
 bool BulletChecker::motion_free(const double* a, const double* b, double max_step) {
