@@ -441,6 +441,60 @@ TEST_CASE("collision: a check that keeps the last state's frames agrees with one
   }
 }
 
+TEST_CASE("collision: a lattice walk that comes back to joint values agrees with plain GJK",
+          "[pr2arm_model]") {
+  // state_free keeps what it found for each arm frame (against the scene and the body) and for
+  // each pair of frames, by the values of the joints before them, and serves a state that comes
+  // back to those values from there. A lattice-like search (successors one joint step from a
+  // parent, the next parent among them) comes back to them all the time; contacts() tests every
+  // pair afresh. With the PR2's shoulder housing spheres, on the shelf among boxes.
+  if (!have_pr2()) return;
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  Scene scene = load_scene(kFixtures + "/shelf.yaml");
+  std::mt19937_64 rng(29);
+  using U = std::uniform_real_distribution<double>;
+  Draws d{U(0.2, 0.8), U(-0.9, 0.2), U(0.1, 1.3), U(0.1, 0.3)};
+  for (int i = 0; i < 12; ++i)
+    scene.shapes.push_back(turned_box("box" + std::to_string(i), d, rng));
+  CollisionSpec spec = model_spec(CollisionSpec::RobotModel::spheres);
+  spec.extra_spheres = pr2_shoulder_housing_spheres();
+  spec.padding = 0.01;
+  spec.batch = false;  // the reference checker, pr2arm's, keeps the verdicts
+  auto checker = CollisionChecker::create(*arm, scene, spec);
+  REQUIRE_FALSE(checker->batched());
+  constexpr double kStep = 9 * 3.14159265358979323846 / 180;  // the middle lattice's
+  std::vector<double> parent = kSide, q(arm->dof());
+  int compared = 0, agreed = 0, free = 0;
+  for (int expansion = 0; expansion < 400; ++expansion) {
+    std::vector<std::vector<double>> successors;
+    for (std::size_t j = 0; j < arm->dof(); ++j) {
+      for (const double sign : {-1.0, 1.0}) {
+        q = parent;
+        q[j] = std::clamp(parent[j] + sign * kStep, arm->joints()[j].lower, arm->joints()[j].upper);
+        const bool is_free = checker->state_free(q.data());
+        const bool reference = checker->contacts(q.data()).empty();
+        ++compared;
+        agreed += is_free == reference;
+        free += is_free;
+        if (is_free || expansion % 4 == 0) successors.push_back(q);
+      }
+    }
+    // The next parent: a free successor (every fourth time any one, so the walk gets into the
+    // scene's boxes), or a fresh random state when there is none and now and then.
+    if (!successors.empty() && expansion % 50 != 49) {
+      parent =
+          successors[std::uniform_int_distribution<std::size_t>(0, successors.size() - 1)(rng)];
+    } else {
+      for (std::size_t j = 0; j < arm->dof(); ++j)
+        parent[j] = U(arm->joints()[j].lower, arm->joints()[j].upper)(rng);
+    }
+  }
+  INFO(agreed << " of " << compared << " agree, " << free << " free");
+  CHECK(agreed == compared);
+  CHECK(free > compared / 10);
+  CHECK(free < compared * 9 / 10);
+}
+
 TEST_CASE("collision: motion_free catches an obstacle between two free ends", "[pr2arm_model]") {
   if (!have_pr2()) return;
   auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
