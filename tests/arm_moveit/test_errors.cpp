@@ -98,6 +98,53 @@ const Case kSceneCases[] = {
           dimensions: [0]
 )",
      6, "world.collision_objects[0].primitives[0].dimensions[0]", "must be positive, got 0"},
+    {"sphere radius past 1e6 m", R"(world:
+  collision_objects:
+    - id: a
+      primitives:
+        - type: sphere
+          dimensions: [1e300]
+)",
+     6, "world.collision_objects[0].primitives[0].dimensions[0]",
+     "must be at most 1e6 (metres), got 1e300"},
+    {"infinite sphere radius", R"(world:
+  collision_objects:
+    - id: a
+      primitives:
+        - type: sphere
+          dimensions: [.inf]
+)",
+     6, "world.collision_objects[0].primitives[0].dimensions[0]", "must be finite, got .inf"},
+    {"cylinder height past 1e6 m", R"(world:
+  collision_objects:
+    - id: a
+      primitives:
+        - type: cylinder
+          dimensions: [2e6, 0.1]
+)",
+     6, "world.collision_objects[0].primitives[0].dimensions[0]",
+     "must be at most 1e6 (metres), got 2e6"},
+    {"box side past 1e6 m", R"(world:
+  collision_objects:
+    - id: a
+      primitives:
+        - type: box
+          dimensions: [1, 1, 1e7]
+)",
+     6, "world.collision_objects[0].primitives[0].dimensions[2]",
+     "must be at most 1e6 (metres), got 1e7"},
+    {"position past 1e6 m", R"(world:
+  collision_objects:
+    - id: a
+      primitives:
+        - type: box
+          dimensions: [1, 1, 1]
+      primitive_poses:
+        - position: [0, 1e300, 0]
+          orientation: [0, 0, 0, 1]
+)",
+     8, "world.collision_objects[0].primitive_poses[0].position[1]",
+     "must be at most 1e6 (metres) from the origin, got 1e300"},
     {"text as a dimension", R"(world:
   collision_objects:
     - id: a

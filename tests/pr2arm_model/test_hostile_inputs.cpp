@@ -43,6 +43,24 @@ std::string claimed_binary_stl(const mra::test::TempDir& dir, uint32_t count) {
   return path;
 }
 
+// A Wavefront OBJ of one triangle's vertices and `faces` faces, written as `name`.
+std::string obj_of(const mra::test::TempDir& dir, const std::string& name, size_t faces,
+                   size_t extra_vertices = 0, const std::string& face = "f 1 2 3\n") {
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  text.reserve(text.size() + faces * face.size() + extra_vertices * 8);
+  for (size_t i = 0; i < extra_vertices; ++i) text += "v 0 0 1\n";
+  for (size_t i = 0; i < faces; ++i) text += face;
+  return dir.write(name, text);
+}
+
+// A file of `bytes` zero bytes (sparse).
+std::string sized_file(const mra::test::TempDir& dir, const std::string& name, uint64_t bytes) {
+  const std::string path = dir.file(name);
+  std::ofstream(path, std::ios::binary).put('<');
+  std::filesystem::resize_file(path, bytes);
+  return path;
+}
+
 std::string scene_with_mesh(const mra::test::TempDir& dir, const std::string& mesh,
                             const std::string& scale = "[1, 1, 1]") {
   return dir.write("scene.yaml", "name: s\nobjects:\n  - name: m\n    mesh: " + mesh +
@@ -94,6 +112,32 @@ TEST_CASE("arm inputs: hostile files are refused naming the file, before any par
        "is a directory"},
       {"a binary STL of 2 million triangles", mesh(claimed_binary_stl(dir, 2000000)),
        dir.file("huge.stl"), "2000000 triangles, more than the 1000000"},
+      {"an OBJ of 1,100,000 triangles", mesh(obj_of(dir, "huge.obj", 1100000)),
+       dir.file("huge.obj"), "1100000 triangles, more than the 1000000"},
+      {"an OBJ of 400,000 hexagons (4 triangles each)",
+       mesh(obj_of(dir, "hex.obj", 400000, 3, "f 1 2 3 4 5 6\n")), dir.file("hex.obj"),
+       "1600000 triangles, more than the 1000000"},
+      {"an OBJ of 3,000,001 vertices", mesh(obj_of(dir, "points.obj", 1, 2999998)),
+       dir.file("points.obj"), "3000001 vertices, more than the 3000000"},
+      {"an ASCII STL of 1,000,001 facets",
+       mesh(dir.write(
+           "huge_ascii.stl",
+           [] {
+             std::string t = "solid t\n";
+             for (int i = 0; i < 1000001; ++i)
+               t += "facet normal 0 0 1 outer loop vertex 0 0 0 vertex 1 0 0 vertex 0 1 0 endloop "
+                    "endfacet\n";
+             return t + "endsolid t\n";
+           }())),
+       dir.file("huge_ascii.stl"), "1000001 triangles, more than the 1000000"},
+      {"a PLY declaring 2,000,000 faces",
+       mesh(dir.write("huge.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                      "property float y\nproperty float z\nelement face 2000000\n"
+                      "property list uchar int vertex_indices\nend_header\n0 0 0\n")),
+       dir.file("huge.ply"), "2000000 triangles, more than the 1000000"},
+      {"a COLLADA file of 33 MiB", mesh(sized_file(dir, "huge.dae", uint64_t(33) << 20)),
+       dir.file("huge.dae"), "33 MiB, more than the 32 MiB a mesh in this format may hold"},
       {"a URDF of 60,000 nested elements", urdf(deep_urdf), deep_urdf, "nest deeper than 64"},
       {"a URDF that is a FIFO", urdf(fifo), fifo, "is a FIFO"},
       {"a URDF that is /dev/zero", urdf("/dev/zero"), "/dev/zero", "is a device"},

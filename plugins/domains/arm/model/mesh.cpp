@@ -3,6 +3,7 @@
 #include "arm_model.hpp"
 #include "input_file.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <sstream>
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -39,6 +41,121 @@ std::optional<uint64_t> binary_stl_triangles(const std::string& path) {
   return count;
 }
 
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// What a mesh file holds, counted without building it.
+struct MeshCount {
+  uint64_t triangles = 0;
+  uint64_t vertices = 0;
+};
+
+// Wavefront OBJ: a face line of k vertices is k - 2 triangles; `v` lines are vertices.
+MeshCount count_obj(std::istream& in) {
+  MeshCount n;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::size_t i = line.find_first_not_of(" \t");
+    if (i == std::string::npos || i + 1 >= line.size()) continue;
+    const char kind = line[i];
+    const char next = line[i + 1];
+    if (next != ' ' && next != '\t') continue;  // vt, vn, vp, ... are no vertices
+    if (kind == 'v') {
+      ++n.vertices;
+    } else if (kind == 'f') {
+      uint64_t corners = 0;
+      bool in_token = false;
+      for (std::size_t k = i + 1; k < line.size(); ++k) {
+        const bool blank = line[k] == ' ' || line[k] == '\t' || line[k] == '\r';
+        if (!blank && !in_token) ++corners;
+        in_token = !blank;
+      }
+      if (corners >= 3) n.triangles += corners - 2;
+    }
+  }
+  return n;
+}
+
+// ASCII STL: one `facet` per triangle, three `vertex` each.
+MeshCount count_ascii_stl(std::istream& in) {
+  MeshCount n;
+  std::string word;
+  while (in >> word) {
+    if (word == "facet")
+      ++n.triangles;
+    else if (word == "vertex")
+      ++n.vertices;
+  }
+  return n;
+}
+
+// PLY: the header declares its element counts ("element face N"); a face may be a polygon, so
+// the triangles are at least N.
+std::optional<MeshCount> count_ply(std::istream& in) {
+  MeshCount n;
+  std::string line;
+  for (int lines = 0; lines < 10000 && std::getline(in, line); ++lines) {
+    std::istringstream words(line);
+    std::string first, name;
+    uint64_t count = 0;
+    words >> first;
+    if (first == "end_header") return n;
+    if (first == "element" && (words >> name >> count)) {
+      if (name == "face") n.triangles = count;
+      if (name == "vertex") n.vertices = count;
+    }
+  }
+  return std::nullopt;  // no header assimp would read either
+}
+
+// The formats whose size can be counted cheaply are counted; any other format assimp reads is
+// bounded by its file size, since its importer builds the whole scene before a count is known.
+constexpr uint64_t kMaxUncountedMeshBytes = uint64_t(32) << 20;
+
+// Refuses a mesh too large to import, before assimp builds it in memory.
+void check_mesh_size(const std::string& path, const std::string& where) {
+  auto too_many = [&](uint64_t count, const char* what, uint64_t most) {
+    throw ModelError(where, "mesh '" + path + "' has " + std::to_string(count) + " " + what +
+                                ", more than the " + std::to_string(most) +
+                                " a collision mesh may have (simplify it)");
+  };
+  // A binary STL says how many triangles it holds.
+  if (const std::optional<uint64_t> count = binary_stl_triangles(path)) {
+    if (*count > kMaxMeshTriangles) too_many(*count, "triangles", kMaxMeshTriangles);
+    return;
+  }
+  const std::string ext = lower_extension(path);
+  std::ifstream in(path, std::ios::binary);
+  std::optional<MeshCount> count;
+  if (ext == ".obj") {
+    count = count_obj(in);
+  } else if (ext == ".stl") {
+    char head[5] = {0};
+    in.read(head, 5);
+    in.seekg(0);
+    if (std::string(head, 5) == "solid") count = count_ascii_stl(in);
+  } else if (ext == ".ply") {
+    count = count_ply(in);
+  }
+  if (count) {
+    if (count->triangles > kMaxMeshTriangles)
+      too_many(count->triangles, "triangles", kMaxMeshTriangles);
+    if (count->vertices > kMaxMeshVertices) too_many(count->vertices, "vertices", kMaxMeshVertices);
+    return;
+  }
+  std::error_code ec;
+  const uint64_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxUncountedMeshBytes)
+    throw ModelError(where, "mesh '" + path + "' holds " + std::to_string(bytes >> 20) +
+                                " MiB, more than the " +
+                                std::to_string(kMaxUncountedMeshBytes >> 20) +
+                                " MiB a mesh in this format may hold (its triangles cannot be "
+                                "counted before import; simplify it or give an STL, OBJ or PLY)");
+}
+
 }  // namespace
 
 TriangleMesh read_mesh(const std::string& path, const Eigen::Vector3d& scale,
@@ -46,13 +163,8 @@ TriangleMesh read_mesh(const std::string& path, const Eigen::Vector3d& scale,
   // Checked before assimp opens it: a FIFO would block the import forever.
   const std::string problem = input_file_problem(path);
   if (!problem.empty()) throw ModelError(where, "cannot read mesh '" + path + "': " + problem);
-  // A binary STL says how many triangles it holds: too many are refused before the import
-  // builds them in memory.
-  if (const std::optional<uint64_t> count = binary_stl_triangles(path);
-      count && *count > kMaxMeshTriangles)
-    throw ModelError(where, "mesh '" + path + "' has " + std::to_string(*count) +
-                                " triangles, more than the " + std::to_string(kMaxMeshTriangles) +
-                                " a collision mesh may have (simplify it)");
+  // Too many triangles are refused before the import builds them in memory.
+  check_mesh_size(path, where);
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(scale[i]) || std::abs(scale[i]) > kMaxMeshCoordinate) {
       char text[32];
@@ -72,7 +184,8 @@ TriangleMesh read_mesh(const std::string& path, const Eigen::Vector3d& scale,
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) faces += scene->mMeshes[m]->mNumFaces;
   if (faces > kMaxMeshTriangles)
     throw ModelError(where, "mesh '" + path + "' has " + std::to_string(faces) +
-                                " triangles, more than the " + std::to_string(kMaxMeshTriangles) +
+                                " triangles once imported, more than the " +
+                                std::to_string(kMaxMeshTriangles) +
                                 " a collision mesh may have (simplify it)");
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* in = scene->mMeshes[m];

@@ -30,6 +30,15 @@ double positive(const Config& c) {
   return v;
 }
 
+// A radius or length: positive, and a size no workspace has is a typo (or an attack on the tree
+// build), refused.
+double size(const Config& c) {
+  const double v = positive(c);
+  if (!std::isfinite(v) || v > kMaxMagnitude)
+    c.fail("must be finite and at most 1e6 in size, got " + c.as_string());
+  return v;
+}
+
 Eigen::Vector3d triple(const Config& c, bool must_be_positive) {
   if (!c.is_sequence() || c.size() != 3) c.fail("expected a list of 3 numbers");
   Eigen::Vector3d v;
@@ -62,11 +71,11 @@ Shape read_object(const Config& o, std::set<std::string>& names) {
     if (!c.is_mapping()) c.fail("expected {radius: R, length: L}");
     c.reject_unknown_keys({"radius", "length"});
     s.kind = Shape::Kind::cylinder;
-    s.radius = positive(c.require("radius"));
-    s.length = positive(c.require("length"));
+    s.radius = size(c.require("radius"));
+    s.length = size(c.require("length"));
   } else if (o.has("sphere")) {
     s.kind = Shape::Kind::sphere;
-    s.radius = positive(o.get("sphere"));
+    s.radius = size(o.get("sphere"));
   } else {
     const Config m = o.get("mesh");
     s.kind = Shape::Kind::mesh;

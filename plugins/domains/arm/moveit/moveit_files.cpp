@@ -136,6 +136,20 @@ class Value {
     if (!(v > 0)) fail("must be positive, got " + node_.Scalar());
     return v;
   }
+  // A coordinate in metres: past 1e6 m from the origin it is no place in a workspace.
+  double coordinate() const {
+    const double v = number();
+    if (std::fabs(v) > 1e6)
+      fail("must be at most 1e6 (metres) from the origin, got " + node_.Scalar());
+    return v;
+  }
+  // A dimension in metres: positive, and past any workspace (1e6 m) a typo or an attack on the
+  // collision checker's tree build.
+  double extent() const {
+    const double v = positive();
+    if (v > 1e6) fail("must be at most 1e6 (metres), got " + node_.Scalar());
+    return v;
+  }
   long integer() const {
     const double v = number();
     if (v != std::floor(v) || std::fabs(v) > 1e15)
@@ -195,9 +209,9 @@ Eigen::Vector3d vector3(const Value& v) {
   Eigen::Vector3d p;
   if (v.node().IsSequence()) {
     if (v.size() != 3) v.fail("expected 3 numbers [x, y, z], got " + std::to_string(v.size()));
-    for (int i = 0; i < 3; ++i) p[i] = v.at(i).number();
+    for (int i = 0; i < 3; ++i) p[i] = v.at(i).coordinate();
   } else if (v.node().IsMap()) {
-    p = {v.require("x").number(), v.require("y").number(), v.require("z").number()};
+    p = {v.require("x").coordinate(), v.require("y").coordinate(), v.require("z").coordinate()};
   } else {
     v.fail("expected [x, y, z] or {x:, y:, z:}");
   }
@@ -271,7 +285,7 @@ Shape primitive(const Value& v) {
     dims.fail(std::string("a ") + kind_name(s.kind) + " has " + std::to_string(want) +
               (want == 1 ? " dimension (" : " dimensions (") + names + "), got " +
               std::to_string(dims.size()));
-  for (std::size_t i = 0; i < want; ++i) s.dimensions.push_back(dims.at(i).positive());
+  for (std::size_t i = 0; i < want; ++i) s.dimensions.push_back(dims.at(i).extent());
   return s;
 }
 
