@@ -104,7 +104,8 @@ TEST_CASE("arm inputs: hostile files are refused naming the file, before any par
   const std::string many_boxes = dir.write("boxes.yaml", boxes);
   const std::vector<Case> cases = {
       {"a mesh with NaN vertices", mesh(nan_mesh), nan_mesh, "is not a number"},
-      {"a mesh scaled by 1e300", mesh(good_mesh, 1e300), good_mesh, "scale"},
+      {"a mesh scaled by 1e300", mesh(good_mesh, 1e300), good_mesh,
+       "scale 1e+300 is not finite or larger than 1e6"},
       {"a scene mesh scaled by 1e300", scene(scene_with_mesh(dir, good_mesh, "[1e300, 1, 1]")), "",
        "must be finite and at most 1e6"},
       {"a mesh that is a FIFO", mesh(fifo), fifo, "is a FIFO"},
