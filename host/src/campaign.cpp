@@ -226,9 +226,12 @@ double trial_kill_seconds(double time_limit) { return time_limit + 1.0 + 0.1 * t
 InterruptGuard::InterruptGuard() {
   g_interrupt = 0;
   set_interrupt_handler(&on_interrupt, &old_int_, &old_term_);
+  // A probe waiting for a plugin's constructor ends at the signal, not at its timeout.
+  loader::set_probe_stop([] { return g_interrupt != 0; });
 }
 
 InterruptGuard::~InterruptGuard() {
+  loader::set_probe_stop(nullptr);
   g_watched_host.store(nullptr);
   ::sigaction(SIGINT, &old_int_, nullptr);
   ::sigaction(SIGTERM, &old_term_, nullptr);

@@ -461,12 +461,20 @@ int run(const std::vector<std::string>& args) {
     // Reading the experiment finds its planner plugins (probing files in children): a signal
     // then ends the run cleanly too.
     mra::host::InterruptGuard interrupts;
-    experiment = mra::host::load_experiment(vm["experiment"].as<std::string>());
-    if (const int signal = mra::host::InterruptGuard::signal()) {
+    auto interrupted = [] {
+      const int signal = mra::host::InterruptGuard::signal();
       std::cerr << "mra: interrupted by " << mra::host::process::signal_name(signal)
                 << " while reading the experiment: no trial ran\n";
       return 128 + signal;
+    };
+    try {
+      experiment = mra::host::load_experiment(vm["experiment"].as<std::string>());
+    } catch (const std::exception&) {
+      // An interrupted probe leaves its plugin unresolved: the interrupt is what to report.
+      if (mra::host::InterruptGuard::signal()) return interrupted();
+      throw;
     }
+    if (mra::host::InterruptGuard::signal()) return interrupted();
   }
   mra::host::RunOptions run_options;
   if (vm.count("output")) run_options.output_dir = vm["output"].as<std::string>();

@@ -13,6 +13,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -2613,9 +2614,16 @@ TEST_CASE("isolation: a plugin that fails only when resolved again costs one lin
       {"set_problem:segv", {id, "set_problem(0): ", "crashed with SIGSEGV"}},
       {"set_problem:hog", {id, "set_problem(0): ", "memory_limit"}},
   };
+  // Under ASan a crash is left to the host (handle_segv=0: no report of the sanitizer's own
+  // before the host's line); a hog is not run, since ASan's allocator reports a failed
+  // allocation itself. Exits and hangs are the same with and without a sanitizer.
+  const char* asan_options = std::getenv("ASAN_OPTIONS");
+  const std::string crash_options =
+      std::string(asan_options ? asan_options : "") + (asan_options ? ":" : "") + "handle_segv=0";
   for (const Case& c : cases) {
     INFO(c.in);
-    if (kSanitized) continue;  // a sanitizer reports the crash its own way, before the line
+    const bool crash = contains(c.in, ":segv");
+    if (kSanitized && contains(c.in, ":hog")) continue;
     World w;
     use_misbehaving_fixture(w);
     w.write();
@@ -2627,6 +2635,7 @@ TEST_CASE("isolation: a plugin that fails only when resolved again costs one lin
     RunEnv env;
     env.vars.push_back({"MRA_TEST_MISBEHAVE_IN", c.in});
     env.vars.push_back({"MRA_TEST_MISBEHAVE_COUNT_FILE", w.sb.path("calls").string()});
+    if (kSanitized && crash) env.vars.push_back({"ASAN_OPTIONS", crash_options});
     env.kill_after = 60;
     const auto t0 = std::chrono::steady_clock::now();
     RunResult r = w.run({"--resume"}, env);
@@ -3160,6 +3169,136 @@ TEST_CASE("interrupt: SIGTERM during resolution stops the plugin call and the ru
       contains(r.err, "mra: interrupted by SIGTERM while resolving the experiment: no trial ran"));
   CHECK_FALSE(contains(r.err, "never asked to stop"));
   CHECK_FALSE(fs::exists(w.default_output() / "trials.jsonl"));
+}
+
+namespace {
+// `mra ARGS` started in `cwd` as a terminal starts it: SIGINT at its default (a shell's `&` would
+// ignore it), in a process group of its own, stderr to `err`; its pid.
+pid_t start_mra(const std::vector<std::string>& args,
+                const std::vector<std::pair<std::string, std::string>>& vars, const fs::path& cwd,
+                const fs::path& err) {
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e)
+    if (std::string(*e).rfind("MRA_PLUGIN_PATH=", 0) != 0) env.push_back(*e);
+  for (const auto& [name, value] : vars) env.push_back(name + "=" + value);
+  std::vector<std::string> argv = {MRA_BIN};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> argv_p, env_p;
+  for (std::string& a : argv) argv_p.push_back(a.data());
+  for (std::string& e : env) env_p.push_back(e.data());
+  argv_p.push_back(nullptr);
+  env_p.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addchdir_np(&files, cwd.c_str());
+  posix_spawn_file_actions_addopen(&files, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults, none;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  sigemptyset(&none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr,
+                           POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
+  pid_t pid = -1;
+  const int failed = posix_spawn(&pid, argv_p[0], &files, &attr, argv_p.data(), env_p.data());
+  posix_spawn_file_actions_destroy(&files);
+  posix_spawnattr_destroy(&attr);
+  return failed ? -1 : pid;
+}
+
+// Whether process `pid` is gone (or a zombie nobody has reaped yet) within `seconds`.
+bool gone_within(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (;;) {
+    if (::kill(pid, 0) != 0 && errno == ESRCH) return true;
+    const std::string stat = read_text("/proc/" + std::to_string(pid) + "/stat");
+    const size_t paren = stat.rfind(')');
+    if (paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] == 'Z')
+      return true;
+    if (std::chrono::steady_clock::now() > end) return false;
+    ::usleep(20000);
+  }
+}
+}  // namespace
+
+TEST_CASE(
+    "interrupt: SIGINT while a plugin loads ends the run at once, leaves no child, keeps records",
+    "[host][interrupt][resolve]") {
+  // A plugin that hangs (sleeping, never asking should_stop) in its constructor (the probe), in
+  // create or in load_problems; Ctrl-C sends SIGINT to the whole group, `kill -INT` to mra alone.
+  // `discovered`: a copy of it is on the search path too, so the campaign process's own discovery
+  // of the planner plugins probes it (in the experiment's reading) and hangs there first.
+  struct Case {
+    const char* in;
+    bool discovered;
+  };
+  for (const Case c : {Case{"constructor:hang", true}, Case{"constructor:hang", false},
+                       Case{"create:hang", false}, Case{"load_problems:hang", false}})
+    for (const bool group : {false, true}) {
+      const char* in = c.in;
+      INFO(in << (c.discovered ? " (on the search path)" : "")
+              << (group ? ", SIGINT to the process group" : ", SIGINT to mra"));
+      World w;
+      use_misbehaving_fixture(w, "30");  // the step limits (tens of seconds) are not what ends it
+      w.write();
+      RunResult first = w.run();
+      require_good_run(first);
+      const fs::path trials = w.default_output() / "trials.jsonl";
+      const std::string recorded = read_text(trials);
+      const fs::path ready = w.sb.path("hanging.pid"), err = w.sb.path("interrupted.err");
+      std::vector<std::pair<std::string, std::string>> vars = {
+          {"MRA_TEST_MISBEHAVE_IN", in},
+          {"MRA_TEST_MISBEHAVE_READY_FILE", ready.string()},
+          {"MRA_PROBE_CACHE_DIR", "off"}};
+      if (c.discovered) {
+        const fs::path dir = w.sb.path("search");
+        fs::create_directories(dir);
+        fs::copy_file(MRA_FIXTURE_MISBEHAVING, dir / "libmisbehaving_copy.so");
+        vars.push_back({"MRA_PLUGIN_PATH", dir.string()});
+      }
+      const pid_t pid =
+          start_mra({"run", w.exp.string(), "--resume", "--quiet"}, vars, w.sb.path(""), err);
+      REQUIRE(pid > 0);
+      for (int i = 0; i < 1200 && !fs::exists(ready); ++i) ::usleep(50000);
+      const bool started = fs::exists(ready);
+      const pid_t hanging = pid_t(std::atol(read_text(ready).c_str()));
+      ::usleep(100000);  // inside the hang, not before it
+      const auto t0 = std::chrono::steady_clock::now();
+      ::kill(group ? -pid : pid, SIGINT);
+      int status = 0;
+      pid_t waited = 0;
+      while ((waited = ::waitpid(pid, &status, WNOHANG)) == 0 &&
+             std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+        ::usleep(20000);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (waited == 0) {
+        ::kill(-pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+      }
+      const std::string text = read_text(err);
+      INFO("stderr: " << text);
+      REQUIRE(started);
+      CHECK(waited == pid);
+      CHECK(seconds < 5);
+      CHECK(WIFEXITED(status));
+      CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT));
+      CHECK(split_lines(text).size() == 1);
+      CHECK(contains(text, "mra: interrupted by SIGINT while re"));
+      CHECK(contains(text, "no trial ran"));
+      // No process of the run is left: neither the one that hung nor any other of its group.
+      CHECK(hanging > 0);
+      CHECK(gone_within(hanging, 3));
+      CHECK(gone_within(-pid, 3));
+      CHECK(read_text(trials) == recorded);
+    }
 }
 
 TEST_CASE("run: progress on stderr off a terminal and --quiet silences it", "[host][run]") {

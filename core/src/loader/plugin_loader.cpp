@@ -10,6 +10,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -1579,6 +1580,10 @@ std::string signal_text(int sig) {
   return "signal " + std::to_string(sig) + (name ? std::string(" (") + name + ")" : "");
 }
 
+bool (*g_probe_stop)() = nullptr;
+
+bool probe_stopped() { return g_probe_stop && g_probe_stop(); }
+
 PluginInfo probe_uncached(const std::string& path, double timeout_seconds) {
   PluginInfo info;
   info.path = path;
@@ -1594,6 +1599,7 @@ PluginInfo probe_uncached(const std::string& path, double timeout_seconds) {
     return info;
   }
   std::fflush(nullptr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     for (int fd : {report[0], report[1], errors[0], errors[1]}) ::close(fd);
@@ -1601,6 +1607,9 @@ PluginInfo probe_uncached(const std::string& path, double timeout_seconds) {
     return info;
   }
   if (pid == 0) {
+    // A probe whose constructor hangs dies with its prober (a SIGKILL leaves no orphan).
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(0);
     ::close(report[0]);
     ::close(errors[0]);
     probe_child(path.c_str(), report[1], errors[1]);
@@ -1609,7 +1618,8 @@ PluginInfo probe_uncached(const std::string& path, double timeout_seconds) {
   ::close(errors[1]);
 
   std::string data, stderr_text;
-  bool report_open = true, errors_open = true, timed_out = false, child_done = false;
+  bool report_open = true, errors_open = true, timed_out = false, child_done = false,
+       stopped = false;
   int wait_status = 0;
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -1619,6 +1629,10 @@ PluginInfo probe_uncached(const std::string& path, double timeout_seconds) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) {
       timed_out = true;
+      break;
+    }
+    if (probe_stopped()) {
+      stopped = true;
       break;
     }
     const int wait_ms = int(std::min<long long>(
@@ -1643,7 +1657,7 @@ PluginInfo probe_uncached(const std::string& path, double timeout_seconds) {
     if (child_done && ready == 0) break;
   }
   if (!child_done) {
-    if (timed_out) ::kill(pid, SIGKILL);
+    if (timed_out || stopped) ::kill(pid, SIGKILL);
     while (::waitpid(pid, &wait_status, 0) < 0 && errno == EINTR) {
     }
   }
@@ -1652,6 +1666,16 @@ PluginInfo probe_uncached(const std::string& path, double timeout_seconds) {
 
   const std::string said = first_line(stderr_text);
   const std::string tail = said.empty() ? "" : " (it wrote: " + said + ")";
+  // Interrupted, or the child died of a signal sent from outside (Ctrl-C reaches the whole
+  // group): that says nothing of the file.
+  const bool outside = WIFSIGNALED(wait_status) &&
+                       (WTERMSIG(wait_status) == SIGINT || WTERMSIG(wait_status) == SIGTERM ||
+                        WTERMSIG(wait_status) == SIGHUP);
+  if (stopped || probe_stopped() || (child_done && outside)) {
+    info.unsafe = true;
+    info.problem = "probe interrupted";
+    return info;
+  }
   if (timed_out) {
     info.unsafe = true;
     info.problem = "probe timed out after " + format_double(timeout_seconds) +
@@ -1795,15 +1819,19 @@ PluginInfo probe_plugin(const std::string& path_in, double timeout_seconds) {
     info.problem = *remembered;
   } else {
     info = probe_uncached(path, timeout_seconds);
-    if (info.unsafe) probe_cache::remember(path, st, timeout_seconds, info.problem);
+    // An interrupted probe says nothing of the file.
+    if (info.unsafe && info.problem != "probe interrupted")
+      probe_cache::remember(path, st, timeout_seconds, info.problem);
   }
   // A failed fork or pipe is the machine's, not the file's: not remembered.
-  if (info.problem.rfind("cannot probe", 0) != 0) {
+  if (info.problem.rfind("cannot probe", 0) != 0 && info.problem != "probe interrupted") {
     std::lock_guard<std::mutex> lock(cache_mutex);
     cache[key] = info;
   }
   return info;
 }
+
+void set_probe_stop(bool (*stop)()) { g_probe_stop = stop; }
 
 // ---- Discovery ----------------------------------------------------------------------------
 

@@ -342,6 +342,11 @@ std::vector<std::string> plugin_search_dirs();
 // Never throws.
 PluginInfo probe_plugin(const std::string& path, double timeout_seconds = 10.0);
 
+// What a probe asks while it waits for its child (nullptr: nothing): once `stop` returns true
+// (an interrupt: Ctrl-C, SIGTERM) the child is killed at once and the file is reported as not
+// probed ("probe interrupted"), remembered by no cache. Set it from the thread that probes.
+void set_probe_stop(bool (*stop)());
+
 // Every *.so file in `dirs`, probed (broken files included, with their problem), in directory
 // order and then by name.
 std::vector<PluginInfo> discover_plugins(const std::vector<std::string>& dirs);
