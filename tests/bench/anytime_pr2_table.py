@@ -5,27 +5,15 @@ expansions and cost), and the costs AMRA*-flat and ARA* reach by the time limit.
 Times are the solve's own (setup + search; a solution's time_s is on that clock), without the
 domain's set_problem, which is the same for every planner of a problem.
 Usage: anytime_pr2_table.py OUTPUT_DIR..."""
-import json
 import math
 import statistics
 import sys
 
-
-def load(d):
-    by = {}
-    with open(d + "/trials.jsonl") as f:
-        for line in f:
-            r = json.loads(line)
-            by.setdefault(r["planner"], {})[r["problem"]] = r
-    return by
+from anytime_table import load, median
 
 
 def solved(r):
     return r is not None and r["status"] == "solved"
-
-
-def median(v):
-    return statistics.median(v) if v else math.nan
 
 
 def mean(v):
