@@ -725,6 +725,22 @@ TEST_CASE("collision: pr2arm's extra spheres hold the shoulder housing below the
   }
   CHECK(below > 100);
 
+  // And they stay close to it: no sphere reaches more than 4.5 cm past the housing's flat front,
+  // its side or its bottom (the vertices' extremes below z = -0.2 m).
+  double front = -1, side = 0, bottom = 0;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    if (v.z() > -0.2) continue;
+    front = std::max(front, v.x());
+    side = std::max(side, v.head<2>().norm());
+    bottom = std::min(bottom, v.z());
+  }
+  for (const CollisionSpec::ExtraSphere& s : housing) {
+    INFO("sphere at " << s.center.transpose() << ", radius " << s.radius);
+    CHECK(s.center.x() + s.radius <= front + 0.045);
+    CHECK(s.center.head<2>().norm() + s.radius <= side + 0.045);
+    CHECK(s.center.z() - s.radius >= bottom - 0.045);
+  }
+
   // The checker uses them: a 2 cm box inside the housing, 0.35 m under the shoulder and 0.1 m
   // beside its axis, collides with the arm at every shoulder pan (the housing turns about its
   // own axis), and not without them.
@@ -745,4 +761,31 @@ TEST_CASE("collision: pr2arm's extra spheres hold the shoulder housing below the
     CHECK_FALSE(checker->state_free(q.data()));
     CHECK(bare->state_free(q.data()));
   }
+}
+
+TEST_CASE("collision: the housing spheres leave the forearm room where the meshes do",
+          "[pr2arm_model]") {
+  if (!have_pr2()) return;
+  // The start of bookshelf problem 38: the forearm hangs in front of the housing, its hull 8 cm
+  // from the housing's mesh. The sphere model with the housing and pr2arm's padding (2.8 cm on
+  // each side) must find it free, as the meshes do.
+  const std::vector<double> q = {-0.942478, 0.471239,  -3.298672, -1.884956,
+                                 2.827433,  -1.884956, 2.827433};
+  auto arm = ArmModel::load(pr2_default_spec(mra::test::shared_data_dir()));
+  const Scene shelf = load_scene(std::string(MRA_PR2ARM_SCENES) + "/bookshelf.yaml");
+  CollisionSpec spheres = model_spec(CollisionSpec::RobotModel::spheres);
+  spheres.extra_spheres = pr2_shoulder_housing_spheres();
+  spheres.padding = 0.028;
+  CollisionSpec meshes = model_spec(CollisionSpec::RobotModel::meshes);
+  meshes.padding = 0.028;
+  for (const CollisionSpec& spec : {meshes, spheres}) {
+    INFO(name_of(spec.robot_model));
+    auto checker = CollisionChecker::create(*arm, shelf, spec);
+    for (const auto& [a, b] : checker->contacts(q.data())) {
+      INFO(a << " - " << b);
+      CHECK(a != "r_shoulder_pan_link");
+      CHECK(b != "r_shoulder_pan_link");
+    }
+  }
+  CHECK(CollisionChecker::create(*arm, shelf, spheres)->state_free(q.data()));
 }

@@ -234,11 +234,12 @@ struct CollisionSpec {
 
 // pr2arm's default CollisionSpec::extra_spheres (its collision.extra_spheres): the right shoulder
 // housing, which hangs from the shoulder pan joint to 0.49 m below it (a cylinder of 0.127 m
-// radius about the joint's axis in shoulder_v0/shoulder_pan.stl) and which the SMPL model's one
-// sphere of r_shoulder_pan_link (0.16 m, reaching 0.2 m below the joint) leaves out. Three
-// spheres of 0.161 m along the housing, 4 cm behind the axis (the housing's front is flat, 7 cm
-// ahead of it: the spheres reach 12 cm ahead, where the upper arm swings down), hold every vertex
-// of the mesh below z = -0.2 m, and with the model's sphere every one below -0.12 m, unpadded.
+// radius about the joint's axis, flat in front 7 cm ahead of it, in shoulder_v0/shoulder_pan.stl)
+// and which the SMPL model's one sphere of r_shoulder_pan_link (0.16 m, reaching 0.2 m below the
+// joint) leaves out. Six spheres of 0.123 m in two rows (z = -0.255 and -0.41 m), one 4 cm behind
+// the axis and two beside it, hold every vertex of the mesh below z = -0.2 m, and with the
+// model's sphere every one below -0.17 m, unpadded; none reaches more than 4.5 cm past the
+// housing's front, side or bottom.
 std::vector<CollisionSpec::ExtraSphere> pr2_shoulder_housing_spheres();
 
 // Checks arm configurations against the scene, the rest of the robot and the arm itself. Not

@@ -327,9 +327,15 @@ std::map<std::string, std::vector<Sphere>> read_spheres(const std::string& path,
 }  // namespace
 
 std::vector<CollisionSpec::ExtraSphere> pr2_shoulder_housing_spheres() {
-  return {{"r_shoulder_pan_link", {-0.04, 0.0, -0.16}, 0.161},
-          {"r_shoulder_pan_link", {-0.04, 0.0, -0.30}, 0.161},
-          {"r_shoulder_pan_link", {-0.04, 0.0, -0.44}, 0.161}};
+  // Two rows of three small spheres, one behind the axis and two beside it: one column would need
+  // spheres large enough to bulge 5 cm past the flat front and 11 cm under the bottom, where the
+  // forearm passes with the mesh 8 cm away.
+  std::vector<CollisionSpec::ExtraSphere> out;
+  for (const double z : {-0.255, -0.41})
+    for (const Eigen::Vector2d& xy : {Eigen::Vector2d(-0.04, 0.0), Eigen::Vector2d(-0.01, 0.045),
+                                      Eigen::Vector2d(-0.01, -0.045)})
+      out.push_back({"r_shoulder_pan_link", {xy.x(), xy.y(), z}, 0.123});
+  return out;
 }
 
 namespace {
