@@ -19,10 +19,10 @@ mra_catch_tests(test_search LABELS "search")
 
 # Several heuristics and goals that are not states, on a domain defined in the test itself.
 add_executable(test_search_heuristics test_heuristics_goals.cpp test_engine_checks.cpp)
-target_link_libraries(test_search_heuristics PRIVATE mra::search Catch2::Catch2WithMain)
+target_link_libraries(test_search_heuristics PRIVATE mra::search mra_test_support Catch2::Catch2WithMain)
 mra_catch_tests(test_search_heuristics TEST_PREFIX "search/" LABELS "search")
 
 # Lazy edge evaluation against eager, on a walled grid defined in the test itself.
 add_executable(test_search_lazy test_lazy_edges.cpp)
-target_link_libraries(test_search_lazy PRIVATE mra::search Catch2::Catch2WithMain)
+target_link_libraries(test_search_lazy PRIVATE mra::search mra_test_support Catch2::Catch2WithMain)
 mra_catch_tests(test_search_lazy TEST_PREFIX "search/" LABELS search lazy)

@@ -1,6 +1,8 @@
 // The engine with several heuristics per state and with goals that are not states: a domain
 // compiled into the test whose goal is a region, reached by a "snap" successor that lies in no
 // resolution space (space mask 0), and whose heuristic 1 is inadmissible.
+#include <support/round_robin.hpp>
+
 #include <mra/search/path_check.hpp>
 #include <mra/search/search.hpp>
 
@@ -112,20 +114,7 @@ class RegionGrid {
   double h_scale_ = 1.0;
 };
 
-class RoundRobin : public mra::search::Scheduler {
- public:
-  void reset(const mra_search_info&) override { last_ = 0; }
-  uint32_t choose(const mra_queue_stats* stats, uint32_t n) override {
-    for (uint32_t step = 1; step <= n; ++step) {
-      const uint32_t q = (last_ + step) % n;
-      if (stats[q].size > 0) return last_ = q;
-    }
-    return 0;
-  }
-
- private:
-  uint32_t last_ = 0;
-};
+using mra::test::RoundRobin;
 
 SearchResult solve_and_check(const RegionGrid& grid, const PlannerSpec& spec, const int32_t* start,
                              mra::search::Scheduler* scheduler) {

@@ -3,6 +3,8 @@
 // such moves from expand; lazily it returns every move to a free cell and edge_valid rejects the
 // ones through a wall. Lazy searches must never return a move through a wall, and must find the
 // same optimal cost (A*) and stay within the same bounds as the eager ones.
+#include <support/round_robin.hpp>
+
 #include <mra/search/search.hpp>
 
 #include <catch2/catch.hpp>
@@ -112,23 +114,7 @@ class WalledGrid {
   mutable uint64_t edge_checks_ = 0;
 };
 
-class RoundRobin : public mra::search::Scheduler {
- public:
-  void reset(const mra_search_info&) override { next_ = 0; }
-  uint32_t choose(const mra_queue_stats* stats, uint32_t n) override {
-    for (uint32_t k = 0; k < n; ++k) {
-      const uint32_t q = (next_ + k) % n;
-      if (stats[q].size > 0) {
-        next_ = q + 1;
-        return q;
-      }
-    }
-    return 0;
-  }
-
- private:
-  uint32_t next_ = 0;
-};
+using mra::test::RoundRobin;
 
 struct Planner {
   const char* name;
