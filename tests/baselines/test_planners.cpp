@@ -14,9 +14,9 @@
 
 #include <yaml-cpp/yaml.h>
 #include <support/maps.hpp>
+#include <support/png_rgb.hpp>
 #include <support/temp_dir.hpp>
 
-#include <png.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -577,14 +577,9 @@ namespace {
 
 // The pixels of a PNG (RGB) equal to `rgb`, or -1 when it cannot be read.
 long count_pixels(const std::string& file, const uint8_t (&rgb)[3]) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, file.c_str())) return -1;
-  image.format = PNG_FORMAT_RGB;
-  std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(image));
-  const bool ok = png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr) != 0;
-  png_image_free(&image);
-  if (!ok) return -1;
+  const std::optional<mra::test::RgbImage> image = mra::test::read_png_rgb(file);
+  if (!image) return -1;
+  const std::vector<uint8_t>& pixels = image->pixels;
   long count = 0;
   for (size_t i = 0; i + 2 < pixels.size(); i += 3)
     count += pixels[i] == rgb[0] && pixels[i + 1] == rgb[1] && pixels[i + 2] == rgb[2];

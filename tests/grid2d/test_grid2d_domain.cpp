@@ -4,7 +4,6 @@
 #include "grid2d.hpp"
 
 #include <mra/abi/plugin.h>
-#include <png.h>
 #include <catch2/catch.hpp>
 #include <support/allocations.hpp>
 #include <support/batch.hpp>
@@ -13,6 +12,7 @@
 #include <support/files.hpp>
 #include <support/host.hpp>
 #include <support/maps.hpp>
+#include <support/png_rgb.hpp>
 #include <support/png_text.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
@@ -792,13 +792,9 @@ TEST_CASE("render_png gives a wide picture a title and a legend below the map", 
   const std::string out = dir.file("MRA-problem7.png");
   mra_render_request request = mra::test::render_request(out, expanded, queues, 3, path, 2);
   grid.render_png(request);
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  REQUIRE(png_image_begin_read_from_file(&image, out.c_str()) != 0);
-  image.format = PNG_FORMAT_RGB;
-  std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(image));
-  REQUIRE(png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr) != 0);
-  const uint32_t w = image.width, h = image.height;
+  const std::optional<mra::test::RgbImage> image = mra::test::read_png_rgb(out);
+  REQUIRE(image);
+  const uint32_t w = image->width, h = image->height;
   CHECK(w == 300);
   REQUIRE(h >= 100 + 40);  // the map, then a strip of at least a title line and a legend line
   // Pixels of each colour in the strip below the map: the legend's swatches and the text.
@@ -806,7 +802,7 @@ TEST_CASE("render_png gives a wide picture a title and a legend below the map", 
     long n = 0;
     for (uint32_t y = 100; y < h; ++y)
       for (uint32_t x = 0; x < w; ++x) {
-        const uint8_t* p = &pixels[(size_t{y} * w + x) * 3];
+        const uint8_t* p = image->at(x, y);
         n += wanted(p[0], p[1], p[2]);
       }
     return n;
@@ -823,7 +819,6 @@ TEST_CASE("render_png gives a wide picture a title and a legend below the map", 
   CHECK(exactly(20, 60, 230) >= 15);    // path
   // The title and the entries' names: dark text pixels.
   CHECK(count([](int r, int g, int b) { return r < 80 && g < 80 && b < 80; }) >= 300);
-  png_image_free(&image);
 }
 
 // The host names the file after a file-safe form of the label (every character but a letter or

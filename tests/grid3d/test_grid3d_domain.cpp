@@ -4,7 +4,6 @@
 #include "grid3d.hpp"
 
 #include <mra/abi/plugin.h>
-#include <png.h>
 #include <catch2/catch.hpp>
 #include <support/allocations.hpp>
 #include <support/batch.hpp>
@@ -13,6 +12,7 @@
 #include <support/files.hpp>
 #include <support/host.hpp>
 #include <support/maps.hpp>
+#include <support/png_rgb.hpp>
 #include <support/shared_data.hpp>
 #include <support/temp_dir.hpp>
 
@@ -117,21 +117,6 @@ double astar_cost(Grid3D& grid, const Point& start, const Point& goal, uint32_t 
 
 std::string movingai_3d(const std::string& name) {
   return mra::test::existing_shared_data_file("movingai/3d", name);
-}
-
-// Decodes a PNG as RGB with libpng's simplified API.
-bool read_png(const std::string& path, uint32_t& width, uint32_t& height,
-              std::vector<uint8_t>& rgb) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, path.c_str())) return false;
-  image.format = PNG_FORMAT_RGB;
-  rgb.assign(PNG_IMAGE_SIZE(image), 0);
-  const bool ok = png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr) != 0;
-  width = image.width;
-  height = image.height;
-  png_image_free(&image);
-  return ok;
 }
 
 }  // namespace
@@ -884,14 +869,13 @@ TEST_CASE("render_png writes a top-down picture shaded by height", "[render]") {
   const std::string out = dir.file("search.png");
   mra_render_request request = mra::test::render_request(out, expanded, queues, 3, path, 3);
   grid.render_png(request);
-  uint32_t w = 0, h = 0;
-  std::vector<uint8_t> rgb;
-  REQUIRE(read_png(out, w, h, rgb));
-  CHECK(w == 40);
-  CHECK(h == 20);
+  const std::optional<mra::test::RgbImage> image = mra::test::read_png_rgb(out);
+  REQUIRE(image);
+  CHECK(image->width == 40);
+  CHECK(image->height == 20);
   auto pixel = [&](uint32_t x, uint32_t y) {
-    const size_t at = (size_t{y} * w + x) * 3;
-    return std::array<int, 3>{rgb[at], rgb[at + 1], rgb[at + 2]};
+    const uint8_t* p = image->at(x, y);
+    return std::array<int, 3>{p[0], p[1], p[2]};
   };
   CHECK(pixel(20, 2) == std::array<int, 3>{255, 255, 255});  // an empty column
   const auto low = pixel(5, 2), tall = pixel(30, 2);
@@ -909,9 +893,10 @@ TEST_CASE("render_png writes a top-down picture shaded by height", "[render]") {
   request.path_count = 0;
   request.expanded_count = 0;
   small.render_png(request);
-  REQUIRE(read_png(down, w, h, rgb));
-  CHECK(w == 10);
-  CHECK(h == 5);
+  const std::optional<mra::test::RgbImage> small_image = mra::test::read_png_rgb(down);
+  REQUIRE(small_image);
+  CHECK(small_image->width == 10);
+  CHECK(small_image->height == 5);
 
   const std::string unwritable = dir.file("no/such/dir/x.png");
   request.path = unwritable.c_str();

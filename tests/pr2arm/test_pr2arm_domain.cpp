@@ -3,11 +3,11 @@
 // heuristics, snap, problems and smoothing are tested apart from the Bullet checker.
 #include <catch2/catch.hpp>
 
-#include <png.h>
 #include <arm_domain.hpp>
 #include <lattice.hpp>
 #include <mra/loader/config_tree.hpp>
 #include <smoothing.hpp>
+#include <support/png_rgb.hpp>
 #include <support/png_text.hpp>
 #include <support/pr2_data.hpp>
 #include <support/shared_data.hpp>
@@ -1250,16 +1250,11 @@ TEST_CASE("pr2arm: a picture has a strip below its views with the title and a le
   CHECK(mra::test::png_text(out, "Title") ==
         std::optional<std::string>("MRA* (bfs3d), problem 2: 3 expansions, path of 2 states"));
 
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  REQUIRE(png_image_begin_read_from_file(&image, out.c_str()) != 0);
-  image.format = PNG_FORMAT_RGB;
-  std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(image));
-  REQUIRE(png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr) != 0);
-  const uint32_t w = image.width, height = image.height;
-  png_image_free(&image);
+  const std::optional<mra::test::RgbImage> image = mra::test::read_png_rgb(out);
+  REQUIRE(image);
+  const uint32_t w = image->width, height = image->height;
   fs::remove_all(dir);
-  auto at = [&](uint32_t x, uint32_t y) { return &pixels[(size_t{y} * w + x) * 3]; };
+  auto at = [&](uint32_t x, uint32_t y) { return image->at(x, y); };
   // The strip starts at a grey rule across the whole picture; the views have white margins.
   uint32_t rule = height;
   for (uint32_t y = 0; y < height && rule == height; ++y) {

@@ -1,6 +1,7 @@
 # Header-only helpers shared by the test suites, in namespace mra::test: temporary directories
 # and map files, YAML configs and problem sets, a test host, successor batches and a reference
-# A*, the C ABI of a domain plugin, checked searches and a round-robin scheduler compiled in.
+# A*, the C ABI of a domain plugin, checked searches, a round-robin scheduler compiled in and
+# PNG readers.
 # Included as <support/NAME.hpp>. The
 # configs are parsed by the host's own ConfigTree, so every consumer links mra::config_tree;
 # search.hpp also needs mra::search and mra::loader, domain_plugin.hpp libdl.
