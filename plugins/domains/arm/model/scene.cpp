@@ -3,6 +3,7 @@
 #include "arm_model.hpp"
 #include "input_file.hpp"
 #include "mesh.hpp"
+#include "moveit_files.hpp"
 
 #include <mra/loader/config_tree.hpp>
 #include <mra/sdk/config.hpp>
@@ -20,9 +21,6 @@ namespace {
 using mra::sdk::Config;
 
 constexpr size_t kMaxSceneObjects = 20000;
-// Sizes, positions and scales in metres: far past any arm's reach, a value is a mistake (and a
-// mesh scaled by 1e300 overflows the collision checker's tree build).
-constexpr double kMaxMagnitude = 1e6;
 
 double positive(const Config& c) {
   const double v = c.as_double();
@@ -34,7 +32,7 @@ double positive(const Config& c) {
 // build), refused.
 double size(const Config& c) {
   const double v = positive(c);
-  if (!std::isfinite(v) || v > kMaxMagnitude)
+  if (!std::isfinite(v) || v > mra::moveit::kMaxWorkspaceMetres)
     c.fail("must be finite and at most 1e6 in size, got " + c.as_string());
   return v;
 }
@@ -44,7 +42,7 @@ Eigen::Vector3d triple(const Config& c, bool must_be_positive) {
   Eigen::Vector3d v;
   for (int i = 0; i < 3; ++i) {
     v[i] = must_be_positive ? positive(c.at(i)) : c.at(i).as_double();
-    if (!std::isfinite(v[i]) || std::abs(v[i]) > kMaxMagnitude)
+    if (!std::isfinite(v[i]) || std::abs(v[i]) > mra::moveit::kMaxWorkspaceMetres)
       c.at(i).fail("must be finite and at most 1e6 in size, got " + c.at(i).as_string());
   }
   return v;

@@ -136,18 +136,17 @@ class Value {
     if (!(v > 0)) fail("must be positive, got " + node_.Scalar());
     return v;
   }
-  // A coordinate in metres: past 1e6 m from the origin it is no place in a workspace.
+  // A coordinate in metres, within kMaxWorkspaceMetres of the origin.
   double coordinate() const {
     const double v = number();
-    if (std::fabs(v) > 1e6)
+    if (std::fabs(v) > kMaxWorkspaceMetres)
       fail("must be at most 1e6 (metres) from the origin, got " + node_.Scalar());
     return v;
   }
-  // A dimension in metres: positive, and past any workspace (1e6 m) a typo or an attack on the
-  // collision checker's tree build.
+  // A dimension in metres: positive and within kMaxWorkspaceMetres.
   double extent() const {
     const double v = positive();
-    if (v > 1e6) fail("must be at most 1e6 (metres), got " + node_.Scalar());
+    if (v > kMaxWorkspaceMetres) fail("must be at most 1e6 (metres), got " + node_.Scalar());
     return v;
   }
   long integer() const {

@@ -18,6 +18,10 @@
 
 namespace mra::moveit {
 
+// Positions and sizes in metres, here and in the arm's own scene files: far past any arm's reach a
+// value is a mistake (and a mesh scaled by 1e300 overflows the collision checker's tree build).
+constexpr double kMaxWorkspaceMetres = 1e6;
+
 // One line: "PATH:LINE: KEY: what is wrong"; "PATH: KEY: ..." when the line is unknown (a key
 // missing from the file), "PATH: ..." when there is no key (an unreadable file).
 class FileError : public std::runtime_error {
