@@ -65,25 +65,19 @@ class LanePositions {
   uint32_t shift_ = 0, lane_ = 0;
 };
 
-// Tie is the type the heap keeps the tie value in. double keeps it exact (a 24-byte entry);
-// float makes an entry 16 bytes, so that a node's four children fill one cache line (the root
-// then sits at slot 3 of the array, which is page-aligned) and a heap of millions of entries
-// takes two thirds of the memory. The key stays a double, exact: only the order among entries
-// of equal key can differ from the exact tie's, where two tie values round to one float (then
-// the state index decides).
-template <class Positions, class Tie = double>
+template <class Positions>
 class BasicIndexedHeap {
  public:
   static constexpr uint32_t kAbsent = 0xffffffffu;
 
-  bool empty() const { return count_ == 0; }
-  size_t size() const { return count_; }
+  bool empty() const { return nodes_.empty(); }
+  size_t size() const { return nodes_.size(); }
   double min_key() const {
-    return count_ == 0 ? std::numeric_limits<double>::infinity() : node(0).key;
+    return nodes_.empty() ? std::numeric_limits<double>::infinity() : nodes_[0].key;
   }
-  uint32_t top() const { return node(0).id; }
-  // The tie value of the top, as the heap keeps it (rounded to Tie).
-  double top_tie() const { return node(0).tie; }
+  uint32_t top() const { return nodes_[0].id; }
+  // The tie value of the top (the engine's h of the top in this queue's heuristic).
+  double top_tie() const { return nodes_[0].tie; }
   bool contains(uint32_t id) const { return position_.has(id); }
   Positions& positions() { return position_; }
 
@@ -92,16 +86,14 @@ class BasicIndexedHeap {
   void reset() {
     nodes_.reset();
     position_.reset();
-    count_ = 0;
   }
 
   // Maps and touches the pages of `entries` entries ahead of use (ZeroedArray::prefault).
-  void prefault(size_t entries) { nodes_.prefault(entries + kPad); }
+  void prefault(size_t entries) { nodes_.prefault(entries); }
 
   void clear() {
-    for (uint32_t i = 0; i < count_; ++i) position_.at(node(i).id) = 0;
+    for (size_t i = 0; i < nodes_.size(); ++i) position_.at(nodes_[i].id) = 0;
     nodes_.clear();
-    count_ = 0;
   }
 
   // Inserts `id`, or lowers its key if present. Keys never rise in A*-family searches (g only
@@ -109,27 +101,25 @@ class BasicIndexedHeap {
   void push_or_decrease(uint32_t id, double key, double tie) {
     position_.ensure(id);
     uint32_t at = position_.at(id) - 1;
-    const Node entry{key, Tie(tie), id};
     if (at == kAbsent) {
-      if (nodes_.size() < kPad) nodes_.grow_to(kPad);
-      at = count_++;
-      nodes_.push_back(entry);
+      at = uint32_t(nodes_.size());
+      nodes_.push_back(Node{key, tie, id});
       position_.at(id) = at + 1;
     } else {
-      if (!less(entry, node(at))) return;
-      node(at).key = entry.key;
-      node(at).tie = entry.tie;
+      if (!less(Node{key, tie, id}, nodes_[at])) return;
+      nodes_[at].key = key;
+      nodes_[at].tie = tie;
     }
     sift_up(at);
   }
 
   uint32_t pop() {
-    uint32_t id = node(0).id;
+    uint32_t id = nodes_[0].id;
     position_.at(id) = 0;
     Node last = nodes_.back();
     nodes_.pop_back();
-    if (--count_ > 0) {
-      node(0) = last;
+    if (!nodes_.empty()) {
+      nodes_[0] = last;
       position_.at(last.id) = 1;
       sift_down(0);
     }
@@ -137,14 +127,14 @@ class BasicIndexedHeap {
   }
 
   // The state at position `i` (< size()), in no particular order: for a pass over the entries.
-  uint32_t id_at(size_t i) const { return node(uint32_t(i)).id; }
+  uint32_t id_at(size_t i) const { return nodes_[i].id; }
 
   // Gives every entry the key `key_of(id)` and restores the heap order in O(size): an anytime
   // search's weights changed (ARA*'s reorder of OPEN), and the tie values (h) did not.
   template <class KeyOf>
   void rekey(KeyOf key_of) {
-    for (uint32_t i = 0; i < count_; ++i) node(i).key = key_of(node(i).id);
-    const uint32_t n = count_;
+    for (size_t i = 0; i < nodes_.size(); ++i) nodes_[i].key = key_of(nodes_[i].id);
+    const uint32_t n = uint32_t(nodes_.size());
     if (n < 2) return;
     for (uint32_t at = (n - 2) / kArity + 1; at-- > 0;) sift_down(at);
   }
@@ -156,7 +146,7 @@ class BasicIndexedHeap {
  private:
   struct Node {
     double key;
-    Tie tie;
+    double tie;
     uint32_t id;
   };
   static bool less(const Node& a, const Node& b) {
@@ -164,35 +154,32 @@ class BasicIndexedHeap {
     if (a.tie != b.tie) return a.tie < b.tie;
     return a.id < b.id;
   }
-  // Node i of the heap (0: the root) at slot i + kPad of the array.
-  Node& node(uint32_t i) { return nodes_[size_t(i) + kPad]; }
-  const Node& node(uint32_t i) const { return nodes_[size_t(i) + kPad]; }
   void place(uint32_t at, const Node& n) {
-    node(at) = n;
+    nodes_[at] = n;
     position_.at(n.id) = at + 1;
   }
   void sift_up(uint32_t at) {
-    Node moving = node(at);
+    Node moving = nodes_[at];
     while (at > 0) {
       uint32_t parent = (at - 1) / kArity;
-      if (!less(moving, node(parent))) break;
-      place(at, node(parent));
+      if (!less(moving, nodes_[parent])) break;
+      place(at, nodes_[parent]);
       at = parent;
     }
     place(at, moving);
   }
   void sift_down(uint32_t at) {
-    Node moving = node(at);
-    uint32_t n = count_;
+    Node moving = nodes_[at];
+    uint32_t n = uint32_t(nodes_.size());
     while (true) {
       uint32_t first = kArity * at + 1;
       if (first >= n) break;
       uint32_t last = first + kArity < n ? first + kArity : n;
       uint32_t child = first;
       for (uint32_t c = first + 1; c < last; ++c)
-        if (less(node(c), node(child))) child = c;
-      if (!less(node(child), moving)) break;
-      place(at, node(child));
+        if (less(nodes_[c], nodes_[child])) child = c;
+      if (!less(nodes_[child], moving)) break;
+      place(at, nodes_[child]);
       at = child;
     }
     place(at, moving);
@@ -202,12 +189,8 @@ class BasicIndexedHeap {
   // of every sift (each to the line of a different state); a level's four children lie side by
   // side.
   static constexpr uint32_t kArity = 4;
-  // Leading unused slots: with 16-byte entries, node i's children 4i+1..4i+4 sit at slots
-  // 4i+4..4i+7, one aligned line.
-  static constexpr uint32_t kPad = sizeof(Node) == 16 ? 3 : 0;
   ZeroedArray<Node> nodes_;
-  uint32_t count_ = 0;  // entries (nodes_ holds kPad slots more once used)
-  Positions position_;  // per state index: position in the heap + 1, or 0
+  Positions position_;  // per state index: position in nodes_ + 1, or 0
 };
 
 using IndexedHeap = BasicIndexedHeap<OwnedPositions>;

@@ -624,9 +624,8 @@ class MultiResolutionSearch {
       s.size = open.size();
       s.expansions = expansions[q];
       s.min_key = open.min_key();
-      // Exact h of the top (the heap keeps it rounded to a float).
-      s.min_h = open.empty() ? std::numeric_limits<double>::infinity()
-                             : h_[size_t(open.top()) * heuristics_ + spec.queues[q].heuristic];
+      // The heap entry carries h (its tie value): no per-iteration load from the state's h.
+      s.min_h = open.empty() ? std::numeric_limits<double>::infinity() : open.top_tie();
       s.anchor_bound = anchor_bound;
     }
   }
@@ -971,11 +970,7 @@ class MultiResolutionSearch {
   static constexpr double kH0Tolerance = 1e-9;
   bool check_h0_ = false;  // this search checks heuristic 0 (a queue orders by it)
   // One heap per queue; their positions side by side per state in positions_ (LanePositions).
-  // Entries of 16 bytes (the tie value h as a float): the anchor and the finest queue hold
-  // nearly every state, so this is 16 bytes less per state, and a sift reads one line per level.
-  // The keys are exact; equal keys are ordered by the rounded h, then by state index: Alg. 1's
-  // bound and completeness do not depend on the order among equal keys (docs/architecture.md).
-  using QueueHeap = BasicIndexedHeap<LanePositions, float>;
+  using QueueHeap = BasicIndexedHeap<LanePositions>;
   std::vector<QueueHeap> open_;
   ZeroedArray<uint32_t> positions_;
   uint32_t lane_shift_ = 0;
