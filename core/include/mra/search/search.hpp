@@ -485,9 +485,6 @@ class MultiResolutionSearch {
         batch_ids_[i] = succ;
         __builtin_prefetch(&states_[succ]);
         __builtin_prefetch(&positions_[size_t(succ) << lane_shift_]);
-        // offer() reads the successor's h: a state generated long before (a decrease-key) has
-        // its line as cold as its record's.
-        __builtin_prefetch(&h_[size_t(succ) * heuristics_]);
       }
       for (uint32_t i = 0; i < batch_.count; ++i) {
         const uint32_t succ = batch_ids_[i];
