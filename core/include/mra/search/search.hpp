@@ -262,7 +262,7 @@ class MultiResolutionSearch {
     states_.prefault(kStates);
     h_.prefault(kStates * heuristics_);
     // Four lanes: MRA* on three resolutions (its anchor and three queues).
-    // MRA* on three resolutions keeps its four queues' positions in the record.
+    positions_.prefault(kStates * 4);
     if (open_.size() < 4) open_.resize(4);
     for (QueueHeap& open : open_) open.prefault(kStates / 2);
     // Coarse lattices put a state in a tile of its own: blocks for half the states.
@@ -296,15 +296,12 @@ class MultiResolutionSearch {
     // Never shrinks: a heap destroyed here would return its pages, and the next search with more
     // queues would fault them in again. Heaps past the spec's queues stay empty.
     if (open_.size() < spec.queues.size()) open_.resize(spec.queues.size());
-    // Queues past the record's lanes: lanes per state in positions_, their count rounded up to a
-    // power of two, so a state's lanes never straddle a cache line.
+    // Lanes per state in positions_: the queue count rounded up to a power of two, so a state's
     // lanes never straddle a cache line.
-    const size_t queues = spec.queues.size();
-    extra_lanes_ = queues > kRecordLanes;
     lane_shift_ = 0;
-    while (extra_lanes_ && (size_t{1} << lane_shift_) < queues - kRecordLanes) ++lane_shift_;
+    while ((size_t{1} << lane_shift_) < spec.queues.size()) ++lane_shift_;
     for (uint32_t q = 0; q < open_.size(); ++q)
-      open_[q].positions().bind(&states_, &positions_, lane_shift_, q < queues ? q : 0);
+      open_[q].positions().bind(&positions_, lane_shift_, q < spec.queues.size() ? q : 0);
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
   }
@@ -427,17 +424,10 @@ class MultiResolutionSearch {
       id = table_.find_or_insert(words, inserted);
     }
     if (inserted) {
-      states_.push_back(StateRecord{std::numeric_limits<double>::infinity(),
-                                    0.0,
-                                    kNoParent,
-                                    space,
-                                    0,
-                                    0,
-                                    {0, 0, 0, 0},
-                                    heuristics_ > 0 ? h[0] : 0.0,
-                                    0});
+      states_.push_back(
+          StateRecord{std::numeric_limits<double>::infinity(), 0.0, kNoParent, space, 0, 0});
       h_.append(h, heuristics_);
-      if (extra_lanes_) positions_.grow_to((size_t(id) + 1) << lane_shift_);
+      positions_.grow_to((size_t(id) + 1) << lane_shift_);
     }
     return id;
   }
@@ -447,8 +437,7 @@ class MultiResolutionSearch {
     for (uint32_t q = 0; q < spec.queues.size(); ++q) {
       const QueueSpec& queue = spec.queues[q];
       if ((states_[id].space & queue.space_mask) == 0 || (states_[id].closed >> q) & 1u) continue;
-      const double h =
-          queue.heuristic == 0 ? states_[id].h0 : h_[size_t(id) * heuristics_ + queue.heuristic];
+      const double h = h_[size_t(id) * heuristics_ + queue.heuristic];
       open_[q].push_or_decrease(id, states_[id].g + queue.weight * h, h);
     }
   }
@@ -495,7 +484,7 @@ class MultiResolutionSearch {
                       batch_h_.data() + size_t(i) * heuristics_, batch_masks_[i], inserted);
         batch_ids_[i] = succ;
         __builtin_prefetch(&states_[succ]);
-        if (extra_lanes_) __builtin_prefetch(&positions_[size_t(succ) << lane_shift_]);
+        __builtin_prefetch(&positions_[size_t(succ) << lane_shift_]);
       }
       for (uint32_t i = 0; i < batch_.count; ++i) {
         const uint32_t succ = batch_ids_[i];
@@ -957,10 +946,9 @@ class MultiResolutionSearch {
   bool dense_ = false;     // this search numbers states by dense_table_
   ZeroedArray<double> h_;  // heuristics_ values per state, state-major
   std::vector<double> start_h_;
-  // What relaxing and offering a successor read and write, in one record of 64 bytes (one cache
-  // line, as the mapping is page-aligned): parallel arrays cost a miss each per successor on a
-  // large search.
-  static constexpr uint32_t kRecordLanes = 4;
+  // What relaxing and offering a successor read and write, in one record of 32 bytes (one cache
+  // line, as the mapping is page-aligned): six parallel arrays cost up to six misses per successor
+  // on a large search.
   struct StateRecord {
     double g;
     // The cost of the back-pointer edge. g of a closed state can still drop (a weighted queue
@@ -973,58 +961,19 @@ class MultiResolutionSearch {
     // The resolutions whose actions were applied to the state at its current g (cleared when g
     // improves).
     uint32_t applied;
-    // Heap positions (+ 1, 0 when absent) of the first kRecordLanes queues, and h of heuristic
-    // 0: with the fields above, what relaxing and offering a successor reads and writes lies in
-    // this one line (the mapping is page-aligned).
-    uint32_t lanes[kRecordLanes];
-    double h0;
-    uint64_t unused;
   };
-  static_assert(sizeof(StateRecord) == 64, "a state record fills one cache line");
+  static_assert(sizeof(StateRecord) == 32, "a state record fills half a cache line");
   ZeroedArray<StateRecord> states_;
   bool skip_repeat_actions_ = true;
   // The consistency check's slack: rounding in a domain's costs and heuristics, far below any
   // edge cost.
   static constexpr double kH0Tolerance = 1e-9;
   bool check_h0_ = false;  // this search checks heuristic 0 (a queue orders by it)
-  // A queue's heap positions: a lane of the state record for the first kRecordLanes queues,
-  // else a lane of positions_ (a queue's index is fixed, so the branch is always taken the
-  // same way).
-  class RecordLanes {
-   public:
-    void bind(ZeroedArray<StateRecord>* states, ZeroedArray<uint32_t>* extra, uint32_t shift,
-              uint32_t lane) {
-      states_ = states;
-      extra_ = extra;
-      shift_ = shift;
-      lane_ = lane;
-    }
-    bool has(uint32_t id) const {
-      if (lane_ < kRecordLanes) return id < states_->size() && (*states_)[id].lanes[lane_] != 0;
-      const size_t i = extra_index(id);
-      return i < extra_->size() && (*extra_)[i] != 0;
-    }
-    uint32_t& at(uint32_t id) {
-      if (lane_ < kRecordLanes) return (*states_)[id].lanes[lane_];
-      return (*extra_)[extra_index(id)];
-    }
-    void ensure(uint32_t) {}
-    void reset() {}
-    size_t memory_bytes() const { return 0; }
-
-   private:
-    size_t extra_index(uint32_t id) const {
-      return (size_t(id) << shift_) | (lane_ - kRecordLanes);
-    }
-    ZeroedArray<StateRecord>* states_ = nullptr;
-    ZeroedArray<uint32_t>* extra_ = nullptr;
-    uint32_t shift_ = 0, lane_ = 0;
-  };
-  using QueueHeap = BasicIndexedHeap<RecordLanes>;
+  // One heap per queue; their positions side by side per state in positions_ (LanePositions).
+  using QueueHeap = BasicIndexedHeap<LanePositions>;
   std::vector<QueueHeap> open_;
   ZeroedArray<uint32_t> positions_;
   uint32_t lane_shift_ = 0;
-  bool extra_lanes_ = false;  // more queues than the record's lanes
   std::vector<mra_queue_stats> stats_;
   uint32_t goal_ = StateTable::kNone;
   double goal_g_ = std::numeric_limits<double>::infinity();
