@@ -118,7 +118,11 @@ class BasicIndexedHeap {
     position_.at(id) = 0;
     Node last = nodes_.back();
     nodes_.pop_back();
-    if (!nodes_.empty()) sift_hole(last);
+    if (!nodes_.empty()) {
+      nodes_[0] = last;
+      position_.at(last.id) = 1;
+      sift_down(0);
+    }
     return id;
   }
 
@@ -158,32 +162,6 @@ class BasicIndexedHeap {
     Node moving = nodes_[at];
     while (at > 0) {
       uint32_t parent = (at - 1) / kArity;
-      if (!less(moving, nodes_[parent])) break;
-      place(at, nodes_[parent]);
-      at = parent;
-    }
-    place(at, moving);
-  }
-  // pop()'s sift-down, bottom-up: the hole left at the root follows the smaller children to a
-  // leaf without comparing them with `moving` (which, taken from the end of the array, nearly
-  // always belongs near the bottom), then `moving` climbs back the few levels it needs. It
-  // places `moving` where sift_down would: the path of smaller children is the same, and
-  // `moving` stops where it is below its parent on it.
-  void sift_hole(const Node& moving) {
-    const uint32_t n = uint32_t(nodes_.size());
-    uint32_t at = 0;
-    while (true) {
-      const uint32_t first = kArity * at + 1;
-      if (first >= n) break;
-      const uint32_t last = first + kArity < n ? first + kArity : n;
-      uint32_t child = first;
-      for (uint32_t c = first + 1; c < last; ++c)
-        if (less(nodes_[c], nodes_[child])) child = c;
-      place(at, nodes_[child]);
-      at = child;
-    }
-    while (at > 0) {
-      const uint32_t parent = (at - 1) / kArity;
       if (!less(moving, nodes_[parent])) break;
       place(at, nodes_[parent]);
       at = parent;
