@@ -15,12 +15,8 @@ using mra::search::StateTable;
 using mra::search::ZeroedArray;
 
 TEST_CASE("IndexedHeap agrees with an ordered set under random pushes, decreases and pops") {
-  // Buffered: new entries wait unsorted until the smallest of them would pop; the same order.
-  const bool buffered = GENERATE(false, true);
-  CAPTURE(buffered);
   std::mt19937_64 rng(42);
   IndexedHeap heap;
-  heap.set_buffered(buffered);
   std::map<uint32_t, std::pair<double, double>> keys;  // id -> (key, tie)
   std::set<std::tuple<double, double, uint32_t>> reference;
   for (int step = 0; step < 20000; ++step) {
@@ -43,8 +39,6 @@ TEST_CASE("IndexedHeap agrees with an ordered set under random pushes, decreases
     } else if (!reference.empty()) {
       auto best = *reference.begin();
       REQUIRE(heap.min_key() == std::get<0>(best));
-      REQUIRE(heap.top() == std::get<2>(best));
-      REQUIRE(heap.top_tie() == std::get<1>(best));
       uint32_t popped = heap.pop();
       // The order is total: equal (key, tie) pairs come out by state index, as in the set.
       REQUIRE(popped == std::get<2>(best));

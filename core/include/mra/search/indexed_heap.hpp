@@ -70,19 +70,14 @@ class BasicIndexedHeap {
  public:
   static constexpr uint32_t kAbsent = 0xffffffffu;
 
-  bool empty() const { return nodes_.empty() && pending_.empty(); }
-  size_t size() const { return nodes_.size() + pending_.size(); }
-  double min_key() const { return empty() ? std::numeric_limits<double>::infinity() : best().key; }
-  uint32_t top() const { return best().id; }
+  bool empty() const { return nodes_.empty(); }
+  size_t size() const { return nodes_.size(); }
+  double min_key() const {
+    return nodes_.empty() ? std::numeric_limits<double>::infinity() : nodes_[0].key;
+  }
+  uint32_t top() const { return nodes_[0].id; }
   // The tie value of the top (the engine's h of the top in this queue's heuristic).
-  double top_tie() const { return best().tie; }
-
-  // Buffered: new entries go to an unsorted buffer, whose smallest entry is tracked (keys only
-  // fall, and the buffer empties only whole, so that minimum stays exact), and enter the heap
-  // only when the buffer's smallest would pop. A queue fed many states it pops much later (MRA*'s
-  // finest queue, fed by the anchor's expansions) then pops from a smaller heap. The order of
-  // pops is the same. Set while empty.
-  void set_buffered(bool buffered) { buffered_ = buffered; }
+  double top_tie() const { return nodes_[0].tie; }
   bool contains(uint32_t id) const { return position_.has(id); }
   Positions& positions() { return position_; }
 
@@ -90,8 +85,6 @@ class BasicIndexedHeap {
   // reported size starts again from nothing (ZeroedArray::reset).
   void reset() {
     nodes_.reset();
-    pending_.reset();
-    pending_best_ = 0;
     position_.reset();
   }
 
@@ -100,10 +93,7 @@ class BasicIndexedHeap {
 
   void clear() {
     for (size_t i = 0; i < nodes_.size(); ++i) position_.at(nodes_[i].id) = 0;
-    for (size_t i = 0; i < pending_.size(); ++i) position_.at(pending_[i].id) = 0;
     nodes_.clear();
-    pending_.clear();
-    pending_best_ = 0;
   }
 
   // Inserts `id`, or lowers its key if present. Keys never rise in A*-family searches (g only
@@ -111,21 +101,6 @@ class BasicIndexedHeap {
   void push_or_decrease(uint32_t id, double key, double tie) {
     position_.ensure(id);
     uint32_t at = position_.at(id) - 1;
-    if (at != kAbsent && (at & kPending)) {
-      Node& entry = pending_[at & ~kPending];
-      const Node lowered{key, tie, id};
-      if (!less(lowered, entry)) return;
-      entry = lowered;
-      if (less(entry, pending_[pending_best_])) pending_best_ = at & ~kPending;
-      return;
-    }
-    if (at == kAbsent && buffered_) {
-      const uint32_t slot = uint32_t(pending_.size());
-      pending_.push_back(Node{key, tie, id});
-      position_.at(id) = (slot | kPending) + 1;
-      if (slot == 0 || less(pending_[slot], pending_[pending_best_])) pending_best_ = slot;
-      return;
-    }
     if (at == kAbsent) {
       at = uint32_t(nodes_.size());
       nodes_.push_back(Node{key, tie, id});
@@ -139,7 +114,6 @@ class BasicIndexedHeap {
   }
 
   uint32_t pop() {
-    if (!pending_.empty() && (nodes_.empty() || less(pending_[pending_best_], nodes_[0]))) flush();
     uint32_t id = nodes_[0].id;
     position_.at(id) = 0;
     Node last = nodes_.back();
@@ -153,15 +127,12 @@ class BasicIndexedHeap {
   }
 
   // The state at position `i` (< size()), in no particular order: for a pass over the entries.
-  uint32_t id_at(size_t i) const {
-    return i < nodes_.size() ? nodes_[i].id : pending_[i - nodes_.size()].id;
-  }
+  uint32_t id_at(size_t i) const { return nodes_[i].id; }
 
   // Gives every entry the key `key_of(id)` and restores the heap order in O(size): an anytime
   // search's weights changed (ARA*'s reorder of OPEN), and the tie values (h) did not.
   template <class KeyOf>
   void rekey(KeyOf key_of) {
-    flush();
     for (size_t i = 0; i < nodes_.size(); ++i) nodes_[i].key = key_of(nodes_[i].id);
     const uint32_t n = uint32_t(nodes_.size());
     if (n < 2) return;
@@ -169,7 +140,7 @@ class BasicIndexedHeap {
   }
 
   size_t memory_bytes() const {
-    return (nodes_.capacity() + pending_.capacity()) * sizeof(Node) + position_.memory_bytes();
+    return nodes_.capacity() * sizeof(Node) + position_.memory_bytes();
   }
 
  private:
@@ -182,23 +153,6 @@ class BasicIndexedHeap {
     if (a.key != b.key) return a.key < b.key;
     if (a.tie != b.tie) return a.tie < b.tie;
     return a.id < b.id;
-  }
-  static constexpr uint32_t kPending = 0x80000000u;  // a position's mark: in the buffer
-  const Node& best() const {
-    if (pending_.empty()) return nodes_[0];
-    if (nodes_.empty()) return pending_[pending_best_];
-    return less(pending_[pending_best_], nodes_[0]) ? pending_[pending_best_] : nodes_[0];
-  }
-  // Moves the buffer into the heap.
-  void flush() {
-    for (size_t i = 0; i < pending_.size(); ++i) {
-      const uint32_t at = uint32_t(nodes_.size());
-      nodes_.push_back(pending_[i]);
-      position_.at(pending_[i].id) = at + 1;
-      sift_up(at);
-    }
-    pending_.clear();
-    pending_best_ = 0;
   }
   void place(uint32_t at, const Node& n) {
     nodes_[at] = n;
@@ -236,9 +190,6 @@ class BasicIndexedHeap {
   // side.
   static constexpr uint32_t kArity = 4;
   ZeroedArray<Node> nodes_;
-  ZeroedArray<Node> pending_;  // the buffer (buffered_ only)
-  uint32_t pending_best_ = 0;  // the buffer's smallest entry
-  bool buffered_ = false;
   Positions position_;  // per state index: position in nodes_ + 1, or 0
 };
 

@@ -302,11 +302,6 @@ class MultiResolutionSearch {
     while ((size_t{1} << lane_shift_) < spec.queues.size()) ++lane_shift_;
     for (uint32_t q = 0; q < open_.size(); ++q)
       open_[q].positions().bind(&positions_, lane_shift_, q < spec.queues.size() ? q : 0);
-    // MRA*'s scheduled queues receive the states of every expansion, most of which they pop
-    // late or never (BasicIndexedHeap::set_buffered); the anchor and the single queue of a
-    // baseline pop what they generate soon.
-    for (uint32_t q = 0; q < open_.size(); ++q)
-      open_[q].set_buffered(spec.anchored && q > 0 && q < spec.queues.size());
     goal_ = StateTable::kNone;
     goal_g_ = std::numeric_limits<double>::infinity();
   }
