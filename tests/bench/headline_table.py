@@ -15,8 +15,7 @@ over the expansion ratio, and the worst per-problem MRA* / WA-High time ratio; t
 the K problems with the most MRA* expansions (the problems that decide MRA*'s mean; chosen by
 expansions, which every binary shares, not by time). Every trial must report the same status,
 cost and expansions per queue in every round and under both binaries; a difference is printed
-and the exit code is 1. Run it alone on the machine (/work/notes/cpu.sh bench, or flock -x on the
-lock builds take shared).
+and the exit code is 1. Run it alone on the machine: nothing else building or measuring.
 """
 import argparse
 import re
