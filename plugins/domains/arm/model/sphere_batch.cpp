@@ -26,6 +26,7 @@ constexpr int kL = SphereBatch::kLanes;
 static_assert(sizeof(vf) == kL * sizeof(float), "one lane per configuration");
 
 #define MRA_INLINE inline __attribute__((always_inline))
+#define MRA_INLINE_LAMBDA __attribute__((always_inline))
 
 MRA_INLINE vf splat(float x) { return vf{} + x; }
 MRA_INLINE vf vmax(vf a, vf b) { return a > b ? a : b; }
@@ -99,6 +100,39 @@ struct Frames {
   vf t[kMaxDof + 1][3];
 };
 
+// Frames from + 1 .. to for the lanes' parameters t. A joint in `still` (its d is 0) takes its
+// turn from there: the same in every lane, computed once per motion.
+MRA_INLINE void chain(const SphereBatch::Data& d, const float* a, const float* dq, vf t, int from,
+                      int to, const bool* still, const float (*still_turn)[9], Frames& f) {
+  for (int j = from; j < to; ++j) {
+    const float* J = &d.joints[static_cast<std::size_t>(j) * kJointFloats];
+    const vf q = a[j] + t * dq[j];
+    const vf* pr = f.r[j];
+    const vf* pt = f.t[j];
+    vf m[9];
+    vf* cr = f.r[j + 1];
+    vf* ct = f.t[j + 1];
+    for (int row = 0; row < 3; ++row)
+      ct[row] = pt[row] + pr[3 * row] * J[9] + pr[3 * row + 1] * J[10] + pr[3 * row + 2] * J[11];
+    if (J[33] != 0) {  // prismatic: the origin's rotation, shifted along O axis
+      for (int k = 0; k < 9; ++k) m[k] = splat(J[k]);
+      for (int row = 0; row < 3; ++row)
+        ct[row] += q * (pr[3 * row] * J[30] + pr[3 * row + 1] * J[31] + pr[3 * row + 2] * J[32]);
+    } else if (still[j]) {
+      for (int k = 0; k < 9; ++k) m[k] = splat(still_turn[j][k]);
+    } else {
+      vf s, c;
+      sincos(q, s, c);
+      const vf one_c = 1.0f - c;
+      for (int k = 0; k < 9; ++k) m[k] = J[k] + s * J[12 + k] + one_c * J[21 + k];
+    }
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 3; ++col)
+        cr[3 * row + col] =
+            pr[3 * row] * m[col] + pr[3 * row + 1] * m[3 + col] + pr[3 * row + 2] * m[6 + col];
+  }
+}
+
 // Places group g's spheres (world centres, lane by lane) into scratch.
 MRA_INLINE void place_group(const SphereBatch::Data& d, const Frames& f, int g, float* scratch) {
   const SphereBatch::Data::Group& group = d.groups[static_cast<std::size_t>(g)];
@@ -121,38 +155,20 @@ MRA_INLINE bool sphere_hits(const SphereBatch::Data& d, const float* scratch, in
                      d.spheres[static_cast<std::size_t>(s) * 4 + 3] + SphereBatch::kSlack));
 }
 
-__attribute__((target_clones("arch=x86-64-v3", "default"))) bool batch_free(
-    const SphereBatch::Data& d, const float* a, const float* dq, const float* tl, float* scratch) {
-  const vf t = load(tl);
-  Frames f;
-  for (int k = 0; k < 9; ++k) f.r[0][k] = splat(d.root[k]);
-  for (int k = 0; k < 3; ++k) f.t[0][k] = splat(d.root[9 + k]);
-  for (int j = 0; j < d.dof; ++j) {
-    const float* J = &d.joints[static_cast<std::size_t>(j) * kJointFloats];
-    const vf q = a[j] + t * dq[j];
-    const vf* pr = f.r[j];
-    const vf* pt = f.t[j];
-    vf m[9];
-    vf* cr = f.r[j + 1];
-    vf* ct = f.t[j + 1];
-    for (int row = 0; row < 3; ++row)
-      ct[row] = pt[row] + pr[3 * row] * J[9] + pr[3 * row + 1] * J[10] + pr[3 * row + 2] * J[11];
-    if (J[33] != 0) {  // prismatic: the origin's rotation, shifted along O axis
-      for (int k = 0; k < 9; ++k) m[k] = splat(J[k]);
-      for (int row = 0; row < 3; ++row)
-        ct[row] += q * (pr[3 * row] * J[30] + pr[3 * row + 1] * J[31] + pr[3 * row + 2] * J[32]);
-    } else {
-      vf s, c;
-      sincos(q, s, c);
-      const vf one_c = 1.0f - c;
-      for (int k = 0; k < 9; ++k) m[k] = J[k] + s * J[12 + k] + one_c * J[21 + k];
-    }
-    for (int row = 0; row < 3; ++row)
-      for (int col = 0; col < 3; ++col)
-        cr[3 * row + col] =
-            pr[3 * row] * m[col] + pr[3 * row + 1] * m[3 + col] + pr[3 * row + 2] * m[6 + col];
-  }
+// One batch of lanes after the frames are placed: the groups' balls, then the scene, the body and
+// the self pairs. The first batch of a motion tests everything and, when `grow` is given, lists
+// in `keep` what may come within reach in the later batches (where a ball may be up to grow
+// further on); a later batch (`keep.later`) tests only what is listed.
+struct Keep {
+  bool later = false;
+  int* scene = nullptr;  // group * scene size + obstacle
+  int* body = nullptr;   // body range
+  int* self = nullptr;   // self range
+  int scenes = 0, bodies = 0, selves = 0;
+};
 
+MRA_INLINE bool batch_free(const SphereBatch::Data& d, const Frames& f, const float* grow,
+                           const float* grow_pairs, Keep& keep, float* scratch) {
   // Each group's bounding ball, in the world.
   const int groups = static_cast<int>(d.groups.size());
   vf gx[SphereBatch::kMaxGroups], gy[SphereBatch::kMaxGroups], gz[SphereBatch::kMaxGroups];
@@ -168,60 +184,178 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) bool batch_free(
     placed[g] = false;
   }
 
-  // The scene: every group against every obstacle, its spheres only where its ball touches.
-  for (int g = 0; g < groups; ++g) {
+  // The scene: a group against an obstacle, its spheres only where its ball touches.
+  const int obstacles = static_cast<int>(d.scene.size());
+  const auto scene_hits = [&](int g, int oi) MRA_INLINE_LAMBDA {
     const SphereBatch::Data::Group& group = d.groups[static_cast<std::size_t>(g)];
-    for (const SphereBatch::Data::Box& o : d.scene) {
-      // Ball against the obstacle's bounding ball first (cheaper than the exact test).
-      const vf bx = gx[g] - o.centre[0], by = gy[g] - o.centre[1], bz = gz[g] - o.centre[2];
-      const float bound = group.radius + o.bound + SphereBatch::kSlack;
-      if (!any(bx * bx + by * by + bz * bz < bound * bound)) continue;
-      if (!any(touches(o, gx[g], gy[g], gz[g], group.radius + SphereBatch::kSlack))) continue;
-      if (!placed[g]) place_group(d, f, g, scratch), placed[g] = true;
-      for (int s = group.begin; s < group.end; ++s)
-        if (sphere_hits(d, scratch, s, o)) return false;
+    const SphereBatch::Data::Box& o = d.scene[static_cast<std::size_t>(oi)];
+    // Ball against the obstacle's bounding ball first (cheaper than the exact test).
+    const vf bx = gx[g] - o.centre[0], by = gy[g] - o.centre[1], bz = gz[g] - o.centre[2];
+    const vf d2 = bx * bx + by * by + bz * bz;
+    const float bound = group.radius + o.bound + SphereBatch::kSlack;
+    if (grow) {
+      const float far = bound + grow[g];
+      if (!any(d2 < far * far)) return false;
+      keep.scene[keep.scenes++] = g * obstacles + oi;
     }
+    if (!any(d2 < bound * bound)) return false;
+    if (!any(touches(o, gx[g], gy[g], gz[g], group.radius + SphereBatch::kSlack))) return false;
+    if (!placed[g]) place_group(d, f, g, scratch), placed[g] = true;
+    for (int s = group.begin; s < group.end; ++s)
+      if (sphere_hits(d, scratch, s, o)) return true;
+    return false;
+  };
+  if (keep.later) {
+    for (int k = 0; k < keep.scenes; ++k)
+      if (scene_hits(keep.scene[k] / obstacles, keep.scene[k] % obstacles)) return false;
+  } else {
+    for (int g = 0; g < groups; ++g)
+      for (int oi = 0; oi < obstacles; ++oi)
+        if (scene_hits(g, oi)) return false;
   }
+
   // The robot's static body: the pairs of one group and one body element together.
-  for (const SphereBatch::Data::PairRange& range : d.body_ranges) {
+  const auto body_hits = [&](int ri) MRA_INLINE_LAMBDA {
+    const SphereBatch::Data::PairRange& range = d.body_ranges[static_cast<std::size_t>(ri)];
     const SphereBatch::Data::Box& o = d.body[static_cast<std::size_t>(range.b)];
     const float ball = d.groups[static_cast<std::size_t>(range.a)].radius + SphereBatch::kSlack;
-    if (!any(touches(o, gx[range.a], gy[range.a], gz[range.a], ball))) continue;
+    if (grow) {
+      if (!any(touches(o, gx[range.a], gy[range.a], gz[range.a], ball + grow[range.a])))
+        return false;
+      keep.body[keep.bodies++] = ri;
+    }
+    if (!any(touches(o, gx[range.a], gy[range.a], gz[range.a], ball))) return false;
     if (!placed[range.a]) place_group(d, f, range.a, scratch), placed[range.a] = true;
     for (std::size_t p = range.begin; p < range.end; ++p)
-      if (sphere_hits(d, scratch, d.body_pairs[p].first, o)) return false;
+      if (sphere_hits(d, scratch, d.body_pairs[p].first, o)) return true;
+    return false;
+  };
+  if (keep.later) {
+    for (int k = 0; k < keep.bodies; ++k)
+      if (body_hits(keep.body[k])) return false;
+  } else {
+    for (int ri = 0; ri < static_cast<int>(d.body_ranges.size()); ++ri)
+      if (body_hits(ri)) return false;
   }
-  // Self pairs, grouped by their two groups: nothing of two groups whose balls are apart.
-  for (const SphereBatch::Data::PairRange& range : d.self_ranges) {
+
+  // Self pairs, grouped by their two groups: nothing of two groups whose balls are apart. Their
+  // distance changes only with the joints between the two frames (grow: from the later group's
+  // levers about those joints).
+  const auto self_hits = [&](int ri) MRA_INLINE_LAMBDA {
+    const SphereBatch::Data::PairRange& range = d.self_ranges[static_cast<std::size_t>(ri)];
     const float balls = d.groups[static_cast<std::size_t>(range.a)].radius +
                         d.groups[static_cast<std::size_t>(range.b)].radius + SphereBatch::kSlack;
     const vf bx = gx[range.a] - gx[range.b], by = gy[range.a] - gy[range.b],
              bz = gz[range.a] - gz[range.b];
-    if (!any(bx * bx + by * by + bz * bz < balls * balls)) continue;
+    const vf d2 = bx * bx + by * by + bz * bz;
+    if (grow) {
+      const float far = balls + grow_pairs[ri];
+      if (!any(d2 < far * far)) return false;
+      keep.self[keep.selves++] = ri;
+    }
+    if (!any(d2 < balls * balls)) return false;
     if (!placed[range.a]) place_group(d, f, range.a, scratch), placed[range.a] = true;
     if (!placed[range.b]) place_group(d, f, range.b, scratch), placed[range.b] = true;
     const SphereBatch::Data::Group& other = d.groups[static_cast<std::size_t>(range.b)];
-    for (std::size_t p = range.begin; p < range.end; ++p) {
-      const auto [sa, sb] = d.self_pairs[p];
-      const float* pa = scratch + static_cast<std::size_t>(sa) * 3 * kL;
-      if (p == range.begin || d.self_pairs[p - 1].first != sa) {
-        // A sphere clear of the other group's ball is clear of all its spheres: skip its pairs.
-        const vf x = load(pa) - gx[range.b], y = load(pa + kL) - gy[range.b],
-                 z = load(pa + 2 * kL) - gz[range.b];
-        const float reach =
-            d.spheres[static_cast<std::size_t>(sa) * 4 + 3] + other.radius + SphereBatch::kSlack;
-        if (!any(x * x + y * y + z * z < reach * reach)) {
-          while (p + 1 < range.end && d.self_pairs[p + 1].first == sa) ++p;
-          continue;
-        }
+    for (std::size_t r = range.begin; r < range.end; ++r) {
+      const SphereBatch::Data::Run& run = d.self_runs[r];
+      const float* pa = scratch + static_cast<std::size_t>(run.sphere) * 3 * kL;
+      const vf xa = load(pa), ya = load(pa + kL), za = load(pa + 2 * kL);
+      const float ra = d.spheres[static_cast<std::size_t>(run.sphere) * 4 + 3];
+      // A sphere clear of the other group's ball is clear of all its spheres.
+      const vf x = xa - gx[range.b], y = ya - gy[range.b], z = za - gz[range.b];
+      const float reach = ra + other.radius + SphereBatch::kSlack;
+      if (!any(x * x + y * y + z * z < reach * reach)) continue;
+      for (std::size_t p = run.begin; p < run.end; ++p) {
+        const int sb = d.self_partners[p];
+        const float* pb = scratch + static_cast<std::size_t>(sb) * 3 * kL;
+        const vf bx = xa - load(pb), by = ya - load(pb + kL), bz = za - load(pb + 2 * kL);
+        const float pair_reach =
+            ra + d.spheres[static_cast<std::size_t>(sb) * 4 + 3] + SphereBatch::kSlack;
+        if (any(bx * bx + by * by + bz * bz < pair_reach * pair_reach)) return true;
       }
-      const float* pb = scratch + static_cast<std::size_t>(sb) * 3 * kL;
-      const vf x = load(pa) - load(pb), y = load(pa + kL) - load(pb + kL),
-               z = load(pa + 2 * kL) - load(pb + 2 * kL);
-      const float reach = d.spheres[static_cast<std::size_t>(sa) * 4 + 3] +
-                          d.spheres[static_cast<std::size_t>(sb) * 4 + 3] + SphereBatch::kSlack;
-      if (any(x * x + y * y + z * z < reach * reach)) return false;
     }
+    return false;
+  };
+  if (keep.later) {
+    for (int k = 0; k < keep.selves; ++k)
+      if (self_hits(keep.self[k])) return false;
+  } else {
+    for (int ri = 0; ri < static_cast<int>(d.self_ranges.size()); ++ri)
+      if (self_hits(ri)) return false;
+  }
+  return true;
+}
+
+// Samples first..last of q = a + t dq (t = sample / steps), kLanes at a time: batch b holds
+// samples first + lane * batches + b, so the first batch already spans the range and every later
+// sample lies fewer than `batches` steps after its lane's first. What stays clear by more than a
+// ball moves in those steps (levers times joint motion, with a margin for float) in the first
+// batch is not tested again. The frames before the first moving joint are placed once.
+__attribute__((target_clones("arch=x86-64-v3", "default"))) bool segment_kernel(
+    const SphereBatch::Data& d, const float* a, const float* dq, int first, int last, int steps,
+    bool cull, SphereBatch::Work& w, std::uint64_t& checked) {
+  const int n = last - first + 1;
+  if (n <= 0) return true;
+  const int batches = (n + kL - 1) / kL;
+  Frames f;
+  for (int k = 0; k < 9; ++k) f.r[0][k] = splat(d.root[k]);
+  for (int k = 0; k < 3; ++k) f.t[0][k] = splat(d.root[9 + k]);
+  bool still[kMaxDof];
+  float still_turn[kMaxDof][9];
+  int moving = d.dof;
+  for (int j = d.dof - 1; j >= 0; --j) {
+    still[j] = dq[j] == 0;
+    if (!still[j]) {
+      moving = j;
+      continue;
+    }
+    const float* J = &d.joints[static_cast<std::size_t>(j) * kJointFloats];
+    vf s, c;
+    sincos(splat(a[j]), s, c);
+    const vf one_c = 1.0f - c;
+    for (int k = 0; k < 9; ++k) still_turn[j][k] = (J[k] + s * J[12 + k] + one_c * J[21 + k])[0];
+  }
+  chain(d, a, dq, vf{}, 0, moving, still, still_turn, f);
+
+  float grow[SphereBatch::kMaxGroups];
+  const bool culling = cull && batches > 1;
+  if (culling) {
+    const float spread = static_cast<float>(batches - 1) / static_cast<float>(steps);
+    const auto reach = [&](int g, int from,
+                           int to) MRA_INLINE_LAMBDA {  // ball g's move for joints from..to-1
+      float sum = 0;
+      for (int j = from; j < to; ++j)
+        sum += std::abs(dq[j]) * d.levers[static_cast<std::size_t>(g) * kMaxDof + j];
+      return sum * spread * 1.001f + 1e-4f;
+    };
+    for (std::size_t g = 0; g < d.groups.size(); ++g)
+      grow[g] = reach(static_cast<int>(g), 0, d.groups[g].frame);
+    for (std::size_t r = 0; r < d.self_ranges.size(); ++r) {
+      const SphereBatch::Data::PairRange& range = d.self_ranges[r];
+      w.grow_pairs[r] = reach(range.b, d.groups[static_cast<std::size_t>(range.a)].frame,
+                              d.groups[static_cast<std::size_t>(range.b)].frame);
+    }
+  }
+  Keep keep;
+  keep.scene = w.scene.data();
+  keep.body = w.body.data();
+  keep.self = w.self.data();
+  float t[kL];
+  for (int b = 0; b < batches; ++b) {
+    int used = 0;
+    for (int lane = 0; lane < kL; ++lane) {
+      const int i = std::min(lane * batches + b, n - 1);
+      used += lane * batches + b < n;
+      t[lane] = static_cast<float>(first + i) / static_cast<float>(steps);
+    }
+    checked += static_cast<std::uint64_t>(used);
+    chain(d, a, dq, load(t), moving, d.dof, still, still_turn, f);
+    keep.later = culling && b > 0;
+    const bool listing = culling && b == 0;
+    if (!batch_free(d, f, listing ? grow : nullptr, listing ? w.grow_pairs.data() : nullptr, keep,
+                    w.spheres.data()))
+      return false;
   }
   return true;
 }
@@ -324,42 +458,61 @@ SphereBatch::SphereBatch(const Eigen::Isometry3d& root, const std::vector<Joint>
         {key.first, key.second, data_.body_pairs.size(), data_.body_pairs.size() + pairs.size()});
     data_.body_pairs.insert(data_.body_pairs.end(), pairs.begin(), pairs.end());
   }
-  for (const auto& [key, pairs] : by_groups) {
-    data_.self_ranges.push_back(
-        {key.first, key.second, data_.self_pairs.size(), data_.self_pairs.size() + pairs.size()});
-    data_.self_pairs.insert(data_.self_pairs.end(), pairs.begin(), pairs.end());
+  // Self pairs in runs of one sphere of the first group and its partners in the second.
+  for (auto& [key, pairs] : by_groups) {
+    std::sort(pairs.begin(), pairs.end());
+    data_.self_ranges.push_back({key.first, key.second, data_.self_runs.size(), 0});
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      if (p == 0 || pairs[p].first != pairs[p - 1].first)
+        data_.self_runs.push_back(
+            {pairs[p].first, data_.self_partners.size(), data_.self_partners.size()});
+      data_.self_partners.push_back(pairs[p].second);
+      data_.self_runs.back().end = data_.self_partners.size();
+    }
+    data_.self_ranges.back().end = data_.self_runs.size();
   }
-  scratch_.assign(spheres.size() * 3 * kLanes, 0.0f);
+  // A group's levers: a bound on the distance from joint j's axis to its ball's centre, for any
+  // joint values, so that the centre moves at most lever * |dq_j| when joint j turns by dq_j.
+  // From the frame after joint j on the chain's offsets add up (the triangle inequality); a
+  // prismatic joint j moves it by |dq_j|, and one between joint j and the group makes the bound
+  // unknown here (no culling through it).
+  data_.levers.assign(data_.groups.size() * kMaxDof, 0.0f);
+  for (std::size_t g = 0; g < data_.groups.size(); ++g) {
+    const Data::Group& group = data_.groups[g];
+    double lever = Eigen::Vector3d(group.centre[0], group.centre[1], group.centre[2]).norm();
+    bool slides = false;
+    for (int j = group.frame - 1; j >= 0; --j) {
+      const Joint& joint = joints[static_cast<std::size_t>(j)];
+      data_.levers[g * kMaxDof + static_cast<std::size_t>(j)] =
+          joint.prismatic ? 1.0f
+          : slides        ? 1e6f
+                          : static_cast<float>(lever * (1 + 1e-6));
+      slides = slides || joint.prismatic;
+      lever += joint.origin.translation().norm();
+    }
+  }
+  work_.spheres.assign(spheres.size() * 3 * kLanes, 0.0f);
+  work_.scene.assign(data_.groups.size() * data_.scene.size(), 0);
+  work_.body.assign(data_.body_ranges.size(), 0);
+  work_.self.assign(data_.self_ranges.size(), 0);
+  work_.grow_pairs.assign(data_.self_ranges.size(), 0.0f);
 }
 
 bool SphereBatch::segment_free(const double* a, const double* d, int first, int last, int steps,
                                std::uint64_t& checked) const {
-  float af[kMaxDof], df[kMaxDof], t[kLanes];
+  float af[kMaxDof], df[kMaxDof];
   for (int j = 0; j < data_.dof; ++j) {
     af[j] = static_cast<float>(a[j]);
     df[j] = static_cast<float>(d[j]);
   }
-  const int n = last - first + 1;
-  if (n <= 0) return true;
-  // Batch b holds samples first + lane * batches + b: the first batch already spans the range.
-  const int batches = (n + kLanes - 1) / kLanes;
-  for (int b = 0; b < batches; ++b) {
-    int used = 0;
-    for (int lane = 0; lane < kLanes; ++lane) {
-      const int i = std::min(lane * batches + b, n - 1);
-      used += lane * batches + b < n;
-      t[lane] = static_cast<float>(first + i) / static_cast<float>(steps);
-    }
-    checked += static_cast<std::uint64_t>(used);
-    if (!batch_free(data_, af, df, t, scratch_.data())) return false;
-  }
-  return true;
+  return segment_kernel(data_, af, df, first, last, steps, cull_, work_, checked);
 }
 
 bool SphereBatch::state_free(const double* q) const {
-  float qf[kMaxDof], zero[kMaxDof] = {}, t[kLanes] = {};
+  float qf[kMaxDof], zero[kMaxDof] = {};
   for (int j = 0; j < data_.dof; ++j) qf[j] = static_cast<float>(q[j]);
-  return batch_free(data_, qf, zero, t, scratch_.data());
+  std::uint64_t checked = 0;
+  return segment_kernel(data_, qf, zero, 0, 0, 1, false, work_, checked);
 }
 
 }  // namespace mra::arm

@@ -60,6 +60,9 @@ class SphereBatch {
   bool segment_free(const double* a, const double* d, int first, int last, int steps,
                     std::uint64_t& checked) const;
   bool state_free(const double* q) const;
+  // Off: every batch of a motion tests every group, pair and obstacle (the same verdicts, slower;
+  // for tests and benchmarks).
+  void set_culling(bool on) { cull_ = on; }
 
   // The layout the kernel reads (public for it, not for users).
   struct Data {
@@ -87,18 +90,37 @@ class SphereBatch {
       float bound = 0;  // radius of a ball about the centre that holds it
     };
     std::vector<Box> scene, body;
-    // Body pairs and self pairs, grouped: (group, body) and (group, group) with their pairs.
+    // Body pairs and self pairs, grouped: (group, body) with its pairs, and (group, group) with
+    // its runs, each a sphere of the first group and its partners in the second.
     struct PairRange {
       int a = 0, b = 0;
       std::size_t begin = 0, end = 0;
     };
     std::vector<PairRange> body_ranges, self_ranges;
-    std::vector<std::pair<int, int>> body_pairs, self_pairs;
+    std::vector<std::pair<int, int>> body_pairs;
+    struct Run {
+      int sphere = 0;
+      std::size_t begin = 0, end = 0;  // self_partners
+    };
+    std::vector<Run> self_runs;
+    std::vector<int> self_partners;
+    // Per group and chain joint (group * kMaxDof + joint): how far the group's ball centre moves
+    // at most per unit of the joint's motion.
+    std::vector<float> levers;
+  };
+  // Scratch of one check, sized once.
+  struct Work {
+    std::vector<float> spheres;  // per sphere: x, y, z lanes
+    // What a motion's first batch found may come within reach in its later ones: (group,
+    // scene obstacle), body ranges, self ranges; and the self ranges' margins.
+    std::vector<int> scene, body, self;
+    std::vector<float> grow_pairs;
   };
 
  private:
   Data data_;
-  mutable std::vector<float> scratch_;  // per sphere: x, y, z lanes; per group: placed flag
+  bool cull_ = true;
+  mutable Work work_;
 };
 
 }  // namespace mra::arm
