@@ -77,6 +77,7 @@ struct Element {
   int link = -1;           // arm elements: arm link; static: body link, -1 for the scene
   int object = -1;         // scene elements: index of the scene object
   int frame = 0;
+  bool extra = false;  // arm: one of CollisionSpec::extra_spheres
 };
 
 // What Bullet's GJK distance says: the cores closer than the two inflations.
@@ -729,7 +730,10 @@ void BulletChecker::finish_elements() {
   for (Element& e : arm_scene_elems_) e.inflate += e.scene_extra;
   group_of_.assign(arm_elems_.size(), 0);
   for (std::size_t a = 0; a < arm_elems_.size(); ++a) {
-    if (groups_.empty() || groups_.back().frame != arm_elems_[a].frame) {
+    // A frame's extra spheres (the PR2's shoulder housing) are a group of their own: a ball
+    // about them alone is small, and most self pairs with them end at its test.
+    if (groups_.empty() || groups_.back().frame != arm_elems_[a].frame ||
+        arm_elems_[a - 1].extra != arm_elems_[a].extra) {
       groups_.emplace_back();
       groups_.back().frame = arm_elems_[a].frame;
       groups_.back().begin = a;
@@ -796,7 +800,9 @@ BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const Colli
   std::map<std::string, std::vector<Sphere>> spheres;
   if (spec.robot_model == CollisionSpec::RobotModel::spheres)
     spheres = read_spheres(spec.spheres_path, arm);
+  std::map<std::string, std::size_t> extras;  // per link: its last ones are the extra spheres
   for (const CollisionSpec::ExtraSphere& extra : spec.extra_spheres) {
+    ++extras[extra.link];
     bool known = false;
     for (const RobotLink& l : arm.links()) known = known || l.name == extra.link;
     if (!known) throw ModelError("extra_spheres", "no link '" + extra.link + "' in the URDF");
@@ -825,13 +831,21 @@ BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const Colli
     (moving ? arm_names_ : body_names_).push_back(l.name);
     if (moving) arm_parent_frame_.push_back(l.frame);
     link_slot[i] = index;
-    for (const Shape& g : geometry)
-      add_element(g, l.pose, index, l.frame, moving, spec.padding, l.name);
+    const std::size_t extra_from =
+        spec.robot_model == CollisionSpec::RobotModel::spheres && extras.count(l.name)
+            ? geometry.size() - extras.at(l.name)
+            : geometry.size();
+    for (std::size_t k = 0; k < geometry.size(); ++k) {
+      add_element(geometry[k], l.pose, index, l.frame, moving, spec.padding, l.name);
+      if (moving) arm_elems_.back().extra = k >= extra_from;
+    }
   }
   add_scene(scene);
-  // The arm's elements in chain order, so the shoulder's come first.
-  std::stable_sort(arm_elems_.begin(), arm_elems_.end(),
-                   [](const Element& a, const Element& b) { return a.frame < b.frame; });
+  // The arm's elements in chain order, so the shoulder's come first; a frame's extra spheres
+  // after its own.
+  std::stable_sort(arm_elems_.begin(), arm_elems_.end(), [](const Element& a, const Element& b) {
+    return std::pair(a.frame, a.extra) < std::pair(b.frame, b.extra);
+  });
   finish_elements();
 
   if (spec.disabled_pairs.empty()) {
