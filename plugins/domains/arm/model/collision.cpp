@@ -1342,25 +1342,28 @@ bool BulletChecker::reference_state_free(const double* q) {
   ++checks_;
   if (!arm_.within_limits(q)) return false;
   place_frames(q);
-  for (std::size_t g = 0; g < groups_.size(); ++g) {
-    if (group_world_[g] == unknown) {
-      group_world_[g] = group_cache_[g].find(q);
-      if (group_world_[g] == unknown) {
-        group_world_[g] = group_hits_world(g) ? hits : free;
-        group_cache_[g].store(q, group_world_[g]);
+  // A verdict this state kept, else the cache's, else computed and stored.
+  const auto hits_by = [&](char& verdict, VerdictCache& cache, auto compute) {
+    if (verdict == unknown) {
+      verdict = cache.find(q);
+      if (verdict == unknown) {
+        verdict = compute() ? hits : free;
+        cache.store(q, verdict);
       }
     }
-    if (group_world_[g] == hits) return false;
-  }
+    return verdict == hits;
+  };
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    if (hits_by(group_world_[g], group_cache_[g], [&] { return group_hits_world(g); }))
+      return false;
   for (std::size_t i = 0; i < group_pairs_.size(); ++i) {
-    if (pair_verdict_[i] == unknown) {
-      pair_verdict_[i] = pair_cache_[i].find(q);
-      if (pair_verdict_[i] == unknown) {
-        pair_verdict_[i] = group_pair_hits(i) ? hits : free;
-        pair_cache_[i].store(q, pair_verdict_[i]);
-      }
-    }
-    if (pair_verdict_[i] == hits) return false;
+    // Two groups' boxes apart (most pairs, the shoulder housing's nearly always) are cheaper to
+    // test than to look up.
+    const GroupPair& gp = group_pairs_[i];
+    if (pair_verdict_[i] == unknown &&
+        !overlap(group_lo_[gp.a], group_hi_[gp.a], group_lo_[gp.b], group_hi_[gp.b]))
+      pair_verdict_[i] = free;
+    if (hits_by(pair_verdict_[i], pair_cache_[i], [&] { return group_pair_hits(i); })) return false;
   }
   return true;
 }
