@@ -6,17 +6,26 @@
 # Results go to results/bench/mbm_<scenario>[-TAG]/.
 #
 #   tests/bench/run_mbm.sh [--problems N] [--time-limit S] [--planners LABEL,...] [--tag TAG]
-#                          [--lazy on|off] [--jobs J] [--fresh] [SCENARIO...]
+#                          [--lazy on|off] [--jobs J] [--shard K/N] [--fresh | --resume]
+#                          [SCENARIO...]
 #
 # --problems N takes the first N problems of each scenario (default all 100); --planners runs only
 # the planners with these labels (MRA*, WA-MR, WA*, RRT-C, RRT*); --lazy sets the domain's
 # lazy_edges (lazy edge evaluation for the lattice planners; otherwise the configs' value);
 # --jobs J runs J trials at once (`mra run --jobs`, default 1). An existing output folder is
-# never replaced silently: --fresh deletes it first. Timed: run it alone, under
+# never replaced silently: --fresh deletes it first, --resume finishes it (`mra run --resume`:
+# recorded trials are kept, e.g. after a run was stopped). Timed: run it alone, under
 # `flock -x /tmp/mra-cpu.lock`. Needs ../shared/data.
+#
+# --shard K/N runs only shard K (0-based) of N of each scenario's trials (`mra run --shard`, a
+# hash of planner and problem) into results/bench/mbm_<scenario>[-TAG].shard-K-of-N/, so a long
+# campaign runs in chunks; --fresh then deletes only that shard's folder. Once all N shard
+# folders of a scenario are there, they are merged (`mra merge`) into
+# results/bench/mbm_<scenario>[-TAG]/ (replacing an earlier merge) and the table reads the merge;
+# until then it reads this shard.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-problems="" time_limit="" scenarios=() planners="" tag="" fresh="" lazy="" jobs=1
+problems="" time_limit="" scenarios=() planners="" tag="" fresh="" lazy="" jobs=1 shard="" resume=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --problems) problems="$2"; shift 2 ;;
@@ -24,20 +33,33 @@ while [[ $# -gt 0 ]]; do
     --planners) planners="$2"; shift 2 ;;
     --tag) tag="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
+    --shard) shard="$2"; shift 2
+      [[ "$shard" =~ ^([0-9]+)/([0-9]+)$ ]] && ((BASH_REMATCH[1] < BASH_REMATCH[2])) ||
+        { echo "run_mbm.sh: --shard K/N with 0 <= K < N" >&2; exit 2; } ;;
     --lazy) lazy="$2"; shift 2
       [[ "$lazy" == on || "$lazy" == off ]] || { echo "run_mbm.sh: --lazy on|off" >&2; exit 2; } ;;
     --fresh) fresh=1; shift ;;
+    --resume) resume=1; shift ;;
     -*) echo "run_mbm.sh: unknown option $1" >&2; exit 2 ;;
     *) scenarios+=("$1"); shift ;;
   esac
 done
 [[ ${#scenarios[@]} -gt 0 ]] ||
   scenarios=(bookshelf_small bookshelf_tall box table_pick table_under_pick)
-output_of() { echo "$root/results/bench/mbm_$1${tag:+-$tag}"; }
-if [[ -z "$fresh" ]]; then
+merged_of() { echo "$root/results/bench/mbm_$1${tag:+-$tag}"; }
+shard_dir() { echo "$(merged_of "$1").shard-$2-of-$3"; }
+if [[ -n "$shard" ]]; then
+  shard_k="${shard%/*}" shard_n="${shard#*/}"
+  output_of() { shard_dir "$1" "$shard_k" "$shard_n"; }
+else
+  output_of() { merged_of "$1"; }
+fi
+[[ -n "$fresh" && -n "$resume" ]] && { echo "run_mbm.sh: --fresh or --resume, not both" >&2; exit 2; }
+if [[ -z "$fresh" && -z "$resume" ]]; then
   for s in "${scenarios[@]}"; do
     if [[ -e "$(output_of "$s")" ]]; then
-      echo "run_mbm.sh: $(output_of "$s") exists: pass --fresh to replace it, or another --tag" >&2
+      echo "run_mbm.sh: $(output_of "$s") exists: pass --fresh to replace it, --resume to finish it," \
+        "or another --tag" >&2
       exit 2
     fi
   done
@@ -84,10 +106,26 @@ PY
   [[ -n "$fresh" ]] && rm -rf "$out"
   echo "== $s ==" >&2
   status=0
-  "$mra" run "$copy" --output "$out" --jobs "$jobs" --quiet >"$work/$s.log" 2>&1 || status=$?
+  again=()
+  [[ -n "$resume" && -e "$out" ]] && again=(--resume)
+  "$mra" run "$copy" --output "$out" "${again[@]}" --jobs "$jobs" ${shard:+--shard "$shard"} --quiet \
+    >"$work/$s.log" 2>&1 || status=$?
   rm -f "$copy"
   if [[ $status -ne 0 ]]; then cat "$work/$s.log" >&2; exit $status; fi
   grep -h "left out" "$work/$s.log" >&2 || true
+  if [[ -n "$shard" ]]; then
+    parts=()
+    for ((k = 0; k < shard_n; ++k)); do
+      [[ -e "$(shard_dir "$s" "$k" "$shard_n")/manifest.json" ]] && parts+=("$(shard_dir "$s" "$k" "$shard_n")")
+    done
+    if [[ ${#parts[@]} -eq $shard_n ]]; then
+      rm -rf "$(merged_of "$s")"
+      "$mra" merge "${parts[@]}" --output "$(merged_of "$s")" >"$work/$s.merge.log" 2>&1 ||
+        { cat "$work/$s.merge.log" >&2; exit 1; }
+      echo "run_mbm.sh: $s: merged $shard_n shards into $(merged_of "$s")" >&2
+      out="$(merged_of "$s")"
+    fi
+  fi
   outs+=("$s=$out")
 done
 python3 "$root/tests/bench/mbm_table.py" "${outs[@]}"
