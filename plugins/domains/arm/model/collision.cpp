@@ -388,8 +388,8 @@ class BulletChecker : public CollisionChecker {
   // Whether group g's elements hit the scene or the robot's body, placing them only if the
   // group's box touches a static element's.
   bool group_hits_world(std::size_t g);
-  // Whether group pair group_pairs_[i]'s self pairs collide, placing the groups only if their
-  // boxes touch.
+  // Whether group pair group_pairs_[i]'s self pairs collide, for groups whose boxes touch (the
+  // caller tests that first: it decides most pairs without a cache lookup).
   bool group_pair_hits(std::size_t i);
   bool hits_static(std::size_t a, std::size_t index);
   // Arm element a as it is checked against static element s: against the scene with its hull's
@@ -1370,7 +1370,6 @@ bool BulletChecker::reference_state_free(const double* q) {
 
 bool BulletChecker::group_pair_hits(std::size_t i) {
   const GroupPair& gp = group_pairs_[i];
-  if (!overlap(group_lo_[gp.a], group_hi_[gp.a], group_lo_[gp.b], group_hi_[gp.b])) return false;
   if (!group_placed_[gp.a]) place_group(gp.a);
   if (!group_placed_[gp.b]) place_group(gp.b);
   for (std::size_t p = gp.begin; p < gp.end; ++p) {
