@@ -116,6 +116,7 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
   rlimit no_core{0, 0};
   ::setrlimit(RLIMIT_CORE, &no_core);
   std::string buffer;
+  bool warmed_up = false;
   for (;;) {
     size_t nl;
     while ((nl = buffer.find('\n')) == std::string::npos) {
@@ -130,6 +131,10 @@ std::string json_path_line(const TrialRecord& rec, const std::vector<std::string
     size_t planner = 0;
     uint32_t problem = 0;
     task >> planner >> problem;
+    if (!warmed_up) {
+      warm_up(r, planner, problem);
+      warmed_up = true;
+    }
     reset_peak_rss();
     TrialOutcome outcome;
     try {
@@ -431,13 +436,15 @@ std::vector<TrialRecord> run_campaign(ResolvedExperiment& r, const RunOptions& o
     }
     for (Worker& w : workers) {
       if (w.task >= 0 || pending.empty()) continue;
-      if (w.child.pid < 0)
+      const bool fresh = w.child.pid < 0;
+      if (fresh)
         w.child = process::spawn(
             [&](int in, int out) { worker_main(r, output, memory_limit, jobs, in, out); });
       w.task = long(pending.front());
       pending.pop_front();
       w.started = process::Clock::now();
-      w.kill_at = process::after_seconds(limit);
+      // A fresh worker warms up on its first task before running it (warm_up): set_problem twice.
+      w.kill_at = process::after_seconds(fresh ? 2 * limit : limit);
       w.peak_rss = w.peak_address_space = 0;
       const auto [planner, problem] = tasks[size_t(w.task)];
       if (!process::write_all(w.child.to_child,

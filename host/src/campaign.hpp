@@ -102,6 +102,14 @@ struct TrialOutcome {
 TrialOutcome run_trial(ResolvedExperiment& resolved, size_t planner, uint32_t problem,
                        const std::string& output_dir, std::ostream& log);
 
+// Runs `planner` on `problem` once, untimed and unrecorded, for at most kWarmUpSeconds of
+// search, with plugin lines muted: a worker does this before its first trial, so that trial does
+// not pay the page faults of what a search touches (the domain's tables, copied on first write
+// from the campaign process the worker was forked from, and the planner's). Whatever it throws
+// is dropped: the trial itself meets it again and records it.
+constexpr double kWarmUpSeconds = 0.1;
+void warm_up(ResolvedExperiment& resolved, size_t planner, uint32_t problem);
+
 // The record of a trial as the campaign knows it before it runs (planner, problem, start, goal).
 TrialRecord trial_header(const ResolvedExperiment& resolved, size_t planner, uint32_t problem);
 

@@ -187,6 +187,26 @@ void write_trajectory_file(const loader::AbiDomain& domain, const std::string& p
 
 }  // namespace
 
+void warm_up(ResolvedExperiment& r, size_t planner, uint32_t problem) {
+  const double limit = std::min(r.experiment->time_limit, kWarmUpSeconds);
+  const int32_t log_level = r.host->log_level();
+  r.host->set_log_level(-1);
+  try {
+    const uint64_t seed = trial_header(r, planner, problem).seed;
+    r.host->set_trial_seed(seed);
+    const Clock::time_point t0 = Clock::now();
+    r.domain->set_problem(problem);
+    Termination termination;
+    termination.time_limit_seconds = limit - since(t0);
+    termination.should_stop = [&r] { return r.host->stop_requested(); };
+    TrialContext context{*r.domain, *r.host, seed, false};
+    if (termination.time_limit_seconds > 0)
+      (void)r.planners[planner]->solve(r.problems[problem].start.data(), context, termination);
+  } catch (...) {
+  }
+  r.host->set_log_level(log_level);
+}
+
 TrialOutcome run_trial(ResolvedExperiment& r, size_t planner, uint32_t problem,
                        const std::string& output_dir, std::ostream& log) {
   const Experiment& e = *r.experiment;

@@ -1862,6 +1862,41 @@ TEST_CASE("records: each trial's seed is set before set_problem and recorded wit
   CHECK(seen_by_jobs[0] == seen_by_jobs[1]);
 }
 
+// A worker runs its first task once, untimed and unrecorded, before the trial (warm_up): the
+// trial's clock does not see the page faults of what a search touches.
+TEST_CASE("records: a worker warms up once on its first task before any trial's clock",
+          "[host][records]") {
+  for (const char* jobs : {"1", "2"}) {
+    World w;
+    use_line_fixture(w, "", "    trial_stats: calls\n    log_info: preparing the line\n");
+    w.write();
+    RunResult r = w.run({"--jobs", jobs, "--log-level", "info"});
+    INFO(jobs << "\n" << r.describe());
+    REQUIRE(r.code == 0);
+    std::vector<int> calls;
+    for (const Trial& t : read_trials(w.default_output() / "trials.jsonl"))
+      calls.push_back(t.node["domain_stats"]["set_problem_calls"].as<int>());
+    std::sort(calls.begin(), calls.end());
+    INFO("set_problem calls per trial, in its worker");
+    REQUIRE(calls.size() == 4);
+    if (std::string(jobs) == "1") {
+      CHECK(calls == std::vector<int>{2, 3, 4, 5});
+    } else {
+      // Each worker that ran a trial warmed up once, before its first.
+      CHECK(calls.front() == 2);
+      const auto firsts = std::count(calls.begin(), calls.end(), 2);
+      CHECK((firsts == 1 || firsts == 2));
+    }
+    // The warm-up's plugin lines are muted: one line per trial, and one per problem from the
+    // campaign's checks of the domain before any trial.
+    const std::string text = r.out + r.err;
+    size_t lines = 0;
+    for (size_t at = 0; (at = text.find("info: preparing the line", at)) != std::string::npos; ++at)
+      ++lines;
+    CHECK(lines == 4 + 2);
+  }
+}
+
 TEST_CASE("records: set_problem's time is the problem_s phase, counted for lattice planners",
           "[host][records]") {
   {

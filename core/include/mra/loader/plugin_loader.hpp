@@ -76,6 +76,7 @@ class HostServices {
   // Names the running trial in plugin lines ("MRA* problem 3"); "" between trials.
   void set_trial_label(const std::string& label);
   void set_log_level(int32_t max_level) { max_level_.store(max_level); }
+  int32_t log_level() const { return max_level_.load(); }
   // From any thread or a signal handler: asks the current long plugin call to stop.
   void request_stop(bool stop) { stop_.store(stop); }
   bool stop_requested() const { return stop_.load(); }
