@@ -56,6 +56,47 @@ TEST_CASE("IndexedHeap agrees with an ordered set under random pushes, decreases
   for (const auto& [id, key] : keys) REQUIRE_FALSE(heap.contains(id));
 }
 
+TEST_CASE("IndexedHeap erase by state removes that entry and keeps the order of the rest") {
+  std::mt19937_64 rng(7);
+  IndexedHeap heap;
+  std::map<uint32_t, std::pair<double, double>> keys;  // id -> (key, tie)
+  std::set<std::tuple<double, double, uint32_t>> reference;
+  uint64_t erased_inside = 0;  // erased entries that were neither the top nor the last
+  for (int step = 0; step < 30000; ++step) {
+    const uint32_t id = uint32_t(rng() % 2000);
+    const uint64_t op = rng() % 4;
+    auto it = keys.find(id);
+    if (op < 2 && it == keys.end()) {
+      const double key = double(rng() % 300), tie = double(rng() % 5);
+      heap.push_or_decrease(id, key, tie);
+      keys[id] = {key, tie};
+      reference.insert({key, tie, id});
+    } else if (op == 2 && it != keys.end()) {
+      if (heap.top() != id) ++erased_inside;
+      heap.erase(id);
+      REQUIRE_FALSE(heap.contains(id));
+      reference.erase({it->second.first, it->second.second, id});
+      keys.erase(it);
+    } else if (op == 3 && !reference.empty()) {
+      const auto best = *reference.begin();
+      REQUIRE(heap.top() == std::get<2>(best));
+      REQUIRE(heap.pop() == std::get<2>(best));
+      keys.erase(std::get<2>(best));
+      reference.erase(reference.begin());
+    }
+    REQUIRE(heap.size() == reference.size());
+    if (!reference.empty()) REQUIRE(heap.top() == std::get<2>(*reference.begin()));
+  }
+  for (const auto& [id, key] : keys) REQUIRE(heap.contains(id));
+  // Drain: every remaining entry in the set's order (positions and heap order intact).
+  while (!reference.empty()) {
+    REQUIRE(heap.pop() == std::get<2>(*reference.begin()));
+    reference.erase(reference.begin());
+  }
+  REQUIRE(heap.empty());
+  REQUIRE(erased_inside > 1000);
+}
+
 TEST_CASE("StateTable gives dense first-seen indices and finds every state again") {
   StateTable table(3);
   std::mt19937_64 rng(7);

@@ -125,6 +125,49 @@ TEST_CASE("shared_actions drops settled states instead of re-expanding them") {
   REQUIRE(dropped > 0);
 }
 
+TEST_CASE("shared_actions erasing at expansion searches exactly as dropping at the tops") {
+  uint64_t erased = 0, dropped_at_top = 0;
+  int compared = 0;
+  const std::vector<Weights> weights = {{3, 3}, {10, 2}, {1.5, 3}};
+  for_each_problem(6, 37, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t i) {
+    grid.set_problem(problem);
+    for (const Weights& w : weights)
+      for (int adversarial = 0; adversarial < 2; ++adversarial) {
+        INFO("w1=" << w.w1 << " w2=" << w.w2 << " adversarial " << adversarial);
+        const PlannerSpec spec =
+            PlannerSpec::mra({0, 1, 2}, w.w1, w.w2, 0, MraVariant::kSharedActions);
+        SearchResult r[2];
+        for (int erase = 0; erase < 2; ++erase) {
+          MultiResolutionSearch<Grid2D> engine(grid);
+          engine.set_erase_applied(erase == 1);
+          auto rr = round_robin();
+          RandomScheduler random(i * 7 + 3);
+          mra::search::Scheduler* scheduler =
+              adversarial ? static_cast<mra::search::Scheduler*>(&random) : rr.get();
+          r[erase] = engine.solve(spec, problem.start.data(), scheduler);
+        }
+        const SearchResult &top = r[0], &erasing = r[1];
+        REQUIRE(erasing.status == SearchStatus::kSolved);
+        REQUIRE(erasing.status == top.status);
+        REQUIRE(erasing.expansions == top.expansions);
+        REQUIRE(erasing.path == top.path);
+        REQUIRE(erasing.cost == top.cost);
+        REQUIRE(erasing.goal_g == top.goal_g);
+        REQUIRE(erasing.generated == top.generated);
+        REQUIRE(erasing.repeat_expansions == 0);
+        REQUIRE(top.repeat_expansions == 0);
+        // Every entry dropped at a top went dead at an expansion, where erasing removed it.
+        REQUIRE(erasing.dropped >= top.dropped);
+        erased += erasing.dropped;
+        dropped_at_top += top.dropped;
+        ++compared;
+      }
+  });
+  REQUIRE(compared >= 6 * 2 * 6);
+  REQUIRE(dropped_at_top > 0);
+  REQUIRE(erased > dropped_at_top);
+}
+
 TEST_CASE("optimistic with w2 = 1 returns the optimum and the anchor certifies the goal") {
   int compared = 0, anchored = 0;
   for_each_problem(6, 43, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {

@@ -126,6 +126,22 @@ class BasicIndexedHeap {
     return id;
   }
 
+  // Removes `id`, which must be present: the last entry fills its hole and moves up or down from
+  // there. Entries near the leaves, most of them, move little, where a pop sifts from the root.
+  void erase(uint32_t id) {
+    const uint32_t at = position_.at(id) - 1;
+    position_.at(id) = 0;
+    const Node last = nodes_.back();
+    nodes_.pop_back();
+    if (at == nodes_.size()) return;  // it was the last entry
+    nodes_[at] = last;
+    position_.at(last.id) = at + 1;
+    if (at > 0 && less(last, nodes_[(at - 1) / kArity]))
+      sift_up(at);
+    else
+      sift_down(at);
+  }
+
   // The state at position `i` (< size()), in no particular order: for a pass over the entries.
   uint32_t id_at(size_t i) const { return nodes_[i].id; }
 

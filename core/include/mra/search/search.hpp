@@ -105,8 +105,10 @@ struct SearchResult {
   // Expansions (counted above) whose actions had all been applied to the state at its current g
   // by another queue: they generate nothing, so the engine skips the domain call (Alg. 1).
   uint64_t repeat_expansions = 0;
-  // States a queue dropped unexpanded because their actions were applied at their current g
-  // (MraVariant::kSharedActions only; not counted as expansions).
+  // Entries a queue removed unexpanded because the state's actions for that queue had all been
+  // applied at its current g (MraVariant::kSharedActions only; not counted as expansions),
+  // counted when removed: right after the expansion that applied them, also when the state
+  // re-enters later at a lower g.
   uint64_t dropped = 0;
   uint64_t generated = 0;  // distinct states generated
   // Lazy edges: the edges verified (edge_valid calls), and those found invalid.
@@ -192,6 +194,12 @@ class MultiResolutionSearch {
   // default; such a re-expansion improves no g, so the search is the same either way; off lets
   // a test show that).
   void set_skip_repeat_actions(bool on) { skip_repeat_actions_ = on; }
+  // MraVariant::kSharedActions: whether an expansion removes the state from every queue whose
+  // actions it has now all applied (on by default), or each queue drops such states only when
+  // they reach its top, before each iteration (off). OPEN then holds the same live entries at
+  // every test and the heap's total order pops the same states, so the search is the same
+  // either way; off lets a test show that, and costs a full pop per dropped entry.
+  void set_erase_applied(bool on) { erase_applied_ = on; }
 
   // Runs one search to its end: begin(), then the loop of step() until the search ends. The
   // result is moved out, so result() is empty afterwards.
@@ -453,6 +461,7 @@ class MultiResolutionSearch {
                              (skip_repeat_actions_ ? ~states_[id].applied : ~0u);
     if (actions == 0) return false;
     states_[id].applied |= actions;
+    if (erasing_) erase_applied(spec, id);
     for (uint32_t r = 0; r < 32; ++r) {
       if (!((actions >> r) & 1u)) continue;
       batch_.count = 0;
@@ -571,7 +580,9 @@ class MultiResolutionSearch {
     const double h = h_[size_t(id) * heuristics_ + queue.heuristic];
     const double current = record.g + queue.weight * h;
     if (key < current) {
-      if (record.g < std::numeric_limits<double>::infinity())
+      // With erase-at-expansion a queue holds only states it still has actions for.
+      if (record.g < std::numeric_limits<double>::infinity() &&
+          !(erasing_ && !live_in(spec, q, id)))
         open_[q].push_or_decrease(id, current, h);
       return false;
     }
@@ -591,15 +602,32 @@ class MultiResolutionSearch {
     return true;
   }
 
-  // MraVariant::kSharedActions: drops from OPEN_q's top every state whose actions for q have all
-  // been applied at its current g. Such a state is not closed for q: if its g improves, offer()
-  // puts it back. Returns how many were dropped.
+  // MraVariant::kSharedActions: whether queue q still has actions to apply to `id` at its
+  // current g.
+  bool live_in(const PlannerSpec& spec, uint32_t q, uint32_t id) const {
+    return (spec.queues[q].action_mask & states_[id].space & ~states_[id].applied) != 0;
+  }
+
+  // MraVariant::kSharedActions, right after an expansion of `id` applied actions: removes `id`
+  // from every queue that now has none left to apply to it. Such a state is not closed for that
+  // queue: if its g improves, offer() puts it back. Entries go dead only here (applied grows only
+  // in expand), so every queue holds exactly its live entries.
+  void erase_applied(const PlannerSpec& spec, uint32_t id) {
+    for (uint32_t q = 0; q < spec.queues.size(); ++q) {
+      if (live_in(spec, q, id) || !open_[q].contains(id)) continue;
+      open_[q].erase(id);
+      ++result_.dropped;
+    }
+  }
+
+  // The same with erase_applied_ off: drops from OPEN_q's top every state whose actions for q
+  // have all been applied at its current g, before each iteration; dead entries below the top
+  // stay until they surface. Returns how many were dropped.
   uint64_t drop_applied_tops(const PlannerSpec& spec, uint32_t q) {
     uint64_t dropped = 0;
     QueueHeap& open = open_[q];
     while (!open.empty()) {
-      const uint32_t id = open.top();
-      if ((spec.queues[q].action_mask & states_[id].space & ~states_[id].applied) != 0) break;
+      if (live_in(spec, q, open.top())) break;
       open.pop();
       ++dropped;
     }
@@ -667,6 +695,8 @@ class MultiResolutionSearch {
     incons_bit_ = spec.is_anytime() ? kInconsBit : 0u;
     if (spec.is_anytime()) result_.solutions.reserve(spec.anytime.iterations());
     optimistic_ = spec.variant == MraVariant::kOptimistic && inadmissible_ > 0;
+    erasing_ = spec.variant == MraVariant::kSharedActions && erase_applied_;
+    dropping_ = spec.variant == MraVariant::kSharedActions && !erase_applied_;
     result_.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible_, mra_queue_stats{});
     init_stats(spec);
@@ -728,7 +758,7 @@ class MultiResolutionSearch {
       result.status = SearchStatus::kExpansionLimit;
       return false;
     }
-    if (spec.variant == MraVariant::kSharedActions)
+    if (dropping_)
       for (uint32_t q = 0; q < queue_count; ++q) result.dropped += drop_applied_tops(spec, q);
     // One scan of the inadmissible queues serves both tests below.
     bool any_inadmissible = false;
@@ -965,6 +995,7 @@ class MultiResolutionSearch {
   static_assert(sizeof(StateRecord) == 32, "a state record fills half a cache line");
   ZeroedArray<StateRecord> states_;
   bool skip_repeat_actions_ = true;
+  bool erase_applied_ = true;  // set_erase_applied
   // The consistency check's slack: rounding in a domain's costs and heuristics, far below any
   // edge cost.
   static constexpr double kH0Tolerance = 1e-9;
@@ -1002,8 +1033,10 @@ class MultiResolutionSearch {
   bool running_ = false;
   uint32_t inadmissible_ = 0;  // MRA*'s scheduled queues; 0 for a single-queue planner
   bool optimistic_ = false;    // MraVariant::kOptimistic with scheduled queues
-  bool feedback_ = false;      // the scheduler learns (asked once per search)
-  bool lazy_ = false;          // the domain defers edge checks to edge_valid (this search)
+  // MraVariant::kSharedActions: dead entries erased at expansion, or dropped at the tops.
+  bool erasing_ = false, dropping_ = false;
+  bool feedback_ = false;  // the scheduler learns (asked once per search)
+  bool lazy_ = false;      // the domain defers edge checks to edge_valid (this search)
   LazyEdgeStore lazy_store_;
 };
 
