@@ -3,7 +3,7 @@
 from bench_speed's per-trial lines (issue 27; docs/benchmarks.md).
 
     headline_table.py BENCH [--baseline OLD_BENCH] [--rounds N] [--maps Expedition,Octopus]
-                      [--problems P] [--slowest K] [--data DIR]
+                      [--problems P] [--slowest K] [--data DIR] [--mra "MRA* (Alg. 1),..."]
 
 Each round runs `BENCH --sections 2b --paper-problems P --maps MAP --planners "MRA* (Alg.
 1),WA-High" --per-problem 1` (bench_speed interleaves the two planners per problem, one engine,
@@ -16,6 +16,11 @@ the K problems with the most MRA* expansions (the problems that decide MRA*'s me
 expansions, which every binary shares, not by time). Every trial must report the same status,
 cost and expansions per queue in every round and under both binaries; a difference is printed
 and the exit code is 1. Run it alone on the machine: nothing else building or measuring.
+
+--mra names the MRA* planners of bench_speed to measure (default "MRA* (Alg. 1)"; e.g. "MRA*
+shared,MRA* (Alg. 1)"): all of them and WA-High run interleaved per problem, and each gets its
+rows against WA-High, labelled by its first letters after "MRA* " ("Alg. 1": alg1, "shared":
+shar); top K is chosen by the first one's expansions.
 """
 import argparse
 import re
@@ -25,12 +30,12 @@ import sys
 
 LINE = re.compile(r"problem (\d+) (.+?)\s+(\S+)\s+t ([0-9.]+) s cpu ([0-9.]+) s cost (\S+) "
                   r"exp([0-9 ]+) repeat (\d+) dropped (\d+)")
-MRA, WA = "MRA* (Alg. 1)", "WA-High"
+WA = "WA-High"
 
 
 def run(binary, map_name, o):
     args = [binary, "--sections", "2b", "--paper-problems", str(o.problems), "--maps", map_name,
-            "--planners", MRA + "," + WA, "--per-problem", "1"]
+            "--planners", ",".join(o.mra + [WA]), "--per-problem", "1"]
     if o.data:
         args += ["--data", o.data]
     p = subprocess.run(args, capture_output=True, text=True)
@@ -45,8 +50,8 @@ def run(binary, map_name, o):
     return trials
 
 
-def summarise(times, expansions, problems):
-    """times[label][problem] (s), expansions[label][problem] over `problems`."""
+def summarise(times, expansions, problems, MRA):
+    """times[label][problem] (s), expansions[label][problem] over `problems`, MRA against WA."""
     t = {l: sum(times[l][i] for i in problems) for l in (MRA, WA)}
     e = {l: sum(expansions[l][i] for i in problems) for l in (MRA, WA)}
     us = {l: 1e6 * t[l] / e[l] if e[l] else 0.0 for l in (MRA, WA)}
@@ -66,7 +71,7 @@ def summarise(times, expansions, problems):
 
 def row(map_name, build, subset, s):
     us_ratio = s["mra_us"] / s["wa_us"] if s["wa_us"] else 0.0
-    print("%-11s %-5s %-9s %4d %9.4f %9.4f %8.2fx %8.2fx %6.3f %7.3f %7.3f %7.2f %7.2fx (%d)" %
+    print("%-11s %-10s %-9s %4d %9.4f %9.4f %8.2fx %8.2fx %6.3f %7.3f %7.3f %7.2f %7.2fx (%d)" %
           (map_name, build, subset, s["n"], s["mra_mean"], s["wa_mean"], s["speedup"],
            s["exp_ratio"], s["speedup"] / s["exp_ratio"], s["mra_us"], s["wa_us"], us_ratio,
            s["worst"], s["worst_problem"]))
@@ -81,9 +86,11 @@ def main():
     parser.add_argument("--problems", type=int, default=100)
     parser.add_argument("--slowest", type=int, default=20)
     parser.add_argument("--data")
+    parser.add_argument("--mra", default="MRA* (Alg. 1)")
     o = parser.parse_args()
+    o.mra = o.mra.split(",")
     builds = [("new", o.bench)] + ([("old", o.baseline)] if o.baseline else [])
-    print("%-11s %-5s %-9s %4s %9s %9s %9s %9s %6s %7s %7s %7s %8s" %
+    print("%-11s %-10s %-9s %4s %9s %9s %9s %9s %6s %7s %7s %7s %8s" %
           ("map", "build", "problems", "n", "MRA* t", "WA t", "speed-up", "exp rat", "su/er",
            "MRA us", "WA us", "us rat", "worst"))
     print("  (t: mean s per trial; speed-up: WA-High mean t / MRA* mean t; exp rat: WA-High / "
@@ -104,18 +111,22 @@ def main():
                 bad += 1
                 print("DIFFERS: %s %s problem %d: %s" % (map_name, key[0], key[1],
                                                           sorted(outcomes)))
+        labels = o.mra + [WA]
         problems = sorted({i for (label, i) in reference
-                           if (MRA, i) in reference and (WA, i) in reference
-                           and reference[(MRA, i)][1][0] == "solved"
-                           and reference[(WA, i)][1][0] == "solved"})
+                           if all((l, i) in reference and reference[(l, i)][1][0] == "solved"
+                                  for l in labels)})
         expansions = {l: {i: sum(int(e) for e in reference[(l, i)][1][2]) for i in problems}
-                      for l in (MRA, WA)}
-        slowest = sorted(problems, key=lambda i: -expansions[MRA][i])[:o.slowest]
-        for name, _ in builds:
-            times = {l: {i: statistics.median(t[(l, i)][0] for t in runs[name])
-                         for i in problems} for l in (MRA, WA)}
-            row(map_name, name, "all", summarise(times, expansions, problems))
-            row(map_name, name, "top%d" % o.slowest, summarise(times, expansions, slowest))
+                      for l in labels}
+        slowest = sorted(problems, key=lambda i: -expansions[o.mra[0]][i])[:o.slowest]
+        for mra in o.mra:
+            tag = mra.replace("MRA* ", "").replace("(", "").lower().replace(". ", "")[:4]
+            for name, _ in builds:
+                times = {l: {i: statistics.median(t[(l, i)][0] for t in runs[name])
+                             for i in problems} for l in (mra, WA)}
+                build = name if len(o.mra) == 1 else name + " " + tag
+                row(map_name, build, "all", summarise(times, expansions, problems, mra))
+                row(map_name, build, "top%d" % o.slowest,
+                    summarise(times, expansions, slowest, mra))
     if bad:
         print("%d trials differ between rounds or binaries" % bad)
         return 1
