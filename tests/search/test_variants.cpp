@@ -108,41 +108,6 @@ TEST_CASE("skipping actions applied at the same g leaves Alg. 1's search unchang
   REQUIRE(repeats > 0);
 }
 
-TEST_CASE("Alg. 1 with settled entries in dead heaps pops exactly as with one heap per queue") {
-  uint64_t repeats = 0;
-  int compared = 0;
-  for_each_problem(6, 41, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t i) {
-    grid.set_problem(problem);
-    for (const Weights& w : {Weights{3, 3}, Weights{10, 2}})
-      for (int adversarial = 0; adversarial < 2; ++adversarial) {
-        INFO("w1=" << w.w1 << " w2=" << w.w2 << " adversarial " << adversarial);
-        const PlannerSpec spec = PlannerSpec::mra({0, 1, 2}, w.w1, w.w2);
-        SearchResult r[2];
-        for (int split = 0; split < 2; ++split) {
-          MultiResolutionSearch<Grid2D> engine(grid);
-          engine.set_split_dead(split == 1);
-          auto rr = round_robin();
-          RandomScheduler random(i * 11 + 1);
-          mra::search::Scheduler* scheduler =
-              adversarial ? static_cast<mra::search::Scheduler*>(&random) : rr.get();
-          r[split] = engine.solve(spec, problem.start.data(), scheduler);
-        }
-        REQUIRE(r[1].status == SearchStatus::kSolved);
-        REQUIRE(r[1].status == r[0].status);
-        REQUIRE(r[1].expansions == r[0].expansions);
-        REQUIRE(r[1].repeat_expansions == r[0].repeat_expansions);
-        REQUIRE(r[1].path == r[0].path);
-        REQUIRE(r[1].cost == r[0].cost);
-        REQUIRE(r[1].goal_g == r[0].goal_g);
-        REQUIRE(r[1].generated == r[0].generated);
-        repeats += r[1].repeat_expansions;
-        ++compared;
-      }
-  });
-  REQUIRE(compared >= 6 * 2 * 4);
-  REQUIRE(repeats > 0);  // the dead heaps were popped
-}
-
 TEST_CASE("shared_actions drops settled states instead of re-expanding them") {
   uint64_t dropped = 0, alg1_repeats = 0;
   for_each_problem(6, 31, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {

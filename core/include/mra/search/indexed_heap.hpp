@@ -129,14 +129,7 @@ class BasicIndexedHeap {
   // Removes `id`, which must be present: the last entry fills its hole and moves up or down from
   // there. Entries near the leaves, most of them, move little, where a pop sifts from the root.
   void erase(uint32_t id) {
-    double key, tie;
-    erase(id, key, tie);
-  }
-  // The same, giving the entry's key and tie value.
-  void erase(uint32_t id, double& key, double& tie) {
     const uint32_t at = position_.at(id) - 1;
-    key = nodes_[at].key;
-    tie = nodes_[at].tie;
     position_.at(id) = 0;
     const Node last = nodes_.back();
     nodes_.pop_back();
@@ -217,69 +210,5 @@ class BasicIndexedHeap {
 };
 
 using IndexedHeap = BasicIndexedHeap<OwnedPositions>;
-
-// An OPEN list in two heaps: `live` and `dead`, the engine's choice of which entries go where
-// (MRA*'s Alg. 1 puts there the states whose actions for the queue were all applied at their
-// current g, which it still pops, in order, as repeated expansions). The top is the smaller of
-// the two tops in the heaps' total order, so the pops are those of one heap holding both.
-template <class Positions>
-class SplitHeap {
- public:
-  using Live = BasicIndexedHeap<Positions>;
-  bool empty() const { return live_.empty() && dead_.empty(); }
-  size_t size() const { return live_.size() + dead_.size(); }
-  double min_key() const { return dead_first() ? dead_.min_key() : live_.min_key(); }
-  uint32_t top() const { return dead_first() ? dead_.top() : live_.top(); }
-  double top_tie() const { return dead_first() ? dead_.top_tie() : live_.top_tie(); }
-  bool contains(uint32_t id) const { return live_.contains(id) || dead_.contains(id); }
-  Positions& positions() { return live_.positions(); }
-  void reset() {
-    live_.reset();
-    dead_.reset();
-  }
-  void prefault(size_t entries) { live_.prefault(entries); }
-  void push_or_decrease(uint32_t id, double key, double tie) {
-    live_.push_or_decrease(id, key, tie);
-  }
-  uint32_t pop() { return dead_first() ? dead_.pop() : live_.pop(); }
-  void erase(uint32_t id) {
-    if (dead_.contains(id))
-      dead_.erase(id);
-    else
-      live_.erase(id);
-  }
-  bool live_contains(uint32_t id) const { return live_.contains(id); }
-  bool dead_contains(uint32_t id) const { return dead_.contains(id); }
-  // Moves a live entry to the dead heap, with its key and tie value.
-  void kill(uint32_t id) {
-    double key, tie;
-    live_.erase(id, key, tie);
-    dead_.push_or_decrease(id, key, tie);
-  }
-  // Drops a dead entry (its state is about to be offered again at a lower key).
-  void revive(uint32_t id) { dead_.erase(id); }
-  uint32_t id_at(size_t i) const {
-    return i < live_.size() ? live_.id_at(i) : dead_.id_at(i - live_.size());
-  }
-  template <class KeyOf>
-  void rekey(KeyOf key_of) {
-    live_.rekey(key_of);
-    dead_.rekey(key_of);
-  }
-  size_t memory_bytes() const { return live_.memory_bytes() + dead_.memory_bytes(); }
-
- private:
-  bool dead_first() const {
-    if (dead_.empty()) return false;
-    if (live_.empty()) return true;
-    const double a = dead_.min_key(), b = live_.min_key();
-    if (a != b) return a < b;
-    const double ta = dead_.top_tie(), tb = live_.top_tie();
-    if (ta != tb) return ta < tb;
-    return dead_.top() < live_.top();
-  }
-  Live live_;
-  BasicIndexedHeap<OwnedPositions> dead_;
-};
 
 }  // namespace mra::search

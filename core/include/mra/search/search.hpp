@@ -200,9 +200,6 @@ class MultiResolutionSearch {
   // every test and the heap's total order pops the same states, so the search is the same
   // either way; off lets a test show that, and costs a full pop per dropped entry.
   void set_erase_applied(bool on) { erase_applied_ = on; }
-  // MraVariant::kAlg1: whether an entry whose actions were all applied at its state's current g
-  // moves to its queue's dead heap (on by default), popped in the same order; off keeps one heap.
-  void set_split_dead(bool on) { split_dead_ = on; }
 
   // Runs one search to its end: begin(), then the loop of step() until the search ends. The
   // result is moved out, so result() is empty afterwards.
@@ -465,7 +462,6 @@ class MultiResolutionSearch {
     if (actions == 0) return false;
     states_[id].applied |= actions;
     if (erasing_) erase_applied(spec, id);
-    if (splitting_) kill_applied(spec, id);
     for (uint32_t r = 0; r < 32; ++r) {
       if (!((actions >> r) & 1u)) continue;
       batch_.count = 0;
@@ -505,7 +501,6 @@ class MultiResolutionSearch {
         StateRecord& record = states_[succ];
         if (lazy_) lazy_edge(succ, id, g_new, batch_costs_[i], batch_flags_[i]);
         if (!(g_new < record.g)) continue;
-        if (splitting_ && record.applied != 0) revive(spec, succ);
         record.g = g_new;
         record.applied = 0;  // a lower g makes every action worth applying again
         record.parent = id;
@@ -625,20 +620,6 @@ class MultiResolutionSearch {
     }
   }
 
-  // MraVariant::kAlg1 with split_dead_: after an expansion of `id` applied actions, moves `id`
-  // to the dead heap of every queue that now has none left to apply to it; that queue still
-  // pops it, in order, as a repeated expansion.
-  void kill_applied(const PlannerSpec& spec, uint32_t id) {
-    for (uint32_t q = 0; q < spec.queues.size(); ++q)
-      if (!live_in(spec, q, id) && open_[q].live_contains(id)) open_[q].kill(id);
-  }
-  // Before g(id) improves (applied is then cleared): its dead entries leave, offer() puts them
-  // back live at the new key.
-  void revive(const PlannerSpec& spec, uint32_t id) {
-    for (uint32_t q = 0; q < spec.queues.size(); ++q)
-      if (open_[q].dead_contains(id)) open_[q].revive(id);
-  }
-
   // The same with erase_applied_ off: drops from OPEN_q's top every state whose actions for q
   // have all been applied at its current g, before each iteration; dead entries below the top
   // stay until they surface. Returns how many were dropped.
@@ -716,8 +697,6 @@ class MultiResolutionSearch {
     optimistic_ = spec.variant == MraVariant::kOptimistic && inadmissible_ > 0;
     erasing_ = spec.variant == MraVariant::kSharedActions && erase_applied_;
     dropping_ = spec.variant == MraVariant::kSharedActions && !erase_applied_;
-    splitting_ = spec.variant == MraVariant::kAlg1 && split_dead_ && inadmissible_ > 0 &&
-                 skip_repeat_actions_ && !spec.is_anytime() && !lazy_edges_of(domain_);
     result_.expansions.assign(queue_count, 0);
     stats_.assign(inadmissible_, mra_queue_stats{});
     init_stats(spec);
@@ -1017,13 +996,12 @@ class MultiResolutionSearch {
   ZeroedArray<StateRecord> states_;
   bool skip_repeat_actions_ = true;
   bool erase_applied_ = true;  // set_erase_applied
-  bool split_dead_ = true;     // set_split_dead
   // The consistency check's slack: rounding in a domain's costs and heuristics, far below any
   // edge cost.
   static constexpr double kH0Tolerance = 1e-9;
   bool check_h0_ = false;  // this search checks heuristic 0 (a queue orders by it)
   // One heap per queue; their positions side by side per state in positions_ (LanePositions).
-  using QueueHeap = SplitHeap<LanePositions>;
+  using QueueHeap = BasicIndexedHeap<LanePositions>;
   std::vector<QueueHeap> open_;
   ZeroedArray<uint32_t> positions_;
   uint32_t lane_shift_ = 0;
@@ -1057,9 +1035,8 @@ class MultiResolutionSearch {
   bool optimistic_ = false;    // MraVariant::kOptimistic with scheduled queues
   // MraVariant::kSharedActions: dead entries erased at expansion, or dropped at the tops.
   bool erasing_ = false, dropping_ = false;
-  bool splitting_ = false;  // MraVariant::kAlg1: dead entries in each queue's dead heap
-  bool feedback_ = false;   // the scheduler learns (asked once per search)
-  bool lazy_ = false;       // the domain defers edge checks to edge_valid (this search)
+  bool feedback_ = false;  // the scheduler learns (asked once per search)
+  bool lazy_ = false;      // the domain defers edge checks to edge_valid (this search)
   LazyEdgeStore lazy_store_;
 };
 
