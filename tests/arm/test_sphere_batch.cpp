@@ -16,7 +16,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <random>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -194,102 +193,59 @@ TEST_CASE("arm batch: a padded sphere against a cylinder is exact to a fraction 
 }
 
 // A motion's later batches test only what its first batch found within reach of where the balls
-// can move (SphereBatch::set_culling): the same verdicts and the same number of configurations
+// can move (CollisionSpec::batch_culling): the same verdicts and the same number of configurations
 // evaluated as testing everything in every batch, on motions of one joint and of all joints, many
-// of them blocked only after the first batch.
+// of them blocked only after the first batch. Both checkers are built as every user's is.
 TEST_CASE("arm batch: culling after a motion's first batch keeps every verdict", "[arm]") {
   if (!have_panda()) return;
   auto arm = ArmModel::load(mra::test::panda_spec(kPanda + "/panda_spherized.urdf"));
-  const auto& urdf = static_cast<const UrdfArm&>(*arm);
-  std::vector<SphereBatch::Joint> joints(arm->dof());
-  for (std::size_t j = 0; j < joints.size(); ++j)
-    urdf.chain_joint(j, joints[j].origin, joints[j].axis, joints[j].prismatic);
-  // The spherized links: the moving ones as the arm, panda_link0's as the static body.
-  std::vector<SphereBatch::Sphere> spheres;
-  std::vector<SphereBatch::Obstacle> body;
-  for (std::size_t l = 0; l < urdf.links().size(); ++l) {
-    const RobotLink& link = urdf.links()[l];
-    for (const Shape& shape : link.collision) {
-      if (shape.kind != Shape::Kind::sphere) continue;
-      const Eigen::Vector3d centre = link.pose * shape.pose.translation();
-      if (link.frame == 0) {
-        SphereBatch::Obstacle o;
-        o.kind = SphereBatch::Obstacle::Kind::sphere;
-        o.pose = urdf.root_frame() * Eigen::Translation3d(centre);
-        o.radius = shape.radius;
-        body.push_back(o);
-      } else {
-        spheres.push_back({link.frame, static_cast<int>(l), centre, shape.radius});
-      }
-    }
-  }
-  std::stable_sort(spheres.begin(), spheres.end(),
-                   [](const auto& x, const auto& y) { return x.frame < y.frame; });
-  std::set<std::pair<std::string, std::string>> disabled;
-  for (const auto& [x, y] : read_srdf(kPanda + "/panda.srdf").disabled_pairs)
-    disabled.insert({x, y}), disabled.insert({y, x});
-  const auto name = [&](const SphereBatch::Sphere& s) {
-    return urdf.links()[static_cast<std::size_t>(s.link)].name;
-  };
-  std::vector<std::pair<int, int>> self_pairs, body_pairs;
-  for (std::size_t a = 0; a < spheres.size(); ++a) {
-    if (!disabled.count({name(spheres[a]), "panda_link0"}))
-      for (std::size_t b = 0; b < body.size(); ++b)
-        body_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
-    for (std::size_t b = a + 1; b < spheres.size(); ++b)
-      if (spheres[a].link != spheres[b].link &&
-          !disabled.count({name(spheres[a]), name(spheres[b])}))
-        self_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
-  }
-  REQUIRE(!body_pairs.empty());
-  REQUIRE(!self_pairs.empty());
+  CollisionSpec spec;
+  spec.disabled_pairs = read_srdf(kPanda + "/panda.srdf").disabled_pairs;
   constexpr double kDegree = 3.14159265358979323846 / 180;
+  const auto within = [&](std::size_t j, double x) {
+    return x >= arm->joints()[j].lower && x <= arm->joints()[j].upper;
+  };
   int edges = 0, blocked = 0, blocked_later = 0;
   for (const char* scenario : {"bookshelf_tall", "box", "table_under_pick"}) {
     INFO(scenario);
-    std::vector<SphereBatch::Obstacle> scene;
-    for (const Shape& shape :
-         scene_from_moveit(
-             mra::moveit::read_scene(kPanda + "/problems/" + scenario + "/scene0003.yaml"),
-             "panda_link0", {})
-             .shapes) {
-      SphereBatch::Obstacle o;
-      o.pose = shape.pose;
-      if (shape.kind == Shape::Kind::box) {
-        o.half = shape.size / 2;
-      } else if (shape.kind == Shape::Kind::cylinder) {
-        o.kind = SphereBatch::Obstacle::Kind::cylinder;
-        o.half = Eigen::Vector3d(shape.radius, shape.radius, shape.length / 2);
-      } else {
-        REQUIRE(shape.kind == Shape::Kind::sphere);
-        o.kind = SphereBatch::Obstacle::Kind::sphere;
-        o.radius = shape.radius;
-      }
-      scene.push_back(o);
-    }
-    SphereBatch culled(urdf.root_frame(), joints, spheres, scene, body, body_pairs, self_pairs);
-    SphereBatch plain(urdf.root_frame(), joints, spheres, scene, body, body_pairs, self_pairs);
-    plain.set_culling(false);
+    const Scene scene = scene_from_moveit(
+        mra::moveit::read_scene(kPanda + "/problems/" + scenario + "/scene0003.yaml"),
+        "panda_link0", {});
+    spec.batch_culling = true;
+    auto culled = CollisionChecker::create(*arm, scene, spec);
+    spec.batch_culling = false;
+    auto plain = CollisionChecker::create(*arm, scene, spec);
+    REQUIRE(culled->batched());
+    REQUIRE(plain->batched());
     std::mt19937_64 rng(17);
     for (int n = 0; n < 4000; ++n) {
       const std::vector<double> a = random_configuration(*arm, rng);
-      if (!plain.state_free(a.data())) continue;
+      if (!plain->state_free(a.data())) continue;
       // One joint by 90 degrees at 1-degree steps, or every joint by up to 45 degrees at once in
       // 120 steps: long motions, whose lanes are far apart, so that many are blocked only between
-      // the first batch's samples.
-      std::vector<double> d(a.size(), 0.0);
+      // the first batch's samples. A joint that would leave its limits turns the other way (the
+      // checker rejects a motion whose end is outside them).
+      std::vector<double> b = a;
       int steps = 90;
       if (n % 2) {
-        d[static_cast<std::size_t>(n / 2) % d.size()] = 90 * kDegree;
+        const std::size_t j = static_cast<std::size_t>(n / 2) % b.size();
+        b[j] = within(j, a[j] + 90 * kDegree) ? a[j] + 90 * kDegree : a[j] - 90 * kDegree;
+        if (!within(j, b[j])) continue;
       } else {
-        for (double& x : d) x = std::uniform_real_distribution<double>(-45, 45)(rng) * kDegree;
+        for (std::size_t j = 0; j < b.size(); ++j) {
+          const double d = std::uniform_real_distribution<double>(-45, 45)(rng) * kDegree;
+          b[j] = within(j, a[j] + d) ? a[j] + d : a[j] - d;
+        }
         steps = 120;
       }
-      std::uint64_t checked_culled = 0, checked_plain = 0;
+      const std::uint64_t culled_before = culled->state_checks();
+      const std::uint64_t plain_before = plain->state_checks();
       const bool free_culled =
-          culled.segment_free(a.data(), d.data(), 0, steps, steps, checked_culled);
+          culled->samples_free(a.data(), b.data(), 0, steps, steps, arm->joints());
       const bool free_plain =
-          plain.segment_free(a.data(), d.data(), 0, steps, steps, checked_plain);
+          plain->samples_free(a.data(), b.data(), 0, steps, steps, arm->joints());
+      const std::uint64_t checked_culled = culled->state_checks() - culled_before;
+      const std::uint64_t checked_plain = plain->state_checks() - plain_before;
       ++edges;
       blocked += !free_plain;
       blocked_later += !free_plain && checked_plain > SphereBatch::kLanes;

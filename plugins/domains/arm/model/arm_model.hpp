@@ -230,6 +230,10 @@ struct CollisionSpec {
   // allows it: every arm element a sphere, every static one a sphere, box or cylinder. It agrees
   // with the reference (false) to within SphereBatch's 10 micrometre slack, on the safe side.
   bool batch = true;
+  // With `batch`: a motion's later batches test only what its first batch found within reach of
+  // where the link balls can move. Off tests everything in every batch: the same verdicts and
+  // configurations counted, slower (for tests and benchmarks).
+  bool batch_culling = true;
 };
 
 // pr2arm's default CollisionSpec::extra_spheres (its collision.extra_spheres): the right shoulder

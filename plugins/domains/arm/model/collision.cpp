@@ -429,8 +429,9 @@ class BulletChecker : public CollisionChecker {
   };
   std::string separation_key(const CollisionSpec& spec) const;
   // The batched sphere checker of the same elements and pairs, when every arm element is a
-  // sphere and every static one a sphere, box or cylinder; else null.
-  void build_batch();
+  // sphere and every static one a sphere, box or cylinder; else null. Culling:
+  // SphereBatch::set_culling.
+  void build_batch(bool culling);
   bool reference_state_free(const double* q);
   std::unique_ptr<SphereBatch> batch_;
   std::vector<double> motion_d_;
@@ -898,10 +899,10 @@ BulletChecker::BulletChecker(const UrdfArm& arm, const Scene& scene, const Colli
     if (body_checks_[a].size() > kLongList) groups_[group_of_[a]].body_by_tree = true;
   }
   group_self_pairs();
-  if (spec.batch) build_batch();
+  if (spec.batch) build_batch(spec.batch_culling);
 }
 
-void BulletChecker::build_batch() {
+void BulletChecker::build_batch(bool culling) {
   for (const Element& e : arm_elems_)
     if (e.form != Element::Form::sphere) return;
   for (const Element& e : static_elems_)
@@ -944,6 +945,7 @@ void BulletChecker::build_batch() {
       body_pairs.emplace_back(static_cast<int>(a), body_index[static_cast<std::size_t>(s)]);
   batch_ = std::make_unique<SphereBatch>(arm_.root_frame(), joints, spheres, scene, body,
                                          body_pairs, self_pairs_);
+  batch_->set_culling(culling);
   motion_d_.resize(arm_.dof());
 }
 
