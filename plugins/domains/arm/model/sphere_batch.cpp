@@ -167,6 +167,20 @@ struct Keep {
   int scenes = 0, bodies = 0, selves = 0;
 };
 
+// Whether hit(r) holds for some range r: on a later batch the `count` kept ones, else every one of
+// the `all`.
+template <class Hit>
+MRA_INLINE bool any_range(bool later, const int* kept, int count, int all, const Hit& hit) {
+  if (later) {
+    for (int k = 0; k < count; ++k)
+      if (hit(kept[k])) return true;
+  } else {
+    for (int r = 0; r < all; ++r)
+      if (hit(r)) return true;
+  }
+  return false;
+}
+
 MRA_INLINE bool batch_free(const SphereBatch::Data& d, const Frames& f, const float* grow,
                            const float* grow_pairs, Keep& keep, float* scratch) {
   // Each group's bounding ball, in the world.
@@ -230,13 +244,9 @@ MRA_INLINE bool batch_free(const SphereBatch::Data& d, const Frames& f, const fl
       if (sphere_hits(d, scratch, d.body_pairs[p].first, o)) return true;
     return false;
   };
-  if (keep.later) {
-    for (int k = 0; k < keep.bodies; ++k)
-      if (body_hits(keep.body[k])) return false;
-  } else {
-    for (int ri = 0; ri < static_cast<int>(d.body_ranges.size()); ++ri)
-      if (body_hits(ri)) return false;
-  }
+  if (any_range(keep.later, keep.body, keep.bodies, static_cast<int>(d.body_ranges.size()),
+                body_hits))
+    return false;
 
   // Self pairs, grouped by their two groups: nothing of two groups whose balls are apart. Their
   // distance changes only with the joints between the two frames (grow: from the later group's
@@ -277,14 +287,8 @@ MRA_INLINE bool batch_free(const SphereBatch::Data& d, const Frames& f, const fl
     }
     return false;
   };
-  if (keep.later) {
-    for (int k = 0; k < keep.selves; ++k)
-      if (self_hits(keep.self[k])) return false;
-  } else {
-    for (int ri = 0; ri < static_cast<int>(d.self_ranges.size()); ++ri)
-      if (self_hits(ri)) return false;
-  }
-  return true;
+  return !any_range(keep.later, keep.self, keep.selves, static_cast<int>(d.self_ranges.size()),
+                    self_hits);
 }
 
 // Samples first..last of q = a + t dq (t = sample / steps), kLanes at a time: batch b holds
