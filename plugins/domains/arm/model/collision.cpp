@@ -480,6 +480,7 @@ class BulletChecker : public CollisionChecker {
   };
   std::vector<Group> groups_;
   std::vector<btVector3> group_lo_, group_hi_;
+  std::vector<btVector3> group_centre_;  // the balls' centres in the world
   std::vector<char> group_placed_;
   // What the last check found for a group against the scene and the body, and for a group
   // pair's self pairs (Verdict): they depend on the groups' frames only, so
@@ -538,6 +539,9 @@ class BulletChecker : public CollisionChecker {
   struct GroupPair {
     int a = 0, b = 0;
     std::size_t begin = 0, end = 0;
+    // Balls whose centres are this far apart, squared, hold nothing that touches (the radii's
+    // sum and a margin for float).
+    btScalar apart2 = 0;
   };
   std::vector<GroupPair> group_pairs_;
   std::size_t separated_ = 0;
@@ -763,6 +767,7 @@ void BulletChecker::finish_elements() {
     }
   }
   group_lo_.resize(groups_.size());
+  group_centre_.resize(groups_.size());
   group_hi_.resize(groups_.size());
   group_placed_.assign(groups_.size(), 0);
   group_world_.assign(groups_.size(), unknown);
@@ -785,6 +790,10 @@ void BulletChecker::group_self_pairs() {
     if (group_pairs_.empty() || group_pairs_.back().a != a || group_pairs_.back().b != b)
       group_pairs_.push_back(GroupPair{a, b, p, p});
     group_pairs_.back().end = p + 1;
+  }
+  for (GroupPair& gp : group_pairs_) {
+    const btScalar reach = groups_[gp.a].radius + groups_[gp.b].radius + btScalar(1e-4);
+    gp.apart2 = reach * reach;
   }
   pair_verdict_.assign(group_pairs_.size(), unknown);
   pair_cache_.resize(group_pairs_.size());
@@ -1212,6 +1221,7 @@ void BulletChecker::place_frames(const double* q) {
     // verdict.
     if (kept && static_cast<std::size_t>(groups_[g].frame) <= first) continue;
     group_world_[g] = unknown;
+    group_centre_[g] = frames_bt_[groups_[g].frame](groups_[g].centre);
     if (groups_[g].end - groups_[g].begin == 1) {
       // One element: its own box is tighter than the ball's, and placing it costs no more.
       place_group(g);
@@ -1219,10 +1229,9 @@ void BulletChecker::place_frames(const double* q) {
       group_hi_[g] = arm_hi_[groups_[g].begin];
       continue;
     }
-    const btVector3 centre = frames_bt_[groups_[g].frame](groups_[g].centre);
     const btVector3 reach(groups_[g].radius, groups_[g].radius, groups_[g].radius);
-    group_lo_[g] = centre - reach;
-    group_hi_[g] = centre + reach;
+    group_lo_[g] = group_centre_[g] - reach;
+    group_hi_[g] = group_centre_[g] + reach;
     group_placed_[g] = 0;
   }
   for (std::size_t p = 0; p < group_pairs_.size(); ++p) {
@@ -1359,11 +1368,13 @@ bool BulletChecker::reference_state_free(const double* q) {
     if (hits_by(group_world_[g], group_cache_[g], [&] { return group_hits_world(g); }))
       return false;
   for (std::size_t i = 0; i < group_pairs_.size(); ++i) {
-    // Two groups' boxes apart (most pairs, the shoulder housing's nearly always) are cheaper to
-    // test than to look up.
+    // Two groups' boxes or balls apart (most pairs, the shoulder housing's nearly always) are
+    // cheaper to test than to look up. A ball fills half its box: in the PR2 kitchen's searches
+    // the balls are apart for 56-78 % of the pairs whose boxes overlap.
     const GroupPair& gp = group_pairs_[i];
     if (pair_verdict_[i] == unknown &&
-        !overlap(group_lo_[gp.a], group_hi_[gp.a], group_lo_[gp.b], group_hi_[gp.b]))
+        (!overlap(group_lo_[gp.a], group_hi_[gp.a], group_lo_[gp.b], group_hi_[gp.b]) ||
+         (group_centre_[gp.a] - group_centre_[gp.b]).length2() >= gp.apart2))
       pair_verdict_[i] = free;
     if (hits_by(pair_verdict_[i], pair_cache_[i], [&] { return group_pair_hits(i); })) return false;
   }
@@ -1374,9 +1385,17 @@ bool BulletChecker::group_pair_hits(std::size_t i) {
   const GroupPair& gp = group_pairs_[i];
   if (!group_placed_[gp.a]) place_group(gp.a);
   if (!group_placed_[gp.b]) place_group(gp.b);
+  // The pairs come in runs of one element of group a: one whose box misses group b's misses every
+  // element of it (their boxes lie in the group's), so its run is skipped.
+  int run = -1;
+  bool clear = false;
   for (std::size_t p = gp.begin; p < gp.end; ++p) {
     const auto [a, b] = self_pairs_[p];
-    if (!overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b])) continue;
+    if (a != run) {
+      run = a;
+      clear = !overlap(arm_lo_[a], arm_hi_[a], group_lo_[gp.b], group_hi_[gp.b]);
+    }
+    if (clear || !overlap(arm_lo_[a], arm_hi_[a], arm_lo_[b], arm_hi_[b])) continue;
     const int exact =
         penetrates_exactly(arm_elems_[a], arm_world_[a], arm_elems_[b], arm_world_[b]);
     if (exact >= 0) {
