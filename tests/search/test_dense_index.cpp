@@ -19,6 +19,7 @@ using mra::search::PlannerSpec;
 using mra::search::SearchResult;
 using mra::search::SearchStatus;
 using mra::test::random_problems;
+using mra::test::require_same_search;
 using mra::test::round_robin;
 
 namespace {
@@ -36,15 +37,6 @@ std::vector<std::pair<std::string, PlannerSpec>> planners() {
           {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
           {"WA-MR", PlannerSpec::weighted_a_mr({0, 1, 2}, 3.0)},
           {"MRA*", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)}};
-}
-
-void require_same_search(const SearchResult& a, const SearchResult& b) {
-  REQUIRE(a.status == b.status);
-  REQUIRE(a.expansions == b.expansions);
-  REQUIRE(a.generated == b.generated);
-  REQUIRE(a.cost == b.cost);
-  REQUIRE(a.goal_g == b.goal_g);
-  REQUIRE(a.path == b.path);
 }
 
 // Grid2D with a dense-index box of its own choosing: the grid's box cut by `cut` cells on the

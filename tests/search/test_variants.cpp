@@ -21,6 +21,7 @@ using mra::search::SearchResult;
 using mra::search::SearchStatus;
 using mra::test::random_problems;
 using mra::test::RandomScheduler;
+using mra::test::require_same_search;
 using mra::test::round_robin;
 using mra::test::solve_checked;
 using mra::test::Weights;
@@ -95,11 +96,7 @@ TEST_CASE("skipping actions applied at the same g leaves Alg. 1's search unchang
     SearchResult skipping = solve_on(grid, problem, spec, true);
     SearchResult full = solve_on(grid, problem, spec, false);
     REQUIRE(skipping.status == SearchStatus::kSolved);
-    REQUIRE(skipping.expansions == full.expansions);
-    REQUIRE(skipping.path == full.path);
-    REQUIRE(skipping.cost == full.cost);
-    REQUIRE(skipping.goal_g == full.goal_g);
-    REQUIRE(skipping.generated == full.generated);
+    require_same_search(skipping, full);
     REQUIRE(full.repeat_expansions == 0);
     repeats += skipping.repeat_expansions;
   });
@@ -148,12 +145,7 @@ TEST_CASE("shared_actions erasing at expansion searches exactly as dropping at t
         }
         const SearchResult &top = r[0], &erasing = r[1];
         REQUIRE(erasing.status == SearchStatus::kSolved);
-        REQUIRE(erasing.status == top.status);
-        REQUIRE(erasing.expansions == top.expansions);
-        REQUIRE(erasing.path == top.path);
-        REQUIRE(erasing.cost == top.cost);
-        REQUIRE(erasing.goal_g == top.goal_g);
-        REQUIRE(erasing.generated == top.generated);
+        require_same_search(erasing, top);
         REQUIRE(erasing.repeat_expansions == 0);
         REQUIRE(top.repeat_expansions == 0);
         // Every entry dropped at a top went dead at an expansion, where erasing removed it.

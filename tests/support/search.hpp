@@ -44,6 +44,18 @@ void require_valid_path(const Domain& domain, const mra::sdk::Problem& problem,
   REQUIRE(check.ok);
 }
 
+// Two searches that must be the same one: status, expansions per queue, states generated, cost,
+// the goal's g and the path.
+inline void require_same_search(const mra::search::SearchResult& a,
+                                const mra::search::SearchResult& b) {
+  REQUIRE(a.status == b.status);
+  REQUIRE(a.expansions == b.expansions);
+  REQUIRE(a.generated == b.generated);
+  REQUIRE(a.cost == b.cost);
+  REQUIRE(a.goal_g == b.goal_g);
+  REQUIRE(a.path == b.path);
+}
+
 // run_search, and when it solves the problem, its path must be valid and its cost at most the
 // goal's g-value.
 template <class Domain>
