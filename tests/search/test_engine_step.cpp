@@ -127,17 +127,13 @@ SearchObserver observer_of(Seen& seen) {
   return o;
 }
 
+// The same search, and the same counters and memory besides.
 void require_same(const SearchResult& a, const SearchResult& b) {
-  REQUIRE(a.status == b.status);
-  REQUIRE(a.expansions == b.expansions);
+  mra::test::require_same_search(a, b);
   REQUIRE(a.total_expansions == b.total_expansions);
   REQUIRE(a.repeat_expansions == b.repeat_expansions);
   REQUIRE(a.dropped == b.dropped);
-  REQUIRE(a.generated == b.generated);
-  REQUIRE(a.cost == b.cost);
-  REQUIRE(a.goal_g == b.goal_g);
   REQUIRE(a.path_length == b.path_length);
-  REQUIRE(a.path == b.path);
   REQUIRE(a.memory_bytes == b.memory_bytes);
 }
 
