@@ -50,21 +50,22 @@ def run(binary, map_name, o):
     return trials
 
 
-def summarise(times, expansions, problems, MRA):
-    """times[label][problem] (s), expansions[label][problem] over `problems`, MRA against WA."""
-    t = {l: sum(times[l][i] for i in problems) for l in (MRA, WA)}
-    e = {l: sum(expansions[l][i] for i in problems) for l in (MRA, WA)}
-    us = {l: 1e6 * t[l] / e[l] if e[l] else 0.0 for l in (MRA, WA)}
-    worst = max(problems, key=lambda i: times[MRA][i] / times[WA][i])
+def summarise(times, expansions, problems, mra):
+    """times[label][problem] (s), expansions[label][problem] over `problems`: the planner labelled
+    `mra` against WA-High."""
+    t = {l: sum(times[l][i] for i in problems) for l in (mra, WA)}
+    e = {l: sum(expansions[l][i] for i in problems) for l in (mra, WA)}
+    us = {l: 1e6 * t[l] / e[l] if e[l] else 0.0 for l in (mra, WA)}
+    worst = max(problems, key=lambda i: times[mra][i] / times[WA][i])
     return {
         "n": len(problems),
-        "mra_mean": t[MRA] / len(problems),
+        "mra_mean": t[mra] / len(problems),
         "wa_mean": t[WA] / len(problems),
-        "speedup": t[WA] / t[MRA],
-        "exp_ratio": e[WA] / e[MRA],
-        "mra_us": us[MRA],
+        "speedup": t[WA] / t[mra],
+        "exp_ratio": e[WA] / e[mra],
+        "mra_us": us[mra],
         "wa_us": us[WA],
-        "worst": times[MRA][worst] / times[WA][worst],
+        "worst": times[mra][worst] / times[WA][worst],
         "worst_problem": worst,
     }
 
