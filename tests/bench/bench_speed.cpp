@@ -64,6 +64,9 @@ struct Options {
   std::vector<std::string> planners;  // empty: every planner of each section
   std::vector<int> only_problems;     // empty: every problem drawn; else these indices
   bool per_problem = false;           // a line per trial: time, expansions per queue
+  // Every planner solves every problem once, untimed, before the timed pass: each engine then
+  // holds the pages of its largest search, and no trial's time has first-touch faults in it.
+  bool warm_up = false;
   bool runs(const std::string& section) const {
     return std::find(sections.begin(), sections.end(), section) != sections.end();
   }
@@ -340,14 +343,47 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
       {"WA-MR", PlannerSpec::weighted_a_mr({0, 1, 2}, 3.0)}};
   std::map<std::string, Row> rows;
-  MultiResolutionSearch<AbiDomain> engine(domain), hash_engine(domain);
-  hash_engine.set_use_dense_index(false);
-  // As the host does before a worker's first trial: the first trial runs on warm pages.
-  engine.prefault();
-  hash_engine.prefault();
+  // An engine per planner, as in the host (each planner instance owns one), so that no trial runs
+  // on pages another planner's trial faulted in: the first trial to reach a size pays for its
+  // pages, whichever planner ran before it on the problem.
+  // The planner of a label: " hash" at its end names the same planner on the hash table.
+  const auto planner_of = [](const std::string& label) {
+    const bool hash = label.size() > 5 && label.compare(label.size() - 5, 5, " hash") == 0;
+    return hash ? label.substr(0, label.size() - 5) : label;
+  };
+  std::map<std::string, std::unique_ptr<MultiResolutionSearch<AbiDomain>>> engines;
+  for (const std::string& label : labels) {
+    if (label == "monolithic A*") continue;  // it has tables of its own
+    auto& engine = engines[label] = std::make_unique<MultiResolutionSearch<AbiDomain>>(domain);
+    if (planner_of(label) != label) engine->set_use_dense_index(false);
+    // As the host does before a worker's first trial: the first trial runs on warm pages.
+    engine->prefault();
+  }
+  const auto scheduler_for = [&](const std::string& planner, uint32_t i) {
+    std::unique_ptr<AbiScheduler> sched;
+    if (planner == "MRA* (Alg. 1)" || planner == "MRA* shared" || planner == "MRA* optimistic")
+      sched = scheduler(p.rr, i);
+    if (planner == "MRA* passing" || planner == "MRA* shared passing")
+      sched = scheduler(p.passing, i);
+    return sched;
+  };
+  const auto limits_for = [&](const std::string& planner) {
+    SearchLimits limits;
+    limits.time_limit_seconds = o.time_limit;
+    if (planner == "A*" && capped) limits.max_expansions = o.astar_cap;
+    return limits;
+  };
   MonolithicAStar mono;
-  SearchLimits limits;
-  limits.time_limit_seconds = o.time_limit;
+  for (uint32_t i = 0; o.warm_up && i < count; ++i) {
+    if (!o.runs_problem(i)) continue;
+    domain.set_problem(i);
+    for (const auto& [label, engine] : engines) {
+      const std::string planner = planner_of(label);
+      const std::unique_ptr<AbiScheduler> sched = scheduler_for(planner, i);
+      engine->solve(specs.at(planner), domain.problem(i).start.data(), sched.get(),
+                    limits_for(planner));
+    }
+  }
   for (uint32_t i = 0; i < count; ++i) {
     if (!o.runs_problem(i)) continue;
     const auto problem = domain.problem(i);
@@ -373,19 +409,11 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
         }
         continue;
       }
-      const bool hash = label.size() > 5 && label.compare(label.size() - 5, 5, " hash") == 0;
-      const std::string planner = hash ? label.substr(0, label.size() - 5) : label;
-      std::unique_ptr<AbiScheduler> sched;
-      if (planner == "MRA* (Alg. 1)") sched = scheduler(p.rr, i);
-      if (planner == "MRA* passing" || planner == "MRA* shared passing")
-        sched = scheduler(p.passing, i);
-      if (planner == "MRA* shared" || planner == "MRA* optimistic") sched = scheduler(p.rr, i);
-      SearchLimits trial_limits = limits;
-      if (planner == "A*" && capped) trial_limits.max_expansions = o.astar_cap;
+      const std::string planner = planner_of(label);
+      std::unique_ptr<AbiScheduler> sched = scheduler_for(planner, i);
       cpu0 = thread_cpu_seconds();  // the scheduler's creation is not the search's
-      SearchResult r =
-          (hash ? hash_engine : engine)
-              .solve(specs.at(planner), problem.start.data(), sched.get(), trial_limits);
+      SearchResult r = engines.at(label)->solve(specs.at(planner), problem.start.data(),
+                                                sched.get(), limits_for(planner));
       row.all_cpu += thread_cpu_seconds() - cpu0;
       row.all_bytes += double(r.memory_bytes);
       row.all_generated += double(r.generated);
@@ -534,7 +562,7 @@ int main(int argc, char** argv) {
       "[--problems N] [--maps A,B] [--size S] [--min-distance D] [--time-limit T] "
       "[--growth-sizes 1024,3000,10000] [--growth-problems K] [--paper-problems P] "
       "[--astar-cap E] [--sections 1,2a,2b,3,floor] [--planners \"A*,WA-High hash\"] "
-      "[--only-problems 3,7] [--per-problem 1] [--data DIR]",
+      "[--only-problems 3,7] [--per-problem 1] [--warm-up 1] [--data DIR]",
       [&](const std::string& key, const std::string& value) {
         if (key == "--problems")
           o.problems = std::stoi(value);
@@ -562,6 +590,8 @@ int main(int argc, char** argv) {
           for (const std::string& index : split(value)) o.only_problems.push_back(std::stoi(index));
         } else if (key == "--per-problem")
           o.per_problem = value != "0";
+        else if (key == "--warm-up")
+          o.warm_up = value != "0";
         else if (key == "--growth-sizes")
           o.growth_sizes = split(value);
         else

@@ -4,10 +4,12 @@ from bench_speed's per-trial lines (issue 27; docs/benchmarks.md).
 
     headline_table.py BENCH [--baseline OLD_BENCH] [--rounds N] [--maps Expedition,Octopus]
                       [--problems P] [--slowest K] [--data DIR] [--mra "MRA* (Alg. 1),..."]
+                      [--cold]
 
 Each round runs `BENCH --sections 2b --paper-problems P --maps MAP --planners "MRA* (Alg.
-1),WA-High" --per-problem 1` (bench_speed interleaves the two planners per problem, one engine,
-one thread); with --baseline, each round runs both binaries, in the order old-new, then new-old.
+1),WA-High" --per-problem 1 --warm-up 1` (bench_speed interleaves the two planners per problem,
+one thread, each planner on an engine of its own that first solved every problem once untimed,
+so no trial's time holds first-touch page faults; --cold leaves that pass out); with --baseline, each round runs both binaries, in the order old-new, then new-old.
 A trial's time is its median over the rounds. Per map and binary it prints the mean-time ratio
 (WA-High mean / MRA* mean), the expansion ratio (WA-High mean expansions / MRA*'s), the
 microseconds per expansion of both (summed time / summed expansions), their ratio, the speed-up
@@ -36,6 +38,8 @@ WA = "WA-High"
 def run(binary, map_name, o):
     args = [binary, "--sections", "2b", "--paper-problems", str(o.problems), "--maps", map_name,
             "--planners", ",".join(o.mra + [WA]), "--per-problem", "1"]
+    if not o.cold:
+        args += ["--warm-up", "1"]
     if o.data:
         args += ["--data", o.data]
     p = subprocess.run(args, capture_output=True, text=True)
@@ -88,6 +92,7 @@ def main():
     parser.add_argument("--slowest", type=int, default=20)
     parser.add_argument("--data")
     parser.add_argument("--mra", default="MRA* (Alg. 1)")
+    parser.add_argument("--cold", action="store_true")
     o = parser.parse_args()
     o.mra = o.mra.split(",")
     builds = [("new", o.bench)] + ([("old", o.baseline)] if o.baseline else [])
