@@ -1,3 +1,4 @@
+#include <mra/search/bucket_heap.hpp>
 #include <mra/search/indexed_heap.hpp>
 #include <mra/search/state_table.hpp>
 #include <mra/search/zeroed_array.hpp>
@@ -6,11 +7,15 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <set>
+#include <tuple>
 
+using mra::search::BasicBucketHeap;
 using mra::search::IndexedHeap;
+using mra::search::OwnedPositions;
 using mra::search::StateTable;
 using mra::search::ZeroedArray;
 
@@ -95,6 +100,78 @@ TEST_CASE("IndexedHeap erase by state removes that entry and keeps the order of 
   }
   REQUIRE(heap.empty());
   REQUIRE(erased_inside > 1000);
+}
+
+// Keys that rise as a search's do (a floor that moves up, offers at and above it), with some
+// below the floor (other queues' offers, decreases), at widths from one heap (0) to buckets far
+// finer than the keys' spacing (past the bucket cap: those keys stay in the heap).
+TEST_CASE("BucketHeap pops as an ordered set at every width under rising and falling keys") {
+  for (const double width : {0.0, 1e-9, 0.01, 0.25, 1.0, 7.0, 1e6}) {
+    INFO("width " << width);
+    std::mt19937_64 rng(11);
+    BasicBucketHeap<OwnedPositions> heap;
+    heap.set_bucket_width(width);
+    std::map<uint32_t, std::pair<double, double>> keys;  // id -> (key, tie)
+    std::set<std::tuple<double, double, uint32_t>> reference;
+    double floor = 0;
+    int pops = 0, passes = 0;
+    const auto remove = [&](uint32_t id) {
+      reference.erase({keys[id].first, keys[id].second, id});
+      keys.erase(id);
+    };
+    for (int step = 0; step < 40000; ++step) {
+      const uint32_t id = uint32_t(rng() % 2500);
+      const uint64_t op = rng() % 10;
+      auto it = keys.find(id);
+      if (op < 5) {
+        // An offer: mostly at or above the floor, a quarter of them below it.
+        const double offset = double(rng() % 4000) / 64.0;
+        const double key = std::max(0.0, rng() % 4 == 0 ? floor - offset / 8 : floor + offset);
+        const double tie = double(id % 5);  // a state's h, the engine's tie value, is fixed
+        heap.push_or_decrease(id, key, tie);
+        if (it == keys.end()) {
+          keys[id] = {key, tie};
+          reference.insert({key, tie, id});
+        } else if (key < it->second.first) {  // a larger or equal key is ignored
+          reference.erase({it->second.first, it->second.second, id});
+          it->second = {key, tie};
+          reference.insert({key, tie, id});
+        }
+      } else if (op < 6 && it != keys.end()) {
+        heap.erase(id);
+        remove(id);
+        REQUIRE_FALSE(heap.contains(id));
+      } else if (op < 9 && !reference.empty()) {
+        const auto best = *reference.begin();
+        REQUIRE(heap.min_key() == std::get<0>(best));
+        REQUIRE(heap.top_tie() == std::get<1>(best));
+        REQUIRE(heap.top() == std::get<2>(best));
+        REQUIRE(heap.pop() == std::get<2>(best));
+        floor = std::max(floor, std::get<0>(best));
+        remove(std::get<2>(best));
+        ++pops;
+      } else if (op == 9 && step % 97 == 0) {
+        // A pass over the entries by position (an anytime search's), then the search goes on.
+        heap.gather();
+        std::set<uint32_t> seen;
+        for (size_t i = 0; i < heap.size(); ++i) seen.insert(heap.id_at(i));
+        REQUIRE(seen.size() == keys.size());
+        for (const auto& [entry, key] : keys) REQUIRE(seen.count(entry) == 1);
+        ++passes;
+      }
+      REQUIRE(heap.size() == reference.size());
+      REQUIRE(heap.empty() == reference.empty());
+    }
+    for (const auto& [id, key] : keys) REQUIRE(heap.contains(id));
+    // New keys for every entry (ARA*'s reorder), then a drain in the set's new order.
+    std::set<std::tuple<double, double, uint32_t>> rekeyed;
+    for (const auto& [id, key] : keys) rekeyed.insert({double(id % 13), key.second, id});
+    heap.rekey([](uint32_t id) { return double(id % 13); });
+    for (const auto& [key, tie, id] : rekeyed) REQUIRE(heap.pop() == id);
+    REQUIRE(heap.empty());
+    REQUIRE(pops > 5000);
+    REQUIRE(passes > 0);
+  }
 }
 
 TEST_CASE("StateTable gives dense first-seen indices and finds every state again") {

@@ -160,6 +160,46 @@ TEST_CASE("shared_actions erasing at expansion searches exactly as dropping at t
   REQUIRE(erased > dropped_at_top);
 }
 
+TEST_CASE("queue 0 in buckets searches exactly as in one heap for every planner") {
+  const std::vector<PlannerSpec::Queue> queues = {{0, 0}, {1, 0}, {2, 0}};
+  const std::vector<std::pair<std::string, PlannerSpec>> specs = {
+      {"A*", PlannerSpec::weighted_a(0, 1.0)},
+      {"WA*", PlannerSpec::weighted_a(0, 3.0)},
+      {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
+      {"MRA*", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
+      {"MRA* w2 1.2", PlannerSpec::mra({0, 1, 2}, 3.0, 1.2)},
+      {"shared", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
+      {"optimistic", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic)},
+      {"ARA*", PlannerSpec::ara(0, {3, 2, 1})},
+      {"AMRA*", PlannerSpec::amra(queues, {3, 2, 1}, {3, 2, 1})},
+      {"AMRA* flat anchor", PlannerSpec::amra(queues, {3, 1}, {3, 1}, false)}};
+  int compared = 0;
+  for_each_problem(5, 41, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t i) {
+    grid.set_problem(problem);
+    for (const auto& [name, spec] : specs)
+      for (int adversarial = 0; adversarial < 2; ++adversarial) {
+        INFO(name << " adversarial " << adversarial);
+        SearchResult r[2];
+        for (int buckets = 0; buckets < 2; ++buckets) {
+          MultiResolutionSearch<Grid2D> engine(grid);
+          engine.set_bucket_queue_0(buckets == 1);
+          auto rr = round_robin();
+          RandomScheduler random(i * 5 + 1);
+          mra::search::Scheduler* scheduler =
+              adversarial ? static_cast<mra::search::Scheduler*>(&random) : rr.get();
+          r[buckets] =
+              engine.solve(spec, problem.start.data(), spec.anchored ? scheduler : nullptr);
+        }
+        require_same_search(r[1], r[0]);
+        REQUIRE(r[1].solutions.size() == r[0].solutions.size());
+        for (size_t k = 0; k < r[0].solutions.size(); ++k)
+          REQUIRE(r[1].solutions[k].cost == r[0].solutions[k].cost);
+        ++compared;
+      }
+  });
+  REQUIRE(compared >= 2 * 5 * 10 * 2);
+}
+
 TEST_CASE("optimistic with w2 = 1 returns the optimum and the anchor certifies the goal") {
   int compared = 0, anchored = 0;
   for_each_problem(6, 43, [&](Grid2D& grid, const mra::sdk::Problem& problem, size_t) {

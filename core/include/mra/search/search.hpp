@@ -46,6 +46,7 @@
 // the calls guarded by lazy_; a domain without lazy edges runs none of them.
 #pragma once
 
+#include <mra/search/bucket_heap.hpp>
 #include <mra/search/dense_table.hpp>
 #include <mra/search/domain_concept.hpp>
 #include <mra/search/indexed_heap.hpp>
@@ -200,6 +201,10 @@ class MultiResolutionSearch {
   // every test and the heap's total order pops the same states, so the search is the same
   // either way; off lets a test show that, and costs a full pop per dropped entry.
   void set_erase_applied(bool on) { erase_applied_ = on; }
+  // Whether queue 0 is kept in buckets of its key (BasicBucketHeap; on by default) or in one
+  // heap. Both pop the same states in the same order, so the search is the same either way;
+  // off lets a test show that.
+  void set_bucket_queue_0(bool on) { bucket_queue_0_ = on; }
 
   // Runs one search to its end: begin(), then the loop of step() until the search ends. The
   // result is moved out, so result() is empty afterwards.
@@ -725,8 +730,24 @@ class MultiResolutionSearch {
       lazy_store_.track(start_id);
       lazy_store_.flags(start_id) = LazyEdgeStore::kVerified;
     }
+    open_[0].set_bucket_width(bucket_queue_0_ ? bucket_width(spec, start_id) : 0.0);
     offer(spec, start_id);
   }
+
+  // Queue 0's bucket width: its key of the start over kBucketsPerStartKey, so that a search's
+  // keys, which rise from there to a few times it, fill some thousands of buckets whatever the
+  // domain's cost unit. Only for keys that rise: g + h0 (weight 1; h0 is consistent, so the keys
+  // popped never fall: the anchor's and A*'s). A weighted key can fall along a path; WA-High's
+  // queue in buckets ran no faster (docs/benchmarks.md). 0 (one heap) also when the start's key
+  // is 0 or not finite.
+  double bucket_width(const PlannerSpec& spec, uint32_t start_id) const {
+    const QueueSpec& queue = spec.queues[0];
+    if (queue.weight != 1.0 || queue.heuristic != 0) return 0.0;
+    const double key = h_[size_t(start_id) * heuristics_];
+    return key > 0 && key < std::numeric_limits<double>::infinity() ? key / kBucketsPerStartKey
+                                                                    : 0.0;
+  }
+  static constexpr double kBucketsPerStartKey = 4096;
 
   bool past_limit() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() >
@@ -906,6 +927,7 @@ class MultiResolutionSearch {
     const bool tighten = tightens();
     const size_t h_stride = heuristics_;
     double floor = std::numeric_limits<double>::infinity();
+    open_[0].gather();  // a pass over its entries by position
     if (tighten)
       for (size_t i = 0; i < open_[0].size(); ++i) {
         const uint32_t id = open_[0].id_at(i);
@@ -930,8 +952,10 @@ class MultiResolutionSearch {
         offer(spec, id);
       }
     }
-    if (spec.anchored)
+    if (spec.anchored) {
+      open_[0].gather();
       for (size_t i = 0; i < open_[0].size(); ++i) offer(spec, open_[0].id_at(i));
+    }
     if (tighten) {
       lower_bound_ = std::max(lower_bound_, floor);
       SearchResult::Solution& last = result_.solutions.back();
@@ -995,13 +1019,15 @@ class MultiResolutionSearch {
   static_assert(sizeof(StateRecord) == 32, "a state record fills half a cache line");
   ZeroedArray<StateRecord> states_;
   bool skip_repeat_actions_ = true;
-  bool erase_applied_ = true;  // set_erase_applied
+  bool erase_applied_ = true;   // set_erase_applied
+  bool bucket_queue_0_ = true;  // set_bucket_queue_0
   // The consistency check's slack: rounding in a domain's costs and heuristics, far below any
   // edge cost.
   static constexpr double kH0Tolerance = 1e-9;
   bool check_h0_ = false;  // this search checks heuristic 0 (a queue orders by it)
-  // One heap per queue; their positions side by side per state in positions_ (LanePositions).
-  using QueueHeap = BasicIndexedHeap<LanePositions>;
+  // One OPEN list per queue, a heap unless its bucket width is set (queue 0: bucket_width); their
+  // positions side by side per state in positions_ (LanePositions).
+  using QueueHeap = BasicBucketHeap<LanePositions>;
   std::vector<QueueHeap> open_;
   ZeroedArray<uint32_t> positions_;
   uint32_t lane_shift_ = 0;
