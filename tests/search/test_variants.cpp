@@ -160,17 +160,14 @@ TEST_CASE("shared_actions erasing at expansion searches exactly as dropping at t
   REQUIRE(erased > dropped_at_top);
 }
 
-TEST_CASE("queue 0 in buckets searches exactly as in one heap for every planner") {
+TEST_CASE("queues in buckets search exactly as in one heap for every anchored planner") {
   const std::vector<PlannerSpec::Queue> queues = {{0, 0}, {1, 0}, {2, 0}};
   const std::vector<std::pair<std::string, PlannerSpec>> specs = {
-      {"A*", PlannerSpec::weighted_a(0, 1.0)},
-      {"WA*", PlannerSpec::weighted_a(0, 3.0)},
-      {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
       {"MRA*", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0)},
       {"MRA* w2 1.2", PlannerSpec::mra({0, 1, 2}, 3.0, 1.2)},
+      {"MRA* w1 10", PlannerSpec::mra({0, 1, 2}, 10.0, 2.0)},
       {"shared", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kSharedActions)},
       {"optimistic", PlannerSpec::mra({0, 1, 2}, 3.0, 3.0, 0, MraVariant::kOptimistic)},
-      {"ARA*", PlannerSpec::ara(0, {3, 2, 1})},
       {"AMRA*", PlannerSpec::amra(queues, {3, 2, 1}, {3, 2, 1})},
       {"AMRA* flat anchor", PlannerSpec::amra(queues, {3, 1}, {3, 1}, false)}};
   int compared = 0;
@@ -182,7 +179,7 @@ TEST_CASE("queue 0 in buckets searches exactly as in one heap for every planner"
         SearchResult r[2];
         for (int buckets = 0; buckets < 2; ++buckets) {
           MultiResolutionSearch<Grid2D> engine(grid);
-          engine.set_bucket_queue_0(buckets == 1);
+          engine.set_bucket_queues(buckets == 1);
           auto rr = round_robin();
           RandomScheduler random(i * 5 + 1);
           mra::search::Scheduler* scheduler =
@@ -197,7 +194,7 @@ TEST_CASE("queue 0 in buckets searches exactly as in one heap for every planner"
         ++compared;
       }
   });
-  REQUIRE(compared >= 2 * 5 * 10 * 2);
+  REQUIRE(compared >= 2 * 5 * 7 * 2);
 }
 
 TEST_CASE("optimistic with w2 = 1 returns the optimum and the anchor certifies the goal") {

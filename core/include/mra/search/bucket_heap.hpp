@@ -1,5 +1,6 @@
-// An OPEN list in two levels, for a queue whose popped keys rise (the anchor: A* with a
-// consistent h0), with the interface and the exact order (key, tie, state) of BasicIndexedHeap.
+// An OPEN list in two levels, with the interface and the exact order (key, tie, state) of
+// BasicIndexedHeap, for queues whose popped keys mostly rise and whose entries wait long before
+// they pop (MRA*'s: each receives the states the other queues generate).
 //
 // Keys fall into buckets of a fixed width. The entries of every bucket up to the current one are
 // in a small 4-ary heap (near); those of later buckets are appended unsorted to their bucket (far)

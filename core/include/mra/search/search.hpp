@@ -201,10 +201,10 @@ class MultiResolutionSearch {
   // every test and the heap's total order pops the same states, so the search is the same
   // either way; off lets a test show that, and costs a full pop per dropped entry.
   void set_erase_applied(bool on) { erase_applied_ = on; }
-  // Whether queue 0 is kept in buckets of its key (BasicBucketHeap; on by default) or in one
-  // heap. Both pop the same states in the same order, so the search is the same either way;
-  // off lets a test show that.
-  void set_bucket_queue_0(bool on) { bucket_queue_0_ = on; }
+  // Whether an anchored search keeps its queues in buckets of their keys (BasicBucketHeap; on
+  // by default) or each in one heap. Both pop the same states in the same order, so the search
+  // is the same either way; off lets a test show that.
+  void set_bucket_queues(bool on) { bucket_queues_ = on; }
 
   // Runs one search to its end: begin(), then the loop of step() until the search ends. The
   // result is moved out, so result() is empty afterwards.
@@ -730,24 +730,25 @@ class MultiResolutionSearch {
       lazy_store_.track(start_id);
       lazy_store_.flags(start_id) = LazyEdgeStore::kVerified;
     }
-    open_[0].set_bucket_width(bucket_queue_0_ ? bucket_width(spec, start_id) : 0.0);
+    for (uint32_t q = 0; q < spec.queues.size(); ++q)
+      open_[q].set_bucket_width(
+          bucket_queues_ && spec.anchored ? bucket_width(spec.queues[q], start_id) : 0.0);
     offer(spec, start_id);
   }
 
-  // Queue 0's bucket width: its key of the start over kBucketsPerStartKey, so that a search's
-  // keys, which rise from there to a few times it, fill some thousands of buckets whatever the
-  // domain's cost unit. Only for keys that rise: g + h0 (weight 1; h0 is consistent, so the keys
-  // popped never fall: the anchor's and A*'s). A weighted key can fall along a path; WA-High's
-  // queue in buckets ran no faster (docs/benchmarks.md). 0 (one heap) also when the start's key
-  // is 0 or not finite.
-  double bucket_width(const PlannerSpec& spec, uint32_t start_id) const {
-    const QueueSpec& queue = spec.queues[0];
-    if (queue.weight != 1.0 || queue.heuristic != 0) return 0.0;
-    const double key = h_[size_t(start_id) * heuristics_];
+  // A queue's bucket width: its key of the start over kBucketsPerStartKey, so that the keys,
+  // within a few times that key, fill some hundreds of buckets whatever the domain's cost unit; 0
+  // (one heap) when that key is 0 or not finite. Only anchored searches use buckets: each of their
+  // queues receives the states the others generate, so a heap of one holds many entries offered
+  // long before they pop, and pops through cold lines; a bucket's entries are read in sequence and
+  // its heap stays small. A single queue pops what it offered lately, and WA-High ran about 2%
+  // slower in buckets (docs/benchmarks.md).
+  double bucket_width(const QueueSpec& queue, uint32_t start_id) const {
+    const double key = queue.weight * h_[size_t(start_id) * heuristics_ + queue.heuristic];
     return key > 0 && key < std::numeric_limits<double>::infinity() ? key / kBucketsPerStartKey
                                                                     : 0.0;
   }
-  static constexpr double kBucketsPerStartKey = 4096;
+  static constexpr double kBucketsPerStartKey = 1024;
 
   bool past_limit() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() >
@@ -1019,13 +1020,13 @@ class MultiResolutionSearch {
   static_assert(sizeof(StateRecord) == 32, "a state record fills half a cache line");
   ZeroedArray<StateRecord> states_;
   bool skip_repeat_actions_ = true;
-  bool erase_applied_ = true;   // set_erase_applied
-  bool bucket_queue_0_ = true;  // set_bucket_queue_0
+  bool erase_applied_ = true;  // set_erase_applied
+  bool bucket_queues_ = true;  // set_bucket_queues
   // The consistency check's slack: rounding in a domain's costs and heuristics, far below any
   // edge cost.
   static constexpr double kH0Tolerance = 1e-9;
   bool check_h0_ = false;  // this search checks heuristic 0 (a queue orders by it)
-  // One OPEN list per queue, a heap unless its bucket width is set (queue 0: bucket_width); their
+  // One OPEN list per queue, a heap unless its bucket width is set (bucket_width); their
   // positions side by side per state in positions_ (LanePositions).
   using QueueHeap = BasicBucketHeap<LanePositions>;
   std::vector<QueueHeap> open_;
