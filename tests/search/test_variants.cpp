@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -60,6 +61,25 @@ void for_each_problem(int count, int seed, Check&& check) {
       check(grid, problems[i], i);
     }
   }
+}
+
+// The same search twice, on fresh engines that `configure(engine, on)` sets up with on false,
+// then true, scheduled by round-robin or (adversarial) by a random scheduler of `seed`.
+template <class Configure>
+std::array<SearchResult, 2> solve_both_ways(Grid2D& grid, const mra::sdk::Problem& problem,
+                                            const PlannerSpec& spec, bool adversarial,
+                                            uint64_t seed, Configure&& configure) {
+  std::array<SearchResult, 2> r;
+  for (int on = 0; on < 2; ++on) {
+    MultiResolutionSearch<Grid2D> engine(grid);
+    configure(engine, on == 1);
+    auto rr = round_robin();
+    RandomScheduler random(seed);
+    mra::search::Scheduler* scheduler =
+        adversarial ? static_cast<mra::search::Scheduler*>(&random) : rr.get();
+    r[on] = engine.solve(spec, problem.start.data(), scheduler);
+  }
+  return r;
 }
 
 }  // namespace
@@ -133,16 +153,9 @@ TEST_CASE("shared_actions erasing at expansion searches exactly as dropping at t
         INFO("w1=" << w.w1 << " w2=" << w.w2 << " adversarial " << adversarial);
         const PlannerSpec spec =
             PlannerSpec::mra({0, 1, 2}, w.w1, w.w2, 0, MraVariant::kSharedActions);
-        SearchResult r[2];
-        for (int erase = 0; erase < 2; ++erase) {
-          MultiResolutionSearch<Grid2D> engine(grid);
-          engine.set_erase_applied(erase == 1);
-          auto rr = round_robin();
-          RandomScheduler random(i * 7 + 3);
-          mra::search::Scheduler* scheduler =
-              adversarial ? static_cast<mra::search::Scheduler*>(&random) : rr.get();
-          r[erase] = engine.solve(spec, problem.start.data(), scheduler);
-        }
+        const auto r = solve_both_ways(
+            grid, problem, spec, adversarial, i * 7 + 3,
+            [](MultiResolutionSearch<Grid2D>& engine, bool on) { engine.set_erase_applied(on); });
         const SearchResult &top = r[0], &erasing = r[1];
         REQUIRE(erasing.status == SearchStatus::kSolved);
         require_same_search(erasing, top);
@@ -176,17 +189,9 @@ TEST_CASE("queues in buckets search exactly as in one heap for every anchored pl
     for (const auto& [name, spec] : specs)
       for (int adversarial = 0; adversarial < 2; ++adversarial) {
         INFO(name << " adversarial " << adversarial);
-        SearchResult r[2];
-        for (int buckets = 0; buckets < 2; ++buckets) {
-          MultiResolutionSearch<Grid2D> engine(grid);
-          engine.set_bucket_queues(buckets == 1);
-          auto rr = round_robin();
-          RandomScheduler random(i * 5 + 1);
-          mra::search::Scheduler* scheduler =
-              adversarial ? static_cast<mra::search::Scheduler*>(&random) : rr.get();
-          r[buckets] =
-              engine.solve(spec, problem.start.data(), spec.anchored ? scheduler : nullptr);
-        }
+        const auto r = solve_both_ways(
+            grid, problem, spec, adversarial, i * 5 + 1,
+            [](MultiResolutionSearch<Grid2D>& engine, bool on) { engine.set_bucket_queues(on); });
         require_same_search(r[1], r[0]);
         REQUIRE(r[1].solutions.size() == r[0].solutions.size());
         for (size_t k = 0; k < r[0].solutions.size(); ++k)
