@@ -9,16 +9,15 @@
 // not of the whole OPEN list. Every near key is below every far key, so the heap's top is the
 // minimum of the whole list: the same state pops as from one heap.
 //
-// A lowered key of a far entry is appended again; the old entry goes stale and is skipped when
-// its bucket is moved (the entry is live only while the state's far key is its key). A key that
-// falls into the current bucket or below (keys need not rise: offers of other queues' expansions,
-// an inconsistent h) goes to the heap, so the order stays exact whatever the keys do.
+// A far entry's position lane holds kFarBit and where the entry lies, so a lowered key or an
+// erase takes it out at once (the last entry of its bucket fills the hole): the buckets hold
+// exactly the live far entries. A key that falls into the current bucket or below (keys need
+// not rise: offers of other queues' expansions, an inconsistent h) goes to the heap, so the
+// order stays exact whatever the keys do.
 #pragma once
 
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <mra/search/indexed_heap.hpp>
 #include <mra/search/zeroed_array.hpp>
 
@@ -27,7 +26,8 @@ namespace mra::search {
 template <class Positions>
 class BasicBucketHeap {
  public:
-  // Buckets of `width` (> 0) key units; 0 keeps every entry in the heap (one plain heap).
+  // Buckets of `width` (> 0) key units; 0 keeps every entry in the heap (one plain heap). Set
+  // while the list is empty: an entry is found again by its key's bucket.
   void set_bucket_width(double width) {
     width_ = width;
     inverse_width_ = width > 0 ? 1.0 / width : 0.0;
@@ -45,7 +45,6 @@ class BasicBucketHeap {
     near_.reset();
     chunks_.reset();
     heads_.reset();
-    far_key_.reset();
     free_chunk_ = 0;
     far_live_ = 0;
     current_ = 0;
@@ -55,7 +54,6 @@ class BasicBucketHeap {
   void prefault(size_t entries) {
     near_.prefault(entries);
     chunks_.prefault(entries / kChunkEntries + 1);
-    far_key_.prefault(entries);
   }
 
   void clear() {
@@ -65,20 +63,16 @@ class BasicBucketHeap {
 
   void push_or_decrease(uint32_t id, double key, double tie) {
     const uint32_t slot = near_.positions().has(id) ? near_.positions().at(id) : 0;
-    if (slot != kFar) {
-      if (slot != 0 || !goes_far(key)) return near_.push_or_decrease(id, key, tie);
-      if (near_.empty()) {  // then no entry is far: the key's bucket becomes the current one
-        drop_stale_chunks();
-        current_ = bucket_of(key);
-        return near_.push_or_decrease(id, key, tie);
-      }
-    } else {
-      if (!(key < far_key_[id])) return;  // h is the same for a state: the key decides
-      --far_live_;
-      if (!goes_far(key)) {
-        near_.positions().at(id) = 0;  // the far entry goes stale
-        return near_.push_or_decrease(id, key, tie);
-      }
+    if (slot & kFarBit) {
+      if (!(key < far_entry(slot).key)) return;  // h is the same for a state: the key decides
+      remove_far(id, slot);
+      // Far entries exist only beside a non-empty heap, so the heap stays non-empty.
+      if (!goes_far(key)) return near_.push_or_decrease(id, key, tie);
+    } else if (slot != 0 || !goes_far(key)) {
+      return near_.push_or_decrease(id, key, tie);
+    } else if (near_.empty()) {  // then no entry is far: the key's bucket becomes the current one
+      current_ = bucket_of(key);
+      return near_.push_or_decrease(id, key, tie);
     }
     append_far(id, key, tie);
   }
@@ -90,17 +84,14 @@ class BasicBucketHeap {
   }
 
   void erase(uint32_t id) {
-    if (near_.positions().at(id) == kFar) {
-      near_.positions().at(id) = 0;
-      --far_live_;
-      return;
-    }
+    const uint32_t slot = near_.positions().at(id);
+    if (slot & kFarBit) return remove_far(id, slot);
     near_.erase(id);
     if (near_.empty() && far_live_ > 0) refill();
   }
 
-  // The entries in no particular order, for a pass over them; every far entry is moved to the
-  // heap first (the pass reads positions 0 .. size() - 1 of the heap).
+  // The entries in no particular order, for a pass over them; gather() first moves every far
+  // entry to the heap (the pass reads positions 0 .. size() - 1 of the heap).
   uint32_t id_at(size_t i) const { return near_.id_at(i); }
   void gather() { flush_far(); }
 
@@ -112,11 +103,13 @@ class BasicBucketHeap {
 
   size_t memory_bytes() const {
     return near_.memory_bytes() + chunks_.capacity() * sizeof(Chunk) +
-           heads_.capacity() * sizeof(uint32_t) + far_key_.capacity() * sizeof(double);
+           heads_.capacity() * sizeof(uint32_t);
   }
 
  private:
-  static constexpr uint32_t kFar = 0xffffffffu;  // the position lane's mark of a far entry
+  // A far entry's position lane: kFarBit | chunk index * kChunkEntries + place in the chunk (a
+  // heap position + 1 stays below it).
+  static constexpr uint32_t kFarBit = 0x80000000u;
   static constexpr uint32_t kChunkEntries = 40;
   static constexpr size_t kMaxBuckets = size_t{1} << 22;
   struct Entry {
@@ -124,7 +117,8 @@ class BasicBucketHeap {
     double tie;
     uint32_t id;
   };
-  // Part of one bucket's entries; a bucket is a list of chunks, the one being filled first.
+  // Part of one bucket's entries. A bucket is a list of chunks, all full but the first, which is
+  // the one being filled.
   struct Chunk {
     uint32_t next;  // chunk index + 1, or 0
     uint32_t count;
@@ -135,6 +129,10 @@ class BasicBucketHeap {
   bool goes_far(double key) const {
     if (width_ <= 0 || !(key >= 0) || !(key * inverse_width_ < double(kMaxBuckets))) return false;
     return bucket_of(key) > current_;
+  }
+  Entry& far_entry(uint32_t slot) {
+    const uint32_t at = slot & ~kFarBit;
+    return chunks_[at / kChunkEntries].entries[at % kChunkEntries];
   }
 
   void append_far(uint32_t id, double key, double tie) {
@@ -148,13 +146,33 @@ class BasicBucketHeap {
       heads_[bucket] = head = fresh;
     }
     Chunk& chunk = chunks_[head - 1];
+    const uint32_t at = (head - 1) * kChunkEntries + chunk.count;
     chunk.entries[chunk.count++] = Entry{key, tie, id};
-    if (far_key_.size() <= id) far_key_.grow_to(size_t(id) + 1);
-    far_key_[id] = key;
     near_.positions().ensure(id);
-    near_.positions().at(id) = kFar;
+    near_.positions().at(id) = kFarBit | at;
     ++far_live_;
     if (bucket > highest_) highest_ = bucket;
+  }
+
+  // Takes the far entry of `id` (at `slot`) out of its bucket: the bucket's last entry, in its
+  // first chunk, fills the hole, and a first chunk left empty is freed.
+  void remove_far(uint32_t id, uint32_t slot) {
+    Entry& hole = far_entry(slot);
+    const size_t bucket = bucket_of(hole.key);
+    const uint32_t head = heads_[bucket];
+    Chunk& first = chunks_[head - 1];
+    const Entry& last = first.entries[--first.count];
+    if (&last != &hole) {
+      hole = last;
+      near_.positions().at(hole.id) = slot;
+    }
+    near_.positions().at(id) = 0;
+    --far_live_;
+    if (first.count == 0) {
+      heads_[bucket] = first.next;
+      first.next = free_chunk_;
+      free_chunk_ = head;
+    }
   }
 
   uint32_t take_chunk() {
@@ -167,45 +185,29 @@ class BasicBucketHeap {
     return uint32_t(chunks_.size());
   }
 
-  // Moves the live entries of `bucket` to the heap and frees its chunks; the count moved.
-  size_t move_bucket(size_t bucket) {
-    size_t moved = 0;
+  // Moves the entries of `bucket` to the heap and frees its chunks.
+  void move_bucket(size_t bucket) {
     uint32_t chunk = heads_[bucket];
     heads_[bucket] = 0;
     while (chunk != 0) {
       Chunk& c = chunks_[chunk - 1];
       for (uint32_t i = 0; i < c.count; ++i) {
         const Entry& e = c.entries[i];
-        uint32_t& slot = near_.positions().at(e.id);
-        if (slot != kFar || far_key_[e.id] != e.key) continue;  // stale
-        slot = 0;
+        near_.positions().at(e.id) = 0;
         near_.push_or_decrease(e.id, e.key, e.tie);
-        ++moved;
       }
+      far_live_ -= c.count;
       const uint32_t next = c.next;
       c.next = free_chunk_;
       free_chunk_ = chunk;
       chunk = next;
     }
-    far_live_ -= moved;
-    return moved;
   }
 
-  // The heap ran empty: the next bucket with a live entry becomes the current one.
+  // The heap ran empty: the next non-empty bucket becomes the current one.
   void refill() {
-    while (current_ < highest_) {
-      ++current_;
-      if (heads_[current_] != 0 && move_bucket(current_) > 0) return;
-    }
-  }
-
-  // With no live far entry, frees the chunks of the stale ones: the buckets past the current one
-  // (those up to it were freed when they became current, or here).
-  void drop_stale_chunks() {
-    for (size_t b = current_ + 1; b <= highest_ && b < heads_.size(); ++b) heads_[b] = 0;
-    chunks_.clear();
-    free_chunk_ = 0;
-    highest_ = current_;
+    while (current_ < highest_)
+      if (heads_[++current_] != 0) return move_bucket(current_);
   }
 
   // Every far entry to the heap; the current bucket becomes the last (later keys go to the heap).
@@ -218,7 +220,6 @@ class BasicBucketHeap {
   BasicIndexedHeap<Positions> near_;
   ZeroedArray<Chunk> chunks_;
   ZeroedArray<uint32_t> heads_;  // per bucket: its first chunk's index + 1, or 0
-  ZeroedArray<double> far_key_;  // per state: the key of its live far entry
   uint32_t free_chunk_ = 0;      // index + 1 of the first free chunk, chained through next
   size_t far_live_ = 0;
   size_t current_ = 0;  // the heap holds the entries of buckets up to this one
