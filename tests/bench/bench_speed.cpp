@@ -343,14 +343,14 @@ void section_problems(const Options& o, const Plugins& p, const std::string& nam
       {"WA-Low", PlannerSpec::weighted_a(2, 3.0)},
       {"WA-MR", PlannerSpec::weighted_a_mr({0, 1, 2}, 3.0)}};
   std::map<std::string, Row> rows;
-  // An engine per planner, as in the host (each planner instance owns one), so that no trial runs
-  // on pages another planner's trial faulted in: the first trial to reach a size pays for its
-  // pages, whichever planner ran before it on the problem.
   // The planner of a label: " hash" at its end names the same planner on the hash table.
   const auto planner_of = [](const std::string& label) {
     const bool hash = label.size() > 5 && label.compare(label.size() - 5, 5, " hash") == 0;
     return hash ? label.substr(0, label.size() - 5) : label;
   };
+  // An engine per planner, as in the host (each planner instance owns one), so that no trial runs
+  // on pages another planner's trial faulted in: the first trial to reach a size pays for its
+  // pages, whichever planner ran before it on the problem.
   std::map<std::string, std::unique_ptr<MultiResolutionSearch<AbiDomain>>> engines;
   for (const std::string& label : labels) {
     if (label == "monolithic A*") continue;  // it has tables of its own

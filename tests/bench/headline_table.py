@@ -9,7 +9,8 @@ from bench_speed's per-trial lines (issue 27; docs/benchmarks.md).
 Each round runs `BENCH --sections 2b --paper-problems P --maps MAP --planners "MRA* (Alg.
 1),WA-High" --per-problem 1 --warm-up 1` (bench_speed interleaves the two planners per problem,
 one thread, each planner on an engine of its own that first solved every problem once untimed,
-so no trial's time holds first-touch page faults; --cold leaves that pass out); with --baseline, each round runs both binaries, in the order old-new, then new-old.
+so no trial's time holds first-touch page faults; --cold leaves that pass out); with
+--baseline, each round runs both binaries, in the order old-new, then new-old.
 A trial's time is its median over the rounds. Per map and binary it prints the mean-time ratio
 (WA-High mean / MRA* mean), the expansion ratio (WA-High mean expansions / MRA*'s), the
 microseconds per expansion of both (summed time / summed expansions), their ratio, the speed-up
