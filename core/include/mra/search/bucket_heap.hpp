@@ -56,11 +56,6 @@ class BasicBucketHeap {
     chunks_.prefault(entries / kChunkEntries + 1);
   }
 
-  void clear() {
-    flush_far();
-    near_.clear();
-  }
-
   void push_or_decrease(uint32_t id, double key, double tie) {
     const uint32_t slot = near_.positions().has(id) ? near_.positions().at(id) : 0;
     if (slot & kFarBit) {

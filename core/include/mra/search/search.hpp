@@ -928,7 +928,10 @@ class MultiResolutionSearch {
     const bool tighten = tightens();
     const size_t h_stride = heuristics_;
     double floor = std::numeric_limits<double>::infinity();
-    open_[0].gather();  // a pass over its entries by position
+    // Both passes over OPEN_0 below read its entries by position, so every far entry goes into
+    // its heap first (rekey would do it too, but the ARA* pass comes before it; ARA* has one heap
+    // today, so this guards the pass should its queue ever be in buckets).
+    open_[0].gather();
     if (tighten)
       for (size_t i = 0; i < open_[0].size(); ++i) {
         const uint32_t id = open_[0].id_at(i);
@@ -953,10 +956,8 @@ class MultiResolutionSearch {
         offer(spec, id);
       }
     }
-    if (spec.anchored) {
-      open_[0].gather();
+    if (spec.anchored)
       for (size_t i = 0; i < open_[0].size(); ++i) offer(spec, open_[0].id_at(i));
-    }
     if (tighten) {
       lower_bound_ = std::max(lower_bound_, floor);
       SearchResult::Solution& last = result_.solutions.back();
