@@ -2,6 +2,8 @@
 // every edge it relaxes, h0 = 0 at a goal, and space mask 0 only at a goal. A line domain compiled
 // into the test breaks one of them at a chosen state; each must end the search as an error that
 // names the domain, the states and the values.
+#include <support/search.hpp>
+
 #include <mra/search/search.hpp>
 
 #include <catch2/catch.hpp>
@@ -202,11 +204,7 @@ TEST_CASE("a prefaulted engine searches and reports exactly as a fresh one", "[p
     const SearchResult a = fresh.solve(spec, &start, spec.anchored ? &scheduler : nullptr);
     const SearchResult b = warm.solve(spec, &start, spec.anchored ? &scheduler : nullptr);
     REQUIRE(a.status == SearchStatus::kSolved);
-    CHECK(b.status == a.status);
-    CHECK(b.cost == a.cost);
-    CHECK(b.expansions == a.expansions);
-    CHECK(b.generated == a.generated);
-    CHECK(b.memory_bytes == a.memory_bytes);
-    CHECK(b.path == a.path);
+    mra::test::require_same_search(b, a);
+    REQUIRE(b.memory_bytes == a.memory_bytes);
   }
 }
